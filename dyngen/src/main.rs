@@ -127,6 +127,9 @@ enum Cmd {
         /// Module name (default: the robot's name).
         #[arg(long)]
         module: Option<String>,
+        /// Also implement `dyngen_rt::Model<N>` (f64; the crate then depends on dyngen-rt).
+        #[arg(long)]
+        runtime: bool,
     },
 }
 
@@ -307,6 +310,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             scalar,
             libm,
             module,
+            runtime,
         } => {
             let r = Robot::from_file(&robot, &LoadOptions::default())?;
             let opts = dyngen::codegen::Options {
@@ -321,6 +325,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                     dyngen::codegen::Math::Std
                 },
                 source: robot.display().to_string(),
+                runtime,
             };
             let code = dyngen::codegen::generate(&r, &opts)?;
             match output {

@@ -121,7 +121,7 @@ pub mod planar2 {
             0.0,
         ]
     }
-    /// The joint-space inertia matrix B(q), by Horner on the closed form (19 + − × ÷; read off the Newton–Euler graph it would need 98). With the joint trig table `t` computed once by `Trig::new`.
+    /// The joint-space inertia matrix B(q), by Horner on the closed form (19 + − × ÷; read off the Newton–Euler graph it would need 58). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 11 mul, 8 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -141,16 +141,16 @@ pub mod planar2 {
         v[2] = p.I2 + p.l2 * (p.m2 * (p.l2 + t.c[1] * p.a1));
         [[v[1], v[2]], [v[2], p.I2 + v[0] * p.m2]]
     }
-    /// The joint-space inertia matrix B(q), by Horner on the closed form (19 + − × ÷; read off the Newton–Euler graph it would need 98).
+    /// The joint-space inertia matrix B(q), by Horner on the closed form (19 + − × ÷; read off the Newton–Euler graph it would need 58).
     ///
     /// Operations: 11 mul, 8 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
     pub fn inertia(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         inertia_with(p, &Trig::new(q))
     }
-    /// The gravity torques g(q), by Horner on the closed form (13 + − × ÷; read off the Newton–Euler graph it would need 55). With the joint trig table `t` computed once by `Trig::new`.
+    /// The gravity torques g(q), read off the customised Newton–Euler graph in base-parameter form (12 + − × ÷; Horner on the closed form would need 13). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 10 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -161,21 +161,19 @@ pub mod planar2 {
     )]
     #[must_use]
     pub fn gravity_with(p: &Params, t: &Trig) -> [f64; N] {
-        let mut v: [f64; 1] = [0.0; 1];
-        v[0] = (t.c[0] * t.c[1] - t.s[0] * t.s[1]) * p.l2;
-        [
-            ((v[0] + t.c[0] * p.a1) * p.m2 + t.c[0] * (p.l1 * p.m1)) * p.g,
-            p.g * (v[0] * p.m2),
-        ]
+        let mut v: [f64; 2] = [0.0; 2];
+        v[0] = t.c[0] * p.g;
+        v[1] = (t.c[1] * v[0] - t.s[1] * (t.s[0] * p.g)) * (p.l2 * p.m2);
+        [v[1] + v[0] * (p.a1 * p.m2 + p.l1 * p.m1), v[1]]
     }
-    /// The gravity torques g(q), by Horner on the closed form (13 + − × ÷; read off the Newton–Euler graph it would need 55).
+    /// The gravity torques g(q), read off the customised Newton–Euler graph in base-parameter form (12 + − × ÷; Horner on the closed form would need 13).
     ///
-    /// Operations: 10 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
     pub fn gravity(p: &Params, q: &[f64; N]) -> [f64; N] {
         gravity_with(p, &Trig::new(q))
     }
-    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the Newton–Euler graph it would need 96). With the joint trig table `t` computed once by `Trig::new`.
+    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the Newton–Euler graph it would need 58). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -195,7 +193,7 @@ pub mod planar2 {
             [v[0] * qd[0], 0.0],
         ]
     }
-    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the Newton–Euler graph it would need 96).
+    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the Newton–Euler graph it would need 58).
     ///
     /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
@@ -217,7 +215,7 @@ pub mod planar2 {
     pub fn friction(qd: &[f64; N]) -> [f64; N] {
         [0.0, 0.0]
     }
-    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded closed forms (46 + − × ÷; the Newton–Euler graph would need 105). With the joint trig table `t` computed once by `Trig::new`.
+    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded closed forms (46 + − × ÷; the Newton–Euler graph would need 87). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 29 mul, 17 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -247,7 +245,7 @@ pub mod planar2 {
             * (p.m2 * (v[1] + p.a1 * (qdd[0] * t.c[1] + qd[0] * (qd[0] * t.s[1]))));
         [v[3], v[4] + v[0] * p.I2]
     }
-    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded closed forms (46 + − × ÷; the Newton–Euler graph would need 105).
+    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded closed forms (46 + − × ÷; the Newton–Euler graph would need 87).
     ///
     /// Operations: 29 mul, 17 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]

@@ -194,7 +194,7 @@ pub mod puma560 {
         0.2158232532732,
         0.30367656,
     ];
-    /// The joint-space inertia matrix B(q), by Horner on the closed form (265 + − × ÷; read off the Newton–Euler graph it would need 767). With the joint trig table `t` computed once by `Trig::new`.
+    /// The joint-space inertia matrix B(q), by Horner on the closed form (265 + − × ÷; read off the Newton–Euler graph it would need 429). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 149 mul, 116 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -327,14 +327,14 @@ pub mod puma560 {
             [v[45], v[49], v[49], v[51], 0.0, 0.194104505668],
         ]
     }
-    /// The joint-space inertia matrix B(q), by Horner on the closed form (265 + − × ÷; read off the Newton–Euler graph it would need 767).
+    /// The joint-space inertia matrix B(q), by Horner on the closed form (265 + − × ÷; read off the Newton–Euler graph it would need 429).
     ///
     /// Operations: 149 mul, 116 add/sub, 1 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
     #[must_use]
     pub fn inertia(q: &[f64; N]) -> [[f64; N]; N] {
         inertia_with(&Trig::new(q))
     }
-    /// The gravity torques g(q), by Horner on the closed form (40 + − × ÷; read off the Newton–Euler graph it would need 157). With the joint trig table `t` computed once by `Trig::new`.
+    /// The gravity torques g(q), by Horner on the closed form (40 + − × ÷; read off the Newton–Euler graph it would need 40). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 25 mul, 15 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -365,14 +365,14 @@ pub mod puma560 {
             0.0,
         ]
     }
-    /// The gravity torques g(q), by Horner on the closed form (40 + − × ÷; read off the Newton–Euler graph it would need 157).
+    /// The gravity torques g(q), by Horner on the closed form (40 + − × ÷; read off the Newton–Euler graph it would need 40).
     ///
     /// Operations: 25 mul, 15 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
     #[must_use]
     pub fn gravity(q: &[f64; N]) -> [f64; N] {
         gravity_with(&Trig::new(q))
     }
-    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (985 + − × ÷; read off the Newton–Euler graph it would need 1644). With the joint trig table `t` computed once by `Trig::new`.
+    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (985 + − × ÷; read off the Newton–Euler graph it would need 1114). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 533 mul, 452 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -805,7 +805,7 @@ pub mod puma560 {
             ],
         ]
     }
-    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (985 + − × ÷; read off the Newton–Euler graph it would need 1644).
+    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (985 + − × ÷; read off the Newton–Euler graph it would need 1114).
     ///
     /// Operations: 533 mul, 452 add/sub, 1 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
     #[must_use]
@@ -840,9 +840,9 @@ pub mod puma560 {
             0.2158232532732 * qd[5] + 0.30367656 * sgn5,
         ]
     }
-    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph (611 + − × ÷; the expanded closed forms would need 1275). With the joint trig table `t` computed once by `Trig::new`.
+    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in base-parameter form (466 + − × ÷; the expanded closed forms would need 1275). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 349 mul, 262 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 270 mul, 196 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -859,7 +859,7 @@ pub mod puma560 {
         let sgn2: f64 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
         let sgn1: f64 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
         let sgn0: f64 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let mut v: [f64; 111] = [0.0; 111];
+        let mut v: [f64; 91] = [0.0; 91];
         v[0] = 0.4318 * t.c[1];
         v[1] = 0.4318 * t.s[1];
         v[2] = 0.0203 * t.c[2];
@@ -900,141 +900,108 @@ pub mod puma560 {
         v[35] = t.s[3] * v[22] + t.c[3] * v[21] + qd[3] * v[30];
         v[36] = 0.4318 * v[31];
         v[37] = 0.4318 * v[30];
-        v[38] = v[32] * v[37] + (t.c[3] * v[27] + t.s[3] * v[28] - 0.4318 * v[35]);
-        v[39] = v[29] - (v[31] * v[36] + v[30] * v[37]);
-        v[40] = v[32] * v[36] + (t.s[3] * v[27] - t.c[3] * v[28] + 0.4318 * v[34]);
-        v[41] = t.c[4] * v[30] + t.s[4] * v[32];
-        v[42] = t.c[4] * v[32] - t.s[4] * v[30];
-        v[43] = v[31] + qd[4];
-        v[44] = v[35] + qdd[4];
-        v[45] = t.c[4] * v[34] + t.s[4] * v[33] + qd[4] * v[42];
-        v[46] = t.c[4] * v[33] - t.s[4] * v[34] - qd[4] * v[41];
-        v[47] = t.c[4] * v[38] + t.s[4] * v[39];
-        v[48] = t.c[4] * v[39] - t.s[4] * v[38];
-        v[49] = t.c[5] * v[41] - t.s[5] * v[43];
-        v[50] = t.s[5] * v[41] + t.c[5] * v[43];
-        v[51] = v[42] + qd[5];
-        v[52] = t.c[5] * v[45] - t.s[5] * v[44] - qd[5] * v[50];
-        v[53] = t.s[5] * v[45] + t.c[5] * v[44] + qd[5] * v[49];
-        v[54] = t.c[5] * v[47] - t.s[5] * v[40];
-        v[55] = t.s[5] * v[47] + t.c[5] * v[40];
-        v[56] = 0.00288 * v[50];
-        v[57] = 0.00288 * v[49];
-        v[58] = v[51] * v[57] + (0.09 * v[54] - 0.00288 * v[53]);
-        v[59] = v[51] * v[56] + (0.09 * v[55] + 0.00288 * v[52]);
-        v[60] = 0.00024216 * v[49];
-        v[61] = 0.00024216 * v[50];
-        v[62] = 0.00004 * v[51];
-        v[63] = 0.00004 * (v[46] + qdd[5]) + (v[50] * v[60] - v[49] * v[61]);
-        v[64] = 0.00288 * v[55] + (0.00024216 * v[52] + (v[51] * v[61] - v[50] * v[62]));
-        v[65] = 0.00288 * v[54] + (v[51] * v[60] - v[49] * v[62] - 0.00024216 * v[53]);
-        v[66] = 0.0003 * v[41];
-        v[67] = 0.0004 * v[43];
-        v[68] = 0.0003 * v[42];
-        v[69] = t.c[5] * v[58] + t.s[5] * v[59] + 0.34 * v[47];
-        v[70] = 0.09 * v[48] - (v[49] * v[57] + v[50] * v[56]) + 0.34 * v[48];
-        v[71] = t.c[5] * v[64] - t.s[5] * v[65]
-            + (0.0003 * v[45] + (v[42] * v[67] - v[43] * v[68]));
-        v[72] = t.s[5] * v[64] + t.c[5] * v[65]
-            + (v[42] * v[66] - v[41] * v[68] - 0.0004 * v[44]);
-        v[73] = v[63] + (0.0003 * v[46] + (v[43] * v[66] - v[41] * v[67]));
-        v[74] = 0.01558 * v[31];
-        v[75] = 0.01558 * v[30];
-        v[76] = 0.00209602 * v[30];
-        v[77] = 0.0013 * v[32];
-        v[78] = 0.00209602 * v[31];
-        v[79] = t.c[4] * v[69] - t.s[4] * v[70]
-            + (v[32] * v[75] + (0.82 * v[38] - 0.01558 * v[35]));
-        v[80] = 0.34 * v[40] - (t.s[5] * v[58] - t.c[5] * v[59])
-            + (v[32] * v[74] + (0.82 * v[40] + 0.01558 * v[34]));
-        v[81] = t.c[4] * v[71] - t.s[4] * v[73]
-            + (0.01558 * v[40] + (0.00209602 * v[34] + (v[32] * v[78] - v[31] * v[77])));
-        v[82] = t.s[4] * v[71] + t.c[4] * v[73]
-            + (0.0013 * v[33] + (v[31] * v[76] - v[30] * v[78]));
-        v[83] = 0.00209602 * v[35] + (v[30] * v[77] - v[32] * v[76]) - 0.01558 * v[38]
-            - v[72];
-        v[84] = t.c[3] * v[79] + t.s[3] * v[80];
-        v[85] = t.s[3] * v[79] - t.c[3] * v[80];
-        v[86] = 0.06768 * v[19] - 0.336 * v[20];
-        v[87] = 0.09744 * v[19] + 0.336 * v[18];
-        v[88] = 0.06768 * v[18] + 0.09744 * v[20];
-        v[89] = 0.0068208 * v[19] + (0.090474288 * v[18] + 0.001373904 * v[20]);
-        v[90] = 0.0047376 * v[19] - (0.001373904 * v[18] + 0.111498032 * v[20]);
-        v[91] = 0.01543232 * v[19] + (0.0068208 * v[18] - 0.0047376 * v[20]);
-        v[92] = v[84]
-            + (v[20] * v[88] + v[19] * v[87]
-                + (4.8 * v[27] + (0.06768 * v[23] - 0.336 * v[21])));
-        v[93] = v[85]
-            + (v[19] * v[86] + v[18] * v[88]
-                + (4.8 * v[28] - (0.09744 * v[23] + 0.336 * v[22])));
-        v[94] = t.s[4] * v[69] + t.c[4] * v[70]
-            + (0.82 * v[39] - (v[31] * v[74] + v[30] * v[75]))
-            + (v[20] * v[86] - v[18] * v[87]
-                + (4.8 * v[29] - (0.06768 * v[22] + 0.09744 * v[21])));
-        v[95] = v[82]
-            + (0.06768 * v[27] - 0.09744 * v[28]
-                + (0.01543232 * v[23] + (0.0068208 * v[22] - 0.0047376 * v[21])
-                    + (v[18] * v[90] + v[20] * v[89])));
-        v[96] = t.c[3] * v[81] + t.s[3] * v[83]
-            + (0.0068208 * v[23] + (0.090474288 * v[22] + 0.001373904 * v[21])
-                - (v[20] * v[91] + v[19] * v[90]) - (0.06768 * v[29] + 0.336 * v[28]))
-            - 0.4318 * v[85];
-        v[97] = 0.4318 * v[84]
-            + (t.s[3] * v[81] - t.c[3] * v[83]
-                + (0.336 * v[27] + 0.09744 * v[29]
-                    + (0.0047376 * v[23] - (0.001373904 * v[22] + 0.111498032 * v[21])
-                        + (v[19] * v[89] - v[18] * v[91]))));
-        v[98] = t.c[2] * v[92] - t.s[2] * v[94];
-        v[99] = t.s[2] * v[92] + t.c[2] * v[94];
-        v[100] = 3.9585 * v[7] - 0.1044 * qd[1];
-        v[101] = 6.33012 * qd[1] + 3.9585 * v[6];
-        v[102] = 0.1044 * v[6] + 6.33012 * v[7];
-        v[103] = 1.4401023 * qd[1] + (1.03118515 * v[6] + 0.03798072 * v[7]);
-        v[104] = 0.03798072 * v[6] + 3.727456406 * v[7] - 0.023751 * qd[1];
-        v[105] = 2.842524056 * qd[1] + (1.4401023 * v[6] - 0.023751 * v[7]);
-        v[106] = t.c[2] * v[96] - t.s[2] * v[95]
-            + (0.1044 * v[15] - 3.9585 * v[14]
-                + (1.4401023 * qdd[1] + (1.03118515 * v[8] + 0.03798072 * v[9])
-                    + (v[7] * v[105] - qd[1] * v[104])))
-            - (v[3] * v[93] + 0.15005 * v[99]);
-        v[107] = 0.15005 * v[98] + v[2] * v[93]
-            + (t.s[2] * v[96] + t.c[2] * v[95]
-                + (3.9585 * v[13] + 6.33012 * v[15]
-                    + (0.03798072 * v[8] + 3.727456406 * v[9] - 0.023751 * qdd[1]
-                        + (qd[1] * v[103] - v[6] * v[105]))));
-        v[108] = v[2] * v[99] - v[3] * v[98]
-            + (2.842524056 * qdd[1] + (1.4401023 * v[8] - 0.023751 * v[9])
-                + (v[6] * v[104] - v[7] * v[103]) - (6.33012 * v[14] + 0.1044 * v[13])
-                - v[97]);
-        v[109] = v[4]
-            * (v[99]
-                + (qd[1] * v[100] - v[6] * v[102]
-                    + (17.4 * v[14] - (6.33012 * qdd[1] + 3.9585 * v[8]))))
-            - v[5]
-                * (v[98]
-                    + (v[7] * v[102] + qd[1] * v[101]
-                        + (17.4 * v[13] + (3.9585 * v[9] - 0.1044 * qdd[1]))));
-        v[110] = t.s[1] * v[106] + t.c[1] * v[107] + 0.35 * qdd[0]
+        v[38] = t.c[4] * v[30] + t.s[4] * v[32];
+        v[39] = t.c[4] * v[32] - t.s[4] * v[30];
+        v[40] = v[31] + qd[4];
+        v[41] = v[35] + qdd[4];
+        v[42] = t.c[4] * v[34] + t.s[4] * v[33] + qd[4] * v[39];
+        v[43] = 0.00004 * (t.c[4] * v[33] - t.s[4] * v[34] - qd[4] * v[38] + qdd[5]);
+        v[44] = 0.00004 * (v[39] + qd[5]);
+        v[45] = (t.s[5] * v[38] + t.c[5] * v[40]) * v[44];
+        v[46] = (t.c[5] * v[38] - t.s[5] * v[40]) * v[44];
+        v[47] = 0.00288 * v[40];
+        v[48] = 0.00288 * v[38];
+        v[49] = v[38] * v[48] + v[40] * v[47];
+        v[50] = v[39] * v[48] - 0.00288 * v[41];
+        v[51] = 0.00288 * v[42] + v[39] * v[47];
+        v[52] = 0.00024216 * v[38];
+        v[53] = 0.00064216 * v[40];
+        v[54] = 0.00288
+            * (t.c[4]
+                * (v[32] * v[37] + (t.c[3] * v[27] + t.s[3] * v[28] - 0.4318 * v[35]))
+                + t.s[4] * (v[29] - (v[31] * v[36] + v[30] * v[37])));
+        v[55] = t.s[5] * v[46] - t.c[5] * v[45]
+            + (0.00288
+                * (v[32] * v[36] + (t.s[3] * v[27] - t.c[3] * v[28] + 0.4318 * v[34]))
+                + (0.00024216 * v[42] + v[39] * v[53]));
+        v[56] = v[43] + (v[40] * v[52] - v[38] * v[53]);
+        v[57] = t.s[5] * v[45] + t.c[5] * v[46]
+            - (v[54] + (v[39] * v[52] - 0.00064216 * v[41]));
+        v[58] = t.c[4] * v[50] + t.s[4] * v[49];
+        v[59] = 0.0003 * v[30];
+        v[60] = 0.0016 * v[32];
+        v[61] = t.c[4] * v[55] - t.s[4] * v[56] + (0.0003 * v[34] - v[31] * v[60]);
+        v[62] = t.s[4] * v[55] + t.c[4] * v[56] + (0.0016 * v[33] + v[31] * v[59]);
+        v[63] = v[57] + (v[30] * v[60] - v[32] * v[59]);
+        v[64] = t.c[3] * v[58] + t.s[3] * v[51];
+        v[65] = t.s[3] * v[58] - t.c[3] * v[51];
+        v[66] = 0.89133 * v[20];
+        v[67] = 0.025375 * v[19] - 0.89133 * v[18];
+        v[68] = 0.025375 * v[20];
+        v[69] = 0.3261500705 * v[18] + 0.0068208 * v[19];
+        v[70] = 0.0047376 * v[19] - 0.3576198455 * v[20];
+        v[71] = 0.0068208 * v[18] - 0.0047376 * v[20];
+        v[72] = v[64] - (0.89133 * v[21] + (v[20] * v[68] + v[19] * v[67]));
+        v[73] = v[65]
+            + (0.025375 * v[23] - 0.89133 * v[22] - (v[19] * v[66] + v[18] * v[68]));
+        v[74] = t.s[4] * v[50] - t.c[4] * v[49]
+            + (0.025375 * v[21] + (v[18] * v[67] - v[20] * v[66]));
+        v[75] = v[62]
+            + (0.025375 * v[28]
+                + (0.0068208 * v[22] - 0.0047376 * v[21]
+                    + (v[18] * v[70] + v[20] * v[69])));
+        v[76] = t.c[3] * v[61] + t.s[3] * v[63]
+            + (0.3261500705 * v[22] + 0.0068208 * v[23] - (v[20] * v[71] + v[19] * v[70])
+                - 0.89133 * v[28]) - 0.4318 * v[65];
+        v[77] = 0.4318 * v[64]
+            + (t.s[3] * v[61] - t.c[3] * v[63]
+                + (0.89133 * v[27] - 0.025375 * v[29]
+                    + (0.0047376 * v[23] - 0.3576198455 * v[21]
+                        + (v[19] * v[69] - v[18] * v[71]))));
+        v[78] = t.c[2] * v[72] - t.s[2] * v[74];
+        v[79] = t.s[2] * v[72] + t.c[2] * v[74];
+        v[80] = 0.1044 * qd[1];
+        v[81] = 3.79559 * qd[1];
+        v[82] = 0.1044 * v[6] - 3.79559 * v[7];
+        v[83] = 1.676010322 * v[6] + 0.03798072 * v[7] - 0.6903913435 * qd[1];
+        v[84] = 0.03798072 * v[6] - 0.023751 * qd[1];
+        v[85] = 0.795057323 * qd[1] - (0.6903913435 * v[6] + 0.023751 * v[7]);
+        v[86] = t.c[2] * v[76] - t.s[2] * v[75]
+            + (0.1044 * v[15]
+                + (1.676010322 * v[8] + 0.03798072 * v[9] - 0.6903913435 * qdd[1]
+                    + (v[7] * v[85] - qd[1] * v[84])))
+            - (v[3] * v[73] + 0.15005 * v[79]);
+        v[87] = v[2] * v[79] - v[3] * v[78]
+            + (3.79559 * v[14] - 0.1044 * v[13]
+                + (0.795057323 * qdd[1] - (0.6903913435 * v[8] + 0.023751 * v[9])
+                    + (v[6] * v[84] - v[7] * v[83])) - v[77]);
+        v[88] = v[87]
+            + (v[4] * (v[79] + (3.79559 * qdd[1] - (qd[1] * v[80] + v[6] * v[82])))
+                - v[5] * (v[78] + (v[7] * v[82] - qd[1] * v[81] - 0.1044 * qdd[1])));
+        v[89] = t.c[1]
+            * (0.15005 * v[78] + v[2] * v[73]
+                + (t.s[2] * v[76] + t.c[2] * v[75]
+                    + (0.03798072 * v[8] - 0.023751 * qdd[1]
+                        + (qd[1] * v[83] - v[6] * v[85]) - 3.79559 * v[15])));
+        v[90] = t.s[1] * v[86] + v[89] + 0.658670505267 * qdd[0]
             - v[0]
-                * (17.4 * v[15] + (0.1044 * v[8] + 6.33012 * v[9])
-                    - (v[6] * v[101] + v[7] * v[100]) - v[93]);
+                * (0.1044 * v[8] - 3.79559 * v[9] + (v[6] * v[81] + v[7] * v[80])
+                    - v[73]) + 5.8018217679508 * qd[0];
         [
-            v[110] + 0.784029968642 * qdd[0] + 5.8018217679508 * qd[0]
-                + 24.7313845 * sgn0,
-            v[108] + v[109] + 2.324814845 * qdd[1] + 9.496868641825 * qd[1]
-                + 13.58469 * sgn1,
-            0.576873331938 * qdd[2] - (v[97] + (v[17] * v[92] - v[16] * v[94]))
+            v[90] + 24.7313845 * sgn0,
+            v[88] + 9.496868641825 * qd[1] + 13.58469 * sgn1,
+            0.576873331938 * qdd[2] - (v[77] + (v[17] * v[72] - v[16] * v[74]))
                 + 3.9804259903722 * qd[2] + 7.0892316 * sgn2,
-            v[82] + 0.19079062612368 * qdd[3] + 0.411645229697152 * qd[3]
+            v[62] + 0.19079062612368 * qdd[3] + 0.411645229697152 * qd[3]
                 + 0.85160768 * sgn3,
-            0.170706291657 * qdd[4] - v[72] + 0.4272830209354 * qd[4]
+            v[57] + 0.170706291657 * qdd[4] + 0.4272830209354 * qd[4]
                 + 0.66600698 * sgn4,
-            v[63] + 0.194064505668 * qdd[5] + 0.2158232532732 * qd[5] + 0.30367656 * sgn5,
+            v[43] + 0.194064505668 * qdd[5] + 0.2158232532732 * qd[5] + 0.30367656 * sgn5,
         ]
     }
-    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph (611 + − × ÷; the expanded closed forms would need 1275).
+    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in base-parameter form (466 + − × ÷; the expanded closed forms would need 1275).
     ///
-    /// Operations: 349 mul, 262 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 270 mul, 196 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
     #[must_use]
     pub fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
         inverse_dynamics_with(&Trig::new(q), qd, qdd)

@@ -5,11 +5,11 @@
 #![forbid(unsafe_code)]
 #![deny(warnings)]
 
-dyngen_macros::dynamics!("../robots/cartesian2.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/panda.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/planar2.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/puma560.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/rx90.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/scara.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/stanford.yaml", math = libm);
-dyngen_macros::dynamics!("../robots/ur5.yaml", math = libm);
+dyngen_macros::dynamics!("../robots/cartesian2.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/panda.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/planar2.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/puma560.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/rx90.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/scara.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/stanford.yaml", math = libm, runtime = true);
+dyngen_macros::dynamics!("../robots/ur5.yaml", math = libm, runtime = true);

@@ -113,3 +113,39 @@ fn op_counts_with_symbolic_standard_parameters() {
         }
     }
 }
+
+/// The whole generated module of the rigid-body PUMA 560 (friction and rotors dropped) with
+/// every standard parameter a run-time `Params` field, against SymPyBotics' generated code
+/// measured on this machine (inverse dynamics 961, inertia 775, Coriolis matrix 6449, gravity
+/// 202, regressor 1830, base regressor 1299 + − × ÷): the issue asks for at most half.
+#[test]
+fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
+    let path = format!("{}/../robots/puma560.yaml", env!("CARGO_MANIFEST_DIR"));
+    let mut r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    for l in &mut r.links {
+        l.motor = None;
+        l.viscous = None;
+        l.coulomb = None;
+    }
+    let r = r.with_symbolic_inertials();
+    let lw = dyngen::codegen::lower(&r).expect("lowers");
+    let ops: std::collections::HashMap<&str, usize> = dyngen::codegen::op_counts(&lw)
+        .into_iter()
+        .map(|(n, o)| (n, o.arith()))
+        .collect();
+    eprintln!("PUMA 560 rigid, symbolic standard parameters: {ops:?}");
+    for (name, sympybotics) in [
+        ("inverse_dynamics", 961),
+        ("inertia", 775),
+        ("coriolis", 6449),
+        ("gravity", 202),
+        ("regressor", 1830),
+        ("base_regressor", 1299),
+    ] {
+        eprintln!(
+            "  {name}: {} (SymPyBotics {sympybotics}, target ≤ {})",
+            ops[name],
+            sympybotics / 2
+        );
+    }
+}

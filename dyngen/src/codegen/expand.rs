@@ -8,7 +8,7 @@ use crate::robot::{LoadOptions, Robot};
 use proc_macro2::TokenStream;
 use quote::quote;
 use syn::parse::{Parse, ParseStream};
-use syn::{Ident, LitStr, Token};
+use syn::{Ident, LitBool, LitStr, Token};
 
 /// The parsed macro input.
 struct Input {
@@ -19,6 +19,7 @@ struct Input {
 enum Value {
     Ident(Ident),
     Str(LitStr),
+    Bool(LitBool),
 }
 
 impl Value {
@@ -26,12 +27,14 @@ impl Value {
         match self {
             Value::Ident(i) => i.to_string(),
             Value::Str(s) => s.value(),
+            Value::Bool(b) => b.value.to_string(),
         }
     }
     fn span(&self) -> proc_macro2::Span {
         match self {
             Value::Ident(i) => i.span(),
             Value::Str(s) => s.span(),
+            Value::Bool(b) => b.span,
         }
     }
 }
@@ -55,6 +58,8 @@ impl Parse for Input {
             input.parse::<Token![=]>()?;
             let value = if input.peek(LitStr) {
                 Value::Str(input.parse()?)
+            } else if input.peek(LitBool) {
+                Value::Bool(input.parse()?)
             } else {
                 Value::Ident(input.parse()?)
             };
@@ -123,12 +128,27 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     }
                 }
             }
+            "runtime" => {
+                opts.runtime = match v.as_str() {
+                    "true" => true,
+                    "false" => false,
+                    _ => {
+                        return Err(syn::Error::new(
+                            value.span(),
+                            format!(
+                                "`runtime = {v}`: expected `true` (also implement \
+                                 dyngen_rt::Model) or `false`"
+                            ),
+                        ))
+                    }
+                }
+            }
             other => {
                 return Err(syn::Error::new(
                     key.span(),
                     format!(
                         "unknown setting `{other}`; the settings are `module = NAME`, \
-                         `scalar = f64|f32` and `math = std|libm`"
+                         `scalar = f64|f32`, `math = std|libm` and `runtime = true|false`"
                     ),
                 ))
             }

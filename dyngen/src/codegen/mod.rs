@@ -26,7 +26,7 @@ pub mod rnea;
 use crate::error::{Error, Result};
 use crate::lagrange::Model;
 use crate::poly::{Poly, Var};
-use crate::regressor::Regressor;
+use crate::regressor::{BaseParams, Regressor};
 use crate::robot::{JointKind, Robot};
 use graph::{Graph, Id, Input, Node, OpCount};
 use lower::Leaves;
@@ -64,6 +64,10 @@ pub struct Options {
     pub math: Math,
     /// The path shown in the `@generated` header (default: the robot's file label).
     pub source: String,
+    /// Also implement `dyngen_rt::Model<N>` (f64 only): on a unit struct `Robot` when every
+    /// parameter has a value, on `Params` otherwise. The downstream crate depends on
+    /// `dyngen-rt`.
+    pub runtime: bool,
 }
 
 /// An argument of a generated function (besides `p: &Params`).
@@ -283,40 +287,71 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     // g = τ(q, 0, 0); C = ½ ∂(C q̇)/∂q̇, exact for the Christoffel form since c_ijk = c_ikj),
     // whichever needs fewer operations.
     let nn = n as u32;
-    let mut ne_g = Graph::new();
-    let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, robot, true, false)?;
-    let mut ne_v = Graph::new();
-    let ne_vel = rnea::newton_euler(&mut ne_v, &leaves, robot, false, false)?;
-    let inertia_ne = {
-        let wrt: Vec<Input> = (0..nn).map(Input::Qdd).collect();
-        let (g, cols) = ne_g.derivatives(&ne_tau, &wrt);
-        let outs: Vec<Id> = (0..n)
-            .flat_map(|i| (0..n).map(move |j| (i, j)))
-            .map(|(i, j)| cols[j][i])
-            .collect();
-        let (g, outs) = g.substitute(&outs, |i| {
+    // Newton–Euler runs on the description's own inertial data and, where the base parameters
+    // are polynomial, on the base-parameter form: the base standard parameters replaced by
+    // π_b and the regrouped ones by zero (Y π' = Y_b π_b = Y π exactly), which folds away
+    // whatever the regrouping made redundant. Each output takes whichever graph is cheaper.
+    let base_form = base_parameter_robot(robot, &reg, &bp);
+    let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
+        .chain(base_form.as_ref().map(|r| (r, " in base-parameter form")))
+        .collect();
+    let mut candidates: [Vec<(Graph, Vec<Id>, &'static str)>; 4] = Default::default();
+    for &(r, label) in &forms {
+        let mut ne_g = Graph::new();
+        let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, r, true, false)?;
+        let mut ne_v = Graph::new();
+        let ne_vel = rnea::newton_euler(&mut ne_v, &leaves, r, false, false)?;
+        let inertia_ne = {
+            let wrt: Vec<Input> = (0..nn).map(Input::Qdd).collect();
+            let (g, cols) = ne_g.derivatives(&ne_tau, &wrt);
+            let outs: Vec<Id> = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| cols[j][i])
+                .collect();
+            g.substitute(&outs, |i| {
+                matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
+            })
+        };
+        let gravity_ne = ne_g.substitute(&ne_tau, |i| {
             matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
         });
-        (g, outs)
-    };
-    let gravity_ne = ne_g.substitute(&ne_tau, |i| {
-        matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
-    });
-    let coriolis_ne = {
-        let (v, vout) = ne_v.substitute(&ne_vel, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
-        let wrt: Vec<Input> = (0..nn).map(Input::Qd).collect();
-        let (mut g, cols) = v.derivatives(&vout, &wrt);
-        let half = g.constant(0.5);
-        let outs: Vec<Id> = (0..n)
-            .flat_map(|i| (0..n).map(move |j| (i, j)))
-            .map(|(i, j)| cols[j][i])
-            .collect::<Vec<_>>()
+        let coriolis_ne = {
+            let (v, vout) = ne_v.substitute(&ne_vel, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+            let wrt: Vec<Input> = (0..nn).map(Input::Qd).collect();
+            let (mut g, cols) = v.derivatives(&vout, &wrt);
+            let half = g.constant(0.5);
+            let outs: Vec<Id> = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| cols[j][i])
+                .collect::<Vec<_>>()
+                .into_iter()
+                .map(|d| g.mul(half, d))
+                .collect();
+            g.substitute(&outs, |_| None)
+        };
+        let mut id_g = Graph::new();
+        let id_out = rnea::newton_euler(&mut id_g, &leaves, r, true, true)?;
+        for (slot, (g, outs)) in [inertia_ne, gravity_ne, coriolis_ne, (id_g, id_out)]
             .into_iter()
-            .map(|d| g.mul(half, d))
-            .collect();
-        g.substitute(&outs, |_| None)
+            .enumerate()
+        {
+            candidates[slot].push((g, outs, label));
+        }
+    }
+    let cheapest = |list: &mut Vec<(Graph, Vec<Id>, &'static str)>| {
+        let k = (0..list.len())
+            .min_by_key(|&k| list[k].0.count(&list[k].1).arith())
+            .expect("one form at least");
+        list.swap_remove(k)
     };
-    for (name, doc, args, shape, polys, (g, outs)) in [
+    let [mut c_b, mut c_g, mut c_c, mut c_id] = candidates;
+    let (inertia_ne, gravity_ne, coriolis_ne, id_ne) = (
+        cheapest(&mut c_b),
+        cheapest(&mut c_g),
+        cheapest(&mut c_c),
+        cheapest(&mut c_id),
+    );
+    for (name, doc, args, shape, polys, (g, outs, label)) in [
         (
             "inertia",
             "The joint-space inertia matrix B(q)",
@@ -354,8 +389,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
         if ne_ops < closed_ops {
             ne.doc = format!(
-                "{doc}, read off the customised Newton–Euler graph ({ne_ops} + − × ÷; Horner on \
-                 the closed form would need {closed_ops})."
+                "{doc}, read off the customised Newton–Euler graph{label} ({ne_ops} + − × ÷; \
+                 Horner on the closed form would need {closed_ops})."
             );
             fs.push(ne);
         } else {
@@ -386,22 +421,21 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         Shape::Vector(Dim::N),
         &tau.iter().collect::<Vec<_>>(),
     )?;
-    let mut ne_graph = Graph::new();
-    let ne_out = rnea::newton_euler(&mut ne_graph, &leaves, robot, true, true)?;
+    let (id_graph, id_out, id_label) = id_ne;
     let mut ne = Function {
         name: "inverse_dynamics",
         doc: String::new(),
         args: vec![Q, Qd, Qdd],
         shape: Shape::Vector(Dim::N),
-        graph: ne_graph,
-        outputs: ne_out,
+        graph: id_graph,
+        outputs: id_out,
     };
     let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
     let chosen = if ne_ops <= closed_ops {
         ne.doc = format!(
             "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised \
-             recursive Newton–Euler algorithm on the expression graph ({ne_ops} + − × ÷; the \
-             expanded closed forms would need {closed_ops})."
+             recursive Newton–Euler algorithm on the expression graph{id_label} ({ne_ops} + − \
+             × ÷; the expanded closed forms would need {closed_ops})."
         );
         ne
     } else {
@@ -1268,6 +1302,18 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         &lowered.base_names,
     );
     let funcs = lowered.functions.iter().map(|f| e.function(f));
+    let runtime = if opts.runtime {
+        if opts.scalar != Scalar::F64 {
+            return Err(Error::Invalid(
+                "code generation: `runtime = true` implements dyngen_rt::Model, which is f64 \
+                 only; drop `scalar = f32` or the runtime setting"
+                    .to_string(),
+            ));
+        }
+        runtime_impl(lowered)
+    } else {
+        quote!()
+    };
     Ok(quote! {
         #[doc = #mdoc]
                 pub mod #module {
@@ -1282,8 +1328,122 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             #pi
             #pib
             #(#funcs)*
+            #runtime
         }
     })
+}
+
+/// The robot with its inertial data in base-parameter form: each base standard parameter set
+/// to its π_b value and each regrouped or unidentifiable one to zero, so that Y π' = Y_b π_b =
+/// Y π. `None` when a base parameter is not a polynomial of the description's symbols.
+fn base_parameter_robot(robot: &Robot, reg: &Regressor, bp: &BaseParams) -> Option<Robot> {
+    use crate::regressor::ParamKind as K;
+    let values = bp.values(&reg.pi())?;
+    let mut pi = vec![Poly::zero(); reg.p()];
+    for (b, v) in bp.params.iter().zip(values) {
+        pi[b.std] = v;
+    }
+    let mut r = robot.clone();
+    for (sp, v) in reg.params.iter().zip(pi) {
+        let l = &mut r.links[sp.link];
+        let mut sym = |i: usize, j: usize| {
+            l.inertia_origin[i][j] = v.clone();
+            l.inertia_origin[j][i] = v.clone();
+        };
+        match sp.kind {
+            K::XX => sym(0, 0),
+            K::XY => sym(0, 1),
+            K::XZ => sym(0, 2),
+            K::YY => sym(1, 1),
+            K::YZ => sym(1, 2),
+            K::ZZ => sym(2, 2),
+            K::MX => l.first_moment[0] = v,
+            K::MY => l.first_moment[1] = v,
+            K::MZ => l.first_moment[2] = v,
+            K::M => l.mass = v,
+            K::IA => l.motor = Some((v, Poly::one())),
+            K::FV => l.viscous = Some(v),
+            K::FS => l.coulomb = Some(v),
+        }
+    }
+    Some(r)
+}
+
+/// `impl ::dyngen_rt::Model<N>` by calls to the generated functions of the same names.
+fn runtime_impl(lowered: &Lowered) -> TokenStream {
+    let symbolic = !lowered.params.is_empty();
+    let methods = [
+        (
+            "inverse_dynamics",
+            &[Arg::Q, Arg::Qd, Arg::Qdd][..],
+            quote!([f64; N]),
+        ),
+        ("inertia", &[Arg::Q][..], quote!([[f64; N]; N])),
+        ("coriolis", &[Arg::Q, Arg::Qd][..], quote!([[f64; N]; N])),
+        ("gravity", &[Arg::Q][..], quote!([f64; N])),
+        ("friction", &[Arg::Qd][..], quote!([f64; N])),
+        (
+            "forward_dynamics",
+            &[Arg::Q, Arg::Qd, Arg::Tau][..],
+            quote!([f64; N]),
+        ),
+        ("forward_kinematics", &[Arg::Q][..], quote!([[f64; 4]; 4])),
+        ("jacobian", &[Arg::Q][..], quote!([[f64; N]; 6])),
+        (
+            "jacobian_dot_qdot",
+            &[Arg::Q, Arg::Qd][..],
+            quote!([f64; 6]),
+        ),
+        ("kinetic_energy", &[Arg::Q, Arg::Qd][..], quote!(f64)),
+        ("potential_energy", &[Arg::Q][..], quote!(f64)),
+    ]
+    .into_iter()
+    .map(|(name, args, ret)| {
+        let id = format_ident!("{}", name);
+        let names: Vec<Ident> = args
+            .iter()
+            .map(|a| {
+                format_ident!(
+                    "{}",
+                    match a {
+                        Arg::Q => "q",
+                        Arg::Qd => "qd",
+                        Arg::Qdd => "qdd",
+                        Arg::Tau => "tau",
+                        Arg::Pi => "pi",
+                    }
+                )
+            })
+            .collect();
+        let pass_p = lowered
+            .function(name)
+            .is_some_and(Function::uses_params)
+            .then(|| quote!(self,));
+        quote! {
+            #[inline]
+            fn #id(&self, #(#names: &[f64; N]),*) -> #ret {
+                #id(#pass_p #(#names),*)
+            }
+        }
+    });
+    let (target, unit) = if symbolic {
+        (quote!(Params), quote!())
+    } else {
+        (
+            quote!(Robot),
+            quote! {
+                /// The robot as a value implementing `dyngen_rt::Model` (all parameters folded in).
+                #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+                pub struct Robot;
+            },
+        )
+    };
+    quote! {
+        #unit
+        impl ::dyngen_rt::Model<N> for #target {
+            #(#methods)*
+        }
+    }
 }
 
 /// The generated module as formatted source text, headed
@@ -1365,6 +1525,12 @@ impl Builder {
     /// Source of sin/cos.
     pub fn math(mut self, m: Math) -> Builder {
         self.opts.math = m;
+        self
+    }
+
+    /// Also implement `dyngen_rt::Model<N>` (f64 only; the crate depends on `dyngen-rt`).
+    pub fn runtime(mut self, on: bool) -> Builder {
+        self.opts.runtime = on;
         self
     }
 
