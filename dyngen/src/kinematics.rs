@@ -1,7 +1,7 @@
 //! Forward kinematics and Jacobians with exact polynomial entries.
 
 use crate::poly::Poly;
-use crate::robot::{Convention, JointKind, Robot};
+use crate::robot::{Convention, JointAxis, JointKind, JointVar, Placement, Robot};
 
 /// A 3-vector of polynomials.
 pub type V3 = [Poly; 3];
@@ -135,13 +135,56 @@ impl Frame {
     }
 }
 
-/// The DH transform of link `i` (0-based): frame i ← frame i+1 in 1-based DH numbering, i.e.
-/// A_{i+1} = frame (i) ← frame (i+1).
+/// The rotation by the angle with cosine `c` and sine `s` about the unit vector `u` (Rodrigues):
+/// R = c 1 + s [u]× + (1 − c) u uᵀ. For u = ±e_k the entries are exactly those of Rx, Ry, Rz.
+pub fn axis_rotation(u: &V3, c: &Poly, s: &Poly) -> M3 {
+    let one_c = &Poly::one() - c;
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let mut e = &(&u[i] * &u[j]) * &one_c;
+            if i == j {
+                e += c;
+            } else {
+                // [u]× entry (i, j) = −ε_ijk u_k.
+                let k = 3 - i - j;
+                let sign = if (i + 1) % 3 == j { -1 } else { 1 };
+                let t = s * &u[k];
+                if sign < 0 {
+                    e -= &t;
+                } else {
+                    e += &t;
+                }
+            }
+            e
+        })
+    })
+}
+
+/// The transform of link `i` (0-based): frame i ← frame i+1 in 1-based DH numbering, i.e.
+/// A_{i+1} = frame (i) ← frame (i+1), from the link's DH row or its general placement.
 pub fn dh_transform(robot: &Robot, i: usize) -> Frame {
     let l = &robot.links[i];
     let (ct, st, ca, sa) = (&l.cos_theta, &l.sin_theta, &l.cos_alpha, &l.sin_alpha);
     let z = Poly::zero;
-    match robot.convention {
+    let convention = match &l.placement {
+        Placement::Dh(c) => *c,
+        Placement::General { rot, pos, axis } => {
+            return match l.q {
+                JointVar::Revolute { .. } => Frame {
+                    r: mat_mul(rot, &axis_rotation(axis, ct, st)),
+                    p: pos.clone(),
+                },
+                JointVar::Prismatic { d } => {
+                    let shift: V3 = std::array::from_fn(|k| &axis[k] * &Poly::var(d));
+                    Frame {
+                        r: rot.clone(),
+                        p: vadd(pos, &mat_vec(rot, &shift)),
+                    }
+                }
+            };
+        }
+    };
+    match convention {
         Convention::Standard => Frame {
             r: [
                 [ct.clone(), -&(st * ca), st * sa],
@@ -191,12 +234,12 @@ impl Kinematics {
             frames.push(next);
         }
         let axes = (0..n)
-            .map(|j| {
-                let f = match robot.convention {
-                    Convention::Standard => &frames[j],
-                    Convention::Modified => &frames[j + 1],
-                };
-                (f.z(), f.p.clone())
+            .map(|j| match robot.links[j].axis() {
+                JointAxis::Previous => (frames[j].z(), frames[j].p.clone()),
+                JointAxis::Own(u) => {
+                    let f = &frames[j + 1];
+                    (mat_vec(&f.r, &u), f.p.clone())
+                }
             })
             .collect();
         let com = (0..n)

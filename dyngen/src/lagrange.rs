@@ -3,7 +3,7 @@
 
 use crate::kinematics::{cross, dot, mat_vec, zero3, Frame, Kinematics, M3, V3};
 use crate::poly::{Poly, Q};
-use crate::robot::{Convention, JointKind, Robot};
+use crate::robot::{JointAxis, JointKind, Robot};
 
 /// The joint-space dynamic model of a robot, exactly.
 #[derive(Clone, Debug)]
@@ -214,11 +214,12 @@ pub fn inertia_matrix(robot: &Robot) -> Vec<Vec<Poly>> {
         let mut axes: Vec<(V3, V3)> = vec![(zero3(), zero3()); i + 1];
         let mut x = Frame::identity(); // frame (i+1) ← frame (k+1)
         for k in (0..=i).rev() {
-            if robot.convention == Convention::Modified {
-                axes[k] = (x.z(), x.p.clone());
+            let axis = robot.links[k].axis();
+            if let JointAxis::Own(u) = &axis {
+                axes[k] = (mat_vec(&x.r, u), x.p.clone());
             }
             x = x.compose(&inv[k]);
-            if robot.convention == Convention::Standard {
+            if axis == JointAxis::Previous {
                 axes[k] = (x.z(), x.p.clone());
             }
         }

@@ -19,6 +19,16 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
+    /// URDF only: end the chain at this link (for a URDF whose joints branch).
+    #[arg(long, global = true, value_name = "LINK")]
+    tip: Option<String>,
+}
+
+/// The global `--tip LINK` (set once, before any description is loaded).
+static TIP: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
+
+fn tip() -> Option<String> {
+    TIP.get().cloned().flatten()
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -31,7 +41,7 @@ enum FormatArg {
 enum Cmd {
     /// Print the symbolic model: B, Christoffel symbols, C, g, friction, equations of motion.
     Print {
-        /// Robot description (YAML).
+        /// Robot description (YAML or URDF).
         robot: PathBuf,
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
@@ -45,7 +55,7 @@ enum Cmd {
     },
     /// Evaluate the model numerically and print JSON with B, C, g, tau, J, pose, Y, pi, Yb and pib.
     Eval {
-        /// Robot description (YAML).
+        /// Robot description (YAML or URDF).
         robot: PathBuf,
         /// Joint positions, comma-separated.
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
@@ -69,7 +79,7 @@ enum Cmd {
     /// Identify the base dynamic parameters from samples by least squares (SVD) and print JSON
     /// with names, pib, std_err, cond, residual and warnings; warnings also go to stderr.
     Identify {
-        /// Robot description (YAML).
+        /// Robot description (YAML or URDF).
         robot: PathBuf,
         /// Samples: CSV with the header q1..qn,qd1..qdn,qdd1..qddn,tau1..taun.
         #[arg(long, value_name = "SAMPLES.csv")]
@@ -81,7 +91,7 @@ enum Cmd {
     /// Write samples of an exciting trajectory (a finite Fourier series per joint) with
     /// torques from the exact model (friction included) as CSV for `dyngen identify`.
     Excite {
-        /// Robot description (YAML); every dynamic parameter needs a value.
+        /// Robot description (YAML or URDF); every dynamic parameter needs a value.
         robot: PathBuf,
         /// Duration in seconds.
         #[arg(long, default_value_t = 20.0)]
@@ -113,7 +123,7 @@ enum Cmd {
     },
     /// Generate a self-contained, allocation-free Rust module with the robot's dynamics.
     Generate {
-        /// Robot description (YAML).
+        /// Robot description (YAML or URDF).
         robot: PathBuf,
         /// Output file (stdout if absent).
         #[arg(short = 'o', long = "output", value_name = "FILE.rs")]
@@ -175,11 +185,13 @@ fn load(robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
         &LoadOptions {
             keep: Keep::None,
             set,
+            tip: tip(),
         },
     )
 }
 
 fn run(cli: Cli) -> Result<String, Error> {
+    let _ = TIP.set(cli.tip);
     match cli.cmd {
         Cmd::Print {
             robot,
@@ -193,6 +205,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 &LoadOptions {
                     keep,
                     set: Vec::new(),
+                    tip: tip(),
                 },
             )?;
             let parts = match only {
@@ -312,7 +325,11 @@ fn run(cli: Cli) -> Result<String, Error> {
             module,
             runtime,
         } => {
-            let r = Robot::from_file(&robot, &LoadOptions::default())?;
+            let opts = LoadOptions {
+                tip: tip(),
+                ..LoadOptions::default()
+            };
+            let r = Robot::from_file(&robot, &opts)?;
             let opts = dyngen::codegen::Options {
                 module,
                 scalar: match scalar {

@@ -444,6 +444,11 @@ pub fn dynamic_symbols(robot: &Robot) -> BTreeMap<Var, usize> {
         ] {
             kinematic.extend(p.vars());
         }
+        if let crate::robot::Placement::General { rot, pos, axis } = &l.placement {
+            for p in rot.iter().flatten().chain(pos).chain(axis) {
+                kinematic.extend(p.vars());
+            }
+        }
     }
     for m in robot.base.iter().chain(robot.tool.iter()) {
         kinematic.extend(m.iter().flatten().flat_map(|p| p.vars()));

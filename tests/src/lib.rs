@@ -4,7 +4,7 @@
 //! no code with dyngen's symbolic path: only the numbers of the description are taken from a
 //! loaded [`dyngen::Robot`].
 
-use dyngen::robot::{Convention, JointKind};
+use dyngen::robot::{Convention, JointKind, Placement};
 use dyngen::{Poly, Robot};
 use std::collections::HashMap;
 
@@ -77,12 +77,33 @@ pub struct RefLink {
     pub fs: f64,
     /// Reflected rotor inertia kr² Im.
     pub ia: f64,
+    /// How the joint places the link.
+    pub placement: RefPlacement,
+}
+
+/// A joint's placement as numbers.
+#[derive(Clone, Debug)]
+pub enum RefPlacement {
+    /// A DH row (a, α, d, θ above); `modified` for Craig's convention.
+    Dh {
+        /// Craig's (modified) convention?
+        modified: bool,
+    },
+    /// frame i−1 ← frame i = Trans(pos) · rot · Motion(axis, q).
+    General {
+        /// Constant rotation.
+        rot: M,
+        /// Constant origin.
+        pos: V,
+        /// Unit joint axis (frame i).
+        axis: V,
+    },
 }
 
 /// A robot as plain numbers.
 #[derive(Clone, Debug)]
 pub struct RefRobot {
-    /// Modified (Craig) DH?
+    /// Modified (Craig) DH? (The robot's convention; each link's [`RefPlacement`] decides.)
     pub modified: bool,
     /// Links.
     pub links: Vec<RefLink>,
@@ -122,6 +143,16 @@ impl RefRobot {
                         angle_of(&l.cos_theta, &l.sin_theta, vals),
                     )
                 };
+                let placement = match &l.placement {
+                    Placement::Dh(c) => RefPlacement::Dh {
+                        modified: *c == Convention::Modified,
+                    },
+                    Placement::General { rot, pos, axis } => RefPlacement::General {
+                        rot: std::array::from_fn(|i| std::array::from_fn(|j| num(&rot[i][j], vals))),
+                        pos: std::array::from_fn(|i| num(&pos[i], vals)),
+                        axis: std::array::from_fn(|i| num(&axis[i], vals)),
+                    },
+                };
                 let mut inertia = [[0.0; 3]; 3];
                 for (i, row) in inertia.iter_mut().enumerate() {
                     for (j, x) in row.iter_mut().enumerate() {
@@ -148,6 +179,7 @@ impl RefRobot {
                         .as_ref()
                         .map(|(im, kr)| num(kr, vals).powi(2) * num(im, vals))
                         .unwrap_or(0.0),
+                    placement,
                 }
             })
             .collect();
@@ -196,7 +228,27 @@ impl RefRobot {
             (l.theta, l.d + q)
         };
         let (ct, st, ca, sa) = (th.cos(), th.sin(), l.alpha.cos(), l.alpha.sin());
-        if self.modified {
+        let modified = match &l.placement {
+            RefPlacement::Dh { modified } => *modified,
+            RefPlacement::General { rot, pos, axis } => {
+                // Rotation about the axis by q (revolute) or a slide along it (prismatic).
+                let u = *axis;
+                if l.revolute {
+                    let (c, s) = (q.cos(), q.sin());
+                    let k = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+                    let mut m = [[0.0; 3]; 3];
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            let id = if i == j { 1.0 } else { 0.0 };
+                            m[i][j] = c * id + s * k[i][j] + (1.0 - c) * u[i] * u[j];
+                        }
+                    }
+                    return (mm(rot, &m), *pos);
+                }
+                return (*rot, add(*pos, mv(rot, scale(u, q))));
+            }
+        };
+        if modified {
             (
                 [
                     [ct, -st, 0.0],
@@ -231,13 +283,19 @@ impl RefRobot {
     /// Joint axes: (point, unit direction) of each joint in the world frame.
     fn axes(&self, frames: &[(M, V)]) -> Vec<(V, V)> {
         (0..self.n())
-            .map(|j| {
-                let (r, p) = if self.modified {
-                    frames[j + 1]
-                } else {
-                    frames[j]
-                };
-                (p, [r[0][2], r[1][2], r[2][2]])
+            .map(|j| match &self.links[j].placement {
+                RefPlacement::Dh { modified: false } => {
+                    let (r, p) = frames[j];
+                    (p, [r[0][2], r[1][2], r[2][2]])
+                }
+                RefPlacement::Dh { modified: true } => {
+                    let (r, p) = frames[j + 1];
+                    (p, [r[0][2], r[1][2], r[2][2]])
+                }
+                RefPlacement::General { axis, .. } => {
+                    let (r, p) = frames[j + 1];
+                    (p, mv(&r, *axis))
+                }
             })
             .collect()
     }
@@ -416,6 +474,18 @@ pub fn robot_paths() -> Vec<std::path::PathBuf> {
         .expect("robots/ exists")
         .map(|e| e.expect("dir entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    paths.sort();
+    paths
+}
+
+/// Every URDF description in robots/, sorted by file name.
+pub fn urdf_paths() -> Vec<std::path::PathBuf> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .expect("robots/ exists")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
         .collect();
     paths.sort();
     paths

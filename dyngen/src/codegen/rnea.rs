@@ -11,7 +11,7 @@ use super::graph::{Graph, Id, Input};
 use super::lower::Leaves;
 use crate::error::Result;
 use crate::poly::Poly;
-use crate::robot::{Convention, JointKind, Robot};
+use crate::robot::{JointAxis, JointKind, Robot};
 
 type V = [Id; 3];
 type M = [[Id; 3]; 3];
@@ -78,7 +78,6 @@ pub fn newton_euler(
     friction: bool,
 ) -> Result<Vec<Id>> {
     let n = robot.n();
-    let standard = robot.convention == Convention::Standard;
     // Per link: R = rotation frame i−1 ← i, p = origin O_i in frame i−1 (DH transform A_i).
     let mut rot: Vec<M> = Vec::with_capacity(n);
     let mut pos: Vec<V> = Vec::with_capacity(n);
@@ -123,12 +122,14 @@ pub fn newton_euler(
         let l = &robot.links[i];
         let (r, p) = (&rot[i], pos[i]);
         // The joint axis in frame i, and O_i relative to the axis point A (standard DH only).
-        let (axis, r_ao) = if standard {
-            let a = mtv(g, r, ez);
-            let r_ao = mtv(g, r, p);
-            (a, Some(r_ao))
-        } else {
-            (ez, None)
+        let standard = l.axis() == JointAxis::Previous;
+        let (axis, r_ao) = match l.axis() {
+            JointAxis::Previous => {
+                let a = mtv(g, r, ez);
+                let r_ao = mtv(g, r, p);
+                (a, Some(r_ao))
+            }
+            JointAxis::Own(u) => (lower_v(g, leaves, &u)?, None),
         };
         let qd = g.input(Input::Qd(i as u32));
         let qdd = g.input(Input::Qdd(i as u32));

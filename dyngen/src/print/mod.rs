@@ -515,13 +515,23 @@ fn summary(robot: &Robot) -> String {
             }
         })
         .collect();
+    let general = robot
+        .links
+        .iter()
+        .filter(|l| matches!(l.placement, crate::robot::Placement::General { .. }))
+        .count();
     let conv = match robot.convention {
         Convention::Standard => "standard",
         Convention::Modified => "modified",
     };
+    let conv = match general {
+        0 => format!("{conv} DH"),
+        g if g == robot.n() => "general joint placements".to_string(),
+        _ => format!("{conv} DH and general joint placements"),
+    };
     let joints = if robot.n() == 1 { "joint" } else { "joints" };
     format!(
-        "{}: {} {joints} ({kinds}), {conv} DH",
+        "{}: {} {joints} ({kinds}), {conv}",
         robot.name,
         robot.n()
     )

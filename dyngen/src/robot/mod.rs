@@ -2,6 +2,7 @@
 //! the model's symbols ([`Robot`]).
 
 pub mod raw;
+pub mod urdf;
 
 pub use raw::{Convention, JointKind};
 
@@ -24,6 +25,55 @@ pub enum Keep {
     Names(BTreeSet<String>),
 }
 
+/// Where a joint sits and how it moves its link: frame i−1 ← frame i.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Placement {
+    /// A Denavit–Hartenberg row (the link's `a`, `alpha`, `d`, `theta`) in this convention:
+    /// standard DH turns about z_{i−1} through O_{i−1}, modified DH about z_i through O_i.
+    Dh(Convention),
+    /// A general placement, as URDF writes it: frame i−1 ← frame i is
+    /// `Trans(pos) · rot · Motion(axis, q)`, where the motion is a rotation by θ_i about the
+    /// constant unit vector `axis` (revolute) or a translation by d_i along it (prismatic);
+    /// the joint axis passes through O_i along `axis` (frame i).
+    General {
+        /// Constant rotation of the joint frame (frame i−1 axes ← joint frame axes).
+        rot: [[Poly; 3]; 3],
+        /// Constant origin of the joint frame in frame i−1.
+        pos: [Poly; 3],
+        /// Unit joint axis in frame i (exactly uᵀu = 1).
+        axis: [Poly; 3],
+    },
+}
+
+/// Declared limits of a joint (each optional; URDF's `<limit>`, YAML's `limits:`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Limits {
+    /// Lower position limit (rad or m).
+    pub lower: Option<Poly>,
+    /// Upper position limit.
+    pub upper: Option<Poly>,
+    /// Velocity limit |q̇| ≤ velocity.
+    pub velocity: Option<Poly>,
+    /// Effort limit |τ| ≤ effort.
+    pub effort: Option<Poly>,
+}
+
+impl Limits {
+    /// Whether any limit is declared.
+    pub fn any(&self) -> bool {
+        self.lower.is_some() || self.upper.is_some() || self.velocity.is_some() || self.effort.is_some()
+    }
+}
+
+/// Where joint i's axis is, for the recursions.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointAxis {
+    /// z_{i−1} through O_{i−1} (a standard-DH row): the axis is fixed in frame i−1.
+    Previous,
+    /// This unit vector (in frame i) through O_i (modified DH: z_i; general placements).
+    Own([Poly; 3]),
+}
+
 /// Options for loading a description.
 #[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
@@ -32,6 +82,14 @@ pub struct LoadOptions {
     /// Values that replace (or give) parameters' values, as exact expression text
     /// (`("g", "9.81")`): the command line's `--set NAME=VALUE`.
     pub set: Vec<(String, String)>,
+    /// URDF only: the link the chain ends at (`--tip LINK`), for a tree that branches.
+    pub tip: Option<String>,
+}
+
+/// Whether a description path names a URDF file (`.urdf`, `.xml`).
+pub fn is_urdf_path(file: &str) -> bool {
+    let lower = file.to_ascii_lowercase();
+    lower.ends_with(".urdf") || lower.ends_with(".xml")
 }
 
 /// A named parameter of the description.
@@ -107,6 +165,23 @@ pub struct Link {
     pub coulomb: Option<Poly>,
     /// Rotor inertia and gear ratio.
     pub motor: Option<(Poly, Poly)>,
+    /// How the joint places the link (a DH row or a general origin + axis).
+    pub placement: Placement,
+    /// Declared joint limits.
+    pub limits: Limits,
+}
+
+impl Link {
+    /// Where the joint's axis is (see [`JointAxis`]).
+    pub fn axis(&self) -> JointAxis {
+        match &self.placement {
+            Placement::Dh(Convention::Standard) => JointAxis::Previous,
+            Placement::Dh(Convention::Modified) => {
+                JointAxis::Own([Poly::zero(), Poly::zero(), Poly::one()])
+            }
+            Placement::General { axis, .. } => JointAxis::Own(axis.clone()),
+        }
+    }
 }
 
 /// A constant angle that is not a multiple of π/2, with its own (cos, sin) symbol pair.
@@ -289,13 +364,14 @@ fn is_reserved(name: &str) -> bool {
 }
 
 /// The cosine and sine of a constant angle, exactly.
-enum Trig {
+pub(crate) enum Trig {
     Exact(i64, i64),
     Pair(Poly),
 }
 
 impl Robot {
-    /// Reads a robot description from a YAML file.
+    /// Reads a robot description from a file: URDF when its name ends in `.urdf` (or
+    /// `.xml`), the YAML description otherwise.
     ///
     /// # Errors
     /// An [`Error::Io`] if the file cannot be read, an [`Error::Input`] with file:line:col for
@@ -307,7 +383,28 @@ impl Robot {
             path: label.clone(),
             source: e,
         })?;
-        Self::from_yaml(&label, &text, opts)
+        Self::from_text(&label, &text, opts)
+    }
+
+    /// Reads a description from its text, URDF or YAML by the extension of `file` (which also
+    /// names it in messages).
+    ///
+    /// # Errors
+    /// An [`Error::Input`] with file:line:col for any problem in the description.
+    pub fn from_text(file: &str, text: &str, opts: &LoadOptions) -> Result<Robot> {
+        if is_urdf_path(file) {
+            Self::from_urdf(file, text, opts)
+        } else {
+            Self::from_yaml(file, text, opts)
+        }
+    }
+
+    /// Reads a robot from URDF text; `file` names it in messages. See [`urdf`].
+    ///
+    /// # Errors
+    /// An [`Error::Input`] with file:line:col for any problem in the file.
+    pub fn from_urdf(file: &str, text: &str, opts: &LoadOptions) -> Result<Robot> {
+        Ok(urdf::build(file, text, opts)?)
     }
 
     /// Reads a robot description from YAML text; `file` names it in messages.
@@ -748,6 +845,8 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
             viscous,
             coulomb,
             motor,
+            placement: Placement::Dh(raw.dh),
+            limits: Limits::default(),
         });
     }
     let gravity = vec3(ctx, &raw.gravity, "`gravity`", &symbols, &params)?;
@@ -788,7 +887,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
 }
 
 /// m·r and the inertia about the frame origin, I_O = I_C + m (rᵀr 1 − r rᵀ).
-fn steiner(m: &Poly, r: &[Poly; 3], ic: &[[Poly; 3]; 3]) -> ([Poly; 3], [[Poly; 3]; 3]) {
+pub(crate) fn steiner(m: &Poly, r: &[Poly; 3], ic: &[[Poly; 3]; 3]) -> ([Poly; 3], [[Poly; 3]; 3]) {
     let mr: [Poly; 3] = std::array::from_fn(|i| m * &r[i]);
     let rr: Poly = r.iter().map(|x| x * x).sum();
     let io = std::array::from_fn(|i| {
@@ -804,7 +903,7 @@ fn steiner(m: &Poly, r: &[Poly; 3], ic: &[[Poly; 3]; 3]) -> ([Poly; 3], [[Poly; 
     (mr, io)
 }
 
-fn latex_name(name: &str) -> String {
+pub(crate) fn latex_name(name: &str) -> String {
     // m1 → m_{1}, I2 → I_{2}, l1 → l_{1}; keep anything else verbatim (underscores escaped).
     let split = name
         .find(|c: char| c.is_ascii_digit())
@@ -1038,7 +1137,7 @@ fn mat4(
 
 /// Classifies a constant angle: exact cos/sin in {0, ±1} for multiples of π/2 (decimals within
 /// 1e-12 of one included), otherwise a pair keyed by the angle itself.
-fn classify_angle(v: &Poly, pi: Var) -> Trig {
+pub(crate) fn classify_angle(v: &Poly, pi: Var) -> Trig {
     if let Some(m) = quarter_turns(v, pi) {
         let m = m.rem_euclid(4);
         let (c, s) = [(1, 0), (0, 1), (-1, 0), (0, -1)][m as usize];
@@ -1082,7 +1181,7 @@ fn snap_angle(v: &Poly, pi: Var) -> Poly {
 
 /// Normalises the key of an angle pair so that θ and −θ share one pair: returns the key and
 /// whether the sine must be negated.
-fn normalise_angle_key(key: Poly) -> (Poly, bool) {
+pub(crate) fn normalise_angle_key(key: Poly) -> (Poly, bool) {
     match key.terms().last() {
         Some((_, c)) if c.is_negative() => (-key, true),
         _ => (key, false),
