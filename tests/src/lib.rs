@@ -148,7 +148,9 @@ impl RefRobot {
                         modified: *c == Convention::Modified,
                     },
                     Placement::General { rot, pos, axis } => RefPlacement::General {
-                        rot: std::array::from_fn(|i| std::array::from_fn(|j| num(&rot[i][j], vals))),
+                        rot: std::array::from_fn(|i| {
+                            std::array::from_fn(|j| num(&rot[i][j], vals))
+                        }),
                         pos: std::array::from_fn(|i| num(&pos[i], vals)),
                         axis: std::array::from_fn(|i| num(&axis[i], vals)),
                     },

@@ -767,6 +767,7 @@ fn free_symbol_left_unset_in_eval() {
             &LoadOptions {
                 keep: Keep::None,
                 set,
+                ..LoadOptions::default()
             },
         )
         .unwrap();

@@ -4,7 +4,7 @@
 
 use dyngen::numeric::{Binding, State};
 use dyngen::regressor::Regressor;
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Model, Poly, Robot};
 use dyngen_tests::{rel_err, urdf_paths, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -17,24 +17,64 @@ fn load(name: &str) -> Robot {
         .unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// `p` (a polynomial of `from`'s symbols) in the symbols of `to`, matched by name — the two
+/// descriptions number their symbols differently (the YAML's parameters come first).
+fn rename(p: &Poly, from: &Robot, to: &Robot) -> Poly {
+    p.map_terms(|mono, q| {
+        let mut t = Poly::constant(q.clone());
+        for (v, e) in mono.factors() {
+            let name = from.symbols.name(v);
+            let w = to.symbols.lookup(name).unwrap_or_else(|| {
+                panic!("symbol `{name}` of {} is not in {}", from.file, to.file)
+            });
+            t = &t * &Poly::var(w).pow(e);
+        }
+        t
+    })
+}
+
 /// B, C, g, friction and τ (and Y π) of the URDF are canonically equal to the DH description's.
 fn same_model(yaml: &str, urdf: &str) {
     let (ry, ru) = (load(yaml), load(urdf));
     assert_eq!(ry.n(), ru.n());
-    let (my, mu) = (Model::new(&ry), Model::new(&ru));
+    let (my, mut mu) = (Model::new(&ry), Model::new(&ru));
+    let map = |p: &Poly| rename(p, &ru, &ry);
+    let mapv = |v: &[Poly]| v.iter().map(map).collect::<Vec<_>>();
+    mu.b = mu.b.iter().map(|r| mapv(r)).collect();
+    mu.c = mu.c.iter().map(|r| mapv(r)).collect();
+    mu.g = mapv(&mu.g);
+    mu.friction = mapv(&mu.friction);
+    mu.kinetic = map(&mu.kinetic);
     for i in 0..ry.n() {
         for j in 0..ry.n() {
-            assert!(my.b[i][j] == mu.b[i][j], "{urdf}: b{}{} differs", i + 1, j + 1);
-            assert!(my.c[i][j] == mu.c[i][j], "{urdf}: C{}{} differs", i + 1, j + 1);
+            assert!(
+                my.b[i][j] == mu.b[i][j],
+                "{urdf}: b{}{} differs",
+                i + 1,
+                j + 1
+            );
+            assert!(
+                my.c[i][j] == mu.c[i][j],
+                "{urdf}: C{}{} differs",
+                i + 1,
+                j + 1
+            );
         }
         assert!(my.g[i] == mu.g[i], "{urdf}: g{} differs", i + 1);
-        assert!(my.friction[i] == mu.friction[i], "{urdf}: friction{} differs", i + 1);
+        assert!(
+            my.friction[i] == mu.friction[i],
+            "{urdf}: friction{} differs",
+            i + 1
+        );
     }
-    assert_eq!(my.tau(&ry, true), mu.tau(&ru, true), "{urdf}: tau differs");
     assert_eq!(my.kinetic, mu.kinetic, "{urdf}: T differs");
     // The regressor of the URDF (standard parameters in its own link frames) gives the same τ.
     let yu = Regressor::new(&ru);
-    assert_eq!(yu.y_times(&yu.pi()), mu.tau(&ru, true), "{urdf}: Y π ≠ τ");
+    assert_eq!(
+        mapv(&yu.y_times(&yu.pi())),
+        my.tau(&ry, true),
+        "{urdf}: Y π ≠ τ"
+    );
     let (by, bu) = (Regressor::new(&ry).base_params(), yu.base_params());
     assert_eq!(by.len(), bu.len(), "{urdf}: number of base parameters");
 }
@@ -42,4 +82,192 @@ fn same_model(yaml: &str, urdf: &str) {
 #[test]
 fn puma560_urdf_is_the_dh_model() {
     same_model("puma560.yaml", "puma560.urdf");
+}
+
+#[test]
+fn rx90_urdf_is_the_modified_dh_model() {
+    same_model("rx90.yaml", "rx90.urdf");
+}
+
+/// τ (friction and rotors included), B, C q̇ and g of every URDF in robots/ agree with the
+/// independent f64 reference (which places the joints with its own f64 code), and so do the
+/// pose and the Jacobian (tool frame included).
+#[test]
+fn urdf_models_agree_with_the_reference() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(6);
+    let paths = urdf_paths();
+    assert!(paths.len() >= 2, "{paths:?}");
+    for path in paths {
+        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let vals = r.param_values(&[]).expect("values");
+        let reference = RefRobot::new(&r, &vals);
+        let m = Model::new(&r);
+        let tau_sym = m.tau(&r, true);
+        let cqd_sym = m.c_qd(&r);
+        let n = r.n();
+        for _ in 0..50 {
+            let mut v = |s: f64| (0..n).map(|_| rng.gen_range(-s..s)).collect::<Vec<f64>>();
+            let st = State {
+                q: v(3.0),
+                qd: v(2.0),
+                qdd: v(2.0),
+            };
+            let bind = Binding::new(&r, &vals, &st).expect("bind");
+            let check = |what: &str, got: &[f64], want: &[f64]| {
+                let scale = want.iter().fold(1e-3, |a: f64, b| a.max(b.abs()));
+                for i in 0..got.len() {
+                    assert!(
+                        rel_err(got[i], want[i], scale) < 1e-9,
+                        "{}: {what}[{i}] {} vs reference {}",
+                        r.name,
+                        got[i],
+                        want[i]
+                    );
+                }
+            };
+            let zero = vec![0.0; n];
+            check(
+                "tau",
+                &bind.eval_vec(&tau_sym).expect("tau"),
+                &reference.rnea(&st.q, &st.qd, &st.qdd, true, true),
+            );
+            check(
+                "g",
+                &bind.eval_vec(&m.g).expect("g"),
+                &reference.rnea(&st.q, &zero, &zero, true, false),
+            );
+            check(
+                "C qd",
+                &bind.eval_vec(&cqd_sym).expect("cqd"),
+                &reference.rnea(&st.q, &st.qd, &zero, false, false),
+            );
+            let b_ref = reference.inertia(&st.q);
+            for i in 0..n {
+                check("B row", &bind.eval_vec(&m.b[i]).expect("B"), &b_ref[i]);
+            }
+            let pose = reference.pose(&st.q);
+            let ee = m.kin.ee.to_mat4();
+            for i in 0..3 {
+                let got: Vec<f64> = (0..4)
+                    .map(|j| bind.eval(&ee[i][j]).expect("pose"))
+                    .collect();
+                check("pose row", &got, &pose[i]);
+            }
+            let jr = reference.jacobian(&st.q);
+            for i in 0..6 {
+                check("J row", &bind.eval_vec(&m.jacobian[i]).expect("J"), &jr[i]);
+            }
+        }
+    }
+}
+
+const FILE: &str = "arm.urdf";
+
+fn err(text: &str, tip: Option<&str>) -> String {
+    let opts = LoadOptions {
+        tip: tip.map(str::to_string),
+        ..LoadOptions::default()
+    };
+    match Robot::from_urdf(FILE, text, &opts) {
+        Ok(_) => panic!("expected an error for:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// A two-joint arm; `{J2}` is replaced by the second joint's text.
+fn arm(j2: &str) -> String {
+    format!(
+        r#"<robot name="arm">
+  <link name="base"/>
+  <link name="l1">
+    <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <link name="l2">
+    <inertial><origin xyz="0.5 0 0"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+  </joint>
+{j2}
+</robot>
+"#
+    )
+}
+
+const J2: &str = r#"  <joint name="j2" type="revolute">
+    <parent link="l1"/><child link="l2"/><origin xyz="1 0 0" rpy="0.3 0 0"/><axis xyz="0 1 0"/>
+  </joint>"#;
+
+#[test]
+fn a_small_urdf_loads() {
+    let r = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("loads");
+    assert_eq!(r.n(), 2);
+    assert_eq!(r.name, "arm");
+    // rpy 0.3 is not a multiple of π/2: one exact (cos, sin) pair.
+    assert_eq!(r.const_angles.len(), 1);
+}
+
+#[test]
+fn malformed_urdf_is_reported_with_line_and_column() {
+    let cases: Vec<(String, Option<&str>, &str)> = vec![
+        // XML syntax error: the unclosed <robot>.
+        ("<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n".into(), None, "arm.urdf:3:1: XML error: expected 'link' tag, not 'robot'\n"),
+        (arm(&J2.replace("<parent link=\"l1\"/>", "")), None, "arm.urdf:12:3: joint `j2` has no <parent>"),
+        (arm(&J2.replace("<child link=\"l2\"/>", "")), None, "arm.urdf:12:3: joint `j2` has no <child>"),
+        (arm(&J2.replace("child link=\"l2\"", "child link=\"l9\"")), None, "arm.urdf:13:37: joint `j2` names the child link `l9`, which is not declared"),
+        (arm(&J2.replace("type=\"revolute\"", "type=\"screw\"")), None, "arm.urdf:12:26: unknown joint type `screw`"),
+        (arm(&J2.replace("type=\"revolute\"", "type=\"floating\"")), None, "arm.urdf:12:26: unsupported joint type `floating`"),
+        // A cycle: l1's parent becomes l2, whose parent is l1.
+        (
+            arm(J2).replace("<parent link=\"base\"/><child link=\"l1\"/>", "<parent link=\"l2\"/><child link=\"l1\"/>"),
+            None,
+            "the joints form a cycle",
+        ),
+        (
+            arm(J2).replace("<inertial><origin xyz=\"0.5 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial>", ""),
+            None,
+            "arm.urdf:6:3: link `l2` (moved by joint `j2`) has no <inertial>",
+        ),
+        (arm(&J2.replace("xyz=\"1 0 0\"", "xyz=\"1 0x 0\"")), None, "arm.urdf:13:57: `0x` in `xyz` of the <origin> of joint `j2` is not a number"),
+        (arm(&J2.replace("axis xyz=\"0 1 0\"", "axis xyz=\"0 0.7071 0.7071\"")), None, "the axis of joint `j2` is not a unit vector"),
+        (arm(J2).replacen("<mass value=\"1\"/>", "<mass value=\"-1\"/>", 1), None, "arm.urdf:4:28: negative mass -1 in the <inertial> of link `l1`"),
+        (
+            arm(&format!("{J2}\n  <link name=\"l3\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n  <joint name=\"j3\" type=\"prismatic\"><parent link=\"l1\"/><child link=\"l3\"/></joint>")),
+            None,
+            "arm.urdf:3:3: the robot branches at link `l1` (joints `j2`, `j3`)",
+        ),
+        (arm(J2), Some("nope"), "tip link `nope` is not a link"),
+    ];
+    let mut bad = Vec::new();
+    for (text, tip, want) in cases {
+        let e = err(&text, tip);
+        if !e.contains(want) || !e.contains("help:") {
+            bad.push(format!("expected `{want}` and a hint, got:\n{e}"));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n\n"));
+}
+
+#[test]
+fn tip_selects_a_branch() {
+    let text = arm(&format!("{J2}\n  <link name=\"l3\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n  <joint name=\"j3\" type=\"prismatic\"><parent link=\"l1\"/><child link=\"l3\"/></joint>"));
+    for (tip, kinds) in [("l2", "RR"), ("l3", "RP")] {
+        let opts = LoadOptions {
+            tip: Some(tip.into()),
+            ..LoadOptions::default()
+        };
+        let r = Robot::from_urdf(FILE, &text, &opts).expect("loads with a tip");
+        let k: String = r
+            .links
+            .iter()
+            .map(|l| {
+                if l.joint == dyngen::robot::JointKind::Revolute {
+                    'R'
+                } else {
+                    'P'
+                }
+            })
+            .collect();
+        assert_eq!(k, kinds);
+    }
 }

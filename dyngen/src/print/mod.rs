@@ -530,11 +530,7 @@ fn summary(robot: &Robot) -> String {
         _ => format!("{conv} DH and general joint placements"),
     };
     let joints = if robot.n() == 1 { "joint" } else { "joints" };
-    format!(
-        "{}: {} {joints} ({kinds}), {conv}",
-        robot.name,
-        robot.n()
-    )
+    format!("{}: {} {joints} ({kinds}), {conv}", robot.name, robot.n())
 }
 
 /// Width of a text line.

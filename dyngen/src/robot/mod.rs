@@ -27,6 +27,7 @@ pub enum Keep {
 
 /// Where a joint sits and how it moves its link: frame i−1 ← frame i.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // one per link; boxing would only add indirection
 pub enum Placement {
     /// A Denavit–Hartenberg row (the link's `a`, `alpha`, `d`, `theta`) in this convention:
     /// standard DH turns about z_{i−1} through O_{i−1}, modified DH about z_i through O_i.
@@ -61,7 +62,10 @@ pub struct Limits {
 impl Limits {
     /// Whether any limit is declared.
     pub fn any(&self) -> bool {
-        self.lower.is_some() || self.upper.is_some() || self.velocity.is_some() || self.effort.is_some()
+        self.lower.is_some()
+            || self.upper.is_some()
+            || self.velocity.is_some()
+            || self.effort.is_some()
     }
 }
 

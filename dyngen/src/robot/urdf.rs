@@ -88,7 +88,10 @@ impl<'a> Reader<'a> {
     fn required<'n>(&self, node: Node<'n, 'a>, attr: &str, what: &str) -> R<&'n str> {
         node.attribute(attr).ok_or_else(|| {
             self.at(node, format!("{what} has no `{attr}` attribute"))
-                .with_hint(format!("add `{attr}=\"…\"` to the <{}> element", node.tag_name().name()))
+                .with_hint(format!(
+                    "add `{attr}=\"…\"` to the <{}> element",
+                    node.tag_name().name()
+                ))
         })
     }
 
@@ -102,14 +105,26 @@ impl<'a> Reader<'a> {
         for tok in text.split_whitespace() {
             let off = tok.as_ptr() as usize - base;
             let q = Q::parse_decimal(tok).ok_or_else(|| {
-                self.attr_at(node, attr, off, format!("`{tok}` in `{attr}` of {what} is not a number"))
-                    .with_hint("URDF numbers are decimals such as `0.4318`, `-1.5707963267948966` or `1e-3`")
+                self.attr_at(
+                    node,
+                    attr,
+                    off,
+                    format!("`{tok}` in `{attr}` of {what} is not a number"),
+                )
+                .with_hint(
+                    "URDF numbers are decimals such as `0.4318`, `-1.5707963267948966` or `1e-3`",
+                )
             })?;
             out.push(q);
         }
         if out.len() != n {
             return Err(self
-                .attr_at(node, attr, 0, format!("`{attr}` of {what} has {} numbers, expected {n}", out.len()))
+                .attr_at(
+                    node,
+                    attr,
+                    0,
+                    format!("`{attr}` of {what} has {} numbers, expected {n}", out.len()),
+                )
                 .with_hint(format!("write {n} numbers separated by spaces")));
         }
         Ok(Some(out))
@@ -148,7 +163,10 @@ impl Angles {
                             Role::ConstAngle,
                         );
                         self.keys.insert(key.clone(), idx);
-                        self.list.push(ConstAngle { index: idx, value: key });
+                        self.list.push(ConstAngle {
+                            index: idx,
+                            value: key,
+                        });
                         idx
                     }
                 };
@@ -165,7 +183,11 @@ impl Angles {
         let (cy, sy) = self.trig(&rpy[2], symbols);
         let (o, z) = (Poly::one, Poly::zero);
         let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
-        let ry = [[cp.clone(), z(), sp.clone()], [z(), o(), z()], [-&sp, z(), cp]];
+        let ry = [
+            [cp.clone(), z(), sp.clone()],
+            [z(), o(), z()],
+            [-&sp, z(), cp],
+        ];
         let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
         mat_mul(&rz, &mat_mul(&ry, &rx))
     }
@@ -194,22 +216,36 @@ impl Body {
 pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     let doc = Document::parse(text).map_err(|e| {
         let p = e.pos();
-        Diagnostic::at(file, Pos::new(p.row, p.col), format!("XML error: {e}"))
+        let msg = e.to_string();
+        let suffix = format!(" at {}:{}", p.row, p.col);
+        let msg = msg.strip_suffix(&suffix).unwrap_or(&msg);
+        Diagnostic::at(file, Pos::new(p.row, p.col), format!("XML error: {msg}"))
             .with_hint("the file must be well-formed XML (a URDF `<robot>` document)")
     })?;
     let rd = Reader { file, doc: &doc };
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(rd
-            .at(root, format!("the root element is <{}>, expected <robot>", root.tag_name().name()))
-            .with_hint("a URDF file is a `<robot name=\"…\">` element with <link> and <joint> elements"));
+            .at(
+                root,
+                format!(
+                    "the root element is <{}>, expected <robot>",
+                    root.tag_name().name()
+                ),
+            )
+            .with_hint(
+                "a URDF file is a `<robot name=\"…\">` element with <link> and <joint> elements",
+            ));
     }
     let name = sanitize(root.attribute("name").unwrap_or("robot"));
 
     // Links and joints.
     let mut links: Vec<ULink> = Vec::new();
     let mut by_name: HashMap<&str, usize> = HashMap::new();
-    for n in root.children().filter(|c| c.is_element() && c.tag_name().name() == "link") {
+    for n in root
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name() == "link")
+    {
         let lname = rd.required(n, "name", "a <link>")?;
         if let Some(&first) = by_name.get(lname) {
             let line = rd.pos_of(links[first].node.range().start).line;
@@ -230,7 +266,10 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     }
     let mut joints: Vec<UJoint> = Vec::new();
     let mut parent_of: Vec<Option<usize>> = vec![None; links.len()];
-    for n in root.children().filter(|c| c.is_element() && c.tag_name().name() == "joint") {
+    for n in root
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name() == "joint")
+    {
         let jname = rd.required(n, "name", "a <joint>")?.to_string();
         let what = format!("joint `{jname}`");
         let ty = rd.required(n, "type", &what)?;
@@ -258,12 +297,19 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         let end = |tag: &str| -> R<usize> {
             let e = rd.child(n, tag).ok_or_else(|| {
                 rd.at(n, format!("{what} has no <{tag}>"))
-                    .with_hint(format!("add `<{tag} link=\"…\"/>` naming the joint's {tag} link"))
+                    .with_hint(format!(
+                        "add `<{tag} link=\"…\"/>` naming the joint's {tag} link"
+                    ))
             })?;
             let l = rd.required(e, "link", &format!("the <{tag}> of {what}"))?;
             by_name.get(l).copied().ok_or_else(|| {
-                rd.attr_at(e, "link", 0, format!("{what} names the {tag} link `{l}`, which is not declared"))
-                    .with_hint(format!("declare `<link name=\"{l}\">` or correct the name"))
+                rd.attr_at(
+                    e,
+                    "link",
+                    0,
+                    format!("{what} names the {tag} link `{l}`, which is not declared"),
+                )
+                .with_hint(format!("declare `<link name=\"{l}\">` or correct the name"))
             })
         };
         let parent = end("parent")?;
@@ -288,7 +334,9 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     }
 
     // The root, and no cycles.
-    let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_of[l].is_none()).collect();
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&l| parent_of[l].is_none())
+        .collect();
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
     for (j, jt) in joints.iter().enumerate() {
         children[jt.parent].push(j);
@@ -318,20 +366,34 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         }
         names.reverse();
         return Err(rd
-            .at(j.node, format!(
-                "the joints form a cycle: links {} lead back to `{}`",
-                names.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(" → "),
-                links[x].name
-            ))
-            .with_hint("a URDF is a tree with one root link; closed kinematic chains are not supported"));
+            .at(
+                j.node,
+                format!(
+                    "the joints form a cycle: links {} lead back to `{}`",
+                    names
+                        .iter()
+                        .map(|s| format!("`{s}`"))
+                        .collect::<Vec<_>>()
+                        .join(" → "),
+                    links[x].name
+                ),
+            )
+            .with_hint(
+                "a URDF is a tree with one root link; closed kinematic chains are not supported",
+            ));
     }
     if roots.len() > 1 {
         return Err(rd
-            .at(links[roots[1]].node, format!(
-                "more than one root link: `{}` and `{}` have no parent joint",
-                links[roots[0]].name, links[roots[1]].name
-            ))
-            .with_hint("connect every link to the tree with a <joint> (a `fixed` one if it does not move)"));
+            .at(
+                links[roots[1]].node,
+                format!(
+                    "more than one root link: `{}` and `{}` have no parent joint",
+                    links[roots[0]].name, links[roots[1]].name
+                ),
+            )
+            .with_hint(
+                "connect every link to the tree with a <joint> (a `fixed` one if it does not move)",
+            ));
     }
     let root_link = roots[0];
 
@@ -360,8 +422,11 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             let Some(&t) = by_name.get(tip.as_str()) else {
                 let mut names: Vec<&str> = links.iter().map(|l| l.name.as_str()).collect();
                 names.sort_unstable();
-                return Err(Diagnostic::file(file, format!("tip link `{tip}` is not a link of {file}"))
-                    .with_hint(format!("links: {}", names.join(", "))));
+                return Err(Diagnostic::file(
+                    file,
+                    format!("tip link `{tip}` is not a link of {file}"),
+                )
+                .with_hint(format!("links: {}", names.join(", "))));
             };
             let mut p = Vec::new();
             let mut x = t;
@@ -376,7 +441,8 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             let mut p = Vec::new();
             let mut x = root_link;
             loop {
-                let movers: Vec<usize> = children[x].iter().copied().filter(|&j| moves(j)).collect();
+                let movers: Vec<usize> =
+                    children[x].iter().copied().filter(|&j| moves(j)).collect();
                 let next = match movers.len() {
                     0 if children[x].len() == 1 => children[x][0],
                     0 => break,
@@ -411,7 +477,11 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         }
         v
     };
-    let movers: Vec<usize> = path.iter().copied().filter(|&j| joints[j].kind != Kind::Fixed).collect();
+    let movers: Vec<usize> = path
+        .iter()
+        .copied()
+        .filter(|&j| joints[j].kind != Kind::Fixed)
+        .collect();
     if movers.is_empty() {
         return Err(rd
             .at(root, "the chain has no moving joint")
@@ -453,7 +523,10 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
 
     // Transmissions: joint name → (rotor inertia, gear ratio).
     let mut motors: HashMap<String, (Poly, Poly)> = HashMap::new();
-    for t in root.children().filter(|c| c.is_element() && c.tag_name().name() == "transmission") {
+    for t in root
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name() == "transmission")
+    {
         let Some(jn) = rd.child(t, "joint").and_then(|j| j.attribute("name")) else {
             continue;
         };
@@ -467,7 +540,13 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                 "mechanicalReduction" if ratio.is_none() => {
                     if let Some(txt) = e.text() {
                         ratio = Some(Q::parse_decimal(txt).ok_or_else(|| {
-                            rd.at(e, format!("`{}` in <mechanicalReduction> of {what} is not a number", txt.trim()))
+                            rd.at(
+                                e,
+                                format!(
+                                    "`{}` in <mechanicalReduction> of {what} is not a number",
+                                    txt.trim()
+                                ),
+                            )
                         })?);
                     }
                 }
@@ -500,9 +579,21 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             let i = mover_index;
             let k = i + 1;
             // q̇, q̈, sgn first, as the YAML reader does.
-            let dot = if jt.kind == Kind::Prismatic { "d" } else { "\\vartheta" };
-            let qd = symbols.add_plain(&format!("qd{k}"), &format!("\\dot{{{dot}}}_{{{k}}}"), Role::Qd(i));
-            let qdd = symbols.add_plain(&format!("qdd{k}"), &format!("\\ddot{{{dot}}}_{{{k}}}"), Role::Qdd(i));
+            let dot = if jt.kind == Kind::Prismatic {
+                "d"
+            } else {
+                "\\vartheta"
+            };
+            let qd = symbols.add_plain(
+                &format!("qd{k}"),
+                &format!("\\dot{{{dot}}}_{{{k}}}"),
+                Role::Qd(i),
+            );
+            let qdd = symbols.add_plain(
+                &format!("qdd{k}"),
+                &format!("\\ddot{{{dot}}}_{{{k}}}"),
+                Role::Qdd(i),
+            );
             let sgn = symbols.add_plain(
                 &format!("sgn(qd{k})"),
                 &format!("\\operatorname{{sgn}}(\\dot{{{dot}}}_{{{k}}})"),
@@ -520,12 +611,20 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                 ),
             };
             let (cos_theta, sin_theta, d) = match qvars[i] {
-                JointVar::Revolute { angle } => (Poly::var(Var::cos(angle)), Poly::var(Var::sin(angle)), Poly::zero()),
+                JointVar::Revolute { angle } => (
+                    Poly::var(Var::cos(angle)),
+                    Poly::var(Var::sin(angle)),
+                    Poly::zero(),
+                ),
                 JointVar::Prismatic { d } => (Poly::one(), Poly::zero(), Poly::var(d)),
             };
             out_links.push(Link {
                 name: Some(links[jt.child].name.clone()),
-                joint: if jt.kind == Kind::Prismatic { JointKind::Prismatic } else { JointKind::Revolute },
+                joint: if jt.kind == Kind::Prismatic {
+                    JointKind::Prismatic
+                } else {
+                    JointKind::Revolute
+                },
                 q: qvars[i],
                 qd,
                 qdd,
@@ -606,7 +705,11 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                 let cc: Poly = c.iter().map(|x| x * x).sum();
                 l.inertia = std::array::from_fn(|a| {
                     std::array::from_fn(|b| {
-                        let shift = if a == b { &cc - &(&c[a] * &c[b]) } else { -&(&c[a] * &c[b]) };
+                        let shift = if a == b {
+                            &cc - &(&c[a] * &c[b])
+                        } else {
+                            -&(&c[a] * &c[b])
+                        };
                         &body.io[a][b] - &(&body.mass * &shift)
                     })
                 });
@@ -620,7 +723,11 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     }
 
     let wrench = std::array::from_fn(|k| {
-        symbols.add_plain(&format!("h{}", k + 1), &format!("h_{{{}}}", k + 1), Role::Wrench(k))
+        symbols.add_plain(
+            &format!("h{}", k + 1),
+            &format!("h_{{{}}}", k + 1),
+            Role::Wrench(k),
+        )
     });
     Ok(Robot {
         name,
@@ -641,7 +748,13 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
 }
 
 /// Leaf links below `l` (for the branching hint).
-fn leaf_names(links: &[ULink], joints: &[UJoint], children: &[Vec<usize>], l: usize, out: &mut Vec<String>) {
+fn leaf_names(
+    links: &[ULink],
+    joints: &[UJoint],
+    children: &[Vec<usize>],
+    l: usize,
+    out: &mut Vec<String>,
+) {
     if children[l].is_empty() {
         out.push(links[l].name.clone());
     }
@@ -675,7 +788,9 @@ fn merge_fixed(
         let what = format!("joint `{}`", jt.name);
         let o = origin_frame(rd, rd.child(jt.node, "origin"), &what, angles, symbols)?;
         let tc = t.compose(&o);
-        merge_fixed(rd, links, joints, children, on_path, jt.child, b, &tc, bodies, angles, symbols)?;
+        merge_fixed(
+            rd, links, joints, children, on_path, jt.child, b, &tc, bodies, angles, symbols,
+        )?;
     }
     Ok(())
 }
@@ -697,9 +812,10 @@ fn add_inertial(
         rd.at(inl, format!("{what} has no <mass>"))
             .with_hint("add `<mass value=\"…\"/>` (kg)")
     })?;
-    let m = rd
-        .number(mass_el, "value", &what)?
-        .ok_or_else(|| rd.at(mass_el, format!("the <mass> in {what} has no `value`")).with_hint("write `<mass value=\"1.5\"/>`"))?;
+    let m = rd.number(mass_el, "value", &what)?.ok_or_else(|| {
+        rd.at(mass_el, format!("the <mass> in {what} has no `value`"))
+            .with_hint("write `<mass value=\"1.5\"/>`")
+    })?;
     if m.is_negative() {
         return Err(rd
             .attr_at(mass_el, "value", 0, format!("negative mass {m} in {what}"))
@@ -709,8 +825,18 @@ fn add_inertial(
         rd.at(inl, format!("{what} has no <inertia>"))
             .with_hint("add `<inertia ixx=\"…\" ixy=\"…\" ixz=\"…\" iyy=\"…\" iyz=\"…\" izz=\"…\"/>` (about the centre of mass)")
     })?;
-    let mut e = [Q::int(0), Q::int(0), Q::int(0), Q::int(0), Q::int(0), Q::int(0)];
-    for (k, a) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].iter().enumerate() {
+    let mut e = [
+        Q::int(0),
+        Q::int(0),
+        Q::int(0),
+        Q::int(0),
+        Q::int(0),
+        Q::int(0),
+    ];
+    for (k, a) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]
+        .iter()
+        .enumerate()
+    {
         e[k] = rd.number(in_el, a, &what)?.ok_or_else(|| {
             rd.at(in_el, format!("the <inertia> in {what} has no `{a}`"))
                 .with_hint("give all six: ixx, ixy, ixz, iyy, iyz, izz")
@@ -725,7 +851,11 @@ fn add_inertial(
     // Positive semi-definite (a published tensor may fail the triangle inequality; URDF has
     // no way to say so knowingly, so that is not checked).
     {
-        let v: Vec<f64> = ic.iter().flatten().map(|p| p.as_constant().map(|q| q.to_f64()).unwrap_or(0.0)).collect();
+        let v: Vec<f64> = ic
+            .iter()
+            .flatten()
+            .map(|p| p.as_constant().map(|q| q.to_f64()).unwrap_or(0.0))
+            .collect();
         let mat = nalgebra::Matrix3::from_row_slice(&v);
         let ev = mat.symmetric_eigenvalues();
         let scale = ev.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-300);
@@ -760,8 +890,12 @@ fn origin_frame(
         return Ok(Frame::identity());
     };
     let w = format!("the <origin> of {what}");
-    let xyz = rd.numbers(o, "xyz", 3, &w)?.unwrap_or_else(|| vec![Q::int(0), Q::int(0), Q::int(0)]);
-    let rpy = rd.numbers(o, "rpy", 3, &w)?.unwrap_or_else(|| vec![Q::int(0), Q::int(0), Q::int(0)]);
+    let xyz = rd
+        .numbers(o, "xyz", 3, &w)?
+        .unwrap_or_else(|| vec![Q::int(0), Q::int(0), Q::int(0)]);
+    let rpy = rd
+        .numbers(o, "rpy", 3, &w)?
+        .unwrap_or_else(|| vec![Q::int(0), Q::int(0), Q::int(0)]);
     Ok(Frame {
         r: angles.rpy(&rpy, symbols),
         p: std::array::from_fn(|k| Poly::constant(xyz[k].clone())),
@@ -818,15 +952,24 @@ fn limits(rd: &Reader, jt: &UJoint, what: &str) -> R<Limits> {
 /// The parameter `g` (9.81, or `--set g=…`), the only parameter of a URDF robot.
 fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols) -> R<Vec<Param>> {
     if let Some((name, _)) = opts.set.iter().find(|(n, _)| n != "g") {
-        return Err(Diagnostic::file(file, format!("`--set {name}=…`: {file} has no parameter `{name}`"))
-            .with_hint("a URDF robot has one parameter, `g` (gravity, 9.81 by default)"));
+        return Err(Diagnostic::file(
+            file,
+            format!("`--set {name}=…`: {file} has no parameter `{name}`"),
+        )
+        .with_hint("a URDF robot has one parameter, `g` (gravity, 9.81 by default)"));
     }
     let mut value = Poly::constant(Q::parse_decimal("9.81").expect("decimal"));
     for (name, text) in opts.set.iter().filter(|(n, _)| n == "g") {
         let mut resolve = |id: &str| (id == "pi").then(|| Poly::var(pi));
         value = expr::parse(text, &mut resolve).map_err(|e| {
-            Diagnostic::file("--set", format!("`--set {name}={text}`: `{text}` is not a number ({})", e.message))
-                .with_hint("give a number, e.g. `--set g=9.81`")
+            Diagnostic::file(
+                "--set",
+                format!(
+                    "`--set {name}={text}`: `{text}` is not a number ({})",
+                    e.message
+                ),
+            )
+            .with_hint("give a number, e.g. `--set g=9.81`")
         })?;
     }
     let keep = match &opts.keep {
@@ -847,7 +990,13 @@ fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols)
 fn sanitize(name: &str) -> String {
     let mut s: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect();
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, '_');
