@@ -180,7 +180,7 @@ fn full_jacobian<M: Model<N>, const N: usize>(
         let [phi, theta, _] = euler_zyz(&pose);
         let (sp, cp) = (libm::sin(phi), libm::cos(phi));
         let (st, ct) = (libm::sin(theta), libm::cos(theta));
-        if !(st.abs() > tol) {
+        if st.is_nan() || st.abs() <= tol {
             return Err(OpSpaceError::EulerSingularity { theta });
         }
         // φ̇ = T⁻¹ ω in closed form.
