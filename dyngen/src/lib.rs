@@ -31,6 +31,7 @@ pub mod poly;
 pub mod print;
 pub mod regressor;
 pub mod robot;
+pub mod simulate;
 pub mod symbols;
 
 pub use error::{Diagnostic, Error, Pos, Result};

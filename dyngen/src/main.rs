@@ -141,6 +141,66 @@ enum Cmd {
         #[arg(long)]
         runtime: bool,
     },
+    /// Simulate the direct dynamics (RK4 or semi-implicit Euler) under a controller and write
+    /// the trajectory as CSV (t,q1..qn,qd1..qdn,tau1..taun,T,U,E; one row per step, t = 0
+    /// included) and optionally an SVG plot of q and the energies.
+    Simulate {
+        /// Robot description (YAML); every parameter needs a value (`--set`).
+        robot: PathBuf,
+        /// Initial joint positions, comma-separated (default zero).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        q0: Option<Vec<f64>>,
+        /// Initial joint velocities (default zero).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        qd0: Option<Vec<f64>>,
+        /// Simulated time in seconds.
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        duration: f64,
+        /// Time step in seconds.
+        #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
+        dt: f64,
+        /// Integration scheme.
+        #[arg(long, value_enum, default_value = "rk4")]
+        integrator: IntegratorArg,
+        /// Controller: passive (tau = 0), gravity-comp (tau = g(q)) or computed-torque
+        /// (tracks q0 + A (1 - cos 2 pi f t) on every joint).
+        #[arg(long, value_enum, default_value = "passive")]
+        controller: ControllerArg,
+        /// Amplitude A of the computed-torque reference (rad or m).
+        #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+        ref_amplitude: f64,
+        /// Frequency f of the computed-torque reference (Hz).
+        #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+        ref_freq: f64,
+        /// Natural frequency of the computed-torque error dynamics (rad/s): Kp = w^2, Kd = 2w.
+        #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+        omega_n: f64,
+        /// Leave out the description's friction.
+        #[arg(long)]
+        no_friction: bool,
+        /// CSV output file.
+        #[arg(long, value_name = "OUT.csv")]
+        csv: PathBuf,
+        /// SVG plot of q and T, U, E against t.
+        #[arg(long, value_name = "OUT.svg")]
+        plot: Option<PathBuf>,
+        /// Give a free symbol a value or override one: name=value (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum IntegratorArg {
+    Rk4,
+    Euler,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ControllerArg {
+    Passive,
+    GravityComp,
+    ComputedTorque,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -354,6 +414,67 @@ fn run(cli: Cli) -> Result<String, Error> {
                     Ok(String::new())
                 }
             }
+        }
+        Cmd::Simulate {
+            robot,
+            q0,
+            qd0,
+            duration,
+            dt,
+            integrator,
+            controller,
+            ref_amplitude,
+            ref_freq,
+            omega_n,
+            no_friction,
+            csv,
+            plot,
+            set,
+        } => {
+            use dyngen::simulate::{self, ControllerKind, Interpreter};
+            let r = load(&robot, &set)?;
+            let interp = Interpreter::new(&r)?;
+            let cfg = simulate::Config {
+                q0: q0.unwrap_or_else(|| vec![0.0; r.n()]),
+                qd0: qd0.unwrap_or_default(),
+                duration,
+                dt,
+                integrator: match integrator {
+                    IntegratorArg::Rk4 => dyngen_rt::sim::Integrator::Rk4,
+                    IntegratorArg::Euler => dyngen_rt::sim::Integrator::SemiImplicitEuler,
+                },
+                controller: match controller {
+                    ControllerArg::Passive => ControllerKind::Passive,
+                    ControllerArg::GravityComp => ControllerKind::GravityComp,
+                    ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
+                },
+                no_friction,
+                ref_amplitude,
+                ref_freq,
+                omega_n,
+                csv: csv.clone(),
+                plot: plot.clone(),
+                progress: true,
+            };
+            let s = simulate::run(&interp, &cfg)?;
+            let mut out = format!(
+                "{}: {} rows (t = 0 to {} s, dt = {dt}) in {:.2} s; E(0) = {}, E(end) = {}, max |E - E(0)| relative = {:.3e}\n",
+                r.name,
+                s.rows,
+                (s.rows.saturating_sub(1)) as f64 * dt,
+                s.seconds,
+                s.e0,
+                s.e_end,
+                s.energy_drift
+            );
+            if let Some(e) = s.tracking_error {
+                out += &format!("computed torque: max |q_d - q| = {e:.3e}\n");
+            }
+            out += &format!("wrote {}\n", csv.display());
+            if let Some(p) = plot {
+                out += &format!("wrote {}\n", p.display());
+            }
+            Ok(out)
         }
     }
 }
