@@ -121,9 +121,9 @@ pub mod planar2 {
             0.0,
         ]
     }
-    /// The joint-space inertia matrix B(q), by Horner on the closed form (19 + − × ÷; read off the Newton–Euler graph it would need 58). With the joint trig table `t` computed once by `Trig::new`.
+    /// The joint-space inertia matrix B(q), by the composite-rigid-body algorithm on the expression graph in modified-DH frames (16 + − × ÷; Horner on the closed form would need 19). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 11 mul, 8 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -135,15 +135,20 @@ pub mod planar2 {
     #[must_use]
     pub fn inertia_with(p: &Params, t: &Trig) -> [[f64; N]; N] {
         let mut v: [f64; 3] = [0.0; 3];
-        v[0] = p.l2 * p.l2;
-        v[1] = (p.a1 * (2.0 * (p.l2 * t.c[1]) + p.a1) + v[0]) * p.m2
-            + (p.l1 * p.l1 * p.m1 + p.I1 + p.I2);
-        v[2] = p.I2 + p.l2 * (p.m2 * (p.l2 + t.c[1] * p.a1));
-        [[v[1], v[2]], [v[2], p.I2 + v[0] * p.m2]]
+        v[0] = p.m2 * (p.l2 * p.l2) + p.I2;
+        v[1] = p.a1 * (t.c[1] * (p.m2 * p.l2));
+        v[2] = v[0] + v[1];
+        [
+            [
+                p.m1 * (p.l1 * p.l1) + p.I1 + (p.a1 * p.a1 * p.m2 + (v[0] + 2.0 * v[1])),
+                v[2],
+            ],
+            [v[2], v[0]],
+        ]
     }
-    /// The joint-space inertia matrix B(q), by Horner on the closed form (19 + − × ÷; read off the Newton–Euler graph it would need 58).
+    /// The joint-space inertia matrix B(q), by the composite-rigid-body algorithm on the expression graph in modified-DH frames (16 + − × ÷; Horner on the closed form would need 19).
     ///
-    /// Operations: 11 mul, 8 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
     pub fn inertia(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         inertia_with(p, &Trig::new(q))
@@ -173,7 +178,7 @@ pub mod planar2 {
     pub fn gravity(p: &Params, q: &[f64; N]) -> [f64; N] {
         gravity_with(p, &Trig::new(q))
     }
-    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the Newton–Euler graph it would need 58). With the joint trig table `t` computed once by `Trig::new`.
+    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the customised Newton–Euler graph in modified-DH frames and base-parameter form it would need 14). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -193,7 +198,7 @@ pub mod planar2 {
             [v[0] * qd[0], 0.0],
         ]
     }
-    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the Newton–Euler graph it would need 58).
+    /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the customised Newton–Euler graph in modified-DH frames and base-parameter form it would need 14).
     ///
     /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
@@ -215,9 +220,9 @@ pub mod planar2 {
     pub fn friction(qd: &[f64; N]) -> [f64; N] {
         [0.0, 0.0]
     }
-    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded closed forms (46 + − × ÷; the Newton–Euler graph would need 87). With the joint trig table `t` computed once by `Trig::new`.
+    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (40 + − × ÷; the expanded closed forms would need 46). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 29 mul, 17 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -233,21 +238,22 @@ pub mod planar2 {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> [f64; N] {
-        let mut v: [f64; 5] = [0.0; 5];
-        v[0] = qdd[0] + qdd[1];
-        v[1] = v[0] * p.l2 + (t.c[1] * t.c[0] - t.s[1] * t.s[0]) * p.g;
-        v[2] = ((2.0 * qdd[0] + qdd[1]) * t.c[1]
-            - qd[1] * (2.0 * qd[0] + qd[1]) * t.s[1]) * p.a1 + v[1];
-        v[3] = (p.l2 * v[2] + p.a1 * (t.c[0] * p.g + qdd[0] * p.a1)) * p.m2
-            + (qdd[0] * (p.l1 * p.l1 * p.m1 + p.I1 + p.I2)
-                + (t.c[0] * (p.g * (p.l1 * p.m1)) + qdd[1] * p.I2));
-        v[4] = p.l2
-            * (p.m2 * (v[1] + p.a1 * (qdd[0] * t.c[1] + qd[0] * (qd[0] * t.s[1]))));
-        [v[3], v[4] + v[0] * p.I2]
+        let mut v: [f64; 6] = [0.0; 6];
+        v[0] = t.c[0] * p.g;
+        v[1] = qd[0] + qd[1];
+        v[2] = qdd[0] + qdd[1];
+        v[3] = p.l2 * p.m2;
+        v[4] = v[2] * (p.m2 * (p.l2 * p.l2) + p.I2)
+            + (t.c[1] * (v[0] + p.a1 * qdd[0])
+                - t.s[1] * (t.s[0] * p.g - qd[0] * (p.a1 * qd[0]))) * v[3];
+        v[5] = v[4]
+            + (qdd[0] * (p.m2 * (p.a1 * p.a1) + p.m1 * (p.l1 * p.l1) + p.I1)
+                + v[0] * (p.a1 * p.m2 + p.l1 * p.m1));
+        [p.a1 * (t.c[1] * (v[2] * v[3]) - t.s[1] * (v[1] * (v[1] * v[3]))) + v[5], v[4]]
     }
-    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded closed forms (46 + − × ÷; the Newton–Euler graph would need 87).
+    /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (40 + − × ÷; the expanded closed forms would need 46).
     ///
-    /// Operations: 29 mul, 17 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
     pub fn inverse_dynamics(
         p: &Params,
@@ -303,7 +309,7 @@ pub mod planar2 {
     ) -> [f64; N] {
         forward_dynamics_with(p, &Trig::new(q), qd, tau)
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 104). With the joint trig table `t` computed once by `Trig::new`.
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 64). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -381,7 +387,7 @@ pub mod planar2 {
             ],
         ]
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 104).
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 64).
     ///
     /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]
@@ -393,7 +399,7 @@ pub mod planar2 {
     ) -> [[f64; P]; N] {
         regressor_with(p, &Trig::new(q), qd, qdd)
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 84). With the joint trig table `t` computed once by `Trig::new`.
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 50). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -436,7 +442,7 @@ pub mod planar2 {
             ],
         ]
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 84).
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 50).
     ///
     /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
     #[must_use]

@@ -95,8 +95,8 @@ fn op_counts_with_symbolic_standard_parameters() {
         );
         match name {
             // Fewer than SymPyBotics' 961 (measured for the rigid body; ours includes friction
-            // and rotors). The code-generation issue asks for half of it (≤ 480): not reached
-            // yet (782 when this test was written), so this guards the current level only.
+            // and rotors). The generated module (which also tries the modified-DH frames and
+            // the base-parameter form) needs fewer: see the test below.
             "puma560" => assert!(
                 ops.arith() <= 800,
                 "PUMA inverse dynamics: {} ops",
@@ -147,5 +147,21 @@ fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
             ops[name],
             sympybotics / 2
         );
+    }
+    // Met: at most half of SymPyBotics.
+    for (name, sympybotics) in [("inertia", 775), ("coriolis", 6449), ("gravity", 202)] {
+        assert!(
+            ops[name] <= sympybotics / 2,
+            "{name}: {} ops, SymPyBotics {sympybotics}",
+            ops[name]
+        );
+    }
+    // Not met yet (the issue asks for half): guard today's level, below SymPyBotics.
+    for (name, now) in [
+        ("inverse_dynamics", 631),
+        ("regressor", 1447),
+        ("base_regressor", 1023),
+    ] {
+        assert!(ops[name] <= now, "{name}: {} ops (was {now})", ops[name]);
     }
 }

@@ -18,6 +18,7 @@
 //! assert!(code.contains("pub fn inverse_dynamics("));
 //! ```
 
+pub mod crba;
 pub mod expand;
 pub mod graph;
 pub mod lower;
@@ -292,10 +293,24 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     // π_b and the regrouped ones by zero (Y π' = Y_b π_b = Y π exactly), which folds away
     // whatever the regrouping made redundant. Each output takes whichever graph is cheaper.
     let base_form = base_parameter_robot(robot, &reg, &bp);
+    // A standard-DH robot also runs in the equivalent modified-DH frames (joint axes along
+    // the frames' z axes through their origins), which saves the axis-offset terms.
+    let equiv = modified_equivalent(robot);
+    let equiv_base = equiv.as_ref().and_then(|e| {
+        let reg = Regressor::new(e);
+        let bp = reg.base_params();
+        base_parameter_robot(e, &reg, &bp)
+    });
     let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
         .chain(base_form.as_ref().map(|r| (r, " in base-parameter form")))
+        .chain(equiv.as_ref().map(|r| (r, " in modified-DH frames")))
+        .chain(
+            equiv_base
+                .as_ref()
+                .map(|r| (r, " in modified-DH frames and base-parameter form")),
+        )
         .collect();
-    let mut candidates: [Vec<(Graph, Vec<Id>, &'static str)>; 4] = Default::default();
+    let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 4] = Default::default();
     for &(r, label) in &forms {
         let mut ne_g = Graph::new();
         let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, r, true, false)?;
@@ -331,14 +346,30 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         };
         let mut id_g = Graph::new();
         let id_out = rnea::newton_euler(&mut id_g, &leaves, r, true, true)?;
+        let mut crba_g = Graph::new();
+        let crba_out = crba::composite_rigid_body(&mut crba_g, &leaves, r)?;
+        let crba_out = crba_g.substitute(&crba_out, |_| None);
+        candidates[0].push((
+            crba_out.0,
+            crba_out.1,
+            format!("by the composite-rigid-body algorithm on the expression graph{label}"),
+        ));
         for (slot, (g, outs)) in [inertia_ne, gravity_ne, coriolis_ne, (id_g, id_out)]
             .into_iter()
             .enumerate()
         {
-            candidates[slot].push((g, outs, label));
+            let method = if slot == 3 {
+                format!(
+                    "by the customised recursive Newton–Euler algorithm on the expression \
+                     graph{label}"
+                )
+            } else {
+                format!("read off the customised Newton–Euler graph{label}")
+            };
+            candidates[slot].push((g, outs, method));
         }
     }
-    let cheapest = |list: &mut Vec<(Graph, Vec<Id>, &'static str)>| {
+    let cheapest = |list: &mut Vec<(Graph, Vec<Id>, String)>| {
         let k = (0..list.len())
             .min_by_key(|&k| list[k].0.count(&list[k].1).arith())
             .expect("one form at least");
@@ -389,15 +420,15 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
         if ne_ops < closed_ops {
             ne.doc = format!(
-                "{doc}, read off the customised Newton–Euler graph{label} ({ne_ops} + − × ÷; \
-                 Horner on the closed form would need {closed_ops})."
+                "{doc}, {label} ({ne_ops} + − × ÷; Horner on the closed form would need \
+                 {closed_ops})."
             );
             fs.push(ne);
         } else {
             let mut c = closed;
             c.doc = format!(
-                "{doc}, by Horner on the closed form ({closed_ops} + − × ÷; read off the \
-                 Newton–Euler graph it would need {ne_ops})."
+                "{doc}, by Horner on the closed form ({closed_ops} + − × ÷; {label} it would \
+                 need {ne_ops})."
             );
             fs.push(c);
         }
@@ -433,9 +464,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
     let chosen = if ne_ops <= closed_ops {
         ne.doc = format!(
-            "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised \
-             recursive Newton–Euler algorithm on the expression graph{id_label} ({ne_ops} + − \
-             × ÷; the expanded closed forms would need {closed_ops})."
+            "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction {id_label} ({ne_ops} \
+             + − × ÷; the expanded closed forms would need {closed_ops})."
         );
         ne
     } else {
@@ -1331,6 +1361,102 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             #runtime
         }
     })
+}
+
+/// A standard-DH robot rewritten in modified DH with the same joint variables and dynamics:
+/// link i's new frame is frame i−1 turned by θ_i and moved by d_i (so joint i is its z axis
+/// through its origin), reached by the previous link's (a, α); the last (a, α) moves into the
+/// tool. Inertial data are carried into the new frames exactly. `None` for a modified-DH
+/// robot.
+fn modified_equivalent(robot: &Robot) -> Option<Robot> {
+    use crate::kinematics::dot as pdot;
+    use crate::robot::{Convention, Placement};
+    let standard =
+        |l: &crate::robot::Link| matches!(l.placement, Placement::Dh(Convention::Standard));
+    if robot.n() == 0 || !robot.links.iter().all(standard) {
+        return None;
+    }
+    let mut r = robot.clone();
+    r.convention = Convention::Modified;
+    for l in &mut r.links {
+        l.placement = Placement::Dh(Convention::Modified);
+    }
+    let n = robot.n();
+    for i in 0..n {
+        let old = &robot.links[i];
+        // Frame J_i (new) ← frame i (old): Rx(α_i) then Tx(a_i): x_J = R x + t.
+        let (ca, sa) = (&old.cos_alpha, &old.sin_alpha);
+        let z = Poly::zero;
+        let rot: [[Poly; 3]; 3] = [
+            [Poly::one(), z(), z()],
+            [z(), ca.clone(), -sa],
+            [z(), sa.clone(), ca.clone()],
+        ];
+        let t = [old.a.clone(), z(), z()];
+        let mv = |v: &[Poly; 3]| -> [Poly; 3] {
+            std::array::from_fn(|a| (0..3).map(|b| &rot[a][b] * &v[b]).sum())
+        };
+        let rot_sym = |m: &[[Poly; 3]; 3]| -> [[Poly; 3]; 3] {
+            std::array::from_fn(|a| {
+                std::array::from_fn(|b| {
+                    let mut acc = Poly::zero();
+                    for c in 0..3 {
+                        for d in 0..3 {
+                            acc = &acc + &(&(&rot[a][c] * &m[c][d]) * &rot[b][d]);
+                        }
+                    }
+                    acc
+                })
+            })
+        };
+        let l = &mut r.links[i];
+        let hr = mv(&old.first_moment);
+        let th = pdot(&t, &hr);
+        let tt = pdot(&t, &t);
+        let ir = rot_sym(&old.inertia_origin);
+        l.inertia_origin = std::array::from_fn(|a| {
+            std::array::from_fn(|b| {
+                let mut e = &ir[a][b] - &(&(&t[a] * &hr[b]) + &(&hr[a] * &t[b]));
+                e = &e - &(&old.mass * &(&t[a] * &t[b]));
+                if a == b {
+                    e = &(&e + &(&th * &Poly::int(2))) + &(&old.mass * &tt);
+                }
+                e
+            })
+        });
+        l.first_moment = std::array::from_fn(|a| &hr[a] + &(&old.mass * &t[a]));
+        let c = mv(&old.com);
+        l.com = std::array::from_fn(|a| &c[a] + &t[a]);
+        l.inertia = rot_sym(&old.inertia);
+        // Reached from the previous new frame by the previous link's (a, α).
+        if i == 0 {
+            l.a = Poly::zero();
+            l.cos_alpha = Poly::one();
+            l.sin_alpha = Poly::zero();
+        } else {
+            let prev = &robot.links[i - 1];
+            l.a = prev.a.clone();
+            l.cos_alpha = prev.cos_alpha.clone();
+            l.sin_alpha = prev.sin_alpha.clone();
+        }
+    }
+    // Tool: Tx(a_n) Rx(α_n), then the old tool.
+    let last = &robot.links[n - 1];
+    let z = Poly::zero;
+    let (ca, sa) = (&last.cos_alpha, &last.sin_alpha);
+    let m: crate::robot::Mat4 = [
+        [Poly::one(), z(), z(), last.a.clone()],
+        [z(), ca.clone(), -sa, z()],
+        [z(), sa.clone(), ca.clone(), z()],
+        [z(), z(), z(), Poly::one()],
+    ];
+    r.tool = Some(match &robot.tool {
+        None => m,
+        Some(t) => std::array::from_fn(|a| {
+            std::array::from_fn(|b| (0..4).map(|k| &m[a][k] * &t[k][b]).sum())
+        }),
+    });
+    Some(r)
 }
 
 /// The robot with its inertial data in base-parameter form: each base standard parameter set

@@ -13,28 +13,28 @@ use crate::error::Result;
 use crate::poly::Poly;
 use crate::robot::{JointAxis, JointKind, Robot};
 
-type V = [Id; 3];
-type M = [[Id; 3]; 3];
+pub(super) type V = [Id; 3];
+pub(super) type M = [[Id; 3]; 3];
 
-fn zero(g: &mut Graph) -> V {
+pub(super) fn zero(g: &mut Graph) -> V {
     let z = g.constant(0.0);
     [z, z, z]
 }
 
-fn add(g: &mut Graph, a: V, b: V) -> V {
+pub(super) fn add(g: &mut Graph, a: V, b: V) -> V {
     [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
 }
 
-fn scale(g: &mut Graph, a: V, s: Id) -> V {
+pub(super) fn scale(g: &mut Graph, a: V, s: Id) -> V {
     [g.mul(a[0], s), g.mul(a[1], s), g.mul(a[2], s)]
 }
 
-fn dot(g: &mut Graph, a: V, b: V) -> Id {
+pub(super) fn dot(g: &mut Graph, a: V, b: V) -> Id {
     let t = [g.mul(a[0], b[0]), g.mul(a[1], b[1]), g.mul(a[2], b[2])];
     g.sum(t)
 }
 
-fn cross(g: &mut Graph, a: V, b: V) -> V {
+pub(super) fn cross(g: &mut Graph, a: V, b: V) -> V {
     let mut c = [0; 3];
     for (i, ci) in c.iter_mut().enumerate() {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
@@ -46,17 +46,17 @@ fn cross(g: &mut Graph, a: V, b: V) -> V {
 }
 
 /// `R v`.
-fn mv(g: &mut Graph, r: &M, v: V) -> V {
+pub(super) fn mv(g: &mut Graph, r: &M, v: V) -> V {
     [dot(g, r[0], v), dot(g, r[1], v), dot(g, r[2], v)]
 }
 
 /// `Rᵀ v`.
-fn mtv(g: &mut Graph, r: &M, v: V) -> V {
+pub(super) fn mtv(g: &mut Graph, r: &M, v: V) -> V {
     let col = |k: usize| [r[0][k], r[1][k], r[2][k]];
     [dot(g, col(0), v), dot(g, col(1), v), dot(g, col(2), v)]
 }
 
-fn lower_v(g: &mut Graph, leaves: &Leaves, v: &[Poly; 3]) -> Result<V> {
+pub(super) fn lower_v(g: &mut Graph, leaves: &Leaves, v: &[Poly; 3]) -> Result<V> {
     Ok([
         leaves.lower(g, &v[0])?,
         leaves.lower(g, &v[1])?,
@@ -81,8 +81,13 @@ pub fn newton_euler(
     // Per link: R = rotation frame i−1 ← i, p = origin O_i in frame i−1 (DH transform A_i).
     let mut rot: Vec<M> = Vec::with_capacity(n);
     let mut pos: Vec<V> = Vec::with_capacity(n);
+    // O_i relative to the axis point O_{i−1}, in frame i (standard DH): Rᵀ p, simplified
+    // exactly (cos² + sin² = 1) before it reaches the graph.
+    let mut rao: Vec<V> = Vec::with_capacity(n);
     for i in 0..n {
         let a = crate::kinematics::dh_transform(robot, i);
+        let back = a.inverse().p.map(|x| -&x);
+        rao.push(lower_v(g, leaves, &back)?);
         let mut r = [[0; 3]; 3];
         for (row, rrow) in r.iter_mut().zip(&a.r) {
             for (x, p) in row.iter_mut().zip(rrow) {
@@ -126,8 +131,7 @@ pub fn newton_euler(
         let (axis, r_ao) = match l.axis() {
             JointAxis::Previous => {
                 let a = mtv(g, r, ez);
-                let r_ao = mtv(g, r, p);
-                (a, Some(r_ao))
+                (a, Some(rao[i]))
             }
             JointAxis::Own(u) => (lower_v(g, leaves, &u)?, None),
         };
