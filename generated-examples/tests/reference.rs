@@ -8,7 +8,11 @@ use rand::{Rng, SeedableRng};
 use std::collections::HashMap;
 
 fn load(name: &str) -> Robot {
-    let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+    let file = match name.strip_suffix("_urdf") {
+        Some(stem) => format!("{stem}.urdf"),
+        None => format!("{name}.yaml"),
+    };
+    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
     Robot::from_file(path, &LoadOptions::default()).expect("loads")
 }
 
@@ -168,6 +172,18 @@ macro_rules! check_numeric_robot {
 check_numeric_robot!(panda_matches_the_reference, panda);
 check_numeric_robot!(puma560_matches_the_reference, puma560);
 check_numeric_robot!(rx90_matches_the_reference, rx90);
+check_numeric_robot!(rx90_urdf_matches_the_reference, rx90_urdf);
+
+#[test]
+fn urdf_joint_limits_are_constants() {
+    use generated_examples::rx90_urdf::{QD_MAX, Q_MAX, Q_MIN, TAU_MAX};
+    assert!((Q_MIN[0] + 160f64.to_radians()).abs() < 1e-15);
+    assert!((Q_MAX[4] - 120f64.to_radians()).abs() < 1e-15);
+    // Joint 6 is `continuous`: no position limits.
+    assert_eq!((Q_MIN[5], Q_MAX[5]), (f64::NEG_INFINITY, f64::INFINITY));
+    assert_eq!(QD_MAX, [6.0, 6.0, 7.0, 8.0, 8.0, 10.0]);
+    assert_eq!(TAU_MAX, [300.0, 300.0, 150.0, 50.0, 50.0, 30.0]);
+}
 check_numeric_robot!(scara_matches_the_reference, scara);
 check_numeric_robot!(stanford_matches_the_reference, stanford);
 check_numeric_robot!(ur5_matches_the_reference, ur5);

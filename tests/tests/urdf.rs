@@ -271,3 +271,110 @@ fn tip_selects_a_branch() {
         assert_eq!(k, kinds);
     }
 }
+
+/// The same two-joint arm as a YAML description with general placements (`origin`, `axis`,
+/// `limits`) instead of DH rows.
+const ARM_YAML: &str = r#"name: arm
+gravity: [0, 0, -g]
+params:
+  g: 9.81
+links:
+  - joint: revolute
+    axis: [0, 0, 1]
+    mass: 1
+    com: [0, 0, 0]
+    inertia: [0.1, 0.1, 0.1, 0, 0, 0]
+  - joint: revolute
+    origin: {xyz: [1, 0, 0], rpy: [0.3, 0, 0]}
+    axis: [0, 1, 0]
+    mass: 1
+    com: [0.5, 0, 0]
+    inertia: [0.1, 0.1, 0.1, 0, 0, 0]
+    limits: {lower: -1.5, upper: 1.5, velocity: 2, effort: 10}
+"#;
+
+#[test]
+fn yaml_general_placements_match_the_urdf() {
+    let ry = Robot::from_yaml("arm.yaml", ARM_YAML, &LoadOptions::default()).expect("yaml loads");
+    let ru = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("urdf loads");
+    assert_eq!(ry.links[1].limits.effort, Some(Poly::int(10)));
+    let (my, mu) = (Model::new(&ry), Model::new(&ru));
+    let vy = ry.param_values(&[]).expect("values");
+    let vu = ru.param_values(&[]).expect("values");
+    let reference = RefRobot::new(&ry, &vy);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2);
+    for _ in 0..20 {
+        let mut v = |s: f64| (0..2).map(|_| rng.gen_range(-s..s)).collect::<Vec<f64>>();
+        let st = State {
+            q: v(3.0),
+            qd: v(2.0),
+            qdd: v(2.0),
+        };
+        let ty = Binding::new(&ry, &vy, &st)
+            .expect("bind")
+            .eval_vec(&my.tau(&ry, false))
+            .expect("tau");
+        let tu = Binding::new(&ru, &vu, &st)
+            .expect("bind")
+            .eval_vec(&mu.tau(&ru, false))
+            .expect("tau");
+        let tr = reference.rnea(&st.q, &st.qd, &st.qdd, true, false);
+        for i in 0..2 {
+            assert!(rel_err(ty[i], tu[i], 1.0) < 1e-12, "{ty:?} vs {tu:?}");
+            assert!(
+                rel_err(ty[i], tr[i], 1.0) < 1e-9,
+                "{ty:?} vs reference {tr:?}"
+            );
+        }
+    }
+    // With quarter-turn angles only the two are canonically equal (same symbols).
+    let y2 = ARM_YAML.replace("rpy: [0.3, 0, 0]", "rpy: [1.5707963267948966, 0, 0]");
+    let u2 = arm(&J2.replace("rpy=\"0.3 0 0\"", "rpy=\"1.5707963267948966 0 0\""));
+    let ry = Robot::from_yaml("arm.yaml", &y2, &LoadOptions::default()).expect("yaml loads");
+    let ru = Robot::from_urdf(FILE, &u2, &LoadOptions::default()).expect("urdf loads");
+    let (my, mu) = (Model::new(&ry), Model::new(&ru));
+    assert_eq!(my.b, mu.b);
+    assert_eq!(my.g, mu.g);
+    assert_eq!(my.c, mu.c);
+}
+
+#[test]
+fn yaml_placement_errors() {
+    let cases = [
+        (
+            ARM_YAML.replace(
+                "    axis: [0, 1, 0]\n",
+                "    axis: [0, 1, 0]\n    alpha: 0\n",
+            ),
+            "arm.yaml:14:12: link 2 has both a DH row (`alpha`) and a general placement",
+        ),
+        (
+            ARM_YAML.replace("axis: [0, 1, 0]", "axis: [0, 1, 1]"),
+            "arm.yaml:13:11: the `axis` of link 2 is not a unit vector",
+        ),
+        (
+            ARM_YAML.replace("rpy: [0.3, 0, 0]", "rpy: [0.3, 0]"),
+            "`rpy` in `origin` of link 2 has 2 entries, expected 3",
+        ),
+        (
+            ARM_YAML.replace(
+                "    axis: [0, 0, 1]\n",
+                "    a: 0\n    alpha: 0\n    d: 0\n    theta: 0\n",
+            ),
+            "missing key `dh`",
+        ),
+    ];
+    let mut bad = Vec::new();
+    for (text, want) in cases {
+        match Robot::from_yaml("arm.yaml", &text, &LoadOptions::default()) {
+            Ok(_) => bad.push(format!("no error, expected `{want}`")),
+            Err(e) => {
+                let e = e.to_string();
+                if !e.contains(want) || !e.contains("help:") {
+                    bad.push(format!("expected `{want}` and a hint, got:\n{e}"));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n\n"));
+}

@@ -89,6 +89,7 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
         source: rel.clone(),
         ..Options::default()
     };
+    let mut load = LoadOptions::default();
     for (key, value) in &input.settings {
         let v = value.text();
         match key.to_string().as_str() {
@@ -143,12 +144,15 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     }
                 }
             }
+            // URDF only: the link the chain ends at.
+            "tip" => load.tip = Some(v),
             other => {
                 return Err(syn::Error::new(
                     key.span(),
                     format!(
                         "unknown setting `{other}`; the settings are `module = NAME`, \
-                         `scalar = f64|f32`, `math = std|libm` and `runtime = true|false`"
+                         `scalar = f64|f32`, `math = std|libm`, `runtime = true|false` and \
+                         `tip = \"LINK\"` (URDF)"
                     ),
                 ))
             }
@@ -164,7 +168,7 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
             ),
         )
     })?;
-    let robot = Robot::from_yaml(&rel, &text, &LoadOptions::default())
+    let robot = Robot::from_text(&rel, &text, &load)
         .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;
     let module = generate_tokens(&robot, &opts)
         .map_err(|e| syn::Error::new(lit.span(), format!("{rel}: {e}")))?;
@@ -202,6 +206,15 @@ mod tests {
             assert!(out.contains("compile_error"), "{out}");
             assert!(out.contains(want), "{out}");
         }
+    }
+
+    #[test]
+    fn expands_a_urdf_with_a_tip() {
+        let out = expand(quote!("robots/rx90.urdf", tip = "link6"), &dir()).to_string();
+        assert!(out.contains("pub mod rx90"), "{out}");
+        let out = expand(quote!("robots/rx90.urdf", tip = "nope"), &dir()).to_string();
+        assert!(out.contains("compile_error"), "{out}");
+        assert!(out.contains("tip link `nope`"), "{out}");
     }
 
     #[test]

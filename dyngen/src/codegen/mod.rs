@@ -21,6 +21,7 @@
 pub mod crba;
 pub mod expand;
 pub mod graph;
+mod limits;
 pub mod lower;
 pub mod rnea;
 
@@ -1332,6 +1333,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         &lowered.base_names,
     );
     let funcs = lowered.functions.iter().map(|f| e.function(f));
+    let limits = limits::limit_consts(robot, ty, &|x| e.lit(x))?;
     let runtime = if opts.runtime {
         if opts.scalar != Scalar::F64 {
             return Err(Error::Invalid(
@@ -1357,6 +1359,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             #trig
             #pi
             #pib
+            #limits
             #(#funcs)*
             #runtime
         }
@@ -1625,6 +1628,7 @@ pub fn op_counts(lowered: &Lowered) -> Vec<(&'static str, OpCount)> {
 pub struct Builder {
     path: std::path::PathBuf,
     opts: Options,
+    load: crate::robot::LoadOptions,
 }
 
 impl Builder {
@@ -1639,7 +1643,14 @@ impl Builder {
                 source,
                 ..Options::default()
             },
+            load: crate::robot::LoadOptions::default(),
         }
+    }
+
+    /// URDF only: end the chain at this link (for a URDF whose joints branch).
+    pub fn tip(mut self, link: impl Into<String>) -> Builder {
+        self.load.tip = Some(link.into());
+        self
     }
 
     /// Scalar type.
@@ -1671,7 +1682,7 @@ impl Builder {
     /// # Errors
     /// Reading or parsing the description, or [`generate`]'s errors.
     pub fn source(&self) -> Result<String> {
-        let robot = Robot::from_file(&self.path, &crate::robot::LoadOptions::default())?;
+        let robot = Robot::from_file(&self.path, &self.load)?;
         generate(&robot, &self.opts)
     }
 
@@ -1695,7 +1706,7 @@ impl Builder {
         let out = std::env::var_os("OUT_DIR").ok_or_else(|| {
             Error::Invalid("OUT_DIR is not set: call this from a build script".to_string())
         })?;
-        let robot = Robot::from_file(&self.path, &crate::robot::LoadOptions::default())?;
+        let robot = Robot::from_file(&self.path, &self.load)?;
         let name = self
             .opts
             .module

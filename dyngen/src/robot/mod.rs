@@ -755,6 +755,82 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                 }
             })
         };
+        let general = rl.origin.is_some() || rl.axis.is_some();
+        let placement = if general {
+            let (xyz, rpy) = match &rl.origin {
+                Some(o) => (o.xyz.as_ref(), o.rpy.as_ref()),
+                None => (None, None),
+            };
+            let pos = match xyz {
+                Some(v) => vec3(
+                    ctx,
+                    v,
+                    &format!("`origin.xyz` of {lname}"),
+                    &symbols,
+                    &params,
+                )?,
+                None => Default::default(),
+            };
+            let mut rot = crate::kinematics::Frame::identity().r;
+            if let Some(v) = rpy {
+                // R = Rz(yaw) Ry(pitch) Rx(roll), each angle exact (or its own (cos, sin) pair).
+                let mut cs = Vec::with_capacity(3);
+                for (s, label) in v.items.iter().zip(["phi", "chi", "psi"]) {
+                    cs.push(angle(s, label, &mut symbols)?);
+                }
+                let ((cr, sr), (cp, sp), (cy, sy)) = (cs[0].clone(), cs[1].clone(), cs[2].clone());
+                let (o, z) = (Poly::one, Poly::zero);
+                let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
+                let ry = [
+                    [cp.clone(), z(), sp.clone()],
+                    [z(), o(), z()],
+                    [-&sp, z(), cp],
+                ];
+                let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
+                use crate::kinematics::mat_mul;
+                rot = mat_mul(&rz, &mat_mul(&ry, &rx));
+            }
+            let axis = match &rl.axis {
+                None => [Poly::zero(), Poly::zero(), Poly::one()],
+                Some(v) => {
+                    let u = vec3(ctx, v, &format!("`axis` of {lname}"), &symbols, &params)?;
+                    let exact = u
+                        .iter()
+                        .map(|p| p.as_constant())
+                        .collect::<Option<Vec<Q>>>();
+                    let unit = match exact {
+                        Some(q) => urdf::unit_axis(&q),
+                        None => {
+                            let n2: Poly = u.iter().map(|x| x * x).sum();
+                            (n2 == Poly::one()).then(|| u.clone())
+                        }
+                    };
+                    unit.ok_or_else(|| {
+                        ctx.diag(v.pos, format!("the `axis` of {lname} is not a unit vector"))
+                            .with_hint("dyngen keeps the axis exact: give a vector of length exactly 1 (e.g. `[0, 0, 1]`, `[0, -1, 0]`, `[0.6, 0.8, 0]`) or a multiple of a coordinate axis; for an oblique axis turn the joint frame with `rpy` so that the axis is a coordinate axis")
+                    })?
+                }
+            };
+            Placement::General { rot, pos, axis }
+        } else {
+            Placement::Dh(raw.dh)
+        };
+        let limits = match &rl.limits {
+            None => Limits::default(),
+            Some(l) => {
+                let get = |s: &Option<Scalar>, key: &str| {
+                    s.as_ref()
+                        .map(|s| p(s, &format!("`limits.{key}`"), &symbols))
+                        .transpose()
+                };
+                Limits {
+                    lower: get(&l.lower, "lower")?,
+                    upper: get(&l.upper, "upper")?,
+                    velocity: get(&l.velocity, "velocity")?,
+                    effort: get(&l.effort, "effort")?,
+                }
+            }
+        };
         let (cos_alpha, sin_alpha) = angle(&rl.alpha, "alpha", &mut symbols)?;
         let (offset, d, cos_theta, sin_theta) = match qvars[i] {
             JointVar::Revolute { angle: idx } => {
@@ -849,8 +925,8 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
             viscous,
             coulomb,
             motor,
-            placement: Placement::Dh(raw.dh),
-            limits: Limits::default(),
+            placement,
+            limits,
         });
     }
     let gravity = vec3(ctx, &raw.gravity, "`gravity`", &symbols, &params)?;

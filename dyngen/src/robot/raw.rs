@@ -110,6 +110,32 @@ pub struct RawMotor {
     pub pos: Pos,
 }
 
+/// A link's `origin:` mapping (a general joint placement).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawOrigin {
+    /// Translation of the joint frame in the previous link frame (default zero).
+    pub xyz: Option<RawVec>,
+    /// Roll, pitch, yaw of the joint frame: R = Rz(yaw) Ry(pitch) Rx(roll) (default zero).
+    pub rpy: Option<RawVec>,
+    /// Where the mapping starts.
+    pub pos: Pos,
+}
+
+/// A link's `limits:` mapping.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawLimits {
+    /// Lower position limit.
+    pub lower: Option<Scalar>,
+    /// Upper position limit.
+    pub upper: Option<Scalar>,
+    /// Velocity limit.
+    pub velocity: Option<Scalar>,
+    /// Effort limit.
+    pub effort: Option<Scalar>,
+    /// Where the mapping starts.
+    pub pos: Pos,
+}
+
 /// One entry of `links:`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawLink {
@@ -137,6 +163,12 @@ pub struct RawLink {
     pub friction: Option<RawFriction>,
     /// Motor (rotor inertia and gear ratio), if given.
     pub motor: Option<RawMotor>,
+    /// A general placement's origin (instead of a DH row), if given.
+    pub origin: Option<RawOrigin>,
+    /// A general placement's joint axis (instead of a DH row), if given.
+    pub axis: Option<RawVec>,
+    /// Joint limits, if given.
+    pub limits: Option<RawLimits>,
     /// Whether a numeric inertia tensor is checked for physical consistency (positive
     /// semi-definite, triangle inequality); `inertia_check: false` accepts published data that
     /// fail it, knowingly.
@@ -629,6 +661,9 @@ const LINK_KEYS: &[&str] = &[
     "friction",
     "motor",
     "inertia_check",
+    "origin",
+    "axis",
+    "limits",
 ];
 const LINK_SYNONYMS: &[(&str, &str)] = &[
     ("type", "joint"),
@@ -645,6 +680,8 @@ const FRICTION_KEYS: &[&str] = &["viscous", "coulomb"];
 const FRICTION_SYNONYMS: &[(&str, &str)] =
     &[("fv", "viscous"), ("fc", "coulomb"), ("fs", "coulomb")];
 const MOTOR_KEYS: &[&str] = &["inertia", "gear_ratio"];
+const ORIGIN_KEYS: &[&str] = &["xyz", "rpy"];
+const LIMIT_KEYS: &[&str] = &["lower", "upper", "velocity", "effort"];
 const MOTOR_SYNONYMS: &[(&str, &str)] = &[
     ("im", "inertia"),
     ("jm", "inertia"),
@@ -936,16 +973,23 @@ impl Walker<'_> {
         let at = root.pos;
         let (name, name_pos) =
             name.ok_or_else(|| self.missing(at, "name", ctx, "name: planar2"))?;
-        let dh = dh.ok_or_else(|| {
-            self.missing(at, "dh", ctx, "dh: standard")
-                .with_hint("add `dh: standard` (classic DH) or `dh: modified` (Craig's)")
-        })?;
         let gravity =
             gravity.ok_or_else(|| self.missing(at, "gravity", ctx, "gravity: [0, 0, -9.81]"))?;
-        let links = links.ok_or_else(|| {
+        let links: Vec<RawLink> = links.ok_or_else(|| {
             self.missing(at, "links", ctx, "links:")
                 .with_hint("add a `links:` list with one entry per joint, from the base out")
         })?;
+        // `dh:` is needed only by links given as DH rows.
+        let all_general = links.iter().all(|l| l.origin.is_some() || l.axis.is_some());
+        let dh = match dh {
+            Some(d) => d,
+            None if all_general => Convention::Modified,
+            None => {
+                return Err(self
+                    .missing(at, "dh", ctx, "dh: standard")
+                    .with_hint("add `dh: standard` (classic DH) or `dh: modified` (Craig's)"))
+            }
+        };
         Ok(RawRobot {
             name,
             name_pos,
@@ -1090,6 +1134,9 @@ impl Walker<'_> {
         let mut friction = None;
         let mut motor = None;
         let mut inertia_check = true;
+        let mut origin = None;
+        let mut axis = None;
+        let mut limits = None;
         for (key, _, value) in &fields.entries {
             let what = format!("`{key}` in link {number}");
             match key.as_str() {
@@ -1104,6 +1151,9 @@ impl Walker<'_> {
                 "inertia" => inertia = Some(self.inertia(value, &what)?),
                 "friction" => friction = self.friction(value, number)?,
                 "motor" => motor = self.motor(value, number)?,
+                "origin" => origin = self.origin(value, number)?,
+                "axis" => axis = Some(self.vector(value, 3, &what, "[0, 0, 1]")?),
+                "limits" => limits = self.limits(value, number)?,
                 "inertia_check" => match &value.kind {
                     Kind::Bool(t) if t == "true" || t == "false" => inertia_check = t == "true",
                     _ => {
@@ -1121,14 +1171,38 @@ impl Walker<'_> {
         })?;
         let [a, alpha, d, theta, mass] = dh;
         let num = number;
+        let general = origin.is_some() || axis.is_some();
+        let zero = || Scalar {
+            text: "0".to_string(),
+            pos,
+        };
+        if general {
+            if let Some((key, s)) = [("a", &a), ("alpha", &alpha), ("d", &d), ("theta", &theta)]
+                .into_iter()
+                .find_map(|(k, s)| s.as_ref().map(|s| (k, s)))
+            {
+                return Err(self
+                    .err(s.pos, format!("link {number} has both a DH row (`{key}`) and a general placement (`origin`/`axis`)"))
+                    .with_hint("give either the DH row `a`, `alpha`, `d`, `theta` or `origin: {xyz: [x, y, z], rpy: [roll, pitch, yaw]}` with `axis: [ux, uy, uz]`, not both"));
+            }
+        }
+        let dh_or = |s: Option<Scalar>, key: &str, example: &str| -> Result<Scalar, Diagnostic> {
+            match s {
+                Some(s) => Ok(s),
+                None if general => Ok(zero()),
+                None => Err(missing(key, example).with_hint(format!(
+                    "add `{example}` (a DH row: `a`, `alpha`, `d`, `theta`), or place the joint with `origin: {{xyz: [...], rpy: [...]}}` and `axis: [...]`"
+                ))),
+            }
+        };
         Ok(RawLink {
             joint,
             joint_pos,
             name,
-            a: a.ok_or_else(|| missing("a", "a: 0"))?,
-            alpha: alpha.ok_or_else(|| missing("alpha", "alpha: 0"))?,
-            d: d.ok_or_else(|| missing("d", "d: 0"))?,
-            theta: theta.ok_or_else(|| missing("theta", "theta: 0"))?,
+            a: dh_or(a, "a", "a: 0")?,
+            alpha: dh_or(alpha, "alpha", "alpha: 0")?,
+            d: dh_or(d, "d", "d: 0")?,
+            theta: dh_or(theta, "theta", "theta: 0")?,
             mass: mass.ok_or_else(|| missing("mass", &format!("mass: m{num}")))?,
             com: com.ok_or_else(|| missing("com", &format!("com: [c{num}x, 0, 0]")))?,
             inertia: inertia.ok_or_else(|| {
@@ -1139,9 +1213,85 @@ impl Walker<'_> {
             })?,
             friction,
             motor,
+            origin,
+            axis,
+            limits,
             inertia_check,
             pos,
         })
+    }
+
+    fn origin(&self, node: &Node, number: usize) -> Result<Option<RawOrigin>, Diagnostic> {
+        let hint =
+            "write it as `origin: {xyz: [x, y, z], rpy: [roll, pitch, yaw]}` (each key optional)";
+        let map = match &node.kind {
+            Kind::Null => return Ok(None),
+            Kind::Map(m) => m,
+            _ => {
+                return Err(self.wrong_type(
+                    node,
+                    "a mapping",
+                    &format!("`origin` in link {number}"),
+                    hint,
+                ))
+            }
+        };
+        let ctx = format!("in `origin` of link {number}");
+        let fields = self.fields(
+            map,
+            ORIGIN_KEYS,
+            &[("translation", "xyz"), ("rotation", "rpy")],
+            &ctx,
+        )?;
+        let get = |key: &str, example: &str| {
+            fields
+                .get(key)
+                .map(|v| {
+                    self.vector(
+                        v,
+                        3,
+                        &format!("`{key}` in `origin` of link {number}"),
+                        example,
+                    )
+                })
+                .transpose()
+        };
+        Ok(Some(RawOrigin {
+            xyz: get("xyz", "[x, y, z]")?,
+            rpy: get("rpy", "[roll, pitch, yaw]")?,
+            pos: node.pos,
+        }))
+    }
+
+    fn limits(&self, node: &Node, number: usize) -> Result<Option<RawLimits>, Diagnostic> {
+        let hint = "write it as `limits: {lower: -2.9, upper: 2.9, velocity: 2.1, effort: 87}` (each key optional)";
+        let map = match &node.kind {
+            Kind::Null => return Ok(None),
+            Kind::Map(m) => m,
+            _ => {
+                return Err(self.wrong_type(
+                    node,
+                    "a mapping",
+                    &format!("`limits` in link {number}"),
+                    hint,
+                ))
+            }
+        };
+        let ctx = format!("in `limits` of link {number}");
+        let fields = self.fields(map, LIMIT_KEYS, &[("min", "lower"), ("max", "upper")], &ctx)?;
+        let get = |key: &str| {
+            fields
+                .get(key)
+                .map(|v| self.expr(v, &format!("`{key}` in `limits` of link {number}")))
+                .transpose()
+        };
+        Ok(Some(RawLimits {
+            lower: get("lower")?,
+            upper: get("upper")?,
+            velocity: get("velocity")?,
+            effort: get("effort")?,
+            pos: node.pos,
+        }))
     }
 
     fn joint(&self, node: &Node, number: usize) -> Result<JointKind, Diagnostic> {
