@@ -33,7 +33,7 @@
     <child link="link2"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.9269908169872414" upper="0.7853981633974483" velocity="10" effort="186.4"/>
+    <limit lower="-0.7853981633974483" upper="3.9269908169872414" velocity="10" effort="186.4"/>
     <dynamics damping="9.496868641825" friction="13.58469"/>
   </joint>
   <link name="link2">
@@ -60,7 +60,7 @@
     <child link="link3"/>
     <origin xyz="0.4318 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.7853981633974483" upper="3.9269908169872414" velocity="8" effort="89.4"/>
+    <limit lower="-3.9269908169872414" upper="0.7853981633974483" velocity="8" effort="89.4"/>
     <dynamics damping="3.9804259903722" friction="7.0892316"/>
   </joint>
   <link name="link3">
