@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod adapters;
+pub mod hybrid;
 pub mod linalg;
 pub mod opspace;
 pub mod sim;
