@@ -41,7 +41,10 @@ impl Model<2> for Planar2 {
         let c = self.coriolis(q, qd);
         let g = self.gravity(q);
         core::array::from_fn(|i| {
-            (0..2).map(|j| b[i][j] * qdd[j] + c[i][j] * qd[j]).sum::<f64>() + g[i]
+            (0..2)
+                .map(|j| b[i][j] * qdd[j] + c[i][j] * qd[j])
+                .sum::<f64>()
+                + g[i]
         })
     }
     fn inertia(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -61,7 +64,10 @@ impl Model<2> for Planar2 {
     fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
         let (c1, c12) = (q[0].cos(), (q[0] + q[1]).cos());
         let g2 = self.m2 * self.l2 * self.g * c12;
-        [(self.m1 * self.l1 + self.m2 * self.a1) * self.g * c1 + g2, g2]
+        [
+            (self.m1 * self.l1 + self.m2 * self.a1) * self.g * c1 + g2,
+            g2,
+        ]
     }
     fn friction(&self, _qd: &[f64; 2]) -> [f64; 2] {
         [0.0; 2]
