@@ -171,11 +171,6 @@ fn integral_force_term_rejects_model_error() {
 }
 
 #[test]
-fn generated_planar2_agrees_with_the_hand_written_model() {
-    // Placeholder until the generated `runtime = true` impl is on main.
-}
-
-#[test]
 fn bad_input_is_a_typed_error() {
     let plant = Planar2::nominal();
     let wall = Wall::new([1.2, 0.0], [0.0, 1.0], [1.0, 0.0]).unwrap();
