@@ -270,3 +270,84 @@ fn bad_input_is_a_typed_error() {
     let _ = wall.rows();
     let _ = plant.kinetic_energy(&q0, &[0.0; 2]);
 }
+
+dyngen_macros::dynamics!("../robots/puma560.yaml");
+
+/// The generated PUMA 560 as a [`Model`].
+#[derive(Clone, Copy, Debug)]
+struct Puma560;
+
+impl Model<6> for Puma560 {
+    fn inverse_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
+        puma560::inverse_dynamics(q, qd, qdd)
+    }
+    fn inertia(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
+        puma560::inertia(q)
+    }
+    fn coriolis(&self, q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 6]; 6] {
+        puma560::coriolis(q, qd)
+    }
+    fn gravity(&self, q: &[f64; 6]) -> [f64; 6] {
+        puma560::gravity(q)
+    }
+    fn friction(&self, qd: &[f64; 6]) -> [f64; 6] {
+        puma560::friction(qd)
+    }
+    fn forward_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], tau: &[f64; 6]) -> [f64; 6] {
+        puma560::forward_dynamics(q, qd, tau)
+    }
+    fn forward_kinematics(&self, q: &[f64; 6]) -> [[f64; 4]; 4] {
+        puma560::forward_kinematics(q)
+    }
+    fn jacobian(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
+        puma560::jacobian(q)
+    }
+    fn jacobian_dot_qdot(&self, q: &[f64; 6], qd: &[f64; 6]) -> [f64; 6] {
+        puma560::jacobian_dot_qdot(q, qd)
+    }
+    fn kinetic_energy(&self, q: &[f64; 6], qd: &[f64; 6]) -> f64 {
+        puma560::kinetic_energy(q, qd)
+    }
+    fn potential_energy(&self, q: &[f64; 6]) -> f64 {
+        puma560::potential_energy(q)
+    }
+}
+
+#[test]
+fn puma560_slides_on_a_plane_and_presses() {
+    use dyngen_rt::hybrid::Plane;
+    let robot = Puma560;
+    let q0 = [0.0, 0.7854, 3.1416, 0.0, 0.7854, 0.0];
+    let pose = robot.forward_kinematics(&q0);
+    let r0: [[f64; 3]; 3] = core::array::from_fn(|i| core::array::from_fn(|j| pose[i][j]));
+    let p0 = [pose[0][3], pose[1][3], pose[2][3]];
+    eprintln!("pose {pose:?}");
+    // A table under the tool: normal −z (the arm presses down), sliding along +x.
+    let plane = Plane::new(p0, [1.0, 0.0, 0.0], [0.0, 0.0, -1.0], &r0).unwrap();
+    let mut sim = ConstrainedSimulator::new(robot, plane, q0, [0.0; 6]).unwrap();
+    sim.project().unwrap();
+    let mut ctl = HybridController::new(plane, Gains::diagonal(400.0, 40.0, 0.0).unwrap());
+    let dt = 1e-3;
+    let (mut s_max, mut l_max, mut phi_max) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let mut wrench = None;
+    for i in 0..1500 {
+        let t = i as f64 * dt;
+        let reference = Reference {
+            s: SVector::<f64, 3>::new(0.1 * t, 0.0, 0.0),
+            s_dot: SVector::<f64, 3>::new(0.1, 0.0, 0.0),
+            s_ddot: SVector::<f64, 3>::zeros(),
+            lambda: SVector::<f64, 3>::new(20.0, 0.0, 0.0),
+        };
+        let out = ctl.torque(&robot, sim.q(), sim.qd(), &reference, wrench.as_ref(), dt).unwrap();
+        let c = sim.step(&out.tau, dt).unwrap();
+        wrench = Some(c.wrench);
+        phi_max = phi_max.max(c.violation.norm());
+        if t >= 1.0 {
+            s_max = s_max.max((c.s - reference.s).norm());
+            l_max = l_max.max((c.lambda - reference.lambda).norm());
+        }
+    }
+    eprintln!("puma: |s−s_d| {s_max:e}, |λ−λ_d| {l_max:e}, max |φ| {phi_max:e}, q {:?}", sim.q());
+    assert!(s_max < 1e-4, "{s_max}");
+    assert!(l_max < 1e-3, "{l_max}");
+}
