@@ -5,8 +5,11 @@
 //!    pressing with 10 N, stepping to 20 N at t = 1 s: (a) the controller's model is exact,
 //!    u_λ = λ_d; (b) its link-2 mass and inertia are 20 % off, u_λ = λ_d; (c) as (b) with
 //!    the integral force term K_i = 50/s.
-//! 2. A PUMA 560 (robots/puma560.yaml, friction included) slides its tool along a table
-//!    (normal −z) at 0.1 m/s while pressing down with 20 N and holding the tool's yaw.
+//! 2. A PUMA 560 (robots/puma560.yaml) slides its tool along a table (normal −z) at 0.1 m/s
+//!    while pressing down with 20 N and holding the tool's yaw; once with viscous friction
+//!    only, once with the Coulomb friction too (then joints 1, 4, 6, which hardly move,
+//!    chatter about q̇ = 0 and the discontinuous sgn(q̇) seen by the controller at the sample
+//!    differs from the one inside the simulator's RK4 stages).
 //!
 //! ```sh
 //! cargo run --release -p dyngen-rt --example hybrid_force [OUT_DIR]   # default target/hybrid_force
@@ -47,7 +50,12 @@ struct Sample {
 
 impl Sample {
     fn s_err(&self) -> f64 {
-        self.s.iter().zip(&self.s_d).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
+        self.s
+            .iter()
+            .zip(&self.s_d)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt()
     }
     fn l_err(&self) -> f64 {
         self.lambda
@@ -106,7 +114,15 @@ fn write_csv(path: &Path, log: &[Sample]) -> Result<(), Box<dyn Error>> {
     let mut f = BufWriter::new(File::create(path)?);
     let (k, l, n) = (log[0].s.len(), log[0].lambda.len(), log[0].tau.len());
     let mut head = vec!["t".to_string()];
-    for (name, count) in [("s", k), ("s_d", k), ("sdot", k), ("lambda", l), ("lambda_d", l), ("q", n), ("tau", n)] {
+    for (name, count) in [
+        ("s", k),
+        ("s_d", k),
+        ("sdot", k),
+        ("lambda", l),
+        ("lambda_d", l),
+        ("q", n),
+        ("tau", n),
+    ] {
         head.extend((1..=count).map(|i| format!("{name}{i}")));
     }
     head.push("violation".into());
@@ -139,7 +155,10 @@ fn summary(name: &str, log: &[Sample]) {
 fn planar_ik(p: &planar2::Params, x: f64, y: f64) -> [f64; 2] {
     let c2 = (x * x + y * y - p.a1 * p.a1 - p.a2 * p.a2) / (2.0 * p.a1 * p.a2);
     let q2 = -c2.acos();
-    [y.atan2(x) - (p.a2 * q2.sin()).atan2(p.a1 + p.a2 * q2.cos()), q2]
+    [
+        y.atan2(x) - (p.a2 * q2.sin()).atan2(p.a1 + p.a2 * q2.cos()),
+        q2,
+    ]
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
@@ -171,13 +190,44 @@ fn main() -> Result<(), Box<dyn Error>> {
         s_ddot: SVector::<f64, 1>::zeros(),
         lambda: SVector::<f64, 1>::new(if t < 1.0 { 10.0 } else { 20.0 }),
     };
-    let exact = run(arm, &arm, wall, q0, Gains::diagonal(400.0, 40.0, 0.0)?, wall_ref, 2.0)?;
-    let off = run(arm, &wrong, wall, q0, Gains::diagonal(400.0, 40.0, 0.0)?, wall_ref, 2.0)?;
-    let off_ki = run(arm, &wrong, wall, q0, Gains::diagonal(400.0, 40.0, 50.0)?, wall_ref, 2.0)?;
+    let exact = run(
+        arm,
+        &arm,
+        wall,
+        q0,
+        Gains::diagonal(400.0, 40.0, 0.0)?,
+        wall_ref,
+        2.0,
+    )?;
+    let off = run(
+        arm,
+        &wrong,
+        wall,
+        q0,
+        Gains::diagonal(400.0, 40.0, 0.0)?,
+        wall_ref,
+        2.0,
+    )?;
+    let off_ki = run(
+        arm,
+        &wrong,
+        wall,
+        q0,
+        Gains::diagonal(400.0, 40.0, 50.0)?,
+        wall_ref,
+        2.0,
+    )?;
 
     // 2. PUMA 560 on a table.
     let puma = puma560::Robot;
-    let qp = [0.0, 0.7854, 3.1416, 0.0, 0.7854, 0.0];
+    let qp = [
+        0.0,
+        core::f64::consts::FRAC_PI_4,
+        core::f64::consts::PI,
+        0.0,
+        core::f64::consts::FRAC_PI_4,
+        0.0,
+    ];
     let pose = puma.forward_kinematics(&qp);
     let r0: [[f64; 3]; 3] = core::array::from_fn(|i| core::array::from_fn(|j| pose[i][j]));
     let table = Plane::new(
@@ -192,26 +242,84 @@ fn main() -> Result<(), Box<dyn Error>> {
         s_ddot: SVector::<f64, 3>::zeros(),
         lambda: SVector::<f64, 3>::new(20.0, 0.0, 0.0),
     };
-    let table_run = run(puma, &puma, table, qp, Gains::diagonal(400.0, 40.0, 0.0)?, puma_ref, 2.0)?;
+    let gains = Gains::diagonal(400.0, 40.0, 0.0)?;
+    let viscous = ViscousOnly(puma);
+    let table_run = run(viscous, &viscous, table, qp, gains, puma_ref, 2.0)?;
+    let table_coulomb = run(puma, &puma, table, qp, gains, puma_ref, 2.0)?;
 
     println!("hybrid position/force control, 1 kHz, RK4, torque held over each step");
     summary("planar2 wall, exact model", &exact);
     summary("planar2 wall, 20 % model error", &off);
     summary("planar2 wall, 20 % error, K_i = 50", &off_ki);
-    summary("puma560 table, exact model", &table_run);
+    summary("puma560 table, viscous friction", &table_run);
+    summary("puma560 table, + Coulomb friction", &table_coulomb);
 
     for (name, log) in [
         ("planar2_exact", &exact),
         ("planar2_model_error", &off),
         ("planar2_model_error_ki", &off_ki),
         ("puma560_table", &table_run),
+        ("puma560_table_coulomb", &table_coulomb),
     ] {
         write_csv(&out.join(format!("{name}.csv")), log)?;
     }
     let svg = out.join("hybrid_force.svg");
     plot(&svg, &exact, &off, &off_ki, &table_run)?;
-    println!("wrote {}/{{planar2_exact,planar2_model_error,planar2_model_error_ki,puma560_table}}.csv and {}", out.display(), svg.display());
+    println!("wrote {}/{{planar2_exact,planar2_model_error,planar2_model_error_ki,puma560_table,puma560_table_coulomb}}.csv and {}", out.display(), svg.display());
     Ok(())
+}
+
+/// A model with its Coulomb friction F_s sgn(q̇) removed (viscous friction kept):
+/// F_v q̇ = f(2q̇) − f(q̇) for f(q̇) = F_v q̇ + F_s sgn(q̇).
+#[derive(Clone, Copy, Debug)]
+struct ViscousOnly<Md>(Md);
+
+impl<Md: Model<6>> ViscousOnly<Md> {
+    fn coulomb(&self, qd: &[f64; 6]) -> [f64; 6] {
+        let f = self.0.friction(qd);
+        let f2 = self.0.friction(&qd.map(|x| 2.0 * x));
+        core::array::from_fn(|i| 2.0 * f[i] - f2[i])
+    }
+}
+
+impl<Md: Model<6>> Model<6> for ViscousOnly<Md> {
+    fn inverse_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
+        let (tau, c) = (self.0.inverse_dynamics(q, qd, qdd), self.coulomb(qd));
+        core::array::from_fn(|i| tau[i] - c[i])
+    }
+    fn inertia(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
+        self.0.inertia(q)
+    }
+    fn coriolis(&self, q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 6]; 6] {
+        self.0.coriolis(q, qd)
+    }
+    fn gravity(&self, q: &[f64; 6]) -> [f64; 6] {
+        self.0.gravity(q)
+    }
+    fn friction(&self, qd: &[f64; 6]) -> [f64; 6] {
+        let (f, c) = (self.0.friction(qd), self.coulomb(qd));
+        core::array::from_fn(|i| f[i] - c[i])
+    }
+    fn forward_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], tau: &[f64; 6]) -> [f64; 6] {
+        let c = self.coulomb(qd);
+        self.0
+            .forward_dynamics(q, qd, &core::array::from_fn(|i| tau[i] + c[i]))
+    }
+    fn forward_kinematics(&self, q: &[f64; 6]) -> [[f64; 4]; 4] {
+        self.0.forward_kinematics(q)
+    }
+    fn jacobian(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
+        self.0.jacobian(q)
+    }
+    fn jacobian_dot_qdot(&self, q: &[f64; 6], qd: &[f64; 6]) -> [f64; 6] {
+        self.0.jacobian_dot_qdot(q, qd)
+    }
+    fn kinetic_energy(&self, q: &[f64; 6], qd: &[f64; 6]) -> f64 {
+        self.0.kinetic_energy(q, qd)
+    }
+    fn potential_energy(&self, q: &[f64; 6]) -> f64 {
+        self.0.potential_energy(q)
+    }
 }
 
 fn plot(
@@ -232,25 +340,34 @@ fn plot(
         .x_label_area_size(30)
         .y_label_area_size(55)
         .build_cartesian_2d(0.0..t_end, (1e-9..1e-1).log_scale())?;
-    c.configure_mesh().x_desc("t (s)").y_label_formatter(&|y| format!("{y:.0e}")).draw()?;
+    c.configure_mesh()
+        .x_desc("t (s)")
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .draw()?;
     let floor = |x: f64| x.max(1e-9);
     for (log, colour, label) in [
         (exact, &BLUE, "planar2, exact model"),
         (off_ki, &RED, "planar2, 20 % error, K_i"),
-        (puma, &GREEN, "puma560 table"),
+        (puma, &GREEN, "puma560 table (viscous)"),
     ] {
-        c.draw_series(LineSeries::new(log.iter().map(|s| (s.t, floor(s.s_err()))), colour))?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour));
+        c.draw_series(LineSeries::new(
+            log.iter().map(|s| (s.t, floor(s.s_err()))),
+            colour,
+        ))?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour));
     }
-    c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
 
     let mut c = ChartBuilder::on(&right)
         .caption("planar2 wall force λ (N)", ("sans-serif", 16))
         .margin(10)
         .x_label_area_size(30)
         .y_label_area_size(40)
-        .build_cartesian_2d(0.0..t_end, 5.0..25.0)?;
+        .build_cartesian_2d(0.0..t_end, 8.0..22.0)?;
     c.configure_mesh().x_desc("t (s)").draw()?;
     let black = BLACK.stroke_width(2);
     for (log, style, label, desired) in [
@@ -261,6 +378,7 @@ fn plot(
     ] {
         let pts = log
             .iter()
+            .step_by(4)
             .map(|s| (s.t, if desired { s.lambda_d[0] } else { s.lambda[0] }));
         c.draw_series(LineSeries::new(pts, style))?
             .label(label)

@@ -7,7 +7,10 @@
 //!   of the zero-order hold, about 4 µm at 1 kHz); at every sample |λ − λ_d| < 1e-6 N (λ_d
 //!   steps 10 → 20 N at 1 s); the contact drift max |φ| < 1e-9 m;
 //! - the same with the controller's model 20 % off in link 2's mass and inertia and the
-//!   integral force term K_i = 50/s: after 1.5 s, |λ − λ_d| < 0.05 N and |s − s_d| < 5 mm.
+//!   integral force term K_i = 50/s: after 1.5 s, |λ − λ_d| < 0.05 N and |s − s_d| < 5 mm
+//!   (without K_i the force error stays above 0.5 N);
+//! - PUMA 560 (generated, viscous friction) sliding on a table at 0.1 m/s pressing 20 N:
+//!   after 1 s, ‖s − s_d‖ < 1e-6 (m, rad) and ‖λ − λ_d‖ < 1e-6 (N, N·m); max |φ| < 1e-9.
 
 mod hybrid_common;
 
@@ -271,57 +274,126 @@ fn bad_input_is_a_typed_error() {
     let _ = plant.kinetic_energy(&q0, &[0.0; 2]);
 }
 
-dyngen_macros::dynamics!("../robots/puma560.yaml");
+dyngen_macros::dynamics!("../robots/planar2.yaml", runtime = true);
+dyngen_macros::dynamics!("../robots/puma560.yaml", runtime = true);
 
-/// The generated PUMA 560 as a [`Model`].
+#[test]
+fn generated_planar2_agrees_with_the_hand_written_model() {
+    // The controller and simulator only see `Model`; the generated impl (runtime = true) and
+    // the hand-written closed forms of the tests must be the same model.
+    let hand = Planar2::nominal();
+    let gen = planar2::Params {
+        a1: hand.a1,
+        a2: hand.a2,
+        l1: hand.l1,
+        l2: hand.l2,
+        m1: hand.m1,
+        m2: hand.m2,
+        I1: hand.i1,
+        I2: hand.i2,
+        g: hand.g,
+    };
+    let mut rng = Rng(7);
+    for _ in 0..50 {
+        let q = [rng.next() * 3.0, rng.next() * 3.0];
+        let qd = [rng.next() * 2.0, rng.next() * 2.0];
+        let qdd = [rng.next(), rng.next()];
+        let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+        assert!(close(
+            &gen.inverse_dynamics(&q, &qd, &qdd),
+            &hand.inverse_dynamics(&q, &qd, &qdd)
+        ));
+        assert!(close(
+            gen.inertia(&q).as_flattened(),
+            hand.inertia(&q).as_flattened()
+        ));
+        assert!(close(
+            gen.jacobian(&q).as_flattened(),
+            hand.jacobian(&q).as_flattened()
+        ));
+        assert!(close(
+            &gen.jacobian_dot_qdot(&q, &qd),
+            &hand.jacobian_dot_qdot(&q, &qd)
+        ));
+        assert!(close(
+            gen.forward_kinematics(&q).as_flattened(),
+            hand.forward_kinematics(&q).as_flattened()
+        ));
+    }
+}
+
+/// A model with its Coulomb friction F_s sgn(q̇) removed (viscous friction kept):
+/// F_v q̇ = f(2q̇) − f(q̇) for f(q̇) = F_v q̇ + F_s sgn(q̇).
 #[derive(Clone, Copy, Debug)]
-struct Puma560;
+struct ViscousOnly<Md>(Md);
 
-impl Model<6> for Puma560 {
+impl<Md: Model<6>> ViscousOnly<Md> {
+    fn coulomb(&self, qd: &[f64; 6]) -> [f64; 6] {
+        let f = self.0.friction(qd);
+        let f2 = self.0.friction(&qd.map(|x| 2.0 * x));
+        core::array::from_fn(|i| 2.0 * f[i] - f2[i])
+    }
+}
+
+impl<Md: Model<6>> Model<6> for ViscousOnly<Md> {
     fn inverse_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
-        puma560::inverse_dynamics(q, qd, qdd)
+        let (tau, c) = (self.0.inverse_dynamics(q, qd, qdd), self.coulomb(qd));
+        core::array::from_fn(|i| tau[i] - c[i])
     }
     fn inertia(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
-        puma560::inertia(q)
+        self.0.inertia(q)
     }
     fn coriolis(&self, q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 6]; 6] {
-        puma560::coriolis(q, qd)
+        self.0.coriolis(q, qd)
     }
     fn gravity(&self, q: &[f64; 6]) -> [f64; 6] {
-        puma560::gravity(q)
+        self.0.gravity(q)
     }
     fn friction(&self, qd: &[f64; 6]) -> [f64; 6] {
-        puma560::friction(qd)
+        let (f, c) = (self.0.friction(qd), self.coulomb(qd));
+        core::array::from_fn(|i| f[i] - c[i])
     }
     fn forward_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], tau: &[f64; 6]) -> [f64; 6] {
-        puma560::forward_dynamics(q, qd, tau)
+        let c = self.coulomb(qd);
+        self.0
+            .forward_dynamics(q, qd, &core::array::from_fn(|i| tau[i] + c[i]))
     }
     fn forward_kinematics(&self, q: &[f64; 6]) -> [[f64; 4]; 4] {
-        puma560::forward_kinematics(q)
+        self.0.forward_kinematics(q)
     }
     fn jacobian(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
-        puma560::jacobian(q)
+        self.0.jacobian(q)
     }
     fn jacobian_dot_qdot(&self, q: &[f64; 6], qd: &[f64; 6]) -> [f64; 6] {
-        puma560::jacobian_dot_qdot(q, qd)
+        self.0.jacobian_dot_qdot(q, qd)
     }
     fn kinetic_energy(&self, q: &[f64; 6], qd: &[f64; 6]) -> f64 {
-        puma560::kinetic_energy(q, qd)
+        self.0.kinetic_energy(q, qd)
     }
     fn potential_energy(&self, q: &[f64; 6]) -> f64 {
-        puma560::potential_energy(q)
+        self.0.potential_energy(q)
     }
 }
 
 #[test]
 fn puma560_slides_on_a_plane_and_presses() {
     use dyngen_rt::hybrid::Plane;
-    let robot = Puma560;
-    let q0 = [0.0, 0.7854, 3.1416, 0.0, 0.7854, 0.0];
+    // Coulomb friction is left out: joints 1, 4 and 6 hardly move while the tool slides along
+    // x, their q̇ chatters about 0, and sgn(q̇) evaluated by the controller at the sample and
+    // by the simulator inside the RK4 stages disagree (with it the error grows to ~2 mm in
+    // 1.5 s; see the example).
+    let robot = ViscousOnly(puma560::Robot);
+    let q0 = [
+        0.0,
+        core::f64::consts::FRAC_PI_4,
+        core::f64::consts::PI,
+        0.0,
+        core::f64::consts::FRAC_PI_4,
+        0.0,
+    ];
     let pose = robot.forward_kinematics(&q0);
     let r0: [[f64; 3]; 3] = core::array::from_fn(|i| core::array::from_fn(|j| pose[i][j]));
     let p0 = [pose[0][3], pose[1][3], pose[2][3]];
-    eprintln!("pose {pose:?}");
     // A table under the tool: normal −z (the arm presses down), sliding along +x.
     let plane = Plane::new(p0, [1.0, 0.0, 0.0], [0.0, 0.0, -1.0], &r0).unwrap();
     let mut sim = ConstrainedSimulator::new(robot, plane, q0, [0.0; 6]).unwrap();
@@ -338,7 +410,9 @@ fn puma560_slides_on_a_plane_and_presses() {
             s_ddot: SVector::<f64, 3>::zeros(),
             lambda: SVector::<f64, 3>::new(20.0, 0.0, 0.0),
         };
-        let out = ctl.torque(&robot, sim.q(), sim.qd(), &reference, wrench.as_ref(), dt).unwrap();
+        let out = ctl
+            .torque(&robot, sim.q(), sim.qd(), &reference, wrench.as_ref(), dt)
+            .unwrap();
         let c = sim.step(&out.tau, dt).unwrap();
         wrench = Some(c.wrench);
         phi_max = phi_max.max(c.violation.norm());
@@ -347,7 +421,11 @@ fn puma560_slides_on_a_plane_and_presses() {
             l_max = l_max.max((c.lambda - reference.lambda).norm());
         }
     }
-    eprintln!("puma: |s−s_d| {s_max:e}, |λ−λ_d| {l_max:e}, max |φ| {phi_max:e}, q {:?}", sim.q());
-    assert!(s_max < 1e-4, "{s_max}");
-    assert!(l_max < 1e-3, "{l_max}");
+    eprintln!(
+        "puma: |s−s_d| {s_max:e}, |λ−λ_d| {l_max:e}, max |φ| {phi_max:e}, q {:?}",
+        sim.q()
+    );
+    assert!(s_max < 1e-6, "{s_max}");
+    assert!(l_max < 1e-6, "{l_max}");
+    assert!(phi_max < 1e-9, "{phi_max}");
 }
