@@ -14,12 +14,12 @@
 
 mod hybrid_common;
 
-use hybrid_common::{planar_ik, Planar2, Rng};
 use dyngen_rt::hybrid::{
     ConstrainedSimulator, Gains, HybridController, HybridError, Reference, Task, TaskGeometry,
     TaskSpaceDynamics, Wall,
 };
 use dyngen_rt::Model;
+use hybrid_common::{planar_ik, Planar2, Rng};
 use nalgebra::{SMatrix, SVector};
 
 #[test]

@@ -131,6 +131,11 @@ where
     ) -> Result<(SMatrix<f64, L, N>, SVector<f64, L>), HybridError> {
         finite_arr(q, "q")?;
         let rows = self.task.rows();
+        if rows.iter().any(|&r| r > 5) {
+            return Err(HybridError::InvalidParameter {
+                what: "task rows must index the twist [v; ω] (0..=5)",
+            });
+        }
         let pose = self.model.forward_kinematics(q);
         finite_arr(pose.as_flattened(), "forward kinematics")?;
         let j6 = self.model.jacobian(q);
