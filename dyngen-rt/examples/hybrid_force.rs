@@ -22,6 +22,7 @@ use std::fs::{self, File};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::hybrid::{
     ConstrainedSimulator, Gains, HybridController, Plane, Reference, Task, Wall,
 };
@@ -243,7 +244,9 @@ fn main() -> Result<(), Box<dyn Error>> {
         lambda: SVector::<f64, 3>::new(20.0, 0.0, 0.0),
     };
     let gains = Gains::diagonal(400.0, 40.0, 0.0)?;
-    let viscous = ViscousOnly(puma);
+    // Coulomb friction removed, viscous kept (F_v = f(2·1) − f(1)).
+    let (f1, f2) = (puma.friction(&[1.0; 6]), puma.friction(&[2.0; 6]));
+    let viscous = WithFriction::viscous(puma, core::array::from_fn(|i| f2[i] - f1[i]));
     let table_run = run(viscous, &viscous, table, qp, gains, puma_ref, 2.0)?;
     let table_coulomb = run(puma, &puma, table, qp, gains, puma_ref, 2.0)?;
 
@@ -267,59 +270,6 @@ fn main() -> Result<(), Box<dyn Error>> {
     plot(&svg, &exact, &off, &off_ki, &table_run)?;
     println!("wrote {}/{{planar2_exact,planar2_model_error,planar2_model_error_ki,puma560_table,puma560_table_coulomb}}.csv and {}", out.display(), svg.display());
     Ok(())
-}
-
-/// A model with its Coulomb friction F_s sgn(q̇) removed (viscous friction kept):
-/// F_v q̇ = f(2q̇) − f(q̇) for f(q̇) = F_v q̇ + F_s sgn(q̇).
-#[derive(Clone, Copy, Debug)]
-struct ViscousOnly<Md>(Md);
-
-impl<Md: Model<6>> ViscousOnly<Md> {
-    fn coulomb(&self, qd: &[f64; 6]) -> [f64; 6] {
-        let f = self.0.friction(qd);
-        let f2 = self.0.friction(&qd.map(|x| 2.0 * x));
-        core::array::from_fn(|i| 2.0 * f[i] - f2[i])
-    }
-}
-
-impl<Md: Model<6>> Model<6> for ViscousOnly<Md> {
-    fn inverse_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
-        let (tau, c) = (self.0.inverse_dynamics(q, qd, qdd), self.coulomb(qd));
-        core::array::from_fn(|i| tau[i] - c[i])
-    }
-    fn inertia(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
-        self.0.inertia(q)
-    }
-    fn coriolis(&self, q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 6]; 6] {
-        self.0.coriolis(q, qd)
-    }
-    fn gravity(&self, q: &[f64; 6]) -> [f64; 6] {
-        self.0.gravity(q)
-    }
-    fn friction(&self, qd: &[f64; 6]) -> [f64; 6] {
-        let (f, c) = (self.0.friction(qd), self.coulomb(qd));
-        core::array::from_fn(|i| f[i] - c[i])
-    }
-    fn forward_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], tau: &[f64; 6]) -> [f64; 6] {
-        let c = self.coulomb(qd);
-        self.0
-            .forward_dynamics(q, qd, &core::array::from_fn(|i| tau[i] + c[i]))
-    }
-    fn forward_kinematics(&self, q: &[f64; 6]) -> [[f64; 4]; 4] {
-        self.0.forward_kinematics(q)
-    }
-    fn jacobian(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
-        self.0.jacobian(q)
-    }
-    fn jacobian_dot_qdot(&self, q: &[f64; 6], qd: &[f64; 6]) -> [f64; 6] {
-        self.0.jacobian_dot_qdot(q, qd)
-    }
-    fn kinetic_energy(&self, q: &[f64; 6], qd: &[f64; 6]) -> f64 {
-        self.0.kinetic_energy(q, qd)
-    }
-    fn potential_energy(&self, q: &[f64; 6]) -> f64 {
-        self.0.potential_energy(q)
-    }
 }
 
 fn plot(

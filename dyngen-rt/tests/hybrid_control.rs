@@ -14,6 +14,7 @@
 
 mod hybrid_common;
 
+use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::hybrid::{
     ConstrainedSimulator, Gains, HybridController, HybridError, Reference, Task, TaskGeometry,
     TaskSpaceDynamics, Wall,
@@ -322,57 +323,11 @@ fn generated_planar2_agrees_with_the_hand_written_model() {
     }
 }
 
-/// A model with its Coulomb friction F_s sgn(q̇) removed (viscous friction kept):
-/// F_v q̇ = f(2q̇) − f(q̇) for f(q̇) = F_v q̇ + F_s sgn(q̇).
-#[derive(Clone, Copy, Debug)]
-struct ViscousOnly<Md>(Md);
-
-impl<Md: Model<6>> ViscousOnly<Md> {
-    fn coulomb(&self, qd: &[f64; 6]) -> [f64; 6] {
-        let f = self.0.friction(qd);
-        let f2 = self.0.friction(&qd.map(|x| 2.0 * x));
-        core::array::from_fn(|i| 2.0 * f[i] - f2[i])
-    }
-}
-
-impl<Md: Model<6>> Model<6> for ViscousOnly<Md> {
-    fn inverse_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
-        let (tau, c) = (self.0.inverse_dynamics(q, qd, qdd), self.coulomb(qd));
-        core::array::from_fn(|i| tau[i] - c[i])
-    }
-    fn inertia(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
-        self.0.inertia(q)
-    }
-    fn coriolis(&self, q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 6]; 6] {
-        self.0.coriolis(q, qd)
-    }
-    fn gravity(&self, q: &[f64; 6]) -> [f64; 6] {
-        self.0.gravity(q)
-    }
-    fn friction(&self, qd: &[f64; 6]) -> [f64; 6] {
-        let (f, c) = (self.0.friction(qd), self.coulomb(qd));
-        core::array::from_fn(|i| f[i] - c[i])
-    }
-    fn forward_dynamics(&self, q: &[f64; 6], qd: &[f64; 6], tau: &[f64; 6]) -> [f64; 6] {
-        let c = self.coulomb(qd);
-        self.0
-            .forward_dynamics(q, qd, &core::array::from_fn(|i| tau[i] + c[i]))
-    }
-    fn forward_kinematics(&self, q: &[f64; 6]) -> [[f64; 4]; 4] {
-        self.0.forward_kinematics(q)
-    }
-    fn jacobian(&self, q: &[f64; 6]) -> [[f64; 6]; 6] {
-        self.0.jacobian(q)
-    }
-    fn jacobian_dot_qdot(&self, q: &[f64; 6], qd: &[f64; 6]) -> [f64; 6] {
-        self.0.jacobian_dot_qdot(q, qd)
-    }
-    fn kinetic_energy(&self, q: &[f64; 6], qd: &[f64; 6]) -> f64 {
-        self.0.kinetic_energy(q, qd)
-    }
-    fn potential_energy(&self, q: &[f64; 6]) -> f64 {
-        self.0.potential_energy(q)
-    }
+/// The model with its Coulomb friction removed and its viscous friction kept (F_v read off as
+/// f(2·1) − f(1) for f(q̇) = F_v q̇ + F_s sgn(q̇)).
+fn viscous_only<Md: Model<6>>(m: Md) -> WithFriction<Md, 6> {
+    let (f1, f2) = (m.friction(&[1.0; 6]), m.friction(&[2.0; 6]));
+    WithFriction::viscous(m, core::array::from_fn(|i| f2[i] - f1[i]))
 }
 
 #[test]
@@ -382,7 +337,7 @@ fn puma560_slides_on_a_plane_and_presses() {
     // x, their q̇ chatters about 0, and sgn(q̇) evaluated by the controller at the sample and
     // by the simulator inside the RK4 stages disagree (with it the error grows to ~2 mm in
     // 1.5 s; see the example).
-    let robot = ViscousOnly(puma560::Robot);
+    let robot = viscous_only(puma560::Robot);
     let q0 = [
         0.0,
         core::f64::consts::FRAC_PI_4,
