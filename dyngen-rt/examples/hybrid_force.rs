@@ -12,14 +12,16 @@
 //!    differs from the one inside the simulator's RK4 stages).
 //!
 //! ```sh
-//! cargo run --release -p dyngen-rt --example hybrid_force [OUT_DIR]   # default target/hybrid_force
+//! cargo run --release -p dyngen-rt --example hybrid_force [-- OUT_DIR]
 //! ```
 //!
-//! Prints the tracking and force errors, writes one CSV per run and `hybrid_force.svg`.
+//! Prints the tracking and force errors, writes one CSV per run (`target/examples/
+//! hybrid_force_*.csv`) and the plot `docs/img/hybrid_force.svg` (both to OUT_DIR if given).
+
+#[path = "support/mod.rs"]
+mod out;
 
 use std::error::Error;
-use std::fs::{self, File};
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use dyngen_rt::adapters::WithFriction;
@@ -111,8 +113,8 @@ where
     Ok(log)
 }
 
-fn write_csv(path: &Path, log: &[Sample]) -> Result<(), Box<dyn Error>> {
-    let mut f = BufWriter::new(File::create(path)?);
+/// One CSV per run: t, s, s_d, ṡ, λ, λ_d, q, τ (at the sampling instants) and |φ|.
+fn write_csv(path: &Path, log: &[Sample]) {
     let (k, l, n) = (log[0].s.len(), log[0].lambda.len(), log[0].tau.len());
     let mut head = vec!["t".to_string()];
     for (name, count) in [
@@ -127,16 +129,18 @@ fn write_csv(path: &Path, log: &[Sample]) -> Result<(), Box<dyn Error>> {
         head.extend((1..=count).map(|i| format!("{name}{i}")));
     }
     head.push("violation".into());
-    writeln!(f, "{}", head.join(","))?;
-    for s in log {
-        let mut row = vec![format!("{}", s.t)];
-        for v in [&s.s, &s.s_d, &s.s_dot, &s.lambda, &s.lambda_d, &s.q, &s.tau] {
-            row.extend(v.iter().map(|x| format!("{x:.9e}")));
-        }
-        row.push(format!("{:.3e}", s.violation));
-        writeln!(f, "{}", row.join(","))?;
-    }
-    Ok(())
+    let rows: Vec<Vec<f64>> = log
+        .iter()
+        .map(|s| {
+            let mut row = vec![s.t];
+            for v in [&s.s, &s.s_d, &s.s_dot, &s.lambda, &s.lambda_d, &s.q, &s.tau] {
+                row.extend(v.iter().copied());
+            }
+            row.push(s.violation);
+            row
+        })
+        .collect();
+    out::write_csv(path, &head.join(","), &rows);
 }
 
 /// Max of `f` over the samples with t ≥ t0.
@@ -163,10 +167,8 @@ fn planar_ik(p: &planar2::Params, x: f64, y: f64) -> [f64; 2] {
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let out: PathBuf = std::env::args()
-        .nth(1)
-        .map_or_else(|| PathBuf::from("target/hybrid_force"), PathBuf::from);
-    fs::create_dir_all(&out)?;
+    let (csv_base, svg) = out::paths("hybrid_force");
+    let csv_dir: PathBuf = csv_base.parent().map(Path::to_path_buf).unwrap_or_default();
 
     // 1. Planar arm on a wall.
     let arm = planar2::Params {
@@ -264,11 +266,14 @@ fn main() -> Result<(), Box<dyn Error>> {
         ("puma560_table", &table_run),
         ("puma560_table_coulomb", &table_coulomb),
     ] {
-        write_csv(&out.join(format!("{name}.csv")), log)?;
+        write_csv(&csv_dir.join(format!("hybrid_force_{name}.csv")), log);
     }
-    let svg = out.join("hybrid_force.svg");
     plot(&svg, &exact, &off, &off_ki, &table_run)?;
-    println!("wrote {}/{{planar2_exact,planar2_model_error,planar2_model_error_ki,puma560_table,puma560_table_coulomb}}.csv and {}", out.display(), svg.display());
+    println!(
+        "wrote {}/hybrid_force_{{planar2_exact,planar2_model_error,planar2_model_error_ki,puma560_table,puma560_table_coulomb}}.csv and {}",
+        csv_dir.display(),
+        svg.display()
+    );
     Ok(())
 }
 
