@@ -46,7 +46,8 @@ pub mod planar2 {
             unused_parens,
             clippy::excessive_precision,
             clippy::approx_constant,
-            clippy::unreadable_literal
+            clippy::unreadable_literal,
+            clippy::possible_missing_comma
         )]
         #[must_use]
         pub fn new(q: &[f64; N]) -> Trig {
@@ -65,7 +66,8 @@ pub mod planar2 {
         clippy::too_many_lines,
         clippy::excessive_precision,
         clippy::approx_constant,
-        clippy::unreadable_literal
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma
     )]
     #[must_use]
     pub fn standard_parameters(p: &Params) -> [f64; P] {
@@ -103,7 +105,8 @@ pub mod planar2 {
         clippy::too_many_lines,
         clippy::excessive_precision,
         clippy::approx_constant,
-        clippy::unreadable_literal
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma
     )]
     #[must_use]
     pub fn base_parameter_values(p: &Params) -> [f64; PB] {
@@ -130,6 +133,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -162,6 +166,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -187,6 +192,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -214,6 +220,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -229,6 +236,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -272,6 +280,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -318,6 +327,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -408,6 +418,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -463,6 +474,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -487,6 +499,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -517,6 +530,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -549,6 +563,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -584,6 +599,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -611,6 +627,7 @@ pub mod planar2 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]

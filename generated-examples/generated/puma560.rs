@@ -23,7 +23,8 @@ pub mod puma560 {
             unused_parens,
             clippy::excessive_precision,
             clippy::approx_constant,
-            clippy::unreadable_literal
+            clippy::unreadable_literal,
+            clippy::possible_missing_comma
         )]
         #[must_use]
         pub fn new(q: &[f64; N]) -> Trig {
@@ -52,7 +53,8 @@ pub mod puma560 {
     #[allow(
         clippy::excessive_precision,
         clippy::approx_constant,
-        clippy::unreadable_literal
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma
     )]
     pub const PI: [f64; P] = [
         0.0,
@@ -138,7 +140,8 @@ pub mod puma560 {
     #[allow(
         clippy::excessive_precision,
         clippy::approx_constant,
-        clippy::unreadable_literal
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma
     )]
     pub const PIB: [f64; PB] = [
         0.6586705052670008,
@@ -203,6 +206,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -326,6 +330,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -364,6 +369,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -734,6 +740,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -762,6 +769,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -910,6 +918,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -1236,6 +1245,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -2251,6 +2261,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -2968,6 +2979,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -3055,6 +3067,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -3122,6 +3135,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -3204,6 +3218,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -3304,6 +3319,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]
@@ -3424,6 +3440,7 @@ pub mod puma560 {
         clippy::excessive_precision,
         clippy::approx_constant,
         clippy::unreadable_literal,
+        clippy::possible_missing_comma,
         clippy::similar_names
     )]
     #[must_use]

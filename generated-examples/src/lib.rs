@@ -12,7 +12,12 @@ dyngen_macros::dynamics!("../robots/puma560.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/rx90.yaml", math = libm, runtime = true);
 // The same robot from its URDF (general joint placements, a continuous joint, a tool flange;
 // joint limits as Q_MIN, Q_MAX, QD_MAX, TAU_MAX).
-dyngen_macros::dynamics!("../robots/rx90.urdf", module = rx90_urdf, math = libm);
+dyngen_macros::dynamics!(
+    "../robots/rx90.urdf",
+    module = rx90_urdf,
+    math = libm,
+    runtime = true
+);
 dyngen_macros::dynamics!("../robots/scara.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/stanford.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/ur5.yaml", math = libm, runtime = true);

@@ -1112,7 +1112,7 @@ impl Emitter<'_> {
             (quote!(#id: &[#ty; #d]), quote!(#id))
         };
         let allow = quote! {
-            #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::similar_names)]
+            #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma, clippy::similar_names)]
         };
         let doc1 = format!(" {}", f.doc);
         if f.args.contains(&Arg::Q) {
@@ -1214,7 +1214,7 @@ impl Emitter<'_> {
             }
             impl Trig {
                 /// Computes the table for joint positions `q`.
-                #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
+                #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 #[must_use]
                 pub fn new(q: &[#ty; N]) -> Trig {
                     Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
@@ -1238,7 +1238,7 @@ impl Emitter<'_> {
                 #[doc = #names_doc]
                 #[doc = ""]
                 #[doc = #ops]
-                #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
+                #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 #[must_use]
                 pub fn #name(p: &Params) -> [#ty; #d] {
                     #body
@@ -1252,7 +1252,7 @@ impl Emitter<'_> {
                 .map(|&o| self.lit(f.graph.as_const(o).unwrap_or(f64::NAN)));
             quote! {
                 #[doc = #names_doc]
-                #[allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
+                #[allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 pub const #c: [#ty; #d] = [#(#items),*];
             }
         }
