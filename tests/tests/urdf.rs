@@ -229,7 +229,7 @@ fn malformed_urdf_is_reported_with_line_and_column() {
             "arm.urdf:6:3: link `l2` (moved by joint `j2`) has no <inertial>",
         ),
         (arm(&J2.replace("xyz=\"1 0 0\"", "xyz=\"1 0x 0\"")), None, "arm.urdf:13:57: `0x` in `xyz` of the <origin> of joint `j2` is not a number"),
-        (arm(&J2.replace("axis xyz=\"0 1 0\"", "axis xyz=\"0 0.7071 0.7071\"")), None, "the axis of joint `j2` is not a unit vector"),
+        (arm(&J2.replace("axis xyz=\"0 1 0\"", "axis xyz=\"0 0 0\"")), None, "the axis of joint `j2` is the zero vector"),
         (arm(J2).replacen("<mass value=\"1\"/>", "<mass value=\"-1\"/>", 1), None, "arm.urdf:4:28: negative mass -1 in the <inertial> of link `l1`"),
         (
             arm(&format!("{J2}\n  <link name=\"l3\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n  <joint name=\"j3\" type=\"prismatic\"><parent link=\"l1\"/><child link=\"l3\"/></joint>")),
@@ -377,4 +377,43 @@ fn yaml_placement_errors() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n\n"));
+}
+
+/// An oblique axis of any length is normalised, as URDF does, through two constant angles
+/// whose (cos, sin) pairs keep it exactly a unit vector; the model agrees with the reference.
+#[test]
+fn oblique_axes_are_normalised_exactly() {
+    for xyz in ["0 0.7071 0.7071", "0.3 -0.5 0.7", "-2 1 0.5"] {
+        let text = arm(&J2.replace("axis xyz=\"0 1 0\"", &format!("axis xyz=\"{xyz}\"")));
+        let r = Robot::from_urdf(FILE, &text, &LoadOptions::default()).expect("loads");
+        let dyngen::robot::Placement::General { axis, .. } = &r.links[1].placement else {
+            panic!("general placement expected");
+        };
+        let norm2: Poly = axis.iter().map(|a| a * a).sum();
+        assert_eq!(norm2, Poly::one(), "{xyz}: uᵀu = 1 exactly");
+        let vals = r.param_values(&[]).expect("values");
+        let st = State {
+            q: vec![0.4, -1.1],
+            qd: vec![0.7, 0.3],
+            qdd: vec![-0.2, 0.9],
+        };
+        let bind = Binding::new(&r, &vals, &st).expect("bind");
+        let given: Vec<f64> = xyz.split(' ').map(|x| x.parse().unwrap()).collect();
+        let n = given.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for k in 0..3 {
+            let got = bind.eval(&axis[k]).expect("axis");
+            assert!((got - given[k] / n).abs() < 1e-14, "{xyz}: axis[{k}] {got}");
+        }
+        let m = Model::new(&r);
+        let tau = bind.eval_vec(&m.tau(&r, true)).expect("tau");
+        let want = RefRobot::new(&r, &vals).rnea(&st.q, &st.qd, &st.qdd, true, true);
+        for i in 0..2 {
+            assert!(
+                rel_err(tau[i], want[i], 1.0) < 1e-9,
+                "{xyz}: τ{i} {} vs {}",
+                tau[i],
+                want[i]
+            );
+        }
+    }
 }

@@ -13,7 +13,8 @@
 //!   `[0, 0, -g]` with the parameter `g = 9.81` (`--set g=…` changes it).
 //! - Numbers are exact: a decimal is its rational, an rpy angle within 1e-12 of a multiple of
 //!   π/2 is that multiple (exact 0/±1), any other angle an exact constant (cos, sin) pair.
-//!   An axis must be exactly of unit length, or a multiple of a coordinate axis.
+//!   An axis of length exactly 1 or along a coordinate axis is exact; any other direction is
+//!   normalised through two constant angles (exact cos/sin pairs), as URDF normalises it.
 //! - `<inertial>`: `<origin xyz rpy>` of the inertial frame in the link frame, `<mass value>`,
 //!   `<inertia ixx ixy ixz iyy iyz izz>` (tensor entries about the CoM, inertial-frame axes).
 //!   Every moving link needs one (on itself or on a link fixed to it).
@@ -601,7 +602,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             );
             let o = origin_frame(&rd, origin, &what, &mut angles, &mut symbols)?;
             let placed = t_parent.compose(&o);
-            let axis = joint_axis(&rd, jt.node, &what)?;
+            let axis = joint_axis(&rd, jt.node, &what, &mut angles, &mut symbols)?;
             let limits = limits(&rd, jt, &what)?;
             let (viscous, coulomb) = match rd.child(jt.node, "dynamics") {
                 None => (None, None),
@@ -902,18 +903,44 @@ fn origin_frame(
     })
 }
 
-/// The joint's unit axis (URDF's default is `1 0 0`).
-fn joint_axis(rd: &Reader, joint: Node, what: &str) -> R<V3> {
+/// The joint's unit axis (URDF's default is `1 0 0`). An axis of length exactly 1, or a
+/// multiple of a coordinate axis, is taken exactly; any other (URDF normalises it) becomes
+/// (sin ϑ cos φ, sin ϑ sin φ, cos ϑ) with constant angles ϑ, φ of its direction, each an exact
+/// (cos, sin) pair, so the axis is still exactly a unit vector.
+fn joint_axis(
+    rd: &Reader,
+    joint: Node,
+    what: &str,
+    angles: &mut Angles,
+    symbols: &mut Symbols,
+) -> R<V3> {
     let Some(a) = rd.child(joint, "axis") else {
         return Ok([Poly::one(), Poly::zero(), Poly::zero()]);
     };
     let u = rd
         .numbers(a, "xyz", 3, &format!("the <axis> of {what}"))?
         .unwrap_or_else(|| vec![Q::int(1), Q::int(0), Q::int(0)]);
-    unit_axis(&u).ok_or_else(|| {
-        rd.attr_at(a, "xyz", 0, format!("the axis of {what} is not a unit vector"))
-            .with_hint("dyngen keeps the axis exact: give a vector of length exactly 1 (e.g. `0 0 1`, `0 -1 0`, `0.6 0.8 0`) or a multiple of a coordinate axis; for an oblique axis rotate the joint frame with `rpy` so that the axis is a coordinate axis")
-    })
+    if let Some(v) = unit_axis(&u) {
+        return Ok(v);
+    }
+    let f: Vec<f64> = u.iter().map(Q::to_f64).collect();
+    let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(rd
+            .attr_at(
+                a,
+                "xyz",
+                0,
+                format!("the axis of {what} is the zero vector"),
+            )
+            .with_hint("give the direction of the joint axis, e.g. `0 0 1`"));
+    }
+    let angle = |x: f64| Q::parse_decimal(&format!("{x}")).unwrap_or_else(|| Q::int(0));
+    let theta = angle((f[2] / norm).clamp(-1.0, 1.0).acos());
+    let phi = angle(f[1].atan2(f[0]));
+    let (ct, st) = angles.trig(&theta, symbols);
+    let (cp, sp) = angles.trig(&phi, symbols);
+    Ok([&st * &cp, &st * &sp, ct])
 }
 
 /// The exact unit vector of `u`: itself if uᵀu = 1, ±e_k for a non-zero multiple of e_k.
