@@ -30,7 +30,7 @@ pub mod planar2 {
         /// The symbol `g` of the description.
         pub g: f64,
     }
-    /// Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i (4 sin/cos; entries of prismatic joints are 1 and 0), computed once and shared by the `*_with` functions.
+    /// Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i (2 sin_cos; entries of prismatic joints are 1 and 0), computed once and shared by the `*_with` functions.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Trig {
         /// Joint positions q.
@@ -51,10 +51,12 @@ pub mod planar2 {
         )]
         #[must_use]
         pub fn new(q: &[f64; N]) -> Trig {
+            let (s0, c0) = q[0].sin_cos();
+            let (s1, c1) = q[1].sin_cos();
             Trig {
                 q: *q,
-                c: [q[0].cos(), q[1].cos()],
-                s: [q[0].sin(), q[1].sin()],
+                c: [c0, c1],
+                s: [s0, s1],
             }
         }
     }
@@ -152,7 +154,7 @@ pub mod planar2 {
     }
     /// The joint-space inertia matrix B(q), by the composite-rigid-body algorithm on the expression graph in modified-DH frames (16 + − × ÷; Horner on the closed form would need 19).
     ///
-    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inertia(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         inertia_with(p, &Trig::new(q))
@@ -178,7 +180,7 @@ pub mod planar2 {
     }
     /// The gravity torques g(q), read off the customised Newton–Euler graph in base-parameter form (12 + − × ÷; Horner on the closed form would need 13).
     ///
-    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn gravity(p: &Params, q: &[f64; N]) -> [f64; N] {
         gravity_with(p, &Trig::new(q))
@@ -206,7 +208,7 @@ pub mod planar2 {
     }
     /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the customised Newton–Euler graph in modified-DH frames and base-parameter form it would need 14).
     ///
-    /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn coriolis(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
         coriolis_with(p, &Trig::new(q), qd)
@@ -261,7 +263,7 @@ pub mod planar2 {
     }
     /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (40 + − × ÷; the expanded closed forms would need 46).
     ///
-    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inverse_dynamics(
         p: &Params,
@@ -308,7 +310,7 @@ pub mod planar2 {
     }
     /// Forward dynamics q̈ = B(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − friction), by an unrolled LDLᵀ factorisation of B (no allocation, no pivoting: B is positive definite); n from the closed forms or from Newton–Euler with q̈ = 0, whichever needs fewer operations.
     ///
-    /// Operations: 37 mul, 19 add/sub, 0 neg, 2 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 37 mul, 19 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn forward_dynamics(
         p: &Params,
@@ -399,7 +401,7 @@ pub mod planar2 {
     }
     /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 64).
     ///
-    /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn regressor(
         p: &Params,
@@ -455,7 +457,7 @@ pub mod planar2 {
     }
     /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 50).
     ///
-    /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn base_regressor(
         p: &Params,
@@ -516,7 +518,7 @@ pub mod planar2 {
     }
     /// The end-effector pose (4×4 homogeneous transform, base and tool included).
     ///
-    /// Operations: 8 mul, 4 add/sub, 1 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 8 mul, 4 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn forward_kinematics(p: &Params, q: &[f64; N]) -> [[f64; 4]; 4] {
         forward_kinematics_with(p, &Trig::new(q))
@@ -549,7 +551,7 @@ pub mod planar2 {
     }
     /// The geometric Jacobian of the end effector (6×N, rows v then ω, world frame).
     ///
-    /// Operations: 8 mul, 4 add/sub, 2 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 8 mul, 4 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn jacobian(p: &Params, q: &[f64; N]) -> [[f64; N]; 6] {
         jacobian_with(p, &Trig::new(q))
@@ -585,7 +587,7 @@ pub mod planar2 {
     }
     /// J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration.
     ///
-    /// Operations: 18 mul, 8 add/sub, 1 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 18 mul, 8 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn jacobian_dot_qdot(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
         jacobian_dot_qdot_with(p, &Trig::new(q), qd)
@@ -613,7 +615,7 @@ pub mod planar2 {
     }
     /// The kinetic energy T = ½ q̇ᵀ B(q) q̇.
     ///
-    /// Operations: 19 mul, 10 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 19 mul, 10 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn kinetic_energy(p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 {
         kinetic_energy_with(p, &Trig::new(q), qd)
@@ -639,7 +641,7 @@ pub mod planar2 {
     }
     /// The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}.
     ///
-    /// Operations: 8 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 4 sin/cos in `Trig::new`.
+    /// Operations: 8 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn potential_energy(p: &Params, q: &[f64; N]) -> f64 {
         potential_energy_with(p, &Trig::new(q))

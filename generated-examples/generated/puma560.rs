@@ -7,7 +7,7 @@ pub mod puma560 {
     pub const P: usize = 78;
     /// Number of base parameters.
     pub const PB: usize = 52;
-    /// Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i (12 sin/cos; entries of prismatic joints are 1 and 0), computed once and shared by the `*_with` functions.
+    /// Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i (6 sin_cos; entries of prismatic joints are 1 and 0), computed once and shared by the `*_with` functions.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Trig {
         /// Joint positions q.
@@ -28,24 +28,16 @@ pub mod puma560 {
         )]
         #[must_use]
         pub fn new(q: &[f64; N]) -> Trig {
+            let (s0, c0) = q[0].sin_cos();
+            let (s1, c1) = q[1].sin_cos();
+            let (s2, c2) = q[2].sin_cos();
+            let (s3, c3) = q[3].sin_cos();
+            let (s4, c4) = q[4].sin_cos();
+            let (s5, c5) = q[5].sin_cos();
             Trig {
                 q: *q,
-                c: [
-                    q[0].cos(),
-                    q[1].cos(),
-                    q[2].cos(),
-                    q[3].cos(),
-                    q[4].cos(),
-                    q[5].cos(),
-                ],
-                s: [
-                    q[0].sin(),
-                    q[1].sin(),
-                    q[2].sin(),
-                    q[3].sin(),
-                    q[4].sin(),
-                    q[5].sin(),
-                ],
+                c: [c0, c1, c2, c3, c4, c5],
+                s: [s0, s1, s2, s3, s4, s5],
             }
         }
     }
@@ -316,7 +308,7 @@ pub mod puma560 {
     }
     /// The joint-space inertia matrix B(q), by the composite-rigid-body algorithm on the expression graph in modified-DH frames and base-parameter form (195 + − × ÷; Horner on the closed form would need 265).
     ///
-    /// Operations: 107 mul, 88 add/sub, 1 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 107 mul, 88 add/sub, 1 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inertia(q: &[f64; N]) -> [[f64; N]; N] {
         inertia_with(&Trig::new(q))
@@ -355,7 +347,7 @@ pub mod puma560 {
     }
     /// The gravity torques g(q), by Horner on the closed form (40 + − × ÷; read off the customised Newton–Euler graph in base-parameter form it would need 40).
     ///
-    /// Operations: 25 mul, 15 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 25 mul, 15 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn gravity(q: &[f64; N]) -> [f64; N] {
         gravity_with(&Trig::new(q))
@@ -726,7 +718,7 @@ pub mod puma560 {
     }
     /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), read off the customised Newton–Euler graph in modified-DH frames and base-parameter form (922 + − × ÷; Horner on the closed form would need 985).
     ///
-    /// Operations: 553 mul, 369 add/sub, 5 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 553 mul, 369 add/sub, 5 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn coriolis(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
         coriolis_with(&Trig::new(q), qd)
@@ -904,7 +896,7 @@ pub mod puma560 {
     }
     /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (389 + − × ÷; the expanded closed forms would need 1275).
     ///
-    /// Operations: 225 mul, 164 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 225 mul, 164 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
         inverse_dynamics_with(&Trig::new(q), qd, qdd)
@@ -1231,7 +1223,7 @@ pub mod puma560 {
     }
     /// Forward dynamics q̈ = B(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − friction), by an unrolled LDLᵀ factorisation of B (no allocation, no pivoting: B is positive definite); n from the closed forms or from Newton–Euler with q̈ = 0, whichever needs fewer operations.
     ///
-    /// Operations: 536 mul, 401 add/sub, 0 neg, 6 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 536 mul, 401 add/sub, 0 neg, 6 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn forward_dynamics(q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         forward_dynamics_with(&Trig::new(q), qd, tau)
@@ -2247,7 +2239,7 @@ pub mod puma560 {
     }
     /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), as the derivatives ∂τ/∂π of the customised Newton–Euler graph (1447 + − × ÷; Horner on the expanded columns would need 8742).
     ///
-    /// Operations: 847 mul, 600 add/sub, 27 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 847 mul, 600 add/sub, 27 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn regressor(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [[f64; P]; N] {
         regressor_with(&Trig::new(q), qd, qdd)
@@ -2961,7 +2953,7 @@ pub mod puma560 {
     }
     /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), as the derivatives ∂τ/∂π of the customised Newton–Euler graph (1023 + − × ÷; Horner on the expanded columns would need 7419).
     ///
-    /// Operations: 602 mul, 421 add/sub, 22 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 602 mul, 421 add/sub, 22 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn base_regressor(
         q: &[f64; N],
@@ -3121,7 +3113,7 @@ pub mod puma560 {
     }
     /// The end-effector pose (4×4 homogeneous transform, base and tool included).
     ///
-    /// Operations: 65 mul, 34 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 65 mul, 34 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn forward_kinematics(q: &[f64; N]) -> [[f64; 4]; 4] {
         forward_kinematics_with(&Trig::new(q))
@@ -3204,7 +3196,7 @@ pub mod puma560 {
     }
     /// The geometric Jacobian of the end effector (6×N, rows v then ω, world frame).
     ///
-    /// Operations: 49 mul, 25 add/sub, 3 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 49 mul, 25 add/sub, 3 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn jacobian(q: &[f64; N]) -> [[f64; N]; 6] {
         jacobian_with(&Trig::new(q))
@@ -3305,7 +3297,7 @@ pub mod puma560 {
     }
     /// J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration.
     ///
-    /// Operations: 127 mul, 75 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 127 mul, 75 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn jacobian_dot_qdot(q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
         jacobian_dot_qdot_with(&Trig::new(q), qd)
@@ -3426,7 +3418,7 @@ pub mod puma560 {
     }
     /// The kinetic energy T = ½ q̇ᵀ B(q) q̇.
     ///
-    /// Operations: 148 mul, 124 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 148 mul, 124 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn kinetic_energy(q: &[f64; N], qd: &[f64; N]) -> f64 {
         kinetic_energy_with(&Trig::new(q), qd)
@@ -3453,7 +3445,7 @@ pub mod puma560 {
     }
     /// The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}.
     ///
-    /// Operations: 9 mul, 7 add/sub, 0 neg, 0 div, 0 sqrt; plus 12 sin/cos in `Trig::new`.
+    /// Operations: 9 mul, 7 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
     #[must_use]
     pub fn potential_energy(q: &[f64; N]) -> f64 {
         potential_energy_with(&Trig::new(q))

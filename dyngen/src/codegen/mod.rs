@@ -219,9 +219,9 @@ impl Lowered {
         self.functions.iter().find(|f| f.name == name)
     }
 
-    /// Number of sin/cos evaluations in `Trig::new` (two per revolute joint).
+    /// Number of sin_cos evaluations in `Trig::new` (one per revolute joint).
     pub fn sincos(&self) -> usize {
-        2 * self.revolute.iter().filter(|r| **r).count()
+        self.revolute.iter().filter(|r| **r).count()
     }
 }
 
@@ -1074,7 +1074,7 @@ impl Emitter<'_> {
         );
         if with_trig {
             s.push_str(&format!(
-                "; plus {} sin/cos in `Trig::new`",
+                "; plus {} sin_cos in `Trig::new`",
                 self.lowered.sincos()
             ));
         } else {
@@ -1160,44 +1160,39 @@ impl Emitter<'_> {
     fn trig(&self) -> TokenStream {
         let ty = &self.ty;
         let lw = self.lowered;
-        let f = |cos: bool| {
-            lw.revolute.iter().enumerate().map(move |(i, r)| {
-                if !*r {
-                    return if cos { self.lit(1.0) } else { self.lit(0.0) };
-                }
-                let k = Literal::usize_unsuffixed(i);
-                let off = lw.offsets[i];
-                if off == 0.0 {
-                    return match (self.math, self.scalar, cos) {
-                        (Math::Std, _, true) => quote!(q[#k].cos()),
-                        (Math::Std, _, false) => quote!(q[#k].sin()),
-                        (Math::Libm, Scalar::F64, true) => quote!(::libm::cos(q[#k])),
-                        (Math::Libm, Scalar::F64, false) => quote!(::libm::sin(q[#k])),
-                        (Math::Libm, Scalar::F32, true) => quote!(::libm::cosf(q[#k])),
-                        (Math::Libm, Scalar::F32, false) => quote!(::libm::sinf(q[#k])),
-                    };
-                }
-                let arg = if off < 0.0 {
-                    let o = self.lit(-off);
-                    quote!(q[#k] - #o)
-                } else {
-                    let o = self.lit(off);
-                    quote!(q[#k] + #o)
-                };
-                match (self.math, self.scalar, cos) {
-                    (Math::Std, _, true) => quote!((#arg).cos()),
-                    (Math::Std, _, false) => quote!((#arg).sin()),
-                    (Math::Libm, Scalar::F64, true) => quote!(::libm::cos(#arg)),
-                    (Math::Libm, Scalar::F64, false) => quote!(::libm::sin(#arg)),
-                    (Math::Libm, Scalar::F32, true) => quote!(::libm::cosf(#arg)),
-                    (Math::Libm, Scalar::F32, false) => quote!(::libm::sinf(#arg)),
-                }
-            })
-        };
-        let (c, s) = (f(true), f(false));
+        // One sin_cos per revolute joint (f64::sin_cos, or libm's sincos/sincosf).
+        let mut lets = Vec::new();
+        let (mut c, mut s) = (Vec::new(), Vec::new());
+        for (i, r) in lw.revolute.iter().enumerate() {
+            if !*r {
+                c.push(self.lit(1.0));
+                s.push(self.lit(0.0));
+                continue;
+            }
+            let k = Literal::usize_unsuffixed(i);
+            let off = lw.offsets[i];
+            let arg = if off == 0.0 {
+                quote!(q[#k])
+            } else if off < 0.0 {
+                let o = self.lit(-off);
+                quote!((q[#k] - #o))
+            } else {
+                let o = self.lit(off);
+                quote!((q[#k] + #o))
+            };
+            let call = match (self.math, self.scalar) {
+                (Math::Std, _) => quote!(#arg.sin_cos()),
+                (Math::Libm, Scalar::F64) => quote!(::libm::sincos(#arg)),
+                (Math::Libm, Scalar::F32) => quote!(::libm::sincosf(#arg)),
+            };
+            let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
+            lets.push(quote!(let (#si, #ci) = #call;));
+            c.push(quote!(#ci));
+            s.push(quote!(#si));
+        }
         let doc = format!(
             " Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i \
-             ({} sin/cos; entries of prismatic joints are 1 and 0), computed once and shared \
+             ({} sin_cos; entries of prismatic joints are 1 and 0), computed once and shared \
              by the `*_with` functions.",
             lw.sincos()
         );
@@ -1217,6 +1212,7 @@ impl Emitter<'_> {
                 #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 #[must_use]
                 pub fn new(q: &[#ty; N]) -> Trig {
+                    #(#lets)*
                     Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
                 }
             }
