@@ -457,6 +457,56 @@ impl RefRobot {
         }
         b
     }
+
+    /// B(q) by the composite-rigid-body algorithm, in the world frame: links i..n are summed
+    /// backwards into one composite body (mass M, first moment h = M c, inertia J about the
+    /// world origin); a unit acceleration of joint i at rest moves that body only, and the
+    /// force and moment it needs, projected on the axes of joints j ≤ i, are B_ji (+ rotors on
+    /// the diagonal).
+    pub fn crba(&self, q: &[f64]) -> Vec<Vec<f64>> {
+        let n = self.n();
+        let f = self.frames(q);
+        let axes = self.axes(&f);
+        let mut b = vec![vec![0.0; n]; n];
+        let (mut mass, mut h, mut j_o) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
+        for i in (0..n).rev() {
+            let l = &self.links[i];
+            let (ri, pi) = f[i + 1];
+            let c = add(mv(&ri, l.com), pi);
+            let ic = mm(&mm(&ri, &l.inertia), &tr(&ri));
+            // Parallel axes: I_O = I_C + m (|c|² 1 − c cᵀ).
+            let cc = dot(c, c);
+            for r in 0..3 {
+                for s in 0..3 {
+                    let delta = if r == s { cc } else { 0.0 };
+                    j_o[r][s] += ic[r][s] + l.m * (delta - c[r] * c[s]);
+                }
+            }
+            mass += l.m;
+            h = add(h, scale(c, l.m));
+            // Unit acceleration of joint i: angular acceleration wd, acceleration a of the
+            // body point at the world origin.
+            let (o, z) = axes[i];
+            let (wd, a) = if l.revolute {
+                (z, cross(o, z))
+            } else {
+                ([0.0; 3], z)
+            };
+            let force = add(scale(a, mass), cross(wd, h));
+            let moment_o = add(mv(&j_o, wd), cross(h, a));
+            for (jj, &(oj, zj)) in axes.iter().enumerate().take(i + 1) {
+                let v = if self.links[jj].revolute {
+                    dot(zj, sub(moment_o, cross(oj, force)))
+                } else {
+                    dot(zj, force)
+                };
+                b[jj][i] = v;
+                b[i][jj] = v;
+            }
+            b[i][i] += l.ia;
+        }
+        b
+    }
 }
 
 fn sgn(x: f64) -> f64 {
