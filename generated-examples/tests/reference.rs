@@ -344,7 +344,7 @@ fn cartesian2_matches_the_reference() {
     let extra = Extra {
         pi: standard_parameters(&p),
         pib: base_parameter_values(&p),
-        base_parameters: &|pi| base_parameters(&p, pi),
+        base_parameters: &base_parameters,
         regressor: &|q, qd, qdd| regressor(&p, q, qd, qdd),
         base_regressor: &|q, qd, qdd| base_regressor(&p, q, qd, qdd),
         inverse_dynamics_with: &|q, qd, qdd| inverse_dynamics_with(&p, &Trig::new(q), qd, qdd),
