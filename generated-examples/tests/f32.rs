@@ -49,7 +49,11 @@ fn f32_module_agrees_with_f64() {
             &tau,
         );
         close("inertia", &flat(&s::inertia(&qs)), &flat(&d::inertia(&q)));
-        close("inertia_with", &flat(&s::inertia_with(&t)), &flat(&d::inertia(&q)));
+        close(
+            "inertia_with",
+            &flat(&s::inertia_with(&t)),
+            &flat(&d::inertia(&q)),
+        );
         close(
             "coriolis",
             &flat(&s::coriolis(&qs, &qds)),
@@ -79,7 +83,11 @@ fn f32_module_agrees_with_f64() {
             &flat(&s::forward_kinematics(&qs)),
             &flat(&d::forward_kinematics(&q)),
         );
-        close("jacobian", &flat(&s::jacobian(&qs)), &flat(&d::jacobian(&q)));
+        close(
+            "jacobian",
+            &flat(&s::jacobian(&qs)),
+            &flat(&d::jacobian(&q)),
+        );
         close(
             "jacobian_dot_qdot",
             &s::jacobian_dot_qdot(&qs, &qds),

@@ -116,7 +116,10 @@ fn reference_jdot_qdot(r: &RefRobot, q: &[f64], qd: &[f64]) -> Vec<f64> {
     };
     let h = 2e-3;
     let (d1, d2) = (d(h), d(h / 2.0));
-    d2.iter().zip(&d1).map(|(a, b)| (4.0 * a - b) / 3.0).collect()
+    d2.iter()
+        .zip(&d1)
+        .map(|(a, b)| (4.0 * a - b) / 3.0)
+        .collect()
 }
 
 /// U = −Σ m_i g0ᵀ p_Ci from the reference's frames.
@@ -154,11 +157,7 @@ fn check<const N: usize, const P: usize, const PB: usize>(
     r: &RefRobot,
     seed: u64,
 ) {
-    close(
-        "base_parameters(π)",
-        &(x.base_parameters)(&x.pi),
-        &x.pib,
-    );
+    close("base_parameters(π)", &(x.base_parameters)(&x.pi), &x.pib);
     let mut rng = StdRng::seed_from_u64(seed);
     let zero = [0.0; N];
     for _ in 0..STATES {
@@ -196,7 +195,11 @@ fn check<const N: usize, const P: usize, const PB: usize>(
         close("friction", &m.friction(&qd), &f_ref);
 
         let tau: [f64; N] = core::array::from_fn(|i| tau_ref[i]);
-        close("forward_dynamics(τ_ref)", &m.forward_dynamics(&q, &qd, &tau), &qdd);
+        close(
+            "forward_dynamics(τ_ref)",
+            &m.forward_dynamics(&q, &qd, &tau),
+            &qdd,
+        );
         let tau_gen = m.inverse_dynamics(&q, &qd, &qdd);
         close(
             "forward_dynamics(inverse_dynamics(q̈))",

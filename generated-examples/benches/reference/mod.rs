@@ -198,10 +198,7 @@ impl<const N: usize> Reference<N> {
                             scale([w_p[1], -w_p[0], 0.0], qd[i]),
                         ),
                     );
-                    ai = add(
-                        add(mtv(&r, a_p), cross(wdi, rr)),
-                        cross(wi, cross(wi, rr)),
-                    );
+                    ai = add(add(mtv(&r, a_p), cross(wdi, rr)), cross(wi, cross(wi, rr)));
                 } else {
                     wi = mtv(&r, w_p);
                     wdi = mtv(&r, wd_p);
