@@ -138,15 +138,18 @@ fn reference_potential(r: &RefRobot, q: &[f64]) -> f64 {
         .sum()
 }
 
+/// A function of (q, q̇, q̈).
+type StateFn<'a, const N: usize, T> = &'a dyn Fn(&[f64; N], &[f64; N], &[f64; N]) -> T;
+
 /// The parts of a generated module that `dyngen_rt::Model` does not cover.
 struct Extra<'a, const N: usize, const P: usize, const PB: usize> {
     pi: [f64; P],
     pib: [f64; PB],
     base_parameters: &'a dyn Fn(&[f64; P]) -> [f64; PB],
-    regressor: &'a dyn Fn(&[f64; N], &[f64; N], &[f64; N]) -> [[f64; P]; N],
-    base_regressor: &'a dyn Fn(&[f64; N], &[f64; N], &[f64; N]) -> [[f64; PB]; N],
+    regressor: StateFn<'a, N, [[f64; P]; N]>,
+    base_regressor: StateFn<'a, N, [[f64; PB]; N]>,
     /// `inverse_dynamics_with(&Trig::new(q), …)`.
-    inverse_dynamics_with: &'a dyn Fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
+    inverse_dynamics_with: StateFn<'a, N, [f64; N]>,
     /// `inertia_with(&Trig::new(q))`.
     inertia_with: &'a dyn Fn(&[f64; N]) -> [[f64; N]; N],
 }
