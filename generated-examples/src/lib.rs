@@ -10,11 +10,13 @@ dyngen_macros::dynamics!("../robots/cartesian2.yaml", math = libm, runtime = tru
 dyngen_macros::dynamics!("../robots/panda.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/planar2.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/puma560.yaml", math = libm, runtime = true);
-// The same arm in single precision (compared with the f64 module in tests/f32.rs). Kept on
-// one line: spread over several, clippy's `possible_missing_comma` fires on the expansion
-// (the generated tokens carry the call's spans).
-#[rustfmt::skip]
-dyngen_macros::dynamics!("../robots/puma560.yaml", scalar = f32, module = puma560_f32, math = libm);
+// The same arm in single precision (compared with the f64 module in tests/f32.rs).
+dyngen_macros::dynamics!(
+    "../robots/puma560.yaml",
+    scalar = f32,
+    module = puma560_f32,
+    math = libm
+);
 dyngen_macros::dynamics!("../robots/rx90.yaml", math = libm, runtime = true);
 // The same robot from its URDF (general joint placements, a continuous joint, a tool flange;
 // joint limits as Q_MIN, Q_MAX, QD_MAX, TAU_MAX).
