@@ -5,7 +5,7 @@
 //! `dyngen_tests::RefRobot::new`) once, at start-up; per call only sin/cos of the joint angles
 //! and the recursions are computed. Sin/cos go through `libm`, as in the generated code.
 
-use dyngen_tests::RefRobot;
+use dyngen_tests::{RefPlacement, RefRobot};
 
 type V = [f64; 3];
 type M = [[f64; 3]; 3];
@@ -126,6 +126,10 @@ impl<const N: usize> Reference<N> {
         assert_eq!(r.links.len(), N, "joint count");
         let links = core::array::from_fn(|i| {
             let l = &r.links[i];
+            assert!(
+                matches!(l.placement, RefPlacement::Dh { modified } if modified == r.modified),
+                "the bench reference takes DH rows only"
+            );
             Link {
                 revolute: l.revolute,
                 a: l.a,
