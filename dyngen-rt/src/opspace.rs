@@ -302,35 +302,16 @@ pub fn operational_space<M: Model<N>, const N: usize>(
 ) -> Result<OperationalSpace<N>, OpSpaceError> {
     let (ja, ja_dot_qd) = task_jacobian(model, task, q, qd)?;
     let lu = Lu::new(&ja, task.tol).ok_or(OpSpaceError::SingularJacobian)?;
-    let l = linalg::cholesky(&model.inertia(q), task.tol).ok_or(OpSpaceError::SingularInertia)?;
-    // X = B⁻¹ J_Aᵀ column by column; Λ⁻¹ = J_A X.
-    let mut x = [[0.0; N]; N];
-    for k in 0..N {
-        let col = linalg::cholesky_solve(&l, &ja[k]);
-        for i in 0..N {
-            x[i][k] = col[i];
-        }
-    }
-    let lambda_inv = linalg::mat_mul(&ja, &x);
-    let ll =
-        linalg::cholesky(&lambda_inv, task.tol * task.tol).ok_or(OpSpaceError::SingularJacobian)?;
-    let mut b_a = [[0.0; N]; N];
-    for k in 0..N {
-        let mut e = [0.0; N];
-        e[k] = 1.0;
-        let col = linalg::cholesky_solve(&ll, &e);
-        for i in 0..N {
-            b_a[i][k] = col[i];
-        }
-    }
+    let chol_b = linalg::cholesky_checked(&linalg::mat(&model.inertia(q)), task.tol)
+        .ok_or(OpSpaceError::SingularInertia)?;
+    // X = B⁻¹ J_Aᵀ; Λ⁻¹ = J_A X; B_A = Λ.
+    let jam = linalg::mat(&ja);
+    let lambda_inv = jam * chol_b.solve(&jam.transpose());
+    let ll = linalg::cholesky_checked(&lambda_inv, task.tol * task.tol)
+        .ok_or(OpSpaceError::SingularJacobian)?;
+    let b_a = ll.inverse();
     // Symmetrise against rounding.
-    for i in 0..N {
-        for k in 0..i {
-            let m = 0.5 * (b_a[i][k] + b_a[k][i]);
-            b_a[i][k] = m;
-            b_a[k][i] = m;
-        }
-    }
+    let b_a = linalg::arr2(&((b_a + b_a.transpose()) * 0.5));
     let cqd = linalg::mat_vec(&model.coriolis(q, qd), qd);
     let jt_cqd = lu.solve_transpose(&cqd);
     let ba_jd = linalg::mat_vec(&b_a, &ja_dot_qd);

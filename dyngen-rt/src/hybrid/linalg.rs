@@ -1,27 +1,15 @@
-//! Small checked linear-algebra helpers on nalgebra's stack matrices.
+//! Small checked linear-algebra helpers on nalgebra's stack matrices (the array conversions
+//! are [`crate::linalg`]'s).
 
-use nalgebra::{Cholesky, Const, Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Cholesky, Const, Matrix3, SMatrix, Vector3};
+
+pub(crate) use crate::linalg::{arr, mat, vec};
 
 use super::HybridError;
 
 /// Threshold on the reciprocal condition estimate below which a symmetric positive definite
 /// matrix is treated as singular.
 pub(crate) const RCOND_MIN: f64 = 1e-12;
-
-/// Nested row-major array → nalgebra matrix.
-pub(crate) fn mat<const R: usize, const C: usize>(a: &[[f64; C]; R]) -> SMatrix<f64, R, C> {
-    SMatrix::from_fn(|i, j| a[i][j])
-}
-
-/// Array → nalgebra column vector.
-pub(crate) fn vec<const D: usize>(a: &[f64; D]) -> SVector<f64, D> {
-    SVector::from_fn(|i, _| a[i])
-}
-
-/// Column vector → array.
-pub(crate) fn arr<const D: usize>(v: &SVector<f64, D>) -> [f64; D] {
-    core::array::from_fn(|i| v[i])
-}
 
 pub(crate) fn finite_mat<const R: usize, const C: usize>(
     m: &SMatrix<f64, R, C>,
