@@ -163,8 +163,9 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
         syn::Error::new(
             lit.span(),
             format!(
-                "{rel}: cannot read the robot description ({e}); the path is resolved \
-                 against the crate's directory {manifest_dir}"
+                "{rel}: cannot read the robot description ({e}); help: the path is relative \
+                 to the crate's directory (CARGO_MANIFEST_DIR, where its Cargo.toml is): check \
+                 the spelling, or start it with `../` for a file outside the crate"
             ),
         )
     })?;
