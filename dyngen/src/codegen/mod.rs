@@ -1368,7 +1368,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
 /// tool. Inertial data are carried into the new frames exactly. `None` for a modified-DH
 /// robot.
 fn modified_equivalent(robot: &Robot) -> Option<Robot> {
-    use crate::kinematics::dot as pdot;
+    use crate::kinematics::{dot as pdot, mat_mul, mat_vec, transpose};
     use crate::robot::{Convention, Placement};
     let standard =
         |l: &crate::robot::Link| matches!(l.placement, Placement::Dh(Convention::Standard));
@@ -1392,22 +1392,8 @@ fn modified_equivalent(robot: &Robot) -> Option<Robot> {
             [z(), sa.clone(), ca.clone()],
         ];
         let t = [old.a.clone(), z(), z()];
-        let mv = |v: &[Poly; 3]| -> [Poly; 3] {
-            std::array::from_fn(|a| (0..3).map(|b| &rot[a][b] * &v[b]).sum())
-        };
-        let rot_sym = |m: &[[Poly; 3]; 3]| -> [[Poly; 3]; 3] {
-            std::array::from_fn(|a| {
-                std::array::from_fn(|b| {
-                    let mut acc = Poly::zero();
-                    for c in 0..3 {
-                        for d in 0..3 {
-                            acc = &acc + &(&(&rot[a][c] * &m[c][d]) * &rot[b][d]);
-                        }
-                    }
-                    acc
-                })
-            })
-        };
+        let mv = |v: &[Poly; 3]| mat_vec(&rot, v);
+        let rot_sym = |m: &[[Poly; 3]; 3]| mat_mul(&mat_mul(&rot, m), &transpose(&rot));
         let l = &mut r.links[i];
         let hr = mv(&old.first_moment);
         let th = pdot(&t, &hr);
