@@ -255,11 +255,11 @@ pub mod planar2 {
         v[3] = p.l2 * p.m2;
         v[4] = v[2] * (p.m2 * (p.l2 * p.l2) + p.I2)
             + (t.c[1] * (v[0] + p.a1 * qdd[0])
-                - t.s[1] * (t.s[0] * p.g - qd[0] * (p.a1 * qd[0]))) * v[3];
+                - t.s[1] * (t.s[0] * p.g - p.a1 * (qd[0] * qd[0]))) * v[3];
         v[5] = v[4]
             + (qdd[0] * (p.m2 * (p.a1 * p.a1) + p.m1 * (p.l1 * p.l1) + p.I1)
                 + v[0] * (p.a1 * p.m2 + p.l1 * p.m1));
-        [p.a1 * (t.c[1] * (v[2] * v[3]) - t.s[1] * (v[1] * (v[1] * v[3]))) + v[5], v[4]]
+        [p.a1 * (t.c[1] * (v[2] * v[3]) - t.s[1] * (v[3] * (v[1] * v[1]))) + v[5], v[4]]
     }
     /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (40 + − × ÷; the expanded closed forms would need 46).
     ///
@@ -320,7 +320,7 @@ pub mod planar2 {
     ) -> [f64; N] {
         forward_dynamics_with(p, &Trig::new(q), qd, tau)
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 64). With the joint trig table `t` computed once by `Trig::new`.
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 60). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -399,7 +399,7 @@ pub mod planar2 {
             ],
         ]
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 64).
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 60).
     ///
     /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
@@ -411,7 +411,7 @@ pub mod planar2 {
     ) -> [[f64; P]; N] {
         regressor_with(p, &Trig::new(q), qd, qdd)
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 50). With the joint trig table `t` computed once by `Trig::new`.
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 46). With the joint trig table `t` computed once by `Trig::new`.
     ///
     /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
@@ -455,7 +455,7 @@ pub mod planar2 {
             ],
         ]
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 50).
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 46).
     ///
     /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]

@@ -45,6 +45,38 @@ pub(super) fn cross(g: &mut Graph, a: V, b: V) -> V {
     c
 }
 
+/// `ω̇ × v + ω × (ω × v)` as `U v` with Khalil's `U = [ω̇]× + [ω]×[ω]×`: the entries of U
+/// (six products ω_a ω_b) are hash-consed, so every vector a link multiplies by U (its first
+/// moment, the next link's origin) shares them.
+pub(super) fn u_times(g: &mut Graph, w: V, wd: V, v: V) -> V {
+    let mut out = [0; 3];
+    for (r, o) in out.iter_mut().enumerate() {
+        let mut terms = [0; 3];
+        for (c, t) in terms.iter_mut().enumerate() {
+            let u = if r == c {
+                let (a, b) = ((r + 1) % 3, (r + 2) % 3);
+                let sa = g.mul(w[a], w[a]);
+                let sb = g.mul(w[b], w[b]);
+                let s = g.add(sa, sb);
+                g.neg(s)
+            } else {
+                let (lo, hi) = (r.min(c), r.max(c));
+                let ww = g.mul(w[lo], w[hi]);
+                // [ω̇]×: entry (r, c) is −ε_rck ω̇_k.
+                let k = 3 - r - c;
+                if (c + 3 - r) % 3 == 1 {
+                    g.sub(ww, wd[k])
+                } else {
+                    g.add(ww, wd[k])
+                }
+            };
+            *t = g.mul(u, v[c]);
+        }
+        *o = g.sum(terms);
+    }
+    out
+}
+
 /// `R v`.
 pub(super) fn mv(g: &mut Graph, r: &M, v: V) -> V {
     [dot(g, r[0], v), dot(g, r[1], v), dot(g, r[2], v)]
@@ -152,30 +184,21 @@ pub fn newton_euler(
                 let acc_a = if standard {
                     acc
                 } else {
-                    let t1 = cross(g, wd, p);
-                    let t2 = cross(g, w, p);
-                    let t3 = cross(g, w, t2);
-                    let s = add(g, acc, t1);
-                    add(g, s, t3)
+                    let u = u_times(g, w, wd, p);
+                    add(g, acc, u)
                 };
                 let mut a_i = mtv(g, r, acc_a);
                 if let Some(rao) = r_ao {
-                    let t1 = cross(g, wdi, rao);
-                    let t2 = cross(g, wi, rao);
-                    let t3 = cross(g, wi, t2);
-                    let s = add(g, a_i, t1);
-                    a_i = add(g, s, t3);
+                    let u = u_times(g, wi, wdi, rao);
+                    a_i = add(g, a_i, u);
                 }
                 acci = a_i;
             }
             JointKind::Prismatic => {
                 wi = w_prev;
                 wdi = wd_prev;
-                let t1 = cross(g, wd, p);
-                let t2 = cross(g, w, p);
-                let t3 = cross(g, w, t2);
-                let s = add(g, acc, t1);
-                let s = add(g, s, t3);
+                let u = u_times(g, w, wd, p);
+                let s = add(g, acc, u);
                 let base = mtv(g, r, s);
                 let qdda = scale(g, axis, qdd);
                 let two_qd = {
@@ -215,11 +238,8 @@ pub fn newton_euler(
         }
         // F = m p̈ + ω̇ × h + ω × (ω × h);  N = I ω̇ + ω × (I ω) + h × p̈.
         let ma = scale(g, k.acc, m);
-        let t1 = cross(g, k.wd, h);
-        let t2 = cross(g, k.w, h);
-        let t3 = cross(g, k.w, t2);
-        let s = add(g, ma, t1);
-        let force = add(g, s, t3);
+        let u = u_times(g, k.w, k.wd, h);
+        let force = add(g, ma, u);
         let iwd = mv(g, &io, k.wd);
         let iw = mv(g, &io, k.w);
         let gyro = cross(g, k.w, iw);

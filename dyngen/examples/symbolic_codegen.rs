@@ -1,0 +1,31 @@
+//! Operation counts of the generated functions with every standard inertial parameter kept
+//! symbolic (runtime `Params`), as the SymPyBotics comparison measures them; with `-o FILE`
+//! also writes the generated source.
+//!
+//! `cargo run --release -p dyngen --example symbolic_codegen -- robots/puma560.yaml [--rigid] [-o out.rs]`
+use dyngen::codegen::{self, Options};
+use dyngen::{LoadOptions, Robot};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let path = args.first().expect("usage: symbolic_codegen ROBOT [--rigid] [-o FILE]");
+    let mut r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    if args.iter().any(|a| a == "--rigid") {
+        for l in &mut r.links {
+            l.motor = None;
+            l.viscous = None;
+            l.coulomb = None;
+        }
+    }
+    let r = r.with_symbolic_inertials();
+    let t = std::time::Instant::now();
+    let lw = codegen::lower(&r).expect("lowers");
+    eprintln!("lowered in {:?}", t.elapsed());
+    for (name, o) in codegen::op_counts(&lw) {
+        println!("{name:>22}: {:5} (mul {}, add {})", o.arith(), o.mul, o.add);
+    }
+    if let Some(k) = args.iter().position(|a| a == "-o") {
+        let src = codegen::source_of(&lw, &r, &Options::default()).expect("emits");
+        std::fs::write(&args[k + 1], src).expect("writes");
+    }
+}
