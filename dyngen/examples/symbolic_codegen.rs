@@ -8,7 +8,9 @@ use dyngen::{LoadOptions, Robot};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let path = args.first().expect("usage: symbolic_codegen ROBOT [--rigid] [-o FILE]");
+    let path = args
+        .first()
+        .expect("usage: symbolic_codegen ROBOT [--rigid] [-o FILE]");
     let mut r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
     if args.iter().any(|a| a == "--rigid") {
         for l in &mut r.links {

@@ -320,9 +320,9 @@ pub mod planar2 {
     ) -> [f64; N] {
         forward_dynamics_with(p, &Trig::new(q), qd, tau)
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 60). With the joint trig table `t` computed once by `Trig::new`.
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (48 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 26 mul, 22 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -339,19 +339,24 @@ pub mod planar2 {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> [[f64; P]; N] {
-        let mut v: [f64; 12] = [0.0; 12];
-        v[0] = qdd[0] * p.a1;
-        v[1] = p.g * t.c[0];
-        v[2] = p.a1 * (v[0] + v[1]);
-        v[3] = qdd[0] + qdd[1];
-        v[4] = qdd[1] + 2.0 * qdd[0];
-        v[5] = qd[1] * (2.0 * qd[0] + qd[1]);
-        v[6] = p.a1 * (v[4] * t.c[1] - v[5] * t.s[1]);
-        v[7] = p.g * (t.c[0] * t.c[1] - t.s[0] * t.s[1]);
-        v[8] = 2.0 * v[3] * p.a2 + v[7];
-        v[9] = p.g * (t.c[0] * t.s[1] + t.s[0] * t.c[1]);
-        v[10] = v[7] + v[3] * p.a2;
-        v[11] = p.a1 * (qdd[0] * t.c[1] + qd[0] * (qd[0] * t.s[1]));
+        let mut v: [f64; 17] = [0.0; 17];
+        v[0] = p.a2 * t.s[1];
+        v[1] = t.s[0] * p.g;
+        v[2] = p.a1 * (qd[0] * qd[0]);
+        v[3] = p.a1 * qdd[0];
+        v[4] = v[1] - v[2];
+        v[5] = t.c[0] * p.g + v[3];
+        v[6] = qd[0] + qd[1];
+        v[7] = qdd[0] + qdd[1];
+        v[8] = t.c[1] * v[4] + t.s[1] * v[5];
+        v[9] = v[6] * v[6];
+        v[10] = p.a2 * v[9];
+        v[11] = p.a2 * v[7];
+        v[12] = t.c[1] * v[5] - t.s[1] * v[4] + v[11];
+        v[13] = p.a1 + p.a2 * t.c[1];
+        v[14] = t.s[1] * v[13] - t.c[1] * v[0];
+        v[15] = t.s[1] * v[0] + t.c[1] * v[13];
+        v[16] = v[10] - v[8];
         [
             [
                 0.0,
@@ -360,20 +365,20 @@ pub mod planar2 {
                 0.0,
                 0.0,
                 qdd[0],
-                2.0 * v[0] + v[1],
-                -(p.g * t.s[0]),
+                v[3] + v[5],
+                v[2] - v[1] - v[2],
                 0.0,
-                v[2],
-                0.0,
-                0.0,
+                p.a1 * v[5],
                 0.0,
                 0.0,
                 0.0,
-                v[3],
-                v[6] + v[8],
-                -(p.a1 * (t.c[1] * v[5] + v[4] * t.s[1]) + v[9]),
                 0.0,
-                v[2] + p.a2 * (v[6] + v[10]),
+                0.0,
+                v[7],
+                v[12] + (v[7] * v[15] - v[9] * v[14]),
+                v[16] - (v[7] * v[14] + v[9] * v[15]),
+                0.0,
+                (v[8] - v[10]) * v[14] + v[12] * v[15],
             ],
             [
                 0.0,
@@ -391,17 +396,17 @@ pub mod planar2 {
                 0.0,
                 0.0,
                 0.0,
-                v[3],
-                v[8] + v[11],
-                p.a1 * (qd[0] * (t.c[1] * qd[0]) - qdd[0] * t.s[1]) - v[9],
+                v[7],
+                v[11] + v[12],
+                v[16] - v[10],
                 0.0,
-                p.a2 * (v[10] + v[11]),
+                p.a2 * v[12],
             ],
         ]
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by Horner on the expanded columns (53 + − × ÷; the Newton–Euler derivatives would need 60).
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (48 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53.
     ///
-    /// Operations: 33 mul, 20 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 26 mul, 22 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn regressor(
         p: &Params,
@@ -411,9 +416,9 @@ pub mod planar2 {
     ) -> [[f64; P]; N] {
         regressor_with(p, &Trig::new(q), qd, qdd)
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 46). With the joint trig table `t` computed once by `Trig::new`.
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (42 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 22 mul, 20 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -430,34 +435,38 @@ pub mod planar2 {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> [[f64; PB]; N] {
-        let mut v: [f64; 5] = [0.0; 5];
-        v[0] = qdd[0] + qdd[1];
-        v[1] = qdd[1] + 2.0 * qdd[0];
-        v[2] = qd[1] * (2.0 * qd[0] + qd[1]);
-        v[3] = 2.0 * v[0] * p.a2 + p.g * (t.c[0] * t.c[1] - t.s[0] * t.s[1]);
-        v[4] = p.g * (t.c[0] * t.s[1] + t.s[0] * t.c[1]);
+        let mut v: [f64; 16] = [0.0; 16];
+        v[0] = p.a2 * t.s[1];
+        v[1] = t.s[0] * p.g;
+        v[2] = p.a1 * (qd[0] * qd[0]);
+        v[3] = p.a1 * qdd[0];
+        v[4] = v[1] - v[2];
+        v[5] = t.c[0] * p.g + v[3];
+        v[6] = qd[0] + qd[1];
+        v[7] = qdd[0] + qdd[1];
+        v[8] = v[6] * v[6];
+        v[9] = p.a2 * v[8];
+        v[10] = p.a2 * v[7];
+        v[11] = t.c[1] * v[5] - t.s[1] * v[4] + v[10];
+        v[12] = p.a1 + p.a2 * t.c[1];
+        v[13] = t.s[1] * v[12] - t.c[1] * v[0];
+        v[14] = t.s[1] * v[0] + t.c[1] * v[12];
+        v[15] = v[9] - (t.c[1] * v[4] + t.s[1] * v[5]);
         [
             [
                 qdd[0],
-                2.0 * (qdd[0] * p.a1) + p.g * t.c[0],
-                -(p.g * t.s[0]),
-                v[0],
-                p.a1 * (v[1] * t.c[1] - v[2] * t.s[1]) + v[3],
-                -(p.a1 * (t.c[1] * v[2] + v[1] * t.s[1]) + v[4]),
+                v[3] + v[5],
+                v[2] - v[1] - v[2],
+                v[7],
+                v[11] + (v[7] * v[14] - v[8] * v[13]),
+                v[15] - (v[7] * v[13] + v[8] * v[14]),
             ],
-            [
-                0.0,
-                0.0,
-                0.0,
-                v[0],
-                v[3] + p.a1 * (qdd[0] * t.c[1] + qd[0] * (qd[0] * t.s[1])),
-                p.a1 * (qd[0] * (t.c[1] * qd[0]) - qdd[0] * t.s[1]) - v[4],
-            ],
+            [0.0, 0.0, 0.0, v[7], v[10] + v[11], v[15] - v[9]],
         ]
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by Horner on the expanded columns (44 + − × ÷; the Newton–Euler derivatives would need 46).
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (42 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44.
     ///
-    /// Operations: 29 mul, 15 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 22 mul, 20 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn base_regressor(
         p: &Params,

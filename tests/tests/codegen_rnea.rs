@@ -149,7 +149,12 @@ fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
         );
     }
     // Met: at most half of SymPyBotics.
-    for (name, sympybotics) in [("inertia", 775), ("coriolis", 6449), ("gravity", 202)] {
+    for (name, sympybotics) in [
+        ("inertia", 775),
+        ("coriolis", 6449),
+        ("gravity", 202),
+        ("regressor", 1830),
+    ] {
         assert!(
             ops[name] <= sympybotics / 2,
             "{name}: {} ops, SymPyBotics {sympybotics}",
@@ -157,11 +162,7 @@ fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
         );
     }
     // Not met yet (the issue asks for half): guard today's level, below SymPyBotics.
-    for (name, now) in [
-        ("inverse_dynamics", 631),
-        ("regressor", 1447),
-        ("base_regressor", 1023),
-    ] {
+    for (name, now) in [("inverse_dynamics", 611), ("base_regressor", 725)] {
         assert!(ops[name] <= now, "{name}: {} ops (was {now})", ops[name]);
     }
 }

@@ -23,6 +23,7 @@ pub mod expand;
 pub mod graph;
 mod limits;
 pub mod lower;
+pub mod regressor_ne;
 pub mod rnea;
 
 use crate::error::{Error, Result};
@@ -493,6 +494,9 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         .map(|k| Input::Param((free_vars.len() + k) as u32))
         .collect();
     let (dgraph, cols) = ne_graph.derivatives(&ne_tau, &wrt);
+    // The same columns by projecting each link's unit wrenches onto the joint twists.
+    let mut pgraph = Graph::new();
+    let pcols = regressor_ne::regressor_columns(&mut pgraph, &leaves, &reg.robot, &reg.params)?;
     let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
     for (name, doc, shape, polys, idx) in [
         (
@@ -516,6 +520,19 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             .map(|(i, k)| cols[k][i])
             .collect();
         let (g, outs) = dgraph.substitute(&outs, |_| None);
+        let pouts: Vec<Id> = (0..n)
+            .flat_map(|i| idx.iter().map(move |&k| (i, k)))
+            .map(|(i, k)| pcols[k][i])
+            .collect();
+        let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
+        let projected = Function {
+            name,
+            doc: String::new(),
+            args: vec![Q, Qd, Qdd],
+            shape,
+            graph: pg,
+            outputs: pouts,
+        };
         let mut ne = Function {
             name,
             doc: String::new(),
@@ -529,21 +546,47 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             &ne.outputs,
             |i| matches!(i, Input::Param(k) if k as usize >= free_vars.len()),
         );
-        let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
-        if !std_left && ne_ops <= closed_ops {
+        let (ne_ops, closed_ops, proj_ops) = (
+            ne.ops().arith(),
+            closed.ops().arith(),
+            projected.ops().arith(),
+        );
+        let derivs = if std_left {
+            "the Newton–Euler derivatives would keep standard parameters".to_string()
+        } else {
+            format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
+        };
+        let mut best = if !std_left && ne_ops < proj_ops {
             ne.doc = format!(
                 "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
-                 ({ne_ops} + − × ÷; Horner on the expanded columns would need {closed_ops})."
+                 ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
+                 would need {proj_ops})"
             );
-            fs.push(ne);
+            (ne, ne_ops)
         } else {
+            let mut p = projected;
+            p.doc = format!(
+                "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
+                 Newton–Euler forward recursion) onto the joint twists ({proj_ops} + − × ÷; \
+                 {derivs})"
+            );
+            (p, proj_ops)
+        };
+        if closed_ops < best.1 {
             let mut c = closed;
             c.doc = format!(
                 "{doc}, by Horner on the expanded columns ({closed_ops} + − × ÷; the \
-                 Newton–Euler derivatives would need {ne_ops})."
+                 Newton–Euler forms would need {})",
+                best.1
             );
-            fs.push(c);
+            best = (c, closed_ops);
+        } else {
+            best.0.doc = format!(
+                "{}; Horner on the expanded columns would need {closed_ops}.",
+                best.0.doc
+            );
         }
+        fs.push(best.0);
     }
     // π_b = K π, from an argument π.
     {

@@ -96,19 +96,41 @@ pub(super) fn lower_v(g: &mut Graph, leaves: &Leaves, v: &[Poly; 3]) -> Result<V
     ])
 }
 
-/// Joint torques τ (one graph node per joint) from the recursive Newton–Euler algorithm:
-/// τ = B q̈ + C q̇ + g (+ F_v q̇ + F_s sgn(q̇) with `friction`), rotor inertias k_r² I_m q̈
-/// included; `gravity = false` drops g (for building B column by column).
+/// One link's kinematic state from the forward recursion, in its own frame i.
+pub(super) struct LinkState {
+    /// ω_i.
+    pub w: V,
+    /// ω̇_i.
+    pub wd: V,
+    /// p̈ of the origin O_i (with −g0 when gravity is on).
+    pub acc: V,
+    /// The joint axis in frame i.
+    pub axis: V,
+    /// O_i relative to the axis point A (standard DH only; A = O_i otherwise).
+    pub r_ao: Option<V>,
+}
+
+/// The forward recursion of the Newton–Euler algorithm on the graph.
+pub(super) struct Forward {
+    /// Rotation frame i−1 ← frame i.
+    pub rot: Vec<M>,
+    /// Origin O_i in frame i−1.
+    pub pos: Vec<V>,
+    /// Per-link velocities and accelerations.
+    pub links: Vec<LinkState>,
+}
+
+/// Velocities and accelerations of every link frame (course §22.4, forward recursion), with
+/// the base acceleration −g0 when `gravity` is set.
 ///
 /// # Errors
 /// As [`Leaves::lower`], for a constant of the description without a value.
-pub fn newton_euler(
+pub(super) fn forward(
     g: &mut Graph,
     leaves: &Leaves,
     robot: &Robot,
     gravity: bool,
-    friction: bool,
-) -> Result<Vec<Id>> {
+) -> Result<Forward> {
     let n = robot.n();
     // Per link: R = rotation frame i−1 ← i, p = origin O_i in frame i−1 (DH transform A_i).
     let mut rot: Vec<M> = Vec::with_capacity(n);
@@ -147,14 +169,7 @@ pub fn newton_euler(
     } else {
         zero(g)
     };
-    struct Link {
-        w: V,
-        wd: V,
-        acc: V,
-        axis: V,
-        r_ao: Option<V>,
-    }
-    let mut links: Vec<Link> = Vec::with_capacity(n);
+    let mut links: Vec<LinkState> = Vec::with_capacity(n);
     for i in 0..n {
         let l = &robot.links[i];
         let (r, p) = (&rot[i], pos[i]);
@@ -211,7 +226,7 @@ pub fn newton_euler(
                 acci = add(g, s, cor);
             }
         }
-        links.push(Link {
+        links.push(LinkState {
             w: wi,
             wd: wdi,
             acc: acci,
@@ -222,6 +237,24 @@ pub fn newton_euler(
         wd = wdi;
         acc = acci;
     }
+    Ok(Forward { rot, pos, links })
+}
+
+/// Joint torques τ (one graph node per joint) from the recursive Newton–Euler algorithm:
+/// τ = B q̈ + C q̇ + g (+ F_v q̇ + F_s sgn(q̇) with `friction`), rotor inertias k_r² I_m q̈
+/// included; `gravity = false` drops g (for building B column by column).
+///
+/// # Errors
+/// As [`Leaves::lower`], for a constant of the description without a value.
+pub fn newton_euler(
+    g: &mut Graph,
+    leaves: &Leaves,
+    robot: &Robot,
+    gravity: bool,
+    friction: bool,
+) -> Result<Vec<Id>> {
+    let n = robot.n();
+    let Forward { rot, pos, links } = forward(g, leaves, robot, gravity)?;
     // Backward recursion: force and moment (about O_i) that link i−1 exerts on link i.
     let mut tau = vec![0; n];
     let mut f_next: Option<(V, V)> = None; // (R_{i+1} f_{i+1}, R_{i+1} n_{i+1}) in frame i
