@@ -320,9 +320,9 @@ pub mod planar2 {
     ) -> [f64; N] {
         forward_dynamics_with(p, &Trig::new(q), qd, tau)
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (48 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53. With the joint trig table `t` computed once by `Trig::new`.
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (47 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 26 mul, 22 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 29 mul, 18 add/sub, 3 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -339,24 +339,21 @@ pub mod planar2 {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> [[f64; P]; N] {
-        let mut v: [f64; 17] = [0.0; 17];
-        v[0] = p.a2 * t.s[1];
-        v[1] = t.s[0] * p.g;
-        v[2] = p.a1 * (qd[0] * qd[0]);
-        v[3] = p.a1 * qdd[0];
-        v[4] = v[1] - v[2];
-        v[5] = t.c[0] * p.g + v[3];
-        v[6] = qd[0] + qd[1];
-        v[7] = qdd[0] + qdd[1];
-        v[8] = t.c[1] * v[4] + t.s[1] * v[5];
-        v[9] = v[6] * v[6];
-        v[10] = p.a2 * v[9];
-        v[11] = p.a2 * v[7];
-        v[12] = t.c[1] * v[5] - t.s[1] * v[4] + v[11];
-        v[13] = p.a1 + p.a2 * t.c[1];
-        v[14] = t.s[1] * v[13] - t.c[1] * v[0];
-        v[15] = t.s[1] * v[0] + t.c[1] * v[13];
-        v[16] = v[10] - v[8];
+        let mut v: [f64; 14] = [0.0; 14];
+        v[0] = p.a1 * t.c[1];
+        v[1] = p.a1 * t.s[1];
+        v[2] = t.s[0] * p.g;
+        v[3] = t.c[0] * p.g;
+        v[4] = qd[0] + qd[1];
+        v[5] = qdd[0] + qdd[1];
+        v[6] = v[2] - p.a1 * (qd[0] * qd[0]);
+        v[7] = v[3] + p.a1 * qdd[0];
+        v[8] = t.c[1] * v[6] + t.s[1] * v[7];
+        v[9] = t.c[1] * v[7] - t.s[1] * v[6];
+        v[10] = v[4] * v[4];
+        v[11] = v[5] * (2.0 * p.a2);
+        v[12] = v[9] + (v[0] * v[5] - v[1] * v[10]);
+        v[13] = v[5] * (p.a2 * p.a2);
         [
             [
                 0.0,
@@ -365,20 +362,20 @@ pub mod planar2 {
                 0.0,
                 0.0,
                 qdd[0],
-                v[3] + v[5],
-                v[2] - v[1] - v[2],
+                v[3] + qdd[0] * (2.0 * p.a1),
+                -v[2],
                 0.0,
-                p.a1 * v[5],
-                0.0,
-                0.0,
+                qdd[0] * (p.a1 * p.a1) + p.a1 * v[3],
                 0.0,
                 0.0,
                 0.0,
-                v[7],
-                v[12] + (v[7] * v[15] - v[9] * v[14]),
-                v[16] - (v[7] * v[14] + v[9] * v[15]),
                 0.0,
-                (v[8] - v[10]) * v[14] + v[12] * v[15],
+                0.0,
+                v[5],
+                v[11] + v[12],
+                -(v[8] + (v[1] * v[5] + v[0] * v[10])),
+                0.0,
+                v[13] + p.a2 * v[12] + (v[1] * v[8] + v[0] * v[9]),
             ],
             [
                 0.0,
@@ -396,17 +393,17 @@ pub mod planar2 {
                 0.0,
                 0.0,
                 0.0,
-                v[7],
-                v[11] + v[12],
-                v[16] - v[10],
+                v[5],
+                v[9] + v[11],
+                -v[8],
                 0.0,
-                p.a2 * v[12],
+                v[13] + v[9] * p.a2,
             ],
         ]
     }
-    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (48 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53.
+    /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (47 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53.
     ///
-    /// Operations: 26 mul, 22 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 29 mul, 18 add/sub, 3 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn regressor(
         p: &Params,
@@ -416,9 +413,9 @@ pub mod planar2 {
     ) -> [[f64; P]; N] {
         regressor_with(p, &Trig::new(q), qd, qdd)
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (42 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44. With the joint trig table `t` computed once by `Trig::new`.
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (32 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 22 mul, 20 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 20 mul, 12 add/sub, 3 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -435,38 +432,33 @@ pub mod planar2 {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> [[f64; PB]; N] {
-        let mut v: [f64; 16] = [0.0; 16];
-        v[0] = p.a2 * t.s[1];
-        v[1] = t.s[0] * p.g;
-        v[2] = p.a1 * (qd[0] * qd[0]);
-        v[3] = p.a1 * qdd[0];
-        v[4] = v[1] - v[2];
-        v[5] = t.c[0] * p.g + v[3];
-        v[6] = qd[0] + qd[1];
-        v[7] = qdd[0] + qdd[1];
-        v[8] = v[6] * v[6];
-        v[9] = p.a2 * v[8];
-        v[10] = p.a2 * v[7];
-        v[11] = t.c[1] * v[5] - t.s[1] * v[4] + v[10];
-        v[12] = p.a1 + p.a2 * t.c[1];
-        v[13] = t.s[1] * v[12] - t.c[1] * v[0];
-        v[14] = t.s[1] * v[0] + t.c[1] * v[12];
-        v[15] = v[9] - (t.c[1] * v[4] + t.s[1] * v[5]);
+        let mut v: [f64; 11] = [0.0; 11];
+        v[0] = p.a1 * t.c[1];
+        v[1] = p.a1 * t.s[1];
+        v[2] = t.s[0] * p.g;
+        v[3] = t.c[0] * p.g;
+        v[4] = qd[0] + qd[1];
+        v[5] = qdd[0] + qdd[1];
+        v[6] = v[2] - p.a1 * (qd[0] * qd[0]);
+        v[7] = v[3] + p.a1 * qdd[0];
+        v[8] = t.c[1] * v[6] + t.s[1] * v[7];
+        v[9] = v[4] * v[4];
+        v[10] = t.c[1] * v[7] - t.s[1] * v[6] + v[5] * (2.0 * p.a2);
         [
             [
                 qdd[0],
-                v[3] + v[5],
-                v[2] - v[1] - v[2],
-                v[7],
-                v[11] + (v[7] * v[14] - v[8] * v[13]),
-                v[15] - (v[7] * v[13] + v[8] * v[14]),
+                v[3] + qdd[0] * (2.0 * p.a1),
+                -v[2],
+                v[5],
+                v[10] + (v[0] * v[5] - v[1] * v[9]),
+                -(v[8] + (v[1] * v[5] + v[0] * v[9])),
             ],
-            [0.0, 0.0, 0.0, v[7], v[10] + v[11], v[15] - v[9]],
+            [0.0, 0.0, 0.0, v[5], v[10], -v[8]],
         ]
     }
-    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (42 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44.
+    /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (32 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44.
     ///
-    /// Operations: 22 mul, 20 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 20 mul, 12 add/sub, 3 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn base_regressor(
         p: &Params,

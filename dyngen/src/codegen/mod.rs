@@ -495,8 +495,21 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         .collect();
     let (dgraph, cols) = ne_graph.derivatives(&ne_tau, &wrt);
     // The same columns by projecting each link's unit wrenches onto the joint twists.
-    let mut pgraph = Graph::new();
-    let pcols = regressor_ne::regressor_columns(&mut pgraph, &leaves, &reg.robot, &reg.params)?;
+    // The description's frames, and for a standard-DH robot also the equivalent modified-DH
+    // frames (its inertial data then constant combinations of the same parameters).
+    let mut projections = Vec::new();
+    let reg_equiv = modified_equivalent(&reg.robot);
+    for (r, label) in std::iter::once((&reg.robot, "")).chain(
+        reg_equiv
+            .as_ref()
+            .map(|r| (r, " in the equivalent modified-DH frames")),
+    ) {
+        for combine in [true, false] {
+            let mut pg = Graph::new();
+            let pc = regressor_ne::regressor_columns(&mut pg, &leaves, r, &reg.params, combine)?;
+            projections.push((pg, pc, label));
+        }
+    }
     let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
     for (name, doc, shape, polys, idx) in [
         (
@@ -520,19 +533,26 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             .map(|(i, k)| cols[k][i])
             .collect();
         let (g, outs) = dgraph.substitute(&outs, |_| None);
-        let pouts: Vec<Id> = (0..n)
-            .flat_map(|i| idx.iter().map(move |&k| (i, k)))
-            .map(|(i, k)| pcols[k][i])
-            .collect();
-        let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
-        let projected = Function {
-            name,
-            doc: String::new(),
-            args: vec![Q, Qd, Qdd],
-            shape,
-            graph: pg,
-            outputs: pouts,
-        };
+        let (projected, plabel) = projections
+            .iter()
+            .map(|(pgraph, pcols, label)| {
+                let pouts: Vec<Id> = (0..n)
+                    .flat_map(|i| idx.iter().map(move |&k| (i, k)))
+                    .map(|(i, k)| pcols[k][i])
+                    .collect();
+                let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
+                let f = Function {
+                    name,
+                    doc: String::new(),
+                    args: vec![Q, Qd, Qdd],
+                    shape,
+                    graph: pg,
+                    outputs: pouts,
+                };
+                (f, *label)
+            })
+            .min_by_key(|(f, _)| f.ops().arith())
+            .expect("one projection at least");
         let mut ne = Function {
             name,
             doc: String::new(),
@@ -567,8 +587,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             let mut p = projected;
             p.doc = format!(
                 "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
-                 Newton–Euler forward recursion) onto the joint twists ({proj_ops} + − × ÷; \
-                 {derivs})"
+                 Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
+                 + − × ÷; {derivs})"
             );
             (p, proj_ops)
         };
