@@ -1,6 +1,9 @@
 //! Per-call time of every generated function for PUMA 560 (6 joints, standard DH) and the
-//! Franka Panda (7 joints, modified DH), against a numeric link-frame RNEA and CRBA
-//! (`reference/mod.rs`) in the same run.
+//! Franka Panda (7 joints, modified DH), against two numeric baselines in the same run:
+//! `oracle_rnea`/`oracle_crba`, the independent f64 reference of the verification tests
+//! (`dyngen_tests::RefRobot`: the course's recursions in the world frame, general joint
+//! placements, `Vec` results), and `reference_rnea`/`reference_crba`, a tuned link-frame,
+//! allocation-free, const-generic RNEA and CRBA (`reference/mod.rs`).
 //!
 //! `cargo bench -p generated-examples --bench dynamics -- --warm-up-time 1 --measurement-time 3`
 
@@ -13,11 +16,11 @@ use rand::{Rng, SeedableRng};
 mod reference;
 use reference::Reference;
 
-fn reference_of<const N: usize>(name: &str) -> Reference<N> {
+fn oracle_of(name: &str) -> RefRobot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
     let robot = Robot::from_file(path, &LoadOptions::default()).expect("loads");
     let vals = robot.param_values(&[]).expect("numeric robot");
-    Reference::new(&RefRobot::new(&robot, &vals))
+    RefRobot::new(&robot, &vals)
 }
 
 /// The baseline must compute what the generated code computes, or the comparison means
@@ -32,7 +35,8 @@ fn assert_agrees<const N: usize>(what: &str, got: &[f64], want: &[f64]) {
 macro_rules! bench_robot {
     ($c:expr, $m:ident, $label:literal) => {{
         use $m::*;
-        let reference: Reference<N> = reference_of(stringify!($m));
+        let oracle = oracle_of(stringify!($m));
+        let reference: Reference<N> = Reference::new(&oracle);
         let mut rng = rand::rngs::StdRng::seed_from_u64(1);
         let mut v = |s: f64| -> [f64; N] { core::array::from_fn(|_| rng.gen_range(-s..s)) };
         let (q, qd, qdd) = (v(3.0), v(2.0), v(2.0));
@@ -47,10 +51,21 @@ macro_rules! bench_robot {
             let b: Vec<f64> = inertia(&q).iter().flatten().copied().collect();
             let r: Vec<f64> = reference.crba(&q).iter().flatten().copied().collect();
             assert_agrees::<N>("reference CRBA", &r, &b);
+            let r: Vec<f64> = oracle.crba(&q).into_iter().flatten().collect();
+            assert_agrees::<N>("oracle CRBA", &r, &b);
+            assert_agrees::<N>(
+                "oracle RNEA",
+                &oracle.rnea(&q, &qd, &qdd, true, true),
+                &inverse_dynamics(&q, &qd, &qdd),
+            );
         }
         let t = Trig::new(&q);
         let mut g = $c.benchmark_group($label);
         let id = |name: &str| BenchmarkId::from_parameter(name);
+        g.bench_function(id("oracle_rnea"), |b| {
+            b.iter(|| oracle.rnea(black_box(&q), black_box(&qd), black_box(&qdd), true, true))
+        });
+        g.bench_function(id("oracle_crba"), |b| b.iter(|| oracle.crba(black_box(&q))));
         g.bench_function(id("reference_rnea"), |b| {
             b.iter(|| reference.rnea(black_box(&q), black_box(&qd), black_box(&qdd)))
         });

@@ -213,6 +213,34 @@ pub mod planar2 {
     pub fn coriolis(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
         coriolis_with(p, &Trig::new(q), qd)
     }
+    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇, from the link velocities of the Newton–Euler forward recursion in modified-DH frames and base-parameter form (23 + − × ÷; Horner on the closed form would need 29). With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 17 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn kinetic_energy_with(p: &Params, t: &Trig, qd: &[f64; N]) -> f64 {
+        let mut v: [f64; 2] = [0.0; 2];
+        v[0] = qd[0] + qd[1];
+        v[1] = qd[0] * (qd[0] * (p.m2 * (p.a1 * p.a1) + p.m1 * (p.l1 * p.l1) + p.I1))
+            + (2.0 * (t.c[1] * (p.a1 * qd[0]) * (v[0] * (p.m2 * p.l2)))
+                + v[0] * (v[0] * (p.m2 * (p.l2 * p.l2) + p.I2)));
+        0.5 * v[1]
+    }
+    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇, from the link velocities of the Newton–Euler forward recursion in modified-DH frames and base-parameter form (23 + − × ÷; Horner on the closed form would need 29).
+    ///
+    /// Operations: 17 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn kinetic_energy(p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 {
+        kinetic_energy_with(p, &Trig::new(q), qd)
+    }
     /// The friction torques F_v q̇ + F_s sgn(q̇) (zero where the description declares none).
     ///
     /// Operations: 0 mul, 0 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
@@ -592,34 +620,6 @@ pub mod planar2 {
     #[must_use]
     pub fn jacobian_dot_qdot(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
         jacobian_dot_qdot_with(p, &Trig::new(q), qd)
-    }
-    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇. With the joint trig table `t` computed once by `Trig::new`.
-    ///
-    /// Operations: 19 mul, 10 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
-    #[allow(
-        unused_variables,
-        clippy::too_many_lines,
-        clippy::excessive_precision,
-        clippy::approx_constant,
-        clippy::unreadable_literal,
-        clippy::possible_missing_comma,
-        clippy::similar_names
-    )]
-    #[must_use]
-    pub fn kinetic_energy_with(p: &Params, t: &Trig, qd: &[f64; N]) -> f64 {
-        let mut v: [f64; 3] = [0.0; 3];
-        v[0] = p.l2 * p.l2;
-        v[1] = ((p.a1 * (p.l2 * t.c[1] + 0.5 * p.a1) + 0.5 * v[0]) * p.m2
-            + 0.5 * (p.l1 * p.l1 * p.m1 + p.I1 + p.I2)) * qd[0];
-        v[2] = v[1] + (p.I2 + p.l2 * (p.m2 * (p.l2 + t.c[1] * p.a1))) * qd[1];
-        qd[0] * v[2] + 0.5 * (qd[1] * (qd[1] * (p.I2 + v[0] * p.m2)))
-    }
-    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇.
-    ///
-    /// Operations: 19 mul, 10 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
-    #[must_use]
-    pub fn kinetic_energy(p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 {
-        kinetic_energy_with(p, &Trig::new(q), qd)
     }
     /// The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}. With the joint trig table `t` computed once by `Trig::new`.
     ///

@@ -710,6 +710,67 @@ pub mod puma560 {
     pub fn coriolis(q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
         coriolis_with(&Trig::new(q), qd)
     }
+    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇, from the link velocities of the Newton–Euler forward recursion in modified-DH frames and base-parameter form (135 + − × ÷; Horner on the closed form would need 272). With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 86 mul, 49 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn kinetic_energy_with(t: &Trig, qd: &[f64; N]) -> f64 {
+        let mut v: [f64; 21] = [0.0; 21];
+        v[0] = t.s[1] * qd[0];
+        v[1] = t.c[1] * qd[0];
+        v[2] = t.c[2] * v[0] + t.s[2] * v[1];
+        v[3] = t.c[2] * v[1] - t.s[2] * v[0];
+        v[4] = qd[1] + qd[2];
+        v[5] = t.c[3] * v[2] - t.s[3] * v[4];
+        v[6] = v[3] + qd[3];
+        v[7] = t.c[4] * v[5] + t.s[4] * v[6];
+        v[8] = t.s[3] * v[2] + t.c[3] * v[4] + qd[4];
+        v[9] = t.c[4] * v[6] - t.s[4] * v[5] + qd[5];
+        v[10] = 0.15005 * v[1];
+        v[11] = 0.4318 * qd[1] - 0.15005 * v[0];
+        v[12] = 0.4318 * v[1];
+        v[13] = t.c[2] * v[10] + t.s[2] * v[11];
+        v[14] = t.c[2] * v[11] - t.s[2] * v[10];
+        v[15] = v[13] - 0.4318 * v[4];
+        v[16] = 0.4318 * v[2] - 0.0203 * v[3] - v[12];
+        v[17] = 2.0
+            * ((t.s[3] * v[15] + t.c[3] * v[16]) * (0.00288 * v[7])
+                - (t.c[4] * (t.c[3] * v[15] - t.s[3] * v[16])
+                    + t.s[4] * (v[14] + 0.0203 * v[4])) * (0.00288 * v[8]));
+        v[18] = qd[0] * (3.937572254267 * qd[0])
+            + (qd[1] * (4.072928847 * qd[1] - (0.6903913435 * v[0] + 0.023751 * v[1]))
+                - (v[0]
+                    * (0.6903913435 * qd[1] + (1.601861202 * v[0] + 0.0070992 * v[1]))
+                    + v[1] * (0.0070992 * v[0] + 0.023751 * qd[1])));
+        v[19] = 2.0
+            * (v[14] * (0.025375 * v[4]) - v[13] * (0.89133 * v[4])
+                - v[12] * (0.89133 * v[2] - 0.025375 * v[3]))
+            + (v[4] * (0.3586500705 * v[4] - 0.0047376 * v[3])
+                + (v[2] * (0.3251198455 * v[2] - 0.011273199 * v[3])
+                    - v[3] * (0.011273199 * v[2] + 0.0047376 * v[4]))) + v[18];
+        v[20] = 0.170706291657 * (qd[4] * qd[4])
+            + (v[17] + (v[7] * (0.00024216 * v[7]) + v[8] * (0.00064216 * v[8]))
+                + (0.19079062612368 * (qd[3] * qd[3])
+                    + (v[5] * (0.0003 * v[5]) + v[6] * (0.0016 * v[6])
+                        + (0.576873331938 * (qd[2] * qd[2]) + v[19]))));
+        0.5 * (0.194064505668 * (qd[5] * qd[5]) + (v[9] * (0.00004 * v[9]) + v[20]))
+    }
+    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇, from the link velocities of the Newton–Euler forward recursion in modified-DH frames and base-parameter form (135 + − × ÷; Horner on the closed form would need 272).
+    ///
+    /// Operations: 86 mul, 49 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn kinetic_energy(q: &[f64; N], qd: &[f64; N]) -> f64 {
+        kinetic_energy_with(&Trig::new(q), qd)
+    }
     /// The friction torques F_v q̇ + F_s sgn(q̇) (zero where the description declares none).
     ///
     /// Operations: 12 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
@@ -2900,127 +2961,6 @@ pub mod puma560 {
     #[must_use]
     pub fn jacobian_dot_qdot(q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
         jacobian_dot_qdot_with(&Trig::new(q), qd)
-    }
-    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇. With the joint trig table `t` computed once by `Trig::new`.
-    ///
-    /// Operations: 148 mul, 124 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
-    #[allow(
-        unused_variables,
-        clippy::too_many_lines,
-        clippy::excessive_precision,
-        clippy::approx_constant,
-        clippy::unreadable_literal,
-        clippy::possible_missing_comma,
-        clippy::similar_names
-    )]
-    #[must_use]
-    pub fn kinetic_energy_with(t: &Trig, qd: &[f64; N]) -> f64 {
-        let mut v: [f64; 54] = [0.0; 54];
-        v[0] = t.c[4] * t.c[4];
-        v[1] = 0.00020216 * v[0];
-        v[2] = 0.000116928 * t.s[4];
-        v[3] = 0.00020216 * t.c[4];
-        v[4] = t.c[4] * (0.002487168 + v[3]) + 0.3239198455;
-        v[5] = t.c[3] * (t.s[4] * (0.002487168 + 0.00040432 * t.c[4]))
-            - (0.000116928 * t.c[4] + 0.022546398);
-        v[6] = t.c[3] * t.s[4];
-        v[7] = (t.c[3] * ((0.00030216 - v[1]) * t.c[3] - v[2]) - v[4]) * t.c[2]
-            + (v[5] * t.s[2] + (0.010956925 - 0.001243584 * v[6]));
-        v[8] = 0.001243584 * t.c[4];
-        v[9] = v[8] + 0.384876294;
-        v[10] = t.s[2] * (v[4] + t.c[3] * (v[2] + t.c[3] * (v[1] - 0.00030216)))
-            + (t.c[2] * v[5] - v[9]);
-        v[11] = qd[1] + qd[2];
-        v[12] = 0.000058464 * qd[4];
-        v[13] = (t.s[4] * (0.00020216 * v[11]) + v[12]) * t.s[3];
-        v[14] = 0.000432144 * (qd[2] + (qd[1] + t.c[3] * qd[4]));
-        v[15] = 0.00004 * qd[5];
-        v[16] = t.c[4] * qd[3];
-        v[17] = 0.00020216 * v[16];
-        v[18] = 0.001243584 * v[11];
-        v[19] = 0.000432144 * qd[3];
-        v[20] = 0.000058464 * (t.c[3] * qd[3]);
-        v[21] = 0.1384816665 * v[11];
-        v[22] = 0.00184216 * qd[3];
-        v[23] = (v[7] * t.c[1] + v[10] * t.s[1]) * qd[0]
-            + (t.c[4] * (v[15] - v[14] - v[17] - v[13])
-                + (t.s[4] * (t.s[3] * (v[19] - v[18]) - v[20]) + (v[22] - v[21])));
-        v[24] = v[3] + 0.001243584;
-        v[25] = qd[3] * v[24];
-        v[26] = 0.000432144 * v[11];
-        v[27] = t.s[3] * (0.00030216 * v[11] - t.c[4] * (0.00020216 * (t.c[4] * v[11])));
-        v[28] = t.s[4] * (v[25] + (0.001243584 * (t.s[1] * qd[0]) + v[26] - v[15]))
-            + v[27];
-        v[29] = qd[4] * (v[8] + 0.00064216);
-        v[30] = t.s[3] * (v[29] - t.s[4] * (0.000058464 * v[11]));
-        v[31] = 0.000432144 * (t.s[4] * qd[4]) - 0.00380751875 * v[11];
-        v[32] = t.s[2]
-            * (t.c[3] * v[28]
-                + (v[30] + (v[31] - qd[0] * (t.c[1] * v[9] + 0.010956925 * t.s[1]))));
-        v[33] = 0.00010108 * v[0];
-        v[34] = 0.000058464 * t.s[4];
-        v[35] = t.c[3] * (t.c[3] * (v[33] - 0.00015108) + v[34]);
-        v[36] = 0.00010108 * t.c[4];
-        v[37] = t.c[4] * (0.001243584 + v[36]);
-        v[38] = t.c[3] * (t.s[4] * v[24]);
-        v[39] = 0.000058464 * t.c[4];
-        v[40] = v[32]
-            + (qd[0]
-                * (t.c[1] * (v[35] + (v[37] + 0.96289052375))
-                    + t.s[1] * (v[39] + 0.004173999 - v[38]))
-                - (0.001243584 * (v[6] * qd[3] + qd[4] * (t.c[4] * t.s[3]))
-                    + 0.023751 * qd[1]));
-        v[41] = t.c[2]
-            * (t.c[3] * (v[27] + t.s[4] * (v[25] + (v[26] - v[15]))) + (v[30] + v[31]));
-        v[42] = t.s[2]
-            * (t.c[4] * (v[13] + (v[17] + (v[14] - v[15])))
-                + (t.s[4] * (v[20] + t.s[3] * (v[18] - v[19])) + (v[21] - v[22])));
-        v[43] = t.s[4] * t.s[3];
-        v[44] = qd[0]
-            * (t.c[2]
-                * (t.c[2] * (v[35] + (v[37] + 0.16195992275))
-                    + t.s[2] * (v[39] + 0.011273199 - v[38]))
-                + (t.s[4] * (0.000432144 * t.s[3] - 0.000058464 * t.c[3])
-                    + (1.1687766061335 - v[33])));
-        v[45] = t.s[1] * (v[41] + (v[42] - qd[1] * (0.001243584 * v[43] + 0.6903913435)))
-            + v[44];
-        v[46] = 0.001243584 * (1.0 - t.s[2]);
-        v[47] = t.c[3]
-            * (0.00030216 * qd[2] + 0.00015108 * qd[1]
-                - t.c[4] * (t.c[4] * (0.00020216 * qd[2] + 0.00010108 * qd[1])))
-            + (qd[4] * (0.00064216 + t.c[4] * v[46])
-                - t.s[4]
-                    * (t.c[2] * v[18] + (0.000116928 * qd[2] + 0.000058464 * qd[1])));
-        v[48] = t.c[4]
-            * (qd[1] * (v[36] + v[46])
-                + (qd[2] * (v[3] + (0.002487168 - 0.001243584 * t.s[2]))
-                    - 0.00020216 * (qd[3] * v[43])));
-        v[49] = t.s[4]
-            * (t.s[3] * (v[15] + qd[3] * (0.001243584 * (t.s[2] - 1.0)))
-                - qd[4] * (0.000058464 + 0.001243584 * t.c[2]));
-        v[50] = 0.010956925 * t.c[2] - 0.384876294 * t.s[2];
-        v[51] = qd[1]
-            * (t.c[3] * v[47]
-                + (v[48]
-                    + (v[49]
-                        + (qd[1] * (v[50] + 2.21595945875)
-                            + qd[2] * (v[50] + 0.3589900705)))));
-        v[52] = qd[2]
-            * (t.c[3] * (t.c[3] * (0.00015108 - v[33]) - v[34])
-                + (v[37] + 0.467931701219))
-            + (t.s[4] * (t.s[3] * (v[15] - v[25]) - v[12]) + t.c[3] * v[29]);
-        v[53] = qd[2] * v[52]
-            + (qd[3] * (t.c[4] * (v[15] - 0.00010108 * v[16]) + 0.09631639306184 * qd[3])
-                + (0.0856742258285 * (qd[4] * qd[4])
-                    + 0.097052252834 * (qd[5] * qd[5])));
-        qd[0] * (t.c[1] * (t.c[2] * v[23] + v[40]) + v[45]) + (v[51] + v[53])
-    }
-    /// The kinetic energy T = ½ q̇ᵀ B(q) q̇.
-    ///
-    /// Operations: 148 mul, 124 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
-    #[must_use]
-    pub fn kinetic_energy(q: &[f64; N], qd: &[f64; N]) -> f64 {
-        kinetic_energy_with(&Trig::new(q), qd)
     }
     /// The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}. With the joint trig table `t` computed once by `Trig::new`.
     ///

@@ -312,7 +312,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .map(|r| (r, " in modified-DH frames and base-parameter form")),
         )
         .collect();
-    let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 4] = Default::default();
+    let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 5] = Default::default();
     for &(r, label) in &forms {
         let mut ne_g = Graph::new();
         let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, r, true, false)?;
@@ -346,6 +346,14 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .collect();
             g.substitute(&outs, |_| None)
         };
+        let mut ke_g = Graph::new();
+        let ke = rnea::kinetic_energy(&mut ke_g, &leaves, r)?;
+        let (ke_g, ke) = ke_g.substitute(&[ke], |_| None);
+        candidates[4].push((
+            ke_g,
+            ke,
+            format!("from the link velocities of the Newton–Euler forward recursion{label}"),
+        ));
         let mut id_g = Graph::new();
         let id_out = rnea::newton_euler(&mut id_g, &leaves, r, true, true)?;
         let mut crba_g = Graph::new();
@@ -377,7 +385,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             .expect("one form at least");
         list.swap_remove(k)
     };
-    let [mut c_b, mut c_g, mut c_c, mut c_id] = candidates;
+    let [mut c_b, mut c_g, mut c_c, mut c_id, mut c_ke] = candidates;
+    let kinetic_ne = cheapest(&mut c_ke);
     let (inertia_ne, gravity_ne, coriolis_ne, id_ne) = (
         cheapest(&mut c_b),
         cheapest(&mut c_g),
@@ -408,6 +417,14 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             Shape::Matrix(Dim::N, Dim::N),
             mat_of(&model.c),
             coriolis_ne,
+        ),
+        (
+            "kinetic_energy",
+            "The kinetic energy T = ½ q̇ᵀ B(q) q̇",
+            vec![Q, Qd],
+            Shape::Scalar,
+            vec![&model.kinetic],
+            kinetic_ne,
         ),
     ] {
         let closed = build(&leaves, name, "", &args, shape, &polys)?;
@@ -666,14 +683,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         &[Q, Qd],
         Shape::Vector(Dim::Lit(6)),
         &jdot.iter().collect::<Vec<_>>(),
-    )?);
-    fs.push(build(
-        &leaves,
-        "kinetic_energy",
-        "The kinetic energy T = ½ q̇ᵀ B(q) q̇.",
-        &[Q, Qd],
-        Shape::Scalar,
-        &[&model.kinetic],
     )?);
     fs.push(build(
         &leaves,

@@ -332,3 +332,69 @@ pub fn newton_euler(
     }
     Ok(tau)
 }
+
+/// The kinetic energy T = ½ Σ_i (m_i v_i·v_i + 2 v_i·(ω_i × m_i r_i) + ω_iᵀ I_{O,i} ω_i)
+/// + ½ Σ_i k_r² I_m q̇_i², with v_i the velocity of the origin O_i and ω_i from the
+/// Newton–Euler forward recursion (each link about its own frame origin, in its own frame).
+///
+/// # Errors
+/// As [`Leaves::lower`], for a constant of the description without a value.
+pub fn kinetic_energy(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<Id> {
+    let n = robot.n();
+    let fw = forward(g, leaves, robot, false)?;
+    let mut terms = Vec::with_capacity(2 * n);
+    let mut v = zero(g);
+    let mut w_prev = zero(g);
+    for i in 0..n {
+        let l = &robot.links[i];
+        let k = &fw.links[i];
+        let (r, p) = (&fw.rot[i], fw.pos[i]);
+        let qd = g.input(Input::Qd(i as u32));
+        // Velocity of O_i: through the axis point A, as the accelerations in `forward`.
+        let vi = match (l.joint, k.r_ao) {
+            (JointKind::Revolute, Some(rao)) => {
+                let base = mtv(g, r, v);
+                let arm = cross(g, k.w, rao);
+                add(g, base, arm)
+            }
+            _ => {
+                let arm = cross(g, w_prev, p);
+                let s = add(g, v, arm);
+                let base = mtv(g, r, s);
+                if l.joint == JointKind::Prismatic {
+                    let slide = scale(g, k.axis, qd);
+                    add(g, base, slide)
+                } else {
+                    base
+                }
+            }
+        };
+        let m = leaves.lower(g, &l.mass)?;
+        let h = lower_v(g, leaves, &l.first_moment)?;
+        let mut io = [[0; 3]; 3];
+        for (row, prow) in io.iter_mut().zip(&l.inertia_origin) {
+            for (x, p) in row.iter_mut().zip(prow) {
+                *x = leaves.lower(g, p)?;
+            }
+        }
+        let vv = dot(g, vi, vi);
+        let mvv = g.mul(m, vv);
+        let wh = cross(g, k.w, h);
+        let vwh = dot(g, vi, wh);
+        let two = g.constant(2.0);
+        let vwh2 = g.mul(two, vwh);
+        let iw = mv(g, &io, k.w);
+        let wiw = dot(g, k.w, iw);
+        terms.push(g.sum([mvv, vwh2, wiw]));
+        if let Some((im, kr)) = &l.motor {
+            let ia = leaves.lower(g, &(&(kr * kr) * im))?;
+            let q2 = g.mul(qd, qd);
+            terms.push(g.mul(ia, q2));
+        }
+        v = vi;
+        w_prev = k.w;
+    }
+    let total = g.sum(terms);
+    let half = g.constant(0.5);
+    Ok(g.mul(half, total))
+}
