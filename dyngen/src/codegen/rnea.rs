@@ -333,9 +333,9 @@ pub fn newton_euler(
     Ok(tau)
 }
 
-/// The kinetic energy T = ½ Σ_i (m_i v_i·v_i + 2 v_i·(ω_i × m_i r_i) + ω_iᵀ I_{O,i} ω_i)
-/// + ½ Σ_i k_r² I_m q̇_i², with v_i the velocity of the origin O_i and ω_i from the
-/// Newton–Euler forward recursion (each link about its own frame origin, in its own frame).
+/// The kinetic energy T = ½ Σ_i (m_i v_i·v_i + 2 v_i·(ω_i × m_i r_i) + ω_iᵀ I_{O,i} ω_i) plus
+/// ½ Σ_i k_r² I_m q̇_i², with v_i the velocity of the origin O_i and ω_i from the Newton–Euler
+/// forward recursion (each link about its own frame origin, in its own frame).
 ///
 /// # Errors
 /// As [`Leaves::lower`], for a constant of the description without a value.
