@@ -22,6 +22,7 @@ pub mod crba;
 pub mod expand;
 pub mod graph;
 mod limits;
+pub mod linear;
 pub mod lower;
 pub mod regressor_ne;
 pub mod rnea;
@@ -244,6 +245,7 @@ fn build(
     for s in lower::Strategy::ALL {
         let mut g = Graph::new();
         let out = leaves.lower_all(&mut g, polys, s)?;
+        let (g, out) = linear::share_linear_forms(&g, &out);
         let ops = g.count(&out).arith();
         if best.as_ref().is_none_or(|b| ops < b.0) {
             best = Some((ops, g, out));
@@ -359,6 +361,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let mut crba_g = Graph::new();
         let crba_out = crba::composite_rigid_body(&mut crba_g, &leaves, r)?;
         let crba_out = crba_g.substitute(&crba_out, |_| None);
+        let crba_out = linear::share_linear_forms(&crba_out.0, &crba_out.1);
         candidates[0].push((
             crba_out.0,
             crba_out.1,
@@ -376,6 +379,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             } else {
                 format!("read off the customised Newton–Euler graph{label}")
             };
+            let (g, outs) = linear::share_linear_forms(&g, &outs);
             candidates[slot].push((g, outs, method));
         }
     }
@@ -639,6 +643,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             }
             outputs.push(acc);
         }
+        let (graph, outputs) = linear::share_linear_forms(&graph, &outputs);
         fs.push(Function {
             name: "base_parameters",
             doc: "The base parameters π_b = K π of standard parameters π (order of `PI`)."
@@ -718,6 +723,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         }
         pib_out.push(acc);
     }
+    let (graph, pib_out) = linear::share_linear_forms(&graph, &pib_out);
     let pib = Function {
         name: "base_parameter_values",
         doc: "The base parameters π_b from the description.".to_string(),
@@ -840,6 +846,7 @@ fn forward_dynamics_with(
     // q̈ is the unknown: it must not be read (Newton–Euler's bias pass may have q̈ terms that
     // the leaves did not zero, e.g. rotor inertias).
     let (g, out) = g.substitute(&out, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+    let (g, out) = linear::share_linear_forms(&g, &out);
     Ok(Function {
         name: "forward_dynamics",
         doc: "Forward dynamics q̈ = B(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − friction), by an unrolled \
