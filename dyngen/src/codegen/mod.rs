@@ -351,6 +351,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let mut ke_g = Graph::new();
         let ke = rnea::kinetic_energy(&mut ke_g, &leaves, r)?;
         let (ke_g, ke) = ke_g.substitute(&[ke], |_| None);
+        let (ke_g, ke) = linear::share_linear_forms(&ke_g, &ke);
         candidates[4].push((
             ke_g,
             ke,
