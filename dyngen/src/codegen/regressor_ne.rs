@@ -38,7 +38,7 @@ pub fn regressor_columns(
     let fw = forward(g, leaves, robot, true)?;
     let zero_v = zero(g);
     let (z, one) = (g.constant(0.0), g.constant(1.0));
-    // twist[i][j]: joint i's unit twist at O_j in frame j (j ≥ i).
+    // twist[i][j − i]: joint i's unit twist (axis u, velocity v of O_j) at O_j in frame j, j ≥ i.
     let mut twist: Vec<Vec<(V, V)>> = vec![Vec::new(); n];
     for (i, tw) in twist.iter_mut().enumerate() {
         let k = &fw.links[i];
