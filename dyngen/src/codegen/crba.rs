@@ -95,16 +95,7 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
     let mut comp: Vec<Option<Body>> = vec![None; n];
     for i in (0..n).rev() {
         let l = &robot.links[i];
-        let m = leaves.lower(g, &l.mass)?;
-        let h = lower_v(g, leaves, &l.first_moment)?;
-        let mut io = [[0; 3]; 3];
-        for x in 0..3 {
-            for y in x..3 {
-                let id = leaves.lower(g, &l.inertia_origin[x][y])?;
-                io[x][y] = id;
-                io[y][x] = id;
-            }
-        }
+        let (m, h, io) = super::rnea::link_inertials(g, leaves, l)?;
         let mut body = Body { m, h, i: io };
         if let Some(c) = comp.get(i + 1).copied().flatten() {
             // C_{i+1} moved into frame i: rotate by R, shift the origin by −p.

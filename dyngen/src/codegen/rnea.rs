@@ -96,6 +96,29 @@ pub(super) fn lower_v(g: &mut Graph, leaves: &Leaves, v: &[Poly; 3]) -> Result<V
     ])
 }
 
+/// A link's mass m, first moment m·r and inertia tensor I_O about its frame origin (symmetric:
+/// the upper triangle is lowered and mirrored), in its own frame.
+///
+/// # Errors
+/// As [`Leaves::lower`], for a constant of the description without a value.
+pub(super) fn link_inertials(
+    g: &mut Graph,
+    leaves: &Leaves,
+    l: &crate::robot::Link,
+) -> Result<(Id, V, M)> {
+    let m = leaves.lower(g, &l.mass)?;
+    let h = lower_v(g, leaves, &l.first_moment)?;
+    let mut io = [[0; 3]; 3];
+    for x in 0..3 {
+        for y in x..3 {
+            let id = leaves.lower(g, &l.inertia_origin[x][y])?;
+            io[x][y] = id;
+            io[y][x] = id;
+        }
+    }
+    Ok((m, h, io))
+}
+
 /// One link's kinematic state from the forward recursion, in its own frame i.
 pub(super) struct LinkState {
     /// ω_i.
@@ -261,14 +284,7 @@ pub fn newton_euler(
     for i in (0..n).rev() {
         let l = &robot.links[i];
         let k = &links[i];
-        let m = leaves.lower(g, &l.mass)?;
-        let h = lower_v(g, leaves, &l.first_moment)?;
-        let mut io = [[0; 3]; 3];
-        for (row, prow) in io.iter_mut().zip(&l.inertia_origin) {
-            for (x, p) in row.iter_mut().zip(prow) {
-                *x = leaves.lower(g, p)?;
-            }
-        }
+        let (m, h, io) = link_inertials(g, leaves, l)?;
         // F = m p̈ + ω̇ × h + ω × (ω × h);  N = I ω̇ + ω × (I ω) + h × p̈.
         let ma = scale(g, k.acc, m);
         let u = u_times(g, k.w, k.wd, h);
@@ -369,14 +385,7 @@ pub fn kinetic_energy(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<I
                 }
             }
         };
-        let m = leaves.lower(g, &l.mass)?;
-        let h = lower_v(g, leaves, &l.first_moment)?;
-        let mut io = [[0; 3]; 3];
-        for (row, prow) in io.iter_mut().zip(&l.inertia_origin) {
-            for (x, p) in row.iter_mut().zip(prow) {
-                *x = leaves.lower(g, p)?;
-            }
-        }
+        let (m, h, io) = link_inertials(g, leaves, l)?;
         let vv = dot(g, vi, vi);
         let mvv = g.mul(m, vv);
         let wh = cross(g, k.w, h);
