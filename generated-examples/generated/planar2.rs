@@ -350,7 +350,7 @@ pub mod planar2 {
     }
     /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (40 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 22 mul, 18 add/sub, 3 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 22 mul, 18 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -370,15 +370,15 @@ pub mod planar2 {
         let mut v: [f64; 13] = [0.0; 13];
         v[0] = p.a1 * (qd[0] * qd[0]);
         v[1] = p.a1 * qdd[0];
-        v[2] = t.s[0] * p.g - v[0];
+        v[2] = v[0] - t.s[0] * p.g;
         v[3] = t.c[0] * p.g + v[1];
         v[4] = qd[0] + qd[1];
         v[5] = qdd[0] + qdd[1];
         v[6] = v[4] * v[4];
         v[7] = p.a2 * v[6];
         v[8] = p.a2 * v[5];
-        v[9] = t.c[1] * v[2] + t.s[1] * v[3] - v[7];
-        v[10] = t.c[1] * v[3] - t.s[1] * v[2] + v[8];
+        v[9] = v[7] - (t.s[1] * v[3] - t.c[1] * v[2]);
+        v[10] = t.s[1] * v[2] + t.c[1] * v[3] + v[8];
         v[11] = p.a1 * t.s[1];
         v[12] = p.a2 + p.a1 * t.c[1];
         [
@@ -390,7 +390,7 @@ pub mod planar2 {
                 0.0,
                 qdd[0],
                 v[1] + v[3],
-                -(v[0] + v[2]),
+                v[2] - v[0],
                 0.0,
                 p.a1 * v[3],
                 0.0,
@@ -399,10 +399,10 @@ pub mod planar2 {
                 0.0,
                 0.0,
                 v[5],
-                v[10] + (v[5] * v[12] - v[6] * v[11]),
-                -(v[9] + (v[5] * v[11] + v[6] * v[12])),
+                v[10] - (v[6] * v[11] - v[5] * v[12]),
+                v[9] - (v[5] * v[11] + v[6] * v[12]),
                 0.0,
-                v[9] * v[11] + v[10] * v[12],
+                v[10] * v[12] - v[9] * v[11],
             ],
             [
                 0.0,
@@ -422,7 +422,7 @@ pub mod planar2 {
                 0.0,
                 v[5],
                 v[8] + v[10],
-                -(v[7] + v[9]),
+                v[9] - v[7],
                 0.0,
                 p.a2 * v[10],
             ],
@@ -430,7 +430,7 @@ pub mod planar2 {
     }
     /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (40 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53.
     ///
-    /// Operations: 22 mul, 18 add/sub, 3 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 22 mul, 18 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn regressor(
         p: &Params,
@@ -442,7 +442,7 @@ pub mod planar2 {
     }
     /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (32 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 20 mul, 12 add/sub, 3 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 20 mul, 12 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -462,30 +462,30 @@ pub mod planar2 {
         let mut v: [f64; 11] = [0.0; 11];
         v[0] = p.a1 * t.c[1];
         v[1] = p.a1 * t.s[1];
-        v[2] = t.s[0] * p.g;
+        v[2] = -(t.s[0] * p.g);
         v[3] = t.c[0] * p.g;
         v[4] = qd[0] + qd[1];
         v[5] = qdd[0] + qdd[1];
-        v[6] = v[2] - p.a1 * (qd[0] * qd[0]);
+        v[6] = v[2] + p.a1 * (qd[0] * qd[0]);
         v[7] = v[3] + p.a1 * qdd[0];
-        v[8] = t.c[1] * v[6] + t.s[1] * v[7];
+        v[8] = t.c[1] * v[6] - t.s[1] * v[7];
         v[9] = v[4] * v[4];
-        v[10] = t.c[1] * v[7] - t.s[1] * v[6] + v[5] * (2.0 * p.a2);
+        v[10] = t.s[1] * v[6] + t.c[1] * v[7] - v[5] * (-2.0 * p.a2);
         [
             [
                 qdd[0],
-                v[3] + qdd[0] * (2.0 * p.a1),
-                -v[2],
+                v[3] - qdd[0] * (-2.0 * p.a1),
+                v[2],
                 v[5],
-                v[10] + (v[0] * v[5] - v[1] * v[9]),
-                -(v[8] + (v[0] * v[9] + v[1] * v[5])),
+                v[10] - (v[1] * v[9] - v[0] * v[5]),
+                v[8] - (v[0] * v[9] + v[1] * v[5]),
             ],
-            [0.0, 0.0, 0.0, v[5], v[10], -v[8]],
+            [0.0, 0.0, 0.0, v[5], v[10], v[8]],
         ]
     }
     /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (32 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44.
     ///
-    /// Operations: 20 mul, 12 add/sub, 3 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 20 mul, 12 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn base_regressor(
         p: &Params,

@@ -164,7 +164,7 @@ fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
         );
     }
     // Not met yet (the issue asks for half): guard today's level, below SymPyBotics.
-    for (name, now) in [("inverse_dynamics", 572), ("base_regressor", 709)] {
+    for (name, now) in [("inverse_dynamics", 572), ("base_regressor", 697)] {
         assert!(ops[name] <= now, "{name}: {} ops (was {now})", ops[name]);
     }
 }

@@ -425,6 +425,249 @@ impl Graph {
         (g, all)
     }
 
+    /// The same outputs with each value's sign chosen to need as few negations as possible:
+    /// every node may be stored as its value or as minus its value (a difference the other
+    /// way round, a product with a negated constant or of one negated factor, …), which its
+    /// users absorb for free (`a + (−b)` is `a − b`, `(−a)·(−b)` is `a·b`, a constant takes
+    /// either sign), so a negation is left only where a product's sign, a sum of two negated
+    /// terms, a square root's argument or an output cannot absorb it. The signs are chosen by
+    /// a local search from "every node as it is", and the count of `+ − × ÷` is unchanged.
+    pub fn with_chosen_signs(&self, outputs: &[Id]) -> (Graph, Vec<Id>) {
+        let n = self.nodes.len();
+        let live = self.live(outputs);
+        // Every reference through negations: (base node, sign).
+        let mut base: Vec<(Id, i8)> = (0..n as Id).map(|i| (i, 1)).collect();
+        for i in 0..n {
+            if let Node::Neg(a) = self.nodes[i] {
+                let (b, s) = base[a as usize];
+                base[i] = (b, -s);
+            }
+        }
+        let konst = |i: Id| self.as_const(i);
+        let kids = |i: usize| -> Vec<Id> {
+            match self.nodes[i] {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                    vec![a, b]
+                }
+                Node::Sqrt(a) => vec![a],
+                Node::Neg(_) | Node::Const(_) | Node::Input(_) => vec![],
+            }
+        };
+        let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for i in 0..n {
+            if live[i] {
+                for c in kids(i) {
+                    let b = base[c as usize].0 as usize;
+                    if !users[b].contains(&i) {
+                        users[b].push(i);
+                    }
+                }
+            }
+        }
+        let mut out_signs: Vec<Vec<i8>> = vec![Vec::new(); n];
+        for &o in outputs {
+            let (b, s) = base[o as usize];
+            out_signs[b as usize].push(s);
+        }
+        let mut p: Vec<i8> = vec![1; n];
+        // The sign with which reference `c` enters node `u`'s stored value, for a sum's term:
+        // a constant's own sign, else the stored node's.
+        let term = |p: &[i8], u: usize, c: Id, neg: bool| -> i8 {
+            let (b, s) = base[c as usize];
+            let s = if neg { -s } else { s };
+            match konst(b) {
+                Some(x) => {
+                    if (f64::from(p[u] * s) * x) < 0.0 {
+                        -1
+                    } else {
+                        1
+                    }
+                }
+                None => p[u] * s * p[b as usize],
+            }
+        };
+        let need = |p: &[i8], u: usize| -> usize {
+            match self.nodes[u] {
+                Node::Add(a, b) | Node::Sub(a, b) => {
+                    let neg_b = matches!(self.nodes[u], Node::Sub(..));
+                    usize::from(term(p, u, a, false) < 0 && term(p, u, b, neg_b) < 0)
+                }
+                Node::Mul(a, b) | Node::Div(a, b) => {
+                    let (ba, sa) = base[a as usize];
+                    let (bb, sb) = base[b as usize];
+                    if konst(ba).is_some() || konst(bb).is_some() {
+                        0
+                    } else {
+                        usize::from(p[u] * sa * p[ba as usize] * sb * p[bb as usize] < 0)
+                    }
+                }
+                Node::Sqrt(a) => {
+                    let (ba, sa) = base[a as usize];
+                    usize::from(konst(ba).is_none() && sa * p[ba as usize] < 0)
+                }
+                Node::Neg(_) | Node::Const(_) | Node::Input(_) => 0,
+            }
+        };
+        let out_cost = |p: &[i8], b: usize| -> usize {
+            usize::from(out_signs[b].iter().any(|&s| s * p[b] < 0))
+        };
+        let local = |p: &[i8], v: usize| -> usize {
+            need(p, v) + users[v].iter().map(|&u| need(p, u)).sum::<usize>() + out_cost(p, v)
+        };
+        let flippable: Vec<usize> = (0..n)
+            .filter(|&i| {
+                live[i]
+                    && matches!(
+                        self.nodes[i],
+                        Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Div(..)
+                    )
+            })
+            .collect();
+        // Annealing over single flips (a sign usually has to travel along a chain of users
+        // before it is absorbed, through moves that cost nothing or a little on the way);
+        // the best assignment seen is kept. Deterministic (a fixed xorshift seed).
+        let total = |p: &[i8]| -> usize {
+            (0..n)
+                .filter(|&i| live[i])
+                .map(|i| need(p, i) + out_cost(p, i))
+                .sum()
+        };
+        let descend = |p: &mut Vec<i8>| {
+            for _pass in 0..50 {
+                let mut improved = false;
+                for &v in &flippable {
+                    let before = local(p, v);
+                    p[v] = -p[v];
+                    if local(p, v) < before {
+                        improved = true;
+                    } else {
+                        p[v] = -p[v];
+                    }
+                }
+                if !improved {
+                    break;
+                }
+            }
+        };
+        descend(&mut p);
+        let mut cost = total(&p);
+        let mut best = (cost, p.clone());
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let passes = 200;
+        for pass in 0..passes {
+            let temp = 0.6 * (1.0 - f64::from(pass) / f64::from(passes)) + 0.02;
+            for &v in &flippable {
+                let before = local(&p, v);
+                p[v] = -p[v];
+                let after = local(&p, v);
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let r = (state >> 11) as f64 / (1u64 << 53) as f64;
+                let accept = after <= before || r < (-((after - before) as f64) / temp).exp();
+                if accept {
+                    cost = cost + after - before;
+                    if cost < best.0 {
+                        best = (cost, p.clone());
+                    }
+                } else {
+                    p[v] = -p[v];
+                }
+            }
+        }
+        let mut p = best.1;
+        descend(&mut p);
+        // Rebuild: `stored[i]` holds p_i · (value of node i).
+        let mut g = Graph {
+            share_negated: self.share_negated,
+            ..Graph::default()
+        };
+        let mut stored: Vec<Id> = vec![0; n];
+        // A reference entering with sign k: (|k|-normalised node, its sign).
+        let operand = |g: &mut Graph, stored: &[Id], p: &[i8], c: Id, k: i8| -> (Id, i8) {
+            let (b, s) = base[c as usize];
+            match konst(b) {
+                Some(x) => {
+                    let v = f64::from(k * s) * x;
+                    (g.constant(v.abs()), if v < 0.0 { -1 } else { 1 })
+                }
+                None => (stored[b as usize], k * s * p[b as usize]),
+            }
+        };
+        for i in 0..n {
+            if !live[i] {
+                continue;
+            }
+            let pi = p[i];
+            stored[i] = match self.nodes[i] {
+                Node::Const(b) => g.insert(Node::Const(b)),
+                Node::Input(x) => g.insert(Node::Input(x)),
+                Node::Neg(_) => continue,
+                Node::Add(a, b) | Node::Sub(a, b) => {
+                    let kb = if matches!(self.nodes[i], Node::Sub(..)) {
+                        -pi
+                    } else {
+                        pi
+                    };
+                    let (x, sx) = operand(&mut g, &stored, &p, a, pi);
+                    let (y, sy) = operand(&mut g, &stored, &p, b, kb);
+                    match (sx > 0, sy > 0) {
+                        (true, true) => g.insert(Node::Add(x.min(y), x.max(y))),
+                        (true, false) => g.insert(Node::Sub(x, y)),
+                        (false, true) => g.insert(Node::Sub(y, x)),
+                        (false, false) => {
+                            let s = g.insert(Node::Add(x.min(y), x.max(y)));
+                            g.insert(Node::Neg(s))
+                        }
+                    }
+                }
+                Node::Mul(a, b) | Node::Div(a, b) => {
+                    let div = matches!(self.nodes[i], Node::Div(..));
+                    let (ba, sa) = base[a as usize];
+                    let (bb, sb) = base[b as usize];
+                    let (x, sx) = operand(&mut g, &stored, &p, a, 1);
+                    let (y, sy) = operand(&mut g, &stored, &p, b, 1);
+                    // A constant factor takes the whole sign.
+                    let (x, y, sign) = match (konst(ba), konst(bb)) {
+                        (Some(c), _) => (g.constant(f64::from(pi * sy * sa) * c), y, 1),
+                        (_, Some(c)) => (x, g.constant(f64::from(pi * sx * sb) * c), 1),
+                        _ => (x, y, pi * sx * sy),
+                    };
+                    let m = if div {
+                        g.insert(Node::Div(x, y))
+                    } else {
+                        g.insert(Node::Mul(x.min(y), x.max(y)))
+                    };
+                    if sign < 0 {
+                        g.insert(Node::Neg(m))
+                    } else {
+                        m
+                    }
+                }
+                Node::Sqrt(a) => {
+                    let (x, sx) = operand(&mut g, &stored, &p, a, 1);
+                    let x = if sx < 0 { g.insert(Node::Neg(x)) } else { x };
+                    g.insert(Node::Sqrt(x))
+                }
+            };
+        }
+        let outs = outputs
+            .iter()
+            .map(|&o| {
+                let (b, s) = base[o as usize];
+                match konst(b) {
+                    Some(x) => g.constant(f64::from(s) * x),
+                    None if s * p[b as usize] > 0 => stored[b as usize],
+                    None => {
+                        let x = stored[b as usize];
+                        g.insert(Node::Neg(x))
+                    }
+                }
+            })
+            .collect();
+        (g, outs)
+    }
+
     /// Which nodes must be evaluated to produce `outputs`.
     pub fn live(&self, outputs: &[Id]) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
@@ -504,6 +747,45 @@ impl Graph {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Chosen signs keep every output's value and the `+ − × ÷` count, and take the
+    /// negations a sign can travel away from: here `−(x·y)` and `−(x·y − z)` as outputs
+    /// cost two negations as built, none once `y` is stored as `−y`.
+    #[test]
+    fn chosen_signs_keep_values_and_drop_negations() {
+        let mut g = Graph::new();
+        let (a, b, c, d) = (
+            g.input(Input::Q(0)),
+            g.input(Input::Q(1)),
+            g.input(Input::Q(2)),
+            g.input(Input::Q(3)),
+        );
+        let y = g.sub(b, c);
+        let xy = g.mul(a, y);
+        let o1 = g.neg(xy);
+        let s = g.sub(xy, d);
+        let o2 = g.neg(s);
+        let sq = g.mul(y, y);
+        let k = g.constant(2.5);
+        let o3 = g.mul(k, o1);
+        let o4 = g.add(sq, o3);
+        let outs = [o1, o2, o4];
+        let before = g.count(&outs);
+        let (h, houts) = g.with_chosen_signs(&outs);
+        let after = h.count(&houts);
+        assert_eq!(after.arith(), before.arith());
+        assert!(after.neg < before.neg, "{before:?} → {after:?}");
+        assert_eq!(after.neg, 0);
+        for x in [[0.3, -1.2, 2.0, 0.7], [-2.0, 0.5, 0.25, -1.5]] {
+            let mut input = |i: Input| match i {
+                Input::Q(k) => x[k as usize],
+                _ => 0.0,
+            };
+            let want = g.eval(&outs, &mut input);
+            let got = h.eval(&houts, &mut input);
+            assert_eq!(want, got);
+        }
+    }
 
     /// With both signs of a difference shared, `b − a` is `−(a − b)` while `a − b` exists; once
     /// `a − b` is read by nothing else, `substitute` writes the difference the other way round

@@ -638,6 +638,15 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         }
         fs.push(best.0);
     }
+    // Each value's sign chosen to need fewest negations (same + − × ÷).
+    for f in &mut fs {
+        let (g, outs) = f.graph.with_chosen_signs(&f.outputs);
+        let (old, new) = (f.graph.count(&f.outputs), g.count(&outs));
+        if new.neg < old.neg && new.arith() <= old.arith() {
+            f.graph = g;
+            f.outputs = outs;
+        }
+    }
     // π_b = K π, from an argument π.
     {
         let mut graph = Graph::new();
