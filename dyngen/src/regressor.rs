@@ -4,7 +4,7 @@
 
 use crate::lagrange::Model;
 use crate::linsolve::{self, Frac};
-use crate::poly::{Monomial, Poly, Var, Q};
+use crate::poly::{Monomial, Poly, Var, VarKind, Q};
 use crate::robot::Robot;
 use crate::symbols::Role;
 use std::collections::BTreeMap;
@@ -325,6 +325,187 @@ pub fn is_state(robot: &Robot, v: Var) -> bool {
 /// field of rational functions of the non-state symbols, exactly: see
 /// [`linsolve::column_dependencies`].
 pub fn dependencies(robot: &Robot, columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependency> {
+    let mut kinematic: Vec<Var> = columns
+        .iter()
+        .flatten()
+        .flat_map(|e| e.vars())
+        .filter(|v| !is_state(robot, *v))
+        .collect();
+    kinematic.sort_unstable();
+    kinematic.dedup();
+    if !kinematic.is_empty()
+        && kinematic.iter().all(|v| v.kind() != VarKind::Plain)
+        && kinematic.iter().any(|v| v.kind() == VarKind::Sin)
+    {
+        if let Some(dep) = angle_dependencies(robot, columns, &kinematic) {
+            return dep;
+        }
+    }
+    field_dependencies(robot, columns)
+}
+
+/// [`dependencies`] when the only non-state symbols are the (cos, sin) pairs of generic
+/// constant angles. Gaussian elimination over rational functions of such pairs swells past
+/// any bound (no gcd exists in their ring: s² = (1 − c)(1 + c)), so instead:
+///
+/// 1. the columns are evaluated exactly at rational points of the unit circle for every
+///    pair, c = (1 − t²)/(1 + t²), s = 2t/(1 + t²), and eliminated over the rationals. A
+///    column independent of the earlier kept ones at a point is independent generically
+///    (a non-zero minor), so every "independent" is certain; a "dependent" names the kept
+///    columns it may involve;
+/// 2. for each dependent column the coefficients are found as exact polynomials in the
+///    pairs (an ansatz over the normal-form monomials of growing degree, solved over the
+///    rationals), so column_p = Σ k_j column_j holds as an identity.
+///
+/// `None` when a point was special or no polynomial coefficients of bounded degree exist
+/// (the caller then eliminates over the rational functions).
+fn angle_dependencies(
+    robot: &Robot,
+    columns: &[Vec<Poly>],
+    kinematic: &[Var],
+) -> Option<Vec<crate::linsolve::Dependency>> {
+    const T: [(i64, i64); 12] = [
+        (3, 7),
+        (5, 11),
+        (2, 13),
+        (7, 17),
+        (4, 19),
+        (9, 23),
+        (6, 29),
+        (11, 31),
+        (8, 37),
+        (13, 41),
+        (10, 43),
+        (15, 47),
+    ];
+    let mut angles: Vec<u32> = kinematic.iter().map(|v| v.index()).collect();
+    angles.dedup();
+    let point = |shift: usize| -> Vec<(Var, Poly)> {
+        let mut out = Vec::new();
+        for (n, &k) in angles.iter().enumerate() {
+            let (a, b) = T[(n + shift) % T.len()];
+            let (a, b) = (Q::int(a), Q::int(b));
+            let den = &(&b * &b) + &(&a * &a);
+            let c = &(&(&b * &b) - &(&a * &a)) / &den;
+            let s = &(&Q::int(2) * &(&a * &b)) / &den;
+            out.push((Var::cos(k), Poly::constant(c)));
+            out.push((Var::sin(k), Poly::constant(s)));
+        }
+        out
+    };
+    let at = |values: &[(Var, Poly)]| -> Vec<BTreeMap<(usize, Monomial), Frac>> {
+        columns
+            .iter()
+            .map(|col| {
+                let mut out = BTreeMap::new();
+                for (i, entry) in col.iter().enumerate() {
+                    for (m, c) in entry.subs_all(values).group_by(|v| is_state(robot, v)) {
+                        out.insert((i, m), Frac::from(c));
+                    }
+                }
+                out
+            })
+            .collect()
+    };
+    let first = linsolve::column_dependencies(&at(&point(0)));
+    let second = linsolve::column_dependencies(&at(&point(5)));
+    let mut out = Vec::with_capacity(columns.len());
+    for (p, (d1, d2)) in first.iter().zip(&second).enumerate() {
+        let (Some(l1), Some(l2)) = (d1, d2) else {
+            if d1.is_some() != d2.is_some() {
+                return None;
+            }
+            out.push(None);
+            continue;
+        };
+        let mut cand: Vec<usize> = l1.iter().chain(l2).map(|(j, _)| *j).collect();
+        cand.sort_unstable();
+        cand.dedup();
+        out.push(Some(polynomial_combination(
+            &columns[p],
+            &cand,
+            columns,
+            kinematic,
+        )?));
+    }
+    Some(out)
+}
+
+/// column = Σ_{j ∈ cand} k_j columns[j] with k_j polynomials in the `kinematic` symbols (of
+/// total degree up to 8, sines to the first power as in the normal form), exactly; `None` if
+/// there are none.
+fn polynomial_combination(
+    column: &[Poly],
+    cand: &[usize],
+    columns: &[Vec<Poly>],
+    kinematic: &[Var],
+) -> Option<Vec<(usize, Frac)>> {
+    let vector = |col: &[Poly]| -> BTreeMap<(usize, Monomial), Frac> {
+        let mut out = BTreeMap::new();
+        for (i, e) in col.iter().enumerate() {
+            for (m, c) in e.terms() {
+                out.insert((i, m.clone()), Frac::from(Poly::constant(c.clone())));
+            }
+        }
+        out
+    };
+    if column.iter().all(Poly::is_zero) {
+        return Some(Vec::new());
+    }
+    if cand.is_empty() {
+        return None;
+    }
+    let target = vector(column);
+    // Monomials of degree exactly d, built from those of degree d − 1.
+    let mut level: Vec<Monomial> = vec![Monomial::one()];
+    let mut monos: Vec<Monomial> = level.clone();
+    for _degree in 0..=8 {
+        let mut cols = Vec::new();
+        let mut items = Vec::new();
+        for &j in cand {
+            for m in &monos {
+                let mp = Poly::term(m.clone(), Q::int(1));
+                let col: Vec<Poly> = columns[j].iter().map(|e| &mp * e).collect();
+                cols.push(vector(&col));
+                items.push((j, m.clone()));
+            }
+        }
+        cols.push(target.clone());
+        if let Some(Some(list)) = linsolve::column_dependencies(&cols).pop() {
+            let mut k: BTreeMap<usize, Poly> = BTreeMap::new();
+            for (idx, coef) in list {
+                let (j, m) = &items[idx];
+                let c = coef.to_poly()?.as_constant()?;
+                *k.entry(*j).or_insert_with(Poly::zero) += &Poly::term(m.clone(), c);
+            }
+            return Some(
+                k.into_iter()
+                    .filter(|(_, p)| !p.is_zero())
+                    .map(|(j, p)| (j, Frac::from(p)))
+                    .collect(),
+            );
+        }
+        let mut next: Vec<Monomial> = Vec::new();
+        for m in &level {
+            for &v in kinematic {
+                if v.kind() == VarKind::Sin && m.exp(v) > 0 {
+                    continue;
+                }
+                let n = m.with_exp(v, m.exp(v) + 1);
+                if !next.contains(&n) {
+                    next.push(n);
+                }
+            }
+        }
+        monos.extend(next.iter().cloned());
+        level = next;
+    }
+    None
+}
+
+/// [`dependencies`] by elimination over the field of rational functions of the non-state
+/// symbols.
+fn field_dependencies(robot: &Robot, columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependency> {
     let cols: Vec<BTreeMap<(usize, Monomial), Frac>> = columns
         .iter()
         .map(|col| {
