@@ -66,3 +66,36 @@ fn base_parameters_of_a_generic_angle_with_an_oblique_axis() {
     }
 }
 
+/// A joint limit of exactly 180° is π in the generated `QD_MAX`: `clippy::approx_constant`
+/// (deny by default) rejected the downstream crate under `cargo clippy -- -D warnings`, as
+/// the limit constants lacked the allow every other generated item has.
+#[test]
+fn limit_constants_allow_approx_constant() {
+    let text = "\
+name: half_turn
+dh: standard
+gravity: [0, 0, -9.81]
+links:
+  - joint: revolute
+    a: 0.3
+    alpha: 0
+    d: 0
+    theta: 0
+    mass: 1
+    com: [-0.15, 0, 0]
+    inertia: [0.001, 0.01, 0.01, 0, 0, 0]
+    limits: {lower: -180deg, upper: 180deg, velocity: 180deg, effort: 3.14159}
+";
+    let r = Robot::from_yaml("half_turn.yaml", text, &LoadOptions::default()).expect("loads");
+    let src = dyngen::codegen::generate(&r, &dyngen::codegen::Options::default()).expect("source");
+    for name in ["Q_MIN", "Q_MAX", "QD_MAX", "TAU_MAX"] {
+        let at = src
+            .find(&format!("pub const {name}"))
+            .expect("constant emitted");
+        let attrs = &src[src[..at].rfind("#[allow(").expect("an allow")..at];
+        assert!(
+            attrs.contains("clippy::approx_constant"),
+            "{name} lacks clippy::approx_constant: {attrs}"
+        );
+    }
+}

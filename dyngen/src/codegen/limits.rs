@@ -53,16 +53,16 @@ pub(super) fn limit_consts(
     let [lo, hi, vel, eff] = rows;
     Ok(quote! {
         /// Lower joint position limits (rad or m; −∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
         pub const Q_MIN: [#ty; N] = [#(#lo),*];
         /// Upper joint position limits (rad or m; +∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
         pub const Q_MAX: [#ty; N] = [#(#hi),*];
         /// Joint velocity limits, |q̇_i| ≤ QD_MAX[i] (+∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
         pub const QD_MAX: [#ty; N] = [#(#vel),*];
         /// Joint effort limits, |τ_i| ≤ TAU_MAX[i] (+∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal)]
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
         pub const TAU_MAX: [#ty; N] = [#(#eff),*];
     })
 }
