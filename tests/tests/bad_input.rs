@@ -1214,3 +1214,52 @@ fn mutated_robots_never_panic_large() {
     let n = fuzz(|f| !is_small(f));
     assert!(n >= 900, "{n} cases");
 }
+
+#[test]
+fn inverted_or_negative_limits() {
+    // lower > upper loaded silently and was emitted as Q_MIN = [2.0], Q_MAX = [1.0].
+    let d = diag(&edit(
+        "    mass: 2\n",
+        "    mass: 2\n    limits: {lower: 2, upper: 1}\n",
+    ));
+    check(
+        &d,
+        25,
+        31,
+        &["upper 1 is below lower 2", "link 2"],
+        &["swap"],
+    );
+    let d = diag(&edit(
+        "    mass: 2\n",
+        "    mass: 2\n    limits: {velocity: 3, effort: -40}\n",
+    ));
+    check(
+        &d,
+        25,
+        35,
+        &["negative `effort` limit -40", "link 2"],
+        &["magnitude"],
+    );
+    // Equal limits (a locked joint) and symbolic ones stay accepted.
+    load(&edit(
+        "    mass: 2\n",
+        "    mass: 2\n    limits: {lower: 1, upper: 1}\n",
+    ))
+    .expect("loads");
+}
+
+#[test]
+fn a_number_too_large_for_f64() {
+    // An exact 1e400 became inf/null in `dyngen eval` and panicked the code generator
+    // (proc-macro2: "assertion failed: f.is_finite()").
+    let d = diag(&edit("    mass: 2\n", "    mass: \"1e400\"\n"));
+    check(
+        &d,
+        24,
+        12,
+        &["`mass` of link 2", "`1e400`", "too large"],
+        &["1.8e308"],
+    );
+    let d = diag(&edit("  l1: 0.5\n", "  l1: 0.5e309\n"));
+    check(&d, 7, 7, &["`0.5e309`", "too large"], &["SI units"]);
+}

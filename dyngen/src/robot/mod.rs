@@ -805,12 +805,45 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                         .map(|s| p(s, &format!("`limits.{key}`"), &symbols))
                         .transpose()
                 };
-                Limits {
+                let limits = Limits {
                     lower: get(&l.lower, "lower")?,
                     upper: get(&l.upper, "upper")?,
                     velocity: get(&l.velocity, "velocity")?,
                     effort: get(&l.effort, "effort")?,
+                };
+                let constant = |p: &Option<Poly>| p.as_ref().and_then(Poly::as_constant);
+                if let (Some(lo), Some(hi), Some(at)) =
+                    (constant(&limits.lower), constant(&limits.upper), &l.upper)
+                {
+                    if hi < lo {
+                        return Err(ctx
+                            .diag(
+                                ctx.pos_in(at, 0),
+                                format!(
+                                    "`limits` of {lname}: upper {} is below lower {}",
+                                    hi.to_f64(),
+                                    lo.to_f64()
+                                ),
+                            )
+                            .with_hint("`lower` is the smallest allowed joint position and `upper` the largest; swap them"));
+                    }
                 }
+                for (key, value, raw) in [
+                    ("velocity", &limits.velocity, &l.velocity),
+                    ("effort", &limits.effort, &l.effort),
+                ] {
+                    if let (Some(x), Some(at)) = (constant(value), raw) {
+                        if x.is_negative() {
+                            return Err(ctx
+                                .diag(
+                                    ctx.pos_in(at, 0),
+                                    format!("negative `{key}` limit {} of {lname}", x.to_f64()),
+                                )
+                                .with_hint(format!("a `{key}` limit is a magnitude (|q̇| or |τ| at most this): write it without the sign")));
+                        }
+                    }
+                }
+                limits
             }
         };
         let (cos_alpha, sin_alpha) = angle(&rl.alpha, "alpha", &mut symbols)?;
@@ -1010,7 +1043,21 @@ fn parse_with(
             Some(Poly::var(p.var))
         }
     };
-    expr::parse(&s.text, &mut resolve).map_err(|e| ctx.parse_err(s, what, e))
+    let v = expr::parse(&s.text, &mut resolve).map_err(|e| ctx.parse_err(s, what, e))?;
+    // Exact values are folded to the scalar type for evaluation and code generation; one
+    // that has no finite f64 would become inf/NaN there (or an invalid literal).
+    if v.terms().iter().any(|(_, c)| !c.to_f64().is_finite()) {
+        return Err(ctx
+            .diag(
+                ctx.pos_in(s, 0),
+                format!(
+                    "{what}: `{}` is too large for a 64-bit float",
+                    s.text.trim()
+                ),
+            )
+            .with_hint("give the value in SI units (kg, m, kg·m², N·m·s/rad); its magnitude must be below about 1.8e308"));
+    }
+    Ok(v)
 }
 
 fn vec3(
