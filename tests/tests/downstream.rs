@@ -99,3 +99,29 @@ links:
         );
     }
 }
+
+/// A robot named like a Rust keyword: the error had no hint (and came only after the whole
+/// model was lowered); it now says how to name the module instead.
+#[test]
+fn a_keyword_robot_name_says_how_to_name_the_module() {
+    let text = "\
+name: fn
+dh: standard
+gravity: [0, 0, -9.81]
+links:
+  - {joint: revolute, a: 0.3, alpha: 0, d: 0, theta: 0, mass: 1, com: [-0.15, 0, 0], inertia: [0.001, 0.01, 0.01, 0, 0, 0]}
+";
+    let r = Robot::from_yaml("fn.yaml", text, &LoadOptions::default()).expect("loads");
+    let e = dyngen::codegen::generate(&r, &dyngen::codegen::Options::default())
+        .expect_err("`fn` cannot name a module")
+        .to_string();
+    for want in ["`fn`", "keyword", "module = NAME", "--module NAME"] {
+        assert!(e.contains(want), "lacks `{want}`: {e}");
+    }
+    let opts = dyngen::codegen::Options {
+        module: Some("fn_arm".into()),
+        ..Default::default()
+    };
+    let src = dyngen::codegen::generate(&r, &opts).expect("generates under another name");
+    assert!(src.contains("pub mod fn_arm"));
+}

@@ -90,7 +90,13 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
         ..Options::default()
     };
     let mut load = LoadOptions::default();
-    for (key, value) in &input.settings {
+    for (n, (key, value)) in input.settings.iter().enumerate() {
+        if input.settings[..n].iter().any(|(k, _)| k == key) {
+            return Err(syn::Error::new(
+                key.span(),
+                format!("setting `{key}` is given twice; keep only one"),
+            ));
+        }
         let v = value.text();
         match key.to_string().as_str() {
             "module" => {
@@ -200,6 +206,11 @@ mod tests {
             (
                 quote!("robots/planar2.yaml", scalar = f16),
                 "expected `f64` or `f32`",
+            ),
+            // A repeated setting was accepted silently (the last one won).
+            (
+                quote!("robots/planar2.yaml", module = a, module = b),
+                "setting `module` is given twice",
             ),
         ];
         for (input, want) in cases {

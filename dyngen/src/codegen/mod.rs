@@ -1357,8 +1357,28 @@ impl Emitter<'_> {
 /// # Errors
 /// As [`lower`], and [`Error::Invalid`] for a module name that is not an identifier.
 pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
+    module_ident(robot, opts)?;
     let lowered = lower(robot)?;
     tokens_of(&lowered, robot, opts)
+}
+
+/// The generated module's name (the setting, else the robot's `name`), checked before any
+/// work is done.
+fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
+    let (module, from) = match &opts.module {
+        Some(m) => (m.clone(), "the module name"),
+        None => (
+            robot.name.clone(),
+            "the robot's `name`, the default module name,",
+        ),
+    };
+    syn::parse_str(&module).map_err(|_| {
+        Error::Invalid(format!(
+            "code generation: {from} `{module}` is not a Rust identifier (or is a keyword); \
+             help: name the module with `module = NAME` (dynamics!), `--module NAME` (dyngen \
+             generate) or `Builder::module(NAME)`, using letters, digits and `_`"
+        ))
+    })
 }
 
 /// Emits the module for an already lowered model.
@@ -1366,12 +1386,7 @@ pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
 /// # Errors
 /// [`Error::Invalid`] for a module name that is not an identifier.
 pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
-    let module = opts.module.clone().unwrap_or_else(|| robot.name.clone());
-    let module: Ident = syn::parse_str(&module).map_err(|_| {
-        Error::Invalid(format!(
-            "code generation: the module name `{module}` is not a Rust identifier"
-        ))
-    })?;
+    let module = module_ident(robot, opts)?;
     let e = Emitter {
         lowered,
         ty: match opts.scalar {
@@ -1660,6 +1675,7 @@ fn runtime_impl(lowered: &Lowered) -> TokenStream {
 /// # Errors
 /// As [`generate_tokens`].
 pub fn generate(robot: &Robot, opts: &Options) -> Result<String> {
+    module_ident(robot, opts)?;
     let lowered = lower(robot)?;
     source_of(&lowered, robot, opts)
 }
