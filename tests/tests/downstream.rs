@@ -125,3 +125,40 @@ links:
     let src = dyngen::codegen::generate(&r, &opts).expect("generates under another name");
     assert!(src.contains("pub mod fn_arm"));
 }
+
+/// A revolute joint with a θ offset: `Trig::new` called `::libm::sincos((q[0] + 0.25))`,
+/// which `cargo clippy -- -D warnings` rejects (clippy::double_parens) in a crate that
+/// includes the module written by `Builder` or `dyngen generate` (the macro's output is
+/// not linted).
+#[test]
+fn trig_of_an_offset_joint_has_no_double_parentheses() {
+    let text = "\
+name: offset
+dh: standard
+gravity: [0, 0, -9.81]
+links:
+  - {joint: revolute, a: 0.3, alpha: 0, d: 0, theta: 0.25, mass: 1, com: [-0.15, 0, 0], inertia: [0.001, 0.01, 0.01, 0, 0, 0]}
+  - {joint: revolute, a: 0.2, alpha: 0, d: 0, theta: -0.5, mass: 1, com: [-0.1, 0, 0], inertia: [0.001, 0.01, 0.01, 0, 0, 0]}
+";
+    let r = Robot::from_yaml("offset.yaml", text, &LoadOptions::default()).expect("loads");
+    use dyngen::codegen::{Math, Options, Scalar};
+    for (math, scalar) in [
+        (Math::Libm, Scalar::F64),
+        (Math::Libm, Scalar::F32),
+        (Math::Std, Scalar::F64),
+    ] {
+        let opts = Options {
+            math,
+            scalar,
+            ..Default::default()
+        };
+        let src = dyngen::codegen::generate(&r, &opts).expect("source");
+        let new = &src[src.find("pub fn new").expect("Trig::new")..];
+        let new = &new[..new.find("q: *q").expect("constructor")];
+        assert!(!new.contains("(("), "double parentheses in\n{new}");
+        assert!(new.contains("0.25") && new.contains("0.5"), "{new}");
+        if math == Math::Std {
+            assert!(new.contains("(q[0] + 0.25).sin_cos()"), "{new}");
+        }
+    }
+}

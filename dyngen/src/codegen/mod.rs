@@ -1268,17 +1268,20 @@ impl Emitter<'_> {
             }
             let k = Literal::usize_unsuffixed(i);
             let off = lw.offsets[i];
+            // θ_i = q_i + offset_i, parenthesised only as a method receiver (a function
+            // argument in parentheses is clippy::double_parens in build.rs/CLI output).
             let arg = if off == 0.0 {
                 quote!(q[#k])
             } else if off < 0.0 {
                 let o = self.lit(-off);
-                quote!((q[#k] - #o))
+                quote!(q[#k] - #o)
             } else {
                 let o = self.lit(off);
-                quote!((q[#k] + #o))
+                quote!(q[#k] + #o)
             };
             let call = match (self.math, self.scalar) {
-                (Math::Std, _) => quote!(#arg.sin_cos()),
+                (Math::Std, _) if off == 0.0 => quote!(#arg.sin_cos()),
+                (Math::Std, _) => quote!((#arg).sin_cos()),
                 (Math::Libm, Scalar::F64) => quote!(::libm::sincos(#arg)),
                 (Math::Libm, Scalar::F32) => quote!(::libm::sincosf(#arg)),
             };
