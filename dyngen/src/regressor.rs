@@ -354,10 +354,11 @@ pub fn dependencies(robot: &Robot, columns: &[Vec<Poly>]) -> Vec<crate::linsolve
 ///    (a non-zero minor), so every "independent" is certain; a "dependent" names the kept
 ///    columns it may involve;
 /// 2. for each dependent column the coefficients are found as exact polynomials in the
-///    pairs (an ansatz over the normal-form monomials of growing degree, solved over the
-///    rationals), so column_p = Σ k_j column_j holds as an identity.
+///    pairs, or quotients N_j / D of such polynomials where none exist (an ansatz over the
+///    normal-form monomials of growing degree, solved over the rationals), so
+///    column_p · D = Σ N_j column_j holds as an identity.
 ///
-/// `None` when a point was special or no polynomial coefficients of bounded degree exist
+/// `None` when a point was special or no such coefficients of bounded degree exist
 /// (the caller then eliminates over the rational functions).
 fn angle_dependencies(
     robot: &Robot,
@@ -431,9 +432,10 @@ fn angle_dependencies(
     Some(out)
 }
 
-/// column = Σ_{j ∈ cand} k_j columns[j] with k_j polynomials in the `kinematic` symbols (of
-/// total degree up to 8, sines to the first power as in the normal form), exactly; `None` if
-/// there are none.
+/// column = Σ_{j ∈ cand} k_j columns[j] exactly, with k_j = N_j / D, N_j and D polynomials
+/// in the `kinematic` symbols (of total degree up to 8, sines to the first power as in the
+/// normal form; D = 1 whenever polynomial k_j of that degree exist); `None` if there are
+/// none.
 fn polynomial_combination(
     column: &[Poly],
     cand: &[usize],
@@ -455,11 +457,14 @@ fn polynomial_combination(
     if cand.is_empty() {
         return None;
     }
-    let target = vector(column);
     // Monomials of degree exactly d, built from those of degree d − 1.
     let mut level: Vec<Monomial> = vec![Monomial::one()];
     let mut monos: Vec<Monomial> = level.clone();
     for _degree in 0..=8 {
+        // Unknowns: N_j = Σ_μ α_jμ μ for j ∈ cand, then D = Σ_μ β_μ μ; the first product
+        // μ·column that depends on the earlier ones gives column·D = Σ_j N_j columns[j]
+        // with D ≠ 0 (μ is a normal-form monomial the earlier ones do not contain). With
+        // μ = 1 first, a polynomial solution is found as D = 1 whenever one exists.
         let mut cols = Vec::new();
         let mut items = Vec::new();
         for &j in cand {
@@ -467,21 +472,38 @@ fn polynomial_combination(
                 let mp = Poly::term(m.clone(), Q::int(1));
                 let col: Vec<Poly> = columns[j].iter().map(|e| &mp * e).collect();
                 cols.push(vector(&col));
-                items.push((j, m.clone()));
+                items.push((Some(j), m.clone()));
             }
         }
-        cols.push(target.clone());
-        if let Some(Some(list)) = linsolve::column_dependencies(&cols).pop() {
+        for m in &monos {
+            let mp = Poly::term(m.clone(), Q::int(1));
+            let col: Vec<Poly> = column.iter().map(|e| &mp * e).collect();
+            cols.push(vector(&col));
+            items.push((None, m.clone()));
+        }
+        let deps = linsolve::column_dependencies(&cols);
+        let found = deps
+            .iter()
+            .enumerate()
+            .skip(cand.len() * monos.len())
+            .find_map(|(idx, d)| d.as_ref().map(|list| (idx, list)));
+        if let Some((idx, list)) = found {
+            let mut den = Poly::term(items[idx].1.clone(), Q::int(1));
             let mut k: BTreeMap<usize, Poly> = BTreeMap::new();
-            for (idx, coef) in list {
-                let (j, m) = &items[idx];
+            for (i, coef) in list {
+                let (j, m) = &items[*i];
                 let c = coef.to_poly()?.as_constant()?;
-                *k.entry(*j).or_insert_with(Poly::zero) += &Poly::term(m.clone(), c);
+                let t = Poly::term(m.clone(), c);
+                match j {
+                    Some(j) => *k.entry(*j).or_insert_with(Poly::zero) += &t,
+                    None => den = &den - &t,
+                }
             }
+            let den = Frac::from(den);
             return Some(
                 k.into_iter()
                     .filter(|(_, p)| !p.is_zero())
-                    .map(|(j, p)| (j, Frac::from(p)))
+                    .map(|(j, p)| (j, Frac::from(p).div(&den)))
                     .collect(),
             );
         }

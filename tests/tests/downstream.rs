@@ -2,8 +2,36 @@
 //! dyngen before being fixed here.
 
 use dyngen::linsolve::Frac;
+use dyngen::numeric::{Binding, State};
 use dyngen::regressor::Regressor;
 use dyngen::{LoadOptions, Model, Poly, Robot};
+use rand::{Rng, SeedableRng};
+
+/// Numeric rank of Y stacked at random states (SVD), the cross-check of the exact count.
+fn numeric_rank(r: &Robot, reg: &Regressor) -> usize {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+    let params = r.param_values(&[]).expect("values");
+    let (n, p) = (r.n(), reg.p());
+    let mut rows = Vec::new();
+    for _ in 0..(3 * p).div_ceil(n).max(10) {
+        let mut s = || {
+            (0..n)
+                .map(|_| rng.gen_range(-2.0..2.0))
+                .collect::<Vec<f64>>()
+        };
+        let st = State {
+            q: s(),
+            qd: s(),
+            qdd: s(),
+        };
+        let bind = Binding::new(&reg.robot, &params, &st).expect("bind");
+        rows.extend(bind.eval_mat(&reg.y).expect("numeric Y"));
+    }
+    let m = nalgebra::DMatrix::from_fn(rows.len(), p, |i, j| rows[i][j]);
+    let sv = m.svd(false, false).singular_values;
+    let max = sv.iter().cloned().fold(0.0, f64::max);
+    sv.iter().filter(|s| **s > max * 1e-9).count()
+}
 
 /// A general joint placement with a generic constant angle (an exact (cos, sin) pair) and
 /// an exact oblique axis on one link: the base-parameter elimination over rational functions
@@ -43,6 +71,11 @@ fn base_parameters_of_a_generic_angle_with_an_oblique_axis() {
     let r = Robot::from_yaml("oblique.yaml", OBLIQUE, &LoadOptions::default()).expect("loads");
     let reg = Regressor::new(&r);
     let base = reg.base_params();
+    assert_eq!(
+        base.len(),
+        numeric_rank(&r, &reg),
+        "base count ≠ numeric rank"
+    );
     let tau = Model::new(&r).tau(&r, true);
     let pib = base.values(&reg.pi()).expect("polynomial base values");
     let ybpib: Vec<Poly> = base
@@ -159,6 +192,66 @@ links:
         assert!(new.contains("0.25") && new.contains("0.5"), "{new}");
         if math == Math::Std {
             assert!(new.contains("(q[0] + 0.25).sin_cos()"), "{new}");
+        }
+    }
+}
+
+/// A URDF joint along `1 1 0` is normalised through two exact angle pairs; its regrouping
+/// coefficients are quotients (a sine of an axis angle divides them), so no polynomial
+/// combination exists and the rational-function elimination overflowed (the same panic).
+#[test]
+fn base_parameters_of_an_oblique_urdf_axis() {
+    let urdf = r#"<?xml version="1.0"?>
+<robot name="arm3">
+  <link name="world"/>
+  <joint name="j1" type="revolute">
+    <parent link="world"/><child link="l1"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0.3"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <link name="l1">
+    <inertial><origin xyz="0.01 0 0.05"/><mass value="2.5"/>
+      <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.01"/></inertial>
+  </link>
+  <joint name="j2" type="revolute">
+    <parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0.05 0.1" rpy="0.2 0 0"/>
+    <axis xyz="1 1 0"/>
+  </joint>
+  <link name="l2">
+    <inertial><origin xyz="0.15 0 0" rpy="0 0.1 0"/><mass value="1.5"/>
+      <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.015" iyz="0" izz="0.015"/></inertial>
+  </link>
+  <joint name="j3" type="prismatic">
+    <parent link="l2"/><child link="l3"/>
+    <origin xyz="0.3 0 0"/>
+  </joint>
+  <link name="l3">
+    <inertial><origin xyz="0.05 0 0"/><mass value="0.8"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.003" iyz="0" izz="0.003"/></inertial>
+  </link>
+</robot>
+"#;
+    let r = Robot::from_urdf("arm3.urdf", urdf, &LoadOptions::default()).expect("loads");
+    let reg = Regressor::new(&r);
+    let base = reg.base_params();
+    assert_eq!(base.len(), 12, "base parameters");
+    assert_eq!(
+        base.len(),
+        numeric_rank(&r, &reg),
+        "base count ≠ numeric rank"
+    );
+    assert!(!base.regrouped.is_empty());
+    for (p, list) in &base.regrouped {
+        for (i, row) in reg.y.iter().enumerate() {
+            let mut rhs = Frac::zero();
+            for (j, k) in list {
+                rhs = rhs.add(&k.mul(&Frac::from(row[*j].clone())));
+            }
+            assert!(
+                rhs.sub(&Frac::from(row[*p].clone())).is_zero(),
+                "regrouping of column {p}, row {i}"
+            );
         }
     }
 }
