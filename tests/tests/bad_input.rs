@@ -1263,3 +1263,19 @@ fn a_number_too_large_for_f64() {
     let d = diag(&edit("  l1: 0.5\n", "  l1: 0.5e309\n"));
     check(&d, 7, 7, &["`0.5e309`", "too large"], &["SI units"]);
 }
+
+#[test]
+fn a_zero_gear_ratio() {
+    // k_r = 0 loaded silently and removed the rotor's k_r² I_m from B without a word.
+    let d = diag(&edit(
+        "    mass: 2\n",
+        "    mass: 2\n    motor: {inertia: 0.01, gear_ratio: 0}\n",
+    ));
+    check(&d, 25, 40, &["gear ratio 0", "link 2"], &["remove `motor`"]);
+    // A symbolic ratio and a non-zero one stay accepted.
+    load(&edit(
+        "    mass: 2\n",
+        "    mass: 2\n    motor: {inertia: 0.01, gear_ratio: -62.6}\n",
+    ))
+    .expect("loads");
+}

@@ -237,6 +237,17 @@ fn malformed_urdf_is_reported_with_line_and_column() {
             "arm.urdf:3:3: the robot branches at link `l1` (joints `j2`, `j3`)",
         ),
         (arm(J2), Some("nope"), "tip link `nope` is not a link"),
+        // Inverted and signed limits loaded silently (Q_MIN above Q_MAX in the generated code).
+        (
+            arm(&J2.replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\"/>")),
+            None,
+            "arm.urdf:13:120: upper -1 is below lower 1 in the <limit> of joint `j2`",
+        ),
+        (
+            arm(&J2.replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 0\"/><limit velocity=\"2\" effort=\"-10\"/>")),
+            None,
+            "arm.urdf:13:124: negative `effort` -10 in the <limit> of joint `j2`",
+        ),
     ];
     let mut bad = Vec::new();
     for (text, tip, want) in cases {

@@ -553,8 +553,12 @@ impl Graph {
         let mut cost = total(&p);
         let mut best = (cost, p.clone());
         let mut state = 0x2545_f491_4f6c_dd1du64;
-        let passes = 200;
+        // Nothing to anneal once the descent has left no negation.
+        let passes = if cost == 0 { 0 } else { 200 };
         for pass in 0..passes {
+            if best.0 == 0 {
+                break;
+            }
             let temp = 0.6 * (1.0 - f64::from(pass) / f64::from(passes)) + 0.02;
             for &v in &flippable {
                 let before = local(&p, v);

@@ -911,7 +911,18 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                         .with_hint("a rotor inertia must be zero or positive"));
                 }
                 let kr = match &m.gear_ratio {
-                    Some(s) => p(s, "`motor.gear_ratio`", &symbols)?,
+                    Some(s) => {
+                        let kr = p(s, "`motor.gear_ratio`", &symbols)?;
+                        if kr.is_zero() {
+                            return Err(ctx
+                                .diag(
+                                    ctx.pos_in(s, 0),
+                                    format!("gear ratio 0 for the motor of {lname}"),
+                                )
+                                .with_hint("the gear ratio k_r is rotor angle over joint angle and is never 0 (1 for a direct drive); to leave the rotor out, remove `motor`"));
+                        }
+                        kr
+                    }
                     None => Poly::one(),
                 };
                 Some((im, kr))

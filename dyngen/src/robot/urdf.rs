@@ -943,17 +943,35 @@ fn limits(rd: &Reader, jt: &UJoint, what: &str) -> R<Limits> {
         return Ok(Limits::default());
     };
     let w = format!("the <limit> of {what}");
-    let get = |a: &str| rd.number(l, a, &w).map(|o| o.map(Poly::constant));
-    let (mut lower, mut upper) = (get("lower")?, get("upper")?);
+    let num = |a: &str| rd.number(l, a, &w);
+    let (mut lower, mut upper) = (num("lower")?, num("upper")?);
     if jt.kind == Kind::Continuous {
         lower = None;
         upper = None;
     }
+    if let (Some(lo), Some(up)) = (&lower, &upper) {
+        if up < lo {
+            return Err(rd
+                .attr_at(l, "upper", 0, format!("upper {up} is below lower {lo} in {w}"))
+                .with_hint("`lower` is the smallest allowed joint position and `upper` the largest; swap them"));
+        }
+    }
+    let magnitude = |a: &str| -> R<Option<Poly>> {
+        let v = num(a)?;
+        if let Some(x) = v.as_ref().filter(|x| x.is_negative()) {
+            return Err(rd
+                .attr_at(l, a, 0, format!("negative `{a}` {x} in {w}"))
+                .with_hint(format!(
+                "a `{a}` limit is a magnitude (|q̇| or |τ| at most this): write it without the sign"
+            )));
+        }
+        Ok(v.map(Poly::constant))
+    };
     Ok(Limits {
-        lower,
-        upper,
-        velocity: get("velocity")?,
-        effort: get("effort")?,
+        lower: lower.map(Poly::constant),
+        upper: upper.map(Poly::constant),
+        velocity: magnitude("velocity")?,
+        effort: magnitude("effort")?,
     })
 }
 
