@@ -1,37 +1,12 @@
 //! Descriptions written the way outside users write them (not in `robots/`), which broke
 //! dyngen before being fixed here.
 
+mod common;
+use common::numeric_rank;
 use dyngen::linsolve::Frac;
-use dyngen::numeric::{Binding, State};
 use dyngen::regressor::Regressor;
 use dyngen::{LoadOptions, Model, Poly, Robot};
-use rand::{Rng, SeedableRng};
-
-/// Numeric rank of Y stacked at random states (SVD), the cross-check of the exact count.
-fn numeric_rank(r: &Robot, reg: &Regressor) -> usize {
-    let mut rng = rand::rngs::StdRng::seed_from_u64(3);
-    let params = r.param_values(&[]).expect("values");
-    let (n, p) = (r.n(), reg.p());
-    let mut rows = Vec::new();
-    for _ in 0..(3 * p).div_ceil(n).max(10) {
-        let mut s = || {
-            (0..n)
-                .map(|_| rng.gen_range(-2.0..2.0))
-                .collect::<Vec<f64>>()
-        };
-        let st = State {
-            q: s(),
-            qd: s(),
-            qdd: s(),
-        };
-        let bind = Binding::new(&reg.robot, &params, &st).expect("bind");
-        rows.extend(bind.eval_mat(&reg.y).expect("numeric Y"));
-    }
-    let m = nalgebra::DMatrix::from_fn(rows.len(), p, |i, j| rows[i][j]);
-    let sv = m.svd(false, false).singular_values;
-    let max = sv.iter().cloned().fold(0.0, f64::max);
-    sv.iter().filter(|s| **s > max * 1e-9).count()
-}
+use rand::SeedableRng;
 
 /// A general joint placement with a generic constant angle (an exact (cos, sin) pair) and
 /// an exact oblique axis on one link: the base-parameter elimination over rational functions
@@ -73,7 +48,7 @@ fn base_parameters_of_a_generic_angle_with_an_oblique_axis() {
     let base = reg.base_params();
     assert_eq!(
         base.len(),
-        numeric_rank(&r, &reg),
+        numeric_rank(&r, &reg, &mut rand::rngs::StdRng::seed_from_u64(3)),
         "base count ≠ numeric rank"
     );
     let tau = Model::new(&r).tau(&r, true);
@@ -238,7 +213,7 @@ fn base_parameters_of_an_oblique_urdf_axis() {
     assert_eq!(base.len(), 12, "base parameters");
     assert_eq!(
         base.len(),
-        numeric_rank(&r, &reg),
+        numeric_rank(&r, &reg, &mut rand::rngs::StdRng::seed_from_u64(3)),
         "base count ≠ numeric rank"
     );
     assert!(!base.regrouped.is_empty());

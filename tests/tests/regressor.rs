@@ -2,11 +2,12 @@
 //! from the literature, the numeric rank of stacked regressors, and the course's π for the
 //! planar arm "by inspection".
 
+mod common;
+use common::numeric_rank;
 use dyngen::linsolve::Frac;
-use dyngen::numeric::{Binding, State};
 use dyngen::regressor::{by_inspection, Regressor};
 use dyngen::{LoadOptions, Model, Poly, Robot};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
@@ -52,40 +53,6 @@ fn y_pi_and_yb_pib_reproduce_tau_for_every_robot() {
             }
         }
     }
-}
-
-/// Numeric rank of Y stacked at random states, by SVD (the cross-check; the exact count does
-/// not use it).
-fn numeric_rank(r: &Robot, reg: &Regressor, rng: &mut impl Rng) -> usize {
-    let mut params = r.param_values(&[]).expect("values");
-    for p in &r.params {
-        params
-            .entry(p.var)
-            .or_insert_with(|| rng.gen_range(0.5..2.0));
-    }
-    let (n, p) = (r.n(), reg.p());
-    let samples = (3 * p).div_ceil(n).max(10);
-    let mut rows = Vec::new();
-    for _ in 0..samples {
-        let mut s = || {
-            (0..n)
-                .map(|_| rng.gen_range(-2.0..2.0))
-                .collect::<Vec<f64>>()
-        };
-        let st = State {
-            q: s(),
-            qd: s(),
-            qdd: s(),
-        };
-        let bind = Binding::new(&reg.robot, &params, &st).expect("bind");
-        for row in bind.eval_mat(&reg.y).expect("numeric Y") {
-            rows.push(row);
-        }
-    }
-    let m = nalgebra::DMatrix::from_fn(rows.len(), p, |i, j| rows[i][j]);
-    let sv = m.svd(false, false).singular_values;
-    let max = sv.iter().cloned().fold(0.0, f64::max);
-    sv.iter().filter(|s| **s > max * 1e-9).count()
 }
 
 #[test]
