@@ -2,10 +2,9 @@
 //! dyngen before being fixed here.
 
 mod common;
-use common::numeric_rank;
-use dyngen::linsolve::Frac;
+use common::{assert_base_form_exact, numeric_rank};
 use dyngen::regressor::Regressor;
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Model, Robot};
 use rand::SeedableRng;
 
 /// A general joint placement with a generic constant angle (an exact (cos, sin) pair) and
@@ -52,26 +51,7 @@ fn base_parameters_of_a_generic_angle_with_an_oblique_axis() {
         "base count ≠ numeric rank"
     );
     let tau = Model::new(&r).tau(&r, true);
-    let pib = base.values(&reg.pi()).expect("polynomial base values");
-    let ybpib: Vec<Poly> = base
-        .yb
-        .iter()
-        .map(|row| row.iter().zip(&pib).map(|(y, p)| y * p).sum())
-        .collect();
-    assert_eq!(ybpib, tau, "Y_b π_b ≠ τ");
-    for (p, list) in &base.regrouped {
-        for (i, row) in reg.y.iter().enumerate() {
-            let mut rhs = Frac::zero();
-            for (j, k) in list {
-                rhs = rhs.add(&k.mul(&Frac::from(row[*j].clone())));
-            }
-            assert_eq!(
-                Frac::from(row[*p].clone()),
-                rhs,
-                "regrouping of column {p}, row {i}"
-            );
-        }
-    }
+    assert_base_form_exact("oblique.yaml", &reg, &base, &tau);
 }
 
 /// A joint limit of exactly 180° is π in the generated `QD_MAX`: `clippy::approx_constant`
@@ -217,16 +197,6 @@ fn base_parameters_of_an_oblique_urdf_axis() {
         "base count ≠ numeric rank"
     );
     assert!(!base.regrouped.is_empty());
-    for (p, list) in &base.regrouped {
-        for (i, row) in reg.y.iter().enumerate() {
-            let mut rhs = Frac::zero();
-            for (j, k) in list {
-                rhs = rhs.add(&k.mul(&Frac::from(row[*j].clone())));
-            }
-            assert!(
-                rhs.sub(&Frac::from(row[*p].clone())).is_zero(),
-                "regrouping of column {p}, row {i}"
-            );
-        }
-    }
+    let tau = Model::new(&r).tau(&r, true);
+    assert_base_form_exact("arm3.urdf", &reg, &base, &tau);
 }

@@ -3,7 +3,7 @@
 //! planar arm "by inspection".
 
 mod common;
-use common::numeric_rank;
+use common::{assert_base_form_exact, numeric_rank};
 use dyngen::linsolve::Frac;
 use dyngen::regressor::{by_inspection, Regressor};
 use dyngen::{LoadOptions, Model, Poly, Robot};
@@ -29,29 +29,7 @@ fn y_pi_and_yb_pib_reproduce_tau_for_every_robot() {
         let reg = Regressor::new(&r);
         assert_eq!(reg.y_times(&reg.pi()), tau, "{}: Y π ≠ τ", r.name);
         let base = reg.base_params();
-        let pib = base.values(&reg.pi()).expect("polynomial base values");
-        let ybpib: Vec<Poly> = base
-            .yb
-            .iter()
-            .map(|row| row.iter().zip(&pib).map(|(y, p)| y * p).sum())
-            .collect();
-        assert_eq!(ybpib, tau, "{}: Y_b π_b ≠ τ", r.name);
-        // Every regrouping relation holds symbolically: column_p = Σ k_j column_j.
-        for (p, list) in &base.regrouped {
-            for (i, row) in reg.y.iter().enumerate() {
-                let mut rhs = Frac::zero();
-                for (j, k) in list {
-                    rhs = rhs.add(&k.mul(&Frac::from(row[*j].clone())));
-                }
-                assert_eq!(
-                    Frac::from(row[*p].clone()),
-                    rhs,
-                    "{}: regrouping of {} in row {i}",
-                    r.name,
-                    reg.params[*p].name
-                );
-            }
-        }
+        assert_base_form_exact(&r.name, &reg, &base, &tau);
     }
 }
 
