@@ -22,13 +22,55 @@ struct Cli {
     /// URDF only: end the chain at this link (for a URDF whose joints branch).
     #[arg(long, global = true, value_name = "LINK")]
     tip: Option<String>,
+    /// URDF only: start the chain at this link, held fixed as the base (default: the root link).
+    #[arg(long, global = true, value_name = "LINK")]
+    root: Option<String>,
+    /// URDF only: lock a joint at a position (rad or m; repeatable). Every moving joint off
+    /// the chain is locked, at 0 unless given here; a chain joint named here leaves the chain.
+    #[arg(long, global = true, value_name = "JOINT=VALUE")]
+    lock: Vec<String>,
+    /// Gravity g0 in the world frame, replacing the description's (URDF default 0,0,-9.81).
+    #[arg(
+        long,
+        global = true,
+        value_name = "GX,GY,GZ",
+        allow_hyphen_values = true
+    )]
+    gravity: Option<String>,
 }
 
-/// The global `--tip LINK` (set once, before any description is loaded).
-static TIP: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
+/// The global chain options `--tip`, `--root`, `--lock`, `--gravity` (set once, before any
+/// description is loaded).
+static CHAIN: std::sync::OnceLock<LoadOptions> = std::sync::OnceLock::new();
 
-fn tip() -> Option<String> {
-    TIP.get().cloned().flatten()
+/// The load options of the global flags, with `keep` and `set` added.
+fn load_options(keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
+    LoadOptions {
+        keep,
+        set,
+        ..CHAIN.get().cloned().unwrap_or_default()
+    }
+}
+
+/// Reads the global chain flags into load options.
+fn chain_options(cli: &Cli) -> Result<LoadOptions, Error> {
+    let mut lock = Vec::new();
+    for l in &cli.lock {
+        lock.extend(LoadOptions::parse_locks(l).map_err(Error::Invalid)?);
+    }
+    let gravity = cli
+        .gravity
+        .as_deref()
+        .map(LoadOptions::parse_gravity)
+        .transpose()
+        .map_err(|e| Error::Invalid(format!("`--gravity`: {e}")))?;
+    Ok(LoadOptions {
+        tip: cli.tip.clone(),
+        root: cli.root.clone(),
+        lock,
+        gravity,
+        ..LoadOptions::default()
+    })
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -240,18 +282,20 @@ fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, Error> {
 /// Loads a description with `--set NAME=VALUE` overrides.
 fn load(robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
     let set = parse_sets(set)?;
-    Robot::from_file(
-        robot,
-        &LoadOptions {
-            keep: Keep::None,
-            set,
-            tip: tip(),
-        },
-    )
+    let r = Robot::from_file(robot, &load_options(Keep::None, set))?;
+    warn(&r);
+    Ok(r)
+}
+
+/// Prints the description's warnings to stderr.
+fn warn(r: &Robot) {
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
 }
 
 fn run(cli: Cli) -> Result<String, Error> {
-    let _ = TIP.set(cli.tip);
+    let _ = CHAIN.set(chain_options(&cli)?);
     match cli.cmd {
         Cmd::Print {
             robot,
@@ -260,14 +304,8 @@ fn run(cli: Cli) -> Result<String, Error> {
             symbolic,
         } => {
             let keep = if symbolic { Keep::All } else { Keep::None };
-            let r = Robot::from_file(
-                &robot,
-                &LoadOptions {
-                    keep,
-                    set: Vec::new(),
-                    tip: tip(),
-                },
-            )?;
+            let r = Robot::from_file(&robot, &load_options(keep, Vec::new()))?;
+            warn(&r);
             let parts = match only {
                 Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
                 None => Part::MODEL.to_vec(),
@@ -290,6 +328,14 @@ fn run(cli: Cli) -> Result<String, Error> {
         } => {
             let r = load(&robot, &set)?;
             let params = r.param_values(&[])?;
+            // A state of the wrong length fails before the model is derived.
+            if let Some(q) = q.as_ref().filter(|q| q.len() != r.n()) {
+                let n = r.n();
+                return Err(Error::Invalid(format!(
+                    "`q` has {} values but the robot has {n} joints: give {n}",
+                    q.len()
+                )));
+            }
             let ev = Evaluator::new(&r);
             match states {
                 Some(path) => {
@@ -385,11 +431,8 @@ fn run(cli: Cli) -> Result<String, Error> {
             module,
             runtime,
         } => {
-            let opts = LoadOptions {
-                tip: tip(),
-                ..LoadOptions::default()
-            };
-            let r = Robot::from_file(&robot, &opts)?;
+            let r = Robot::from_file(&robot, &load_options(Keep::None, Vec::new()))?;
+            warn(&r);
             let opts = dyngen::codegen::Options {
                 module,
                 scalar: match scalar {

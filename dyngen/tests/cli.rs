@@ -212,14 +212,15 @@ fn negative_mass() {
 }
 
 #[test]
-fn inertia_breaking_the_triangle_inequality() {
+fn inertia_breaking_the_triangle_inequality_is_a_warning() {
     let bad = arm_with("[0.1, 0.2, 0.25, 0, 0, 0]", "[1, 1, 3, 0, 0, 0]");
     let path = temp_file("triangle", "arm.yaml", &bad);
-    let err = fails(&dyngen(&["print", &path]));
+    let out = dyngen(&["eval", &path, "--q", "0,0"]);
+    succeeds(&out);
     has(
-        &err,
+        &String::from_utf8_lossy(&out.stderr),
         &[
-            &format!("{path}:26:14: `inertia` of link 2 violates the triangle inequality"),
+            &format!("warning: {path}:26:14: `inertia` of link 2 breaks the triangle inequality"),
             "inertia_check: false",
         ],
     );
@@ -228,7 +229,12 @@ fn inertia_breaking_the_triangle_inequality() {
         "[1, 1, 3, 0, 0, 0]\n    inertia_check: false",
     );
     let path = temp_file("triangle", "opt_out.yaml", &ok);
-    succeeds(&dyngen(&["eval", &path, "--q", "0,0"]));
+    let out = dyngen(&["eval", &path, "--q", "0,0"]);
+    succeeds(&out);
+    assert!(
+        !String::from_utf8_lossy(&out.stderr).contains("triangle"),
+        "inertia_check: false silences the warning"
+    );
 }
 
 #[test]

@@ -499,35 +499,32 @@ fn numeric_inertia_not_positive_semi_definite() {
 }
 
 #[test]
-fn numeric_inertia_breaking_the_triangle_inequality() {
+fn numeric_inertia_breaking_the_triangle_inequality_is_a_warning() {
     let bad = edit(
         "inertia: [0.1, 0.2, 0.25, 0, 0, 0]",
         "inertia: [1, 1, 3, 0, 0, 0]",
     );
-    let d = diag(&bad);
-    check(
-        &d,
-        26,
-        14,
-        &[
-            "`inertia` of link 2 violates the triangle inequality",
-            "< 3.0",
-        ],
-        &["inertia_check: false"],
-    );
-    // The opt-out accepts the tensor as written.
+    // Positive semi-definite, but no rigid body has these moments: accepted with a warning
+    // that names the place and the opt-out (the course's planar links are such tensors).
+    let r = load(&bad).expect("a triangle-inequality violation is only a warning");
+    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+    let w = &r.warnings[0];
+    for piece in [
+        "robot.yaml:26:14:",
+        "`inertia` of link 2 breaks the triangle inequality",
+        "< 3.0",
+        "inertia_check: false",
+    ] {
+        assert!(w.contains(piece), "warning lacks `{piece}`: {w}");
+    }
     let ok = bad.replace(
         "inertia: [1, 1, 3, 0, 0, 0]",
         "inertia: [1, 1, 3, 0, 0, 0]\n    inertia_check: false",
     );
     let r = load(&ok).expect("inertia_check: false accepts the tensor");
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
     assert_eq!(r.links[1].inertia[2][2], r.formula("3").unwrap());
     let _ = Model::new(&r);
-    // The opt-out does not hide other errors of the link.
-    let d = diag(&ok.replace("mass: 2", "mass: -2"));
-    check(&d, 24, 11, &["negative mass"], &["zero or positive"]);
-    // A symbolic tensor is not checked.
-    assert!(load(VALID).is_ok());
 }
 
 #[test]

@@ -203,8 +203,19 @@ fn a_small_urdf_loads() {
     let r = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("loads");
     assert_eq!(r.n(), 2);
     assert_eq!(r.name, "arm");
-    // rpy 0.3 is not a multiple of π/2: one exact (cos, sin) pair.
-    assert_eq!(r.const_angles.len(), 1);
+    // rpy 0.3 is not a multiple of π/2: an exact rational point of the unit circle, no
+    // symbol, within 1e-15 of the angle.
+    assert!(r.const_angles.is_empty());
+    let dyngen::robot::Placement::General { rot, .. } = &r.links[1].placement else {
+        panic!("a URDF joint has a general placement")
+    };
+    let (c, s) = (
+        rot[1][1].as_constant().expect("a number"),
+        rot[2][1].as_constant().expect("a number"),
+    );
+    assert!((&(&c * &c) + &(&s * &s)).is_one(), "c² + s² = 1 exactly");
+    assert!((c.to_f64() - 0.3f64.cos()).abs() < 1e-15);
+    assert!((s.to_f64() - 0.3f64.sin()).abs() < 1e-15);
 }
 
 #[test]
@@ -216,17 +227,12 @@ fn malformed_urdf_is_reported_with_line_and_column() {
         (arm(&J2.replace("<child link=\"l2\"/>", "")), None, "arm.urdf:12:3: joint `j2` has no <child>"),
         (arm(&J2.replace("child link=\"l2\"", "child link=\"l9\"")), None, "arm.urdf:13:37: joint `j2` names the child link `l9`, which is not declared"),
         (arm(&J2.replace("type=\"revolute\"", "type=\"screw\"")), None, "arm.urdf:12:26: unknown joint type `screw`"),
-        (arm(&J2.replace("type=\"revolute\"", "type=\"floating\"")), None, "arm.urdf:12:26: unsupported joint type `floating`"),
+        (arm(&J2.replace("type=\"revolute\"", "type=\"floating\"")), Some("l2"), "arm.urdf:12:26: joint `j2` on the chain from `base` to `l2` is floating or planar"),
         // A cycle: l1's parent becomes l2, whose parent is l1.
         (
             arm(J2).replace("<parent link=\"base\"/><child link=\"l1\"/>", "<parent link=\"l2\"/><child link=\"l1\"/>"),
             None,
             "the joints form a cycle",
-        ),
-        (
-            arm(J2).replace("<inertial><origin xyz=\"0.5 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial>", ""),
-            None,
-            "arm.urdf:6:3: link `l2` (moved by joint `j2`) has no <inertial>",
         ),
         (arm(&J2.replace("xyz=\"1 0 0\"", "xyz=\"1 0x 0\"")), None, "arm.urdf:13:57: `0x` in `xyz` of the <origin> of joint `j2` is not a number"),
         (arm(&J2.replace("axis xyz=\"0 1 0\"", "axis xyz=\"0 0 0\"")), None, "the axis of joint `j2` is the zero vector"),

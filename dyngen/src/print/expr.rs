@@ -513,6 +513,30 @@ pub(crate) enum Piece {
     Op(bool),
 }
 
+/// `x` to [`ROUNDED_DIGITS`] significant digits, without trailing zeros (`0.785398163397`,
+/// `1.23456789012e-7`).
+fn rounded(x: f64) -> String {
+    let e = format!("{:.*e}", ROUNDED_DIGITS - 1, x);
+    let (mant, exp) = e.split_once('e').expect("exponent");
+    let exp: i32 = exp.parse().expect("integer exponent");
+    if (-4..12).contains(&exp) {
+        let decimals = (ROUNDED_DIGITS as i32 - 1 - exp).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        return s;
+    }
+    let mant = if mant.contains('.') {
+        mant.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        mant
+    };
+    format!("{mant}e{exp}")
+}
+
 /// `(numerator, denominator)` of a non-integer with denominator ≤ 12 and |numerator| ≤ 100.
 fn small_fraction(q: &Q) -> Option<(i128, i128)> {
     match q {
@@ -523,14 +547,23 @@ fn small_fraction(q: &Q) -> Option<(i128, i128)> {
     }
 }
 
+/// The longest `p/q` printed as a fraction; longer ones (the coefficients that numeric
+/// constant angles, exact rational points of the unit circle, bring in) are printed rounded
+/// to [`ROUNDED_DIGITS`] significant digits.
+const LONGEST_FRACTION: usize = 24;
+/// Significant digits of a rounded long fraction.
+pub const ROUNDED_DIGITS: usize = 12;
+
 /// A number in the given format: fractions with a small denominator as `p/q` (LaTeX
-/// `\frac{p}{q}`), anything else as [`Q`]'s `Display` (integers, exact decimals, `p/q`).
+/// `\frac{p}{q}`), integers and exact decimals as [`Q`]'s `Display`, other short fractions as
+/// `p/q`, and long ones rounded to [`ROUNDED_DIGITS`] significant digits.
 pub fn number(q: &Q, format: Format) -> String {
     let (n, d) = match small_fraction(q) {
         Some((n, d)) => (n.to_string(), d.to_string()),
         None => {
             let s = q.to_string();
             match s.split_once('/') {
+                Some(_) if s.len() > LONGEST_FRACTION => return rounded(q.to_f64()),
                 Some((n, d)) => (n.to_string(), d.to_string()),
                 None => return s,
             }

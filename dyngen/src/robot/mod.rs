@@ -88,6 +88,58 @@ pub struct LoadOptions {
     pub set: Vec<(String, String)>,
     /// URDF only: the link the chain ends at (`--tip LINK`), for a tree that branches.
     pub tip: Option<String>,
+    /// URDF only: the link the chain starts at, held fixed as the base (`--root LINK`;
+    /// default: the tree's root link).
+    pub root: Option<String>,
+    /// URDF only: joints locked at a position, `(joint, value)` as exact expression text
+    /// (`--lock JOINT=VALUE`). Every moving joint off the chain is locked, at 0 unless given
+    /// here; a chain joint named here leaves the chain.
+    pub lock: Vec<(String, String)>,
+    /// The gravity vector g0 in the world frame, replacing the description's (`--gravity
+    /// gx,gy,gz`; each component exact expression text over the description's parameters).
+    pub gravity: Option<[String; 3]>,
+}
+
+impl LoadOptions {
+    /// Parses a gravity vector written `gx,gy,gz` or `[gx, gy, gz]` into its three
+    /// components (exact expression text, checked when the description is loaded).
+    ///
+    /// # Errors
+    /// A message when there are not three comma-separated components.
+    pub fn parse_gravity(text: &str) -> std::result::Result<[String; 3], String> {
+        let t = text.trim();
+        let t = t
+            .strip_prefix('[')
+            .and_then(|t| t.strip_suffix(']'))
+            .unwrap_or(t);
+        let parts: Vec<String> = t.split(',').map(|p| p.trim().to_string()).collect();
+        match <[String; 3]>::try_from(parts) {
+            Ok(g) if g.iter().all(|p| !p.is_empty()) => Ok(g),
+            _ => Err(format!(
+                "gravity `{text}`: expected three components `gx,gy,gz`, e.g. `0,0,-9.81`"
+            )),
+        }
+    }
+
+    /// Parses `JOINT=VALUE` pairs separated by commas (`"j1=0.04, j2=0"`, the macro's `lock`
+    /// setting) or a single one (`--lock JOINT=VALUE`).
+    ///
+    /// # Errors
+    /// A message naming the item that is not `JOINT=VALUE`.
+    pub fn parse_locks(text: &str) -> std::result::Result<Vec<(String, String)>, String> {
+        text.split(',')
+            .filter(|s| !s.trim().is_empty())
+            .map(|item| match item.split_once('=') {
+                Some((j, v)) if !j.trim().is_empty() && !v.trim().is_empty() => {
+                    Ok((j.trim().to_string(), v.trim().to_string()))
+                }
+                _ => Err(format!(
+                    "lock `{}`: expected JOINT=VALUE, e.g. `panda_finger_joint1=0.04`",
+                    item.trim()
+                )),
+            })
+            .collect()
+    }
 }
 
 /// Whether a description path names a URDF file (`.urdf`, `.xml`).
@@ -188,7 +240,8 @@ impl Link {
     }
 }
 
-/// A constant angle that is not a multiple of π/2, with its own (cos, sin) symbol pair.
+/// A constant angle over free symbols (an angle left symbolic with `~`), with its own (cos,
+/// sin) symbol pair. Numeric angles are exact rational points instead and need no symbol.
 #[derive(Clone, Debug)]
 pub struct ConstAngle {
     /// Symbol index of the pair.
@@ -221,6 +274,10 @@ pub struct Robot {
     pub links: Vec<Link>,
     /// g0 in the world frame.
     pub gravity: [Poly; 3],
+    /// What the reader accepted but a user should hear of (a massless link, a clamped
+    /// round-off inertia, a tensor breaking the triangle inequality), one line each; the CLI
+    /// prints them to stderr.
+    pub warnings: Vec<String>,
     /// World ← frame 0.
     pub base: Option<Mat4>,
     /// Frame n ← end effector.
@@ -367,9 +424,13 @@ fn is_reserved(name: &str) -> bool {
         || name.starts_with("sgn")
 }
 
-/// The cosine and sine of a constant angle, exactly.
+/// The cosine and sine of a constant angle (see [`classify_angle`]).
 pub(crate) enum Trig {
+    /// A multiple of π/2: cosine and sine in {0, ±1}.
     Exact(i64, i64),
+    /// A numeric angle: an exact rational point of the unit circle.
+    Rational(Q, Q),
+    /// An angle over free symbols: its own (cos, sin) pair, keyed by the angle.
     Pair(Poly),
 }
 
@@ -587,6 +648,19 @@ impl Robot {
 }
 
 fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Robot, Diagnostic> {
+    for (flag, given) in [
+        ("tip", opts.tip.is_some()),
+        ("root", opts.root.is_some()),
+        ("lock", !opts.lock.is_empty()),
+    ] {
+        if given {
+            return Err(Diagnostic::file(
+                ctx.file,
+                format!("`--{flag}` applies to URDF files only; {} is a YAML description", ctx.file),
+            )
+            .with_hint("a YAML description is one serial chain already: remove the option, or edit the `links:` list"));
+        }
+    }
     let mut symbols = Symbols::new();
     let pi = symbols.add_plain("pi", "\\pi", Role::Param);
 
@@ -671,6 +745,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
     let mut links = Vec::with_capacity(n);
     let mut angle_keys: HashMap<Poly, u32> = HashMap::new();
     let mut const_angles: Vec<ConstAngle> = Vec::new();
+    let mut warnings: Vec<String> = Vec::new();
 
     // Joint variables first so that their indices are stable.
     let mut qvars = Vec::with_capacity(n);
@@ -714,6 +789,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
             let v = p(s, &format!("`{label}`"), symbols)?;
             Ok(match classify_angle(&v, pi) {
                 Trig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
+                Trig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
                 Trig::Pair(key) => {
                     let (key, flip) = normalise_angle_key(key);
                     let idx = match angle_keys.get(&key) {
@@ -882,8 +958,10 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
             &rl.inertia,
             &lname,
             rl.inertia_check,
+            mass.as_constant().map(|m| m.to_f64()),
             &symbols,
             &params,
+            &mut warnings,
         )?;
         let (viscous, coulomb) = match &rl.friction {
             None => (None, None),
@@ -955,7 +1033,20 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
             limits,
         });
     }
-    let gravity = vec3(ctx, &raw.gravity, "`gravity`", &symbols, &params)?;
+    let gravity = match &opts.gravity {
+        Some(gv) => parse_gravity_override(gv, &mut |name: &str| {
+            if name == "pi" {
+                return Some(Poly::var(pi));
+            }
+            let p = params.iter().find(|p| p.name == name)?;
+            if p.substituted {
+                p.value.clone()
+            } else {
+                Some(Poly::var(p.var))
+            }
+        })?,
+        None => vec3(ctx, &raw.gravity, "`gravity`", &symbols, &params)?,
+    };
     let base = raw
         .base
         .as_ref()
@@ -984,12 +1075,59 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
         params,
         links,
         gravity,
+        warnings,
         base,
         tool,
         const_angles,
         pi,
         wrench,
     })
+}
+
+/// The principal moments (eigenvalues) of a symmetric 3×3 tensor.
+pub(crate) fn principal_moments(f: &[[f64; 3]; 3]) -> [f64; 3] {
+    let mat = nalgebra::Matrix3::from_fn(|a, b| f[a][b]);
+    let ev = mat.symmetric_eigenvalues();
+    [ev[0], ev[1], ev[2]]
+}
+
+/// The smallest principal moment of a symmetric 3×3 tensor.
+pub(crate) fn least_principal_moment(f: &[[f64; 3]; 3]) -> f64 {
+    principal_moments(f)
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// How negative a principal moment may be and still be round-off: 1e-9 of the largest
+/// principal moment, or the moment of the body's mass at 1 µm (m · 1e-12 kg m²), for the
+/// near-zero tensors that published files round to ±1e-20.
+pub(crate) fn round_off_moment(f: &[[f64; 3]; 3], mass: f64) -> f64 {
+    let scale = principal_moments(f)
+        .iter()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    (1e-9 * scale).max(1e-12 * mass.abs())
+}
+
+/// The gravity vector of `--gravity gx,gy,gz`, each component parsed over `resolve`.
+pub(crate) fn parse_gravity_override(
+    gv: &[String; 3],
+    resolve: &mut dyn FnMut(&str) -> Option<Poly>,
+) -> std::result::Result<[Poly; 3], Diagnostic> {
+    let mut out: [Poly; 3] = Default::default();
+    for (k, text) in gv.iter().enumerate() {
+        out[k] = expr::parse(text, resolve).map_err(|e| {
+            Diagnostic::file(
+                "--gravity",
+                format!(
+                    "gravity component {} `{text}`: {}",
+                    ["x", "y", "z"][k],
+                    e.message
+                ),
+            )
+            .with_hint("give g0 in the world frame as three numbers or expressions over the description's parameters, e.g. `--gravity 0,0,-9.81`")
+        })?;
+    }
+    Ok(out)
 }
 
 /// m·r and the inertia about the frame origin, I_O = I_C + m (rᵀr 1 − r rᵀ).
@@ -1093,13 +1231,16 @@ fn vec3(
     Ok(out)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn inertia(
     ctx: &Ctx,
     ri: &RawInertia,
     lname: &str,
     check: bool,
+    mass: Option<f64>,
     symbols: &Symbols,
     params: &[Param],
+    warnings: &mut Vec<String>,
 ) -> std::result::Result<[[Poly; 3]; 3], Diagnostic> {
     let what = format!("`inertia` of {lname}");
     let (m, pos): ([[Poly; 3]; 3], Pos) = match ri {
@@ -1150,27 +1291,30 @@ fn inertia(
             (m, mt.pos)
         }
     };
-    // Numeric tensors must be physically valid.
+    // Numeric tensors must be physically valid: positive semi-definite up to round-off (an
+    // error otherwise); a tensor breaking the triangle inequality is only a warning, since
+    // the course's planar links and much published data are such tensors.
     let num: Option<Vec<f64>> = m
         .iter()
         .flatten()
         .map(|p| p.as_constant().map(|q| q.to_f64()))
         .collect();
     if let Some(v) = num.filter(|_| check) {
-        let mat = nalgebra::Matrix3::from_row_slice(&v);
-        let mut ev: Vec<f64> = mat.symmetric_eigenvalues().iter().copied().collect();
+        let f: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| v[3 * a + b]));
+        let mut ev = principal_moments(&f);
         ev.sort_by(|a, b| a.total_cmp(b));
-        let scale = ev.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-300);
-        let tol = 1e-9 * scale;
+        let tol = round_off_moment(&f, mass.unwrap_or(0.0));
         if ev[0] < -tol {
             return Err(ctx
                 .diag(pos, format!("{what} is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})", ev[0], ev[1], ev[2]))
                 .with_hint("check the signs of the products of inertia: the entries are the tensor's (Ixy = −∫xy dm); `inertia_check: false` on the link accepts published data as they are"));
         }
-        if ev[0] + ev[1] < ev[2] - tol {
-            return Err(ctx
-                .diag(pos, format!("{what} violates the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e}", ev[0], ev[1], ev[2]))
-                .with_hint("no rigid body has these moments; check the values (they are about the centre of mass), or add `inertia_check: false` to the link to accept published data as they are"));
+        let scale = ev.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        if ev[0] + ev[1] < ev[2] - 1e-9 * scale {
+            warnings.push(format!(
+                "{}:{}:{}: {what} breaks the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e} (no rigid body has these moments; accepted as given; check the values, which are about the centre of mass, or add `inertia_check: false` to the link to silence this)",
+                ctx.file, pos.line, pos.col, ev[0], ev[1], ev[2]
+            ));
         }
     }
     Ok(m)
@@ -1255,15 +1399,44 @@ fn mat4(
     Ok(out)
 }
 
+/// How far (in radians) the rational point of a numeric constant angle may lie from the
+/// angle: far below the 1e-12 relative agreement promised with an f64 evaluation of the
+/// file's own angles, and small enough that the point's denominators stay near 1e15.
+pub(crate) const ANGLE_TOLERANCE: f64 = 1e-15;
+
 /// Classifies a constant angle: exact cos/sin in {0, ±1} for multiples of π/2 (decimals within
-/// 1e-12 of one included), otherwise a pair keyed by the angle itself.
+/// 1e-12 of one included), an exact rational point of the unit circle for any other numeric
+/// angle (see [`rational_point`]), otherwise (an angle over free symbols) a pair keyed by the
+/// angle itself.
 pub(crate) fn classify_angle(v: &Poly, pi: Var) -> Trig {
-    if let Some(m) = quarter_turns(v, pi) {
+    let v = reduce_turns(v, pi);
+    if let Some(m) = quarter_turns(&v, pi) {
         let m = m.rem_euclid(4);
         let (c, s) = [(1, 0), (0, 1), (-1, 0), (0, -1)][m as usize];
         return Trig::Exact(c, s);
     }
-    Trig::Pair(v.clone())
+    if v.vars().iter().all(|&x| x == pi) {
+        let x = v.eval(&mut |_| std::f64::consts::PI);
+        if x.is_finite() {
+            let (c, s) = rational_point(x);
+            return Trig::Rational(c, s);
+        }
+    }
+    Trig::Pair(v)
+}
+
+/// `k π + r` with the exact multiple k of π reduced modulo the full turn (k in [0, 2)), so
+/// that `1e19*pi` or `7200000000000000000090deg` stay exact.
+fn reduce_turns(v: &Poly, pi: Var) -> Poly {
+    if v.vars().iter().any(|&x| x != pi) || v.degree_in(pi) != 1 {
+        return v.clone();
+    }
+    let (Some(k), Some(r)) = (v.coeff(pi, 1).as_constant(), v.coeff(pi, 0).as_constant()) else {
+        return v.clone();
+    };
+    let two = Q::int(2);
+    let k = &k - &(&(&k / &two).floor() * &two);
+    &Poly::var(pi).scale(&k) + &Poly::constant(r)
 }
 
 /// If `v` is (within 1e-12, for decimals) an integer multiple m of π/2, returns m.
@@ -1291,11 +1464,64 @@ fn quarter_turns(v: &Poly, pi: Var) -> Option<i64> {
     }
 }
 
-/// A revolute offset that is a decimal within 1e-12 of a multiple of π/2 becomes that multiple.
+/// A revolute offset that is a decimal within 1e-12 of a multiple of π/2 becomes that multiple
+/// (exact multiples of π are reduced modulo the full turn).
 fn snap_angle(v: &Poly, pi: Var) -> Poly {
-    match quarter_turns(v, pi) {
+    let v = reduce_turns(v, pi);
+    match quarter_turns(&v, pi) {
         Some(m) => Poly::var(pi).scale(&Q::frac(m, 2)),
-        None => v.clone(),
+        None => v,
+    }
+}
+
+/// The exact rational point (c, s) of the unit circle, c² + s² = 1, nearest the angle `x`
+/// within [`ANGLE_TOLERANCE`]: x = m π/2 + φ with |φ| ≤ π/4, t = p/q a continued-fraction
+/// convergent of tan(φ/2), c = (q² − p²)/(q² + p²), s = 2pq/(q² + p²), turned by m quarter
+/// turns exactly. A rotation built from such points is exactly orthonormal and folds into
+/// plain rationals: a numeric angle adds no symbol to the model.
+pub(crate) fn rational_point(x: f64) -> (Q, Q) {
+    use num_bigint::BigInt;
+    use num_rational::BigRational;
+    use num_traits::{Signed, Zero};
+    use std::f64::consts::FRAC_PI_2;
+    // Large angles: reduce through the accurately reduced sin and cos.
+    let x = if x.abs() > 1e6 {
+        x.sin().atan2(x.cos())
+    } else {
+        x
+    };
+    let m = (x / FRAC_PI_2).round();
+    let phi = x - m * FRAC_PI_2;
+    let t = BigRational::from_float((phi / 2.0).tan()).unwrap_or_else(BigRational::zero);
+    let tol = BigRational::from_float(ANGLE_TOLERANCE / 2.0).expect("finite");
+    // Convergents h/k of the continued fraction of t, until |t − h/k| ≤ tol.
+    let (mut h0, mut k0, mut h1, mut k1) = (
+        BigInt::from(0),
+        BigInt::from(1),
+        BigInt::from(1),
+        BigInt::from(0),
+    );
+    let mut rest = t.clone();
+    loop {
+        let a = rest.floor().to_integer();
+        let (h2, k2) = (&a * &h1 + &h0, &a * &k1 + &k0);
+        (h0, k0, h1, k1) = (h1, k1, h2, k2);
+        let err = (&t - BigRational::new(h1.clone(), k1.clone())).abs();
+        let frac = &rest - BigRational::from_integer(a);
+        if err <= tol || frac.is_zero() {
+            break;
+        }
+        rest = frac.recip();
+    }
+    let (p, q) = (h1, k1);
+    let d = &q * &q + &p * &p;
+    let c = Q::from_big(&q * &q - &p * &p, d.clone());
+    let s = Q::from_big(BigInt::from(2) * &p * &q, d);
+    match (m as i64).rem_euclid(4) {
+        0 => (c, s),
+        1 => (-s, c),
+        2 => (-c, -s),
+        _ => (s, -c),
     }
 }
 

@@ -1,39 +1,48 @@
 //! URDF input: a serial chain read from a URDF file into the same exact [`Robot`] as the YAML
 //! description gives.
 //!
-//! - Joints `revolute`, `continuous` (both revolute here), `prismatic` and `fixed`. Each
-//!   moving joint becomes a link with a general placement ([`Placement::General`]):
-//!   frame i−1 ← frame i = `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll) · Motion(axis, q)`, the
-//!   child link's frame being frame i, as URDF defines it. A fixed joint is merged exactly:
-//!   its transform is composed into the next moving joint's origin (or into the tool
-//!   transform after the last one), and its child's inertial data into the moving link it
-//!   hangs from (masses added, first moments and inertias about the link frame's origin
-//!   summed, inertias rotated and shifted with Steiner's theorem).
-//! - The root link is frame 0 (its own inertial data do not move and are ignored). Gravity is
-//!   `[0, 0, -g]` with the parameter `g = 9.81` (`--set g=…` changes it).
-//! - Numbers are exact: a decimal is its rational, an rpy angle within 1e-12 of a multiple of
-//!   π/2 is that multiple (exact 0/±1), any other angle an exact constant (cos, sin) pair.
-//!   An axis of length exactly 1 or along a coordinate axis is exact; any other direction is
-//!   normalised through two constant angles (exact cos/sin pairs), as URDF normalises it.
+//! - The chain runs from the root link (the tree's root, or [`LoadOptions::root`]: any
+//!   ancestor of the tip, held fixed as the base) to the tip link ([`LoadOptions::tip`];
+//!   without one the tree must not branch into two moving subtrees). Its `revolute`,
+//!   `continuous` (both revolute here) and `prismatic` joints are the coordinates, each a link
+//!   with a general placement ([`Placement::General`]): frame i−1 ← frame i =
+//!   `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll) · Motion(axis, q)`, the child link's frame being
+//!   frame i, as URDF defines it.
+//! - Every other moving joint below the root is **locked**: beyond the tip, on side branches,
+//!   mimic joints off the chain, and chain joints named in [`LoadOptions::lock`]. It is held
+//!   at its `lock` value (default 0; a mimic joint at multiplier · leader + offset when its
+//!   leader is held too). Fixed and locked joints are merged exactly: the child subtree is a
+//!   rigid body added to the moving link it hangs from (masses added, first moments and
+//!   inertias about the link frame's origin summed, inertias rotated and shifted with
+//!   Steiner's theorem), and the frames after the last coordinate make the tool transform.
+//!   What hangs from the root without a coordinate in between is the fixed base and does not
+//!   enter the model; nor does anything above the root.
+//! - Gravity is `[0, 0, -g]` with the parameter `g = 9.81` (`--set g=…`), or
+//!   [`LoadOptions::gravity`].
+//! - Numbers are exact: a decimal is its rational; an rpy angle within 1e-12 of a multiple of
+//!   π/2 is that multiple (exact 0/±1), any other angle an exact rational point of the unit
+//!   circle (see [`super::rational_point`]), so constant angles add no symbols. An axis of
+//!   length exactly 1 or along a coordinate axis is exact; any other direction is normalised
+//!   through two constant angles, so it is still exactly a unit vector.
 //! - `<inertial>`: `<origin xyz rpy>` of the inertial frame in the link frame, `<mass value>`,
-//!   `<inertia ixx ixy ixz iyy iyz izz>` (tensor entries about the CoM, inertial-frame axes).
-//!   Every moving link needs one (on itself or on a link fixed to it).
+//!   `<inertia ixx ixy ixz iyy iyz izz>` (about the CoM, inertial-frame axes). A link without
+//!   one is massless (a moving link with nothing carried gets a warning). Only links that
+//!   enter the model are checked: negative mass is an error; a tensor whose smallest
+//!   principal moment is negative by round-off (less than 1e-9 of the largest, or than the
+//!   moment of its mass at 1 µm) is clamped with a warning, by more an error.
 //! - `<limit lower upper velocity effort>` → [`Limits`]; `<dynamics damping friction>` →
 //!   viscous and Coulomb friction; a `<transmission>` whose `<actuator>` has
 //!   `<drake:rotor_inertia value>` (and `<drake:gear_ratio value>` or
-//!   `<mechanicalReduction>`) → the joint's motor.
-//! - A tree that branches (two child subtrees with moving joints) is an error naming the link,
-//!   unless [`LoadOptions::tip`] selects the chain from the root to that link. Subtrees off
-//!   the chain that hang by fixed joints only are merged; moving subtrees off the chain (and
-//!   beyond the tip) are left out.
+//!   `<mechanicalReduction>`) → the joint's motor. Every other element (`<gazebo>`,
+//!   `<sensor>`, `<safety_controller>`, `<calibration>`, meshes, namespaced tags) is ignored.
 
 use super::{
-    classify_angle, latex_name, normalise_angle_key, ConstAngle, JointVar, Keep, Limits, Link,
-    LoadOptions, Param, Placement, Robot, Trig,
+    classify_angle, latex_name, rational_point, steiner, JointVar, Keep, Limits, Link, LoadOptions,
+    Param, Placement, Robot, Trig,
 };
 use crate::error::{Diagnostic, Pos};
 use crate::expr;
-use crate::kinematics::{mat_mul, transpose, vadd, Frame, M3, V3};
+use crate::kinematics::{axis_rotation, mat_mul, transpose, vadd, Frame, M3, V3};
 use crate::poly::{Poly, Var, Q};
 use crate::robot::JointKind;
 use crate::symbols::{Role, Symbols};
@@ -48,6 +57,25 @@ enum Kind {
     Continuous,
     Prismatic,
     Fixed,
+    /// `floating` or `planar`: allowed off the chain (held at its origin), not on it.
+    Free,
+}
+
+impl Kind {
+    fn revolute(self) -> bool {
+        matches!(self, Kind::Revolute | Kind::Continuous)
+    }
+    fn coordinate(self) -> bool {
+        matches!(self, Kind::Revolute | Kind::Continuous | Kind::Prismatic)
+    }
+}
+
+/// `<mimic joint multiplier offset>`: q = multiplier · q_leader + offset.
+struct Mimic<'a, 'i> {
+    node: Node<'a, 'i>,
+    leader: String,
+    multiplier: Q,
+    offset: Q,
 }
 
 struct UJoint<'a, 'i> {
@@ -56,6 +84,7 @@ struct UJoint<'a, 'i> {
     kind: Kind,
     parent: usize,
     child: usize,
+    mimic: Option<Mimic<'a, 'i>>,
 }
 
 struct ULink<'a, 'i> {
@@ -72,6 +101,12 @@ impl<'a> Reader<'a> {
     fn pos_of(&self, byte: usize) -> Pos {
         let p = self.doc.text_pos_at(byte);
         Pos::new(p.row, p.col)
+    }
+
+    /// `file:line:col` of a node, for warnings.
+    fn pos_label(&self, node: Node) -> String {
+        let p = self.pos_of(node.range().start);
+        format!("{}:{}:{}", self.file, p.line, p.col)
     }
 
     fn at(&self, node: Node, msg: impl Into<String>) -> Diagnostic {
@@ -96,7 +131,7 @@ impl<'a> Reader<'a> {
         })
     }
 
-    /// The numbers of a whitespace-separated attribute, exactly.
+    /// The numbers of a whitespace-separated attribute, exactly (each within f64's range).
     fn numbers(&self, node: Node, attr: &str, n: usize, what: &str) -> R<Option<Vec<Q>>> {
         let Some(text) = node.attribute(attr) else {
             return Ok(None);
@@ -116,6 +151,16 @@ impl<'a> Reader<'a> {
                     "URDF numbers are decimals such as `0.4318`, `-1.5707963267948966` or `1e-3`",
                 )
             })?;
+            if !q.to_f64().is_finite() {
+                return Err(self
+                    .attr_at(
+                        node,
+                        attr,
+                        off,
+                        format!("`{tok}` in `{attr}` of {what} is out of range"),
+                    )
+                    .with_hint("numbers must lie within ±1.8e308 (f64)"));
+            }
             out.push(q);
         }
         if out.len() != n {
@@ -141,74 +186,348 @@ impl<'a> Reader<'a> {
     }
 }
 
-/// Constant angles met while reading, with their (cos, sin) symbol pairs.
-struct Angles {
-    keys: HashMap<Poly, u32>,
-    list: Vec<ConstAngle>,
-    pi: Var,
+/// The links and joints of a URDF file, checked to form one tree.
+struct Tree<'a, 'i> {
+    links: Vec<ULink<'a, 'i>>,
+    joints: Vec<UJoint<'a, 'i>>,
+    link_by_name: HashMap<String, usize>,
+    joint_by_name: HashMap<String, usize>,
+    /// The joint whose child each link is.
+    parent_of: Vec<Option<usize>>,
+    /// The joints whose parent each link is.
+    children: Vec<Vec<usize>>,
+    /// The one link without a parent joint.
+    root: usize,
 }
 
-impl Angles {
-    fn trig(&mut self, v: &Q, symbols: &mut Symbols) -> (Poly, Poly) {
-        match classify_angle(&Poly::constant(v.clone()), self.pi) {
-            Trig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
-            Trig::Pair(key) => {
-                let (key, flip) = normalise_angle_key(key);
-                let idx = match self.keys.get(&key) {
-                    Some(&i) => i,
-                    None => {
-                        let k = self.list.len() + 1;
-                        let idx = symbols.add_angle(
-                            (&format!("cphi{k}"), &format!("\\cos\\varphi_{{{k}}}")),
-                            (&format!("sphi{k}"), &format!("\\sin\\varphi_{{{k}}}")),
-                            Role::ConstAngle,
-                        );
-                        self.keys.insert(key.clone(), idx);
-                        self.list.push(ConstAngle {
-                            index: idx,
-                            value: key,
-                        });
-                        idx
-                    }
-                };
-                let s = Poly::var(Var::sin(idx));
-                (Poly::var(Var::cos(idx)), if flip { -s } else { s })
+impl<'a, 'i> Tree<'a, 'i> {
+    fn read(rd: &Reader<'i>, robot: Node<'a, 'i>) -> R<Tree<'a, 'i>> {
+        let mut links: Vec<ULink> = Vec::new();
+        let mut link_by_name: HashMap<String, usize> = HashMap::new();
+        for n in elements(robot, "link") {
+            let lname = rd.required(n, "name", "a <link>")?;
+            if let Some(&first) = link_by_name.get(lname) {
+                let line = rd.pos_of(links[first].node.range().start).line;
+                return Err(rd
+                    .attr_at(n, "name", 0, format!("duplicate link `{lname}`"))
+                    .with_hint(format!("a link of this name is already declared at line {line}; link names must be unique")));
+            }
+            link_by_name.insert(lname.to_string(), links.len());
+            links.push(ULink {
+                name: lname.to_string(),
+                node: n,
+            });
+        }
+        if links.is_empty() {
+            return Err(rd
+                .at(robot, "the URDF has no <link>")
+                .with_hint("describe the robot's links with <link name=\"…\"> elements and connect them with <joint> elements"));
+        }
+        let mut joints: Vec<UJoint> = Vec::new();
+        let mut joint_by_name: HashMap<String, usize> = HashMap::new();
+        let mut parent_of: Vec<Option<usize>> = vec![None; links.len()];
+        for n in elements(robot, "joint") {
+            let jname = rd.required(n, "name", "a <joint>")?.to_string();
+            if let Some(&first) = joint_by_name.get(&jname) {
+                let line = rd.pos_of(joints[first].node.range().start).line;
+                return Err(rd
+                    .attr_at(n, "name", 0, format!("duplicate joint `{jname}`"))
+                    .with_hint(format!("a joint of this name is already declared at line {line}; joint names must be unique")));
+            }
+            let what = format!("joint `{jname}`");
+            let ty = rd.required(n, "type", &what)?;
+            let kind = match ty {
+                "revolute" => Kind::Revolute,
+                "continuous" => Kind::Continuous,
+                "prismatic" => Kind::Prismatic,
+                "fixed" => Kind::Fixed,
+                "floating" | "planar" => Kind::Free,
+                other => {
+                    return Err(rd
+                        .attr_at(n, "type", 0, format!("unknown joint type `{other}` of {what}"))
+                        .with_hint("URDF joint types: `revolute`, `continuous`, `prismatic`, `fixed`, `floating`, `planar`"))
+                }
+            };
+            let end = |tag: &str| -> R<usize> {
+                let e = rd.child(n, tag).ok_or_else(|| {
+                    rd.at(n, format!("{what} has no <{tag}>"))
+                        .with_hint(format!(
+                            "add `<{tag} link=\"…\"/>` naming the joint's {tag} link"
+                        ))
+                })?;
+                let l = rd.required(e, "link", &format!("the <{tag}> of {what}"))?;
+                link_by_name.get(l).copied().ok_or_else(|| {
+                    rd.attr_at(
+                        e,
+                        "link",
+                        0,
+                        format!("{what} names the {tag} link `{l}`, which is not declared"),
+                    )
+                    .with_hint(format!("declare `<link name=\"{l}\">` or correct the name"))
+                })
+            };
+            let parent = end("parent")?;
+            let child = end("child")?;
+            if let Some(other) = parent_of[child] {
+                return Err(rd
+                    .at(n, format!(
+                        "link `{}` has two parent joints, `{}` and `{jname}`",
+                        links[child].name, joints[other].name
+                    ))
+                    .with_hint("a URDF is a tree: each link is the child of at most one joint (closed chains are not supported)"));
+            }
+            let mimic = match rd.child(n, "mimic") {
+                None => None,
+                Some(m) => {
+                    let w = format!("the <mimic> of {what}");
+                    Some(Mimic {
+                        node: m,
+                        leader: rd.required(m, "joint", &w)?.to_string(),
+                        multiplier: rd.number(m, "multiplier", &w)?.unwrap_or(Q::ONE),
+                        offset: rd.number(m, "offset", &w)?.unwrap_or(Q::ZERO),
+                    })
+                }
+            };
+            parent_of[child] = Some(joints.len());
+            joint_by_name.insert(jname.clone(), joints.len());
+            joints.push(UJoint {
+                name: jname,
+                node: n,
+                kind,
+                parent,
+                child,
+                mimic,
+            });
+        }
+        for j in &joints {
+            if let Some(m) = &j.mimic {
+                if !joint_by_name.contains_key(&m.leader) {
+                    return Err(rd
+                        .attr_at(
+                            m.node,
+                            "joint",
+                            0,
+                            format!(
+                                "joint `{}` mimics `{}`, which is not a joint of the file",
+                                j.name, m.leader
+                            ),
+                        )
+                        .with_hint("name the leading joint in `<mimic joint=\"…\"/>`"));
+                }
             }
         }
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
+        for (j, jt) in joints.iter().enumerate() {
+            children[jt.parent].push(j);
+        }
+        let root = Self::single_root(rd, &links, &joints, &parent_of, &children)?;
+        Ok(Tree {
+            links,
+            joints,
+            link_by_name,
+            joint_by_name,
+            parent_of,
+            children,
+            root,
+        })
     }
 
-    /// Rz(yaw) Ry(pitch) Rx(roll), exactly.
-    fn rpy(&mut self, rpy: &[Q], symbols: &mut Symbols) -> M3 {
-        let (cr, sr) = self.trig(&rpy[0], symbols);
-        let (cp, sp) = self.trig(&rpy[1], symbols);
-        let (cy, sy) = self.trig(&rpy[2], symbols);
-        let (o, z) = (Poly::one, Poly::zero);
-        let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
-        let ry = [
-            [cp.clone(), z(), sp.clone()],
-            [z(), o(), z()],
-            [-&sp, z(), cp],
-        ];
-        let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
-        mat_mul(&rz, &mat_mul(&ry, &rx))
+    /// The one root link; an error for a cycle or a second root.
+    fn single_root(
+        rd: &Reader,
+        links: &[ULink],
+        joints: &[UJoint],
+        parent_of: &[Option<usize>],
+        children: &[Vec<usize>],
+    ) -> R<usize> {
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| parent_of[l].is_none())
+            .collect();
+        if roots.len() > 1 {
+            return Err(rd
+                .at(
+                    links[roots[1]].node,
+                    format!(
+                        "more than one root link: `{}` and `{}` have no parent joint",
+                        links[roots[0]].name, links[roots[1]].name
+                    ),
+                )
+                .with_hint(
+                    "connect every link to the tree with a <joint> (a `fixed` one if it does not move)",
+                ));
+        }
+        let mut reached = vec![false; links.len()];
+        if let Some(&r) = roots.first() {
+            let mut stack = vec![r];
+            while let Some(l) = stack.pop() {
+                reached[l] = true;
+                stack.extend(children[l].iter().map(|&j| joints[j].child));
+            }
+        }
+        let Some(l) = (0..links.len()).find(|&l| !reached[l]) else {
+            return Ok(roots[0]);
+        };
+        // Every link has one parent and the unreached ones never lead to the root: walk up
+        // from `l` until a link repeats; that link is on a cycle.
+        let up = |x: usize| parent_of[x].map(|j| joints[j].parent);
+        let mut seen = vec![false; links.len()];
+        let mut x = l;
+        while !seen[x] {
+            seen[x] = true;
+            x = up(x).unwrap_or(x);
+        }
+        let mut names = vec![links[x].name.clone()];
+        let mut y = up(x).unwrap_or(x);
+        while y != x {
+            names.push(links[y].name.clone());
+            y = up(y).unwrap_or(x);
+        }
+        names.reverse();
+        let node = parent_of[x].map_or(links[x].node, |j| joints[j].node);
+        Err(rd
+            .at(
+                node,
+                format!(
+                    "the joints form a cycle: links {} lead back to `{}`",
+                    names
+                        .iter()
+                        .map(|s| format!("`{s}`"))
+                        .collect::<Vec<_>>()
+                        .join(" → "),
+                    links[x].name
+                ),
+            )
+            .with_hint(
+                "a URDF is a tree with one root link; closed kinematic chains are not supported",
+            ))
+    }
+
+    fn link(&self, file: &str, name: &str, what: &str) -> R<usize> {
+        self.link_by_name.get(name).copied().ok_or_else(|| {
+            let mut names: Vec<&str> = self.links.iter().map(|l| l.name.as_str()).collect();
+            names.sort_unstable();
+            Diagnostic::file(
+                file,
+                format!("{what} link `{name}` is not a link of {file}"),
+            )
+            .with_hint(format!("links: {}", names.join(", ")))
+        })
+    }
+
+    /// Whether link `l`'s subtree holds a joint that moves.
+    fn moving_below(&self) -> Vec<bool> {
+        let mut m = vec![false; self.links.len()];
+        for &l in self.preorder(self.root).iter().rev() {
+            m[l] = self.children[l]
+                .iter()
+                .any(|&j| self.joints[j].kind != Kind::Fixed || m[self.joints[j].child]);
+        }
+        m
+    }
+
+    /// The links of the subtree below `l`, parents before children.
+    fn preorder(&self, l: usize) -> Vec<usize> {
+        let mut order = Vec::new();
+        let mut stack = vec![l];
+        while let Some(x) = stack.pop() {
+            order.push(x);
+            stack.extend(self.children[x].iter().rev().map(|&j| self.joints[j].child));
+        }
+        order
+    }
+
+    /// The joints from `root` down to `tip`.
+    fn path(&self, file: &str, root: usize, tip: usize) -> R<Vec<usize>> {
+        let mut p = Vec::new();
+        let mut x = tip;
+        while x != root {
+            let Some(j) = self.parent_of[x] else {
+                return Err(Diagnostic::file(
+                    file,
+                    format!(
+                        "tip link `{}` is not below the root link `{}`",
+                        self.links[tip].name, self.links[root].name
+                    ),
+                )
+                .with_hint("the chain runs from `--root` down to `--tip` (macro: `root = \"…\"`, `tip = \"…\"`): choose a root that is an ancestor of the tip"));
+            };
+            p.push(j);
+            x = self.joints[j].parent;
+        }
+        p.reverse();
+        Ok(p)
+    }
+
+    /// Without a tip: the unique chain down from `root`, an error where it branches.
+    fn unique_path(&self, rd: &Reader, root: usize) -> R<Vec<usize>> {
+        let moving_below = self.moving_below();
+        let moves =
+            |j: usize| self.joints[j].kind != Kind::Fixed || moving_below[self.joints[j].child];
+        let mut p = Vec::new();
+        let mut x = root;
+        loop {
+            let movers: Vec<usize> = self.children[x]
+                .iter()
+                .copied()
+                .filter(|&j| moves(j))
+                .collect();
+            let next = match movers.len() {
+                0 if self.children[x].len() == 1 => self.children[x][0],
+                0 => break,
+                1 => movers[0],
+                _ => {
+                    let mut leaves = Vec::new();
+                    for &j in &movers {
+                        for l in self.preorder(self.joints[j].child) {
+                            if self.children[l].is_empty() {
+                                leaves.push(format!("`{}`", self.links[l].name));
+                            }
+                        }
+                    }
+                    return Err(rd
+                        .at(self.links[x].node, format!(
+                            "the robot branches at link `{}` (joints {})",
+                            self.links[x].name,
+                            movers.iter().map(|&j| format!("`{}`", self.joints[j].name)).collect::<Vec<_>>().join(", ")
+                        ))
+                        .with_hint(format!(
+                            "dyngen models one serial chain: choose its last link with `--tip LINK` (macro: `tip = \"LINK\"`), e.g. one of {}; the joints off the chain are locked",
+                            leaves.join(", ")
+                        )));
+                }
+            };
+            p.push(next);
+            x = self.joints[next].child;
+        }
+        Ok(p)
     }
 }
 
-/// One moving link being assembled.
-struct Body {
-    mass: Poly,
-    h: V3,
-    io: M3,
-    inertials: usize,
+fn elements<'a, 'i>(node: Node<'a, 'i>, tag: &'static str) -> impl Iterator<Item = Node<'a, 'i>> {
+    node.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == tag)
 }
 
-impl Body {
-    fn new() -> Body {
-        Body {
-            mass: Poly::zero(),
-            h: Default::default(),
-            io: Default::default(),
-            inertials: 0,
+/// How a joint below the root enters the model.
+#[derive(Clone, Debug)]
+enum Role2 {
+    /// Coordinate i (0-based) of the chain.
+    Coordinate(usize),
+    /// Held at this position (radians as a polynomial in π, or metres).
+    Held(Poly),
+    /// Does not move.
+    Fixed,
+}
+
+/// The exact (cos, sin) of a constant angle over π.
+fn angle_trig(v: &Poly, pi: Var) -> (Poly, Poly) {
+    match classify_angle(v, pi) {
+        Trig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
+        Trig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
+        // Only non-finite values get here; the reader rejects them before.
+        Trig::Pair(v) => {
+            let (c, s) = rational_point(v.eval(&mut |_| std::f64::consts::PI));
+            (Poly::constant(c), Poly::constant(s))
         }
     }
 }
@@ -224,310 +543,466 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             .with_hint("the file must be well-formed XML (a URDF `<robot>` document)")
     })?;
     let rd = Reader { file, doc: &doc };
-    let root = doc.root_element();
-    if root.tag_name().name() != "robot" {
+    let robot_el = doc.root_element();
+    if robot_el.tag_name().name() != "robot" {
         return Err(rd
             .at(
-                root,
+                robot_el,
                 format!(
                     "the root element is <{}>, expected <robot>",
-                    root.tag_name().name()
+                    robot_el.tag_name().name()
                 ),
             )
             .with_hint(
                 "a URDF file is a `<robot name=\"…\">` element with <link> and <joint> elements",
             ));
     }
-    let name = sanitize(root.attribute("name").unwrap_or("robot"));
+    let name = sanitize(robot_el.attribute("name").unwrap_or("robot"));
+    let tree = Tree::read(&rd, robot_el)?;
+    let (links, joints) = (&tree.links, &tree.joints);
 
-    // Links and joints.
-    let mut links: Vec<ULink> = Vec::new();
-    let mut by_name: HashMap<&str, usize> = HashMap::new();
-    for n in root
-        .children()
-        .filter(|c| c.is_element() && c.tag_name().name() == "link")
-    {
-        let lname = rd.required(n, "name", "a <link>")?;
-        if let Some(&first) = by_name.get(lname) {
-            let line = rd.pos_of(links[first].node.range().start).line;
-            return Err(rd
-                .attr_at(n, "name", 0, format!("duplicate link `{lname}`"))
-                .with_hint(format!("a link of this name is already declared at line {line}; link names must be unique")));
-        }
-        by_name.insert(lname, links.len());
-        links.push(ULink {
-            name: lname.to_string(),
-            node: n,
-        });
-    }
-    if links.is_empty() {
-        return Err(rd
-            .at(root, "the URDF has no <link>")
-            .with_hint("describe the robot's links with <link name=\"…\"> elements and connect them with <joint> elements"));
-    }
-    let mut joints: Vec<UJoint> = Vec::new();
-    let mut parent_of: Vec<Option<usize>> = vec![None; links.len()];
-    for n in root
-        .children()
-        .filter(|c| c.is_element() && c.tag_name().name() == "joint")
-    {
-        let jname = rd.required(n, "name", "a <joint>")?.to_string();
-        let what = format!("joint `{jname}`");
-        let ty = rd.required(n, "type", &what)?;
-        let kind = match ty {
-            "revolute" => Kind::Revolute,
-            "continuous" => Kind::Continuous,
-            "prismatic" => Kind::Prismatic,
-            "fixed" => Kind::Fixed,
-            "floating" | "planar" => {
-                return Err(rd
-                    .attr_at(n, "type", 0, format!("unsupported joint type `{ty}` of {what}"))
-                    .with_hint("dyngen models fixed-base serial chains: the joint types are `revolute`, `continuous`, `prismatic` and `fixed`"))
-            }
-            other => {
-                return Err(rd
-                    .attr_at(n, "type", 0, format!("unknown joint type `{other}` of {what}"))
-                    .with_hint("URDF joint types: `revolute`, `continuous`, `prismatic`, `fixed` (and `floating`, `planar`, which dyngen does not support)"))
-            }
-        };
-        if let Some(m) = rd.child(n, "mimic") {
-            return Err(rd
-                .at(m, format!("{what} mimics another joint"))
-                .with_hint("mimic joints (coupled joint variables) are not supported; remove the <mimic> element or make the joint fixed"));
-        }
-        let end = |tag: &str| -> R<usize> {
-            let e = rd.child(n, tag).ok_or_else(|| {
-                rd.at(n, format!("{what} has no <{tag}>"))
-                    .with_hint(format!(
-                        "add `<{tag} link=\"…\"/>` naming the joint's {tag} link"
-                    ))
-            })?;
-            let l = rd.required(e, "link", &format!("the <{tag}> of {what}"))?;
-            by_name.get(l).copied().ok_or_else(|| {
-                rd.attr_at(
-                    e,
-                    "link",
-                    0,
-                    format!("{what} names the {tag} link `{l}`, which is not declared"),
-                )
-                .with_hint(format!("declare `<link name=\"{l}\">` or correct the name"))
-            })
-        };
-        let parent = end("parent")?;
-        let child = end("child")?;
-        if let Some(other) = parent_of[child] {
-            let o: &UJoint = &joints[other];
-            return Err(rd
-                .at(n, format!(
-                    "link `{}` has two parent joints, `{}` and `{jname}`",
-                    links[child].name, o.name
-                ))
-                .with_hint("a URDF is a tree: each link is the child of at most one joint (closed chains are not supported)"));
-        }
-        parent_of[child] = Some(joints.len());
-        joints.push(UJoint {
-            name: jname,
-            node: n,
-            kind,
-            parent,
-            child,
-        });
-    }
-
-    // The root, and no cycles.
-    let roots: Vec<usize> = (0..links.len())
-        .filter(|&l| parent_of[l].is_none())
-        .collect();
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
-    for (j, jt) in joints.iter().enumerate() {
-        children[jt.parent].push(j);
-    }
-    let mut reached = vec![false; links.len()];
-    if let Some(&r) = roots.first() {
-        let mut stack = vec![r];
-        while let Some(l) = stack.pop() {
-            reached[l] = true;
-            stack.extend(children[l].iter().map(|&j| joints[j].child));
-        }
-    }
-    if let Some(l) = (0..links.len()).find(|&l| !reached[l] && parent_of[l].is_some()) {
-        // Walk up to find the cycle.
-        let mut seen = vec![false; links.len()];
-        let mut x = l;
-        while !seen[x] {
-            seen[x] = true;
-            x = joints[parent_of[x].expect("in a cycle")].parent;
-        }
-        let j = &joints[parent_of[x].expect("in a cycle")];
-        let mut names = vec![links[x].name.clone()];
-        let mut y = j.parent;
-        while y != x {
-            names.push(links[y].name.clone());
-            y = joints[parent_of[y].expect("in a cycle")].parent;
-        }
-        names.reverse();
-        return Err(rd
-            .at(
-                j.node,
-                format!(
-                    "the joints form a cycle: links {} lead back to `{}`",
-                    names
-                        .iter()
-                        .map(|s| format!("`{s}`"))
-                        .collect::<Vec<_>>()
-                        .join(" → "),
-                    links[x].name
-                ),
-            )
-            .with_hint(
-                "a URDF is a tree with one root link; closed kinematic chains are not supported",
-            ));
-    }
-    if roots.len() > 1 {
-        return Err(rd
-            .at(
-                links[roots[1]].node,
-                format!(
-                    "more than one root link: `{}` and `{}` have no parent joint",
-                    links[roots[0]].name, links[roots[1]].name
-                ),
-            )
-            .with_hint(
-                "connect every link to the tree with a <joint> (a `fixed` one if it does not move)",
-            ));
-    }
-    let root_link = roots[0];
-
-    // Which subtrees contain moving joints.
-    let moving_below = {
-        let mut m = vec![false; links.len()];
-        // Post-order: children first (the tree has no cycles now).
-        let mut order = Vec::new();
-        let mut stack = vec![root_link];
-        while let Some(l) = stack.pop() {
-            order.push(l);
-            stack.extend(children[l].iter().map(|&j| joints[j].child));
-        }
-        for &l in order.iter().rev() {
-            m[l] = children[l]
-                .iter()
-                .any(|&j| joints[j].kind != Kind::Fixed || m[joints[j].child]);
-        }
-        m
+    // The chain.
+    let root = match &opts.root {
+        Some(r) => tree.link(file, r, "root")?,
+        None => tree.root,
     };
-    let moves = |j: usize| joints[j].kind != Kind::Fixed || moving_below[joints[j].child];
-
-    // The chain: joints from the root to the tip.
-    let path: Vec<usize> = match &opts.tip {
-        Some(tip) => {
-            let Some(&t) = by_name.get(tip.as_str()) else {
-                let mut names: Vec<&str> = links.iter().map(|l| l.name.as_str()).collect();
-                names.sort_unstable();
-                return Err(Diagnostic::file(
-                    file,
-                    format!("tip link `{tip}` is not a link of {file}"),
-                )
-                .with_hint(format!("links: {}", names.join(", "))));
-            };
-            let mut p = Vec::new();
-            let mut x = t;
-            while let Some(j) = parent_of[x] {
-                p.push(j);
-                x = joints[j].parent;
-            }
-            p.reverse();
-            p
+    let path = match &opts.tip {
+        Some(t) => {
+            let tip = tree.link(file, t, "tip")?;
+            tree.path(file, root, tip)?
         }
-        None => {
-            let mut p = Vec::new();
-            let mut x = root_link;
-            loop {
-                let movers: Vec<usize> =
-                    children[x].iter().copied().filter(|&j| moves(j)).collect();
-                let next = match movers.len() {
-                    0 if children[x].len() == 1 => children[x][0],
-                    0 => break,
-                    1 => movers[0],
-                    _ => {
-                        let mut leaves = Vec::new();
-                        for &j in &movers {
-                            leaf_names(&links, &joints, &children, joints[j].child, &mut leaves);
-                        }
-                        return Err(rd
-                            .at(links[x].node, format!(
-                                "the robot branches at link `{}` (joints {})",
-                                links[x].name,
-                                movers.iter().map(|&j| format!("`{}`", joints[j].name)).collect::<Vec<_>>().join(", ")
-                            ))
-                            .with_hint(format!(
-                                "dyngen models one serial chain: choose its last link with `--tip LINK` (macro: `tip = \"LINK\"`), e.g. one of {}",
-                                leaves.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
-                            )));
-                    }
-                };
-                p.push(next);
-                x = joints[next].child;
-            }
-            p
-        }
+        None => tree.unique_path(&rd, root)?,
     };
-    let on_path: Vec<bool> = {
-        let mut v = vec![false; joints.len()];
-        for &j in &path {
-            v[j] = true;
-        }
-        v
-    };
-    let movers: Vec<usize> = path
-        .iter()
-        .copied()
-        .filter(|&j| joints[j].kind != Kind::Fixed)
-        .collect();
-    if movers.is_empty() {
+    let tip = path.last().map_or(root, |&j| joints[j].child);
+    if let Some(&j) = path.iter().find(|&&j| joints[j].kind == Kind::Free) {
+        let jt = &joints[j];
         return Err(rd
-            .at(root, "the chain has no moving joint")
-            .with_hint("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain from the root link"));
+            .attr_at(jt.node, "type", 0, format!(
+                "joint `{}` on the chain from `{}` to `{}` is floating or planar",
+                jt.name, links[root].name, links[tip].name
+            ))
+            .with_hint(format!(
+                "dyngen models fixed-base chains: start the chain after it with `--root {}` (macro: `root = \"{}\"`)",
+                links[jt.child].name, links[jt.child].name
+            )));
     }
 
-    // Symbols, in the order the YAML reader creates them: π, parameters, joint variables, then
-    // per link q̇, q̈, sgn q̇ (and constant angles as they are met), then the wrench.
+    // Symbols, in the order the YAML reader creates them: π, parameters, joint variables,
+    // per link q̇, q̈, sgn q̇, then the wrench.
     let mut symbols = Symbols::new();
     let pi = symbols.add_plain("pi", "\\pi", Role::Param);
+    let locks = parse_locks(&rd, &tree, opts, pi)?;
+    let mut on_path = vec![false; joints.len()];
+    for &j in &path {
+        on_path[j] = true;
+    }
+    let roles = joint_roles(&rd, &tree, &on_path, &path, &locks, pi)?;
+    let coords: Vec<usize> = path
+        .iter()
+        .copied()
+        .filter(|&j| matches!(roles[j], Role2::Coordinate(_)))
+        .collect();
+    if coords.is_empty() {
+        return Err(rd
+            .at(robot_el, format!(
+                "the chain from `{}` to `{}` has no moving joint",
+                links[root].name, links[tip].name
+            ))
+            .with_hint("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain (and not locked); choose the chain with `--root` and `--tip`"));
+    }
     let params = gravity_param(file, opts, pi, &mut symbols)?;
     let g = if params[0].substituted {
         params[0].value.clone().expect("substituted")
     } else {
         Poly::var(params[0].var)
     };
-    let n = movers.len();
-    let mut qvars = Vec::with_capacity(n);
-    for (i, &j) in movers.iter().enumerate() {
-        let k = i + 1;
-        qvars.push(match joints[j].kind {
-            Kind::Prismatic => JointVar::Prismatic {
-                d: symbols.add_plain(&format!("d{k}"), &format!("d_{{{k}}}"), Role::JointDisp(i)),
-            },
-            _ => JointVar::Revolute {
-                angle: symbols.add_angle(
-                    (&format!("c{k}"), &format!("c_{{{k}}}")),
-                    (&format!("s{k}"), &format!("s_{{{k}}}")),
-                    Role::JointAngle(i),
-                ),
-            },
-        });
+    let n = coords.len();
+    let qvars: Vec<JointVar> = coords
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| {
+            let k = i + 1;
+            if joints[j].kind == Kind::Prismatic {
+                JointVar::Prismatic {
+                    d: symbols.add_plain(
+                        &format!("d{k}"),
+                        &format!("d_{{{k}}}"),
+                        Role::JointDisp(i),
+                    ),
+                }
+            } else {
+                JointVar::Revolute {
+                    angle: symbols.add_angle(
+                        (&format!("c{k}"), &format!("c_{{{k}}}")),
+                        (&format!("s{k}"), &format!("s_{{{k}}}")),
+                        Role::JointAngle(i),
+                    ),
+                }
+            }
+        })
+        .collect();
+    let motors = transmissions(&rd, robot_el)?;
+
+    // Every link below the root: its body (0 the fixed base, i + 1 coordinate i's link) and
+    // its pose in that body's frame.
+    let mut place: Vec<Option<(usize, Frame)>> = vec![None; links.len()];
+    place[root] = Some((0, Frame::identity()));
+    let mut out: Vec<Option<Link>> = (0..n).map(|_| None).collect();
+    let mut warnings = Vec::new();
+    let order = tree.preorder(root);
+    for &l in &order {
+        let (b, t) = place[l].clone().expect("parents first");
+        for &j in &tree.children[l] {
+            let jt = &joints[j];
+            let what = format!("joint `{}`", jt.name);
+            let o = origin_frame(&rd, rd.child(jt.node, "origin"), &what, pi)?;
+            let at = t.compose(&o);
+            place[jt.child] = Some(match &roles[j] {
+                Role2::Fixed => (b, at),
+                Role2::Held(v) => {
+                    if b != 0 && jt.kind == Kind::Free {
+                        warnings.push(format!("{file}: floating joint `{}` is held at its origin: its subtree is carried rigidly by link `{}`", jt.name, links[l].name));
+                    }
+                    let m = motion(&rd, jt, &what, v, pi)?;
+                    (b, at.compose(&m))
+                }
+                Role2::Coordinate(i) => {
+                    let i = *i;
+                    let (qd, qdd, sgn) = symbols.add_joint_rates(i, jt.kind == Kind::Prismatic);
+                    out[i] = Some(coordinate_link(
+                        &rd,
+                        jt,
+                        &what,
+                        at,
+                        qvars[i],
+                        (qd, qdd, sgn),
+                        &motors,
+                        &links[jt.child].name,
+                        pi,
+                    )?);
+                    (i + 1, Frame::identity())
+                }
+            });
+        }
     }
-    let mut angles = Angles {
-        keys: HashMap::new(),
-        list: Vec::new(),
-        pi,
+
+    // Inertial data: every link carried by a coordinate, placed in its body.
+    let mut bodies: Vec<Body> = (0..=n).map(|_| Body::new()).collect();
+    for &l in &order {
+        let (b, t) = place[l].as_ref().expect("placed");
+        if *b > 0 {
+            add_inertial(&rd, &links[l], t, &mut bodies[*b], pi, &mut warnings)?;
+        }
+    }
+    let mut out_links: Vec<Link> = out
+        .into_iter()
+        .map(|l| l.expect("every coordinate placed"))
+        .collect();
+    for (i, l) in out_links.iter_mut().enumerate() {
+        let body = &bodies[i + 1];
+        if body.inertials == 0 {
+            warnings.push(format!(
+                "{file}: link `{}` (moved by joint `{}`) and the links fixed to it have no <inertial>: it is taken as massless",
+                links[joints[coords[i]].child].name, joints[coords[i]].name
+            ));
+        }
+        body.set_inertials(l);
+    }
+    let (_, t_tip) = place[tip].clone().expect("placed");
+    let tool = (t_tip != Frame::identity()).then(|| t_tip.to_mat4());
+    let gravity = match &opts.gravity {
+        Some(gv) => gravity_override(gv, pi, &g)?,
+        None => [Poly::zero(), Poly::zero(), -&g],
     };
 
-    // Transmissions: joint name → (rotor inertia, gear ratio).
-    let mut motors: HashMap<String, (Poly, Poly)> = HashMap::new();
-    for t in root
-        .children()
-        .filter(|c| c.is_element() && c.tag_name().name() == "transmission")
-    {
+    let wrench = std::array::from_fn(|k| {
+        symbols.add_plain(
+            &format!("h{}", k + 1),
+            &format!("h_{{{}}}", k + 1),
+            Role::Wrench(k),
+        )
+    });
+    Ok(Robot {
+        name,
+        file: file.to_string(),
+        description: None,
+        source: None,
+        convention: super::Convention::Modified,
+        symbols,
+        params,
+        links: out_links,
+        gravity,
+        warnings,
+        base: None,
+        tool,
+        const_angles: Vec::new(),
+        pi,
+        wrench,
+    })
+}
+
+/// `--lock JOINT=VALUE`: joint index → exact value (a polynomial in π).
+fn parse_locks(rd: &Reader, tree: &Tree, opts: &LoadOptions, pi: Var) -> R<HashMap<usize, Poly>> {
+    let mut out = HashMap::new();
+    for (name, text) in &opts.lock {
+        let Some(&j) = tree.joint_by_name.get(name) else {
+            let mut names: Vec<&str> = tree
+                .joints
+                .iter()
+                .filter(|j| j.kind.coordinate())
+                .map(|j| j.name.as_str())
+                .collect();
+            names.sort_unstable();
+            return Err(Diagnostic::file(
+                "--lock",
+                format!("`--lock {name}={text}`: {} has no joint `{name}`", rd.file),
+            )
+            .with_hint(format!("moving joints: {}", names.join(", "))));
+        };
+        if !tree.joints[j].kind.coordinate() {
+            return Err(Diagnostic::file(
+                "--lock",
+                format!("`--lock {name}={text}`: joint `{name}` of {} is not revolute, continuous or prismatic", rd.file),
+            )
+            .with_hint("only a revolute, continuous or prismatic joint can be locked at a position"));
+        }
+        let mut resolve = |id: &str| (id == "pi").then(|| Poly::var(pi));
+        let v = expr::parse(text, &mut resolve)
+            .ok()
+            .filter(|v| v.vars().iter().all(|&x| x == pi) && v.eval(&mut |_| std::f64::consts::PI).is_finite())
+            .ok_or_else(|| {
+                Diagnostic::file(
+                    "--lock",
+                    format!("`--lock {name}={text}`: `{text}` is not a number"),
+                )
+                .with_hint("give the joint position in rad or m, e.g. `--lock finger_joint=0.04` or `--lock wrist=pi/2`")
+            })?;
+        if out.insert(j, v).is_some() {
+            return Err(
+                Diagnostic::file("--lock", format!("joint `{name}` is locked twice"))
+                    .with_hint("give each joint one `--lock`"),
+            );
+        }
+    }
+    Ok(out)
+}
+
+/// How each joint enters the model: coordinates (chain joints that move and are not locked),
+/// held joints (every other moving joint, at its lock value or its mimic value, default 0),
+/// fixed joints.
+fn joint_roles(
+    rd: &Reader,
+    tree: &Tree,
+    on_path: &[bool],
+    path: &[usize],
+    locks: &HashMap<usize, Poly>,
+    pi: Var,
+) -> R<Vec<Role2>> {
+    let joints = &tree.joints;
+    let mut roles: Vec<Option<Role2>> = vec![None; joints.len()];
+    let mut next = 0;
+    for &j in path {
+        let jt = &joints[j];
+        if jt.kind == Kind::Fixed {
+            roles[j] = Some(Role2::Fixed);
+        } else if jt.kind.coordinate() && !locks.contains_key(&j) && jt.mimic.is_none() {
+            roles[j] = Some(Role2::Coordinate(next));
+            next += 1;
+        }
+    }
+    // Held values; a mimic joint follows its leader when the leader is held too.
+    for j in 0..joints.len() {
+        let mut seen = Vec::new();
+        held_role(rd, tree, j, on_path, locks, pi, &mut roles, &mut seen)?;
+    }
+    Ok(roles
+        .into_iter()
+        .map(|r| r.expect("every joint classified"))
+        .collect())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn held_role(
+    rd: &Reader,
+    tree: &Tree,
+    j: usize,
+    on_path: &[bool],
+    locks: &HashMap<usize, Poly>,
+    pi: Var,
+    roles: &mut Vec<Option<Role2>>,
+    seen: &mut Vec<usize>,
+) -> R<()> {
+    if roles[j].is_some() {
+        return Ok(());
+    }
+    let jt = &tree.joints[j];
+    let role = if jt.kind == Kind::Fixed {
+        Role2::Fixed
+    } else if let Some(v) = locks.get(&j) {
+        Role2::Held(v.clone())
+    } else if let Some(m) = &jt.mimic {
+        if seen.contains(&j) {
+            return Err(rd
+                .at(m.node, format!("the <mimic> elements of joint `{}` form a cycle", jt.name))
+                .with_hint("a mimic joint follows a joint that does not (directly or indirectly) follow it"));
+        }
+        seen.push(j);
+        let leader = tree.joint_by_name[&m.leader];
+        held_role(rd, tree, leader, on_path, locks, pi, roles, seen)?;
+        match roles[leader].as_ref().expect("classified") {
+            Role2::Held(v) => {
+                let lk = tree.joints[leader].kind;
+                if lk.revolute() != jt.kind.revolute() && !v.is_zero() {
+                    return Err(rd
+                        .at(m.node, format!("joint `{}` ({}) mimics `{}` ({}), which is held at a non-zero position", jt.name, kind_name(jt.kind), m.leader, kind_name(lk)))
+                        .with_hint(format!("lock `{}` explicitly with `--lock {}=VALUE`", jt.name, jt.name)));
+                }
+                Role2::Held(&v.scale(&m.multiplier) + &Poly::constant(m.offset.clone()))
+            }
+            Role2::Fixed => Role2::Held(Poly::constant(m.offset.clone())),
+            Role2::Coordinate(_) if on_path[j] => {
+                return Err(rd
+                    .at(m.node, format!(
+                        "joint `{}` on the chain mimics `{}`, which is a coordinate of the chain",
+                        jt.name, m.leader
+                    ))
+                    .with_hint(format!(
+                        "coupled joints on the chain are not supported yet: lock the follower with `--lock {}=VALUE` (macro: `lock = \"{}=VALUE\"`), or end the chain before it with `--tip`",
+                        jt.name, jt.name
+                    )));
+            }
+            // Off the chain, following a coordinate: the branch cannot move with it in a serial
+            // model; held at 0 like every joint off the chain.
+            Role2::Coordinate(_) => Role2::Held(Poly::zero()),
+        }
+    } else {
+        Role2::Held(Poly::zero())
+    };
+    roles[j] = Some(role);
+    Ok(())
+}
+
+fn kind_name(k: Kind) -> &'static str {
+    match k {
+        Kind::Revolute => "revolute",
+        Kind::Continuous => "continuous",
+        Kind::Prismatic => "prismatic",
+        Kind::Fixed => "fixed",
+        Kind::Free => "floating",
+    }
+}
+
+/// The motion of a held joint at position `v`: a rotation about its axis, a translation along
+/// it, or nothing for a floating or planar joint.
+fn motion(rd: &Reader, jt: &UJoint, what: &str, v: &Poly, pi: Var) -> R<Frame> {
+    if jt.kind == Kind::Free || v.is_zero() {
+        return Ok(Frame::identity());
+    }
+    let axis = joint_axis(rd, jt.node, what, pi)?;
+    Ok(if jt.kind.revolute() {
+        let (c, s) = angle_trig(v, pi);
+        Frame {
+            r: axis_rotation(&axis, &c, &s),
+            p: Default::default(),
+        }
+    } else {
+        let x = match v.as_constant() {
+            Some(x) => Poly::constant(x),
+            // A displacement written with π: its f64 value, exactly.
+            None => Poly::constant(Q::from_f64(v.eval(&mut |_| std::f64::consts::PI))),
+        };
+        Frame {
+            r: Frame::identity().r,
+            p: std::array::from_fn(|k| &axis[k] * &x),
+        }
+    })
+}
+
+/// The link of chain coordinate `i`, moved by joint `jt` whose joint frame sits at `at` in the
+/// previous link's frame.
+#[allow(clippy::too_many_arguments)]
+fn coordinate_link(
+    rd: &Reader,
+    jt: &UJoint,
+    what: &str,
+    at: Frame,
+    q: JointVar,
+    (qd, qdd, sgn): (Var, Var, Var),
+    motors: &HashMap<String, (Poly, Poly)>,
+    link_name: &str,
+    pi: Var,
+) -> R<Link> {
+    let axis = joint_axis(rd, jt.node, what, pi)?;
+    let limits = limits(rd, jt, what)?;
+    let (viscous, coulomb) = match rd.child(jt.node, "dynamics") {
+        None => (None, None),
+        Some(d) => {
+            let coefficient = |attr: &str| -> R<Option<Poly>> {
+                let v = rd.number(d, attr, what)?;
+                if let Some(x) = v.as_ref().filter(|x| x.is_negative()) {
+                    return Err(rd
+                        .attr_at(
+                            d,
+                            attr,
+                            0,
+                            format!("negative `{attr}` {x} in the <dynamics> of {what}"),
+                        )
+                        .with_hint(
+                            "friction coefficients are zero or positive (they dissipate energy)",
+                        ));
+                }
+                Ok(v.map(Poly::constant))
+            };
+            (coefficient("damping")?, coefficient("friction")?)
+        }
+    };
+    let (cos_theta, sin_theta, d) = match q {
+        JointVar::Revolute { angle } => (
+            Poly::var(Var::cos(angle)),
+            Poly::var(Var::sin(angle)),
+            Poly::zero(),
+        ),
+        JointVar::Prismatic { d } => (Poly::one(), Poly::zero(), Poly::var(d)),
+    };
+    Ok(Link {
+        name: Some(link_name.to_string()),
+        joint: if jt.kind == Kind::Prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        },
+        q,
+        qd,
+        qdd,
+        sgn,
+        offset: Poly::zero(),
+        a: Poly::zero(),
+        d,
+        cos_theta,
+        sin_theta,
+        cos_alpha: Poly::one(),
+        sin_alpha: Poly::zero(),
+        mass: Poly::zero(),
+        com: Default::default(),
+        inertia: Default::default(),
+        first_moment: Default::default(),
+        inertia_origin: Default::default(),
+        viscous,
+        coulomb,
+        motor: motors.get(&jt.name).cloned(),
+        placement: Placement::General {
+            rot: at.r,
+            pos: at.p,
+            axis,
+        },
+        limits,
+    })
+}
+
+/// Transmissions: joint name → (rotor inertia, gear ratio).
+fn transmissions(rd: &Reader, robot: Node) -> R<HashMap<String, (Poly, Poly)>> {
+    let mut motors = HashMap::new();
+    for t in elements(robot, "transmission") {
         let Some(jn) = rd.child(t, "joint").and_then(|j| j.attribute("name")) else {
             continue;
         };
@@ -559,131 +1034,37 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             motors.insert(jn.to_string(), (Poly::constant(im), kr));
         }
     }
+    Ok(motors)
+}
 
-    // Assign every link to a body: −1 the root body (frame 0), k the k-th moving link; and
-    // its pose in that body's frame.
-    let mut out_links: Vec<Link> = Vec::with_capacity(n);
-    let mut body_frame_of: Vec<Option<(usize, Frame)>> = vec![None; links.len()];
-    // body index 0 = frame 0 (root), i+1 = moving link i.
-    body_frame_of[root_link] = Some((0, Frame::identity()));
-    let mut bodies: Vec<Body> = (0..=n).map(|_| Body::new()).collect();
-    let mut body_link: Vec<usize> = vec![root_link];
-    let mut tool: Option<Frame> = None;
-    let mut mover_index = 0;
-    for &j in &path {
-        let jt = &joints[j];
-        let what = format!("joint `{}`", jt.name);
-        let (b, t_parent) = body_frame_of[jt.parent].clone().expect("parent placed");
-        let origin = rd.child(jt.node, "origin");
-        let is_mover = jt.kind != Kind::Fixed;
-        if is_mover {
-            let i = mover_index;
-            let k = i + 1;
-            // q̇, q̈, sgn first, as the YAML reader does.
-            let (qd, qdd, sgn) = symbols.add_joint_rates(i, jt.kind == Kind::Prismatic);
-            let o = origin_frame(&rd, origin, &what, &mut angles, &mut symbols)?;
-            let placed = t_parent.compose(&o);
-            let axis = joint_axis(&rd, jt.node, &what, &mut angles, &mut symbols)?;
-            let limits = limits(&rd, jt, &what)?;
-            let (viscous, coulomb) = match rd.child(jt.node, "dynamics") {
-                None => (None, None),
-                Some(d) => (
-                    rd.number(d, "damping", &what)?.map(Poly::constant),
-                    rd.number(d, "friction", &what)?.map(Poly::constant),
-                ),
-            };
-            let (cos_theta, sin_theta, d) = match qvars[i] {
-                JointVar::Revolute { angle } => (
-                    Poly::var(Var::cos(angle)),
-                    Poly::var(Var::sin(angle)),
-                    Poly::zero(),
-                ),
-                JointVar::Prismatic { d } => (Poly::one(), Poly::zero(), Poly::var(d)),
-            };
-            out_links.push(Link {
-                name: Some(links[jt.child].name.clone()),
-                joint: if jt.kind == Kind::Prismatic {
-                    JointKind::Prismatic
-                } else {
-                    JointKind::Revolute
-                },
-                q: qvars[i],
-                qd,
-                qdd,
-                sgn,
-                offset: Poly::zero(),
-                a: Poly::zero(),
-                d,
-                cos_theta,
-                sin_theta,
-                cos_alpha: Poly::one(),
-                sin_alpha: Poly::zero(),
-                mass: Poly::zero(),
-                com: Default::default(),
-                inertia: Default::default(),
-                first_moment: Default::default(),
-                inertia_origin: Default::default(),
-                viscous,
-                coulomb,
-                motor: motors.get(&jt.name).cloned(),
-                placement: Placement::General {
-                    rot: placed.r,
-                    pos: placed.p,
-                    axis,
-                },
-                limits,
-            });
-            body_frame_of[jt.child] = Some((k, Frame::identity()));
-            body_link.push(jt.child);
-            mover_index += 1;
-        } else {
-            let o = origin_frame(&rd, origin, &what, &mut angles, &mut symbols)?;
-            body_frame_of[jt.child] = Some((b, t_parent.compose(&o)));
-        }
-        // Merge the inertial data of the child and of everything fixed to it off the chain.
-        let (cb, ct) = body_frame_of[jt.child].clone().expect("placed");
-        merge_fixed(
-            &rd,
-            &links,
-            &joints,
-            &children,
-            &on_path,
-            jt.child,
-            cb,
-            &ct,
-            &mut bodies,
-            &mut angles,
-            &mut symbols,
-        )?;
-    }
-    // The root's fixed subtrees (off the chain) belong to frame 0 and do not move; nothing to do.
-    if let Some(&last) = path.last() {
-        let (b, t) = body_frame_of[joints[last].child].clone().expect("placed");
-        if b == n && t != Frame::identity() {
-            tool = Some(t);
+/// One moving link being assembled: mass, first moment and inertia about its frame origin.
+struct Body {
+    mass: Poly,
+    h: V3,
+    io: M3,
+    inertials: usize,
+}
+
+impl Body {
+    fn new() -> Body {
+        Body {
+            mass: Poly::zero(),
+            h: Default::default(),
+            io: Default::default(),
+            inertials: 0,
         }
     }
 
-    // Inertial data per moving link.
-    for (i, l) in out_links.iter_mut().enumerate() {
-        let body = &bodies[i + 1];
-        if body.inertials == 0 {
-            let child = body_link[i + 1];
-            return Err(rd
-                .at(links[child].node, format!(
-                    "link `{}` (moved by joint `{}`) has no <inertial>",
-                    links[child].name, joints[movers[i]].name
-                ))
-                .with_hint("add `<inertial><origin xyz=\"…\" rpy=\"…\"/><mass value=\"…\"/><inertia ixx=\"…\" ixy=\"…\" ixz=\"…\" iyy=\"…\" iyz=\"…\" izz=\"…\"/></inertial>` (mass 0 for a massless link)"));
-        }
-        l.mass = body.mass.clone();
-        l.first_moment = body.h.clone();
-        l.inertia_origin = body.io.clone();
-        // CoM and inertia about it, where the mass is a non-zero number.
-        match body.mass.as_constant() {
+    /// Writes the body's inertial data into its link, with the CoM and the inertia about it
+    /// where the mass is a non-zero number.
+    fn set_inertials(&self, l: &mut Link) {
+        l.mass = self.mass.clone();
+        l.first_moment = self.h.clone();
+        l.inertia_origin = self.io.clone();
+        match self.mass.as_constant() {
             Some(m) if !m.is_zero() => {
                 let inv = m.recip().expect("non-zero");
-                let c: V3 = std::array::from_fn(|k| body.h[k].scale(&inv));
+                let c: V3 = std::array::from_fn(|k| self.h[k].scale(&inv));
                 let cc: Poly = c.iter().map(|x| x * x).sum();
                 l.inertia = std::array::from_fn(|a| {
                     std::array::from_fn(|b| {
@@ -692,89 +1073,17 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                         } else {
                             -&(&c[a] * &c[b])
                         };
-                        &body.io[a][b] - &(&body.mass * &shift)
+                        &self.io[a][b] - &(&self.mass * &shift)
                     })
                 });
                 l.com = c;
             }
             _ => {
                 l.com = Default::default();
-                l.inertia = body.io.clone();
+                l.inertia = self.io.clone();
             }
         }
     }
-
-    let wrench = std::array::from_fn(|k| {
-        symbols.add_plain(
-            &format!("h{}", k + 1),
-            &format!("h_{{{}}}", k + 1),
-            Role::Wrench(k),
-        )
-    });
-    Ok(Robot {
-        name,
-        file: file.to_string(),
-        description: None,
-        source: None,
-        convention: super::Convention::Modified,
-        symbols,
-        params,
-        links: out_links,
-        gravity: [Poly::zero(), Poly::zero(), -&g],
-        base: None,
-        tool: tool.map(|t| t.to_mat4()),
-        const_angles: angles.list,
-        pi,
-        wrench,
-    })
-}
-
-/// Leaf links below `l` (for the branching hint).
-fn leaf_names(
-    links: &[ULink],
-    joints: &[UJoint],
-    children: &[Vec<usize>],
-    l: usize,
-    out: &mut Vec<String>,
-) {
-    if children[l].is_empty() {
-        out.push(links[l].name.clone());
-    }
-    for &j in &children[l] {
-        leaf_names(links, joints, children, joints[j].child, out);
-    }
-}
-
-/// Adds the inertial data of link `l` (pose `t` in body `b`) and of every link fixed to it
-/// off the chain.
-#[allow(clippy::too_many_arguments)]
-fn merge_fixed(
-    rd: &Reader,
-    links: &[ULink],
-    joints: &[UJoint],
-    children: &[Vec<usize>],
-    on_path: &[bool],
-    l: usize,
-    b: usize,
-    t: &Frame,
-    bodies: &mut [Body],
-    angles: &mut Angles,
-    symbols: &mut Symbols,
-) -> R<()> {
-    add_inertial(rd, &links[l], t, &mut bodies[b], angles, symbols)?;
-    for &j in &children[l] {
-        let jt = &joints[j];
-        if on_path[j] || jt.kind != Kind::Fixed {
-            continue;
-        }
-        let what = format!("joint `{}`", jt.name);
-        let o = origin_frame(rd, rd.child(jt.node, "origin"), &what, angles, symbols)?;
-        let tc = t.compose(&o);
-        merge_fixed(
-            rd, links, joints, children, on_path, jt.child, b, &tc, bodies, angles, symbols,
-        )?;
-    }
-    Ok(())
 }
 
 /// Adds one link's `<inertial>` (if any), placed at `t` in the body frame.
@@ -783,8 +1092,8 @@ fn add_inertial(
     link: &ULink,
     t: &Frame,
     body: &mut Body,
-    angles: &mut Angles,
-    symbols: &mut Symbols,
+    pi: Var,
+    warnings: &mut Vec<String>,
 ) -> R<()> {
     let Some(inl) = rd.child(link.node, "inertial") else {
         return Ok(());
@@ -807,14 +1116,7 @@ fn add_inertial(
         rd.at(inl, format!("{what} has no <inertia>"))
             .with_hint("add `<inertia ixx=\"…\" ixy=\"…\" ixz=\"…\" iyy=\"…\" iyz=\"…\" izz=\"…\"/>` (about the centre of mass)")
     })?;
-    let mut e = [
-        Q::int(0),
-        Q::int(0),
-        Q::int(0),
-        Q::int(0),
-        Q::int(0),
-        Q::int(0),
-    ];
+    let mut e: [Q; 6] = Default::default();
     for (k, a) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]
         .iter()
         .enumerate()
@@ -824,35 +1126,39 @@ fn add_inertial(
                 .with_hint("give all six: ixx, ixy, ixz, iyy, iyz, izz")
         })?;
     }
-    let [xx, xy, xz, yy, yz, zz] = e.map(Poly::constant);
-    let ic: M3 = [
+    let [xx, xy, xz, yy, yz, zz] = e;
+    let mut ic: [[Q; 3]; 3] = [
         [xx, xy.clone(), xz.clone()],
         [xy, yy, yz.clone()],
         [xz, yz, zz],
     ];
-    // Positive semi-definite (a published tensor may fail the triangle inequality; URDF has
-    // no way to say so knowingly, so that is not checked).
-    {
-        let v: Vec<f64> = ic
-            .iter()
-            .flatten()
-            .map(|p| p.as_constant().map(|q| q.to_f64()).unwrap_or(0.0))
-            .collect();
-        let mat = nalgebra::Matrix3::from_row_slice(&v);
-        let ev = mat.symmetric_eigenvalues();
-        let scale = ev.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-300);
-        if ev.min() < -1e-9 * scale {
+    // Positive semi-definite up to round-off, which is clamped (a published tensor may fail
+    // the triangle inequality; URDF has no way to say so knowingly, so that is not checked).
+    let f: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| ic[a][b].to_f64()));
+    let least = super::least_principal_moment(&f);
+    if least < 0.0 {
+        let tol = super::round_off_moment(&f, m.to_f64());
+        if least < -tol {
             return Err(rd
-                .at(in_el, format!("the inertia tensor in {what} is not positive semi-definite (smallest principal moment {:.6e})", ev.min()))
+                .at(in_el, format!("the inertia tensor in {what} is not positive semi-definite (smallest principal moment {least:.6e})"))
                 .with_hint("the entries are the tensor's (ixy = −∫xy dm); check their signs and values"));
         }
+        let shift = Q::from_f64(-least);
+        for (k, row) in ic.iter_mut().enumerate() {
+            row[k] = &row[k] + &shift;
+        }
+        warnings.push(format!(
+            "{}: the inertia tensor in {what} has a round-off principal moment {least:.3e}: clamped to 0 (diagonal raised by {:.3e})",
+            rd.pos_label(in_el), -least
+        ));
     }
-    let o = origin_frame(rd, rd.child(inl, "origin"), &what, angles, symbols)?;
+    let ic: M3 = std::array::from_fn(|a| std::array::from_fn(|b| Poly::constant(ic[a][b].clone())));
+    let o = origin_frame(rd, rd.child(inl, "origin"), &what, pi)?;
     let f = t.compose(&o);
     let mp = Poly::constant(m);
     // Rotate into body axes and shift to the body origin: I_O += R I Rᵀ + m (rᵀr 1 − r rᵀ).
     let rot = mat_mul(&mat_mul(&f.r, &ic), &transpose(&f.r));
-    let (h, io) = super::steiner(&mp, &f.p, &rot);
+    let (h, io) = steiner(&mp, &f.p, &rot);
     body.mass += &mp;
     body.h = vadd(&body.h, &h);
     body.io = std::array::from_fn(|a| std::array::from_fn(|c| &body.io[a][c] + &io[a][c]));
@@ -860,26 +1166,35 @@ fn add_inertial(
     Ok(())
 }
 
+/// Rz(yaw) Ry(pitch) Rx(roll), exactly.
+fn rpy(rpy: &[Q], pi: Var) -> M3 {
+    let [(cr, sr), (cp, sp), (cy, sy)] =
+        [0, 1, 2].map(|k| angle_trig(&Poly::constant(rpy[k].clone()), pi));
+    let (o, z) = (Poly::one, Poly::zero);
+    let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
+    let ry = [
+        [cp.clone(), z(), sp.clone()],
+        [z(), o(), z()],
+        [-&sp, z(), cp],
+    ];
+    let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
+    mat_mul(&rz, &mat_mul(&ry, &rx))
+}
+
 /// The transform of an `<origin xyz rpy>` (identity when absent).
-fn origin_frame(
-    rd: &Reader,
-    origin: Option<Node>,
-    what: &str,
-    angles: &mut Angles,
-    symbols: &mut Symbols,
-) -> R<Frame> {
+fn origin_frame(rd: &Reader, origin: Option<Node>, what: &str, pi: Var) -> R<Frame> {
     let Some(o) = origin else {
         return Ok(Frame::identity());
     };
     let w = format!("the <origin> of {what}");
     let xyz = rd
         .numbers(o, "xyz", 3, &w)?
-        .unwrap_or_else(|| vec![Q::int(0), Q::int(0), Q::int(0)]);
-    let rpy = rd
+        .unwrap_or_else(|| vec![Q::ZERO; 3]);
+    let angles = rd
         .numbers(o, "rpy", 3, &w)?
-        .unwrap_or_else(|| vec![Q::int(0), Q::int(0), Q::int(0)]);
+        .unwrap_or_else(|| vec![Q::ZERO; 3]);
     Ok(Frame {
-        r: angles.rpy(&rpy, symbols),
+        r: rpy(&angles, pi),
         p: std::array::from_fn(|k| Poly::constant(xyz[k].clone())),
     })
 }
@@ -887,14 +1202,8 @@ fn origin_frame(
 /// The joint's unit axis (URDF's default is `1 0 0`). An axis of length exactly 1, or a
 /// multiple of a coordinate axis, is taken exactly; any other (URDF normalises it) becomes
 /// (sin ϑ cos φ, sin ϑ sin φ, cos ϑ) with constant angles ϑ, φ of its direction, each an exact
-/// (cos, sin) pair, so the axis is still exactly a unit vector.
-fn joint_axis(
-    rd: &Reader,
-    joint: Node,
-    what: &str,
-    angles: &mut Angles,
-    symbols: &mut Symbols,
-) -> R<V3> {
+/// rational point of the unit circle, so the axis is still exactly a unit vector.
+fn joint_axis(rd: &Reader, joint: Node, what: &str, pi: Var) -> R<V3> {
     let Some(a) = rd.child(joint, "axis") else {
         return Ok([Poly::one(), Poly::zero(), Poly::zero()]);
     };
@@ -916,11 +1225,9 @@ fn joint_axis(
             )
             .with_hint("give the direction of the joint axis, e.g. `0 0 1`"));
     }
-    let angle = |x: f64| Q::parse_decimal(&format!("{x}")).unwrap_or_else(|| Q::int(0));
-    let theta = angle((f[2] / norm).clamp(-1.0, 1.0).acos());
-    let phi = angle(f[1].atan2(f[0]));
-    let (ct, st) = angles.trig(&theta, symbols);
-    let (cp, sp) = angles.trig(&phi, symbols);
+    let angle = |x: f64| angle_trig(&Poly::constant(Q::from_f64(x)), pi);
+    let (ct, st) = angle((f[2] / norm).clamp(-1.0, 1.0).acos());
+    let (cp, sp) = angle(f[1].atan2(f[0]));
     Ok([&st * &cp, &st * &sp, ct])
 }
 
@@ -1010,6 +1317,15 @@ fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols)
         value: Some(value),
         substituted: !keep,
     }])
+}
+
+/// `--gravity gx,gy,gz` over π and the parameter `g`.
+fn gravity_override(gv: &[String; 3], pi: Var, g: &Poly) -> R<[Poly; 3]> {
+    super::parse_gravity_override(gv, &mut |id: &str| match id {
+        "pi" => Some(Poly::var(pi)),
+        "g" => Some(g.clone()),
+        _ => None,
+    })
 }
 
 /// A Rust identifier from a URDF robot name.
