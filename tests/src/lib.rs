@@ -2,11 +2,14 @@
 //! plain f64 forward kinematics, recursive Newton–Euler and the Jacobian form of B, written
 //! straight from the course's recursions (../shared/course/dynamics.md §9–10, §22). It shares
 //! no code with dyngen's symbolic path: only the numbers of the description are taken from a
-//! loaded [`dyngen::Robot`].
+//! loaded [`dyngen::Robot`]. [`urdf_ref`] is a second reference that reads URDF files itself
+//! (trees, locked joints, mimic couplings, a chosen root), independent of dyngen's reader.
 
 use dyngen::robot::{Convention, JointKind, Placement};
 use dyngen::{Poly, Robot};
 use std::collections::HashMap;
+
+pub mod urdf_ref;
 
 type V = [f64; 3];
 type M = [[f64; 3]; 3];
