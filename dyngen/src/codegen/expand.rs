@@ -150,15 +150,26 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     }
                 }
             }
-            // URDF only: the link the chain ends at.
+            // URDF only: the link the chain ends at, the one it starts at, locked joints.
             "tip" => load.tip = Some(v),
+            "root" => load.root = Some(v),
+            "lock" => {
+                load.lock = crate::robot::LoadOptions::parse_locks(&v)
+                    .map_err(|e| syn::Error::new(value.span(), format!("`lock = \"{v}\"`: {e}")))?
+            }
+            "gravity" => {
+                load.gravity = Some(crate::robot::LoadOptions::parse_gravity(&v).map_err(|e| {
+                    syn::Error::new(value.span(), format!("`gravity = \"{v}\"`: {e}"))
+                })?)
+            }
             other => {
                 return Err(syn::Error::new(
                     key.span(),
                     format!(
                         "unknown setting `{other}`; the settings are `module = NAME`, \
-                         `scalar = f64|f32`, `math = std|libm`, `runtime = true|false` and \
-                         `tip = \"LINK\"` (URDF)"
+                         `scalar = f64|f32`, `math = std|libm`, `runtime = true|false`, \
+                         `gravity = \"[gx, gy, gz]\"` and, for URDF, `tip = \"LINK\"`, \
+                         `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`"
                     ),
                 ))
             }
@@ -227,6 +238,29 @@ mod tests {
         let out = expand(quote!("robots/rx90.urdf", tip = "nope"), &dir()).to_string();
         assert!(out.contains("compile_error"), "{out}");
         assert!(out.contains("tip link `nope`"), "{out}");
+    }
+
+    #[test]
+    fn expands_a_urdf_with_root_lock_and_gravity() {
+        // RX-90 with joint 5 locked: 5 joints, on the Moon.
+        let out = expand(
+            quote!(
+                "robots/rx90.urdf",
+                tip = "link6",
+                lock = "joint5=0.5",
+                gravity = "[0, 0, -1.62]"
+            ),
+            &dir(),
+        )
+        .to_string();
+        assert!(out.contains("pub const N : usize = 5"), "{out}");
+        let out = expand(quote!("robots/rx90.urdf", lock = "joint5"), &dir()).to_string();
+        assert!(
+            out.contains("compile_error") && out.contains("JOINT=VALUE"),
+            "{out}"
+        );
+        let out = expand(quote!("robots/rx90.urdf", root = "link9"), &dir()).to_string();
+        assert!(out.contains("root link `link9`"), "{out}");
     }
 
     #[test]

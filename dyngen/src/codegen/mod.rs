@@ -1751,6 +1751,27 @@ impl Builder {
         self
     }
 
+    /// URDF only: start the chain at this link, held fixed as the base.
+    pub fn root(mut self, link: impl Into<String>) -> Builder {
+        self.load.root = Some(link.into());
+        self
+    }
+
+    /// URDF only: lock a joint at a position (rad or m, exact expression text such as
+    /// `"0.04"` or `"pi/2"`); every moving joint off the chain is locked, at 0 unless given
+    /// here.
+    pub fn lock(mut self, joint: impl Into<String>, value: impl Into<String>) -> Builder {
+        self.load.lock.push((joint.into(), value.into()));
+        self
+    }
+
+    /// The gravity vector g0 in the world frame (three exact expression texts, e.g.
+    /// `["0", "0", "-9.81"]`), replacing the description's.
+    pub fn gravity(mut self, g: [&str; 3]) -> Builder {
+        self.load.gravity = Some(g.map(str::to_string));
+        self
+    }
+
     /// Scalar type.
     pub fn scalar(mut self, s: Scalar) -> Builder {
         self.opts.scalar = s;

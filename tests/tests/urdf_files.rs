@@ -1,0 +1,386 @@
+//! Published URDF files (../shared/urdf/, as robot makers and labs publish them) load with the
+//! chains a user would pick — locked subtrees carrying their mass, a chosen root, mimic
+//! joints off the chain — and the model agrees with an f64 reference that reads the file on
+//! its own (`dyngen_tests::urdf_ref`: a tree Newton–Euler over every link, locked joints at
+//! rest), at random states, to 1e-9 relative.
+
+use dyngen::kinematics::Kinematics;
+use dyngen::numeric::{Binding, State};
+use dyngen::{LoadOptions, Model, Robot};
+use dyngen_tests::assert_close;
+use dyngen_tests::urdf_ref::UrdfRef;
+use rand::{Rng, SeedableRng};
+
+fn urdf_dir() -> Option<std::path::PathBuf> {
+    let d = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf"));
+    d.is_dir().then(|| d.to_path_buf())
+}
+
+/// A chain of a published file: its file, tip, root and locks.
+struct Chain {
+    file: &'static str,
+    tip: &'static str,
+    root: Option<&'static str>,
+    lock: &'static [(&'static str, &'static str)],
+}
+
+/// The chains the fixture tests run (those whose exact model derives in seconds in a debug
+/// build; the issue's note lists the others and their times).
+const CHAINS: &[Chain] = &[
+    Chain {
+        file: "pr2.urdf",
+        tip: "r_gripper_palm_link",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "pr2.urdf",
+        tip: "l_gripper_palm_link",
+        root: Some("torso_lift_link"),
+        lock: &[],
+    },
+    // The gripper held open: the finger joints (a leader and its mimic followers) are locked
+    // beyond the tip, and carried by the palm.
+    Chain {
+        file: "pr2.urdf",
+        tip: "r_gripper_palm_link",
+        root: Some("torso_lift_link"),
+        lock: &[("r_gripper_l_finger_joint", "0.3")],
+    },
+    Chain {
+        file: "allegro_right_hand.urdf",
+        tip: "link_3.0_tip",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "allegro_right_hand.urdf",
+        tip: "link_15.0_tip",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "solo12.urdf",
+        tip: "FL_FOOT",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "solo12.urdf",
+        tip: "HR_FOOT",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "ur5_gripper.urdf",
+        tip: "tool0",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "romeo_small.urdf",
+        tip: "r_sole",
+        root: None,
+        lock: &[],
+    },
+];
+
+fn load(dir: &std::path::Path, c: &Chain) -> Robot {
+    let opts = LoadOptions {
+        tip: Some(c.tip.to_string()),
+        root: c.root.map(str::to_string),
+        lock: c
+            .lock
+            .iter()
+            .map(|(j, v)| (j.to_string(), v.to_string()))
+            .collect(),
+        ..LoadOptions::default()
+    };
+    let mut r = Robot::from_file(dir.join(c.file), &opts)
+        .unwrap_or_else(|e| panic!("{} --tip {}: {e}", c.file, c.tip));
+    // The reference is rigid-body only.
+    for l in &mut r.links {
+        l.motor = None;
+    }
+    r
+}
+
+fn reference(dir: &std::path::Path, c: &Chain) -> UrdfRef {
+    let text = std::fs::read_to_string(dir.join(c.file)).expect("readable");
+    let locks: Vec<(&str, f64)> = c
+        .lock
+        .iter()
+        .map(|(j, v)| (*j, v.parse::<f64>().expect("a number")))
+        .collect();
+    UrdfRef::new(&text, c.root, c.tip, &locks, [0.0, 0.0, -9.81])
+        .unwrap_or_else(|e| panic!("reference {} --tip {}: {e}", c.file, c.tip))
+}
+
+fn flat(m: &[Vec<f64>]) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+#[test]
+fn published_chains_agree_with_the_independent_reference() {
+    let Some(dir) = urdf_dir() else {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    for c in CHAINS {
+        let what = format!(
+            "{} --tip {}{}",
+            c.file,
+            c.tip,
+            c.root.map(|r| format!(" --root {r}")).unwrap_or_default()
+        );
+        let r = load(&dir, c);
+        let rf = reference(&dir, c);
+        assert_eq!(r.n(), rf.n(), "{what}: joint count");
+        assert!(
+            r.const_angles.is_empty(),
+            "{what}: numeric angles add no symbols"
+        );
+        let model = Model::new(&r);
+        let kin = Kinematics::new(&r);
+        let params = r.param_values(&[]).expect("values");
+        let n = r.n();
+        for _ in 0..3 {
+            let mut v = || {
+                (0..n)
+                    .map(|_| rng.gen_range(-1.0..1.0))
+                    .collect::<Vec<f64>>()
+            };
+            let s = State {
+                q: v(),
+                qd: v(),
+                qdd: v(),
+            };
+            let b = Binding::new(&r, &params, &s).expect("bound");
+            let tau = b.eval_vec(&model.tau(&r, false)).expect("τ");
+            assert_close(
+                &format!("{what}: τ"),
+                &tau,
+                &rf.rnea(&s.q, &s.qd, &s.qdd),
+                1e-9,
+            );
+            let bm = b.eval_mat(&model.b).expect("B");
+            assert_close(
+                &format!("{what}: B"),
+                &flat(&bm),
+                &flat(&rf.inertia(&s.q)),
+                1e-9,
+            );
+            let g = b.eval_vec(&model.g).expect("g");
+            assert_close(&format!("{what}: g"), &g, &rf.gravity_torque(&s.q), 1e-9);
+            let cqd = b.eval_vec(&model.c_qd(&r)).expect("C q̇");
+            let zero = vec![0.0; n];
+            let want: Vec<f64> = rf
+                .rnea(&s.q, &s.qd, &zero)
+                .iter()
+                .zip(rf.gravity_torque(&s.q))
+                .map(|(t, g)| t - g)
+                .collect();
+            assert_close(&format!("{what}: C q̇"), &cqd, &want, 1e-9);
+            let j = b.eval_mat(&model.jacobian).expect("J");
+            assert_close(
+                &format!("{what}: J"),
+                &flat(&j),
+                &flat(&rf.jacobian(&s.q)),
+                1e-9,
+            );
+            let pose: Vec<f64> = (0..3)
+                .flat_map(|i| (0..4).map(move |k| (i, k)))
+                .map(|(i, k)| {
+                    let p = if k < 3 { &kin.ee.r[i][k] } else { &kin.ee.p[i] };
+                    b.eval(p).expect("pose")
+                })
+                .collect();
+            let want: Vec<f64> = rf.pose(&s.q)[..3].iter().flatten().copied().collect();
+            assert_close(&format!("{what}: pose"), &pose, &want, 1e-9);
+        }
+    }
+}
+
+/// A small arm: base → l1 (revolute z) → l2 (revolute y) → l3 (revolute z), l3 carrying a
+/// gripper finger on a prismatic joint that mimics nothing.
+fn arm(j3_type: &str, j3_rpy: &str) -> String {
+    let inertial = |m: &str, x: &str| {
+        format!("<inertial><origin xyz=\"{x} 0.01 0\" rpy=\"0.2 0 0\"/><mass value=\"{m}\"/><inertia ixx=\"0.03\" ixy=\"0.001\" ixz=\"0\" iyy=\"0.02\" iyz=\"0\" izz=\"0.025\"/></inertial>")
+    };
+    format!(
+        r#"<robot name="arm">
+  <link name="base"/>
+  <link name="l1">{}</link>
+  <link name="l2">{}</link>
+  <link name="l3">{}</link>
+  <link name="finger">{}</link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.4 0 0" rpy="1.57 0 0"/><axis xyz="0 1 0"/></joint>
+  <joint name="j3" type="{j3_type}"><parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0" rpy="{j3_rpy}"/><axis xyz="0 0 1"/></joint>
+  <joint name="f" type="prismatic"><parent link="l3"/><child link="finger"/><origin xyz="0.1 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.05" effort="10" velocity="1"/></joint>
+</robot>"#,
+        inertial("2", "0.2"),
+        inertial("1.5", "0.15"),
+        inertial("0.5", "0.05"),
+        inertial("0.1", "0.01"),
+    )
+}
+
+fn from_text(text: &str, opts: &LoadOptions) -> Robot {
+    Robot::from_urdf("arm.urdf", text, opts).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn locking_a_joint_equals_fixing_it_at_that_value() {
+    // j3 turns about z with origin rpy 0: locked at 0.3 it is the fixed joint with yaw 0.3,
+    // the same exact rational point, so the models are canonically equal.
+    let to_l3 = |lock: Vec<(String, String)>| LoadOptions {
+        tip: Some("l3".into()),
+        lock,
+        ..LoadOptions::default()
+    };
+    let locked = from_text(
+        &arm("revolute", "0 0 0"),
+        &to_l3(vec![("j3".into(), "0.3".into())]),
+    );
+    let fixed = from_text(&arm("fixed", "0 0 0.3"), &to_l3(Vec::new()));
+    assert_eq!(locked.n(), 2, "a chain joint locked leaves the chain");
+    assert_eq!(fixed.n(), 2);
+    let (ml, mf) = (Model::new(&locked), Model::new(&fixed));
+    assert!(ml.b == mf.b, "B of the locked arm equals the fixed one");
+    assert!(ml.g == mf.g, "g of the locked arm equals the fixed one");
+    assert!(ml.c == mf.c, "C of the locked arm equals the fixed one");
+    // And the finger beyond the tip: locked at 0 by default, at 0.04 when asked, its mass
+    // carried by l3 either way (the first moment moves by m·0.04 along x of l3's frame).
+    let open = from_text(
+        &arm("revolute", "0 0 0"),
+        &LoadOptions {
+            tip: Some("l3".into()),
+            lock: vec![("f".into(), "0.04".into())],
+            ..LoadOptions::default()
+        },
+    );
+    let shut = from_text(
+        &arm("revolute", "0 0 0"),
+        &LoadOptions {
+            tip: Some("l3".into()),
+            ..LoadOptions::default()
+        },
+    );
+    let l3 = |r: &Robot| (r.links[2].mass.clone(), r.links[2].first_moment.clone());
+    let ((mo, ho), (ms, hs)) = (l3(&open), l3(&shut));
+    assert_eq!(mo, ms, "the finger's mass is carried in both");
+    assert_eq!(
+        mo,
+        open.formula("0.6").unwrap(),
+        "l3 and the finger: 0.5 + 0.1 kg"
+    );
+    assert_eq!(&ho[0] - &hs[0], open.formula("0.1*0.04").unwrap());
+}
+
+#[test]
+fn gravity_can_be_replaced() {
+    let text = arm("revolute", "0 0 0");
+    let earth = from_text(&text, &LoadOptions::default());
+    let moon = from_text(
+        &text,
+        &LoadOptions {
+            gravity: Some(LoadOptions::parse_gravity("[0, 0, -1.62]").unwrap()),
+            ..LoadOptions::default()
+        },
+    );
+    let (me, mm) = (Model::new(&earth), Model::new(&moon));
+    let ratio = earth.formula("1.62/9.81").unwrap();
+    for (ge, gm) in me.g.iter().zip(&mm.g) {
+        assert!(&(ge * &ratio) == gm, "g scales with |g0|");
+    }
+    assert!(me.b == mm.b);
+}
+
+#[test]
+fn round_off_inertias_and_massless_links_are_warnings() {
+    // iCub writes near-zero tensors as ±5e-20: clamped with a warning. A moving link
+    // without <inertial> is massless, with a warning.
+    let text = arm("revolute", "0 0 0")
+        .replacen(
+            "ixx=\"0.03\" ixy=\"0.001\"",
+            "ixx=\"-5.42101e-20\" ixy=\"0\"",
+            1,
+        )
+        .replacen("iyy=\"0.02\"", "iyy=\"-5.42101e-20\"", 1)
+        .replacen("izz=\"0.025\"", "izz=\"0\"", 1);
+    let text = text.replacen(
+        &text[text.find("<link name=\"l2\">").unwrap()..text.find("<link name=\"l3\">").unwrap()],
+        "<link name=\"l2\"/>\n  ",
+        1,
+    );
+    let r = from_text(&text, &LoadOptions::default());
+    assert_eq!(r.warnings.len(), 2, "{:#?}", r.warnings);
+    assert!(r.warnings[0].contains("arm.urdf:3:") && r.warnings[0].contains("clamped"));
+    assert!(r.warnings[1].contains("link `l2`") && r.warnings[1].contains("massless"));
+    assert!(r.links[1].mass.is_zero());
+    // A tensor negative beyond round-off stays an error.
+    let bad = arm("revolute", "0 0 0").replacen("ixy=\"0.001\"", "ixy=\"0.5\"", 1);
+    let e = Robot::from_urdf("arm.urdf", &bad, &LoadOptions::default())
+        .err()
+        .expect("an indefinite tensor is an error")
+        .to_string();
+    assert!(e.contains("not positive semi-definite"), "{e}");
+}
+
+#[test]
+fn locks_and_roots_that_cannot_be_are_errors() {
+    let text = arm("revolute", "0 0 0");
+    let err = |opts: LoadOptions| {
+        Robot::from_urdf("arm.urdf", &text, &opts)
+            .err()
+            .expect("an error")
+            .to_string()
+    };
+    let e = err(LoadOptions {
+        lock: vec![("j9".into(), "0".into())],
+        ..LoadOptions::default()
+    });
+    assert!(
+        e.contains("has no joint `j9`") && e.contains("j1, j2, j3"),
+        "{e}"
+    );
+    let e = err(LoadOptions {
+        lock: vec![("j1".into(), "up".into())],
+        ..LoadOptions::default()
+    });
+    assert!(e.contains("`up` is not a number"), "{e}");
+    let e = err(LoadOptions {
+        root: Some("l2".into()),
+        tip: Some("l1".into()),
+        ..LoadOptions::default()
+    });
+    assert!(
+        e.contains("tip link `l1` is not below the root link `l2`"),
+        "{e}"
+    );
+    // A mimic joint on the chain whose leader is a coordinate: not supported yet, with the
+    // hint to lock it.
+    let mimic = text.replace(
+        "<axis xyz=\"0 0 1\"/></joint>\n  <joint name=\"f\"",
+        "<axis xyz=\"0 0 1\"/><mimic joint=\"j2\" multiplier=\"-1\"/></joint>\n  <joint name=\"f\"",
+    );
+    let e = Robot::from_urdf("arm.urdf", &mimic, &LoadOptions::default())
+        .err()
+        .expect("a coupling on the chain")
+        .to_string();
+    assert!(
+        e.contains("arm.urdf:") && e.contains("mimics `j2`") && e.contains("--lock j3="),
+        "{e}"
+    );
+    // The same follower locked: loads, with j1, j2 and the finger f as coordinates.
+    let r = from_text(
+        &mimic,
+        &LoadOptions {
+            lock: vec![("j3".into(), "0".into())],
+            ..LoadOptions::default()
+        },
+    );
+    assert_eq!(r.n(), 3);
+}
