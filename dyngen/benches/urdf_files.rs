@@ -1,0 +1,80 @@
+//! Time of `print`, `eval` and `generate` (the library calls behind each subcommand: load,
+//! derive, render / evaluate / emit) for the chains of the published URDF files in
+//! ../shared/urdf/ that a user would pick (release).
+//!
+//! `cargo bench -p dyngen --bench urdf_files`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use dyngen::numeric::{Evaluator, State};
+use dyngen::print::{render, Format, Part};
+use dyngen::{LoadOptions, Model, Robot};
+use std::hint::black_box;
+use std::time::Duration;
+
+/// (file, tip, root, label). The TIAGo and iCub arms and Romeo's left arm are left out: they
+/// take minutes (their 1.57079632679-style angles are exact rational points with 77-bit
+/// denominators, and the closed forms' coefficients grow to thousands of bits).
+const CHAINS: &[(&str, &str, Option<&str>, &str)] = &[
+    ("pr2.urdf", "r_gripper_palm_link", None, "pr2_right_arm"),
+    ("pr2.urdf", "l_gripper_palm_link", Some("torso_lift_link"), "pr2_left_arm_from_torso"),
+    ("romeo_small.urdf", "r_sole", None, "romeo_right_leg"),
+    ("allegro_right_hand.urdf", "link_3.0_tip", None, "allegro_finger_0"),
+    ("allegro_right_hand.urdf", "link_15.0_tip", None, "allegro_thumb"),
+    ("solo12.urdf", "FL_FOOT", None, "solo12_front_left_leg"),
+    ("solo12.urdf", "HR_FOOT", None, "solo12_hind_right_leg"),
+    ("ur5_gripper.urdf", "tool0", None, "ur5"),
+    ("bluevolta_bravo7_gripper.urdf", "bravo_finger_jaws_base_link", None, "bravo7"),
+];
+
+fn load(file: &str, tip: &str, root: Option<&str>) -> Robot {
+    let path = format!("{}/../../shared/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
+    let opts = LoadOptions {
+        tip: Some(tip.to_string()),
+        root: root.map(str::to_string),
+        ..LoadOptions::default()
+    };
+    Robot::from_file(path, &opts).expect("loads")
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("urdf_files");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(200))
+        .measurement_time(Duration::from_secs(3));
+    for &(file, tip, root, label) in CHAINS {
+        let here = format!("{}/../../shared/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
+        if !std::path::Path::new(&here).exists() {
+            eprintln!("{here} is not here: skipped");
+            continue;
+        }
+        g.bench_function(BenchmarkId::new("print", label), |b| {
+            b.iter(|| {
+                let r = load(file, tip, root);
+                let m = Model::new(&r);
+                black_box(render(&r, &m, Part::MODEL, Format::Text))
+            })
+        });
+        g.bench_function(BenchmarkId::new("eval", label), |b| {
+            b.iter(|| {
+                let r = load(file, tip, root);
+                let p = r.param_values(&[]).expect("values");
+                let s = State {
+                    q: vec![0.1; r.n()],
+                    qd: vec![0.2; r.n()],
+                    qdd: vec![0.3; r.n()],
+                };
+                black_box(Evaluator::new(&r).evaluate(&p, &s, true).expect("evaluates"))
+            })
+        });
+        g.bench_function(BenchmarkId::new("generate", label), |b| {
+            b.iter(|| {
+                let r = load(file, tip, root);
+                black_box(dyngen::codegen::generate(&r, &Default::default()).expect("generates"))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
