@@ -251,7 +251,8 @@ impl<'a> Evaluator<'a> {
     /// Evaluates everything at one state.
     ///
     /// # Errors
-    /// [`Error::Invalid`] for a malformed state, [`Error::Unbound`] for a free symbol.
+    /// [`Error::Invalid`] for a malformed state or a result that is not finite (naming the
+    /// entry and the state), [`Error::Unbound`] for a free symbol.
     pub fn evaluate(
         &self,
         params: &HashMap<Var, f64>,
@@ -292,7 +293,7 @@ impl<'a> Evaluator<'a> {
         let yb = rbind.eval_mat(&self.base.yb)?;
         let pi = bind.eval_vec(&self.reg.pi())?;
         let pib = self.base.values_f64(&pi, &mut |v| rbind.value(v));
-        Ok(Evaluation {
+        let e = Evaluation {
             b,
             c,
             g,
@@ -303,7 +304,53 @@ impl<'a> Evaluator<'a> {
             pi,
             yb,
             pib,
-        })
+        };
+        e.check_finite(&state)?;
+        Ok(e)
+    }
+}
+
+impl Evaluation {
+    /// The first entry that is not a finite number, as its JSON key and indices from 0
+    /// (`tau[1]`, `B[0][1]`), with its value.
+    pub fn first_non_finite(&self) -> Option<(String, f64)> {
+        let mat = |name: &str, m: &[Vec<f64>]| {
+            m.iter().enumerate().find_map(|(i, row)| {
+                let j = row.iter().position(|x| !x.is_finite())?;
+                Some((format!("{name}[{i}][{j}]"), row[j]))
+            })
+        };
+        let vec = |name: &str, v: &[f64]| {
+            let i = v.iter().position(|x| !x.is_finite())?;
+            Some((format!("{name}[{i}]"), v[i]))
+        };
+        // In the order of the JSON output.
+        mat("B", &self.b)
+            .or_else(|| mat("C", &self.c))
+            .or_else(|| vec("g", &self.g))
+            .or_else(|| vec("tau", &self.tau))
+            .or_else(|| mat("J", &self.j))
+            .or_else(|| mat("pose", &self.pose))
+            .or_else(|| mat("Y", &self.y))
+            .or_else(|| vec("pi", &self.pi))
+            .or_else(|| mat("Yb", &self.yb))
+            .or_else(|| vec("pib", &self.pib))
+    }
+
+    /// Fails when any entry is not finite (an overflow of f64), naming the entry and `state`.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`]: `` `tau[1]` is inf at q = [..], qd = [..], qdd = [..] ``.
+    pub fn check_finite(&self, state: &State) -> Result<()> {
+        match self.first_non_finite() {
+            None => Ok(()),
+            Some((entry, x)) => Err(Error::Invalid(format!(
+                "`{entry}` is {x} at q = {:?}, qd = {:?}, qdd = {:?} (indices from 0, as in the \
+                 JSON output): the value does not fit in f64; the state or the parameters are \
+                 too large",
+                state.q, state.qd, state.qdd
+            ))),
+        }
     }
 }
 

@@ -599,3 +599,27 @@ fn print_planar2() {
     assert!(out.contains("b11"), "{out}");
     assert!(out.contains("c12"), "{out}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// Output handling: closed pipes, full disks, overflowing values, outputs that would clobber
+// an input, the simulation step cap
+// ---------------------------------------------------------------------------------------------
+
+/// A value that overflows f64 is an error naming the entry and the state, for `--q` and for
+/// each state of `--states`; it used to print `null` and exit 0.
+#[test]
+fn eval_overflow_is_an_error_naming_entry_and_state() {
+    let err = fails(&eval_planar2(&["--q", "0.1,0.2", "--qd", "1e300,1e300"]));
+    has(
+        &err,
+        &["`tau[0]` is -inf", "q = [0.1, 0.2], qd = [1e300, 1e300]", "indices from 0"],
+    );
+    let states = temp_file(
+        "eval_overflow",
+        "states.json",
+        r#"[{"q": [0.1, 0.2]}, {"q": [0.1, 0.2], "qd": [1e300, 1e300]}]"#,
+    );
+    let err = fails(&eval_planar2(&["--states", &states]));
+    has(&err, &["states.json: state 2: `tau[0]` is -inf", "qd = [1e300, 1e300]"]);
+}
+
