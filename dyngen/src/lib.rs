@@ -27,6 +27,7 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod linsolve;
 pub mod numeric;
+pub mod outfile;
 pub mod poly;
 pub mod print;
 pub mod regressor;

@@ -7,6 +7,8 @@ use dyngen::numeric::{Evaluator, State};
 use dyngen::print::{render, Format, Part};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Model, Robot};
+use dyngen::outfile::{check_outputs, write_atomic};
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -187,6 +189,9 @@ enum Cmd {
         /// Give a free symbol a value or override one: name=value (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// Most steps (CSV rows) a run may take; checked before the simulation starts.
+        #[arg(long, value_name = "N", default_value_t = dyngen::simulate::MAX_STEPS)]
+        max_steps: u64,
     },
 }
 
@@ -209,15 +214,41 @@ enum ScalarArg {
     F32,
 }
 
+/// The exit status after a write to a closed pipe: 128 + SIGPIPE, what a shell reports for
+/// `cat` or `grep` killed by the signal (Rust ignores SIGPIPE, so the write fails instead).
+const EXIT_BROKEN_PIPE: u8 = 141;
+
+/// A line on stderr; a failure to write it (a closed or full stderr) is ignored rather
+/// than a panic, as `eprintln!` would.
+fn note(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{line}");
+    let _ = err.flush();
+}
+
+/// Writes the command's output to stdout. A closed pipe (`dyngen … | head -1`) ends quietly
+/// with status [`EXIT_BROKEN_PIPE`]; any other failure (a full disk) is an error, status 1.
+fn emit(out: &str) -> ExitCode {
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(EXIT_BROKEN_PIPE),
+        Err(e) => {
+            note(&format!("error: cannot write to standard output: {e}"));
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
-        Ok(out) => {
-            print!("{out}");
-            ExitCode::SUCCESS
-        }
+        Ok(out) => emit(&out),
         Err(e) => {
-            eprintln!("error: {e}");
+            note(&format!("error: {e}"));
             ExitCode::FAILURE
         }
     }
@@ -341,7 +372,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 other => other,
             })?;
             for w in &id.warnings {
-                eprintln!("warning: {w}");
+                note(&format!("warning: {w}"));
             }
             Ok(serde_json::to_string_pretty(&id).expect("serialisable") + "\n")
         }
@@ -357,6 +388,9 @@ fn run(cli: Cli) -> Result<String, Error> {
             set,
             output,
         } => {
+            if let Some(path) = &output {
+                check_outputs(&[&robot], &[("-o", path)])?;
+            }
             let r = load(&robot, &set)?;
             let ex = Excitation {
                 harmonics,
@@ -369,10 +403,12 @@ fn run(cli: Cli) -> Result<String, Error> {
             match output {
                 None => Ok(csv),
                 Some(path) => {
-                    std::fs::write(&path, csv).map_err(|e| {
-                        Error::Invalid(format!("{}: cannot write file: {e}", path.display()))
-                    })?;
-                    eprintln!("wrote {} samples to {}", samples.len(), path.display());
+                    write_atomic(&path, csv.as_bytes())?;
+                    note(&format!(
+                        "wrote {} samples to {}",
+                        samples.len(),
+                        path.display()
+                    ));
                     Ok(String::new())
                 }
             }
@@ -385,6 +421,9 @@ fn run(cli: Cli) -> Result<String, Error> {
             module,
             runtime,
         } => {
+            if let Some(path) = &output {
+                check_outputs(&[&robot], &[("-o", path)])?;
+            }
             let opts = LoadOptions {
                 tip: tip(),
                 ..LoadOptions::default()
@@ -408,9 +447,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             match output {
                 None => Ok(code),
                 Some(path) => {
-                    std::fs::write(&path, code).map_err(|e| {
-                        Error::Invalid(format!("{}: cannot write file: {e}", path.display()))
-                    })?;
+                    write_atomic(&path, code.as_bytes())?;
                     Ok(String::new())
                 }
             }
@@ -430,8 +467,16 @@ fn run(cli: Cli) -> Result<String, Error> {
             csv,
             plot,
             set,
+            max_steps,
         } => {
             use dyngen::simulate::{self, ControllerKind, Interpreter};
+            // Before any work: the step cap and outputs that would clobber an input.
+            simulate::check_steps(duration, dt, max_steps)?;
+            let mut outputs = vec![("--csv", csv.as_path())];
+            if let Some(p) = &plot {
+                outputs.push(("--plot", p.as_path()));
+            }
+            check_outputs(&[&robot], &outputs)?;
             let r = load(&robot, &set)?;
             let interp = Interpreter::new(&r)?;
             let cfg = simulate::Config {
@@ -455,6 +500,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 csv: csv.clone(),
                 plot: plot.clone(),
                 progress: true,
+                max_steps,
             };
             let s = simulate::run(&interp, &cfg)?;
             let mut out = format!(

@@ -12,6 +12,7 @@
 
 use crate::codegen::{self, EvalInput, Function, Lowered};
 use crate::error::{Error, Result};
+use crate::outfile::AtomicFile;
 use crate::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
@@ -221,6 +222,38 @@ pub struct Config {
     pub plot: Option<PathBuf>,
     /// Report progress on stderr (after the first second of wall time).
     pub progress: bool,
+    /// Most steps a run may take ([`MAX_STEPS`] by default; `--max-steps`).
+    pub max_steps: u64,
+}
+
+/// The default cap on the steps of one `dyngen simulate` run (each step is a CSV row).
+pub const MAX_STEPS: u64 = 10_000_000;
+
+/// The number of steps round(`duration` / `dt`) of a run, checked against `max_steps`
+/// before any work is done.
+///
+/// # Errors
+/// [`Error::Invalid`] for a time step that is not finite and > 0, a duration that is not
+/// finite and ≥ 0, or more than `max_steps` steps (the message names the count and
+/// `--max-steps`).
+pub fn check_steps(duration: f64, dt: f64, max_steps: u64) -> Result<u64> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(sim_error(SimError::InvalidStep { dt }));
+    }
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(sim_error(SimError::InvalidDuration { duration }));
+    }
+    let k = (duration / dt).round();
+    if k > max_steps as f64 {
+        return Err(Error::Invalid(format!(
+            "--duration {} s at --dt {} s is {k:e} steps (one CSV row each); at most \
+             {max_steps} are allowed: use a larger `--dt`, a shorter `--duration`, or raise the \
+             cap with `--max-steps N`",
+            csv_float(duration),
+            csv_float(dt)
+        )));
+    }
+    Ok(k as u64)
 }
 
 /// What a run measured.
@@ -473,15 +506,13 @@ fn record<M: Model<N>, const N: usize>(
     ctrl: &mut impl Controller<N>,
     reference: Option<&CosineSwing<N>>,
 ) -> Result<Summary> {
-    let steps = dyngen_rt::sim::steps_for(cfg.duration, cfg.dt).map_err(sim_error)?;
+    let steps = check_steps(cfg.duration, cfg.dt, cfg.max_steps)?;
     let mut sim = Simulator::new(m, opts, q0, qd0).map_err(sim_error)?;
-    let label = cfg.csv.display().to_string();
-    let io = |e: std::io::Error| Error::Io {
-        path: label.clone(),
-        source: e,
-    };
-    let file = std::fs::File::create(&cfg.csv).map_err(io)?;
-    let mut out = std::io::BufWriter::new(file);
+    let io = |e: std::io::Error| crate::outfile::write_error(&cfg.csv, &e);
+    // Written to a temporary file renamed over the target at the end, so that a failed run
+    // leaves an existing file untouched.
+    let mut csv_file = AtomicFile::create(&cfg.csv)?;
+    let mut out = std::io::BufWriter::new(csv_file.file());
     writeln!(out, "{}", csv_header(N)).map_err(io)?;
     let keep_plot = cfg.plot.is_some();
     let mut ts = Vec::new();
@@ -534,7 +565,9 @@ fn record<M: Model<N>, const N: usize>(
         if cfg.progress && rows % 256 == 0 {
             let el = start.elapsed().as_secs_f64();
             if el >= next_report {
-                eprintln!(
+                // Progress is best effort: a closed stderr must not stop the run.
+                let _ = writeln!(
+                    std::io::stderr(),
                     "simulate: t = {:.3} of {} s ({:.0} %), {el:.0} s elapsed",
                     s.t,
                     cfg.duration,
@@ -548,6 +581,7 @@ fn record<M: Model<N>, const N: usize>(
         return Err(io(e));
     }
     out.flush().map_err(io)?;
+    drop(out);
     res.map_err(sim_error)?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &cfg.plot {
@@ -567,7 +601,18 @@ fn record<M: Model<N>, const N: usize>(
                 .map(|(n, v)| (n.to_string(), v))
                 .collect(),
         });
-        plot_svg(path, name, &ts, &panels)?;
+        let plot_file = AtomicFile::create(path)?;
+        plot_svg(plot_file.path(), name, &ts, &panels).map_err(|e| match e {
+            Error::Invalid(m) => Error::Invalid(m.replace(
+                &plot_file.path().display().to_string(),
+                &path.display().to_string(),
+            )),
+            other => other,
+        })?;
+        csv_file.commit()?;
+        plot_file.commit()?;
+    } else {
+        csv_file.commit()?;
     }
     Ok(Summary {
         rows,

@@ -605,6 +605,56 @@ fn print_planar2() {
 // an input, the simulation step cap
 // ---------------------------------------------------------------------------------------------
 
+/// A closed pipe (`dyngen … | head -1`) ends the program quietly with status 141, as `cat`
+/// killed by SIGPIPE; it used to panic ("failed printing to stdout", status 101).
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dyngen"))
+        .args(["print", "robots/planar2.yaml"])
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("dyngen runs");
+    // Close the reading end before dyngen writes anything: its write gets EPIPE.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("dyngen ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(141), "stderr: {stderr}");
+    assert!(stderr.is_empty(), "a closed pipe is not an error: {stderr}");
+}
+
+/// A full disk on stdout is an error message and status 1, not a panic; a full stderr does
+/// not turn an error into a panic either.
+#[test]
+fn a_full_disk_is_an_error() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    let out = Command::new(env!("CARGO_BIN_EXE_dyngen"))
+        .args(["print", "robots/planar2.yaml"])
+        .current_dir(root())
+        .stdout(full())
+        .output()
+        .expect("dyngen runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    has(&stderr, &["error: cannot write to standard output", "No space left"]);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // The error message itself cannot be written: still status 1, no panic (status 101).
+    let out = Command::new(env!("CARGO_BIN_EXE_dyngen"))
+        .args(["print", "no-such-robot.yaml"])
+        .current_dir(root())
+        .stderr(full())
+        .output()
+        .expect("dyngen runs");
+    assert_eq!(out.status.code(), Some(1));
+    // And an output file on a full disk is a write error with its path.
+    let out = dyngen(&["generate", "robots/planar2.yaml", "-o", "/dev/full"]);
+    has(&fails(&out), &["/dev/full: cannot write file"]);
+}
+
 /// A value that overflows f64 is an error naming the entry and the state, for `--q` and for
 /// each state of `--states`; it used to print `null` and exit 0.
 #[test]
@@ -621,5 +671,126 @@ fn eval_overflow_is_an_error_naming_entry_and_state() {
     );
     let err = fails(&eval_planar2(&["--states", &states]));
     has(&err, &["states.json: state 2: `tau[0]` is -inf", "qd = [1e300, 1e300]"]);
+}
+
+/// The planar2 `--set` arguments as `&str`s appended to `args`.
+fn with_planar2_sets<'a>(args: &[&'a str], sets: &'a [String]) -> Vec<&'a str> {
+    let mut v = args.to_vec();
+    v.extend(sets.iter().map(String::as_str));
+    v
+}
+
+/// An output path that is the input (by name, through another spelling, a hard link or a
+/// symbolic link) or another output is refused and the input is left as it was.
+#[test]
+fn outputs_never_overwrite_an_input_or_each_other() {
+    let src = std::fs::read_to_string(root().join("robots/planar2.yaml")).expect("planar2");
+    let robot = temp_file("clobber", "robot.yaml", &src);
+    let dir = Path::new(&robot).parent().expect("dir").to_path_buf();
+    let other_spelling = dir.join(".").join("robot.yaml");
+    let other_spelling = other_spelling.to_str().expect("UTF-8");
+    let sets = planar2_set_args();
+    for args in [
+        vec!["generate", robot.as_str(), "-o", robot.as_str()],
+        vec!["generate", robot.as_str(), "-o", other_spelling],
+        with_planar2_sets(&["excite", &robot, "-o", &robot], &sets),
+        with_planar2_sets(&["simulate", &robot, "--csv", &robot], &sets),
+        with_planar2_sets(&["simulate", &robot, "--csv", "x.csv", "--plot", &robot], &sets),
+    ] {
+        let err = fails(&dyngen(&args));
+        has(&err, &["is the input file", "refusing to overwrite"]);
+        assert_eq!(std::fs::read_to_string(&robot).unwrap(), src, "{args:?}");
+    }
+    #[cfg(unix)]
+    {
+        type Link = fn(&Path, &Path) -> std::io::Result<()>;
+        let links: [(&str, Link); 2] = [
+            ("hard.rs", |a, b| std::fs::hard_link(a, b)),
+            ("soft.rs", |a, b| std::os::unix::fs::symlink(a, b)),
+        ];
+        for (name, link) in links {
+            let target = dir.join(name);
+            let _ = std::fs::remove_file(&target);
+            link(Path::new(&robot), &target).expect("link");
+            let err = fails(&dyngen(&["generate", &robot, "-o", target.to_str().unwrap()]));
+            has(&err, &["is the input file"]);
+            assert_eq!(std::fs::read_to_string(&robot).unwrap(), src);
+        }
+    }
+    // The same file for two outputs.
+    let csv = dir.join("out.csv");
+    let csv = csv.to_str().expect("UTF-8");
+    let err = fails(&dyngen(&with_planar2_sets(
+        &["simulate", &robot, "--csv", csv, "--plot", csv],
+        &sets,
+    )));
+    has(&err, &["`--csv` and `--plot` name the same file"]);
+}
+
+/// A run that fails leaves an existing output untouched (outputs are written to a temporary
+/// file renamed at the end); a successful one replaces it, with no temporary file left.
+#[test]
+fn a_failed_run_leaves_existing_outputs_untouched() {
+    let csv = temp_file("untouched", "out.csv", "keep me\n");
+    let svg = temp_file("untouched", "out.svg", "keep me too\n");
+    let sets = planar2_set_args();
+    // The first step already overflows.
+    let err = fails(&dyngen(&with_planar2_sets(
+        &["simulate", "robots/planar2.yaml", "--qd0", "1e200,1e200", "--csv", &csv, "--plot", &svg],
+        &sets,
+    )));
+    has(&err, &["simulation stopped", "non-finite"]);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "keep me\n");
+    assert_eq!(std::fs::read_to_string(&svg).unwrap(), "keep me too\n");
+    let out = dyngen(&with_planar2_sets(
+        &["simulate", "robots/planar2.yaml", "--duration", "0.01", "--csv", &csv, "--plot", &svg],
+        &sets,
+    ));
+    succeeds(&out);
+    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("t,q1,q2,"));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let dir = Path::new(&csv).parent().unwrap();
+    let names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+    // Write failures say so, with the path.
+    for bad in ["/nonexistent-dir/x.csv", "/dev/full"] {
+        if bad == "/dev/full" && !Path::new(bad).exists() {
+            continue;
+        }
+        let err = fails(&dyngen(&with_planar2_sets(
+            &["simulate", "robots/planar2.yaml", "--duration", "0.01", "--csv", bad],
+            &sets,
+        )));
+        let want = format!("{bad}: cannot write file");
+        has(&err, &[want.as_str()]);
+        assert!(!err.contains("cannot read"), "{err}");
+    }
+}
+
+/// `simulate` refuses more steps than `--max-steps` (default 10 million) before any work,
+/// naming the count and the flag; a tiny dt is reported as such, not as a bad duration.
+#[test]
+fn simulate_caps_its_steps() {
+    let csv = temp_file("cap", "out.csv", "");
+    let sets = planar2_set_args();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "robots/planar2.yaml", "--csv", csv.as_str()];
+        args.extend_from_slice(extra);
+        dyngen(&with_planar2_sets(&args, &sets))
+    };
+    let err = fails(&run(&["--dt", "1e-9"]));
+    has(&err, &["is 1e9 steps", "at most 10000000", "--max-steps"]);
+    let err = fails(&run(&["--duration", "1e9"]));
+    has(&err, &["is 1e12 steps", "--max-steps"]);
+    let err = fails(&run(&["--dt", "1e-300"]));
+    has(&err, &["--dt 1e-300 s", "steps", "--max-steps"]);
+    assert!(!err.contains("duration must be"), "{err}");
+    let err = fails(&run(&["--duration", "0.01", "--max-steps", "5"]));
+    has(&err, &["is 1e1 steps", "at most 5"]);
+    succeeds(&run(&["--duration", "0.01", "--max-steps", "10"]));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 12);
 }
 
