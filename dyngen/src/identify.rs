@@ -2,10 +2,13 @@
 //! trajectories to identify them from.
 //!
 //! The model is linear in the base parameters, τ = Y_b(q, q̇, q̈) π_b. With N samples the
-//! stacked system τ̄ = Ȳ_b π_b (nN equations, p_b unknowns) is solved by least squares through
-//! the singular value decomposition Ȳ_b = U Σ Vᵀ, π̂_b = V Σ⁺ Uᵀ τ̄, which is numerically sound
-//! where the normal equations (Ȳᵀ Ȳ)⁻¹ Ȳᵀ τ̄ square the condition number. The base
-//! parameters are exact ([`Regressor::base_params`]): only the numbers come from data.
+//! stacked system τ̄ = Ȳ_b π_b (nN equations, p_b unknowns) is solved by least squares. The
+//! rows stream in ([`Accumulator`]): blocks of rows are folded into the triangular factor R of
+//! a QR factorisation [Ȳ_b τ̄] = Q [R z; 0 ρ] by Householder reflections, so memory does not
+//! grow with N; then R = U Σ Vᵀ (an SVD), π̂_b = V Σ⁺ Uᵀ z, and the residual is
+//! √(‖R π̂_b − z‖² + ρ²). This is numerically sound where the normal equations
+//! (Ȳᵀ Ȳ)⁻¹ Ȳᵀ τ̄ square the condition number; Ȳ_b and R have the same singular values. The
+//! base parameters are exact ([`Regressor::base_params`]): only the numbers come from data.
 //!
 //! ```
 //! use dyngen::identify::{excitation_samples, identify, Excitation};
@@ -30,6 +33,8 @@
 //! assert!(id.warnings.is_empty());
 //! ```
 
+use crate::codegen::graph::{Graph, Id, Input, Node};
+use crate::codegen::{lower, regressor_ne};
 use crate::error::{Diagnostic, Error, Pos, Result};
 use crate::lagrange::Model;
 use crate::numeric::{Binding, State};
@@ -39,6 +44,7 @@ use crate::robot::Robot;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use std::collections::HashMap;
+use std::io::BufRead;
 
 /// Condition number of Ȳ_b above which the data are reported as poorly exciting.
 pub const COND_WARN: f64 = 1e8;
@@ -116,6 +122,245 @@ pub struct Identifier {
     base: BaseParams,
     params: HashMap<Var, f64>,
     robot_name: String,
+    /// Y_b as a compiled expression graph (checked against the polynomials), if it lowers.
+    fast: Option<YbProgram>,
+}
+
+/// A leaf of a [`YbProgram`]: a value read from the state.
+#[derive(Clone, Copy, Debug)]
+enum Leaf {
+    Cos(u32),
+    Sin(u32),
+    Q(u32),
+    Qd(u32),
+    Qdd(u32),
+    Sgn(u32),
+}
+
+/// c[0]·v[a]·v[b] + c[1]·v[a] + c[2]·v[b].
+#[derive(Clone, Copy, Debug)]
+struct Bilinear {
+    a: u32,
+    b: u32,
+    c: [f64; 3],
+}
+
+/// One instruction of a [`YbProgram`]: its value from earlier values.
+#[derive(Clone, Copy, Debug)]
+enum Op {
+    Add(u32, u32),
+    Sub(u32, u32),
+    Mul(u32, u32),
+    Neg(u32),
+    Div(u32, u32),
+    Sqrt(u32),
+}
+
+/// The base regressor Y_b as straight-line code: the expression graph the code generator
+/// builds for `base_regressor` (Newton–Euler projections, a few hundred operations for a
+/// 6-joint arm instead of thousands of polynomial terms), interpreted over a reused buffer.
+#[derive(Clone, Debug)]
+struct YbProgram {
+    /// Values 0..consts.len() are constants, then one per leaf, then one per op.
+    consts: Vec<f64>,
+    leaves: Vec<Leaf>,
+    ops: Vec<Op>,
+    /// `ops` as c0·a·b + c1·a + c2·b, when none is a division or a square root.
+    bilinear: Option<Vec<Bilinear>>,
+    /// Output values, row-major n × p_b.
+    outs: Vec<u32>,
+    offsets: Vec<f64>,
+}
+
+impl YbProgram {
+    fn build(reg: &Regressor, base: &BaseParams, params: &HashMap<Var, f64>) -> Result<Self> {
+        let robot = &reg.robot;
+        let n = robot.n();
+        let leaves = lower::Leaves::new(robot, params, &[])?;
+        let idx: Vec<usize> = base.params.iter().map(|b| b.std).collect();
+        let mut best: Option<(usize, Graph, Vec<Id>)> = None;
+        for combine in [true, false] {
+            let mut g = Graph::sharing_negated_differences();
+            let cols = regressor_ne::regressor_columns(
+                &mut g,
+                &leaves,
+                robot,
+                &reg.params,
+                combine,
+                Some(&idx),
+            )?;
+            let mut outs = Vec::with_capacity(n * idx.len());
+            for i in 0..n {
+                for &k in &idx {
+                    let col = cols.get(k).ok_or_else(|| Error::Invalid("no column".into()))?;
+                    outs.push(*col.get(i).ok_or_else(|| Error::Invalid("no entry".into()))?);
+                }
+            }
+            let ops = g.count(&outs).arith();
+            if best.as_ref().is_none_or(|b| ops < b.0) {
+                best = Some((ops, g, outs));
+            }
+        }
+        let (_, g, outs) = best.ok_or_else(|| Error::Invalid("no graph".into()))?;
+        let live = g.live(&outs);
+        let nodes = g.nodes();
+        // Slots: constants first, then leaves, then the operations in graph order.
+        let mut at = vec![u32::MAX; nodes.len()];
+        let (mut consts, mut leaves) = (Vec::new(), Vec::new());
+        for (i, node) in nodes.iter().enumerate() {
+            if live[i] {
+                if let Node::Const(b) = node {
+                    at[i] = to_u32(consts.len());
+                    consts.push(f64::from_bits(*b));
+                }
+            }
+        }
+        for (i, node) in nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            if let Node::Input(inp) = *node {
+                let leaf = match inp {
+                    Input::Cos(j) => Leaf::Cos(j),
+                    Input::Sin(j) => Leaf::Sin(j),
+                    Input::Q(j) => Leaf::Q(j),
+                    Input::Qd(j) => Leaf::Qd(j),
+                    Input::Qdd(j) => Leaf::Qdd(j),
+                    Input::Sgn(j) => Leaf::Sgn(j),
+                    other => return Err(Error::Invalid(format!("unexpected input {other:?}"))),
+                };
+                let (Leaf::Cos(j) | Leaf::Sin(j) | Leaf::Q(j) | Leaf::Qd(j) | Leaf::Qdd(j)
+                | Leaf::Sgn(j)) = leaf;
+                if j as usize >= n {
+                    return Err(Error::Invalid("input out of range".into()));
+                }
+                at[i] = to_u32(consts.len() + leaves.len());
+                leaves.push(leaf);
+            }
+        }
+        let base_slot = consts.len() + leaves.len();
+        let mut ops = Vec::new();
+        for (i, node) in nodes.iter().enumerate() {
+            if !live[i] || matches!(node, Node::Const(_) | Node::Input(_)) {
+                continue;
+            }
+            let a = |k: Id| -> Result<u32> {
+                match at.get(k as usize) {
+                    Some(&x) if x != u32::MAX => Ok(x),
+                    _ => Err(Error::Invalid("graph not in order".into())),
+                }
+            };
+            let op = match *node {
+                Node::Add(x, y) => Op::Add(a(x)?, a(y)?),
+                Node::Sub(x, y) => Op::Sub(a(x)?, a(y)?),
+                Node::Mul(x, y) => Op::Mul(a(x)?, a(y)?),
+                Node::Neg(x) => Op::Neg(a(x)?),
+                Node::Div(x, y) => Op::Div(a(x)?, a(y)?),
+                Node::Sqrt(x) => Op::Sqrt(a(x)?),
+                Node::Const(_) | Node::Input(_) => continue,
+            };
+            at[i] = to_u32(base_slot + ops.len());
+            ops.push(op);
+        }
+        let outs = outs
+            .iter()
+            .map(|&o| match at.get(o as usize) {
+                Some(&x) if x != u32::MAX => Ok(x),
+                _ => Err(Error::Invalid("output not live".into())),
+            })
+            .collect::<Result<Vec<u32>>>()?;
+        let offsets = (0..n)
+            .map(|i| lower::offset_value(robot, i, params))
+            .collect::<Result<Vec<f64>>>()?;
+        let bilinear = ops
+            .iter()
+            .map(|op| match *op {
+                Op::Add(a, b) => Some(Bilinear { a, b, c: [0.0, 1.0, 1.0] }),
+                Op::Sub(a, b) => Some(Bilinear { a, b, c: [0.0, 1.0, -1.0] }),
+                Op::Mul(a, b) => Some(Bilinear { a, b, c: [1.0, 0.0, 0.0] }),
+                Op::Neg(a) => Some(Bilinear { a, b: a, c: [0.0, -1.0, 0.0] }),
+                Op::Div(..) | Op::Sqrt(_) => None,
+            })
+            .collect();
+        Ok(YbProgram {
+            consts,
+            leaves,
+            ops,
+            bilinear,
+            outs,
+            offsets,
+        })
+    }
+
+    /// Y_b at a state (vectors of length n) into `out` (n·p_b, row-major); `vals` and `trig`
+    /// are scratch.
+    fn eval(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        vals: &mut Vec<f64>,
+        trig: &mut Vec<(f64, f64)>,
+        out: &mut [f64],
+    ) {
+        trig.clear();
+        trig.extend(q.iter().zip(&self.offsets).map(|(q, o)| (q + o).sin_cos()));
+        let (nc, nl) = (self.consts.len(), self.leaves.len());
+        let total = nc + nl + self.ops.len();
+        if vals.len() != total {
+            vals.clear();
+            vals.resize(total, 0.0);
+            vals[..nc].copy_from_slice(&self.consts);
+        }
+        for (v, leaf) in vals[nc..nc + nl].iter_mut().zip(&self.leaves) {
+            *v = match *leaf {
+                Leaf::Cos(j) => trig[j as usize].1,
+                Leaf::Sin(j) => trig[j as usize].0,
+                Leaf::Q(j) => q[j as usize],
+                Leaf::Qd(j) => qd[j as usize],
+                Leaf::Qdd(j) => qdd[j as usize],
+                Leaf::Sgn(j) => {
+                    let x = qd[j as usize];
+                    if x > 0.0 {
+                        1.0
+                    } else if x < 0.0 {
+                        -1.0
+                    } else {
+                        0.0
+                    }
+                }
+            };
+        }
+        if let Some(lin) = &self.bilinear {
+            // No division or root: every operation is c0·a·b + c1·a + c2·b, evaluated
+            // without a branch per operation (a mispredicted branch costs more than the
+            // arithmetic). An overflow still ends as a non-finite value (inf·0 is NaN).
+            for (k, op) in lin.iter().enumerate() {
+                let (a, b) = (vals[op.a as usize], vals[op.b as usize]);
+                vals[nc + nl + k] = op.c[0] * a * b + op.c[1] * a + op.c[2] * b;
+            }
+        } else {
+            self.eval_ops(vals, nc + nl);
+        }
+        for (o, &k) in out.iter_mut().zip(&self.outs) {
+            *o = vals[k as usize];
+        }
+    }
+
+    fn eval_ops(&self, vals: &mut [f64], first: usize) {
+        for (k, op) in self.ops.iter().enumerate() {
+            let v = |j: u32| vals[j as usize];
+            let x = match *op {
+                Op::Add(a, b) => v(a) + v(b),
+                Op::Sub(a, b) => v(a) - v(b),
+                Op::Mul(a, b) => v(a) * v(b),
+                Op::Neg(a) => -v(a),
+                Op::Div(a, b) => v(a) / v(b),
+                Op::Sqrt(a) => v(a).sqrt(),
+            };
+            vals[first + k] = x;
+        }
+    }
 }
 
 impl Identifier {
@@ -146,12 +391,98 @@ impl Identifier {
             qdd: vec![0.0; n],
         };
         Binding::new(&reg.robot, &params, &zero)?.eval_mat(&base.yb)?;
-        Ok(Identifier {
+        let mut id = Identifier {
             reg,
             base,
             params,
             robot_name: robot.name.clone(),
+            fast: None,
+        };
+        // The compiled graph is used only where it agrees with the exact polynomials.
+        if let Ok(prog) = YbProgram::build(&id.reg, &id.base, &id.params) {
+            if id.agrees(&prog) {
+                id.fast = Some(prog);
+            }
+        }
+        Ok(id)
+    }
+
+    /// Does `prog` give Y_b at a few generic states (to rounding)?
+    fn agrees(&self, prog: &YbProgram) -> bool {
+        let n = self.reg.robot.n();
+        let pb = self.base.len();
+        let (mut vals, mut trig, mut out) = (Vec::new(), Vec::new(), vec![0.0; n * pb]);
+        (1..=3).all(|k| {
+            let at = |c: f64| -> Vec<f64> {
+                (0..n)
+                    .map(|i| (c * (k * 7 + i + 1) as f64).sin())
+                    .collect()
+            };
+            let (q, qd, qdd) = (at(0.731), at(1.377), at(2.093));
+            let Ok(exact) = self.yb_at(&q, &qd, &qdd) else {
+                return false;
+            };
+            prog.eval(&q, &qd, &qdd, &mut vals, &mut trig, &mut out);
+            let scale = exact
+                .iter()
+                .flatten()
+                .fold(1.0f64, |m, x| m.max(x.abs()));
+            exact
+                .iter()
+                .flatten()
+                .zip(&out)
+                .all(|(a, b)| (a - b).abs() <= 1e-9 * scale)
         })
+    }
+
+    /// Y_b at a sample into `out` (n·p_b, row-major), through the compiled graph when there
+    /// is one.
+    fn yb_into(&self, s: &Sample, scratch: &mut Scratch, out: &mut [f64]) -> Result<()> {
+        match &self.fast {
+            Some(prog) => {
+                prog.eval(
+                    &s.q,
+                    &s.qd,
+                    &s.qdd,
+                    &mut scratch.vals,
+                    &mut scratch.trig,
+                    out,
+                );
+                if out.iter().any(|x| !x.is_finite()) {
+                    return Err(Error::Invalid(
+                        "the regressor overflows at this state (values too large for f64)"
+                            .to_string(),
+                    ));
+                }
+            }
+            None => {
+                let yb = self.yb_at(&s.q, &s.qd, &s.qdd)?;
+                for (o, x) in out.iter_mut().zip(yb.iter().flatten()) {
+                    *o = *x;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A streaming least-squares problem for this robot: push samples one by one
+    /// ([`Accumulator::push`]), then [`Accumulator::finish`]. Memory is independent of the
+    /// number of samples.
+    pub fn accumulator(&self) -> Accumulator<'_> {
+        let pb = self.base.len();
+        let p1 = pb + 1;
+        Accumulator {
+            ident: self,
+            samples: 0,
+            rows: 0,
+            r: vec![0.0; p1 * p1],
+            block: vec![0.0; BLOCK_STRIDE * p1],
+            lead: Vec::with_capacity(BLOCK_ROWS),
+            cols: Vec::new(),
+            order: Vec::new(),
+            yb: vec![0.0; self.reg.robot.n() * pb],
+            scratch: Scratch::default(),
+        }
     }
 
     /// The regressor (standard parameters and Y) the identification is built on.
@@ -194,13 +525,27 @@ impl Identifier {
         Ok(yb)
     }
 
-    /// Identifies the base parameters from `samples` by least squares (SVD of Ȳ_b).
+    /// Identifies the base parameters from `samples` by least squares (the rows streamed
+    /// through an [`Accumulator`]: QR updates, then an SVD of R).
     ///
     /// # Errors
     /// [`Error::Invalid`] when there are too few samples (n·N must exceed p_b; the message
     /// says how many are needed), a sample has vectors of the wrong length or non-finite
     /// values, or the regressor overflows.
     pub fn identify(&self, samples: &[Sample]) -> Result<Identification> {
+        let mut acc = self.accumulator();
+        for s in samples {
+            acc.push(s)?;
+        }
+        acc.finish()
+    }
+
+    /// [`Identifier::identify`] the direct way, as a reference: the whole stacked Ȳ_b
+    /// (memory nN × p_b) and its SVD. Same results to rounding.
+    ///
+    /// # Errors
+    /// As [`Identifier::identify`].
+    pub fn identify_dense(&self, samples: &[Sample]) -> Result<Identification> {
         let n = self.reg.robot.n();
         let pb = self.base.len();
         let rows = n * samples.len();
@@ -227,15 +572,203 @@ impl Identifier {
                 tau[k * n + i] = s.tau[i];
             }
         }
-        let mut id = solve(&ybar, &tau)?;
+        let mut id = solve(&ybar, &tau, 0.0, rows)?;
         id.names = self.names();
         Ok(id)
     }
 }
 
+/// Rows per block of [`Accumulator`]'s QR updates.
+const BLOCK_ROWS: usize = 512;
+
+/// Column stride of the pending block: not a multiple of 4 KiB, so that the columns of one
+/// row do not all fall into the same cache set.
+const BLOCK_STRIDE: usize = BLOCK_ROWS + 8;
+
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    vals: Vec<f64>,
+    trig: Vec<(f64, f64)>,
+}
+
+/// A least-squares problem τ̄ = Ȳ_b π_b fed one sample at a time ([`Identifier::accumulator`]).
+///
+/// It keeps the upper-triangular factor of [Ȳ_b τ̄] (size (p_b + 1)², no more) and a block of
+/// up to 512 rows; each full block is folded in by Householder reflections of R stacked on
+/// the block. Rows are ordered by their first non-zero column (Y_b is block-triangular: the
+/// torque of joint i does not depend on the parameters of links before i), and a reflection
+/// touches only the rows that are non-zero in its column.
+#[derive(Clone, Debug)]
+pub struct Accumulator<'a> {
+    ident: &'a Identifier,
+    samples: usize,
+    rows: usize,
+    /// (p_b + 1) × (p_b + 1), row-major, upper triangular: [R z; 0 ρ].
+    r: Vec<f64>,
+    /// Pending rows [Y_b row, τ_i], column-major with column stride `BLOCK_STRIDE`.
+    block: Vec<f64>,
+    /// First non-zero column of each pending row.
+    lead: Vec<usize>,
+    /// The pending rows, column-major, sorted by `lead`.
+    cols: Vec<f64>,
+    order: Vec<usize>,
+    yb: Vec<f64>,
+    scratch: Scratch,
+}
+
+impl Accumulator<'_> {
+    /// Number of samples pushed.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Adds one sample (n rows of Ȳ_b and τ̄).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] (`sample k: …`) for vectors of the wrong length, non-finite values
+    /// or a regressor that overflows.
+    pub fn push(&mut self, s: &Sample) -> Result<()> {
+        let ident = self.ident;
+        let n = ident.reg.robot.n();
+        let pb = ident.base.len();
+        let k = self.samples;
+        check_sample(k, s, n)?;
+        ident
+            .yb_into(s, &mut self.scratch, &mut self.yb)
+            .map_err(|e| Error::Invalid(format!("sample {}: {e}", k + 1)))?;
+        for i in 0..n {
+            let row = &self.yb[i * pb..(i + 1) * pb];
+            let lead = row
+                .iter()
+                .position(|x| *x != 0.0)
+                .unwrap_or(if s.tau[i] != 0.0 { pb } else { pb + 1 });
+            let r = self.lead.len();
+            for (j, x) in row.iter().chain(std::iter::once(&s.tau[i])).enumerate() {
+                self.block[j * BLOCK_STRIDE + r] = *x;
+            }
+            self.lead.push(lead);
+            if self.lead.len() == BLOCK_ROWS {
+                self.fold();
+            }
+        }
+        self.samples += 1;
+        self.rows += n;
+        Ok(())
+    }
+
+    /// Folds the pending rows into R.
+    fn fold(&mut self) {
+        let p1 = self.ident.base.len() + 1;
+        let m = self.lead.len();
+        if m == 0 {
+            return;
+        }
+        self.order.clear();
+        self.order.extend(0..m);
+        let lead = &self.lead;
+        self.order.sort_by_key(|&i| lead[i]);
+        self.cols.clear();
+        self.cols.resize(m * p1, 0.0);
+        for j in 0..p1 {
+            let src = &self.block[j * BLOCK_STRIDE..j * BLOCK_STRIDE + BLOCK_ROWS];
+            let dst = &mut self.cols[j * m..(j + 1) * m];
+            for (d, &i) in dst.iter_mut().zip(&self.order) {
+                *d = src[i];
+            }
+        }
+        let rm = &mut self.r;
+        let mut active = 0;
+        for k in 0..p1 {
+            while active < m && lead[self.order[active]] <= k {
+                active += 1;
+            }
+            if active == 0 {
+                continue;
+            }
+            let (head, tail) = self.cols.split_at_mut((k + 1) * m);
+            let ck = &head[k * m..k * m + active];
+            let s = dot(ck, ck);
+            if s == 0.0 {
+                continue;
+            }
+            let rkk = rm[k * p1 + k];
+            let norm = (rkk * rkk + s).sqrt();
+            let alpha = if rkk >= 0.0 { -norm } else { norm };
+            let v0 = rkk - alpha;
+            // ‖v‖² for v = (v0, ck): v0² + s = 2‖x‖(‖x‖ + |rkk|).
+            let vtv = v0 * v0 + s;
+            for j in k + 1..p1 {
+                let cj = &mut tail[(j - k - 1) * m..(j - k - 1) * m + active];
+                let d = v0 * rm[k * p1 + j] + dot(ck, cj);
+                let f = 2.0 * d / vtv;
+                rm[k * p1 + j] -= f * v0;
+                for (x, c) in cj.iter_mut().zip(ck) {
+                    *x -= f * c;
+                }
+            }
+            rm[k * p1 + k] = alpha;
+        }
+        self.lead.clear();
+    }
+
+    /// Solves the least-squares problem of the samples pushed.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] when there are too few samples (n·N must exceed p_b; the message
+    /// says how many are needed) or the sums overflow f64.
+    pub fn finish(mut self) -> Result<Identification> {
+        let ident = self.ident;
+        let n = ident.reg.robot.n();
+        let pb = ident.base.len();
+        if self.rows <= pb {
+            return Err(Error::Invalid(format!(
+                "too few samples: identifying the {pb} base parameters of {} needs more torque \
+                 values than parameters, i.e. at least {} samples of its {n} joints; got {}",
+                ident.robot_name,
+                ident.min_samples(),
+                self.samples
+            )));
+        }
+        self.fold();
+        let p1 = pb + 1;
+        if self.r.iter().any(|x| !x.is_finite()) {
+            return Err(Error::Invalid(
+                "the least-squares sums overflow f64 (torques or regressor values too large)"
+                    .to_string(),
+            ));
+        }
+        let r = DMatrix::from_fn(pb, pb, |i, j| self.r[i * p1 + j]);
+        let z = DVector::from_fn(pb, |i, _| self.r[i * p1 + pb]);
+        let rho = self.r[pb * p1 + pb];
+        let mut id = solve(&r, &z, rho * rho, self.rows)?;
+        id.names = ident.names();
+        Ok(id)
+    }
+}
+
+/// Σ a_i b_i with eight partial sums (which the compiler vectorises into independent
+/// chains of additions).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])) + tail
+}
+
 /// Identifies the base parameters of `robot` from `samples`: builds the exact base
 /// parameters, evaluates Y_b at each sample (kinematic values from
-/// [`Robot::param_values`]), and solves τ̄ = Ȳ_b π_b by least squares through the SVD.
+/// [`Robot::param_values`]), and solves τ̄ = Ȳ_b π_b by least squares (the rows folded into
+/// a QR factorisation as they come, then the SVD of R: see [`Accumulator`]).
 /// Poorly exciting data (κ(Ȳ_b) > [`COND_WARN`], or rank deficiency σ_min ≤
 /// [`RANK_TOL`]·σ_max) still give an estimate (the minimum-norm one), with a warning stating
 /// the condition number in [`Identification::warnings`].
@@ -279,9 +812,16 @@ fn check_sample(k: usize, s: &Sample, n: usize) -> Result<()> {
     Ok(())
 }
 
-/// Least squares through the SVD; `names` left empty.
-fn solve(ybar: &DMatrix<f64>, tau: &DVector<f64>) -> Result<Identification> {
-    let (rows, pb) = ybar.shape();
+/// Least squares min ‖A π − b‖ through the SVD of A, for the stacked problem (A = Ȳ_b, b = τ̄,
+/// `extra_res2` = 0) or its QR-reduced form (A = R, b = z, `extra_res2` = ρ²); `rows` is the
+/// number of equations nN. `names` left empty.
+fn solve(
+    ybar: &DMatrix<f64>,
+    tau: &DVector<f64>,
+    extra_res2: f64,
+    rows: usize,
+) -> Result<Identification> {
+    let pb = ybar.ncols();
     let max_niter = 1000 + 200 * pb;
     let svd = ybar
         .clone()
@@ -317,7 +857,7 @@ fn solve(ybar: &DMatrix<f64>, tau: &DVector<f64>) -> Result<Identification> {
         }
     }
     let r = ybar * &pib - tau;
-    let residual = r.norm();
+    let residual = (r.norm_squared() + extra_res2).sqrt();
     let dof = rows - rank; // > 0: rows > pb ≥ rank
     let s2 = residual * residual / dof as f64;
     // (ȲᵀȲ)⁻¹_jj = Σ_k V_jk² / σ_k²; infinite where a null direction touches parameter j.
@@ -410,26 +950,97 @@ fn cells(line: &str) -> Vec<(u32, &str)> {
 /// one), a row with the wrong number of cells, or a cell that is not a finite number;
 /// [`Error::Invalid`] for `n = 0`.
 pub fn read_samples_csv(file_label: &str, text: &str, n: usize) -> Result<Vec<Sample>, Error> {
-    if n == 0 {
-        return Err(Error::Invalid(
-            "a robot without joints has no samples".to_string(),
-        ));
+    SampleReader::new(file_label, text.as_bytes(), n)?.collect()
+}
+
+/// The samples of a CSV file as they are read, one line at a time (the format and errors of
+/// [`read_samples_csv`]): an iterator of `Result<Sample>` that ends after the first error.
+#[derive(Debug)]
+pub struct SampleReader<R> {
+    label: String,
+    input: R,
+    n: usize,
+    expected: Vec<String>,
+    expected_line: String,
+    buf: String,
+    lno: usize,
+    done: bool,
+}
+
+impl<R: BufRead> SampleReader<R> {
+    /// Reads and checks the header line.
+    ///
+    /// # Errors
+    /// As [`read_samples_csv`] for the header; [`Error::Input`] for a file that cannot be
+    /// read or is not UTF-8 text.
+    pub fn new(file_label: &str, input: R, n: usize) -> Result<SampleReader<R>> {
+        if n == 0 {
+            return Err(Error::Invalid(
+                "a robot without joints has no samples".to_string(),
+            ));
+        }
+        let expected = csv_header(n);
+        let expected_line = expected.join(",");
+        let mut rd = SampleReader {
+            label: file_label.to_string(),
+            input,
+            n,
+            expected,
+            expected_line,
+            buf: String::new(),
+            lno: 0,
+            done: false,
+        };
+        if !rd.next_line()? {
+            return Err(
+                Diagnostic::file(file_label, "the file is empty; expected a CSV header")
+                    .with_hint(format!("the first line must be `{}`", rd.expected_line))
+                    .into(),
+            );
+        }
+        rd.check_header()?;
+        Ok(rd)
     }
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let expected = csv_header(n);
-    let expected_line = expected.join(",");
-    let mut lines = text.lines().enumerate();
-    let Some((_, header)) = lines.next() else {
-        return Err(
-            Diagnostic::file(file_label, "the file is empty; expected a CSV header")
-                .with_hint(format!("the first line must be `{expected_line}`"))
-                .into(),
-        );
-    };
-    let head = cells(header);
-    let mismatch = (0..expected.len().max(head.len()))
-        .find(|&i| head.get(i).map(|c| c.1) != expected.get(i).map(String::as_str));
-    if let Some(i) = mismatch {
+
+    /// Reads the next line into `buf` without its line ending; false at the end.
+    fn next_line(&mut self) -> Result<bool> {
+        self.buf.clear();
+        self.lno += 1;
+        match self.input.read_line(&mut self.buf) {
+            Ok(0) => Ok(false),
+            Ok(_) => {
+                if self.buf.ends_with('\n') {
+                    self.buf.pop();
+                    if self.buf.ends_with('\r') {
+                        self.buf.pop();
+                    }
+                }
+                if self.lno == 1 && self.buf.starts_with('\u{feff}') {
+                    self.buf.drain(..'\u{feff}'.len_utf8());
+                }
+                Ok(true)
+            }
+            Err(e) => {
+                let msg = if e.kind() == std::io::ErrorKind::InvalidData {
+                    "this line is not valid UTF-8 text".to_string()
+                } else {
+                    format!("cannot read this line: {e}")
+                };
+                Err(Diagnostic::at(&self.label, Pos::new(to_u32(self.lno), 1), msg)
+                    .with_hint("the samples file must be CSV text")
+                    .into())
+            }
+        }
+    }
+
+    fn check_header(&self) -> Result<()> {
+        let (header, expected, n) = (&self.buf, &self.expected, self.n);
+        let head = cells(header);
+        let mismatch = (0..expected.len().max(head.len()))
+            .find(|&i| head.get(i).map(|c| c.1) != expected.get(i).map(String::as_str));
+        let Some(i) = mismatch else {
+            return Ok(());
+        };
         let col = match head.get(i) {
             Some((c, _)) => *c,
             None => to_u32(header.chars().count() + 1),
@@ -440,73 +1051,99 @@ pub fn read_samples_csv(file_label: &str, text: &str, n: usize) -> Result<Vec<Sa
             (Some((_, got)), None) => format!("unexpected extra column `{got}`"),
             (None, None) => String::new(),
         };
-        return Err(Diagnostic::at(
-            file_label,
+        Err(Diagnostic::at(
+            &self.label,
             Pos::new(1, col),
             format!(
-                "wrong CSV header for a {n}-joint robot: {what}; expected header `{expected_line}`"
+                "wrong CSV header for a {n}-joint robot: {what}; expected header `{}`",
+                self.expected_line
             ),
         )
         .with_hint("the first line names the columns, separated by commas, in exactly this order")
-        .into());
+        .into())
     }
-    let mut out = Vec::new();
-    for (idx, line) in lines {
-        if line.trim().is_empty() {
-            continue;
+
+    /// The sample on the current line (not blank).
+    fn parse_row(&self) -> Result<Sample> {
+        let (line, n) = (self.buf.as_str(), self.n);
+        let lno = to_u32(self.lno);
+        let mut vals = Vec::with_capacity(4 * n);
+        let mut count = 0;
+        let mut bad = None;
+        for cell in line.split(',') {
+            if count < 4 * n && bad.is_none() {
+                match cell.trim().parse::<f64>() {
+                    Ok(x) if x.is_finite() => vals.push(x),
+                    _ => bad = Some(count),
+                }
+            }
+            count += 1;
         }
-        let lno = to_u32(idx + 1);
-        let row = cells(line);
-        if row.len() != 4 * n {
+        if count != 4 * n {
+            // Positions are worked out only for an error (they cost a pass over the line).
+            let row = cells(line);
             let col = match row.get(4 * n) {
                 Some((c, _)) => *c,
                 None => to_u32(line.trim_end().chars().count() + 1),
             };
             return Err(Diagnostic::at(
-                file_label,
+                &self.label,
                 Pos::new(lno, col),
-                format!(
-                    "this row has {} cells but the header has {}",
-                    row.len(),
-                    4 * n
-                ),
+                format!("this row has {count} cells but the header has {}", 4 * n),
             )
-            .with_hint(format!("each row holds the values of `{expected_line}`"))
+            .with_hint(format!("each row holds the values of `{}`", self.expected_line))
             .into());
         }
-        let mut vals = Vec::with_capacity(4 * n);
-        for (j, (col, cell)) in row.iter().enumerate() {
-            let bad = |msg: String| -> Error {
-                Diagnostic::at(file_label, Pos::new(lno, *col), msg)
-                    .with_hint(
-                        "every value must be a finite decimal number such as -0.25 or 1.5e-3",
-                    )
-                    .into()
+        if let Some(j) = bad {
+            let (col, cell) = cells(line)[j];
+            let what = if cell.parse::<f64>().is_ok() {
+                "is not a finite number"
+            } else {
+                "is not a number"
             };
-            match cell.parse::<f64>() {
-                Ok(x) if x.is_finite() => vals.push(x),
-                Ok(_) => {
-                    return Err(bad(format!(
-                        "`{cell}` (column `{}`) is not a finite number",
-                        expected[j]
-                    )))
-                }
-                Err(_) => {
-                    return Err(bad(format!(
-                        "`{cell}` (column `{}`) is not a number",
-                        expected[j]
-                    )))
-                }
-            }
+            return Err(Diagnostic::at(
+                &self.label,
+                Pos::new(lno, col),
+                format!("`{cell}` (column `{}`) {what}", self.expected[j]),
+            )
+            .with_hint("every value must be a finite decimal number such as -0.25 or 1.5e-3")
+            .into());
         }
-        out.push(Sample {
+        Ok(Sample {
             q: vals[..n].to_vec(),
             qd: vals[n..2 * n].to_vec(),
             qdd: vals[2 * n..3 * n].to_vec(),
             tau: vals[3 * n..].to_vec(),
-        });
+        })
     }
-    Ok(out)
+}
+
+impl<R: BufRead> Iterator for SampleReader<R> {
+    type Item = Result<Sample>;
+
+    fn next(&mut self) -> Option<Result<Sample>> {
+        if self.done {
+            return None;
+        }
+        loop {
+            match self.next_line() {
+                Ok(false) => {
+                    self.done = true;
+                    return None;
+                }
+                Ok(true) if self.buf.trim().is_empty() => continue,
+                Ok(true) => {
+                    let s = self.parse_row();
+                    self.done = s.is_err();
+                    return Some(s);
+                }
+                Err(e) => {
+                    self.done = true;
+                    return Some(Err(e));
+                }
+            }
+        }
+    }
 }
 
 /// Writes samples as CSV with the header of [`read_samples_csv`]; numbers are written with

@@ -362,15 +362,27 @@ fn run(cli: Cli) -> Result<String, Error> {
         Cmd::Identify { robot, data, set } => {
             let r = load(&robot, &set)?;
             let label = data.display().to_string();
-            let text = std::fs::read_to_string(&data).map_err(|e| Error::Io {
+            let file = std::fs::File::open(&data).map_err(|e| Error::Io {
                 path: label.clone(),
                 source: e,
             })?;
-            let samples = identify::read_samples_csv(&label, &text, r.n())?;
-            let id = identify::identify(&r, &samples).map_err(|e| match e {
+            // The rows stream from the file into the least-squares problem: memory does not
+            // grow with the number of samples.
+            let reader = identify::SampleReader::new(
+                &label,
+                std::io::BufReader::with_capacity(1 << 16, file),
+                r.n(),
+            )?;
+            let in_file = |e: Error| match e {
                 Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
                 other => other,
-            })?;
+            };
+            let ident = identify::Identifier::new(&r, &[]).map_err(in_file)?;
+            let mut acc = ident.accumulator();
+            for s in reader {
+                acc.push(&s?).map_err(in_file)?;
+            }
+            let id = acc.finish().map_err(in_file)?;
             for w in &id.warnings {
                 note(&format!("warning: {w}"));
             }

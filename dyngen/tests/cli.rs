@@ -794,3 +794,26 @@ fn simulate_caps_its_steps() {
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 12);
 }
 
+/// `identify` streams the samples file: a long file is read row by row into the QR
+/// factorisation, and errors keep their `file:line:col`, including a line that is not UTF-8.
+#[test]
+fn identify_streams_and_locates_errors() {
+    let samples = temp_file("identify", "s.csv", "");
+    let sets = planar2_set_args();
+    let mut args = vec!["excite", "robots/planar2.yaml", "--duration", "30", "-o", &samples];
+    args.extend(sets.iter().map(String::as_str));
+    succeeds(&dyngen(&args));
+    let mut args = vec!["identify", "robots/planar2.yaml", "--data", &samples];
+    args.extend(sets.iter().map(String::as_str));
+    let v: Value = serde_json::from_str(&succeeds(&dyngen(&args))).expect("JSON");
+    assert_eq!(v["names"].as_array().unwrap().len(), v["pib"].as_array().unwrap().len());
+    assert!(v["residual"].as_f64().unwrap() < 1e-8, "{v}");
+    let mut bytes = std::fs::read(&samples).unwrap();
+    bytes.extend_from_slice(b"0,0,0,0,0,0,\xff,0\n");
+    let bad = temp_file("identify", "bad.csv", "");
+    std::fs::write(&bad, bytes).unwrap();
+    let mut args = vec!["identify", "robots/planar2.yaml", "--data", &bad];
+    args.extend(sets.iter().map(String::as_str));
+    let err = fails(&dyngen(&args));
+    has(&err, &["bad.csv:3002:1", "not valid UTF-8"]);
+}

@@ -510,3 +510,76 @@ fn pendulum() -> Robot {
     let yaml = "name: pendulum\ndh: standard\ngravity: [0, -9.81, 0]\nlinks:\n  - { joint: revolute, a: 1, alpha: 0, d: 0, theta: 0, mass: 2, com: [-0.5, 0, 0], inertia: [0, 0.1, 0.1, 0, 0, 0] }\n";
     Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).expect("loads")
 }
+
+/// The streaming solver (rows folded block by block into a QR factorisation, then an SVD of
+/// R) gives the dense one's answer (the whole stacked Ȳ_b and its SVD): same names and
+/// warnings, estimates, standard errors, condition number and residual to rounding, on noisy
+/// PUMA 560 data spanning several blocks, on rank-deficient data and on too few samples.
+#[test]
+fn streaming_matches_the_dense_solution() {
+    let close = |a: f64, b: f64, tol: f64, what: &str| {
+        assert!(
+            (a - b).abs() <= tol * a.abs().max(b.abs()).max(1e-300),
+            "{what}: streaming {a:e}, dense {b:e}"
+        );
+    };
+    let puma = load("puma560");
+    let still = Excitation {
+        amplitude: 0.0,
+        ..rich()
+    };
+    for (robot, ex, duration, rate, noise) in [
+        (&puma, richer(), 40.0, 10.0, 0.01),
+        (&puma, rich(), 20.0, 10.0, 0.0),
+        (&planar2_numeric(&[]), still, 5.0, 10.0, 0.0),
+    ] {
+        let samples = excitation_samples(robot, &ex, duration, rate, noise).expect("samples");
+        let ident = Identifier::new(robot, &[]).expect("identifier");
+        let s = ident.identify(&samples).expect("streaming");
+        let d = ident.identify_dense(&samples).expect("dense");
+        eprintln!(
+            "{}: {} rows, cond {:.3e} / {:.3e}, residual {:.6e} / {:.6e}",
+            robot.name,
+            samples.len() * robot.n(),
+            s.cond,
+            d.cond,
+            s.residual,
+            d.residual
+        );
+        assert_eq!(s.names, d.names);
+        assert_eq!(s.warnings.len(), d.warnings.len(), "{:?} / {:?}", s.warnings, d.warnings);
+        if s.cond.is_finite() && s.cond < 1e8 {
+            close(s.cond, d.cond, 1e-9, "cond");
+            if noise > 0.0 {
+                close(s.residual, d.residual, 1e-9, "residual");
+                for (a, b) in s.std_err.iter().zip(&d.std_err) {
+                    close(*a, *b, 1e-7, "std_err");
+                }
+            } else {
+                assert!(s.residual < 1e-8 && d.residual < 1e-8);
+            }
+            let scale = d.pib.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (k, (a, b)) in s.pib.iter().zip(&d.pib).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-8 * scale,
+                    "{}: {a} / {b}",
+                    s.names[k]
+                );
+            }
+        } else {
+            // Rank-deficient: the same undetermined parameters, the data fitted alike.
+            assert_eq!(s.warnings[0].split(':').next(), d.warnings[0].split(':').next());
+            let inf = |v: &[f64]| v.iter().map(|x| x.is_infinite()).collect::<Vec<_>>();
+            assert_eq!(inf(&s.std_err), inf(&d.std_err));
+            assert!(s.residual < 1e-9 && d.residual < 1e-9);
+        }
+    }
+    // Too few samples: the same error.
+    let robot = planar2_numeric(&[]);
+    let ident = Identifier::new(&robot, &[]).expect("identifier");
+    let few = excitation_samples(&robot, &rich(), 1.0, 1.0, 0.0).expect("samples");
+    assert_eq!(
+        ident.identify(&few).unwrap_err().to_string(),
+        ident.identify_dense(&few).unwrap_err().to_string()
+    );
+}
