@@ -192,8 +192,13 @@ impl YbProgram {
             let mut outs = Vec::with_capacity(n * idx.len());
             for i in 0..n {
                 for &k in &idx {
-                    let col = cols.get(k).ok_or_else(|| Error::Invalid("no column".into()))?;
-                    outs.push(*col.get(i).ok_or_else(|| Error::Invalid("no entry".into()))?);
+                    let col = cols
+                        .get(k)
+                        .ok_or_else(|| Error::Invalid("no column".into()))?;
+                    outs.push(
+                        *col.get(i)
+                            .ok_or_else(|| Error::Invalid("no entry".into()))?,
+                    );
                 }
             }
             let ops = g.count(&outs).arith();
@@ -229,7 +234,11 @@ impl YbProgram {
                     Input::Sgn(j) => Leaf::Sgn(j),
                     other => return Err(Error::Invalid(format!("unexpected input {other:?}"))),
                 };
-                let (Leaf::Cos(j) | Leaf::Sin(j) | Leaf::Q(j) | Leaf::Qd(j) | Leaf::Qdd(j)
+                let (Leaf::Cos(j)
+                | Leaf::Sin(j)
+                | Leaf::Q(j)
+                | Leaf::Qd(j)
+                | Leaf::Qdd(j)
                 | Leaf::Sgn(j)) = leaf;
                 if j as usize >= n {
                     return Err(Error::Invalid("input out of range".into()));
@@ -275,10 +284,26 @@ impl YbProgram {
         let bilinear = ops
             .iter()
             .map(|op| match *op {
-                Op::Add(a, b) => Some(Bilinear { a, b, c: [0.0, 1.0, 1.0] }),
-                Op::Sub(a, b) => Some(Bilinear { a, b, c: [0.0, 1.0, -1.0] }),
-                Op::Mul(a, b) => Some(Bilinear { a, b, c: [1.0, 0.0, 0.0] }),
-                Op::Neg(a) => Some(Bilinear { a, b: a, c: [0.0, -1.0, 0.0] }),
+                Op::Add(a, b) => Some(Bilinear {
+                    a,
+                    b,
+                    c: [0.0, 1.0, 1.0],
+                }),
+                Op::Sub(a, b) => Some(Bilinear {
+                    a,
+                    b,
+                    c: [0.0, 1.0, -1.0],
+                }),
+                Op::Mul(a, b) => Some(Bilinear {
+                    a,
+                    b,
+                    c: [1.0, 0.0, 0.0],
+                }),
+                Op::Neg(a) => Some(Bilinear {
+                    a,
+                    b: a,
+                    c: [0.0, -1.0, 0.0],
+                }),
                 Op::Div(..) | Op::Sqrt(_) => None,
             })
             .collect();
@@ -414,19 +439,14 @@ impl Identifier {
         let (mut vals, mut trig, mut out) = (Vec::new(), Vec::new(), vec![0.0; n * pb]);
         (1..=3).all(|k| {
             let at = |c: f64| -> Vec<f64> {
-                (0..n)
-                    .map(|i| (c * (k * 7 + i + 1) as f64).sin())
-                    .collect()
+                (0..n).map(|i| (c * (k * 7 + i + 1) as f64).sin()).collect()
             };
             let (q, qd, qdd) = (at(0.731), at(1.377), at(2.093));
             let Ok(exact) = self.yb_at(&q, &qd, &qdd) else {
                 return false;
             };
             prog.eval(&q, &qd, &qdd, &mut vals, &mut trig, &mut out);
-            let scale = exact
-                .iter()
-                .flatten()
-                .fold(1.0f64, |m, x| m.max(x.abs()));
+            let scale = exact.iter().flatten().fold(1.0f64, |m, x| m.max(x.abs()));
             exact
                 .iter()
                 .flatten()
@@ -1026,9 +1046,11 @@ impl<R: BufRead> SampleReader<R> {
                 } else {
                     format!("cannot read this line: {e}")
                 };
-                Err(Diagnostic::at(&self.label, Pos::new(to_u32(self.lno), 1), msg)
-                    .with_hint("the samples file must be CSV text")
-                    .into())
+                Err(
+                    Diagnostic::at(&self.label, Pos::new(to_u32(self.lno), 1), msg)
+                        .with_hint("the samples file must be CSV text")
+                        .into(),
+                )
             }
         }
     }
@@ -1091,7 +1113,10 @@ impl<R: BufRead> SampleReader<R> {
                 Pos::new(lno, col),
                 format!("this row has {count} cells but the header has {}", 4 * n),
             )
-            .with_hint(format!("each row holds the values of `{}`", self.expected_line))
+            .with_hint(format!(
+                "each row holds the values of `{}`",
+                self.expected_line
+            ))
             .into());
         }
         if let Some(j) = bad {

@@ -4,10 +4,10 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
+use dyngen::outfile::{check_outputs, write_atomic};
 use dyngen::print::{render, Format, Part};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Model, Robot};
-use dyngen::outfile::{check_outputs, write_atomic};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -631,7 +631,12 @@ fn a_full_disk_is_an_error() {
     if !Path::new("/dev/full").exists() {
         return;
     }
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full")
+    };
     let out = Command::new(env!("CARGO_BIN_EXE_dyngen"))
         .args(["print", "robots/planar2.yaml"])
         .current_dir(root())
@@ -640,7 +645,10 @@ fn a_full_disk_is_an_error() {
         .expect("dyngen runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
-    has(&stderr, &["error: cannot write to standard output", "No space left"]);
+    has(
+        &stderr,
+        &["error: cannot write to standard output", "No space left"],
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
     // The error message itself cannot be written: still status 1, no panic (status 101).
     let out = Command::new(env!("CARGO_BIN_EXE_dyngen"))
@@ -662,7 +670,11 @@ fn eval_overflow_is_an_error_naming_entry_and_state() {
     let err = fails(&eval_planar2(&["--q", "0.1,0.2", "--qd", "1e300,1e300"]));
     has(
         &err,
-        &["`tau[0]` is -inf", "q = [0.1, 0.2], qd = [1e300, 1e300]", "indices from 0"],
+        &[
+            "`tau[0]` is -inf",
+            "q = [0.1, 0.2], qd = [1e300, 1e300]",
+            "indices from 0",
+        ],
     );
     let states = temp_file(
         "eval_overflow",
@@ -670,7 +682,13 @@ fn eval_overflow_is_an_error_naming_entry_and_state() {
         r#"[{"q": [0.1, 0.2]}, {"q": [0.1, 0.2], "qd": [1e300, 1e300]}]"#,
     );
     let err = fails(&eval_planar2(&["--states", &states]));
-    has(&err, &["states.json: state 2: `tau[0]` is -inf", "qd = [1e300, 1e300]"]);
+    has(
+        &err,
+        &[
+            "states.json: state 2: `tau[0]` is -inf",
+            "qd = [1e300, 1e300]",
+        ],
+    );
 }
 
 /// The planar2 `--set` arguments as `&str`s appended to `args`.
@@ -695,7 +713,10 @@ fn outputs_never_overwrite_an_input_or_each_other() {
         vec!["generate", robot.as_str(), "-o", other_spelling],
         with_planar2_sets(&["excite", &robot, "-o", &robot], &sets),
         with_planar2_sets(&["simulate", &robot, "--csv", &robot], &sets),
-        with_planar2_sets(&["simulate", &robot, "--csv", "x.csv", "--plot", &robot], &sets),
+        with_planar2_sets(
+            &["simulate", &robot, "--csv", "x.csv", "--plot", &robot],
+            &sets,
+        ),
     ] {
         let err = fails(&dyngen(&args));
         has(&err, &["is the input file", "refusing to overwrite"]);
@@ -712,7 +733,12 @@ fn outputs_never_overwrite_an_input_or_each_other() {
             let target = dir.join(name);
             let _ = std::fs::remove_file(&target);
             link(Path::new(&robot), &target).expect("link");
-            let err = fails(&dyngen(&["generate", &robot, "-o", target.to_str().unwrap()]));
+            let err = fails(&dyngen(&[
+                "generate",
+                &robot,
+                "-o",
+                target.to_str().unwrap(),
+            ]));
             has(&err, &["is the input file"]);
             assert_eq!(std::fs::read_to_string(&robot).unwrap(), src);
         }
@@ -736,18 +762,38 @@ fn a_failed_run_leaves_existing_outputs_untouched() {
     let sets = planar2_set_args();
     // The first step already overflows.
     let err = fails(&dyngen(&with_planar2_sets(
-        &["simulate", "robots/planar2.yaml", "--qd0", "1e200,1e200", "--csv", &csv, "--plot", &svg],
+        &[
+            "simulate",
+            "robots/planar2.yaml",
+            "--qd0",
+            "1e200,1e200",
+            "--csv",
+            &csv,
+            "--plot",
+            &svg,
+        ],
         &sets,
     )));
     has(&err, &["simulation stopped", "non-finite"]);
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "keep me\n");
     assert_eq!(std::fs::read_to_string(&svg).unwrap(), "keep me too\n");
     let out = dyngen(&with_planar2_sets(
-        &["simulate", "robots/planar2.yaml", "--duration", "0.01", "--csv", &csv, "--plot", &svg],
+        &[
+            "simulate",
+            "robots/planar2.yaml",
+            "--duration",
+            "0.01",
+            "--csv",
+            &csv,
+            "--plot",
+            &svg,
+        ],
         &sets,
     ));
     succeeds(&out);
-    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("t,q1,q2,"));
+    assert!(std::fs::read_to_string(&csv)
+        .unwrap()
+        .starts_with("t,q1,q2,"));
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
     let dir = Path::new(&csv).parent().unwrap();
     let names: Vec<String> = std::fs::read_dir(dir)
@@ -761,7 +807,14 @@ fn a_failed_run_leaves_existing_outputs_untouched() {
             continue;
         }
         let err = fails(&dyngen(&with_planar2_sets(
-            &["simulate", "robots/planar2.yaml", "--duration", "0.01", "--csv", bad],
+            &[
+                "simulate",
+                "robots/planar2.yaml",
+                "--duration",
+                "0.01",
+                "--csv",
+                bad,
+            ],
             &sets,
         )));
         let want = format!("{bad}: cannot write file");
@@ -800,13 +853,23 @@ fn simulate_caps_its_steps() {
 fn identify_streams_and_locates_errors() {
     let samples = temp_file("identify", "s.csv", "");
     let sets = planar2_set_args();
-    let mut args = vec!["excite", "robots/planar2.yaml", "--duration", "30", "-o", &samples];
+    let mut args = vec![
+        "excite",
+        "robots/planar2.yaml",
+        "--duration",
+        "30",
+        "-o",
+        &samples,
+    ];
     args.extend(sets.iter().map(String::as_str));
     succeeds(&dyngen(&args));
     let mut args = vec!["identify", "robots/planar2.yaml", "--data", &samples];
     args.extend(sets.iter().map(String::as_str));
     let v: Value = serde_json::from_str(&succeeds(&dyngen(&args))).expect("JSON");
-    assert_eq!(v["names"].as_array().unwrap().len(), v["pib"].as_array().unwrap().len());
+    assert_eq!(
+        v["names"].as_array().unwrap().len(),
+        v["pib"].as_array().unwrap().len()
+    );
     assert!(v["residual"].as_f64().unwrap() < 1e-8, "{v}");
     let mut bytes = std::fs::read(&samples).unwrap();
     bytes.extend_from_slice(b"0,0,0,0,0,0,\xff,0\n");

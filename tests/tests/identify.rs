@@ -547,7 +547,13 @@ fn streaming_matches_the_dense_solution() {
             d.residual
         );
         assert_eq!(s.names, d.names);
-        assert_eq!(s.warnings.len(), d.warnings.len(), "{:?} / {:?}", s.warnings, d.warnings);
+        assert_eq!(
+            s.warnings.len(),
+            d.warnings.len(),
+            "{:?} / {:?}",
+            s.warnings,
+            d.warnings
+        );
         if s.cond.is_finite() && s.cond < 1e8 {
             close(s.cond, d.cond, 1e-9, "cond");
             if noise > 0.0 {
@@ -560,15 +566,14 @@ fn streaming_matches_the_dense_solution() {
             }
             let scale = d.pib.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for (k, (a, b)) in s.pib.iter().zip(&d.pib).enumerate() {
-                assert!(
-                    (a - b).abs() <= 1e-8 * scale,
-                    "{}: {a} / {b}",
-                    s.names[k]
-                );
+                assert!((a - b).abs() <= 1e-8 * scale, "{}: {a} / {b}", s.names[k]);
             }
         } else {
             // Rank-deficient: the same undetermined parameters, the data fitted alike.
-            assert_eq!(s.warnings[0].split(':').next(), d.warnings[0].split(':').next());
+            assert_eq!(
+                s.warnings[0].split(':').next(),
+                d.warnings[0].split(':').next()
+            );
             let inf = |v: &[f64]| v.iter().map(|x| x.is_infinite()).collect::<Vec<_>>();
             assert_eq!(inf(&s.std_err), inf(&d.std_err));
             assert!(s.residual < 1e-9 && d.residual < 1e-9);
