@@ -717,14 +717,54 @@ impl Accumulator<'_> {
             let v0 = rkk - alpha;
             // ‖v‖² for v = (v0, ck): v0² + s = 2‖x‖(‖x‖ + |rkk|).
             let vtv = v0 * v0 + s;
-            for j in k + 1..p1 {
-                let cj = &mut tail[(j - k - 1) * m..(j - k - 1) * m + active];
-                let d = v0 * rm[k * p1 + j] + dot(ck, cj);
-                let f = 2.0 * d / vtv;
-                rm[k * p1 + j] -= f * v0;
-                for (x, c) in cj.iter_mut().zip(ck) {
-                    *x -= f * c;
+            // The reflection applied to the columns right of k, four at a time (one pass
+            // over ck for four dot products, one for four updates).
+            let mut j = k + 1;
+            while j < p1 {
+                let w = (p1 - j).min(4);
+                let off = (j - k - 1) * m;
+                let group = &mut tail[off..off + w * m];
+                if w == 4 {
+                    let (c0, rest) = group.split_at_mut(m);
+                    let (c1, rest) = rest.split_at_mut(m);
+                    let (c2, c3) = rest.split_at_mut(m);
+                    let (c0, c1, c2, c3) = (
+                        &mut c0[..active],
+                        &mut c1[..active],
+                        &mut c2[..active],
+                        &mut c3[..active],
+                    );
+                    let d = dot4(ck, [&*c0, &*c1, &*c2, &*c3]);
+                    let mut f = [0.0f64; 4];
+                    for t in 0..4 {
+                        let r = &mut rm[k * p1 + j + t];
+                        f[t] = 2.0 * (v0 * *r + d[t]) / vtv;
+                        *r -= f[t] * v0;
+                    }
+                    for ((((c, x0), x1), x2), x3) in ck
+                        .iter()
+                        .zip(c0.iter_mut())
+                        .zip(c1.iter_mut())
+                        .zip(c2.iter_mut())
+                        .zip(c3.iter_mut())
+                    {
+                        *x0 -= f[0] * c;
+                        *x1 -= f[1] * c;
+                        *x2 -= f[2] * c;
+                        *x3 -= f[3] * c;
+                    }
+                } else {
+                    for t in 0..w {
+                        let cj = &mut group[t * m..t * m + active];
+                        let r = &mut rm[k * p1 + j + t];
+                        let f = 2.0 * (v0 * *r + dot(ck, cj)) / vtv;
+                        *r -= f * v0;
+                        for (x, c) in cj.iter_mut().zip(ck) {
+                            *x -= f * c;
+                        }
+                    }
                 }
+                j += w;
             }
             rm[k * p1 + k] = alpha;
         }
@@ -764,6 +804,32 @@ impl Accumulator<'_> {
         id.names = ident.names();
         Ok(id)
     }
+}
+
+/// The four dot products a·c_t (each slice as long as `a`), in one pass over `a`.
+fn dot4(a: &[f64], c: [&[f64]; 4]) -> [f64; 4] {
+    let mut acc = [[0.0f64; 4]; 4];
+    let n4 = a.len() / 4 * 4;
+    for ((((x, y0), y1), y2), y3) in a[..n4]
+        .chunks_exact(4)
+        .zip(c[0][..n4].chunks_exact(4))
+        .zip(c[1][..n4].chunks_exact(4))
+        .zip(c[2][..n4].chunks_exact(4))
+        .zip(c[3][..n4].chunks_exact(4))
+    {
+        for l in 0..4 {
+            acc[0][l] += x[l] * y0[l];
+            acc[1][l] += x[l] * y1[l];
+            acc[2][l] += x[l] * y2[l];
+            acc[3][l] += x[l] * y3[l];
+        }
+    }
+    let mut out = [0.0f64; 4];
+    for t in 0..4 {
+        let tail: f64 = (n4..a.len()).map(|i| a[i] * c[t][i]).sum();
+        out[t] = (acc[t][0] + acc[t][1]) + (acc[t][2] + acc[t][3]) + tail;
+    }
+    out
 }
 
 /// Σ a_i b_i with eight partial sums (which the compiler vectorises into independent
