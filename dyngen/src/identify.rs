@@ -505,6 +505,12 @@ impl Identifier {
         }
     }
 
+    /// Is Y_b evaluated through the compiled Newton–Euler graph (fast), rather than term by
+    /// term from the polynomials (the fallback where the graph cannot be built or disagrees)?
+    pub fn uses_compiled_regressor(&self) -> bool {
+        self.fast.is_some()
+    }
+
     /// The regressor (standard parameters and Y) the identification is built on.
     pub fn regressor(&self) -> &Regressor {
         &self.reg

@@ -588,3 +588,31 @@ fn streaming_matches_the_dense_solution() {
         ident.identify_dense(&few).unwrap_err().to_string()
     );
 }
+
+/// Every robot of `robots/` whose kinematics have values identifies through the compiled
+/// regressor graph (a few hundred operations per sample), not the polynomial fallback (tens of
+/// thousands): the speed of streaming identification rests on it.
+#[test]
+fn every_robot_identifies_through_the_compiled_regressor() {
+    let dir = format!("{}/../robots", env!("CARGO_MANIFEST_DIR"));
+    let mut checked = Vec::new();
+    for entry in std::fs::read_dir(&dir).expect("robots/") {
+        let path = entry.expect("entry").path();
+        if !matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("yaml" | "urdf")
+        ) {
+            continue;
+        }
+        let Ok(robot) = Robot::from_file(&path, &LoadOptions::default()) else {
+            continue;
+        };
+        let Ok(ident) = Identifier::new(&robot, &[]) else {
+            continue; // free kinematic symbols
+        };
+        assert!(ident.uses_compiled_regressor(), "{}", path.display());
+        checked.push(robot.name.clone());
+    }
+    eprintln!("compiled regressor: {checked:?}");
+    assert!(checked.len() >= 6, "{checked:?}");
+}
