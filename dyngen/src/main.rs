@@ -4,9 +4,11 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
+use dyngen::outfile::{check_outputs, write_atomic};
 use dyngen::print::{render, Format, Part};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Model, Robot};
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -229,6 +231,9 @@ enum Cmd {
         /// Give a free symbol a value or override one: name=value (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// Most steps (CSV rows) a run may take; checked before the simulation starts.
+        #[arg(long, value_name = "N", default_value_t = dyngen::simulate::MAX_STEPS)]
+        max_steps: u64,
     },
 }
 
@@ -251,15 +256,41 @@ enum ScalarArg {
     F32,
 }
 
+/// The exit status after a write to a closed pipe: 128 + SIGPIPE, what a shell reports for
+/// `cat` or `grep` killed by the signal (Rust ignores SIGPIPE, so the write fails instead).
+const EXIT_BROKEN_PIPE: u8 = 141;
+
+/// A line on stderr; a failure to write it (a closed or full stderr) is ignored rather
+/// than a panic, as `eprintln!` would.
+fn note(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{line}");
+    let _ = err.flush();
+}
+
+/// Writes the command's output to stdout. A closed pipe (`dyngen … | head -1`) ends quietly
+/// with status [`EXIT_BROKEN_PIPE`]; any other failure (a full disk) is an error, status 1.
+fn emit(out: &str) -> ExitCode {
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(EXIT_BROKEN_PIPE),
+        Err(e) => {
+            note(&format!("error: cannot write to standard output: {e}"));
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
-        Ok(out) => {
-            print!("{out}");
-            ExitCode::SUCCESS
-        }
+        Ok(out) => emit(&out),
         Err(e) => {
-            eprintln!("error: {e}");
+            note(&format!("error: {e}"));
             ExitCode::FAILURE
         }
     }
@@ -290,7 +321,7 @@ fn load(robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
 /// Prints the description's warnings to stderr.
 fn warn(r: &Robot) {
     for w in &r.warnings {
-        eprintln!("warning: {w}");
+        note(&format!("warning: {w}"));
     }
 }
 
@@ -377,17 +408,29 @@ fn run(cli: Cli) -> Result<String, Error> {
         Cmd::Identify { robot, data, set } => {
             let r = load(&robot, &set)?;
             let label = data.display().to_string();
-            let text = std::fs::read_to_string(&data).map_err(|e| Error::Io {
+            let file = std::fs::File::open(&data).map_err(|e| Error::Io {
                 path: label.clone(),
                 source: e,
             })?;
-            let samples = identify::read_samples_csv(&label, &text, r.n())?;
-            let id = identify::identify(&r, &samples).map_err(|e| match e {
+            // The rows stream from the file into the least-squares problem: memory does not
+            // grow with the number of samples.
+            let reader = identify::SampleReader::new(
+                &label,
+                std::io::BufReader::with_capacity(1 << 16, file),
+                r.n(),
+            )?;
+            let in_file = |e: Error| match e {
                 Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
                 other => other,
-            })?;
+            };
+            let ident = identify::Identifier::new(&r, &[]).map_err(in_file)?;
+            let mut acc = ident.accumulator();
+            for s in reader {
+                acc.push(&s?).map_err(in_file)?;
+            }
+            let id = acc.finish().map_err(in_file)?;
             for w in &id.warnings {
-                eprintln!("warning: {w}");
+                note(&format!("warning: {w}"));
             }
             Ok(serde_json::to_string_pretty(&id).expect("serialisable") + "\n")
         }
@@ -403,6 +446,9 @@ fn run(cli: Cli) -> Result<String, Error> {
             set,
             output,
         } => {
+            if let Some(path) = &output {
+                check_outputs(&[&robot], &[("-o", path)])?;
+            }
             let r = load(&robot, &set)?;
             let ex = Excitation {
                 harmonics,
@@ -415,10 +461,12 @@ fn run(cli: Cli) -> Result<String, Error> {
             match output {
                 None => Ok(csv),
                 Some(path) => {
-                    std::fs::write(&path, csv).map_err(|e| {
-                        Error::Invalid(format!("{}: cannot write file: {e}", path.display()))
-                    })?;
-                    eprintln!("wrote {} samples to {}", samples.len(), path.display());
+                    write_atomic(&path, csv.as_bytes())?;
+                    note(&format!(
+                        "wrote {} samples to {}",
+                        samples.len(),
+                        path.display()
+                    ));
                     Ok(String::new())
                 }
             }
@@ -431,6 +479,9 @@ fn run(cli: Cli) -> Result<String, Error> {
             module,
             runtime,
         } => {
+            if let Some(path) = &output {
+                check_outputs(&[&robot], &[("-o", path)])?;
+            }
             let r = Robot::from_file(&robot, &load_options(Keep::None, Vec::new()))?;
             warn(&r);
             let opts = dyngen::codegen::Options {
@@ -451,9 +502,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             match output {
                 None => Ok(code),
                 Some(path) => {
-                    std::fs::write(&path, code).map_err(|e| {
-                        Error::Invalid(format!("{}: cannot write file: {e}", path.display()))
-                    })?;
+                    write_atomic(&path, code.as_bytes())?;
                     Ok(String::new())
                 }
             }
@@ -473,8 +522,16 @@ fn run(cli: Cli) -> Result<String, Error> {
             csv,
             plot,
             set,
+            max_steps,
         } => {
             use dyngen::simulate::{self, ControllerKind, Interpreter};
+            // Before any work: the step cap and outputs that would clobber an input.
+            simulate::check_steps(duration, dt, max_steps)?;
+            let mut outputs = vec![("--csv", csv.as_path())];
+            if let Some(p) = &plot {
+                outputs.push(("--plot", p.as_path()));
+            }
+            check_outputs(&[&robot], &outputs)?;
             let r = load(&robot, &set)?;
             let interp = Interpreter::new(&r)?;
             let cfg = simulate::Config {
@@ -498,6 +555,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 csv: csv.clone(),
                 plot: plot.clone(),
                 progress: true,
+                max_steps,
             };
             let s = simulate::run(&interp, &cfg)?;
             let mut out = format!(
