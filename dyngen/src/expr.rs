@@ -3,8 +3,139 @@
 //! Numbers are exact rationals; identifiers are resolved by the caller (parameters, joint
 //! shorthands such as `c12`, …). Division is allowed by non-zero constants only, powers by
 //! integer constants, so every expression is a polynomial.
+//!
+//! The parser is safe on hostile text: unary signs are read in a loop, nesting of parentheses
+//! and `^` is limited to [`MAX_DEPTH`] levels, and every expansion (sum, product, power) is
+//! checked against a budget *before* it is done — at most [`MAX_TERMS`] terms, exponents of a
+//! symbol up to [`MAX_EXPONENT`], coefficients of at most [`MAX_BITS`] bits — so that parsing
+//! takes time and memory linear in the text, up to those constants. Numbers have at most
+//! [`MAX_DIGITS`] significant digits.
 
 use crate::poly::{Poly, Q};
+
+/// Deepest nesting of parentheses and powers (`^`) in an expression.
+pub const MAX_DEPTH: usize = 256;
+/// Most terms an expression (or any sum, product or power inside it) may expand to.
+pub const MAX_TERMS: usize = 10_000;
+/// Highest exponent of one symbol in an expression.
+pub const MAX_EXPONENT: u32 = 64;
+/// Most bits (numerator plus denominator) of a coefficient in an expression: about 6,000
+/// decimal digits, far beyond the range of an `f64`.
+pub const MAX_BITS: u64 = 20_000;
+/// Most significant digits of a number.
+pub const MAX_DIGITS: usize = 1000;
+/// Largest decimal exponent of a number (`1e4000`), counting the position of its digits.
+pub const MAX_DECIMAL_EXPONENT: i64 = 4000;
+
+/// `text`, shortened to its first and last few characters when it is long (for messages).
+pub fn truncate_text(text: &str) -> String {
+    const KEEP: usize = 24;
+    let n = text.chars().count();
+    if n <= 2 * KEEP + 8 {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(KEEP).collect();
+    let tail: String = text.chars().skip(n - KEEP).collect();
+    format!("{head}…{tail} ({n} characters)")
+}
+
+/// Why a decimal number was not accepted (see [`parse_number`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum NumberError {
+    /// Not a decimal number.
+    Malformed,
+    /// More significant digits than [`MAX_DIGITS`] (the count).
+    TooManyDigits(usize),
+    /// Magnitude beyond `10^±MAX_DECIMAL_EXPONENT`.
+    ExponentOutOfRange,
+}
+
+impl NumberError {
+    /// A message naming the number (truncated).
+    pub fn message(&self, text: &str) -> String {
+        let t = truncate_text(text.trim());
+        match self {
+            NumberError::Malformed => format!("malformed number `{t}`"),
+            NumberError::TooManyDigits(n) => format!(
+                "the number `{t}` has {n} significant digits, more than the {MAX_DIGITS} accepted"
+            ),
+            NumberError::ExponentOutOfRange => format!(
+                "the number `{t}` is out of range (its magnitude must be between \
+                 1e-{MAX_DECIMAL_EXPONENT} and 1e{MAX_DECIMAL_EXPONENT})"
+            ),
+        }
+    }
+}
+
+/// Parses an exact decimal such as `0.4318`, `-12`, `1.5e-3`, `.5`, in time linear in the
+/// text: at most [`MAX_DIGITS`] significant digits (leading zeros, and trailing zeros after
+/// the point, do not count) and a magnitude within `10^±MAX_DECIMAL_EXPONENT`.
+///
+/// # Errors
+/// A [`NumberError`] saying why the text is not accepted.
+pub fn parse_number(s: &str) -> Result<Q, NumberError> {
+    let s = s.trim();
+    let (mant, exp) = match s.find(['e', 'E']) {
+        Some(i) => {
+            let e = &s[i + 1..];
+            let digits = e.strip_prefix(['+', '-']).unwrap_or(e);
+            if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(NumberError::Malformed);
+            }
+            // An exponent with many digits is out of range whatever it says (unless zero).
+            let value = digits.trim_start_matches('0');
+            let v: i64 = if value.len() > 12 {
+                return Err(NumberError::ExponentOutOfRange);
+            } else if value.is_empty() {
+                0
+            } else {
+                value.parse().map_err(|_| NumberError::Malformed)?
+            };
+            (&s[..i], if e.starts_with('-') { -v } else { v })
+        }
+        None => (s, 0),
+    };
+    let (neg, mant) = match mant.strip_prefix('-') {
+        Some(m) => (true, m),
+        None => (false, mant.strip_prefix('+').unwrap_or(mant)),
+    };
+    let (ip, fp) = match mant.find('.') {
+        Some(i) => (&mant[..i], &mant[i + 1..]),
+        None => (mant, ""),
+    };
+    if ip.is_empty() && fp.is_empty() {
+        return Err(NumberError::Malformed);
+    }
+    if !ip.bytes().all(|b| b.is_ascii_digit()) || !fp.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(NumberError::Malformed);
+    }
+    // The digits without leading zeros, and without trailing zeros of the fraction.
+    let fp = fp.trim_end_matches('0');
+    let ip_t = ip.trim_start_matches('0');
+    let (digits, lead): (String, usize) = if ip_t.is_empty() {
+        let f = fp.trim_start_matches('0');
+        (f.to_string(), 0)
+    } else {
+        (format!("{ip_t}{fp}"), ip_t.len())
+    };
+    if digits.is_empty() {
+        return Ok(Q::ZERO);
+    }
+    if digits.len() > MAX_DIGITS {
+        return Err(NumberError::TooManyDigits(digits.len()));
+    }
+    // The decimal exponent of the leading digit: 1 for `12.5`, −3 for `0.00125`.
+    let leading = if lead > 0 {
+        lead as i64 - 1 + exp
+    } else {
+        exp - (fp.len() - digits.len()) as i64 - 1
+    };
+    if leading.abs() > MAX_DECIMAL_EXPONENT {
+        return Err(NumberError::ExponentOutOfRange);
+    }
+    let scale = leading + 1 - digits.len() as i64;
+    Ok(Q::from_decimal_digits(neg, &digits, scale))
+}
 
 /// A parse error at a byte offset of the expression text.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -68,8 +199,16 @@ fn lex(s: &str) -> Result<Vec<(usize, Tok)>, ParseError> {
                 }
             }
             let text = &s[start..i];
-            let q = Q::parse_decimal(text)
-                .ok_or_else(|| ParseError::new(start, format!("malformed number `{text}`")))?;
+            let q = parse_number(text).map_err(|e| {
+                let err = ParseError::new(start, e.message(text));
+                match e {
+                    NumberError::Malformed => err,
+                    _ => err.hint(
+                        "give the value in SI units with a reasonable precision, e.g. `0.4318` \
+                         or `1.5e-3`",
+                    ),
+                }
+            })?;
             let mut deg = false;
             if s[i..].starts_with("deg")
                 && !s[i + 3..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
@@ -120,7 +259,51 @@ struct Parser<'a> {
     toks: Vec<(usize, Tok)>,
     pos: usize,
     len: usize,
+    /// Current nesting of parentheses and exponents.
+    depth: usize,
     resolve: &'a mut dyn FnMut(&str) -> Option<Poly>,
+}
+
+/// The size of a polynomial as the budget sees it.
+#[derive(Clone, Copy)]
+struct Size {
+    terms: usize,
+    /// Highest exponent of any one variable.
+    exp: u32,
+    /// Most bits of a coefficient.
+    bits: u64,
+}
+
+fn size(p: &Poly) -> Size {
+    let mut s = Size {
+        terms: p.len(),
+        exp: 0,
+        bits: 0,
+    };
+    for (m, c) in p.terms() {
+        for (_, e) in m.factors() {
+            s.exp = s.exp.max(e);
+        }
+        s.bits = s.bits.max(c.bits());
+    }
+    s
+}
+
+/// C(n + k − 1, k), the number of monomials of degree k in n variables (`u128::MAX` when
+/// it does not fit).
+fn multinomial_count(n: usize, k: u64) -> u128 {
+    if n <= 1 || k == 0 {
+        return 1;
+    }
+    // C(n−1+i, i) = C(n−2+i, i−1) · (n−1+i)/i, exact at every step.
+    let mut c: u128 = 1;
+    for i in 1..=u128::from(k) {
+        match c.checked_mul(n as u128 - 1 + i) {
+            Some(x) => c = x / i,
+            None => return u128::MAX,
+        }
+    }
+    c
 }
 
 impl Parser<'_> {
@@ -131,11 +314,76 @@ impl Parser<'_> {
         self.toks.get(self.pos).map(|t| t.0).unwrap_or(self.len)
     }
 
+    /// Checks an operation's result against the budget before it is computed.
+    fn budget(
+        &self,
+        at: usize,
+        what: &str,
+        terms: u128,
+        exp: u64,
+        bits: u64,
+    ) -> Result<(), ParseError> {
+        if terms > MAX_TERMS as u128 {
+            let count = if terms == u128::MAX {
+                "more than 10^38".to_string()
+            } else {
+                format!("{terms}")
+            };
+            return Err(ParseError::new(
+                at,
+                format!(
+                    "{what} would expand to {count} terms, more than the budget of {MAX_TERMS} \
+                     terms"
+                ),
+            )
+            .hint(
+                "a robot description needs short expressions: declare a parameter for the \
+                   repeated part (`name: ~`) instead of expanding it",
+            ));
+        }
+        if exp > u64::from(MAX_EXPONENT) {
+            return Err(ParseError::new(
+                at,
+                format!(
+                    "{what} would raise a symbol to the power {exp}, more than the {MAX_EXPONENT} \
+                     accepted"
+                ),
+            )
+            .hint("use a lower power"));
+        }
+        if bits > MAX_BITS {
+            return Err(ParseError::new(
+                at,
+                format!(
+                    "{what} would give a number of about {} decimal digits, more than the \
+                     budget of {} digits",
+                    bits * 3 / 10,
+                    MAX_BITS * 3 / 10
+                ),
+            )
+            .hint(
+                "give the value in SI units; its magnitude must be within the range of a \
+                   64-bit float (about 1e-308 to 1e308)",
+            ));
+        }
+        Ok(())
+    }
+
     fn expr(&mut self) -> Result<Poly, ParseError> {
         let mut acc = self.term()?;
         while let Some(Tok::Op(op @ ('+' | '-'))) = self.peek().cloned() {
+            let at = self.offset();
             self.pos += 1;
             let rhs = self.term()?;
+            let (a, b) = (size(&acc), size(&rhs));
+            self.budget(
+                at,
+                "this sum",
+                (a.terms + b.terms) as u128,
+                u64::from(a.exp.max(b.exp)),
+                // a/b + c/d = (ad + cb)/(bd): at most the bits of both, plus a carry.
+                a.bits + b.bits + 1,
+            )?;
             acc = if op == '+' { &acc + &rhs } else { &acc - &rhs };
         }
         Ok(acc)
@@ -146,8 +394,17 @@ impl Parser<'_> {
         loop {
             match self.peek().cloned() {
                 Some(Tok::Op('*')) => {
+                    let at = self.offset();
                     self.pos += 1;
                     let rhs = self.unary()?;
+                    let (a, b) = (size(&acc), size(&rhs));
+                    self.budget(
+                        at,
+                        &format!("this product (of {} by {} terms)", a.terms, b.terms),
+                        a.terms as u128 * b.terms as u128,
+                        u64::from(a.exp) + u64::from(b.exp),
+                        a.bits + b.bits,
+                    )?;
                     acc = &acc * &rhs;
                 }
                 Some(Tok::Op('/')) => {
@@ -162,6 +419,14 @@ impl Parser<'_> {
                     let inv = q
                         .recip()
                         .ok_or_else(|| ParseError::new(at, "division by zero"))?;
+                    let a = size(&acc);
+                    self.budget(
+                        at,
+                        "this quotient",
+                        a.terms as u128,
+                        u64::from(a.exp),
+                        a.bits + inv.bits(),
+                    )?;
                     acc = acc.scale(&inv);
                 }
                 Some(Tok::Ident(_)) | Some(Tok::Num(..)) | Some(Tok::LParen) => {
@@ -176,18 +441,31 @@ impl Parser<'_> {
         }
     }
 
+    /// Signs in front of a power, read in a loop (any number of them).
     fn unary(&mut self) -> Result<Poly, ParseError> {
-        match self.peek() {
-            Some(Tok::Op('-')) => {
-                self.pos += 1;
-                Ok(-self.unary()?)
-            }
-            Some(Tok::Op('+')) => {
-                self.pos += 1;
-                self.unary()
-            }
-            _ => self.power(),
+        let mut negate = false;
+        while let Some(Tok::Op(op @ ('-' | '+'))) = self.peek() {
+            negate ^= *op == '-';
+            self.pos += 1;
         }
+        let v = self.power()?;
+        Ok(if negate { -v } else { v })
+    }
+
+    /// One more level of parentheses or `^`, limited to [`MAX_DEPTH`].
+    fn enter(&mut self, at: usize) -> Result<(), ParseError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(ParseError::new(
+                at,
+                format!(
+                    "expression nested too deeply (more than {MAX_DEPTH} levels of parentheses \
+                     and powers)"
+                ),
+            )
+            .hint("simplify the expression, or declare parameters for its parts"));
+        }
+        Ok(())
     }
 
     fn power(&mut self) -> Result<Poly, ParseError> {
@@ -195,7 +473,9 @@ impl Parser<'_> {
         if let Some(Tok::Op('^')) = self.peek() {
             self.pos += 1;
             let at = self.offset();
+            self.enter(at)?;
             let e = self.unary()?;
+            self.depth -= 1;
             let q = e
                 .as_constant()
                 .filter(|q| q.is_integer())
@@ -204,20 +484,52 @@ impl Parser<'_> {
                     ParseError::new(at, "exponent is not an integer constant")
                         .hint("use a whole number such as `^2`")
                 })?;
-            if q >= 0 {
-                if q > 64 {
-                    return Err(ParseError::new(at, "exponent is too large (at most 64)"));
+            if let Some(c) = base.as_constant() {
+                // A number: ±1 and 0 to any power are trivial; otherwise the size grows with
+                // every factor, which the budget bounds.
+                if c.is_zero() && q < 0 {
+                    return Err(ParseError::new(at, "zero to a negative power"));
                 }
-                return Ok(base.pow(q as u32));
+                if c.is_zero() || c.abs().is_one() {
+                    let odd = q % 2 != 0;
+                    return Ok(Poly::constant(if q == 0 {
+                        Q::ONE
+                    } else if odd || c.is_zero() {
+                        c
+                    } else {
+                        Q::ONE
+                    }));
+                }
+                let bits = c.bits().saturating_mul(q.unsigned_abs());
+                self.budget(at, &format!("this power (`^{q}`)"), 1, 0, bits)?;
+                let v = c
+                    .pow(q as i32)
+                    .ok_or_else(|| ParseError::new(at, "zero to a negative power"))?;
+                return Ok(Poly::constant(v));
             }
-            let c = base.as_constant().ok_or_else(|| {
-                ParseError::new(at, "negative power of an expression that is not a number")
-                    .hint("expressions must be polynomials in the symbols")
-            })?;
-            let v = c
-                .pow(q as i32)
-                .ok_or_else(|| ParseError::new(at, "zero to a negative power"))?;
-            return Ok(Poly::constant(v));
+            if q < 0 {
+                return Err(ParseError::new(
+                    at,
+                    "negative power of an expression that is not a number",
+                )
+                .hint("expressions must be polynomials in the symbols"));
+            }
+            if q > i64::from(MAX_EXPONENT) {
+                return Err(ParseError::new(
+                    at,
+                    format!("exponent is too large (at most {MAX_EXPONENT})"),
+                ));
+            }
+            let b = size(&base);
+            let k = q as u64;
+            self.budget(
+                at,
+                &format!("this power (`^{q}` of {} terms)", b.terms),
+                multinomial_count(b.terms, k),
+                u64::from(b.exp) * k,
+                b.bits.saturating_mul(k),
+            )?;
+            return Ok(base.pow(q as u32));
         }
         Ok(base)
     }
@@ -264,7 +576,9 @@ impl Parser<'_> {
             }
             Some(Tok::LParen) => {
                 self.pos += 1;
+                self.enter(at)?;
                 let v = self.expr()?;
+                self.depth -= 1;
                 match self.peek() {
                     Some(Tok::RParen) => {
                         self.pos += 1;
@@ -300,6 +614,7 @@ pub fn parse(
         toks,
         pos: 0,
         len: text.len(),
+        depth: 0,
         resolve,
     };
     let v = p.expr()?;
@@ -362,5 +677,143 @@ mod tests {
         assert!(p("").is_err());
         assert!(p("1/0").is_err());
         assert!(p("x $ y").is_err());
+    }
+
+    /// Parses on a thread with a small stack, as a test thread of a debug build has at most:
+    /// nesting that recursed once per level overflowed it (an abort, not a panic).
+    fn p_small_stack(s: String) -> Result<Poly, ParseError> {
+        std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || p(&s))
+            .expect("thread")
+            .join()
+            .expect("no panic")
+    }
+
+    // Issue 16: 7,000 nested parentheses, 100,000 unary minuses and 30,000 chained `^`
+    // overflowed the stack.
+    #[test]
+    fn deep_nesting_is_limited_not_a_stack_overflow() {
+        let t = std::time::Instant::now();
+        let deep = format!("{}x{}", "(".repeat(7000), ")".repeat(7000));
+        let e = p_small_stack(deep).unwrap_err();
+        assert!(e.message.contains("nested too deeply"), "{e:?}");
+        assert!(e.message.contains("256"), "{e:?}");
+        assert_eq!(e.offset, MAX_DEPTH);
+        // Exactly the limit is fine.
+        let ok = format!("{}x{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));
+        assert_eq!(p_small_stack(ok).unwrap(), p("x").unwrap());
+
+        // Unary signs are read in a loop: any number of them is fine.
+        let minus = format!("{}x", "-".repeat(100_000));
+        assert_eq!(p_small_stack(minus).unwrap(), p("x").unwrap());
+        let minus = format!("{}x", "-".repeat(100_001));
+        assert_eq!(p_small_stack(minus).unwrap(), p("-x").unwrap());
+        assert_eq!(p("- + - 2").unwrap(), p("2").unwrap());
+        assert_eq!(p("2^-+-1").unwrap(), p("2").unwrap());
+
+        let chain = format!("x{}", "^1".repeat(30_000));
+        let e = p_small_stack(chain).unwrap_err();
+        assert!(e.message.contains("nested too deeply"), "{e:?}");
+        let chain = format!("2{}", "^-1".repeat(30_000));
+        assert!(p_small_stack(chain).is_err());
+        assert!(t.elapsed().as_secs() < 10, "{:?}", t.elapsed());
+    }
+
+    // Issue 16: `(a2+b1+b2+b3+1)^60` never finished (`^30`: 35 s, 803 MB).
+    #[test]
+    fn expansions_have_a_budget_checked_before_the_work() {
+        let mut names = |n: &str| -> Option<Poly> {
+            let i = ["a2", "b1", "b2", "b3", "x"].iter().position(|k| *k == n)?;
+            Some(Poly::var(Var::plain(i as u32)))
+        };
+        let t = std::time::Instant::now();
+        let e = parse("(a2+b1+b2+b3+1)^60", &mut names).unwrap_err();
+        assert!(e.message.contains("635376 terms"), "{e:?}");
+        assert!(e.message.contains("budget of 10000"), "{e:?}");
+        assert!(e.message.contains("`^60` of 5 terms"), "{e:?}");
+        assert_eq!(e.offset, 16);
+        let e = parse("(a2+b1+b2+b3+1)^30", &mut names).unwrap_err();
+        assert!(e.message.contains("46376 terms"), "{e:?}");
+        // Within the budget: C(23, 4) = 8855 terms.
+        assert_eq!(parse("(a2+b1+b2+b3+1)^19", &mut names).unwrap().len(), 8855);
+        // Products of sums: the product of the term counts.
+        let e = parse("(a2+b1+b2+b3+1)^10*(a2+b1+b2+b3+1)^10", &mut names).unwrap_err();
+        assert!(
+            e.message.contains("product (of 1001 by 1001 terms)"),
+            "{e:?}"
+        );
+        // Powers of a symbol beyond 64, also through products (the monomial exponent
+        // overflowed an assertion at 256).
+        let e = parse("x^64*x^64*x^64*x^64", &mut names).unwrap_err();
+        assert!(e.message.contains("power 128"), "{e:?}");
+        assert!(parse("x^65", &mut names).is_err());
+        assert!(parse("x^64", &mut names).is_ok());
+        // Numbers: the coefficient size is bounded (these looped or grew without end).
+        let e = p("2^-1000000000").unwrap_err();
+        assert!(e.message.contains("decimal digits"), "{e:?}");
+        assert!(p("(1e4000)^64").is_err());
+        assert!(p(&"1e4000*".repeat(1000).trim_end_matches('*').to_string()).is_err());
+        assert_eq!(p("1^1000000000").unwrap(), Poly::one());
+        assert_eq!(p("(-1)^1000000001").unwrap(), Poly::int(-1));
+        assert_eq!(p("0^1000000000").unwrap(), Poly::zero());
+        assert!(p("0^-3").is_err());
+        assert_eq!(p("10^-3").unwrap(), Poly::constant(Q::frac(1, 1000)));
+        // A long sum of distinct fractions grows its denominator: bounded too.
+        let primes: Vec<String> = (2..40000u32)
+            .filter(|n| (2..*n).take_while(|d| d * d <= *n).all(|d| n % d != 0))
+            .map(|n| format!("1/{n}"))
+            .collect();
+        let e = p(&primes.join("+")).unwrap_err();
+        assert!(e.message.contains("sum"), "{e:?}");
+        assert!(t.elapsed().as_secs() < 10, "{:?}", t.elapsed());
+    }
+
+    // Issue 16: decimals cost time quadratically in their digit count (10k digits: 6 s, a
+    // 10 MB number: no end), and the error echoed the whole number.
+    #[test]
+    fn long_numbers_are_rejected_quickly_with_a_short_message() {
+        let t = std::time::Instant::now();
+        let long = "7".repeat(10_000_000);
+        let e = p(&long).unwrap_err();
+        assert!(e.message.contains("10000000 significant digits"), "{e:?}");
+        assert!(e.message.contains("more than the 1000 accepted"), "{e:?}");
+        assert!(e.message.len() < 200, "{}", e.message.len());
+        assert!(e.hint.is_some());
+        let e = p(&format!("0.{}", "3".repeat(10_000))).unwrap_err();
+        assert!(e.message.contains("10000 significant digits"), "{e:?}");
+        // Leading zeros, and trailing zeros after the point, are not significant.
+        let zeros = format!("{}1.5{}", "0".repeat(100_000), "0".repeat(100_000));
+        assert_eq!(p(&zeros).unwrap(), Poly::constant(Q::frac(3, 2)));
+        let small = format!("0.{}1", "0".repeat(3000));
+        assert_eq!(
+            p(&small).unwrap(),
+            Poly::constant(Q::from_decimal_digits(false, "1", -3001))
+        );
+        assert!(p(&format!("0.{}1", "0".repeat(5000))).is_err());
+        assert!(p(&format!("1{}", "0".repeat(5000))).is_err());
+        // 1000 digits is fine.
+        let ok = "9".repeat(MAX_DIGITS);
+        assert!(p(&ok).is_ok());
+        assert!(p(&"9".repeat(MAX_DIGITS + 1)).is_err());
+        assert!(p("1e4000").is_ok());
+        assert!(p("1e-4000").is_ok());
+        assert!(p("1e4001").is_err());
+        assert!(p("1e99999999999999999999").is_err());
+        assert!(p("1e-000000000000000000000003").is_ok());
+        assert!(t.elapsed().as_secs() < 5, "{:?}", t.elapsed());
+        assert_eq!(parse_number("-1.5e-3"), Ok(Q::frac(-3, 2000)));
+        assert_eq!(parse_number("000"), Ok(Q::ZERO));
+        assert_eq!(parse_number("0.000e-99999"), Ok(Q::ZERO));
+        assert_eq!(parse_number("1.e"), Err(NumberError::Malformed));
+        assert_eq!(parse_number("."), Err(NumberError::Malformed));
+    }
+
+    #[test]
+    fn truncation_keeps_both_ends() {
+        assert_eq!(truncate_text("12345"), "12345");
+        let t = truncate_text(&"1".repeat(10_000));
+        assert!(t.ends_with("(10000 characters)"), "{t}");
+        assert!(t.len() < 80);
     }
 }

@@ -53,43 +53,36 @@ impl Q {
         }
     }
 
-    /// Parses an exact decimal such as `0.4318`, `-12`, `1.5e-3`, `.5`.
+    /// Parses an exact decimal such as `0.4318`, `-12`, `1.5e-3`, `.5` (see
+    /// [`crate::expr::parse_number`] for the limits and the reason of a failure).
     pub fn parse_decimal(s: &str) -> Option<Q> {
-        let s = s.trim();
-        let (mant, exp) = match s.find(['e', 'E']) {
-            Some(i) => (&s[..i], s[i + 1..].parse::<i32>().ok()?),
-            None => (s, 0),
-        };
-        let (neg, mant) = match mant.strip_prefix('-') {
-            Some(m) => (true, m),
-            None => (false, mant.strip_prefix('+').unwrap_or(mant)),
-        };
-        let (ip, fp) = match mant.find('.') {
-            Some(i) => (&mant[..i], &mant[i + 1..]),
-            None => (mant, ""),
-        };
-        if ip.is_empty() && fp.is_empty() {
-            return None;
-        }
-        if !ip.bytes().all(|b| b.is_ascii_digit()) || !fp.bytes().all(|b| b.is_ascii_digit()) {
-            return None;
-        }
-        if exp.unsigned_abs() > 4000 {
-            return None;
-        }
-        let digits = format!("{ip}{fp}");
+        crate::expr::parse_number(s).ok()
+    }
+
+    /// `±digits · 10^scale`, for `digits` a non-empty string of ASCII digits.
+    pub(crate) fn from_decimal_digits(neg: bool, digits: &str, scale: i64) -> Q {
         let mut num: BigInt = digits.parse().unwrap_or_else(|_| BigInt::zero());
         if neg {
             num = -num;
         }
-        let scale = exp - fp.len() as i32;
         let ten = BigInt::from(10);
         let q = if scale >= 0 {
             BigRational::from_integer(num * num_traits::pow(ten, scale as usize))
         } else {
-            BigRational::new(num, num_traits::pow(ten, (-scale) as usize))
+            BigRational::new(num, num_traits::pow(ten, scale.unsigned_abs() as usize))
         };
-        Some(Self::norm(q))
+        Self::norm(q)
+    }
+
+    /// The size in bits: those of the numerator plus those of the denominator.
+    pub fn bits(&self) -> u64 {
+        match self {
+            Q::Small(r) => {
+                let b = |x: u128| u64::from(128 - x.leading_zeros());
+                b(r.numer().unsigned_abs()) + b(r.denom().unsigned_abs())
+            }
+            Q::Big(b) => b.numer().bits() + b.denom().bits(),
+        }
     }
 
     /// Is this zero?

@@ -412,6 +412,9 @@ fn yaml_options() -> serde_saphyr::Options {
     // `.inf`, `1e999`: hand the value on; the text comes from the source anyway.
     o.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::PassThrough;
     o.with_snippet = false;
+    // `!python/object 1.5` and other application tags were ignored silently: reject them
+    // (the YAML core tags `!!float`, `!!int`, `!!str`, … stay accepted).
+    o.reject_unsupported_tags = true;
     o
 }
 
@@ -429,6 +432,21 @@ fn load(file: &str, text: &str) -> Result<Node, Diagnostic> {
                     if let Some(i) = text.get(from..).and_then(|rest| rest.find('\t')) {
                         d.pos = Some(pos_at(text, from + i));
                     }
+                }
+            }
+            // An unsupported tag is reported at the node it is on: point at the tag.
+            if let (serde_saphyr::Error::UnsupportedTag { tag, .. }, Some(p)) =
+                (e.without_snippet(), d.pos)
+            {
+                let from = offset_of(text, p);
+                let shown = tag
+                    .strip_prefix("tag:yaml.org,2002:")
+                    .map_or(tag.clone(), |t| format!("!!{t}"));
+                if let Some(i) = text
+                    .get(..from)
+                    .and_then(|before| before.rfind(shown.as_str()))
+                {
+                    d.pos = Some(pos_at(text, i));
                 }
             }
             Err(d)
@@ -479,6 +497,16 @@ fn yaml_error(file: &str, e: &serde_saphyr::Error) -> Diagnostic {
             format!("YAML document too large or too deeply nested ({msg})"),
         )
         .with_hint("a robot description needs no more than a few levels of nesting"),
+        Error::UnsupportedTag { tag, .. } => Diagnostic::at(
+            file,
+            pos,
+            format!("unsupported YAML tag `{}`", shorten(tag)),
+        )
+        .with_hint(
+            "a robot description uses no tags: remove it and write the plain value (a \
+             number, an expression, a list or a mapping); only the YAML core tags such as \
+             `!!float` and `!!str` are accepted",
+        ),
         Error::Eof { .. } => Diagnostic::at(file, pos, "YAML syntax error: unexpected end of file")
             .with_hint("the document is cut short; check that every bracket and quote is closed"),
         _ => Diagnostic::at(file, pos, format!("invalid YAML: {msg}")).with_hint(
@@ -1706,6 +1734,49 @@ base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
         let deep = format!("name: {}{}", "[".repeat(200), "]".repeat(200));
         let d = parse_err(&deep);
         assert!(d.message.contains("too deeply nested"), "{d}");
+    }
+
+    // Issue 16: 100,000-deep YAML sequences and mappings are stopped by the depth budget, on a
+    // small stack, without recursing once per level.
+    #[test]
+    fn very_deep_yaml_is_an_error_not_a_stack_overflow() {
+        let texts = [
+            format!("name: {}{}", "[".repeat(100_000), "]".repeat(100_000)),
+            format!("name: {}1{}", "{a: ".repeat(100_000), "}".repeat(100_000)),
+            format!("name: {}", "- ".repeat(100_000)),
+        ];
+        for text in texts {
+            let d = std::thread::Builder::new()
+                .stack_size(1 << 20)
+                .spawn(move || parse_err(&text))
+                .expect("thread")
+                .join()
+                .expect("no panic");
+            assert!(d.pos.is_some(), "{d}");
+            assert!(
+                d.message.contains("too deeply nested") || d.message.contains("YAML"),
+                "{d}"
+            );
+        }
+    }
+
+    // Issue 16: an unknown YAML tag (`!python/object 1.5`) was ignored silently.
+    #[test]
+    fn unknown_tags_are_errors() {
+        let d = parse_err(&edit("  l1: 0.4318", "  l1: !python/object 0.4318"));
+        check(&d, 8, 7, "unsupported YAML tag `!python/object`");
+        assert!(hint(&d).contains("uses no tags"), "{d}");
+        let d = parse_err(&edit("    mass: m1", "    mass: !custom m1"));
+        check(&d, 16, 11, "unsupported YAML tag");
+        let d = parse_err(&edit(
+            "    com: [l1 - a1, 0, 0]",
+            "    com: !!python/tuple [l1 - a1, 0, 0]",
+        ));
+        assert!(d.message.contains("unsupported YAML tag"), "{d}");
+        // The YAML core tags are fine.
+        let r = parse_raw("robot.yaml", &edit("  l1: 0.4318", "  l1: !!float 0.4318")).unwrap();
+        assert_eq!(r.params[2].value.as_ref().unwrap().text, "0.4318");
+        parse_raw("robot.yaml", &edit("    mass: m1", "    mass: !!str m1")).unwrap();
     }
 
     #[test]
