@@ -165,7 +165,7 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
         }
     }
     let full = std::path::Path::new(manifest_dir).join(&rel);
-    let text = std::fs::read_to_string(&full).map_err(|e| {
+    let bytes = std::fs::read(&full).map_err(|e| {
         syn::Error::new(
             lit.span(),
             format!(
@@ -175,6 +175,8 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
             ),
         )
     })?;
+    let text = crate::robot::utf8_text(&rel, bytes)
+        .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;
     let robot = Robot::from_text(&rel, &text, &load)
         .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;
     let module = generate_tokens(&robot, &opts)

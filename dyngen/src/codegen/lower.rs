@@ -6,7 +6,7 @@
 use super::graph::{Graph, Id, Input};
 use crate::error::{Error, Result};
 use crate::linsolve::Frac;
-use crate::poly::{Poly, Var};
+use crate::poly::{Poly, Var, Q};
 use crate::robot::{JointVar, Robot};
 use std::collections::{BTreeMap, HashMap};
 
@@ -19,6 +19,31 @@ pub enum Leaf {
     Const(f64),
     /// A prismatic displacement `q_i + offset`.
     Disp(u32, f64),
+}
+
+/// The `f64` of an exact coefficient of the model.
+///
+/// A coefficient beyond the range of `f64` (its nearest `f64` is infinite), or a non-zero one
+/// that rounds to zero or to a subnormal `f64` (it would lose its term, or most of its
+/// digits), is an error naming the value: the description's values are far outside SI
+/// magnitudes.
+///
+/// # Errors
+/// [`Error::Invalid`] for such a coefficient.
+pub fn coefficient(c: &Q) -> Result<f64> {
+    let x = c.to_f64();
+    let problem = if !x.is_finite() {
+        "is too large for f64 (its magnitude must be below about 1.8e308)"
+    } else if !c.is_zero() && x.abs() < f64::MIN_POSITIVE {
+        "is too small for f64 (it underflows: a non-zero magnitude must be above about 2.2e-308)"
+    } else {
+        return Ok(x);
+    };
+    Err(Error::Invalid(format!(
+        "code generation: the constant {} of the model {problem}; help: give the \
+         description's values in SI units, with magnitudes well inside the range of f64",
+        crate::expr::truncate_text(&c.to_string())
+    )))
 }
 
 /// The mapping of a robot's variables to graph leaves.
@@ -100,8 +125,8 @@ impl Leaves {
         let terms: Vec<Term> = p
             .terms()
             .iter()
-            .map(|(m, c)| (m.factors().collect(), c.to_f64()))
-            .collect();
+            .map(|(m, c)| Ok((m.factors().collect(), coefficient(c)?)))
+            .collect::<Result<_>>()?;
         self.horner(g, terms, None)
     }
 
@@ -126,8 +151,8 @@ impl Leaves {
                 let terms: Vec<Term> = p
                     .terms()
                     .iter()
-                    .map(|(m, c)| (m.factors().collect(), c.to_f64()))
-                    .collect();
+                    .map(|(m, c)| Ok((m.factors().collect(), coefficient(c)?)))
+                    .collect::<Result<_>>()?;
                 self.horner(g, terms, Some(&(prio.clone(), strategy)))
             })
             .collect()

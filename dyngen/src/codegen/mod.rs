@@ -244,7 +244,14 @@ fn build(
     let mut best: Option<(usize, Graph, Vec<Id>)> = None;
     for s in lower::Strategy::ALL {
         let mut g = Graph::new();
-        let out = leaves.lower_all(&mut g, polys, s)?;
+        let out = leaves.lower_all(&mut g, polys, s).map_err(|e| match e {
+            Error::Invalid(m) => Error::Invalid(m.replacen(
+                "code generation:",
+                &format!("code generation of `{name}`:"),
+                1,
+            )),
+            e => e,
+        })?;
         let (g, out) = linear::share_linear_forms(&g, &out);
         let ops = g.count(&out).arith();
         if best.as_ref().is_none_or(|b| ops < b.0) {
@@ -1365,6 +1372,106 @@ pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
     tokens_of(&lowered, robot, opts)
 }
 
+/// Checks that every constant the emitter writes is a literal of the scalar type.
+///
+/// The graphs fold constants in `f64`, so a product of large values (a mass of `1e308` and a
+/// length of `2`) may become infinite, and a value that `f64` holds may overflow `f32`, or
+/// underflow it to zero. Such a constant is an error naming the function, the entry and the
+/// value, instead of an invalid literal (or a silently wrong one). Subnormal constants are
+/// accepted: they are what the same arithmetic in floating point gives. (Exact constants of
+/// the model that round to zero or to a subnormal are caught earlier, where the exact value
+/// is converted: see `lower::Leaves::lower`.)
+///
+/// # Errors
+/// [`Error::Invalid`] naming the function, the output entry and the value.
+pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
+    let bad = |x: f64| match scalar {
+        Scalar::F64 => !x.is_finite(),
+        Scalar::F32 => {
+            let y = x as f32;
+            !y.is_finite() || (x != 0.0 && y == 0.0)
+        }
+    };
+    let ty = match scalar {
+        Scalar::F64 => "f64",
+        Scalar::F32 => "f32",
+    };
+    let help = "help: give the description's values in SI units, with magnitudes well inside \
+                the range of the scalar type (f64: about 1e-308 to 1e308; f32: 1e-38 to 1e38); \
+                `scalar = f64` (or `--scalar f64`) holds far larger values than f32";
+    for (i, &off) in lowered.offsets.iter().enumerate() {
+        if bad(off) {
+            return Err(Error::Invalid(format!(
+                "code generation: the offset of joint {} ({off:e}) is not a finite {ty}; {help}",
+                i + 1
+            )));
+        }
+    }
+    for f in lowered.functions.iter().chain([&lowered.pi, &lowered.pib]) {
+        let g = &f.graph;
+        let live = g.live(&f.outputs);
+        let Some((_, x)) = g.nodes().iter().enumerate().find_map(|(k, n)| match *n {
+            Node::Const(b) if live[k] && bad(f64::from_bits(b)) => Some((k, f64::from_bits(b))),
+            _ => None,
+        }) else {
+            // π and π_b without run-time parameters are emitted as arrays of literals.
+            let values = std::ptr::eq(f, &lowered.pi) || std::ptr::eq(f, &lowered.pib);
+            if values && !f.uses_params() {
+                for (k, &o) in f.outputs.iter().enumerate() {
+                    if g.as_const(o).is_none() {
+                        return Err(Error::Invalid(format!(
+                            "code generation: internal error: entry {} of `{}` is not a constant",
+                            entry_name(lowered, f.shape, k),
+                            f.name
+                        )));
+                    }
+                }
+            }
+            continue;
+        };
+        // The first entry whose expression uses such a constant.
+        let entry =
+            f.outputs
+                .iter()
+                .position(|&o| {
+                    let l = g.live(&[o]);
+                    g.nodes().iter().enumerate().any(|(k, n)| {
+                        l[k] && matches!(*n, Node::Const(b) if bad(f64::from_bits(b)))
+                    })
+                })
+                .unwrap_or(0);
+        let what = if x.is_finite() {
+            format!("{x:e}, which {ty} cannot hold (it overflows or underflows to zero)")
+        } else {
+            format!("{x} (a folded constant overflowed the range of f64)")
+        };
+        return Err(Error::Invalid(format!(
+            "code generation: entry {} of `{}` has the constant {what}; {help}",
+            entry_name(lowered, f.shape, entry),
+            f.name
+        )));
+    }
+    Ok(())
+}
+
+/// `(i, j)` (1-based) of the `k`-th output of a matrix-valued function, or `i` of a vector.
+fn entry_name(lowered: &Lowered, shape: Shape, k: usize) -> String {
+    let len = |d: Dim| match d {
+        Dim::N => lowered.n,
+        Dim::P => lowered.p,
+        Dim::Pb => lowered.pb,
+        Dim::Lit(l) => l,
+    };
+    match shape {
+        Shape::Scalar => "1".to_string(),
+        Shape::Vector(_) => format!("{}", k + 1),
+        Shape::Matrix(_, c) => {
+            let c = len(c).max(1);
+            format!("({}, {})", k / c + 1, k % c + 1)
+        }
+    }
+}
+
 /// The generated module's name (the setting, else the robot's `name`), checked before any
 /// work is done.
 fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
@@ -1387,9 +1494,11 @@ fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
 /// Emits the module for an already lowered model.
 ///
 /// # Errors
-/// [`Error::Invalid`] for a module name that is not an identifier.
+/// [`Error::Invalid`] for a module name that is not an identifier, and for a constant that
+/// the scalar type cannot hold (see [`check_constants`]).
 pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
     let module = module_ident(robot, opts)?;
+    check_constants(lowered, opts.scalar)?;
     let e = Emitter {
         lowered,
         ty: match opts.scalar {

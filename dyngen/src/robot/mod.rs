@@ -90,6 +90,43 @@ pub struct LoadOptions {
     pub tip: Option<String>,
 }
 
+/// The text of a file's bytes, which must be UTF-8; `file` names it in messages.
+///
+/// # Errors
+/// An [`Error::Input`] at the line and column (in characters, 1-based) of the first byte
+/// that is not UTF-8, with the byte's value.
+pub fn utf8_text(file: &str, bytes: Vec<u8>) -> Result<String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        // Everything before `at` is valid UTF-8.
+        let before = std::str::from_utf8(&bytes[..at]).unwrap_or_default();
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let line = before.matches('\n').count() + 1;
+        let mut col = before[line_start..].chars().count() + 1;
+        if line_start == 0 && before.starts_with('\u{feff}') {
+            col -= 1;
+        }
+        let clamp = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
+        let hint = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+            "the file looks like UTF-16: save it as UTF-8"
+        } else {
+            "save the file as UTF-8 (a Latin-1 `é`, `µ` or `°` is a single byte that UTF-8 does not allow); descriptions are UTF-8 text"
+        };
+        Error::Input(Box::new(
+            Diagnostic::at(
+                file,
+                Pos::new(clamp(line), clamp(col)),
+                format!(
+                    "the file is not UTF-8 text: byte 0x{:02x} is not valid UTF-8 here",
+                    bytes[at]
+                ),
+            )
+            .with_hint(hint),
+        ))
+    })
+}
+
 /// Whether a description path names a URDF file (`.urdf`, `.xml`).
 pub fn is_urdf_path(file: &str) -> bool {
     let lower = file.to_ascii_lowercase();
@@ -383,10 +420,11 @@ impl Robot {
     pub fn from_file(path: impl AsRef<std::path::Path>, opts: &LoadOptions) -> Result<Robot> {
         let path = path.as_ref();
         let label = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        let bytes = std::fs::read(path).map_err(|e| Error::Io {
             path: label.clone(),
             source: e,
         })?;
+        let text = utf8_text(&label, bytes)?;
         Self::from_text(&label, &text, opts)
     }
 
@@ -427,6 +465,40 @@ impl Robot {
                 .collect(),
         };
         Ok(build(&ctx, raw, opts)?)
+    }
+
+    /// What the description assumes but could not be checked when it was read: for a
+    /// `base` or `tool` transform with symbolic entries, each condition of R Rᵀ = I and
+    /// det R = 1 that holds only for some values of the symbols (e.g. `c^2 + s^2 = 1` for a
+    /// rotation written with free symbols `c`, `s`), as a sentence to show the user. A
+    /// condition that fails for every value is an error when the description is read; an
+    /// empty list means everything was checked.
+    pub fn unchecked_conditions(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for (name, m) in [("base", &self.base), ("tool", &self.tool)] {
+            let Some(m) = m else { continue };
+            for c in rotation_conditions(m) {
+                let v = &c.value + &Poly::constant(c.want.clone());
+                let shown = if c.what.contains("not checked") {
+                    String::new()
+                } else {
+                    format!(
+                        ": {} = {}",
+                        expr::truncate_text(&crate::print::format_poly(
+                            self,
+                            &v,
+                            crate::print::Format::Text
+                        )),
+                        c.want
+                    )
+                };
+                out.push(format!(
+                    "`{name}`: the rotation part has symbolic entries, so {} could not be checked{shown} is assumed",
+                    c.what
+                ));
+            }
+        }
+        out
     }
 
     /// Number of joints.
@@ -885,16 +957,35 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
             &symbols,
             &params,
         )?;
+        // A friction coefficient is a loss: negative would feed energy into the joint.
+        let friction = |s: &Scalar, key: &str, symbols: &Symbols| {
+            let v = p(s, &format!("`friction.{key}`"), symbols)?;
+            match v.as_constant() {
+                Some(c) if c.is_negative() => Err(ctx
+                    .diag(
+                        ctx.pos_in(s, 0),
+                        format!(
+                            "negative {key} friction {} of {lname}",
+                            expr::truncate_text(&c.to_string())
+                        ),
+                    )
+                    .with_hint(format!(
+                        "a friction coefficient must be zero or positive (the `{key}` torque \
+                         opposes the motion by itself)"
+                    ))),
+                _ => Ok(v),
+            }
+        };
         let (viscous, coulomb) = match &rl.friction {
             None => (None, None),
             Some(f) => (
                 f.viscous
                     .as_ref()
-                    .map(|s| p(s, "`friction.viscous`", &symbols))
+                    .map(|s| friction(s, "viscous", &symbols))
                     .transpose()?,
                 f.coulomb
                     .as_ref()
-                    .map(|s| p(s, "`friction.coulomb`", &symbols))
+                    .map(|s| friction(s, "coulomb", &symbols))
                     .transpose()?,
             ),
         };
@@ -1063,10 +1154,26 @@ fn parse_with(
                 ctx.pos_in(s, 0),
                 format!(
                     "{what}: `{}` is too large for a 64-bit float",
-                    s.text.trim()
+                    expr::truncate_text(s.text.trim())
                 ),
             )
             .with_hint("give the value in SI units (kg, m, kg·m², N·m·s/rad); its magnitude must be below about 1.8e308"));
+    }
+    // A non-zero value that rounds to zero (or to a subnormal, losing its digits) would
+    // silently drop out of the numeric model.
+    if v.terms()
+        .iter()
+        .any(|(_, c)| !c.is_zero() && c.to_f64().abs() < f64::MIN_POSITIVE)
+    {
+        return Err(ctx
+            .diag(
+                ctx.pos_in(s, 0),
+                format!(
+                    "{what}: `{}` is too small for a 64-bit float (it would be rounded to zero)",
+                    expr::truncate_text(s.text.trim())
+                ),
+            )
+            .with_hint("give the value in SI units (kg, m, kg·m², N·m·s/rad); a non-zero magnitude must be above about 2.2e-308, or write 0"));
     }
     Ok(v)
 }
@@ -1251,8 +1358,91 @@ fn mat4(
                 .diag(m.pos, format!("the rotation part of {what} is not a rotation (|R Rᵀ − I| = {err:.2e}, det R = {:.4})", r.determinant()))
                 .with_hint("the upper-left 3x3 block must be orthonormal with determinant +1"));
         }
+    } else {
+        // Symbolic entries: R Rᵀ = I and det R = 1 are checked exactly, as polynomials. One
+        // that fails whatever the symbols' values (a non-zero constant) is an error; one
+        // that holds only for some values cannot be decided here and is returned by
+        // `Robot::unchecked_conditions`, for the caller to show.
+        for c in rotation_conditions(&out) {
+            if let Some(v) = c.value.as_constant() {
+                return Err(ctx
+                    .diag(
+                        m.pos,
+                        format!(
+                            "the rotation part of {what} is not a rotation: {} is {} (it must be {}) whatever the values of its symbols",
+                            c.what,
+                            expr::truncate_text(&(&v + &c.want).to_string()),
+                            c.want
+                        ),
+                    )
+                    .with_hint("the upper-left 3x3 block must be orthonormal with determinant +1: every row of unit length, the rows orthogonal"));
+            }
+        }
     }
     Ok(out)
+}
+
+/// A condition for the rotation part of a homogeneous transform: `value` (the quantity minus
+/// `want`) must vanish.
+pub(crate) struct RotationCondition {
+    /// The quantity, e.g. `(R Rᵀ)_12`.
+    pub what: String,
+    /// What it must equal.
+    pub want: Q,
+    /// The quantity minus `want`.
+    pub value: Poly,
+}
+
+/// Most terms an entry of a symbolic rotation may have for the exact check (the products
+/// grow with the square).
+const MAX_ROTATION_TERMS: usize = 200;
+
+/// The conditions `R Rᵀ = I` and `det R = 1` of a transform's rotation part that are not
+/// identically true, as polynomials in its symbols. Empty when they hold identically; a
+/// single unchecked condition when the entries are too large to multiply out.
+pub(crate) fn rotation_conditions(m: &Mat4) -> Vec<RotationCondition> {
+    let r = |i: usize, j: usize| &m[i][j];
+    let mut out = Vec::new();
+    if (0..3).any(|i| (0..3).any(|j| r(i, j).len() > MAX_ROTATION_TERMS)) {
+        out.push(RotationCondition {
+            what: format!(
+                "R Rᵀ = I (not checked: an entry has more than {MAX_ROTATION_TERMS} terms)"
+            ),
+            want: Q::ZERO,
+            value: Poly::var(Var::plain(0)),
+        });
+        return out;
+    }
+    for i in 0..3 {
+        for j in i..3 {
+            let mut v = Poly::zero();
+            for k in 0..3 {
+                v += &(r(i, k) * r(j, k));
+            }
+            let want = if i == j { Q::ONE } else { Q::ZERO };
+            v -= &Poly::constant(want.clone());
+            if !v.is_zero() {
+                out.push(RotationCondition {
+                    what: format!("(R Rᵀ)_{}{}", i + 1, j + 1),
+                    want,
+                    value: v,
+                });
+            }
+        }
+    }
+    let minor =
+        |a: usize, b: usize, c: usize, d: usize| &(r(1, a) * r(2, b)) - &(r(1, c) * r(2, d));
+    let det = &(&(r(0, 0) * &minor(1, 2, 2, 1)) - &(r(0, 1) * &minor(0, 2, 2, 0)))
+        + &(r(0, 2) * &minor(0, 1, 1, 0));
+    let v = &det - &Poly::one();
+    if !v.is_zero() {
+        out.push(RotationCondition {
+            what: "det R".to_string(),
+            want: Q::ONE,
+            value: v,
+        });
+    }
+    out
 }
 
 /// Classifies a constant angle: exact cos/sin in {0, ±1} for multiples of π/2 (decimals within

@@ -1,0 +1,387 @@
+//! Regression tests of issue 16 for the library core and the macro's expansion: hostile or
+//! unlucky descriptions end in an error with a position and a hint, never a panic, an abort
+//! (stack overflow) or unbounded work.
+
+use dyngen::codegen::{self, expand::expand, Builder, Options, Scalar};
+use dyngen::{Error, LoadOptions, Model, Robot};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// A one-link arm; `{mass}`, `{a}`, `{com}`, `{friction}` and `{extra}` are filled in.
+fn arm(mass: &str, a: &str, com: &str, friction: &str, extra: &str) -> String {
+    format!(
+        "name: arm
+dh: standard
+gravity: [0, -9.81, 0]
+params:
+{extra}  m1: {mass}
+  a1: {a}
+links:
+  - joint: revolute
+    a: a1
+    alpha: 0
+    d: 0
+    theta: 0
+    mass: m1
+    com: [{com}, 0, 0]
+    inertia: [0.1, 0.1, 0.1, 0, 0, 0]
+{friction}"
+    )
+}
+
+/// `file:line:` of the first line of `text` containing `needle`.
+fn at_line(text: &str, needle: &str) -> String {
+    let line = text
+        .lines()
+        .position(|l| l.contains(needle))
+        .expect("needle")
+        + 1;
+    format!("arm.yaml:{line}:")
+}
+
+fn load(text: &str) -> dyngen::Result<Robot> {
+    Robot::from_yaml("arm.yaml", text, &LoadOptions::default())
+}
+
+/// A fresh scratch directory under the system's temporary directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dyngen-hostile-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+/// Runs `f`, failing the test (instead of aborting it) on a panic, and checks its time.
+#[track_caller]
+fn no_panic<T>(what: &str, budget: Duration, f: impl FnOnce() -> T) -> T {
+    let t = Instant::now();
+    let r = catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| panic!("{what}: panicked"));
+    assert!(t.elapsed() < budget, "{what}: took {:?}", t.elapsed());
+    r
+}
+
+/// Generation through every face — `generate` (f64 and f32), the Builder and the macro's
+/// `expand` — ends in an error containing all of `want`, without a panic.
+#[track_caller]
+fn generation_fails(text: &str, want: &[&str]) {
+    let robot = load(text).expect("loads");
+    for scalar in [Scalar::F64, Scalar::F32] {
+        let opts = Options {
+            scalar,
+            ..Options::default()
+        };
+        let e = no_panic("generate", Duration::from_secs(60), || {
+            codegen::generate(&robot, &opts)
+        })
+        .expect_err("generation must fail")
+        .to_string();
+        for w in want {
+            assert!(e.contains(w), "`{w}` not in: {e}");
+        }
+    }
+    let dir = scratch("gen");
+    std::fs::write(dir.join("arm.yaml"), text).expect("write");
+    let e = no_panic("Builder", Duration::from_secs(60), || {
+        Builder::new(dir.join("arm.yaml")).source()
+    })
+    .expect_err("Builder must fail")
+    .to_string();
+    for w in want {
+        assert!(e.contains(w), "`{w}` not in: {e}");
+    }
+    let out = no_panic("expand", Duration::from_secs(60), || {
+        expand(quote_path("arm.yaml"), dir.to_str().expect("utf-8 dir"))
+    })
+    .to_string();
+    assert!(out.contains("compile_error"), "{out}");
+    for w in want {
+        assert!(out.contains(w), "`{w}` not in: {out}");
+    }
+}
+
+fn quote_path(p: &str) -> proc_macro2::TokenStream {
+    let lit = proc_macro2::Literal::string(p);
+    proc_macro2::TokenTree::Literal(lit).into()
+}
+
+// Issue 16, defect 2: `generate` panicked with `assertion failed: f.is_finite()` (a
+// proc-macro2 float literal) when a folded constant overflowed f64.
+#[test]
+fn overflowing_constants_are_errors_not_panics() {
+    // 1e308 · 2² overflows while the graphs fold constants.
+    generation_fails(
+        &arm("1e308", "2", "0.5", "", ""),
+        &["code generation", "1.8e308"],
+    );
+    generation_fails(&arm("1e308", "2", "0.5", "", ""), &["is too large for f64"]);
+}
+
+#[test]
+fn f32_range_is_checked_for_f32_output() {
+    let robot = load(&arm("1e39", "1", "0.5", "", "")).expect("loads");
+    // f64 is fine ...
+    codegen::generate(&robot, &Options::default()).expect("f64 holds 1e39");
+    // ... f32 is not: an error naming the function and the entry, not a panic.
+    let opts = Options {
+        scalar: Scalar::F32,
+        ..Options::default()
+    };
+    let e = no_panic("generate f32", Duration::from_secs(60), || {
+        codegen::generate(&robot, &opts)
+    })
+    .expect_err("f32 cannot hold 1e39")
+    .to_string();
+    assert!(e.contains("f32 cannot hold"), "{e}");
+    assert!(e.contains("entry"), "{e}");
+}
+
+// Issue 16, defect 2: `mass: 1e-330` (below the smallest normal f64) made `generate` panic;
+// such a value is now an error where it is written (it would silently become 0).
+#[test]
+fn underflowing_values_are_errors() {
+    for v in ["1e-330", "1e-310", "-3e-320"] {
+        let e = load(&arm(v, "1", "0.5", "", "")).expect_err(v).to_string();
+        assert!(e.contains("arm.yaml:5:7"), "{e}");
+        assert!(e.contains("too small for a 64-bit float"), "{e}");
+    }
+    // Still fine: zero and the smallest normal magnitude.
+    load(&arm("0", "1", "0.5", "", "")).expect("zero mass loads");
+    load(&arm("2.3e-308", "1", "0.5", "", "")).expect("normal magnitude loads");
+    // A product of tiny values that underflows in the model is an error of code
+    // generation, naming the value, not a dropped term.
+    let e = no_panic("generate", Duration::from_secs(60), || {
+        codegen::generate(
+            &load(&arm("1e-200", "1e-200", "1e-200", "", "")).expect("loads"),
+            &Options::default(),
+        )
+    })
+    .expect_err("underflow")
+    .to_string();
+    assert!(e.contains("too small for f64"), "{e}");
+}
+
+// Issue 16, defect 2: a URDF `xyz="1e400 0 0"` made `generate` panic. The URDF reader may
+// reject it; if it does not, code generation must.
+#[test]
+fn urdf_overflow_is_an_error() {
+    let urdf = r#"<robot name="r">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><origin xyz="0 0 0"/>
+    <inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="1e400 0 0"/><axis xyz="0 0 1"/></joint>
+</robot>"#;
+    let r = no_panic("URDF load", Duration::from_secs(30), || {
+        Robot::from_text("r.urdf", urdf, &LoadOptions::default())
+    });
+    if let Ok(robot) = r {
+        let e = no_panic("generate", Duration::from_secs(60), || {
+            codegen::generate(&robot, &Options::default())
+        });
+        assert!(e.is_err(), "1e400 generated code");
+    }
+}
+
+// Issue 16, defect 5: `(a2+b1+b2+b3+1)^60` with free symbols never finished (`^30`: 35 s,
+// 803 MB). The budget is checked before the expansion.
+#[test]
+fn expansion_budget_names_the_term_count_and_the_value() {
+    let extra = "  a2: ~\n  b1: ~\n  b2: ~\n  b3: ~\n";
+    for (k, count) in [(60, "635376"), (30, "46376")] {
+        let text = arm(&format!("\"(a2+b1+b2+b3+1)^{k}\""), "1", "0.5", "", extra);
+        let e = no_panic("load", Duration::from_secs(5), || load(&text))
+            .expect_err("over budget")
+            .to_string();
+        assert!(e.contains(&format!("{count} terms")), "{e}");
+        assert!(e.contains("the value of `m1`"), "{e}");
+        assert!(e.contains(&at_line(&text, "m1:")), "{e}");
+    }
+}
+
+// Issue 16, defects 5 and 9: decimals cost time quadratically in their digit count (10k
+// digits: 6 s; a 10 MB number: no end), and the error echoed a 10,000-digit integer whole.
+#[test]
+fn long_numbers_are_rejected_quickly_with_a_truncated_echo() {
+    for digits in [10_000, 1_000_000, 10_000_000] {
+        let text = arm(&"7".repeat(digits), "1", "0.5", "", "");
+        let e = no_panic("load", Duration::from_secs(10), || load(&text))
+            .expect_err("too many digits")
+            .to_string();
+        assert!(e.contains(&format!("{digits} significant digits")), "{e}");
+        assert!(
+            e.len() < 600,
+            "the message echoes the number: {} bytes",
+            e.len()
+        );
+        let text = arm(&format!("0.{}", "1".repeat(digits)), "1", "0.5", "", "");
+        let e = no_panic("load", Duration::from_secs(10), || load(&text)).expect_err("digits");
+        assert!(e.to_string().len() < 600);
+    }
+    // A long number that is too large for f64 is echoed truncated too.
+    let e = load(&arm(&"9".repeat(900), "1", "0.5", "", ""))
+        .expect_err("too large")
+        .to_string();
+    assert!(e.contains("too large for a 64-bit float"), "{e}");
+    assert!(e.len() < 600, "{e}");
+}
+
+// Issue 16, defect 1: deep nesting in any value overflowed the stack (an abort).
+#[test]
+fn deep_expressions_in_values_are_errors() {
+    let cases = [
+        format!("\"{}1{}\"", "(".repeat(7000), ")".repeat(7000)),
+        format!("\"{}1\"", "-".repeat(100_000)),
+        format!("\"2{}\"", "^1".repeat(30_000)),
+    ];
+    for (k, v) in cases.into_iter().enumerate() {
+        let text = arm(&v, "1", "0.5", "", "");
+        let r = std::thread::Builder::new()
+            .stack_size(2 << 20)
+            .spawn(move || load(&text).map(|r| r.name))
+            .expect("thread")
+            .join()
+            .expect("no panic");
+        match (k, r) {
+            // 100,000 minus signs are read in a loop: `-…-1` is -1 or 1, a fine mass... or a
+            // negative one, which is an error at the value.
+            (1, Ok(_)) => {}
+            (_, Err(e)) => {
+                let e = e.to_string();
+                if k != 1 {
+                    assert!(e.contains("nested too deeply"), "{e}");
+                    assert!(e.contains("256"), "{e}");
+                    assert!(e.contains("arm.yaml:5:"), "{e}");
+                }
+            }
+            (k, Ok(_)) => panic!("case {k} loaded"),
+        }
+    }
+}
+
+// Issue 16, defect 9: a file that is not UTF-8 got no position.
+#[test]
+fn non_utf8_files_are_errors_at_the_first_invalid_byte() {
+    let dir = scratch("utf8");
+    let mut yaml = arm("1", "1", "0.5", "", "").into_bytes();
+    // Line 2 is `dh: standard`: put a Latin-1 `é` (0xe9) at its column 5.
+    let at = yaml.iter().position(|&b| b == b'\n').unwrap() + 1 + 4;
+    yaml[at] = 0xe9;
+    std::fs::write(dir.join("arm.yaml"), &yaml).expect("write");
+    let e = Robot::from_file(dir.join("arm.yaml"), &LoadOptions::default())
+        .expect_err("not UTF-8")
+        .to_string();
+    assert!(e.contains("arm.yaml:2:5"), "{e}");
+    assert!(e.contains("not UTF-8"), "{e}");
+    assert!(e.contains("0xe9"), "{e}");
+    let urdf = b"<robot name=\"r\">\n  <link name=\"b\xc3\xa9\xff\"/>\n</robot>\n";
+    std::fs::write(dir.join("r.urdf"), urdf).expect("write");
+    let e = Robot::from_file(dir.join("r.urdf"), &LoadOptions::default())
+        .expect_err("not UTF-8")
+        .to_string();
+    // Columns count characters: `  <link name="bé` is 16 characters.
+    assert!(e.contains("r.urdf:2:17"), "{e}");
+    // The macro reads the file itself.
+    let out = expand(quote_path("arm.yaml"), dir.to_str().unwrap()).to_string();
+    assert!(out.contains("arm.yaml:2:5"), "{out}");
+    assert!(out.contains("compile_error"), "{out}");
+}
+
+// Issue 16, defect 10: negative viscous or Coulomb friction in YAML was accepted.
+#[test]
+fn negative_friction_is_an_error_at_the_value() {
+    for (key, line_text) in [("viscous", "-0.5"), ("coulomb", "-2*0.25")] {
+        let other = if key == "viscous" {
+            "coulomb"
+        } else {
+            "viscous"
+        };
+        let text = arm(
+            "1",
+            "1",
+            "0.5",
+            &format!("    friction: {{{other}: 0.1, {key}: {line_text}}}\n"),
+            "",
+        );
+        let e = load(&text).expect_err("negative friction").to_string();
+        assert!(e.contains(&format!("negative {key} friction -0.5")), "{e}");
+        assert!(e.contains(&at_line(&text, "friction:")), "{e}");
+        assert!(e.contains("zero or positive"), "{e}");
+    }
+    load(&arm(
+        "1",
+        "1",
+        "0.5",
+        "    friction: {viscous: 0, coulomb: 0.2}\n",
+        "",
+    ))
+    .expect("loads");
+}
+
+// Issue 16, defect 10: a symbolic `base` matrix skipped the orthonormality check.
+#[test]
+fn symbolic_base_is_checked_exactly() {
+    let with_base = |base: &str| {
+        format!(
+            "{}base: {base}\n",
+            arm("1", "1", "0.5", "", "  c: ~\n  s: ~\n  k: ~\n")
+        )
+    };
+    // Not a rotation for any value of k: rows of length² 2.
+    let e = load(&with_base(
+        "[[1, k, 0, 0], [-k, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]",
+    ));
+    // (R Rᵀ)_11 = 1 + k² is not constant; (R Rᵀ)_12 = 0 identically; det = 1 + k². So this
+    // one is only "unchecked"; a matrix with a constant defect is an error:
+    if let Ok(r) = &e {
+        assert!(!r.unchecked_conditions().is_empty());
+    }
+    let e = load(&with_base(
+        "[[k, 0, 0, 0], [0, 2, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]",
+    ))
+    .expect_err("row 2 has length 2")
+    .to_string();
+    assert!(e.contains("not a rotation"), "{e}");
+    assert!(e.contains("(R Rᵀ)_22 is 4"), "{e}");
+    // Rows orthogonal, but the third row has length² 4 whatever k is.
+    let e = load(&with_base(
+        "[[0, k, 0, 0], [k, 0, 0, 0], [0, 0, -2, 0], [0, 0, 0, 1]]",
+    ))
+    .expect_err("row 3 has length 2")
+    .to_string();
+    assert!(e.contains("(R Rᵀ)_33 is 4"), "{e}");
+    assert!(e.contains(&at_line(&with_base("[[0"), "base:")), "{e}");
+    // A rotation written with free c, s: c² + s² = 1 cannot be checked, and says so.
+    let r = load(&with_base(
+        "[[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]",
+    ))
+    .expect("a rotation for c² + s² = 1");
+    let notes = r.unchecked_conditions();
+    assert!(!notes.is_empty());
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("`base`") && n.contains("c^2 + s^2")),
+        "{notes:?}"
+    );
+    // Exactly orthonormal symbolic entries are proven: nothing unchecked.
+    let r = load(&with_base(
+        "[[0, -1, 0, k], [1, 0, 0, 2*k], [0, 0, 1, 0], [0, 0, 0, 1]]",
+    ))
+    .expect("a rotation");
+    assert!(r.unchecked_conditions().is_empty());
+    // A numeric description has nothing unchecked.
+    assert!(load(&arm("1", "1", "0.5", "", ""))
+        .unwrap()
+        .unchecked_conditions()
+        .is_empty());
+}
+
+// Model derivation on values at the edge of the budget stays fast.
+#[test]
+fn model_on_large_values_stays_bounded() {
+    let extra = "  a2: ~\n  b1: ~\n";
+    let text = arm("\"(a2+b1+1)^20\"", "1", "\"(a2 + b1)^10\"", "", extra);
+    let r = no_panic("load", Duration::from_secs(5), || load(&text)).expect("within budget");
+    no_panic("model", Duration::from_secs(60), || Model::new(&r));
+    let _ = Error::Unbound(String::new());
+}
