@@ -69,6 +69,11 @@ impl Parse for Input {
     }
 }
 
+/// The hidden, test-only setting `dynamics!("…", __dyngen_test_panic = "message")`, which
+/// makes the expansion panic with `message` (see the proc-macro crate's compile-fail tests).
+#[doc(hidden)]
+pub const TEST_PANIC_SETTING: &str = "__dyngen_test_panic";
+
 /// Expands `dynamics!(…)`: `input` is the macro's argument tokens, `manifest_dir` the
 /// calling crate's `CARGO_MANIFEST_DIR` against which the path is resolved. The expansion is
 /// the generated module plus an `include_str!` of the description, so that Cargo rebuilds
@@ -152,6 +157,11 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
             }
             // URDF only: the link the chain ends at.
             "tip" => load.tip = Some(v),
+            // Hidden and for tests only: panics with the given message, so that the
+            // proc-macro crate's test can show that a panic inside the expansion becomes a
+            // `compile_error!` at the macro boundary (`catch_unwind` in `dyngen-macros`)
+            // rather than an internal compiler error. Not a setting for users.
+            TEST_PANIC_SETTING => panic!("{v}"),
             other => {
                 return Err(syn::Error::new(
                     key.span(),
@@ -220,6 +230,18 @@ mod tests {
             assert!(out.contains("compile_error"), "{out}");
             assert!(out.contains(want), "{out}");
         }
+    }
+
+    #[test]
+    fn the_hidden_test_setting_panics() {
+        let r = std::panic::catch_unwind(|| {
+            expand(
+                quote!("robots/planar2.yaml", __dyngen_test_panic = "boom"),
+                &dir(),
+            )
+        });
+        let p = r.expect_err("panics");
+        assert_eq!(p.downcast_ref::<String>().map(String::as_str), Some("boom"));
     }
 
     #[test]

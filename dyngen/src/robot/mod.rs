@@ -937,7 +937,10 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                 return Err(ctx
                     .diag(
                         ctx.pos_in(&rl.mass, 0),
-                        format!("negative mass {m} of {lname}"),
+                        format!(
+                            "negative mass {} of {lname}",
+                            expr::truncate_text(&m.to_string())
+                        ),
                     )
                     .with_hint("a mass must be zero or positive"));
             }
