@@ -6,17 +6,20 @@
 //!
 //! The parser is safe on hostile text: unary signs are read in a loop, nesting of parentheses
 //! and `^` is limited to [`MAX_DEPTH`] levels, and every expansion (sum, product, power) is
-//! checked against a budget *before* it is done — at most [`MAX_TERMS`] terms, exponents of a
-//! symbol up to [`MAX_EXPONENT`], coefficients of at most [`MAX_BITS`] bits — so that parsing
-//! takes time and memory linear in the text, up to those constants. Numbers have at most
-//! [`MAX_DIGITS`] significant digits.
+//! checked against a budget *before* it is done — at most [`MAX_TERMS`] terms, [`MAX_WORK`]
+//! term-by-term products for one product or power, exponents of a symbol up to
+//! [`MAX_EXPONENT`], coefficients of at most [`MAX_BITS`] bits — and long sums are added
+//! pairwise, so that parsing takes time and memory near-linear in the text, up to those
+//! constants. Numbers have at most [`MAX_DIGITS`] significant digits.
 
 use crate::poly::{Poly, Q};
 
 /// Deepest nesting of parentheses and powers (`^`) in an expression.
 pub const MAX_DEPTH: usize = 256;
 /// Most terms an expression (or any sum, product or power inside it) may expand to.
-pub const MAX_TERMS: usize = 10_000;
+pub const MAX_TERMS: usize = 100_000;
+/// Most term-by-term products one product or power may take (the work of expanding it).
+pub const MAX_WORK: u128 = 1_000_000;
 /// Highest exponent of one symbol in an expression.
 pub const MAX_EXPONENT: u32 = 64;
 /// Most bits (numerator plus denominator) of a coefficient in an expression: about 6,000
@@ -274,6 +277,26 @@ struct Size {
     bits: u64,
 }
 
+/// The highest exponent of any one variable in a product of `a` and `b`.
+fn product_exponent(a: &Poly, b: &Poly) -> u64 {
+    let highest = |p: &Poly| {
+        let mut m: std::collections::BTreeMap<crate::poly::Var, u32> = Default::default();
+        for (mono, _) in p.terms() {
+            for (v, e) in mono.factors() {
+                let x = m.entry(v).or_default();
+                *x = (*x).max(e);
+            }
+        }
+        m
+    };
+    let (ha, hb) = (highest(a), highest(b));
+    ha.iter()
+        .map(|(v, e)| u64::from(*e) + u64::from(hb.get(v).copied().unwrap_or(0)))
+        .chain(hb.values().map(|e| u64::from(*e)))
+        .max()
+        .unwrap_or(0)
+}
+
 fn size(p: &Poly) -> Size {
     let mut s = Size {
         terms: p.len(),
@@ -306,6 +329,27 @@ fn multinomial_count(n: usize, k: u64) -> u128 {
     c
 }
 
+/// The term-by-term products [`Poly::pow`] takes for the k-th power of an n-term sum
+/// (binary powering), each partial power estimated by its multinomial count.
+fn power_work(n: usize, k: u64) -> u128 {
+    let t = |j: u64| multinomial_count(n, j);
+    let (mut work, mut acc, mut base, mut e) = (0u128, 0u64, 1u64, k);
+    while e > 0 {
+        if e & 1 == 1 {
+            if acc > 0 {
+                work = work.saturating_add(t(acc).saturating_mul(t(base)));
+            }
+            acc += base;
+        }
+        e >>= 1;
+        if e > 0 {
+            work = work.saturating_add(t(base).saturating_mul(t(base)));
+            base *= 2;
+        }
+    }
+    work
+}
+
 impl Parser<'_> {
     fn peek(&self) -> Option<&Tok> {
         self.toks.get(self.pos).map(|t| &t.1)
@@ -314,32 +358,47 @@ impl Parser<'_> {
         self.toks.get(self.pos).map(|t| t.0).unwrap_or(self.len)
     }
 
-    /// Checks an operation's result against the budget before it is computed.
+    /// Checks an operation against the budget before it is computed: `terms` is (a bound
+    /// on) the number of terms of its result, `work` the term-by-term products it takes.
     fn budget(
         &self,
         at: usize,
         what: &str,
         terms: u128,
+        work: u128,
         exp: u64,
         bits: u64,
     ) -> Result<(), ParseError> {
-        if terms > MAX_TERMS as u128 {
-            let count = if terms == u128::MAX {
+        let count = |n: u128| {
+            if n == u128::MAX {
                 "more than 10^38".to_string()
             } else {
-                format!("{terms}")
-            };
+                format!("{n}")
+            }
+        };
+        let hint = "a robot description needs short expressions: declare a parameter for the \
+                    repeated part (`name: ~`) instead of expanding it";
+        if terms > MAX_TERMS as u128 {
             return Err(ParseError::new(
                 at,
                 format!(
-                    "{what} would expand to {count} terms, more than the budget of {MAX_TERMS} \
-                     terms"
+                    "{what} would expand to {} terms, more than the budget of {MAX_TERMS} terms",
+                    count(terms)
                 ),
             )
-            .hint(
-                "a robot description needs short expressions: declare a parameter for the \
-                   repeated part (`name: ~`) instead of expanding it",
-            ));
+            .hint(hint));
+        }
+        if work > MAX_WORK {
+            return Err(ParseError::new(
+                at,
+                format!(
+                    "{what} would expand to {} terms, but computing them takes {} products of \
+                     terms, more than the budget of {MAX_WORK}",
+                    count(terms),
+                    count(work)
+                ),
+            )
+            .hint(hint));
         }
         if exp > u64::from(MAX_EXPONENT) {
             return Err(ParseError::new(
@@ -369,24 +428,47 @@ impl Parser<'_> {
         Ok(())
     }
 
+    /// A sum of terms. The summands are added pairwise (a binary counter of partial sums), so
+    /// that a sum of N terms costs O(N log N), not O(N²) as adding each to the growing total
+    /// would.
     fn expr(&mut self) -> Result<Poly, ParseError> {
-        let mut acc = self.term()?;
+        let first = self.term()?;
+        let mut total = first.len();
+        // Partial sums with the number of summands in each (powers of two, decreasing).
+        let mut stack: Vec<(Poly, usize)> = vec![(first, 1)];
         while let Some(Tok::Op(op @ ('+' | '-'))) = self.peek().cloned() {
             let at = self.offset();
             self.pos += 1;
             let rhs = self.term()?;
-            let (a, b) = (size(&acc), size(&rhs));
-            self.budget(
-                at,
-                "this sum",
-                (a.terms + b.terms) as u128,
-                u64::from(a.exp.max(b.exp)),
-                // a/b + c/d = (ad + cb)/(bd): at most the bits of both, plus a carry.
-                a.bits + b.bits + 1,
-            )?;
-            acc = if op == '+' { &acc + &rhs } else { &acc - &rhs };
+            total += rhs.len();
+            self.budget(at, "this sum", total as u128, 0, 0, 0)?;
+            let mut item = (if op == '+' { rhs } else { -rhs }, 1);
+            while stack.last().is_some_and(|top| top.1 == item.1) {
+                let (top, k) = stack.pop().unwrap_or_default();
+                item = (self.add(at, &top, &item.0)?, k + item.1);
+            }
+            stack.push(item);
+        }
+        let mut acc = Poly::zero();
+        while let Some((p, _)) = stack.pop() {
+            acc = if acc.is_zero() {
+                p
+            } else {
+                let at = self.offset();
+                self.add(at, &p, &acc)?
+            };
         }
         Ok(acc)
+    }
+
+    /// `a + b`, whose coefficients must stay within [`MAX_BITS`]: the summands' are, so the
+    /// addition is cheap (a/b + c/d has at most the bits of both, plus a carry), and the check
+    /// of the result comes after it.
+    fn add(&self, at: usize, a: &Poly, b: &Poly) -> Result<Poly, ParseError> {
+        let v = a + b;
+        let s = size(&v);
+        self.budget(at, "this sum", 0, 0, 0, s.bits)?;
+        Ok(v)
     }
 
     fn term(&mut self) -> Result<Poly, ParseError> {
@@ -398,14 +480,19 @@ impl Parser<'_> {
                     self.pos += 1;
                     let rhs = self.unary()?;
                     let (a, b) = (size(&acc), size(&rhs));
+                    let what = format!("this product (of {} by {} terms)", a.terms, b.terms);
+                    let pairs = a.terms as u128 * b.terms as u128;
                     self.budget(
                         at,
-                        &format!("this product (of {} by {} terms)", a.terms, b.terms),
-                        a.terms as u128 * b.terms as u128,
-                        u64::from(a.exp) + u64::from(b.exp),
+                        &what,
+                        0,
+                        pairs,
+                        product_exponent(&acc, &rhs),
                         a.bits + b.bits,
                     )?;
                     acc = &acc * &rhs;
+                    // The result has at most `pairs` terms, usually far fewer.
+                    self.budget(at, &what, acc.len() as u128, 0, 0, 0)?;
                 }
                 Some(Tok::Op('/')) => {
                     self.pos += 1;
@@ -424,6 +511,7 @@ impl Parser<'_> {
                         at,
                         "this quotient",
                         a.terms as u128,
+                        0,
                         u64::from(a.exp),
                         a.bits + inv.bits(),
                     )?;
@@ -501,7 +589,7 @@ impl Parser<'_> {
                     }));
                 }
                 let bits = c.bits().saturating_mul(q.unsigned_abs());
-                self.budget(at, &format!("this power (`^{q}`)"), 1, 0, bits)?;
+                self.budget(at, &format!("this power (`^{q}`)"), 1, 0, 0, bits)?;
                 let v = c
                     .pow(q as i32)
                     .ok_or_else(|| ParseError::new(at, "zero to a negative power"))?;
@@ -526,6 +614,7 @@ impl Parser<'_> {
                 at,
                 &format!("this power (`^{q}` of {} terms)", b.terms),
                 multinomial_count(b.terms, k),
+                power_work(b.terms, k),
                 u64::from(b.exp) * k,
                 b.bits.saturating_mul(k),
             )?;
@@ -730,13 +819,28 @@ mod tests {
         let t = std::time::Instant::now();
         let e = parse("(a2+b1+b2+b3+1)^60", &mut names).unwrap_err();
         assert!(e.message.contains("635376 terms"), "{e:?}");
-        assert!(e.message.contains("budget of 10000"), "{e:?}");
+        assert!(e.message.contains("budget of 100000"), "{e:?}");
         assert!(e.message.contains("`^60` of 5 terms"), "{e:?}");
         assert_eq!(e.offset, 16);
+        // 46376 terms, within the term budget, but 15 million products of terms to get them.
         let e = parse("(a2+b1+b2+b3+1)^30", &mut names).unwrap_err();
         assert!(e.message.contains("46376 terms"), "{e:?}");
+        assert!(e.message.contains("products of terms"), "{e:?}");
+        assert_eq!(power_work(5, 19), 25 + 75 + 225 + 4900 + 245_025 + 169_575);
         // Within the budget: C(23, 4) = 8855 terms.
         assert_eq!(parse("(a2+b1+b2+b3+1)^19", &mut names).unwrap().len(), 8855);
+        // A long sum is added pairwise: 50,000 distinct terms in well under a second.
+        let long: Vec<String> = (0..50_000)
+            .map(|i| format!("x^{}*a2^{}*b1^{}", i % 50, (i / 50) % 50, i / 2500))
+            .collect();
+        let t0 = std::time::Instant::now();
+        assert_eq!(parse(&long.join(" + "), &mut names).unwrap().len(), 50_000);
+        assert!(t0.elapsed().as_secs() < 3, "{:?}", t0.elapsed());
+        let e = parse(&format!("{0} + {0} + {0}", long.join(" + ")), &mut names).unwrap_err();
+        assert!(
+            e.message.contains("this sum would expand to 100001 terms"),
+            "{e:?}"
+        );
         // Products of sums: the product of the term counts.
         let e = parse("(a2+b1+b2+b3+1)^10*(a2+b1+b2+b3+1)^10", &mut names).unwrap_err();
         assert!(
