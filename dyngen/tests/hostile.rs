@@ -113,7 +113,27 @@ fn overflowing_constants_are_errors_not_panics() {
         &arm("1e308", "2", "0.5", "", ""),
         &["code generation", "1.8e308"],
     );
-    generation_fails(&arm("1e308", "2", "0.5", "", ""), &["is too large for f64"]);
+    generation_fails(
+        &arm("1e308", "2", "0.5", "", ""),
+        &["is too large for f64", "≈"],
+    );
+    // The constant is shown in scientific notation, with the function it is in.
+    let e = codegen::generate(
+        &load(&arm("1e308", "2", "0.5", "", "")).unwrap(),
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("code generation of `"), "{e}");
+    assert!(e.contains("e308") || e.contains("e309"), "{e}");
+    assert!(e.len() < 600, "{e}");
+    let e = codegen::generate(
+        &load(&arm("1", "1e-200", "1e-200", "", "")).unwrap(),
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("e-400"), "{e}");
 }
 
 #[test]

@@ -231,6 +231,18 @@ fn mat_of(rows: &[Vec<Poly>]) -> Vec<&Poly> {
     rows.iter().flatten().collect()
 }
 
+/// Names the generated function in a code-generation error.
+fn in_function(name: &str) -> impl Fn(Error) -> Error + '_ {
+    move |e| match e {
+        Error::Invalid(m) => Error::Invalid(m.replacen(
+            "code generation:",
+            &format!("code generation of `{name}`:"),
+            1,
+        )),
+        e => e,
+    }
+}
+
 fn build(
     leaves: &Leaves,
     name: &'static str,
@@ -244,14 +256,9 @@ fn build(
     let mut best: Option<(usize, Graph, Vec<Id>)> = None;
     for s in lower::Strategy::ALL {
         let mut g = Graph::new();
-        let out = leaves.lower_all(&mut g, polys, s).map_err(|e| match e {
-            Error::Invalid(m) => Error::Invalid(m.replacen(
-                "code generation:",
-                &format!("code generation of `{name}`:"),
-                1,
-            )),
-            e => e,
-        })?;
+        let out = leaves
+            .lower_all(&mut g, polys, s)
+            .map_err(in_function(name))?;
         let (g, out) = linear::share_linear_forms(&g, &out);
         let ops = g.count(&out).arith();
         if best.as_ref().is_none_or(|b| ops < b.0) {
@@ -324,9 +331,11 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 5] = Default::default();
     for &(r, label) in &forms {
         let mut ne_g = Graph::sharing_negated_differences();
-        let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, r, true, false)?;
+        let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, r, true, false)
+            .map_err(in_function("gravity"))?;
         let mut ne_v = Graph::sharing_negated_differences();
-        let ne_vel = rnea::newton_euler(&mut ne_v, &leaves, r, false, false)?;
+        let ne_vel = rnea::newton_euler(&mut ne_v, &leaves, r, false, false)
+            .map_err(in_function("coriolis"))?;
         let inertia_ne = {
             let wrt: Vec<Input> = (0..nn).map(Input::Qdd).collect();
             let (g, cols) = ne_g.derivatives(&ne_tau, &wrt);
@@ -356,7 +365,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             g.substitute(&outs, |_| None)
         };
         let mut ke_g = Graph::sharing_negated_differences();
-        let ke = rnea::kinetic_energy(&mut ke_g, &leaves, r)?;
+        let ke =
+            rnea::kinetic_energy(&mut ke_g, &leaves, r).map_err(in_function("kinetic_energy"))?;
         let (ke_g, ke) = ke_g.substitute(&[ke], |_| None);
         let (ke_g, ke) = linear::share_linear_forms(&ke_g, &ke);
         candidates[4].push((
@@ -365,9 +375,11 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             format!("from the link velocities of the Newton–Euler forward recursion{label}"),
         ));
         let mut id_g = Graph::sharing_negated_differences();
-        let id_out = rnea::newton_euler(&mut id_g, &leaves, r, true, true)?;
+        let id_out = rnea::newton_euler(&mut id_g, &leaves, r, true, true)
+            .map_err(in_function("inverse_dynamics"))?;
         let mut crba_g = Graph::sharing_negated_differences();
-        let crba_out = crba::composite_rigid_body(&mut crba_g, &leaves, r)?;
+        let crba_out =
+            crba::composite_rigid_body(&mut crba_g, &leaves, r).map_err(in_function("inertia"))?;
         let crba_out = crba_g.substitute(&crba_out, |_| None);
         let crba_out = linear::share_linear_forms(&crba_out.0, &crba_out.1);
         candidates[0].push((
@@ -518,7 +530,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         Leaves::new(&reg.robot, &values, &vars)?
     };
     let mut ne_graph = Graph::new();
-    let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, true, true)?;
+    let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, true, true)
+        .map_err(in_function("regressor"))?;
     let wrt: Vec<Input> = (0..reg.p())
         .map(|k| Input::Param((free_vars.len() + k) as u32))
         .collect();
@@ -661,7 +674,9 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         for b in &bp.params {
             let mut acc = graph.constant(0.0);
             for (p, k) in &b.combination {
-                let kk = leaves.lower_frac(&mut graph, k)?;
+                let kk = leaves
+                    .lower_frac(&mut graph, k)
+                    .map_err(in_function("base_parameters"))?;
                 let x = graph.input(Input::Pi(*p as u32));
                 let t = graph.mul(kk, x);
                 acc = graph.add(acc, t);
@@ -728,7 +743,11 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     let pi_ids = reg
         .params
         .iter()
-        .map(|p| leaves.lower(&mut graph, &p.value))
+        .map(|p| {
+            leaves
+                .lower(&mut graph, &p.value)
+                .map_err(in_function("standard_parameters"))
+        })
         .collect::<Result<Vec<_>>>()?;
     let pi = Function {
         name: "standard_parameters",
@@ -742,7 +761,9 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     for b in &bp.params {
         let mut acc = graph.constant(0.0);
         for (p, k) in &b.combination {
-            let kk = leaves.lower_frac(&mut graph, k)?;
+            let kk = leaves
+                .lower_frac(&mut graph, k)
+                .map_err(in_function("base_parameter_values"))?;
             let t = graph.mul(kk, pi_ids[*p]);
             acc = graph.add(acc, t);
         }
@@ -818,7 +839,8 @@ fn forward_dynamics_with(
     }
     // n(q, q̇) = C q̇ + g + friction: from the closed forms or from Newton–Euler with q̈ = 0.
     let nids = if newton_euler_bias {
-        rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, true, true)?
+        rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, true, true)
+            .map_err(in_function("forward_dynamics"))?
     } else {
         let nv = model.n_vector(robot);
         leaves.lower_all(&mut g, &nv.iter().collect::<Vec<_>>(), strategy)?
