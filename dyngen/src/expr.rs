@@ -857,7 +857,7 @@ mod tests {
         let e = p("2^-1000000000").unwrap_err();
         assert!(e.message.contains("decimal digits"), "{e:?}");
         assert!(p("(1e4000)^64").is_err());
-        assert!(p(&"1e4000*".repeat(1000).trim_end_matches('*').to_string()).is_err());
+        assert!(p("1e4000*".repeat(1000).trim_end_matches('*')).is_err());
         assert_eq!(p("1^1000000000").unwrap(), Poly::one());
         assert_eq!(p("(-1)^1000000001").unwrap(), Poly::int(-1));
         assert_eq!(p("0^1000000000").unwrap(), Poly::zero());
