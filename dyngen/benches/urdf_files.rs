@@ -16,14 +16,34 @@ use std::time::Duration;
 /// denominators, and the closed forms' coefficients grow to thousands of bits).
 const CHAINS: &[(&str, &str, Option<&str>, &str)] = &[
     ("pr2.urdf", "r_gripper_palm_link", None, "pr2_right_arm"),
-    ("pr2.urdf", "l_gripper_palm_link", Some("torso_lift_link"), "pr2_left_arm_from_torso"),
+    (
+        "pr2.urdf",
+        "l_gripper_palm_link",
+        Some("torso_lift_link"),
+        "pr2_left_arm_from_torso",
+    ),
     ("romeo_small.urdf", "r_sole", None, "romeo_right_leg"),
-    ("allegro_right_hand.urdf", "link_3.0_tip", None, "allegro_finger_0"),
-    ("allegro_right_hand.urdf", "link_15.0_tip", None, "allegro_thumb"),
+    (
+        "allegro_right_hand.urdf",
+        "link_3.0_tip",
+        None,
+        "allegro_finger_0",
+    ),
+    (
+        "allegro_right_hand.urdf",
+        "link_15.0_tip",
+        None,
+        "allegro_thumb",
+    ),
     ("solo12.urdf", "FL_FOOT", None, "solo12_front_left_leg"),
     ("solo12.urdf", "HR_FOOT", None, "solo12_hind_right_leg"),
     ("ur5_gripper.urdf", "tool0", None, "ur5"),
-    ("bluevolta_bravo7_gripper.urdf", "bravo_finger_jaws_base_link", None, "bravo7"),
+    (
+        "bluevolta_bravo7_gripper.urdf",
+        "bravo_finger_jaws_base_link",
+        None,
+        "bravo7",
+    ),
 ];
 
 fn load(file: &str, tip: &str, root: Option<&str>) -> Robot {
@@ -63,7 +83,11 @@ fn bench(c: &mut Criterion) {
                     qd: vec![0.2; r.n()],
                     qdd: vec![0.3; r.n()],
                 };
-                black_box(Evaluator::new(&r).evaluate(&p, &s, true).expect("evaluates"))
+                black_box(
+                    Evaluator::new(&r)
+                        .evaluate(&p, &s, true)
+                        .expect("evaluates"),
+                )
             })
         });
         g.bench_function(BenchmarkId::new("generate", label), |b| {
