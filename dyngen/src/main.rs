@@ -320,7 +320,7 @@ fn load(robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
 
 /// Prints the description's warnings to stderr.
 fn warn(r: &Robot) {
-    for w in &r.warnings {
+    for w in r.warnings.iter().chain(&r.unchecked_conditions()) {
         note(&format!("warning: {w}"));
     }
 }

@@ -14,15 +14,9 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 
-/// Panics known and tracked elsewhere, by message: the URDF reader's "in a cycle" on a second
-/// root link that has a child (issue 16, defect 3, fixed in `robot/urdf.rs` separately).
-/// Such a panic is reported on stderr and skipped; any other panic fails. Remove the entry
-/// once the fix is in.
-const KNOWN_PANICS: [&str; 1] = ["in a cycle"];
-
 /// Runs `f`; a panic fails the property with `what` and the input, and so does a call that
-/// takes longer than `budget`. A known panic (see [`KNOWN_PANICS`]) gives `None`.
-fn guarded<T>(what: &str, input: &str, budget: Duration, f: impl FnOnce() -> T) -> Option<T> {
+/// takes longer than `budget`.
+fn guarded<T>(what: &str, input: &str, budget: Duration, f: impl FnOnce() -> T) -> T {
     let t = Instant::now();
     let r = catch_unwind(AssertUnwindSafe(f));
     let elapsed = t.elapsed();
@@ -33,7 +27,7 @@ fn guarded<T>(what: &str, input: &str, budget: Duration, f: impl FnOnce() -> T) 
                 elapsed <= budget,
                 "{what} took {elapsed:?} (budget {budget:?}) on:\n{shown}"
             );
-            Some(v)
+            v
         }
         Err(p) => {
             let msg = p
@@ -41,10 +35,6 @@ fn guarded<T>(what: &str, input: &str, budget: Duration, f: impl FnOnce() -> T) 
                 .map(|s| s.to_string())
                 .or_else(|| p.downcast_ref::<String>().cloned())
                 .unwrap_or_default();
-            if KNOWN_PANICS.contains(&msg.as_str()) {
-                eprintln!("known panic `{msg}` in {what} (tracked separately) on:\n{shown}");
-                return None;
-            }
             panic!("{what} panicked (`{msg}`) on:\n{shown}")
         }
     }
@@ -328,11 +318,9 @@ fn urdf() -> impl Strategy<Value = String> {
 /// robot is small, and expands the macro on it from a scratch directory.
 fn drive(file: &str, text: &str, deep: bool) {
     let opts = LoadOptions::default();
-    let Some(r) = guarded("Robot::from_text", text, Duration::from_secs(10), || {
+    let r = guarded("Robot::from_text", text, Duration::from_secs(10), || {
         Robot::from_text(file, text, &opts)
-    }) else {
-        return;
-    };
+    });
     if std::env::var_os("DYNGEN_FUZZ_STATS").is_some() {
         eprintln!(
             "{file}: {}",
@@ -447,8 +435,7 @@ fn macro_expansion_never_panics() {
             let lit = proc_macro2::TokenTree::Literal(proc_macro2::Literal::string("r.yaml"));
             let out = guarded("expand", &text, Duration::from_secs(60), || {
                 expand(lit.into(), &d).to_string()
-            })
-            .unwrap_or_else(|| "compile_error".to_string());
+            });
             prop_assert!(
                 out.contains("pub mod") || out.contains("compile_error"),
                 "{out}"

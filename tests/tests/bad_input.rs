@@ -510,7 +510,7 @@ fn numeric_inertia_breaking_the_triangle_inequality_is_a_warning() {
     assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
     let w = &r.warnings[0];
     for piece in [
-        "robot.yaml:26:14:",
+        "arm.yaml:26:14:",
         "`inertia` of link 2 breaks the triangle inequality",
         "< 3.0",
         "inertia_check: false",
@@ -1275,4 +1275,82 @@ fn a_zero_gear_ratio() {
         "    mass: 2\n    motor: {inertia: 0.01, gear_ratio: -62.6}\n",
     ))
     .expect("loads");
+}
+
+/// Issue 16 (7): exact multiples of π and of 360° are reduced modulo the full turn in
+/// rationals before any float is formed, and a numeric angle that is not a quarter turn is an
+/// exact rational point of the unit circle, not a symbol.
+#[test]
+fn large_exact_angles_stay_exact() {
+    let alpha = |text: &str| {
+        let r = load(&edit("alpha: 0", &format!("alpha: \"{text}\"")))
+            .unwrap_or_else(|e| panic!("`{text}` loads: {e}"));
+        assert!(r.const_angles.is_empty(), "`{text}` adds no symbol");
+        let l = &r.links[0];
+        (
+            l.cos_alpha.as_constant().expect("a number"),
+            l.sin_alpha.as_constant().expect("a number"),
+        )
+    };
+    let (c, s) = alpha("1e19*pi");
+    assert!(
+        c.is_one() && s.is_zero(),
+        "cos(1e19 π) = 1 exactly, got {c}, {s}"
+    );
+    let (c, s) = alpha("7200000000000000000090deg");
+    assert!(
+        c.is_zero() && s.is_one(),
+        "7.2e21° + 90° is a quarter turn, got {c}, {s}"
+    );
+    let (c, s) = alpha("1e20deg");
+    let want = 280f64.to_radians();
+    assert!(
+        (&(&c * &c) + &(&s * &s)).is_one(),
+        "an exact point of the unit circle"
+    );
+    assert!(
+        (c.to_f64() - want.cos()).abs() < 1e-15,
+        "cos(1e20°) = cos 280°, got {c}"
+    );
+    assert!(
+        (s.to_f64() - want.sin()).abs() < 1e-15,
+        "sin(1e20°) = sin 280°, got {s}"
+    );
+}
+
+/// Issue 16 (9): URDF-only options on a YAML description are errors, not ignored.
+#[test]
+fn urdf_options_on_yaml_are_errors() {
+    for (opts, flag) in [
+        (
+            LoadOptions {
+                tip: Some("l2".into()),
+                ..LoadOptions::default()
+            },
+            "--tip",
+        ),
+        (
+            LoadOptions {
+                root: Some("l1".into()),
+                ..LoadOptions::default()
+            },
+            "--root",
+        ),
+        (
+            LoadOptions {
+                lock: vec![("j1".into(), "0".into())],
+                ..LoadOptions::default()
+            },
+            "--lock",
+        ),
+    ] {
+        let e = Robot::from_yaml(FILE, VALID, &opts)
+            .err()
+            .unwrap_or_else(|| panic!("{flag} on YAML must fail"))
+            .to_string();
+        assert!(
+            e.contains(&format!("`{flag}` applies to URDF files only")),
+            "{e}"
+        );
+    }
 }

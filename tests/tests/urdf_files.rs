@@ -323,8 +323,7 @@ fn round_off_inertias_and_massless_links_are_warnings() {
     // A tensor negative beyond round-off stays an error.
     let bad = arm("revolute", "0 0 0").replacen("ixy=\"0.001\"", "ixy=\"0.5\"", 1);
     let e = Robot::from_urdf("arm.urdf", &bad, &LoadOptions::default())
-        .err()
-        .expect("an indefinite tensor is an error")
+        .expect_err("an indefinite tensor is an error")
         .to_string();
     assert!(e.contains("not positive semi-definite"), "{e}");
 }
@@ -334,8 +333,7 @@ fn locks_and_roots_that_cannot_be_are_errors() {
     let text = arm("revolute", "0 0 0");
     let err = |opts: LoadOptions| {
         Robot::from_urdf("arm.urdf", &text, &opts)
-            .err()
-            .expect("an error")
+            .expect_err("an error")
             .to_string()
     };
     let e = err(LoadOptions {
@@ -367,8 +365,7 @@ fn locks_and_roots_that_cannot_be_are_errors() {
         "<axis xyz=\"0 0 1\"/><mimic joint=\"j2\" multiplier=\"-1\"/></joint>\n  <joint name=\"f\"",
     );
     let e = Robot::from_urdf("arm.urdf", &mimic, &LoadOptions::default())
-        .err()
-        .expect("a coupling on the chain")
+        .expect_err("a coupling on the chain")
         .to_string();
     assert!(
         e.contains("arm.urdf:") && e.contains("mimics `j2`") && e.contains("--lock j3="),
@@ -383,4 +380,49 @@ fn locks_and_roots_that_cannot_be_are_errors() {
         },
     );
     assert_eq!(r.n(), 3);
+}
+
+/// Issue 16 (2, 3, 10): URDF input that used to panic or load silently.
+#[test]
+fn hostile_urdf_is_an_error_at_the_element() {
+    let err = |text: &str| {
+        Robot::from_urdf("r.urdf", text, &LoadOptions::default())
+            .err()
+            .unwrap_or_else(|| panic!("must fail:\n{text}"))
+            .to_string()
+    };
+    // A second root with a child panicked ("in a cycle").
+    let e = err(
+        r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+<joint name="j" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"#,
+    );
+    assert!(e.contains("more than one root link: `a` and `b`"), "{e}");
+    // A cycle is still named as one.
+    let e = err(
+        r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+<joint name="j1" type="revolute"><parent link="a"/><child link="b"/></joint>
+<joint name="j2" type="revolute"><parent link="c"/><child link="c"/></joint></robot>"#,
+    );
+    assert!(e.contains("cycle"), "{e}");
+    let text = arm("revolute", "0 0 0");
+    // Numbers beyond f64 (YAML rejected 1e4000; URDF took 1e400).
+    let e = err(&text.replace("xyz=\"0.4 0 0\"", "xyz=\"1e400 0 0\""));
+    assert!(
+        e.contains("r.urdf:") && e.contains("`1e400`") && e.contains("out of range"),
+        "{e}"
+    );
+    // Two joints of one name.
+    let e = err(&text.replace("joint name=\"j3\"", "joint name=\"j2\""));
+    assert!(
+        e.contains("duplicate joint `j2`") && e.contains("line 8"),
+        "{e}"
+    );
+    // Negative damping or friction.
+    for attr in ["damping", "friction"] {
+        let e = err(&text.replace(
+            "<axis xyz=\"0 1 0\"/></joint>",
+            &format!("<axis xyz=\"0 1 0\"/><dynamics {attr}=\"-0.5\"/></joint>"),
+        ));
+        assert!(e.contains(&format!("negative `{attr}` -0.5")), "{e}");
+    }
 }

@@ -596,7 +596,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     for &j in &path {
         on_path[j] = true;
     }
-    let roles = joint_roles(&rd, &tree, &on_path, &path, &locks, pi)?;
+    let roles = joint_roles(&rd, &tree, &on_path, &path, &locks)?;
     let coords: Vec<usize> = path
         .iter()
         .copied()
@@ -796,7 +796,6 @@ fn joint_roles(
     on_path: &[bool],
     path: &[usize],
     locks: &HashMap<usize, Poly>,
-    pi: Var,
 ) -> R<Vec<Role2>> {
     let joints = &tree.joints;
     let mut roles: Vec<Option<Role2>> = vec![None; joints.len()];
@@ -813,13 +812,17 @@ fn joint_roles(
     // Held values; a mimic joint follows its leader when the leader is held too.
     for j in 0..joints.len() {
         let mut seen = Vec::new();
-        held_role(rd, tree, j, on_path, locks, pi, &mut roles, &mut seen)?;
+        held_role(rd, tree, j, on_path, locks, &mut roles, &mut seen)?;
     }
     Ok(roles
         .into_iter()
         .map(|r| r.expect("every joint classified"))
         .collect())
 }
+
+/// The longest chain of mimic joints followed (each following the next), a bound on the
+/// recursion over user-controlled depth.
+const MAX_MIMIC_DEPTH: usize = 64;
 
 #[allow(clippy::too_many_arguments)]
 fn held_role(
@@ -828,7 +831,6 @@ fn held_role(
     j: usize,
     on_path: &[bool],
     locks: &HashMap<usize, Poly>,
-    pi: Var,
     roles: &mut Vec<Option<Role2>>,
     seen: &mut Vec<usize>,
 ) -> R<()> {
@@ -846,9 +848,20 @@ fn held_role(
                 .at(m.node, format!("the <mimic> elements of joint `{}` form a cycle", jt.name))
                 .with_hint("a mimic joint follows a joint that does not (directly or indirectly) follow it"));
         }
+        if seen.len() >= MAX_MIMIC_DEPTH {
+            return Err(rd
+                .at(
+                    m.node,
+                    format!(
+                        "joint `{}` ends a chain of more than {MAX_MIMIC_DEPTH} mimic joints",
+                        jt.name
+                    ),
+                )
+                .with_hint("let the followers mimic the leading joint directly"));
+        }
         seen.push(j);
         let leader = tree.joint_by_name[&m.leader];
-        held_role(rd, tree, leader, on_path, locks, pi, roles, seen)?;
+        held_role(rd, tree, leader, on_path, locks, roles, seen)?;
         match roles[leader].as_ref().expect("classified") {
             Role2::Held(v) => {
                 let lk = tree.joints[leader].kind;
