@@ -7,8 +7,8 @@
 use dyngen::kinematics::Kinematics;
 use dyngen::numeric::{Binding, State};
 use dyngen::{LoadOptions, Model, Robot};
-use dyngen_tests::assert_close;
 use dyngen_tests::urdf_ref::UrdfRef;
+use dyngen_tests::{assert_close, rel_err, scale_of};
 use rand::{Rng, SeedableRng};
 
 fn urdf_dir() -> Option<std::path::PathBuf> {
@@ -85,6 +85,47 @@ const CHAINS: &[Chain] = &[
     },
 ];
 
+/// Chains whose exact closed forms take tens of seconds to minutes (angles a hair off a
+/// quarter turn: see the README's URDF section); run with `DYNGEN_SLOW_URDF=1`, in release.
+const SLOW_CHAINS: &[Chain] = &[
+    Chain {
+        file: "bluevolta_bravo7_gripper.urdf",
+        tip: "bravo_finger_jaws_base_link",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "romeo_small.urdf",
+        tip: "l_wrist",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "icub_reduced.urdf",
+        tip: "r_sole",
+        root: None,
+        lock: &[],
+    },
+    Chain {
+        file: "icub_reduced.urdf",
+        tip: "l_hand",
+        root: Some("chest"),
+        lock: &[],
+    },
+    Chain {
+        file: "tiago.urdf",
+        tip: "arm_tool_link",
+        root: Some("torso_lift_link"),
+        lock: &[],
+    },
+    Chain {
+        file: "tiago.urdf",
+        tip: "arm_tool_link",
+        root: None,
+        lock: &[],
+    },
+];
+
 fn load(dir: &std::path::Path, c: &Chain) -> Robot {
     let opts = LoadOptions {
         tip: Some(c.tip.to_string()),
@@ -120,6 +161,17 @@ fn flat(m: &[Vec<f64>]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
 
+/// Asserts agreement to 1e-9 relative (see [`assert_close`]) and returns the worst relative
+/// error, for the report.
+fn agree(what: &str, got: &[f64], want: &[f64]) -> f64 {
+    assert_close(what, got, want, 1e-9);
+    let s = scale_of(want);
+    got.iter()
+        .zip(want)
+        .map(|(a, b)| rel_err(*a, *b, s))
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn published_chains_agree_with_the_independent_reference() {
     let Some(dir) = urdf_dir() else {
@@ -127,7 +179,8 @@ fn published_chains_agree_with_the_independent_reference() {
         return;
     };
     let mut rng = rand::rngs::StdRng::seed_from_u64(13);
-    for c in CHAINS {
+    let slow = std::env::var_os("DYNGEN_SLOW_URDF").is_some();
+    for c in CHAINS.iter().chain(SLOW_CHAINS.iter().filter(|_| slow)) {
         let what = format!(
             "{} --tip {}{}",
             c.file,
@@ -145,6 +198,7 @@ fn published_chains_agree_with_the_independent_reference() {
         let kin = Kinematics::new(&r);
         let params = r.param_values(&[]).expect("values");
         let n = r.n();
+        let mut worst = 0.0f64;
         for _ in 0..3 {
             let mut v = || {
                 (0..n)
@@ -172,7 +226,7 @@ fn published_chains_agree_with_the_independent_reference() {
                 1e-9,
             );
             let g = b.eval_vec(&model.g).expect("g");
-            assert_close(&format!("{what}: g"), &g, &rf.gravity_torque(&s.q), 1e-9);
+            worst = worst.max(agree(&format!("{what}: g"), &g, &rf.gravity_torque(&s.q)));
             let cqd = b.eval_vec(&model.c_qd(&r)).expect("C q̇");
             let zero = vec![0.0; n];
             let want: Vec<f64> = rf
@@ -181,7 +235,7 @@ fn published_chains_agree_with_the_independent_reference() {
                 .zip(rf.gravity_torque(&s.q))
                 .map(|(t, g)| t - g)
                 .collect();
-            assert_close(&format!("{what}: C q̇"), &cqd, &want, 1e-9);
+            worst = worst.max(agree(&format!("{what}: C q̇"), &cqd, &want));
             let j = b.eval_mat(&model.jacobian).expect("J");
             assert_close(
                 &format!("{what}: J"),
@@ -197,8 +251,9 @@ fn published_chains_agree_with_the_independent_reference() {
                 })
                 .collect();
             let want: Vec<f64> = rf.pose(&s.q)[..3].iter().flatten().copied().collect();
-            assert_close(&format!("{what}: pose"), &pose, &want, 1e-9);
+            worst = worst.max(agree(&format!("{what}: pose"), &pose, &want));
         }
+        eprintln!("{what}: n = {n}, worst relative error {worst:.1e}");
     }
 }
 
