@@ -69,6 +69,17 @@ impl Symbols {
         (qd, qdd, sgn)
     }
 
+    /// Adds the contact wrench h1…h6 (forces then moments), after every other symbol.
+    pub fn add_wrench(&mut self) -> [Var; 6] {
+        std::array::from_fn(|k| {
+            self.add_plain(
+                &format!("h{}", k + 1),
+                &format!("h_{{{}}}", k + 1),
+                Role::Wrench(k),
+            )
+        })
+    }
+
     /// Adds a plain symbol. Returns the existing variable if the name is taken by a plain
     /// symbol of the same role.
     pub fn add_plain(&mut self, text: &str, latex: &str, role: Role) -> Var {

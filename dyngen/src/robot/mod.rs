@@ -1151,13 +1151,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
         .as_ref()
         .map(|m| mat4(ctx, m, "`tool`", &symbols, &params))
         .transpose()?;
-    let wrench = std::array::from_fn(|k| {
-        symbols.add_plain(
-            &format!("h{}", k + 1),
-            &format!("h_{{{}}}", k + 1),
-            Role::Wrench(k),
-        )
-    });
+    let wrench = symbols.add_wrench();
 
     Ok(Robot {
         name: raw.name,

@@ -715,13 +715,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         None => [Poly::zero(), Poly::zero(), -&g],
     };
 
-    let wrench = std::array::from_fn(|k| {
-        symbols.add_plain(
-            &format!("h{}", k + 1),
-            &format!("h_{{{}}}", k + 1),
-            Role::Wrench(k),
-        )
-    });
+    let wrench = symbols.add_wrench();
     Ok(Robot {
         name,
         file: file.to_string(),
