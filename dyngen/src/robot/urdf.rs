@@ -510,7 +510,7 @@ fn elements<'a, 'i>(node: Node<'a, 'i>, tag: &'static str) -> impl Iterator<Item
 
 /// How a joint below the root enters the model.
 #[derive(Clone, Debug)]
-enum Role2 {
+enum JointUse {
     /// Coordinate i (0-based) of the chain.
     Coordinate(usize),
     /// Held at this position (radians as a polynomial in π, or metres).
@@ -600,7 +600,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     let coords: Vec<usize> = path
         .iter()
         .copied()
-        .filter(|&j| matches!(roles[j], Role2::Coordinate(_)))
+        .filter(|&j| matches!(roles[j], JointUse::Coordinate(_)))
         .collect();
     if coords.is_empty() {
         return Err(rd
@@ -658,15 +658,15 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             let o = origin_frame(&rd, rd.child(jt.node, "origin"), &what, pi)?;
             let at = t.compose(&o);
             place[jt.child] = Some(match &roles[j] {
-                Role2::Fixed => (b, at),
-                Role2::Held(v) => {
+                JointUse::Fixed => (b, at),
+                JointUse::Held(v) => {
                     if b != 0 && jt.kind == Kind::Free {
                         warnings.push(format!("{file}: floating joint `{}` is held at its origin: its subtree is carried rigidly by link `{}`", jt.name, links[l].name));
                     }
                     let m = motion(&rd, jt, &what, v, pi)?;
                     (b, at.compose(&m))
                 }
-                Role2::Coordinate(i) => {
+                JointUse::Coordinate(i) => {
                     let i = *i;
                     let (qd, qdd, sgn) = symbols.add_joint_rates(i, jt.kind == Kind::Prismatic);
                     out[i] = Some(coordinate_link(
@@ -790,16 +790,16 @@ fn joint_roles(
     on_path: &[bool],
     path: &[usize],
     locks: &HashMap<usize, Poly>,
-) -> R<Vec<Role2>> {
+) -> R<Vec<JointUse>> {
     let joints = &tree.joints;
-    let mut roles: Vec<Option<Role2>> = vec![None; joints.len()];
+    let mut roles: Vec<Option<JointUse>> = vec![None; joints.len()];
     let mut next = 0;
     for &j in path {
         let jt = &joints[j];
         if jt.kind == Kind::Fixed {
-            roles[j] = Some(Role2::Fixed);
+            roles[j] = Some(JointUse::Fixed);
         } else if jt.kind.coordinate() && !locks.contains_key(&j) && jt.mimic.is_none() {
-            roles[j] = Some(Role2::Coordinate(next));
+            roles[j] = Some(JointUse::Coordinate(next));
             next += 1;
         }
     }
@@ -825,7 +825,7 @@ fn held_role(
     j: usize,
     on_path: &[bool],
     locks: &HashMap<usize, Poly>,
-    roles: &mut Vec<Option<Role2>>,
+    roles: &mut Vec<Option<JointUse>>,
     seen: &mut Vec<usize>,
 ) -> R<()> {
     if roles[j].is_some() {
@@ -833,9 +833,9 @@ fn held_role(
     }
     let jt = &tree.joints[j];
     let role = if jt.kind == Kind::Fixed {
-        Role2::Fixed
+        JointUse::Fixed
     } else if let Some(v) = locks.get(&j) {
-        Role2::Held(v.clone())
+        JointUse::Held(v.clone())
     } else if let Some(m) = &jt.mimic {
         if seen.contains(&j) {
             return Err(rd
@@ -857,17 +857,17 @@ fn held_role(
         let leader = tree.joint_by_name[&m.leader];
         held_role(rd, tree, leader, on_path, locks, roles, seen)?;
         match roles[leader].as_ref().expect("classified") {
-            Role2::Held(v) => {
+            JointUse::Held(v) => {
                 let lk = tree.joints[leader].kind;
                 if lk.revolute() != jt.kind.revolute() && !v.is_zero() {
                     return Err(rd
                         .at(m.node, format!("joint `{}` ({}) mimics `{}` ({}), which is held at a non-zero position", jt.name, kind_name(jt.kind), m.leader, kind_name(lk)))
                         .with_hint(format!("lock `{}` explicitly with `--lock {}=VALUE`", jt.name, jt.name)));
                 }
-                Role2::Held(&v.scale(&m.multiplier) + &Poly::constant(m.offset.clone()))
+                JointUse::Held(&v.scale(&m.multiplier) + &Poly::constant(m.offset.clone()))
             }
-            Role2::Fixed => Role2::Held(Poly::constant(m.offset.clone())),
-            Role2::Coordinate(_) if on_path[j] => {
+            JointUse::Fixed => JointUse::Held(Poly::constant(m.offset.clone())),
+            JointUse::Coordinate(_) if on_path[j] => {
                 return Err(rd
                     .at(m.node, format!(
                         "joint `{}` on the chain mimics `{}`, which is a coordinate of the chain",
@@ -880,10 +880,10 @@ fn held_role(
             }
             // Off the chain, following a coordinate: the branch cannot move with it in a serial
             // model; held at 0 like every joint off the chain.
-            Role2::Coordinate(_) => Role2::Held(Poly::zero()),
+            JointUse::Coordinate(_) => JointUse::Held(Poly::zero()),
         }
     } else {
-        Role2::Held(Poly::zero())
+        JointUse::Held(Poly::zero())
     };
     roles[j] = Some(role);
     Ok(())
