@@ -135,6 +135,21 @@ impl Frame {
     }
 }
 
+/// URDF's roll-pitch-yaw rotation Rz(yaw) Ry(pitch) Rx(roll), from the (cos, sin) of roll,
+/// pitch and yaw.
+pub fn rpy_rotation(angles: [(Poly, Poly); 3]) -> M3 {
+    let [(cr, sr), (cp, sp), (cy, sy)] = angles;
+    let (o, z) = (Poly::one, Poly::zero);
+    let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
+    let ry = [
+        [cp.clone(), z(), sp.clone()],
+        [z(), o(), z()],
+        [-&sp, z(), cp],
+    ];
+    let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
+    mat_mul(&rz, &mat_mul(&ry, &rx))
+}
+
 /// The rotation by the angle with cosine `c` and sine `s` about the unit vector `u` (Rodrigues):
 /// R = c 1 + s [u]× + (1 − c) u uᵀ. For u = ±e_k the entries are exactly those of Rx, Ry, Rz.
 pub fn axis_rotation(u: &V3, c: &Poly, s: &Poly) -> M3 {

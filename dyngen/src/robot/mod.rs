@@ -908,17 +908,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                 for (s, label) in v.items.iter().zip(["phi", "chi", "psi"]) {
                     cs.push(angle(s, label, &mut symbols)?);
                 }
-                let ((cr, sr), (cp, sp), (cy, sy)) = (cs[0].clone(), cs[1].clone(), cs[2].clone());
-                let (o, z) = (Poly::one, Poly::zero);
-                let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
-                let ry = [
-                    [cp.clone(), z(), sp.clone()],
-                    [z(), o(), z()],
-                    [-&sp, z(), cp],
-                ];
-                let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
-                use crate::kinematics::mat_mul;
-                rot = mat_mul(&rz, &mat_mul(&ry, &rx));
+                rot = crate::kinematics::rpy_rotation(cs.try_into().expect("three angles"));
             }
             let axis = match &rl.axis {
                 None => [Poly::zero(), Poly::zero(), Poly::one()],

@@ -42,7 +42,7 @@ use super::{
 };
 use crate::error::{Diagnostic, Pos};
 use crate::expr;
-use crate::kinematics::{axis_rotation, mat_mul, transpose, vadd, Frame, M3, V3};
+use crate::kinematics::{axis_rotation, mat_mul, rpy_rotation, transpose, vadd, Frame, M3, V3};
 use crate::poly::{Poly, Var, Q};
 use crate::robot::JointKind;
 use crate::symbols::{Role, Symbols};
@@ -1175,17 +1175,7 @@ fn add_inertial(
 
 /// Rz(yaw) Ry(pitch) Rx(roll), exactly.
 fn rpy(rpy: &[Q], pi: Var) -> M3 {
-    let [(cr, sr), (cp, sp), (cy, sy)] =
-        [0, 1, 2].map(|k| angle_trig(&Poly::constant(rpy[k].clone()), pi));
-    let (o, z) = (Poly::one, Poly::zero);
-    let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
-    let ry = [
-        [cp.clone(), z(), sp.clone()],
-        [z(), o(), z()],
-        [-&sp, z(), cp],
-    ];
-    let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
-    mat_mul(&rz, &mat_mul(&ry, &rx))
+    rpy_rotation([0, 1, 2].map(|k| angle_trig(&Poly::constant(rpy[k].clone()), pi)))
 }
 
 /// The transform of an `<origin xyz rpy>` (identity when absent).
