@@ -34,7 +34,9 @@ pub fn coefficient(c: &Q) -> Result<f64> {
     let x = c.to_f64();
     let problem = if !x.is_finite() {
         "is too large for f64 (its magnitude must be below about 1.8e308)"
-    } else if !c.is_zero() && x.abs() < f64::MIN_POSITIVE {
+    } else if !c.is_zero() && !c.is_residue() && x.abs() < f64::MIN_POSITIVE {
+        // (A residue's value is its f64: one that rounded to zero is a cancellation's
+        // round-off, far below the file's own precision.)
         "is too small for f64 (it underflows: a non-zero magnitude must be above about 2.2e-308)"
     } else {
         return Ok(x);

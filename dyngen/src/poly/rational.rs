@@ -13,16 +13,181 @@ use std::cmp::Ordering;
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// An exact rational number.
+/// An exact rational number, or a number from a numeric angle known by its residue.
 #[derive(Clone)]
 pub enum Q {
     /// Fits in `i128 / i128` (always normalised, denominator > 0).
     Small(Ratio<i128>),
     /// Anything larger.
     Big(Box<RBig>),
+    /// A rational whose digits are not kept: see [`Residue`].
+    Residue(Residue),
+}
+
+/// The prime 2⁶¹ − 1 that residues are taken modulo.
+const P: u64 = (1 << 61) - 1;
+
+/// A rational number x kept as its residue x mod p (p = 2⁶¹ − 1) and its nearest `f64`.
+///
+/// The cosines and sines of numeric angles are exact rational points of the unit circle, but
+/// with denominators of 50–80 bits; exact sums of their products reach thousands of bits and
+/// cost minutes on a published 7-joint arm. A residue keeps what the algebra needs exactly
+/// for a fraction of the cost: x = y exactly iff their residues are equal (up to a chance of
+/// about 2⁻⁶¹ per comparison of distinct numbers), so cancellations (c² + s² = 1, R Rᵀ = I)
+/// and zero tests (base-parameter dependencies) stay exact, while the value is carried in
+/// `f64` (the accuracy of the file's own decimals is far below it). Results that equal a
+/// small integer or half-integer become exact rationals again.
+#[derive(Clone, Copy, Debug)]
+pub struct Residue {
+    res: u64,
+    val: f64,
+}
+
+fn add_mod(a: u64, b: u64) -> u64 {
+    let r = a + b;
+    if r >= P {
+        r - P
+    } else {
+        r
+    }
+}
+
+fn mul_mod(a: u64, b: u64) -> u64 {
+    let x = u128::from(a) * u128::from(b);
+    let r = (x as u64 & P) + (x >> 61) as u64;
+    let r = if r >= P { r - P } else { r };
+    if r >= P {
+        r - P
+    } else {
+        r
+    }
+}
+
+fn pow_mod(mut a: u64, mut e: u64) -> u64 {
+    let mut acc = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = mul_mod(acc, a);
+        }
+        a = mul_mod(a, a);
+        e >>= 1;
+    }
+    acc
+}
+
+/// The inverse of a non-zero residue (Fermat), cached: the denominators met are few.
+fn inv_mod(a: u64) -> u64 {
+    thread_local! {
+        static CACHE: std::cell::RefCell<rustc_hash::FxHashMap<u64, u64>> = Default::default();
+    }
+    CACHE.with(|c| {
+        if let Some(&x) = c.borrow().get(&a) {
+            return x;
+        }
+        let x = pow_mod(a, P - 2);
+        let mut c = c.borrow_mut();
+        if c.len() > 4096 {
+            c.clear();
+        }
+        c.insert(a, x);
+        x
+    })
+}
+
+fn i128_mod(x: i128) -> u64 {
+    x.rem_euclid(i128::from(P)) as u64
+}
+
+impl Residue {
+    /// The exact value's residue, `None` when its denominator is a multiple of p.
+    fn of(q: &Q) -> Option<Residue> {
+        let (n, d) = match q {
+            Q::Residue(r) => return Some(*r),
+            Q::Small(r) => (i128_mod(*r.numer()), i128_mod(*r.denom())),
+            Q::Big(b) => {
+                let p = dashu_int::IBig::from(P);
+                let n = i128::try_from(b.numerator() % &p).expect("below p");
+                let d = i128::try_from(dashu_int::IBig::from(b.denominator().clone()) % &p)
+                    .expect("below p");
+                (i128_mod(n), i128_mod(d))
+            }
+        };
+        (d != 0).then(|| Residue {
+            res: mul_mod(n, inv_mod(d)),
+            val: q.to_f64(),
+        })
+    }
+
+    /// The number, exact again when it is zero or a small integer or half-integer.
+    fn into_q(self) -> Q {
+        if self.res == 0 {
+            return Q::ZERO;
+        }
+        for d in [1i128, 2] {
+            let x = self.val * d as f64;
+            let k = x.round();
+            if (x - k).abs() <= 1e-9 * k.abs().max(1.0) && k.abs() < 1e15 {
+                let e = Q::Small(Ratio::new(k as i128, d));
+                if Residue::of(&e).is_some_and(|r| r.res == self.res) {
+                    return e;
+                }
+            }
+        }
+        Q::Residue(self)
+    }
+
+    fn binop(a: &Q, b: &Q, op: char) -> Q {
+        let (Some(x), Some(y)) = (Residue::of(a), Residue::of(b)) else {
+            // A denominator that is a multiple of p (chance 2⁻⁶¹): the nearest f64 is all
+            // that is left.
+            let (u, v) = (a.to_f64(), b.to_f64());
+            return Q::from_f64(match op {
+                '+' => u + v,
+                '-' => u - v,
+                '*' => u * v,
+                _ => u / v,
+            });
+        };
+        let r = match op {
+            '+' => Residue {
+                res: add_mod(x.res, y.res),
+                val: x.val + y.val,
+            },
+            '-' => Residue {
+                res: add_mod(x.res, P - y.res),
+                val: x.val - y.val,
+            },
+            '*' => Residue {
+                res: mul_mod(x.res, y.res),
+                val: x.val * y.val,
+            },
+            _ => {
+                assert!(y.res != 0, "division by zero");
+                Residue {
+                    res: mul_mod(x.res, inv_mod(y.res)),
+                    val: x.val / y.val,
+                }
+            }
+        };
+        r.into_q()
+    }
 }
 
 impl Q {
+    /// This exact number, from now on known by its residue and its `f64` value (see
+    /// [`Residue`]); an exact number whose denominator is a multiple of p stays exact.
+    pub fn residue(&self) -> Q {
+        match Residue::of(self) {
+            Some(r) => r.into_q(),
+            None => self.clone(),
+        }
+    }
+
+    /// Is this known by its residue only (not its digits)?
+    pub fn is_residue(&self) -> bool {
+        matches!(self, Q::Residue(_))
+    }
+
     /// Zero.
     pub const ZERO: Q = Q::Small(Ratio::new_raw(0, 1));
     /// One.
@@ -73,6 +238,7 @@ impl Q {
                 dashu_int::UBig::from(*r.denom() as u128),
             ),
             Q::Big(b) => (**b).clone(),
+            Q::Residue(r) => Self::from_f64(r.val).rbig(),
         }
     }
 
@@ -80,7 +246,7 @@ impl Q {
     fn rb(&self) -> std::borrow::Cow<'_, RBig> {
         match self {
             Q::Big(b) => std::borrow::Cow::Borrowed(&**b),
-            Q::Small(_) => std::borrow::Cow::Owned(self.rbig()),
+            _ => std::borrow::Cow::Owned(self.rbig()),
         }
     }
 
@@ -91,6 +257,7 @@ impl Q {
                 b.numerator().to_string().parse().expect("integer text"),
                 b.denominator().to_string().parse().expect("integer text"),
             ),
+            Q::Residue(r) => Self::from_f64(r.val).big(),
         }
     }
 
@@ -123,6 +290,7 @@ impl Q {
                 b(r.numer().unsigned_abs()) + b(r.denom().unsigned_abs())
             }
             Q::Big(b) => (b.numerator().bit_len() + b.denominator().bit_len()) as u64,
+            Q::Residue(_) => 64,
         }
     }
 
@@ -131,6 +299,7 @@ impl Q {
         match self {
             Q::Small(r) => r.is_zero(),
             Q::Big(b) => b.is_zero(),
+            Q::Residue(_) => false,
         }
     }
 
@@ -139,6 +308,7 @@ impl Q {
         match self {
             Q::Small(r) => r.is_one(),
             Q::Big(b) => b.is_one(),
+            Q::Residue(_) => false,
         }
     }
 
@@ -147,6 +317,7 @@ impl Q {
         match self {
             Q::Small(r) => r.is_negative(),
             Q::Big(b) => b.sign() == dashu_int::Sign::Negative,
+            Q::Residue(r) => r.val < 0.0,
         }
     }
 
@@ -155,6 +326,7 @@ impl Q {
         match self {
             Q::Small(r) => r.is_integer(),
             Q::Big(b) => b.is_int(),
+            Q::Residue(_) => false,
         }
     }
 
@@ -179,6 +351,7 @@ impl Q {
                 }
             }
             Q::Big(b) => b.to_f64().value(),
+            Q::Residue(r) => r.val,
         }
     }
 
@@ -195,6 +368,7 @@ impl Q {
         match self {
             Q::Small(r) => Q::Small(r.floor()),
             Q::Big(b) => Self::from_rbig(RBig::from(b.floor())),
+            Q::Residue(r) => Self::from_f64(r.val.floor()),
         }
     }
 
@@ -216,6 +390,7 @@ impl Q {
         Some(match self {
             Q::Small(r) => Q::Small(r.recip()),
             Q::Big(b) => Self::from_rbig(RBig::ONE / &**b),
+            Q::Residue(_) => Residue::binop(&Q::ONE, self, '/'),
         })
     }
 
@@ -236,11 +411,15 @@ impl Q {
         match self {
             Q::Small(r) => (r.numer().to_string(), r.denom().to_string()),
             Q::Big(b) => (b.numerator().to_string(), b.denominator().to_string()),
+            Q::Residue(r) => (format!("{:e}", r.val), "1".into()),
         }
     }
 
     /// Exact decimal text if the denominator is of the form 2^a 5^b, e.g. `0.18645124`.
     pub fn to_decimal_string(&self) -> Option<String> {
+        if self.is_residue() {
+            return None;
+        }
         let b = self.big();
         let mut den = b.denom().clone();
         let two = BigInt::from(2);
@@ -288,6 +467,12 @@ impl PartialEq for Q {
             (Q::Small(a), Q::Small(b)) => a == b,
             // Normalisation guarantees a Big never equals a Small.
             (Q::Big(a), Q::Big(b)) => a == b,
+            (Q::Residue(_), _) | (_, Q::Residue(_)) => {
+                match (Residue::of(self), Residue::of(other)) {
+                    (Some(a), Some(b)) => a.res == b.res,
+                    _ => false,
+                }
+            }
             _ => false,
         }
     }
@@ -304,6 +489,10 @@ impl std::hash::Hash for Q {
             Q::Big(b) => {
                 1u8.hash(state);
                 b.hash(state)
+            }
+            Q::Residue(r) => {
+                2u8.hash(state);
+                r.res.hash(state)
             }
         }
     }
@@ -327,20 +516,36 @@ impl Ord for Q {
                     _ => self.rb().cmp(&other.rb()),
                 }
             }
+            (Q::Residue(_), _) | (_, Q::Residue(_)) => {
+                if self == other {
+                    Ordering::Equal
+                } else {
+                    self.to_f64().total_cmp(&other.to_f64()).then_with(|| {
+                        let r = |q: &Q| Residue::of(q).map_or(0, |r| r.res);
+                        r(self).cmp(&r(other))
+                    })
+                }
+            }
             _ => self.rb().cmp(&other.rb()),
         }
     }
 }
 
 macro_rules! binop {
-    ($tr:ident, $m:ident, $checked:ident) => {
+    ($tr:ident, $m:ident, $checked:ident, $op:literal) => {
         impl $tr<&Q> for &Q {
             type Output = Q;
             fn $m(self, rhs: &Q) -> Q {
-                if let (Q::Small(a), Q::Small(b)) = (self, rhs) {
-                    if let Some(r) = a.$checked(b) {
-                        return Q::Small(r);
+                match (self, rhs) {
+                    (Q::Small(a), Q::Small(b)) => {
+                        if let Some(r) = a.$checked(b) {
+                            return Q::Small(r);
+                        }
                     }
+                    (Q::Residue(_), _) | (_, Q::Residue(_)) => {
+                        return Residue::binop(self, rhs, $op);
+                    }
+                    _ => {}
                 }
                 Q::from_rbig((&*self.rb()).$m(&*rhs.rb()))
             }
@@ -353,16 +558,20 @@ macro_rules! binop {
         }
     };
 }
-binop!(Add, add, checked_add);
-binop!(Sub, sub, checked_sub);
-binop!(Mul, mul, checked_mul);
-binop!(Div, div, checked_div);
+binop!(Add, add, checked_add, '+');
+binop!(Sub, sub, checked_sub, '-');
+binop!(Mul, mul, checked_mul, '*');
+binop!(Div, div, checked_div, '/');
 
 impl Neg for Q {
     type Output = Q;
     fn neg(self) -> Q {
         match self {
             Q::Small(r) if *r.numer() != i128::MIN => Q::Small(-r),
+            Q::Residue(r) => Q::Residue(Residue {
+                res: if r.res == 0 { 0 } else { P - r.res },
+                val: -r.val,
+            }),
             other => Q::from_rbig(-other.rbig()),
         }
     }
@@ -375,8 +584,12 @@ impl fmt::Debug for Q {
 }
 
 impl fmt::Display for Q {
-    /// Integers as integers, terminating fractions as exact decimals, others as `p/q`.
+    /// Integers as integers, terminating fractions as exact decimals, others as `p/q`; a
+    /// [`Residue`] as its `f64` value.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Q::Residue(r) = self {
+            return write!(f, "{}", r.val);
+        }
         if self.is_integer() {
             let (n, _) = self.parts();
             return f.write_str(&n);
@@ -416,5 +629,44 @@ mod tests {
         let back = &(&sq4 / &sq) / &sq;
         assert_eq!(back, Q::ONE);
         assert!(matches!(back, Q::Small(_)));
+    }
+
+    #[test]
+    fn residues_decide_identities_exactly() {
+        // An exact rational point with a 79-bit denominator, kept by its residue.
+        let (p, q) = (BigInt::from(1), BigInt::from(408_163_265_306i64));
+        let d = &q * &q + &p * &p;
+        let c_exact = Q::from_big(&q * &q - &p * &p, d.clone());
+        let s_exact = Q::from_big(BigInt::from(2) * &p * &q, d);
+        let (c, s) = (c_exact.residue(), s_exact.residue());
+        assert!(c.is_residue() && s.is_residue());
+        assert_eq!(
+            c, c_exact,
+            "a residue equals the exact number it stands for"
+        );
+        assert_ne!(c, Q::ONE, "even when its f64 is 1");
+        assert_eq!(c.to_f64(), c_exact.to_f64());
+        // c² + s² is exactly 1, and comes back as the exact integer.
+        let one = &(&c * &c) + &(&s * &s);
+        assert!(!one.is_residue());
+        assert!(one.is_one());
+        // Exact cancellation to zero, although the f64 values differ in the last bits.
+        let x = &(&c * &Q::frac(3, 7)) + &(&s * &Q::frac(1, 10));
+        let y = &(&s * &Q::frac(1, 10)) + &(&Q::frac(3, 7) * &c);
+        assert!((&x - &y).is_zero());
+        assert_eq!(x, y);
+        // A difference below f64's resolution is still non-zero (its value is the f64
+        // round-off of its operands': accurate relative to them, not to itself).
+        let tiny = &(&c - &Q::ONE) * &(&c - &Q::ONE);
+        assert!(!tiny.is_zero());
+        assert!(tiny.to_f64().abs() < 1e-30);
+        // Division and the inverse are exact.
+        assert_eq!(&(&x / &c) * &c, x);
+        assert_eq!(&c.recip().unwrap() * &c, Q::ONE);
+        // 2 s · (1/2) / s is exactly 1 and exact.
+        let half = &(&s * &Q::int(2)) * &Q::frac(1, 2);
+        assert!((&half / &s).is_one());
+        assert_eq!(-(-c.clone()), c);
+        assert!((&c + &(-c.clone())).is_zero());
     }
 }

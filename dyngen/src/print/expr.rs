@@ -558,6 +558,9 @@ pub const ROUNDED_DIGITS: usize = 12;
 /// `\frac{p}{q}`), integers and exact decimals as [`Q`]'s `Display`, other short fractions as
 /// `p/q`, and long ones rounded to [`ROUNDED_DIGITS`] significant digits.
 pub fn number(q: &Q, format: Format) -> String {
+    if q.is_residue() {
+        return rounded(q.to_f64());
+    }
     let (n, d) = match small_fraction(q) {
         Some((n, d)) => (n.to_string(), d.to_string()),
         None => {

@@ -1651,11 +1651,17 @@ fn snap_angle(v: &Poly, pi: Var) -> Poly {
     }
 }
 
+/// Rational points whose denominator has more bits than this are kept by their residues (see
+/// [`Q::residue`]); shorter ones (3/5, 4/5, 5/13…) stay exact fractions.
+const EXACT_POINT_BITS: u64 = 32;
+
 /// The exact rational point (c, s) of the unit circle, c² + s² = 1, nearest the angle `x`
 /// within [`ANGLE_TOLERANCE`]: x = m π/2 + φ with |φ| ≤ π/4, t = p/q a continued-fraction
 /// convergent of tan(φ/2), c = (q² − p²)/(q² + p²), s = 2pq/(q² + p²), turned by m quarter
 /// turns exactly. A rotation built from such points is exactly orthonormal and folds into
-/// plain rationals: a numeric angle adds no symbol to the model.
+/// plain numbers: a numeric angle adds no symbol to the model. Points with long
+/// denominators are kept by their residues ([`Q::residue`]), which keep every identity and
+/// zero test exact at the cost of small-rational arithmetic.
 pub(crate) fn rational_point(x: f64) -> (Q, Q) {
     use num_bigint::BigInt;
     use num_rational::BigRational;
@@ -1693,7 +1699,14 @@ pub(crate) fn rational_point(x: f64) -> (Q, Q) {
     let (p, q) = (h1, k1);
     let d = &q * &q + &p * &p;
     let c = Q::from_big(&q * &q - &p * &p, d.clone());
-    let s = Q::from_big(BigInt::from(2) * &p * &q, d);
+    let s = Q::from_big(BigInt::from(2) * &p * &q, d.clone());
+    // Long denominators would make the closed forms' coefficients thousands of bits long:
+    // such points are kept by their residues (exact identities, f64 values).
+    let (c, s) = if d.bits() > EXACT_POINT_BITS {
+        (c.residue(), s.residue())
+    } else {
+        (c, s)
+    };
     match (m as i64).rem_euclid(4) {
         0 => (c, s),
         1 => (-s, c),
