@@ -102,6 +102,13 @@ impl Frac {
         }
     }
     /// A measure of size, to prefer simple pivots.
+    /// |value| of a constant known by its residue (see [`crate::Q::residue`]).
+    fn residue_magnitude(&self) -> Option<f64> {
+        let n = self.num.as_constant()?;
+        let d = self.den.as_constant()?;
+        (n.is_residue() || d.is_residue()).then(|| (&n / &d).to_f64().abs())
+    }
+
     fn weight(&self) -> usize {
         let c = if self.num.as_constant().is_some() && self.den == Poly::one() {
             0
@@ -243,9 +250,18 @@ pub fn column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<De
                 .collect();
             out.push(Some(list));
         } else {
+            // The simplest entry; among constants known by their residues (whose f64 values
+            // carry the round-off of their derivation) the largest, as partial pivoting.
             let pivot = v
                 .iter()
-                .min_by_key(|(_, x)| x.weight())
+                .min_by(|(_, x), (_, y)| {
+                    x.weight().cmp(&y.weight()).then_with(|| {
+                        match (x.residue_magnitude(), y.residue_magnitude()) {
+                            (Some(a), Some(b)) => b.total_cmp(&a),
+                            _ => std::cmp::Ordering::Equal,
+                        }
+                    })
+                })
                 .map(|(k, _)| k.clone())
                 .expect("non-empty");
             basis.push(Basis {

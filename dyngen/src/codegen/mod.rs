@@ -276,6 +276,42 @@ fn build(
     })
 }
 
+/// Whether the closed forms `polys` are too long for Horner to compete with a graph of
+/// `graph_ops` operations: more than [`HORNER_MAX_TERMS`] terms in all and more than eight
+/// per graph operation (Horner has never been measured below a fifth of an operation per
+/// term on the robots in `robots/`). Skipping them saves the lowering its longest step.
+fn too_long_for_horner(polys: &[&Poly], graph_ops: usize) -> Option<usize> {
+    let terms: usize = polys.iter().map(|p| p.len()).sum();
+    (terms > HORNER_MAX_TERMS && terms > 8 * graph_ops).then_some(terms)
+}
+
+/// The Newton–Euler inverse dynamics or Horner on the expanded closed forms, whichever needs
+/// fewer operations (the graph on ties), documented with both counts.
+fn choose_inverse_dynamics(
+    mut ne: Function,
+    ne_ops: usize,
+    mut closed: Function,
+    closed_ops: usize,
+    id_label: &str,
+) -> Function {
+    if ne_ops <= closed_ops {
+        ne.doc = format!(
+            "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction {id_label} ({ne_ops} \
+             + − × ÷; the expanded closed forms would need {closed_ops})."
+        );
+        ne
+    } else {
+        closed.doc = format!(
+            "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded \
+             closed forms ({closed_ops} + − × ÷; the Newton–Euler graph would need {ne_ops})."
+        );
+        closed
+    }
+}
+
+/// Closed forms with fewer terms than this are always lowered by Horner and measured.
+const HORNER_MAX_TERMS: usize = 20_000;
+
 /// Lowers every function of the generated module for `robot`.
 ///
 /// # Errors
@@ -451,7 +487,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             kinetic_ne,
         ),
     ] {
-        let closed = build(&leaves, name, "", &args, shape, &polys)?;
         let mut ne = Function {
             name,
             doc: String::new(),
@@ -460,7 +495,17 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             graph: g,
             outputs: outs,
         };
-        let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
+        let ne_ops = ne.ops().arith();
+        if let Some(terms) = too_long_for_horner(&polys, ne_ops) {
+            ne.doc = format!(
+                "{doc}, {label} ({ne_ops} + − × ÷; the closed form has {terms} terms, too many \
+                 for Horner to compete)."
+            );
+            fs.push(ne);
+            continue;
+        }
+        let closed = build(&leaves, name, "", &ne.args, shape, &polys)?;
+        let closed_ops = closed.ops().arith();
         if ne_ops < closed_ops {
             ne.doc = format!(
                 "{doc}, {label} ({ne_ops} + − × ÷; Horner on the closed form would need \
@@ -487,14 +532,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     // Inverse dynamics: the customised Newton–Euler graph or the expanded closed forms,
     // whichever needs fewer operations (measured).
     let tau = model.tau(robot, true);
-    let closed = build(
-        &leaves,
-        "inverse_dynamics",
-        "",
-        &[Q, Qd, Qdd],
-        Shape::Vector(Dim::N),
-        &tau.iter().collect::<Vec<_>>(),
-    )?;
     let (id_graph, id_out, id_label) = id_ne;
     let mut ne = Function {
         name: "inverse_dynamics",
@@ -504,20 +541,26 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         graph: id_graph,
         outputs: id_out,
     };
-    let (ne_ops, closed_ops) = (ne.ops().arith(), closed.ops().arith());
-    let chosen = if ne_ops <= closed_ops {
+    let ne_ops = ne.ops().arith();
+    let tau_polys = tau.iter().collect::<Vec<_>>();
+    let chosen = if let Some(terms) = too_long_for_horner(&tau_polys, ne_ops) {
         ne.doc = format!(
             "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction {id_label} ({ne_ops} \
-             + − × ÷; the expanded closed forms would need {closed_ops})."
+             + − × ÷; the expanded closed forms have {terms} terms, too many for Horner to \
+             compete)."
         );
         ne
     } else {
-        let mut c = closed;
-        c.doc = format!(
-            "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction from the expanded \
-             closed forms ({closed_ops} + − × ÷; the Newton–Euler graph would need {ne_ops})."
-        );
-        c
+        let closed = build(
+            &leaves,
+            "inverse_dynamics",
+            "",
+            &[Q, Qd, Qdd],
+            Shape::Vector(Dim::N),
+            &tau_polys,
+        )?;
+        let closed_ops = closed.ops().arith();
+        choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
     };
     fs.push(chosen);
     fs.push(forward_dynamics(&leaves, robot, &model)?);
@@ -558,7 +601,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             base_std.clone(),
         ),
     ] {
-        let closed = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
         let outs: Vec<Id> = (0..n)
             .flat_map(|i| idx.iter().map(move |&k| (i, k)))
             .map(|(i, k)| cols[k][i])
@@ -616,11 +658,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             &ne.outputs,
             |i| matches!(i, Input::Param(k) if k as usize >= free_vars.len()),
         );
-        let (ne_ops, closed_ops, proj_ops) = (
-            ne.ops().arith(),
-            closed.ops().arith(),
-            projected.ops().arith(),
-        );
+        let (ne_ops, proj_ops) = (ne.ops().arith(), projected.ops().arith());
         let derivs = if std_left {
             "the Newton–Euler derivatives would keep standard parameters".to_string()
         } else {
@@ -642,6 +680,16 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             );
             (p, proj_ops)
         };
+        if let Some(terms) = too_long_for_horner(&polys, best.1) {
+            best.0.doc = format!(
+                "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
+                best.0.doc
+            );
+            fs.push(best.0);
+            continue;
+        }
+        let closed = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
+        let closed_ops = closed.ops().arith();
         if closed_ops < best.1 {
             let mut c = closed;
             c.doc = format!(

@@ -148,14 +148,24 @@ impl Residue {
                 _ => u / v,
             });
         };
+        // A sum that cancels completely in f64 although it is not zero is below the
+        // resolution of its terms: it keeps a magnitude there (2⁻⁶⁰ of theirs), so that it is
+        // never divided by as an exact zero.
+        let below = |v: f64| {
+            if v == 0.0 {
+                (x.val.abs() + y.val.abs()) * f64::powi(2.0, -60)
+            } else {
+                v
+            }
+        };
         let r = match op {
             '+' => Residue {
                 res: add_mod(x.res, y.res),
-                val: x.val + y.val,
+                val: below(x.val + y.val),
             },
             '-' => Residue {
                 res: add_mod(x.res, P - y.res),
-                val: x.val - y.val,
+                val: below(x.val - y.val),
             },
             '*' => Residue {
                 res: mul_mod(x.res, y.res),
