@@ -11,9 +11,7 @@ use dyngen::{LoadOptions, Model, Robot};
 use std::hint::black_box;
 use std::time::Duration;
 
-/// (file, tip, root, label). The TIAGo and iCub arms and Romeo's left arm are left out: they
-/// take minutes (their 1.57079632679-style angles are exact rational points with 77-bit
-/// denominators, and the closed forms' coefficients grow to thousands of bits).
+/// (file, tip, root, label): every chain of `tests/tests/urdf_files.rs`.
 const CHAINS: &[(&str, &str, Option<&str>, &str)] = &[
     ("pr2.urdf", "r_gripper_palm_link", None, "pr2_right_arm"),
     (
@@ -44,6 +42,21 @@ const CHAINS: &[(&str, &str, Option<&str>, &str)] = &[
         None,
         "bravo7",
     ),
+    ("romeo_small.urdf", "l_wrist", None, "romeo_left_arm"),
+    ("icub_reduced.urdf", "r_sole", None, "icub_right_leg"),
+    (
+        "icub_reduced.urdf",
+        "l_hand",
+        Some("chest"),
+        "icub_left_arm_from_chest",
+    ),
+    (
+        "tiago.urdf",
+        "arm_tool_link",
+        Some("torso_lift_link"),
+        "tiago_arm_from_torso",
+    ),
+    ("tiago.urdf", "arm_tool_link", None, "tiago_arm"),
 ];
 
 fn load(file: &str, tip: &str, root: Option<&str>) -> Robot {

@@ -8,7 +8,7 @@
 
 mod rational;
 
-pub use rational::Q;
+pub use rational::{Residue, Q};
 
 use smallvec::SmallVec;
 use std::cmp::Ordering;

@@ -20,7 +20,8 @@ pub enum Q {
     Small(Ratio<i128>),
     /// Anything larger.
     Big(Box<RBig>),
-    /// A rational whose digits are not kept: see [`Residue`].
+    /// A rational whose digits are not kept, only its residue and its `f64` (see
+    /// [`Q::residue`]).
     Residue(Residue),
 }
 

@@ -1,0 +1,38 @@
+//! Phase timings on a URDF chain: `urdf_timing FILE TIP [ROOT]`.
+use dyngen::{print, regressor::Regressor, LoadOptions, Model, Robot};
+use std::time::Instant;
+fn main() {
+    let a: Vec<String> = std::env::args().skip(1).collect();
+    let o = LoadOptions {
+        tip: Some(a[1].clone()),
+        root: a.get(2).cloned(),
+        ..Default::default()
+    };
+    let t = Instant::now();
+    let r = Robot::from_file(&a[0], &o).unwrap();
+    println!("load {:?} n={}", t.elapsed(), r.n());
+    let t = Instant::now();
+    let b = dyngen::lagrange::inertia_matrix(&r);
+    let bs: usize = b.iter().flatten().map(|p| p.len()).sum();
+    let bits = b
+        .iter()
+        .flatten()
+        .flat_map(|p| p.terms().iter().map(|(_, c)| c.to_string().len()))
+        .max();
+    println!("B {:?} terms {bs} max coeff chars {bits:?}", t.elapsed());
+    let t = Instant::now();
+    let m = Model::new(&r);
+    println!("Model::new {:?}", t.elapsed());
+    let t = Instant::now();
+    let reg = Regressor::new(&r);
+    println!("Regressor::new {:?}", t.elapsed());
+    let t = Instant::now();
+    let _bp = reg.base_params();
+    println!("base_params {:?}", t.elapsed());
+    let t = Instant::now();
+    let s = print::render(&r, &m, print::Part::MODEL, print::Format::Text);
+    println!("render {:?} ({} bytes)", t.elapsed(), s.len());
+    let t = Instant::now();
+    let _l = dyngen::codegen::lower(&r).unwrap();
+    println!("lower {:?}", t.elapsed());
+}
