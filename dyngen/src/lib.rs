@@ -30,6 +30,7 @@ pub mod numeric;
 pub mod outfile;
 pub mod poly;
 pub mod print;
+pub mod recursive;
 pub mod regressor;
 pub mod robot;
 pub mod simulate;

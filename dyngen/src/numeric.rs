@@ -2,8 +2,10 @@
 
 use crate::error::{Error, Result};
 use crate::lagrange::Model;
+use crate::linsolve::Frac;
 use crate::poly::{Poly, Var, VarKind};
-use crate::regressor::{BaseParams, Regressor};
+use crate::recursive;
+use crate::regressor::{BaseParams, Regressor, StdParam};
 use crate::robot::{JointVar, Robot};
 use crate::symbols::Role;
 use std::collections::HashMap;
@@ -221,31 +223,81 @@ pub struct Evaluation {
     pub pib: Vec<f64>,
 }
 
-/// Everything `evaluate` needs, derived once: the model, the regressor and the base parameters.
+/// Everything `evaluate` needs, derived once.
 pub struct Evaluator<'a> {
     robot: &'a Robot,
-    model: Model,
-    reg: Regressor,
-    base: BaseParams,
+    route: Route,
+}
+
+/// How an [`Evaluator`] evaluates.
+enum Route {
+    /// The closed forms: the model, the regressor and the base parameters.
+    Closed {
+        model: Box<Model>,
+        reg: Box<Regressor>,
+        base: BaseParams,
+    },
+    /// The Newton–Euler recursion in numbers (see [`crate::recursive`]) with exact base
+    /// parameters: for entirely numeric robots whose closed forms are long.
+    Recursive {
+        params: Vec<StdParam>,
+        base: BaseParams,
+    },
+}
+
+/// Whether `robot` is evaluated by the recursion rather than through its closed forms: an
+/// entirely numeric robot of 7 joints or more, or one with numeric angles kept by their
+/// residues (whose closed forms are long: an angle a hair off a quarter turn keeps every term
+/// it would have cancelled).
+pub fn evaluates_recursively(robot: &Robot) -> bool {
+    recursive::is_numeric(robot) && (robot.n() >= 7 || recursive::has_residues(robot))
 }
 
 impl<'a> Evaluator<'a> {
-    /// Derives the model, regressor and base parameters of `robot`.
+    /// Derives what evaluating `robot` needs: the closed forms, or for a robot that
+    /// [`evaluates_recursively`] its standard parameters and exact base parameters.
     pub fn new(robot: &'a Robot) -> Evaluator<'a> {
+        if evaluates_recursively(robot) {
+            if let Some(e) = Self::recursive(robot) {
+                return e;
+            }
+        }
         let model = Model::new(robot);
         let reg = Regressor::new(robot);
         let base = reg.base_params();
         Evaluator {
             robot,
-            model,
-            reg,
-            base,
+            route: Route::Closed {
+                model: Box::new(model),
+                reg: Box::new(reg),
+                base,
+            },
         }
     }
 
-    /// The model.
-    pub fn model(&self) -> &Model {
-        &self.model
+    /// An evaluator by the Newton–Euler recursion, whatever the robot's size (`None` unless
+    /// the robot is entirely numeric).
+    pub fn recursive(robot: &'a Robot) -> Option<Evaluator<'a>> {
+        if !recursive::is_numeric(robot) {
+            return None;
+        }
+        let route = {
+            let (_, params) = crate::regressor::standard_params(robot);
+            let dep = recursive::Recursion::new(robot, &params).dependencies();
+            let dep: Vec<crate::linsolve::Dependency> = dep
+                .into_iter()
+                .map(|d| {
+                    d.map(|list| {
+                        list.into_iter()
+                            .map(|(j, k)| (j, Frac::from(Poly::constant(k))))
+                            .collect()
+                    })
+                })
+                .collect();
+            let base = BaseParams::from_dependencies(&params, &dep, Vec::new());
+            Route::Recursive { params, base }
+        };
+        Some(Evaluator { robot, route })
     }
 
     /// Evaluates everything at one state.
@@ -259,55 +311,126 @@ impl<'a> Evaluator<'a> {
         state: &State,
         with_friction: bool,
     ) -> Result<Evaluation> {
-        let (robot, model) = (self.robot, &self.model);
-        let n = robot.n();
-        let state = state.validated(n)?;
-        let bind = Binding::new(robot, params, &state)?;
-        let b = bind.eval_mat(&model.b)?;
-        let c = bind.eval_mat(&model.c)?;
-        let g = bind.eval_vec(&model.g)?;
-        let fr = if with_friction {
-            bind.eval_vec(&model.friction)?
-        } else {
-            vec![0.0; n]
-        };
-        let tau = (0..n)
-            .map(|i| {
-                let bq: f64 = (0..n).map(|j| b[i][j] * state.qdd[j]).sum();
-                let cq: f64 = (0..n).map(|j| c[i][j] * state.qd[j]).sum();
-                bq + cq + g[i] + fr[i]
-            })
-            .collect();
-        let j = bind.eval_mat(&model.jacobian)?;
-        let pose = bind.eval_mat(
-            &model
-                .kin
-                .ee
-                .to_mat4()
-                .iter()
-                .map(|r| r.to_vec())
-                .collect::<Vec<_>>(),
-        )?;
-        let rbind = Binding::new(&self.reg.robot, params, &state)?;
-        let y = rbind.eval_mat(&self.reg.y)?;
-        let yb = rbind.eval_mat(&self.base.yb)?;
-        let pi = bind.eval_vec(&self.reg.pi())?;
-        let pib = self.base.values_f64(&pi, &mut |v| rbind.value(v));
-        let e = Evaluation {
-            b,
-            c,
-            g,
-            tau,
-            j,
-            pose,
-            y,
-            pi,
-            yb,
-            pib,
+        let robot = self.robot;
+        let state = state.validated(robot.n())?;
+        let e = match &self.route {
+            Route::Closed { model, reg, base } => {
+                closed_evaluation(robot, model, reg, base, params, &state, with_friction)?
+            }
+            Route::Recursive { params: sp, base } => {
+                recursive_evaluation(robot, sp, base, params, &state, with_friction)?
+            }
         };
         e.check_finite(&state)?;
         Ok(e)
     }
+}
+
+/// [`Evaluator::evaluate`] through the closed forms.
+fn closed_evaluation(
+    robot: &Robot,
+    model: &Model,
+    reg: &Regressor,
+    base: &BaseParams,
+    params: &HashMap<Var, f64>,
+    state: &State,
+    with_friction: bool,
+) -> Result<Evaluation> {
+    let n = robot.n();
+    let bind = Binding::new(robot, params, state)?;
+    let b = bind.eval_mat(&model.b)?;
+    let c = bind.eval_mat(&model.c)?;
+    let g = bind.eval_vec(&model.g)?;
+    let fr = if with_friction {
+        bind.eval_vec(&model.friction)?
+    } else {
+        vec![0.0; n]
+    };
+    let tau = (0..n)
+        .map(|i| {
+            let bq: f64 = (0..n).map(|j| b[i][j] * state.qdd[j]).sum();
+            let cq: f64 = (0..n).map(|j| c[i][j] * state.qd[j]).sum();
+            bq + cq + g[i] + fr[i]
+        })
+        .collect();
+    let j = bind.eval_mat(&model.jacobian)?;
+    let pose = bind.eval_mat(
+        &model
+            .kin
+            .ee
+            .to_mat4()
+            .iter()
+            .map(|r| r.to_vec())
+            .collect::<Vec<_>>(),
+    )?;
+    let rbind = Binding::new(&reg.robot, params, state)?;
+    let y = rbind.eval_mat(&reg.y)?;
+    let yb = rbind.eval_mat(&base.yb)?;
+    let pi = bind.eval_vec(&reg.pi())?;
+    let pib = base.values_f64(&pi, &mut |v| rbind.value(v));
+    Ok(Evaluation {
+        b,
+        c,
+        g,
+        tau,
+        j,
+        pose,
+        y,
+        pi,
+        yb,
+        pib,
+    })
+}
+
+/// [`Evaluator::evaluate`] through the recursion (the state's values enter as residues of
+/// their `f64`s, so the arithmetic is that of `f64`).
+fn recursive_evaluation(
+    robot: &Robot,
+    std_params: &[StdParam],
+    base: &BaseParams,
+    params: &HashMap<Var, f64>,
+    state: &State,
+    with_friction: bool,
+) -> Result<Evaluation> {
+    let num = |x: f64| crate::poly::Q::from_f64(x).residue();
+    let mut position = Vec::with_capacity(robot.n());
+    for (i, l) in robot.links.iter().enumerate() {
+        let off = eval_checked(robot, &l.offset, params)?;
+        let x = state.q[i] + off;
+        position.push(match l.q {
+            JointVar::Revolute { .. } => (num(x.cos()), num(x.sin())),
+            JointVar::Prismatic { .. } => (num(x), crate::poly::Q::ZERO),
+        });
+    }
+    let s = recursive::JointState {
+        position,
+        qd: state.qd.iter().map(|&x| num(x)).collect(),
+        qdd: state.qdd.iter().map(|&x| num(x)).collect(),
+    };
+    let rec = recursive::Recursion::new(robot, std_params);
+    let m = rec.model(&s, with_friction);
+    let f = |v: &[crate::poly::Q]| v.iter().map(|x| x.to_f64()).collect::<Vec<f64>>();
+    let fm = |m: &[Vec<crate::poly::Q>]| m.iter().map(|r| f(r)).collect::<Vec<_>>();
+    let y = fm(&rec.regressor(&s));
+    let pi = f(rec.pi());
+    let idx: Vec<usize> = base.params.iter().map(|b| b.std).collect();
+    let yb = y
+        .iter()
+        .map(|row| idx.iter().map(|&k| row[k]).collect())
+        .collect();
+    let pib = base.values_f64(&pi, &mut |_| f64::NAN);
+    Ok(Evaluation {
+        b: fm(&m.b),
+        c: fm(&m.c),
+        g: f(&m.g),
+        tau: f(&m.tau),
+        j: fm(&m.jacobian),
+        pose: fm(&m.pose),
+        y,
+        pi,
+        yb,
+        pib,
+    })
 }
 
 impl Evaluation {
@@ -354,8 +477,8 @@ impl Evaluation {
     }
 }
 
-/// Evaluates the model (and the regressor, derived on the way) at one state; for many states
-/// build an [`Evaluator`] once instead.
+/// Evaluates the model (and the regressor, derived on the way) at one state through the
+/// closed forms; for many states build an [`Evaluator`] once instead.
 ///
 /// # Errors
 /// [`Error::Invalid`] for a malformed state, [`Error::Unbound`] for a free symbol.
@@ -368,11 +491,8 @@ pub fn evaluate(
 ) -> Result<Evaluation> {
     let reg = Regressor::new(robot);
     let base = reg.base_params();
-    Evaluator {
-        robot,
-        model: model.clone(),
-        reg,
-        base,
-    }
-    .evaluate(params, state, with_friction)
+    let state = state.validated(robot.n())?;
+    let e = closed_evaluation(robot, model, &reg, &base, params, &state, with_friction)?;
+    e.check_finite(&state)?;
+    Ok(e)
 }

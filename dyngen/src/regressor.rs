@@ -112,69 +112,75 @@ pub struct BaseParams {
     pub yb: Vec<Vec<Poly>>,
 }
 
+/// The standard parameters of `robot` and the robot with each replaced by its symbol.
+pub fn standard_params(robot: &Robot) -> (Robot, Vec<StdParam>) {
+    let mut r = robot.clone();
+    let mut params = Vec::new();
+    for i in 0..robot.n() {
+        let k = i + 1;
+        let l = &robot.links[i];
+        let io = &l.inertia_origin;
+        let mr = &l.first_moment;
+        let mut list: Vec<(ParamKind, Poly)> = vec![
+            (ParamKind::XX, io[0][0].clone()),
+            (ParamKind::XY, io[0][1].clone()),
+            (ParamKind::XZ, io[0][2].clone()),
+            (ParamKind::YY, io[1][1].clone()),
+            (ParamKind::YZ, io[1][2].clone()),
+            (ParamKind::ZZ, io[2][2].clone()),
+            (ParamKind::MX, mr[0].clone()),
+            (ParamKind::MY, mr[1].clone()),
+            (ParamKind::MZ, mr[2].clone()),
+            (ParamKind::M, l.mass.clone()),
+        ];
+        if let Some((im, kr)) = &l.motor {
+            list.push((ParamKind::IA, &(kr * kr) * im));
+        }
+        if let Some(fv) = &l.viscous {
+            list.push((ParamKind::FV, fv.clone()));
+        }
+        if let Some(fs) = &l.coulomb {
+            list.push((ParamKind::FS, fs.clone()));
+        }
+        let mut sym = BTreeMap::new();
+        for (kind, value) in list {
+            let p = r.fresh_param(&format!("{}{k}", kind.prefix()));
+            let var = p.vars()[0];
+            params.push(StdParam {
+                name: r.symbols.name(var).to_string(),
+                link: i,
+                kind,
+                var,
+                value,
+            });
+            sym.insert(kind, p);
+        }
+        let s = |k: ParamKind| sym.get(&k).cloned().expect("declared");
+        let link = &mut r.links[i];
+        link.mass = s(ParamKind::M);
+        link.first_moment = [s(ParamKind::MX), s(ParamKind::MY), s(ParamKind::MZ)];
+        link.inertia_origin = [
+            [s(ParamKind::XX), s(ParamKind::XY), s(ParamKind::XZ)],
+            [s(ParamKind::XY), s(ParamKind::YY), s(ParamKind::YZ)],
+            [s(ParamKind::XZ), s(ParamKind::YZ), s(ParamKind::ZZ)],
+        ];
+        if link.motor.is_some() {
+            link.motor = Some((s(ParamKind::IA), Poly::one()));
+        }
+        if link.viscous.is_some() {
+            link.viscous = Some(s(ParamKind::FV));
+        }
+        if link.coulomb.is_some() {
+            link.coulomb = Some(s(ParamKind::FS));
+        }
+    }
+    (r, params)
+}
+
 impl Regressor {
     /// Builds the standard parameters and the regressor of `robot`.
     pub fn new(robot: &Robot) -> Regressor {
-        let mut r = robot.clone();
-        let mut params = Vec::new();
-        for i in 0..robot.n() {
-            let k = i + 1;
-            let l = &robot.links[i];
-            let io = &l.inertia_origin;
-            let mr = &l.first_moment;
-            let mut list: Vec<(ParamKind, Poly)> = vec![
-                (ParamKind::XX, io[0][0].clone()),
-                (ParamKind::XY, io[0][1].clone()),
-                (ParamKind::XZ, io[0][2].clone()),
-                (ParamKind::YY, io[1][1].clone()),
-                (ParamKind::YZ, io[1][2].clone()),
-                (ParamKind::ZZ, io[2][2].clone()),
-                (ParamKind::MX, mr[0].clone()),
-                (ParamKind::MY, mr[1].clone()),
-                (ParamKind::MZ, mr[2].clone()),
-                (ParamKind::M, l.mass.clone()),
-            ];
-            if let Some((im, kr)) = &l.motor {
-                list.push((ParamKind::IA, &(kr * kr) * im));
-            }
-            if let Some(fv) = &l.viscous {
-                list.push((ParamKind::FV, fv.clone()));
-            }
-            if let Some(fs) = &l.coulomb {
-                list.push((ParamKind::FS, fs.clone()));
-            }
-            let mut sym = BTreeMap::new();
-            for (kind, value) in list {
-                let p = r.fresh_param(&format!("{}{k}", kind.prefix()));
-                let var = p.vars()[0];
-                params.push(StdParam {
-                    name: r.symbols.name(var).to_string(),
-                    link: i,
-                    kind,
-                    var,
-                    value,
-                });
-                sym.insert(kind, p);
-            }
-            let s = |k: ParamKind| sym.get(&k).cloned().expect("declared");
-            let link = &mut r.links[i];
-            link.mass = s(ParamKind::M);
-            link.first_moment = [s(ParamKind::MX), s(ParamKind::MY), s(ParamKind::MZ)];
-            link.inertia_origin = [
-                [s(ParamKind::XX), s(ParamKind::XY), s(ParamKind::XZ)],
-                [s(ParamKind::XY), s(ParamKind::YY), s(ParamKind::YZ)],
-                [s(ParamKind::XZ), s(ParamKind::YZ), s(ParamKind::ZZ)],
-            ];
-            if link.motor.is_some() {
-                link.motor = Some((s(ParamKind::IA), Poly::one()));
-            }
-            if link.viscous.is_some() {
-                link.viscous = Some(s(ParamKind::FV));
-            }
-            if link.coulomb.is_some() {
-                link.coulomb = Some(s(ParamKind::FS));
-            }
-        }
+        let (r, params) = standard_params(robot);
         let model = Model::new(&r);
         let tau = model.tau(&r, true);
         let y = tau
@@ -216,6 +222,24 @@ impl Regressor {
             .map(|p| self.y.iter().map(|row| row[p].clone()).collect())
             .collect();
         let dep = dependencies(&self.robot, &columns);
+        let base_idx: Vec<usize> = (0..self.p()).filter(|p| dep[*p].is_none()).collect();
+        let yb = self
+            .y
+            .iter()
+            .map(|row| base_idx.iter().map(|&b| row[b].clone()).collect())
+            .collect();
+        BaseParams::from_dependencies(&self.params, &dep, yb)
+    }
+}
+
+impl BaseParams {
+    /// The base parameters from the dependencies of the regressor's columns (in the order of
+    /// `params`), with the base regressor `yb`.
+    pub fn from_dependencies(
+        params: &[StdParam],
+        dep: &[crate::linsolve::Dependency],
+        yb: Vec<Vec<Poly>>,
+    ) -> BaseParams {
         let mut regrouped = Vec::new();
         let mut unidentifiable = Vec::new();
         let mut absorbs: BTreeMap<usize, Vec<(usize, Frac)>> = BTreeMap::new();
@@ -231,13 +255,14 @@ impl Regressor {
                 }
             }
         }
-        let base_idx: Vec<usize> = (0..self.p()).filter(|p| dep[*p].is_none()).collect();
+        let base_idx: Vec<usize> = (0..params.len()).filter(|p| dep[*p].is_none()).collect();
+        let std_params = params;
         let params: Vec<BaseParam> = base_idx
             .iter()
             .map(|&b| {
                 let mut combination = vec![(b, Frac::one())];
                 combination.extend(absorbs.get(&b).cloned().unwrap_or_default());
-                let sp = &self.params[b];
+                let sp = &std_params[b];
                 let name = if combination.len() > 1 {
                     format!(
                         "{}R{}",
@@ -254,11 +279,6 @@ impl Regressor {
                 }
             })
             .collect();
-        let yb = self
-            .y
-            .iter()
-            .map(|row| base_idx.iter().map(|&b| row[b].clone()).collect())
-            .collect();
         BaseParams {
             params,
             unidentifiable,
@@ -266,9 +286,7 @@ impl Regressor {
             yb,
         }
     }
-}
 
-impl BaseParams {
     /// Number of base parameters.
     pub fn len(&self) -> usize {
         self.params.len()

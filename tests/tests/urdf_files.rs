@@ -5,7 +5,7 @@
 //! rest), at random states, to 1e-9 relative.
 
 use dyngen::kinematics::Kinematics;
-use dyngen::numeric::{Binding, State};
+use dyngen::numeric::{Binding, Evaluator, State};
 use dyngen::{LoadOptions, Model, Robot};
 use dyngen_tests::urdf_ref::UrdfRef;
 use dyngen_tests::{assert_close, rel_err, scale_of};
@@ -255,6 +255,75 @@ fn published_chains_agree_with_the_independent_reference() {
             worst = worst.max(agree(&format!("{what}: pose"), &pose, &want));
         }
         eprintln!("{what}: n = {n}, worst relative error {worst:.1e}");
+    }
+}
+
+/// Every chain, the slow ones included, evaluated the way `dyngen eval` evaluates these files
+/// (the Newton–Euler recursion in numbers, no closed forms): τ, B, g, C q̇, J and the pose
+/// against the independent reference.
+#[test]
+fn every_chain_evaluates_recursively_as_the_reference() {
+    let Some(dir) = urdf_dir() else {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(17);
+    for c in CHAINS.iter().chain(SLOW_CHAINS) {
+        let what = format!(
+            "{} --tip {}{}",
+            c.file,
+            c.tip,
+            c.root.map(|r| format!(" --root {r}")).unwrap_or_default()
+        );
+        let r = load(&dir, c);
+        let rf = reference(&dir, c);
+        assert!(
+            dyngen::numeric::evaluates_recursively(&r) || r.n() < 7,
+            "{what}: long numeric chains evaluate recursively"
+        );
+        let ev = Evaluator::recursive(&r).expect("numeric");
+        let params = r.param_values(&[]).expect("values");
+        let n = r.n();
+        let mut worst = 0.0f64;
+        for _ in 0..3 {
+            let mut v = || {
+                (0..n)
+                    .map(|_| rng.gen_range(-1.0..1.0))
+                    .collect::<Vec<f64>>()
+            };
+            let s = State {
+                q: v(),
+                qd: v(),
+                qdd: v(),
+            };
+            let e = ev.evaluate(&params, &s, false).expect("evaluates");
+            let zero = vec![0.0; n];
+            let g = rf.gravity_torque(&s.q);
+            let cqd: Vec<f64> = rf
+                .rnea(&s.q, &s.qd, &zero)
+                .iter()
+                .zip(&g)
+                .map(|(t, g)| t - g)
+                .collect();
+            let got_cqd: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| e.c[i][j] * s.qd[j]).sum())
+                .collect();
+            for (name, got, want) in [
+                ("τ", e.tau.clone(), rf.rnea(&s.q, &s.qd, &s.qdd)),
+                ("B", flat(&e.b), flat(&rf.inertia(&s.q))),
+                ("g", e.g.clone(), g),
+                ("C q̇", got_cqd, cqd),
+                ("J", flat(&e.j), flat(&rf.jacobian(&s.q))),
+                (
+                    "pose",
+                    flat(&e.pose[..3]),
+                    rf.pose(&s.q)[..3].iter().flatten().copied().collect(),
+                ),
+            ] {
+                worst = worst.max(agree(&format!("{what}: {name}"), &got, &want));
+            }
+        }
+        eprintln!("{what}: n = {n}, recursive evaluation, worst relative error {worst:.1e}");
     }
 }
 
