@@ -2,7 +2,6 @@
 
 use crate::error::{Error, Result};
 use crate::lagrange::Model;
-use crate::linsolve::Frac;
 use crate::poly::{Poly, Var, VarKind};
 use crate::recursive;
 use crate::regressor::{BaseParams, Regressor, StdParam};
@@ -283,18 +282,7 @@ impl<'a> Evaluator<'a> {
         }
         let route = {
             let (_, params) = crate::regressor::standard_params(robot);
-            let dep = recursive::Recursion::new(robot, &params).dependencies();
-            let dep: Vec<crate::linsolve::Dependency> = dep
-                .into_iter()
-                .map(|d| {
-                    d.map(|list| {
-                        list.into_iter()
-                            .map(|(j, k)| (j, Frac::from(Poly::constant(k))))
-                            .collect()
-                    })
-                })
-                .collect();
-            let base = BaseParams::from_dependencies(&params, &dep, Vec::new());
+            let base = recursive::Recursion::new(robot, &params).base_params();
             Route::Recursive { params, base }
         };
         Some(Evaluator { robot, route })

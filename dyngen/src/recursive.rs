@@ -487,6 +487,25 @@ impl<'a> Recursion<'a> {
     }
 }
 
+impl Recursion<'_> {
+    /// The base parameters from [`Recursion::dependencies`] (without the base regressor's
+    /// closed forms: `yb` is empty).
+    pub fn base_params(&self) -> crate::regressor::BaseParams {
+        let dep: Vec<crate::linsolve::Dependency> = self
+            .dependencies()
+            .into_iter()
+            .map(|d| {
+                d.map(|list| {
+                    list.into_iter()
+                        .map(|(j, k)| (j, crate::linsolve::Frac::from(Poly::constant(k))))
+                        .collect()
+                })
+            })
+            .collect();
+        crate::regressor::BaseParams::from_dependencies(self.params, &dep, Vec::new())
+    }
+}
+
 /// sgn as a number.
 fn sgn(x: &Q) -> Q {
     if x.is_zero() {

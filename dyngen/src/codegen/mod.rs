@@ -309,6 +309,27 @@ fn choose_inverse_dynamics(
     }
 }
 
+/// The regressor and the base parameters of `robot`. For a numeric robot with angles kept by
+/// their residues (whose closed forms are long, and whose base-parameter coefficients are
+/// residues either way) the regressor's closed forms are not derived (its `y` is empty) and
+/// the base parameters come from exact elimination at random rational states
+/// ([`crate::recursive::Recursion::dependencies`]): the same set and coefficients.
+fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
+    if crate::recursive::is_numeric(robot) && crate::recursive::has_residues(robot) {
+        let (r, params) = crate::regressor::standard_params(robot);
+        let bp = crate::recursive::Recursion::new(robot, &params).base_params();
+        let reg = Regressor {
+            robot: r,
+            params,
+            y: Vec::new(),
+        };
+        return (reg, bp);
+    }
+    let reg = Regressor::new(robot);
+    let bp = reg.base_params();
+    (reg, bp)
+}
+
 /// Closed forms with fewer terms than this are always lowered by Horner and measured.
 const HORNER_MAX_TERMS: usize = 20_000;
 
@@ -329,8 +350,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         .map(|p| (p.name.clone(), p.var))
         .collect();
     let free_vars: Vec<Var> = free.iter().map(|f| f.1).collect();
-    let reg = Regressor::new(robot);
-    let bp = reg.base_params();
+    let (reg, bp) = regressor_and_base(robot);
     let leaves = Leaves::new(&reg.robot, &values, &free_vars)?;
     let model = Model::new(robot);
     let offsets = (0..n)
@@ -351,8 +371,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     // the frames' z axes through their origins), which saves the axis-offset terms.
     let equiv = modified_equivalent(robot);
     let equiv_base = equiv.as_ref().and_then(|e| {
-        let reg = Regressor::new(e);
-        let bp = reg.base_params();
+        let (reg, bp) = regressor_and_base(e);
         base_parameter_robot(e, &reg, &bp)
     });
     let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
@@ -680,6 +699,14 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             );
             (p, proj_ops)
         };
+        if polys.is_empty() {
+            best.0.doc = format!(
+                "{}; the expanded columns were not derived (numeric angles make them long).",
+                best.0.doc
+            );
+            fs.push(best.0);
+            continue;
+        }
         if let Some(terms) = too_long_for_horner(&polys, best.1) {
             best.0.doc = format!(
                 "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
