@@ -876,9 +876,21 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
 /// q̈ = B⁻¹(τ − n) by an unrolled LDLᵀ factorisation of B in the graph.
 fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: &Model) -> Result<Function> {
     let mut best: Option<Function> = None;
-    let options = lower::Strategy::ALL
-        .into_iter()
-        .flat_map(|s| [(s, false), (s, true)]);
+    // A closed-form B too long for Horner (see `too_long_for_horner`) is not tried: B then
+    // comes from the composite-rigid-body graph and n(q, q̇) from Newton–Euler.
+    let terms: usize = (0..robot.n())
+        .flat_map(|i| (0..=i).map(move |j| (i, j)))
+        .map(|(i, j)| model.b[i][j].len())
+        .sum();
+    let closed = terms <= HORNER_MAX_TERMS;
+    let options: Vec<(Option<lower::Strategy>, bool)> = if closed {
+        lower::Strategy::ALL
+            .into_iter()
+            .flat_map(|s| [(Some(s), false), (Some(s), true)])
+            .collect()
+    } else {
+        vec![(None, true)]
+    };
     for (s, ne) in options {
         let f = forward_dynamics_with(leaves, robot, model, s, ne)?;
         if best
@@ -895,23 +907,39 @@ fn forward_dynamics_with(
     leaves: &Leaves,
     robot: &Robot,
     model: &Model,
-    strategy: lower::Strategy,
+    strategy: Option<lower::Strategy>,
     newton_euler_bias: bool,
 ) -> Result<Function> {
     let n = robot.n();
     let mut g = Graph::new();
     let mut b = vec![vec![0; n]; n];
-    let lower_tri: Vec<&Poly> = (0..n)
-        .flat_map(|i| (0..=i).map(move |j| (i, j)))
-        .map(|(i, j)| &model.b[i][j])
-        .collect();
-    let ids = leaves.lower_all(&mut g, &lower_tri, strategy)?;
-    let mut it = ids.into_iter();
-    for i in 0..n {
-        for j in 0..=i {
-            b[i][j] = it.next().unwrap_or_default();
+    // B by Horner on its closed form with `strategy`, or (`None`) by the composite-rigid-body
+    // algorithm on the graph.
+    match strategy {
+        Some(strategy) => {
+            let lower_tri: Vec<&Poly> = (0..n)
+                .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                .map(|(i, j)| &model.b[i][j])
+                .collect();
+            let ids = leaves.lower_all(&mut g, &lower_tri, strategy)?;
+            let mut it = ids.into_iter();
+            for i in 0..n {
+                for j in 0..=i {
+                    b[i][j] = it.next().unwrap_or_default();
+                }
+            }
+        }
+        None => {
+            let ids = crba::composite_rigid_body(&mut g, leaves, robot)
+                .map_err(in_function("forward_dynamics"))?;
+            for i in 0..n {
+                for j in 0..=i {
+                    b[i][j] = ids[i * n + j];
+                }
+            }
         }
     }
+    let strategy = strategy.unwrap_or(lower::Strategy::ALL[0]);
     // n(q, q̇) = C q̇ + g + friction: from the closed forms or from Newton–Euler with q̈ = 0.
     let nids = if newton_euler_bias {
         rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, true, true)
@@ -2043,5 +2071,51 @@ impl Builder {
             .map_err(|e| Error::Invalid(format!("{}: cannot write file: {e}", file.display())))?;
         println!("cargo:rerun-if-changed={}", self.path.display());
         Ok(file)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::LoadOptions;
+
+    /// The forward dynamics of a long chain take B from the composite-rigid-body graph: on
+    /// PUMA 560 that route equals the one the generator picks (Horner on the closed form).
+    #[test]
+    fn forward_dynamics_from_the_crba_graph_equals_the_chosen_one() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
+        let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+        let lowered = lower(&r).expect("lowers");
+        let values = r.param_values(&[]).expect("values");
+        let (reg, _) = regressor_and_base(&r);
+        let leaves = Leaves::new(&reg.robot, &values, &[]).expect("leaves");
+        let model = Model::new(&r);
+        let crba = forward_dynamics_with(&leaves, &r, &model, None, true).expect("graph");
+        let chosen = lowered.function("forward_dynamics").expect("emitted");
+        let mut seed = 1u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..20 {
+            let q: Vec<f64> = (0..6).map(|_| 2.0 * next()).collect();
+            let qd: Vec<f64> = (0..6).map(|_| next()).collect();
+            let tau: Vec<f64> = (0..6).map(|_| 10.0 * next()).collect();
+            let x = EvalInput {
+                q: &q,
+                qd: &qd,
+                qdd: &[],
+                tau: &tau,
+                pi: &[],
+                params: &[],
+            };
+            let (a, b) = (crba.eval(&lowered, &x), chosen.eval(&lowered, &x));
+            let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (u, v) in a.iter().zip(&b) {
+                assert!((u - v).abs() <= 1e-10 * scale, "{a:?} vs {b:?}");
+            }
+        }
     }
 }
