@@ -158,6 +158,30 @@ fn reference(dir: &std::path::Path, c: &Chain) -> UrdfRef {
         .unwrap_or_else(|e| panic!("reference {} --tip {}: {e}", c.file, c.tip))
 }
 
+/// `file --tip TIP [--root ROOT]`, for messages.
+fn label(c: &Chain) -> String {
+    format!(
+        "{} --tip {}{}",
+        c.file,
+        c.tip,
+        c.root.map(|r| format!(" --root {r}")).unwrap_or_default()
+    )
+}
+
+/// A state with every entry uniform in (−1, 1).
+fn random_state(rng: &mut impl Rng, n: usize) -> State {
+    let mut v = || {
+        (0..n)
+            .map(|_| rng.gen_range(-1.0..1.0))
+            .collect::<Vec<f64>>()
+    };
+    State {
+        q: v(),
+        qd: v(),
+        qdd: v(),
+    }
+}
+
 fn flat(m: &[Vec<f64>]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
@@ -182,12 +206,7 @@ fn published_chains_agree_with_the_independent_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(13);
     let slow = std::env::var_os("DYNGEN_SLOW_URDF").is_some();
     for c in CHAINS.iter().chain(SLOW_CHAINS.iter().filter(|_| slow)) {
-        let what = format!(
-            "{} --tip {}{}",
-            c.file,
-            c.tip,
-            c.root.map(|r| format!(" --root {r}")).unwrap_or_default()
-        );
+        let what = label(c);
         let r = load(&dir, c);
         let rf = reference(&dir, c);
         assert_eq!(r.n(), rf.n(), "{what}: joint count");
@@ -201,16 +220,7 @@ fn published_chains_agree_with_the_independent_reference() {
         let n = r.n();
         let mut worst = 0.0f64;
         for _ in 0..3 {
-            let mut v = || {
-                (0..n)
-                    .map(|_| rng.gen_range(-1.0..1.0))
-                    .collect::<Vec<f64>>()
-            };
-            let s = State {
-                q: v(),
-                qd: v(),
-                qdd: v(),
-            };
+            let s = random_state(&mut rng, n);
             let b = Binding::new(&r, &params, &s).expect("bound");
             let tau = b.eval_vec(&model.tau(&r, false)).expect("τ");
             assert_close(
@@ -269,12 +279,7 @@ fn every_chain_evaluates_recursively_as_the_reference() {
     };
     let mut rng = rand::rngs::StdRng::seed_from_u64(17);
     for c in CHAINS.iter().chain(SLOW_CHAINS) {
-        let what = format!(
-            "{} --tip {}{}",
-            c.file,
-            c.tip,
-            c.root.map(|r| format!(" --root {r}")).unwrap_or_default()
-        );
+        let what = label(c);
         let r = load(&dir, c);
         let rf = reference(&dir, c);
         assert!(
@@ -286,16 +291,7 @@ fn every_chain_evaluates_recursively_as_the_reference() {
         let n = r.n();
         let mut worst = 0.0f64;
         for _ in 0..3 {
-            let mut v = || {
-                (0..n)
-                    .map(|_| rng.gen_range(-1.0..1.0))
-                    .collect::<Vec<f64>>()
-            };
-            let s = State {
-                q: v(),
-                qd: v(),
-                qdd: v(),
-            };
+            let s = random_state(&mut rng, n);
             let e = ev.evaluate(&params, &s, false).expect("evaluates");
             let zero = vec![0.0; n];
             let g = rf.gravity_torque(&s.q);
