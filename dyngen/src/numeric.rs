@@ -399,7 +399,7 @@ fn recursive_evaluation(
     let m = rec.model(&s, with_friction);
     let f = |v: &[crate::poly::Q]| v.iter().map(|x| x.to_f64()).collect::<Vec<f64>>();
     let fm = |m: &[Vec<crate::poly::Q>]| m.iter().map(|r| f(r)).collect::<Vec<_>>();
-    let y = fm(&rec.regressor(&s));
+    let y = fm(&m.y);
     let pi = f(rec.pi());
     let idx: Vec<usize> = base.params.iter().map(|b| b.std).collect();
     let yb = y
@@ -479,8 +479,13 @@ pub fn evaluate(
 ) -> Result<Evaluation> {
     let reg = Regressor::new(robot);
     let base = reg.base_params();
-    let state = state.validated(robot.n())?;
-    let e = closed_evaluation(robot, model, &reg, &base, params, &state, with_friction)?;
-    e.check_finite(&state)?;
-    Ok(e)
+    Evaluator {
+        robot,
+        route: Route::Closed {
+            model: Box::new(model.clone()),
+            reg: Box::new(reg),
+            base,
+        },
+    }
+    .evaluate(params, state, with_friction)
 }

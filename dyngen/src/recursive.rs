@@ -360,8 +360,12 @@ impl<'a> Recursion<'a> {
 
     /// Y π with some parameters' values replaced by zero (`keep` false).
     fn tau_with(&self, s: &JointState, keep: &dyn Fn(&StdParam) -> bool) -> Vec<Q> {
-        self.regressor(s)
-            .iter()
+        self.times_pi(&self.regressor(s), keep)
+    }
+
+    /// `y` π with some parameters' values replaced by zero (`keep` false).
+    fn times_pi(&self, y: &[Vec<Q>], keep: &dyn Fn(&StdParam) -> bool) -> Vec<Q> {
+        y.iter()
             .map(|row| {
                 row.iter()
                     .zip(&self.pi)
@@ -372,7 +376,7 @@ impl<'a> Recursion<'a> {
             .collect()
     }
 
-    /// τ, B, C (Christoffel form), g, J (6 × n, rows v then ω) and the end-effector pose
+    /// Y, τ, B, C (Christoffel form), g, J (6 × n, rows v then ω) and the end-effector pose
     /// (4 × 4) at a state.
     pub fn model(&self, s: &JointState, with_friction: bool) -> NumericModel {
         let n = self.robot.n();
@@ -384,7 +388,8 @@ impl<'a> Recursion<'a> {
             qdd,
         };
         let zeros = vec![Q::ZERO; n];
-        let tau = self.tau_with(s, &all);
+        let y = self.regressor(s);
+        let tau = self.times_pi(&y, &all);
         let g = self.tau_with(&at(zeros.clone(), zeros.clone()), &rigid);
         let mut b = vec![vec![Q::ZERO; n]; n];
         for j in 0..n {
@@ -430,6 +435,7 @@ impl<'a> Recursion<'a> {
         }
         pose[3][3] = Q::ONE;
         NumericModel {
+            y,
             tau,
             b,
             c,
@@ -578,6 +584,8 @@ fn column_dependencies(rows: &[Vec<Q>], p: usize) -> Vec<Option<Vec<(usize, Q)>>
 
 /// The model's values at one state (see [`Recursion::model`]).
 pub struct NumericModel {
+    /// Y(q, q̇, q̈), n × p.
+    pub y: Vec<Vec<Q>>,
     /// τ.
     pub tau: Vec<Q>,
     /// B(q).
