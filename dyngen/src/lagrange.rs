@@ -85,20 +85,7 @@ impl Model {
                     .collect()
             })
             .collect();
-        let friction = robot
-            .links
-            .iter()
-            .map(|l| {
-                let mut f = Poly::zero();
-                if let Some(fv) = &l.viscous {
-                    f += &(fv * &Poly::var(l.qd));
-                }
-                if let Some(fs) = &l.coulomb {
-                    f += &(fs * &Poly::var(l.sgn));
-                }
-                f
-            })
-            .collect();
+        let friction = friction(robot);
         let qd: Vec<Poly> = robot.links.iter().map(|l| Poly::var(l.qd)).collect();
         let kinetic = quad_form(&b, &qd).scale(&half);
         let jacobian = kin.jacobian(robot);
@@ -182,6 +169,24 @@ impl Model {
             .map(|i| &(&cqd[i] + &self.g[i]) + &self.friction[i])
             .collect()
     }
+}
+
+/// The friction torques F_v q̇ + F_s sgn(q̇), joint by joint (zero where none is declared).
+pub fn friction(robot: &Robot) -> Vec<Poly> {
+    robot
+        .links
+        .iter()
+        .map(|l| {
+            let mut f = Poly::zero();
+            if let Some(fv) = &l.viscous {
+                f += &(fv * &Poly::var(l.qd));
+            }
+            if let Some(fs) = &l.coulomb {
+                f += &(fs * &Poly::var(l.sgn));
+            }
+            f
+        })
+        .collect()
 }
 
 /// `xᵀ A x`.

@@ -101,6 +101,32 @@ fn f<'a>(l: &'a Lowered, name: &str) -> &'a Function {
         .unwrap_or_else(|| panic!("no function {name}"))
 }
 
+/// Long numeric chains are lowered from their graphs alone (no closed forms): published arms
+/// with numeric angles kept by their residues (the Bravo 7, TIAGo's arm from its torso) agree
+/// with the reference in every function. (panda, in robots/, is such a chain too.)
+#[test]
+fn graph_only_chains_agree_with_the_reference() {
+    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf"));
+    if !dir.is_dir() {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    for (file, tip, root) in [
+        ("bluevolta_bravo7_gripper.urdf", "bravo_finger_jaws_base_link", None),
+        ("tiago.urdf", "arm_tool_link", Some("torso_lift_link")),
+    ] {
+        let o = LoadOptions {
+            tip: Some(tip.to_string()),
+            root: root.map(str::to_string),
+            ..Default::default()
+        };
+        let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
+        assert!(dyngen::numeric::evaluates_recursively(&r), "{file}: not graph-only");
+        check_against_reference(&r, &mut rng, 5);
+    }
+}
+
 #[test]
 fn graphs_agree_with_the_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);

@@ -20,6 +20,7 @@
 
 pub mod crba;
 pub mod expand;
+mod frames;
 pub mod graph;
 mod limits;
 pub mod linear;
@@ -309,13 +310,12 @@ fn choose_inverse_dynamics(
     }
 }
 
-/// The regressor and the base parameters of `robot`. For a numeric robot with angles kept by
-/// their residues (whose closed forms are long, and whose base-parameter coefficients are
-/// residues either way) the regressor's closed forms are not derived (its `y` is empty) and
-/// the base parameters come from exact elimination at random rational states
+/// The regressor and the base parameters of `robot`. For a robot lowered from its graphs only
+/// ([`graph_only`]) the regressor's closed forms are not derived (its `y` is empty) and the
+/// base parameters come from exact elimination at random rational states
 /// ([`crate::recursive::Recursion::dependencies`]): the same set and coefficients.
 fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
-    if crate::recursive::is_numeric(robot) && crate::recursive::has_residues(robot) {
+    if graph_only(robot) {
         let (r, params) = crate::regressor::standard_params(robot);
         let bp = crate::recursive::Recursion::new(robot, &params).base_params();
         let reg = Regressor {
@@ -328,6 +328,27 @@ fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
     let reg = Regressor::new(robot);
     let bp = reg.base_params();
     (reg, bp)
+}
+
+/// Whether `robot` is lowered from the expression graphs alone, without deriving its closed
+/// forms (B, C, g, T, τ and the regressor's columns): an entirely numeric robot of 7 joints or
+/// more, or with numeric angles kept by their residues (see
+/// [`crate::numeric::evaluates_recursively`]). Their closed forms grow with every joint while
+/// the graphs grow as n² at most, and on such a chain Horner on them has never beaten the
+/// graphs (PR2, TIAGo, iCub, Romeo arms); deriving them was nearly all of the lowering's time.
+/// Its base parameters come from the exact numeric recursion.
+fn graph_only(robot: &Robot) -> bool {
+    crate::numeric::evaluates_recursively(robot)
+}
+
+/// What the documentation of a graph-only function says of its closed forms.
+const NOT_DERIVED: &str =
+    "the closed forms were not derived: they grow with every joint of a long numeric chain";
+
+/// The closed forms lowered by Horner as candidates, when they are derived.
+struct ClosedForms {
+    model: Model,
+    tau: Vec<Poly>,
 }
 
 /// Closed forms with fewer terms than this are always lowered by Horner and measured.
@@ -352,7 +373,11 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     let free_vars: Vec<Var> = free.iter().map(|f| f.1).collect();
     let (reg, bp) = regressor_and_base(robot);
     let leaves = Leaves::new(&reg.robot, &values, &free_vars)?;
-    let model = Model::new(robot);
+    let closed_forms = (!graph_only(robot)).then(|| {
+        let model = Model::new(robot);
+        let tau = model.tau(robot, true);
+        ClosedForms { model, tau }
+    });
     let offsets = (0..n)
         .map(|i| lower::offset_value(robot, i, &values))
         .collect::<Result<Vec<_>>>()?;
@@ -478,7 +503,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             "The joint-space inertia matrix B(q)",
             vec![Q],
             Shape::Matrix(Dim::N, Dim::N),
-            mat_of(&model.b),
+            closed_forms.as_ref().map(|c| mat_of(&c.model.b)),
             inertia_ne,
         ),
         (
@@ -486,7 +511,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             "The gravity torques g(q)",
             vec![Q],
             Shape::Vector(Dim::N),
-            model.g.iter().collect::<Vec<_>>(),
+            closed_forms.as_ref().map(|c| c.model.g.iter().collect()),
             gravity_ne,
         ),
         (
@@ -494,7 +519,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             "The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k)",
             vec![Q, Qd],
             Shape::Matrix(Dim::N, Dim::N),
-            mat_of(&model.c),
+            closed_forms.as_ref().map(|c| mat_of(&c.model.c)),
             coriolis_ne,
         ),
         (
@@ -502,7 +527,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             "The kinetic energy T = ½ q̇ᵀ B(q) q̇",
             vec![Q, Qd],
             Shape::Scalar,
-            vec![&model.kinetic],
+            closed_forms.as_ref().map(|c| vec![&c.model.kinetic]),
             kinetic_ne,
         ),
     ] {
@@ -515,6 +540,11 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             outputs: outs,
         };
         let ne_ops = ne.ops().arith();
+        let Some(polys) = polys else {
+            ne.doc = format!("{doc}, {label} ({ne_ops} + − × ÷; {NOT_DERIVED}).");
+            fs.push(ne);
+            continue;
+        };
         if let Some(terms) = too_long_for_horner(&polys, ne_ops) {
             ne.doc = format!(
                 "{doc}, {label} ({ne_ops} + − × ÷; the closed form has {terms} terms, too many \
@@ -546,11 +576,10 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         "The friction torques F_v q̇ + F_s sgn(q̇) (zero where the description declares none).",
         &[Qd],
         Shape::Vector(Dim::N),
-        &model.friction.iter().collect::<Vec<_>>(),
+        &crate::lagrange::friction(robot).iter().collect::<Vec<_>>(),
     )?);
     // Inverse dynamics: the customised Newton–Euler graph or the expanded closed forms,
     // whichever needs fewer operations (measured).
-    let tau = model.tau(robot, true);
     let (id_graph, id_out, id_label) = id_ne;
     let mut ne = Function {
         name: "inverse_dynamics",
@@ -561,28 +590,43 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         outputs: id_out,
     };
     let ne_ops = ne.ops().arith();
-    let tau_polys = tau.iter().collect::<Vec<_>>();
-    let chosen = if let Some(terms) = too_long_for_horner(&tau_polys, ne_ops) {
-        ne.doc = format!(
-            "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction {id_label} ({ne_ops} \
-             + − × ÷; the expanded closed forms have {terms} terms, too many for Horner to \
-             compete)."
-        );
-        ne
-    } else {
-        let closed = build(
-            &leaves,
-            "inverse_dynamics",
-            "",
-            &[Q, Qd, Qdd],
-            Shape::Vector(Dim::N),
-            &tau_polys,
-        )?;
-        let closed_ops = closed.ops().arith();
-        choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
+    const TAU: &str = "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction";
+    let tau_polys = closed_forms
+        .as_ref()
+        .map(|c| c.tau.iter().collect::<Vec<_>>());
+    let chosen = match tau_polys {
+        None => {
+            ne.doc = format!("{TAU} {id_label} ({ne_ops} + − × ÷; {NOT_DERIVED}).");
+            ne
+        }
+        Some(tau_polys) => match too_long_for_horner(&tau_polys, ne_ops) {
+            Some(terms) => {
+                ne.doc = format!(
+                    "{TAU} {id_label} ({ne_ops} + − × ÷; the expanded closed forms have {terms} \
+                     terms, too many for Horner to compete)."
+                );
+                ne
+            }
+            None => {
+                let closed = build(
+                    &leaves,
+                    "inverse_dynamics",
+                    "",
+                    &[Q, Qd, Qdd],
+                    Shape::Vector(Dim::N),
+                    &tau_polys,
+                )?;
+                let closed_ops = closed.ops().arith();
+                choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
+            }
+        },
     };
     fs.push(chosen);
-    fs.push(forward_dynamics(&leaves, robot, &model)?);
+    fs.push(forward_dynamics(
+        &leaves,
+        robot,
+        closed_forms.as_ref().map(|c| &c.model),
+    )?);
     // Regressors: Horner on the expanded columns, or the derivatives ∂τ/∂π of the
     // Newton–Euler graph run with the standard parameters as inputs (it is linear in them),
     // whichever needs fewer operations.
@@ -769,49 +813,113 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             outputs,
         });
     }
-    let pose = model.kin.ee.to_mat4();
-    fs.push(build(
-        &leaves,
-        "forward_kinematics",
-        "The end-effector pose (4×4 homogeneous transform, base and tool included).",
-        &[Q],
-        Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
-        &pose.iter().flatten().collect::<Vec<_>>(),
-    )?);
-    fs.push(build(
-        &leaves,
-        "jacobian",
-        "The geometric Jacobian of the end effector (6×N, rows v then ω, world frame).",
-        &[Q],
-        Shape::Matrix(Dim::Lit(6), Dim::N),
-        &mat_of(&model.jacobian),
-    )?);
-    let jdot: Vec<Poly> = model
-        .jacobian
-        .iter()
-        .map(|row| {
-            row.iter()
-                .zip(&robot.links)
-                .map(|(j, l)| &robot.dt(j) * &Poly::var(l.qd))
-                .sum()
-        })
-        .collect();
-    fs.push(build(
-        &leaves,
-        "jacobian_dot_qdot",
-        "J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration.",
-        &[Q, Qd],
-        Shape::Vector(Dim::Lit(6)),
-        &jdot.iter().collect::<Vec<_>>(),
-    )?);
-    fs.push(build(
-        &leaves,
-        "potential_energy",
-        "The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}.",
-        &[Q],
-        Shape::Scalar,
-        &[&model.potential],
-    )?);
+    const POSE: &str = "The end-effector pose (4×4 homogeneous transform, base and tool included)";
+    const JACOBIAN: &str =
+        "The geometric Jacobian of the end effector (6×N, rows v then ω, world frame)";
+    const JDOT: &str = "J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration";
+    const POTENTIAL: &str = "The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}";
+    match &closed_forms {
+        Some(c) => {
+            let pose = c.model.kin.ee.to_mat4();
+            fs.push(build(
+                &leaves,
+                "forward_kinematics",
+                &format!("{POSE}."),
+                &[Q],
+                Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
+                &pose.iter().flatten().collect::<Vec<_>>(),
+            )?);
+            fs.push(build(
+                &leaves,
+                "jacobian",
+                &format!("{JACOBIAN}."),
+                &[Q],
+                Shape::Matrix(Dim::Lit(6), Dim::N),
+                &mat_of(&c.model.jacobian),
+            )?);
+            let jdot: Vec<Poly> = c
+                .model
+                .jacobian
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .zip(&robot.links)
+                        .map(|(j, l)| &robot.dt(j) * &Poly::var(l.qd))
+                        .sum()
+                })
+                .collect();
+            fs.push(build(
+                &leaves,
+                "jacobian_dot_qdot",
+                &format!("{JDOT}."),
+                &[Q, Qd],
+                Shape::Vector(Dim::Lit(6)),
+                &jdot.iter().collect::<Vec<_>>(),
+            )?);
+            fs.push(build(
+                &leaves,
+                "potential_energy",
+                &format!("{POTENTIAL}."),
+                &[Q],
+                Shape::Scalar,
+                &[&c.model.potential],
+            )?);
+        }
+        None => {
+            let on_graph = |name: &'static str,
+                            doc: String,
+                            args: Vec<Arg>,
+                            shape: Shape,
+                            f: &dyn Fn(&mut Graph) -> Result<Vec<Id>>|
+             -> Result<Function> {
+                let mut g = Graph::sharing_negated_differences();
+                let outs = f(&mut g).map_err(in_function(name))?;
+                // (None of them takes q̈: the forward recursion's q̈ inputs are zero.)
+                let (graph, outputs) =
+                    g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+                Ok(Function {
+                    name,
+                    doc,
+                    args,
+                    shape,
+                    graph,
+                    outputs,
+                })
+            };
+            let composed = "composed link by link on the expression graph";
+            fs.push(on_graph(
+                "forward_kinematics",
+                format!("{POSE}, {composed}."),
+                vec![Q],
+                Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
+                &|g| frames::pose(g, &leaves, robot),
+            )?);
+            fs.push(on_graph(
+                "jacobian",
+                format!("{JACOBIAN}, from the joint axes of the world frames {composed}."),
+                vec![Q],
+                Shape::Matrix(Dim::Lit(6), Dim::N),
+                &|g| frames::jacobian(g, &leaves, robot),
+            )?);
+            fs.push(on_graph(
+                "jacobian_dot_qdot",
+                format!(
+                    "{JDOT}: the end effector's acceleration at q̈ = 0 without gravity, from \
+                     the Newton–Euler forward recursion on the expression graph."
+                ),
+                vec![Q, Qd],
+                Shape::Vector(Dim::Lit(6)),
+                &|g| frames::jacobian_dot_qdot(g, &leaves, robot),
+            )?);
+            fs.push(on_graph(
+                "potential_energy",
+                format!("{POTENTIAL}, with the world frames {composed}."),
+                vec![Q],
+                Shape::Scalar,
+                &|g| Ok(vec![frames::potential_energy(g, &leaves, robot)?]),
+            )?);
+        }
+    }
 
     // π and π_b from the description.
     let mut graph = Graph::new();
@@ -874,25 +982,28 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
 }
 
 /// q̈ = B⁻¹(τ − n) by an unrolled LDLᵀ factorisation of B in the graph.
-fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: &Model) -> Result<Function> {
+fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: Option<&Model>) -> Result<Function> {
     let mut best: Option<Function> = None;
-    // A closed-form B too long for Horner (see `too_long_for_horner`) is not tried: B then
-    // comes from the composite-rigid-body graph and n(q, q̇) from Newton–Euler.
-    let terms: usize = (0..robot.n())
-        .flat_map(|i| (0..=i).map(move |j| (i, j)))
-        .map(|(i, j)| model.b[i][j].len())
-        .sum();
-    let closed = terms <= HORNER_MAX_TERMS;
-    let options: Vec<(Option<lower::Strategy>, bool)> = if closed {
+    // Without closed forms, or with a closed-form B too long for Horner (see
+    // `too_long_for_horner`), B comes from the composite-rigid-body graph and n(q, q̇) from
+    // Newton–Euler.
+    let closed = model.filter(|model| {
+        let terms: usize = (0..robot.n())
+            .flat_map(|i| (0..=i).map(move |j| (i, j)))
+            .map(|(i, j)| model.b[i][j].len())
+            .sum();
+        terms <= HORNER_MAX_TERMS
+    });
+    let options: Vec<(Option<(&Model, lower::Strategy)>, bool)> = if let Some(model) = closed {
         lower::Strategy::ALL
             .into_iter()
-            .flat_map(|s| [(Some(s), false), (Some(s), true)])
+            .flat_map(|s| [(Some((model, s)), false), (Some((model, s)), true)])
             .collect()
     } else {
         vec![(None, true)]
     };
     for (s, ne) in options {
-        let f = forward_dynamics_with(leaves, robot, model, s, ne)?;
+        let f = forward_dynamics_with(leaves, robot, s, ne)?;
         if best
             .as_ref()
             .is_none_or(|b| f.ops().arith() < b.ops().arith())
@@ -906,8 +1017,7 @@ fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: &Model) -> Result<Fun
 fn forward_dynamics_with(
     leaves: &Leaves,
     robot: &Robot,
-    model: &Model,
-    strategy: Option<lower::Strategy>,
+    closed: Option<(&Model, lower::Strategy)>,
     newton_euler_bias: bool,
 ) -> Result<Function> {
     let n = robot.n();
@@ -915,8 +1025,8 @@ fn forward_dynamics_with(
     let mut b = vec![vec![0; n]; n];
     // B by Horner on its closed form with `strategy`, or (`None`) by the composite-rigid-body
     // algorithm on the graph.
-    match strategy {
-        Some(strategy) => {
+    match closed {
+        Some((model, strategy)) => {
             let lower_tri: Vec<&Poly> = (0..n)
                 .flat_map(|i| (0..=i).map(move |j| (i, j)))
                 .map(|(i, j)| &model.b[i][j])
@@ -939,14 +1049,14 @@ fn forward_dynamics_with(
             }
         }
     }
-    let strategy = strategy.unwrap_or(lower::Strategy::ALL[0]);
     // n(q, q̇) = C q̇ + g + friction: from the closed forms or from Newton–Euler with q̈ = 0.
-    let nids = if newton_euler_bias {
-        rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, true, true)
-            .map_err(in_function("forward_dynamics"))?
-    } else {
-        let nv = model.n_vector(robot);
-        leaves.lower_all(&mut g, &nv.iter().collect::<Vec<_>>(), strategy)?
+    let nids = match closed {
+        Some((model, strategy)) if !newton_euler_bias => {
+            let nv = model.n_vector(robot);
+            leaves.lower_all(&mut g, &nv.iter().collect::<Vec<_>>(), strategy)?
+        }
+        _ => rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, true, true)
+            .map_err(in_function("forward_dynamics"))?,
     };
     let mut rhs = Vec::with_capacity(n);
     for (i, x) in nids.into_iter().enumerate() {
@@ -2089,8 +2199,7 @@ mod tests {
         let values = r.param_values(&[]).expect("values");
         let (reg, _) = regressor_and_base(&r);
         let leaves = Leaves::new(&reg.robot, &values, &[]).expect("leaves");
-        let model = Model::new(&r);
-        let crba = forward_dynamics_with(&leaves, &r, &model, None, true).expect("graph");
+        let crba = forward_dynamics_with(&leaves, &r, None, true).expect("graph");
         let chosen = lowered.function("forward_dynamics").expect("emitted");
         let mut seed = 1u64;
         let mut next = move || {
