@@ -6,7 +6,7 @@
 // The folding rules read best as guards on the constant values.
 #![allow(clippy::redundant_guards)]
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// Index of a node in a [`Graph`].
 pub type Id = u32;
