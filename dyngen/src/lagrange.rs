@@ -35,9 +35,14 @@ pub struct Model {
 impl Model {
     /// Derives the model of `robot`.
     pub fn new(robot: &Robot) -> Model {
+        Model::with_inertia(robot, inertia_matrix(robot))
+    }
+
+    /// Derives the model of `robot` from its inertia matrix `b` (as [`inertia_matrix`] gives
+    /// it), for a caller that looked at B first.
+    pub fn with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> Model {
         let n = robot.n();
         let kin = Kinematics::new(robot);
-        let b = inertia_matrix(robot);
         let potential = potential_energy(robot, &kin);
         let g: Vec<Poly> = (0..n).map(|k| robot.diff_q(&potential, k)).collect();
         // ∂B/∂q_k, upper triangle.

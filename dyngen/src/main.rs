@@ -341,7 +341,11 @@ fn run(cli: Cli) -> Result<String, Error> {
                 Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
                 None => Part::MODEL.to_vec(),
             };
-            let model = Model::new(&r);
+            let b = dyngen::lagrange::inertia_matrix(&r);
+            if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
+                eprintln!("warning: {w}");
+            }
+            let model = Model::with_inertia(&r, b);
             let fmt = match format {
                 FormatArg::Text => Format::Text,
                 FormatArg::Latex => Format::Latex,

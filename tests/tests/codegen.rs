@@ -113,7 +113,11 @@ fn graph_only_chains_agree_with_the_reference() {
     }
     let mut rng = rand::rngs::StdRng::seed_from_u64(13);
     for (file, tip, root) in [
-        ("bluevolta_bravo7_gripper.urdf", "bravo_finger_jaws_base_link", None),
+        (
+            "bluevolta_bravo7_gripper.urdf",
+            "bravo_finger_jaws_base_link",
+            None,
+        ),
         ("tiago.urdf", "arm_tool_link", Some("torso_lift_link")),
     ] {
         let o = LoadOptions {
@@ -122,7 +126,10 @@ fn graph_only_chains_agree_with_the_reference() {
             ..Default::default()
         };
         let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
-        assert!(dyngen::numeric::evaluates_recursively(&r), "{file}: not graph-only");
+        assert!(
+            dyngen::numeric::evaluates_recursively(&r),
+            "{file}: not graph-only"
+        );
         check_against_reference(&r, &mut rng, 5);
     }
 }

@@ -547,3 +547,43 @@ fn hostile_urdf_is_an_error_at_the_element() {
         assert!(e.contains(&format!("negative `{attr}` -0.5")), "{e}");
     }
 }
+
+/// `print`'s size estimate (from B alone) errs long but not by much on published chains: at
+/// least the printed size and at most 4 times it, whether from B's term count (the first
+/// bound) or from B's entries formatted.
+#[test]
+fn print_size_estimate_bounds_the_output() {
+    let Some(dir) = urdf_dir() else {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    };
+    for (file, tip) in [
+        ("ur5_gripper.urdf", "tool0"),
+        ("romeo_small.urdf", "r_sole"),
+    ] {
+        let o = LoadOptions {
+            tip: Some(tip.to_string()),
+            ..Default::default()
+        };
+        let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
+        let b = dyngen::lagrange::inertia_matrix(&r);
+        let parts = dyngen::print::Part::MODEL;
+        let estimate = dyngen::print::size_estimate(&r, &b, parts);
+        // The same from B's formatted entries.
+        let formatted: usize = (0..b.len())
+            .flat_map(|i| &b[i][i..])
+            .map(|p| dyngen::print::format_poly(&r, p, dyngen::print::Format::Text).len())
+            .sum::<usize>()
+            // B, energy; c, C, τ; g, J, contact (friction prints nothing to speak of).
+            * (20 + (13 + 21 + 15) * b.len() + 3)
+            / 10;
+        let model = Model::with_inertia(&r, b);
+        let printed = dyngen::print::render(&r, &model, parts, dyngen::print::Format::Text).len();
+        for e in [estimate, formatted] {
+            assert!(
+                e >= printed && e <= 4 * printed,
+                "{file}: estimate {e} B for {printed} B printed"
+            );
+        }
+    }
+}

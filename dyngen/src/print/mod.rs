@@ -224,6 +224,60 @@ impl fmt::Display for Part {
     }
 }
 
+/// Printed bytes per term of B(q), measured on the published arms (7 to 23; the angle folding
+/// shortens some chains more than others): the upper end, so the first estimate errs long.
+const BYTES_PER_B_TERM: usize = 23;
+
+/// Above this estimate `print` warns before it expands (folding runs at about 1 s per MB).
+pub const LONG_OUTPUT_BYTES: usize = 10_000_000;
+
+/// An estimate of the bytes `render` writes for `parts`, from the inertia matrix `b` alone
+/// (cheap next to the rest): each part's size relative to B's printed size, as measured on the
+/// PR2, Romeo and UR5 arms (c about 1.3n·B, C about 2.1n·B, τ about 1.5n·B; g, J and the
+/// contact term small). B's size is its term count times the largest bytes per term seen,
+/// or, when that bound alone would pass [`LONG_OUTPUT_BYTES`], B's entries formatted.
+pub fn size_estimate(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> usize {
+    let n = b.len();
+    let tenths: usize = parts
+        .iter()
+        .map(|p| match p {
+            Part::B | Part::Energy => 10,
+            Part::Christoffel | Part::Y => 13 * n,
+            Part::C => 21 * n,
+            Part::Tau => 15 * n,
+            Part::G | Part::Jacobian | Part::Contact | Part::Base | Part::Pi => 1,
+            Part::Friction => 0,
+        })
+        .sum();
+    let terms: usize = (0..n).flat_map(|i| &b[i][i..]).map(|p| p.len()).sum();
+    let bound = terms * BYTES_PER_B_TERM * tenths / 10;
+    if bound <= LONG_OUTPUT_BYTES {
+        return bound;
+    }
+    let b_bytes: usize = (0..n)
+        .flat_map(|i| &b[i][i..])
+        .map(|p| format_poly(robot, p, Format::Text).len())
+        .sum();
+    b_bytes * tenths / 10
+}
+
+/// A warning for a print whose closed forms are long: the estimate (see [`size_estimate`]),
+/// the term count of B, and what to do instead. `None` below [`LONG_OUTPUT_BYTES`].
+pub fn size_warning(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> Option<String> {
+    let bytes = size_estimate(robot, b, parts);
+    if bytes <= LONG_OUTPUT_BYTES {
+        return None;
+    }
+    let terms: usize = b.iter().flatten().map(|p| p.len()).sum();
+    Some(format!(
+        "the closed forms of `{}` are long (B(q) has {terms} terms): the parts asked for would \
+         print about {} MB, which takes minutes; print fewer with `--only` (e.g. `--only B,g`), \
+         or use `eval` or `generate`, which do not expand them",
+        robot.name,
+        bytes.div_ceil(1_000_000)
+    ))
+}
+
 /// A text with its LaTeX counterpart.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct Label {
