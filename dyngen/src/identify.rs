@@ -175,7 +175,7 @@ struct YbProgram {
 impl YbProgram {
     fn build(reg: &Regressor, base: &BaseParams, params: &HashMap<Var, f64>) -> Result<Self> {
         let robot = &reg.robot;
-        let n = robot.n();
+        let n = robot.dof();
         let leaves = lower::Leaves::new(robot, params, &[])?;
         let idx: Vec<usize> = base.params.iter().map(|b| b.std).collect();
         let mut best: Option<(usize, Graph, Vec<Id>)> = None;
@@ -401,7 +401,7 @@ impl Identifier {
         let params = robot.param_values(overrides)?;
         let reg = Regressor::new(robot);
         let base = reg.base_params();
-        let n = robot.n();
+        let n = robot.dof();
         if base.is_empty() {
             return Err(Error::Invalid(format!(
                 "{} has no identifiable dynamic parameters (its regressor is zero)",
@@ -434,7 +434,7 @@ impl Identifier {
 
     /// Does `prog` give Y_b at a few generic states (to rounding)?
     fn agrees(&self, prog: &YbProgram) -> bool {
-        let n = self.reg.robot.n();
+        let n = self.reg.robot.dof();
         let pb = self.base.len();
         let (mut vals, mut trig, mut out) = (Vec::new(), Vec::new(), vec![0.0; n * pb]);
         (1..=3).all(|k| {
@@ -500,7 +500,7 @@ impl Identifier {
             lead: Vec::with_capacity(BLOCK_ROWS),
             cols: Vec::new(),
             order: Vec::new(),
-            yb: vec![0.0; self.reg.robot.n() * pb],
+            yb: vec![0.0; self.reg.robot.dof() * pb],
             scratch: Scratch::default(),
         }
     }
@@ -528,7 +528,7 @@ impl Identifier {
 
     /// The fewest samples an identification accepts: n·N must exceed p_b.
     pub fn min_samples(&self) -> usize {
-        self.base.len() / self.reg.robot.n().max(1) + 1
+        self.base.len() / self.reg.robot.dof().max(1) + 1
     }
 
     /// Y_b evaluated at one state, n × p_b (row-major).
@@ -541,7 +541,7 @@ impl Identifier {
             qd: qd.to_vec(),
             qdd: qdd.to_vec(),
         }
-        .validated(self.reg.robot.n())?;
+        .validated(self.reg.robot.dof())?;
         let yb = Binding::new(&self.reg.robot, &self.params, &state)?.eval_mat(&self.base.yb)?;
         if yb.iter().flatten().any(|x| !x.is_finite()) {
             return Err(Error::Invalid(
@@ -572,7 +572,7 @@ impl Identifier {
     /// # Errors
     /// As [`Identifier::identify`].
     pub fn identify_dense(&self, samples: &[Sample]) -> Result<Identification> {
-        let n = self.reg.robot.n();
+        let n = self.reg.robot.dof();
         let pb = self.base.len();
         let rows = n * samples.len();
         if rows <= pb {
@@ -655,7 +655,7 @@ impl Accumulator<'_> {
     /// or a regressor that overflows.
     pub fn push(&mut self, s: &Sample) -> Result<()> {
         let ident = self.ident;
-        let n = ident.reg.robot.n();
+        let n = ident.reg.robot.dof();
         let pb = ident.base.len();
         let k = self.samples;
         check_sample(k, s, n)?;
@@ -784,7 +784,7 @@ impl Accumulator<'_> {
     /// says how many are needed) or the sums overflow f64.
     pub fn finish(mut self) -> Result<Identification> {
         let ident = self.ident;
-        let n = ident.reg.robot.n();
+        let n = ident.reg.robot.dof();
         let pb = ident.base.len();
         if self.rows <= pb {
             return Err(Error::Invalid(format!(
@@ -1342,7 +1342,7 @@ pub fn excitation_samples_with(
         )));
     }
     let count = count as usize;
-    let n = robot.n();
+    let n = robot.dof();
     let params = robot.param_values(overrides)?;
     let model = Model::new(robot);
     let tau_polys = model.tau(robot, true);

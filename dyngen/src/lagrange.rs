@@ -8,8 +8,10 @@ use crate::robot::{JointAxis, JointKind, Robot};
 /// The joint-space dynamic model of a robot, exactly.
 #[derive(Clone, Debug)]
 pub struct Model {
-    /// Number of joints.
+    /// Number of coordinates (joints, less the followers of coupled joints).
     pub n: usize,
+    /// The link of each coordinate ([`Robot::coordinates`]).
+    pub coords: Vec<usize>,
     /// Forward kinematics the model was derived with.
     pub kin: Kinematics,
     /// Inertia matrix B(q), n×n (full, symmetric).
@@ -39,8 +41,51 @@ impl Model {
     }
 
     /// Derives the model of `robot` from its inertia matrix `b` (as [`inertia_matrix`] gives
-    /// it), for a caller that looked at B first.
+    /// it), for a caller that looked at B first. A robot with coupled joints gets the model of
+    /// its coordinates (see [`crate::coupling`]).
     pub fn with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> Model {
+        let free = Model::free_with_inertia(robot, b);
+        match crate::coupling::Reduction::of(robot) {
+            None => free,
+            Some(red) => free.reduced(robot, &red),
+        }
+    }
+
+    /// The model with every link's joint free, coupled or not.
+    pub fn free(robot: &Robot) -> Model {
+        Model::free_with_inertia(robot, inertia_matrix(robot))
+    }
+
+    /// The model restricted to the coordinates by `red`.
+    fn reduced(self, robot: &Robot, red: &crate::coupling::Reduction) -> Model {
+        let v3 = |v: &V3| -> V3 { std::array::from_fn(|k| red.poly(&v[k])) };
+        let frame = |f: &Frame| Frame {
+            r: std::array::from_fn(|i| v3(&f.r[i])),
+            p: v3(&f.p),
+        };
+        let kin = Kinematics {
+            frames: self.kin.frames.iter().map(frame).collect(),
+            axes: self.kin.axes.iter().map(|(z, o)| (v3(z), v3(o))).collect(),
+            com: self.kin.com.iter().map(v3).collect(),
+            ee: frame(&self.kin.ee),
+        };
+        Model {
+            n: red.dof(),
+            coords: robot.coordinates(),
+            kin,
+            b: red.matrix(&self.b),
+            christoffel: red.tensor(&self.christoffel),
+            c: red.matrix(&self.c),
+            g: red.vector(&self.g),
+            friction: red.vector(&self.friction),
+            kinetic: red.poly(&self.kinetic),
+            potential: red.poly(&self.potential),
+            jacobian: red.columns(&self.jacobian),
+            contact: red.vector(&self.contact),
+        }
+    }
+
+    fn free_with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> Model {
         let n = robot.n();
         let kin = Kinematics::new(robot);
         let potential = potential_energy(robot, &kin);
@@ -103,6 +148,7 @@ impl Model {
             .collect();
         Model {
             n,
+            coords: (0..n).collect(),
             kin,
             b,
             christoffel,
@@ -118,12 +164,21 @@ impl Model {
 
     /// The coefficients h_ijk = ∂b_ij/∂q_k − ½ ∂b_jk/∂q_i (0-based).
     pub fn h(&self, robot: &Robot, i: usize, j: usize, k: usize) -> Poly {
-        &robot.diff_q(&self.b[i][j], k) - &robot.diff_q(&self.b[j][k], i).scale(&Q::frac(1, 2))
+        let d = |p: &Poly, k: usize| robot.diff_q(p, self.coords[k]);
+        &d(&self.b[i][j], k) - &d(&self.b[j][k], i).scale(&Q::frac(1, 2))
+    }
+
+    /// q̇ of each coordinate, as polynomials.
+    fn qd(&self, robot: &Robot) -> Vec<Poly> {
+        self.coords
+            .iter()
+            .map(|&l| Poly::var(robot.links[l].qd))
+            .collect()
     }
 
     /// C q̇.
     pub fn c_qd(&self, robot: &Robot) -> Vec<Poly> {
-        let qd: Vec<Poly> = robot.links.iter().map(|l| Poly::var(l.qd)).collect();
+        let qd = self.qd(robot);
         self.c
             .iter()
             .map(|row| row.iter().zip(&qd).map(|(c, v)| c * v).sum())
@@ -152,7 +207,11 @@ impl Model {
 
     /// The joint torques τ = B q̈ + C q̇ + g (+ friction if `with_friction`), without contact.
     pub fn tau(&self, robot: &Robot, with_friction: bool) -> Vec<Poly> {
-        let qdd: Vec<Poly> = robot.links.iter().map(|l| Poly::var(l.qdd)).collect();
+        let qdd: Vec<Poly> = self
+            .coords
+            .iter()
+            .map(|&l| Poly::var(robot.links[l].qdd))
+            .collect();
         let cqd = self.c_qd(robot);
         (0..self.n)
             .map(|i| {

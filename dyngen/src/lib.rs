@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod codegen;
+pub mod coupling;
 pub mod error;
 pub mod expr;
 pub mod identify;

@@ -364,8 +364,8 @@ fn run(cli: Cli) -> Result<String, Error> {
             let r = load(&robot, &set)?;
             let params = r.param_values(&[])?;
             // A state of the wrong length fails before the model is derived.
-            if let Some(q) = q.as_ref().filter(|q| q.len() != r.n()) {
-                let n = r.n();
+            if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
+                let n = r.dof();
                 return Err(Error::Invalid(format!(
                     "`q` has {} values but the robot has {n} joints: give {n}",
                     q.len()
@@ -421,7 +421,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             let reader = identify::SampleReader::new(
                 &label,
                 std::io::BufReader::with_capacity(1 << 16, file),
-                r.n(),
+                r.dof(),
             )?;
             let in_file = |e: Error| match e {
                 Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
@@ -461,7 +461,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 seed,
             };
             let samples = identify::excitation_samples(&r, &ex, duration, rate, noise)?;
-            let csv = identify::write_samples_csv(&samples, r.n());
+            let csv = identify::write_samples_csv(&samples, r.dof());
             match output {
                 None => Ok(csv),
                 Some(path) => {
@@ -539,7 +539,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             let r = load(&robot, &set)?;
             let interp = Interpreter::new(&r)?;
             let cfg = simulate::Config {
-                q0: q0.unwrap_or_else(|| vec![0.0; r.n()]),
+                q0: q0.unwrap_or_else(|| vec![0.0; r.dof()]),
                 qd0: qd0.unwrap_or_default(),
                 duration,
                 dt,

@@ -77,23 +77,33 @@ impl<'a> Binding<'a> {
     /// [`Error::Unbound`] when a joint offset depends on a free symbol without a value.
     pub fn new(robot: &'a Robot, params: &HashMap<Var, f64>, state: &State) -> Result<Binding<'a>> {
         let mut values = params.clone();
+        // The state is over the coordinates; a follower of a coupled joint moves with its
+        // leader (q = A q_r + c).
+        let (q, qd, qdd) = match crate::coupling::Reduction::of(robot) {
+            Some(red) if state.q.len() == red.dof() => (
+                red.positions(&state.q),
+                red.rates(&state.qd),
+                red.rates(&state.qdd),
+            ),
+            _ => (state.q.clone(), state.qd.clone(), state.qdd.clone()),
+        };
         for (i, l) in robot.links.iter().enumerate() {
             let off = eval_checked(robot, &l.offset, &values)?;
             match l.q {
                 JointVar::Revolute { angle } => {
-                    let th = state.q[i] + off;
+                    let th = q[i] + off;
                     values.insert(Var::cos(angle), th.cos());
                     values.insert(Var::sin(angle), th.sin());
                 }
                 JointVar::Prismatic { d } => {
-                    values.insert(d, state.q[i] + off);
+                    values.insert(d, q[i] + off);
                 }
             }
-            values.insert(l.qd, state.qd[i]);
-            values.insert(l.qdd, state.qdd[i]);
-            let sg = if state.qd[i] > 0.0 {
+            values.insert(l.qd, qd[i]);
+            values.insert(l.qdd, qdd[i]);
+            let sg = if qd[i] > 0.0 {
                 1.0
-            } else if state.qd[i] < 0.0 {
+            } else if qd[i] < 0.0 {
                 -1.0
             } else {
                 0.0
@@ -249,7 +259,10 @@ enum Route {
 /// residues (whose closed forms are long: an angle a hair off a quarter turn keeps every term
 /// it would have cancelled).
 pub fn evaluates_recursively(robot: &Robot) -> bool {
-    recursive::is_numeric(robot) && (robot.n() >= 7 || recursive::has_residues(robot))
+    // (Coupled joints go through the closed forms, which are reduced to the coordinates.)
+    recursive::is_numeric(robot)
+        && robot.coupled.is_empty()
+        && (robot.n() >= 7 || recursive::has_residues(robot))
 }
 
 impl<'a> Evaluator<'a> {
@@ -275,9 +288,9 @@ impl<'a> Evaluator<'a> {
     }
 
     /// An evaluator by the Newton–Euler recursion, whatever the robot's size (`None` unless
-    /// the robot is entirely numeric).
+    /// the robot is entirely numeric, and for a robot with coupled joints).
     pub fn recursive(robot: &'a Robot) -> Option<Evaluator<'a>> {
-        if !recursive::is_numeric(robot) {
+        if !recursive::is_numeric(robot) || !robot.coupled.is_empty() {
             return None;
         }
         let route = {
@@ -300,7 +313,7 @@ impl<'a> Evaluator<'a> {
         with_friction: bool,
     ) -> Result<Evaluation> {
         let robot = self.robot;
-        let state = state.validated(robot.n())?;
+        let state = state.validated(robot.dof())?;
         let e = match &self.route {
             Route::Closed { model, reg, base } => {
                 closed_evaluation(robot, model, reg, base, params, &state, with_friction)?
@@ -324,7 +337,7 @@ fn closed_evaluation(
     state: &State,
     with_friction: bool,
 ) -> Result<Evaluation> {
-    let n = robot.n();
+    let n = robot.dof();
     let bind = Binding::new(robot, params, state)?;
     let b = bind.eval_mat(&model.b)?;
     let c = bind.eval_mat(&model.c)?;

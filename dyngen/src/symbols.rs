@@ -49,7 +49,17 @@ impl Symbols {
     /// Adds the rate symbols of joint `i` (0-based): q̇, q̈ and sgn(q̇), named `qd{i+1}`,
     /// `qdd{i+1}`, `sgn(qd{i+1})`, written with ϑ (revolute) or d (prismatic) in LaTeX.
     pub fn add_joint_rates(&mut self, i: usize, prismatic: bool) -> (Var, Var, Var) {
-        let k = i + 1;
+        self.add_joint_rates_labelled(i, &(i + 1).to_string(), prismatic)
+    }
+
+    /// As [`Symbols::add_joint_rates`], the names numbered by `k` (`qd{k}`, …) rather than
+    /// by i + 1.
+    pub fn add_joint_rates_labelled(
+        &mut self,
+        i: usize,
+        k: &str,
+        prismatic: bool,
+    ) -> (Var, Var, Var) {
         let dot = if prismatic { "d" } else { "\\vartheta" };
         let qd = self.add_plain(
             &format!("qd{k}"),

@@ -479,19 +479,16 @@ fn locks_and_roots_that_cannot_be_are_errors() {
         e.contains("tip link `l1` is not below the root link `l2`"),
         "{e}"
     );
-    // A mimic joint on the chain whose leader is a coordinate: not supported yet, with the
-    // hint to lock it.
+    // A mimic joint on the chain whose leader is a coordinate: a coupling (j3 follows j2), so
+    // three coordinates j1, j2 and the finger f (see
+    // `mimic_coupling_on_the_chain_is_the_free_model_coupled` for its model).
     let mimic = text.replace(
         "<axis xyz=\"0 0 1\"/></joint>\n  <joint name=\"f\"",
         "<axis xyz=\"0 0 1\"/><mimic joint=\"j2\" multiplier=\"-1\"/></joint>\n  <joint name=\"f\"",
     );
-    let e = Robot::from_urdf("arm.urdf", &mimic, &LoadOptions::default())
-        .expect_err("a coupling on the chain")
-        .to_string();
-    assert!(
-        e.contains("arm.urdf:") && e.contains("mimics `j2`") && e.contains("--lock j3="),
-        "{e}"
-    );
+    let r = from_text(&mimic, &LoadOptions::default());
+    assert_eq!((r.n(), r.dof(), r.coupled.len()), (4, 3, 1));
+    assert_eq!((r.coupled[0].follower, r.coupled[0].leader), (2, 1));
     // The same follower locked: loads, with j1, j2 and the finger f as coordinates.
     let r = from_text(
         &mimic,
@@ -585,5 +582,247 @@ fn print_size_estimate_bounds_the_output() {
                 "{file}: estimate {e} B for {printed} B printed"
             );
         }
+    }
+}
+
+/// An arm with two coupled pairs on the chain: j3 (revolute) mimics j2 with multiplier −1
+/// and offset 0.3; j5 (prismatic) mimics j4 with multiplier 0.5 and offset 0.01. Without
+/// `mimic`, the same arm with all five joints free. j4 and j5 have viscous and Coulomb friction.
+fn coupled_arm(mimic: bool, j3_multiplier: &str, j5_type: &str) -> String {
+    let inertial = |m: &str, x: &str, r: &str| {
+        format!("<inertial><origin xyz=\"{x} 0.01 -0.02\" rpy=\"{r} 0.1 0\"/><mass value=\"{m}\"/><inertia ixx=\"0.03\" ixy=\"0.001\" ixz=\"0.002\" iyy=\"0.02\" iyz=\"0\" izz=\"0.025\"/></inertial>")
+    };
+    let m3 = if mimic {
+        format!("<mimic joint=\"j2\" multiplier=\"{j3_multiplier}\" offset=\"0.3\"/>")
+    } else {
+        String::new()
+    };
+    let m5 = if mimic {
+        "<mimic joint=\"j4\" multiplier=\"0.5\" offset=\"0.01\"/>"
+    } else {
+        ""
+    };
+    format!(
+        r#"<robot name="coupled">
+  <link name="base"/>
+  <link name="l1">{}</link>
+  <link name="l2">{}</link>
+  <link name="l3">{}</link>
+  <link name="l4">{}</link>
+  <link name="l5">{}</link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.3"/><axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.1 0 0.2" rpy="0.3 0 0"/><axis xyz="0 1 0"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.25 0 0"/><axis xyz="0 1 0"/>{m3}</joint>
+  <joint name="j4" type="prismatic"><parent link="l3"/><child link="l4"/><origin xyz="0.2 0 0"/><axis xyz="1 0 0"/><dynamics damping="0.5" friction="0.1"/></joint>
+  <joint name="j5" type="{j5_type}"><parent link="l4"/><child link="l5"/><origin xyz="0.05 0 0" rpy="0 0 0.7"/><axis xyz="0 1 0"/>{m5}<dynamics damping="0.2" friction="0.05"/></joint>
+</robot>"#,
+        inertial("2", "0.2", "0.2"),
+        inertial("1.5", "0.15", "0"),
+        inertial("0.8", "0.1", "0.4"),
+        inertial("0.4", "0.05", "0"),
+        inertial("0.2", "0.02", "0.1"),
+    )
+}
+
+/// A mimic coupling on the chain is the model in which both joints are free (the independent
+/// reference, on the arm without `<mimic>`) with the coupling imposed afterwards:
+/// q = A q_r + c, τ_r = Aᵀ τ, B_r = Aᵀ B A, g_r = Aᵀ g, C_r q̇_r = Aᵀ C q̇, J_r = J A. Checked
+/// through `eval` (the closed forms) and through every generated function.
+#[test]
+fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
+    let opts = LoadOptions {
+        tip: Some("l5".into()),
+        ..LoadOptions::default()
+    };
+    let r = from_text(&coupled_arm(true, "-1", "prismatic"), &opts);
+    assert_eq!((r.n(), r.dof()), (5, 3), "j3 and j5 follow j2 and j4");
+    let rf = UrdfRef::new(
+        &coupled_arm(false, "-1", "prismatic"),
+        None,
+        "l5",
+        &[],
+        [0.0, 0.0, -9.81],
+    )
+    .expect("the free arm");
+    // Rows of A (the coordinate and factor of each joint) and the offsets c.
+    let a: [(usize, f64); 5] = [(0, 1.0), (1, 1.0), (1, -1.0), (2, 1.0), (2, 0.5)];
+    let c = [0.0, 0.0, 0.3, 0.0, 0.01];
+    let full = |x: &[f64], off: bool| -> Vec<f64> {
+        (0..5)
+            .map(|j| a[j].1 * x[a[j].0] + if off { c[j] } else { 0.0 })
+            .collect()
+    };
+    let reduce = |v: &[f64]| -> Vec<f64> {
+        let mut out = vec![0.0; 3];
+        for j in 0..5 {
+            out[a[j].0] += a[j].1 * v[j];
+        }
+        out
+    };
+    let ev = Evaluator::new(&r);
+    let params = r.param_values(&[]).expect("values");
+    let lw = dyngen::codegen::lower(&r).expect("lowers");
+    assert_eq!(lw.n, 3);
+    let pi = lw.pi.eval(&lw, &Default::default());
+    let pib = lw.pib.eval(&lw, &Default::default());
+    let mut rng = rand::rngs::StdRng::seed_from_u64(23);
+    let mut worst = 0.0f64;
+    for _ in 0..5 {
+        let s = random_state(&mut rng, 3);
+        let (q, qd, qdd) = (full(&s.q, true), full(&s.qd, false), full(&s.qdd, false));
+        let zero = vec![0.0; 5];
+        let tau = reduce(&rf.rnea(&q, &qd, &qdd));
+        let g_full = rf.gravity_torque(&q);
+        let g = reduce(&g_full);
+        let cqd_full: Vec<f64> = rf
+            .rnea(&q, &qd, &zero)
+            .iter()
+            .zip(&g_full)
+            .map(|(t, g)| t - g)
+            .collect();
+        let cqd = reduce(&cqd_full);
+        let bf = rf.inertia(&q);
+        let b: Vec<f64> = (0..3)
+            .flat_map(|r| (0..3).map(move |s| (r, s)))
+            .map(|(r, s)| {
+                let mut x = 0.0;
+                for i in 0..5 {
+                    for j in 0..5 {
+                        if a[i].0 == r && a[j].0 == s {
+                            x += a[i].1 * bf[i][j] * a[j].1;
+                        }
+                    }
+                }
+                x
+            })
+            .collect();
+        let jf = rf.jacobian(&q);
+        let jac: Vec<f64> = (0..6)
+            .flat_map(|row| {
+                let jf = &jf;
+                (0..3).map(move |s| {
+                    (0..5)
+                        .filter(|&j| a[j].0 == s)
+                        .map(|j| jf[row][j] * a[j].1)
+                        .sum::<f64>()
+                })
+            })
+            .collect();
+        let pose: Vec<f64> = rf.pose(&q).iter().flatten().copied().collect();
+        // Friction of the free joints (the reference has none), coupled: Aᵀ f(A q̇).
+        let sgn = |x: f64| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        let mut f_full = vec![0.0; 5];
+        f_full[3] = 0.5 * qd[3] + 0.1 * sgn(qd[3]);
+        f_full[4] = 0.2 * qd[4] + 0.05 * sgn(qd[4]);
+        let friction = reduce(&f_full);
+        let tau_f: Vec<f64> = tau.iter().zip(&friction).map(|(a, b)| a + b).collect();
+
+        let e = ev.evaluate(&params, &s, false).expect("evaluates");
+        let got_cqd: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| e.c[i][j] * s.qd[j]).sum())
+            .collect();
+        let ypi: Vec<f64> =
+            e.y.iter()
+                .map(|row| row.iter().zip(&e.pi).map(|(y, p)| y * p).sum())
+                .collect();
+        let ybpib: Vec<f64> =
+            e.yb.iter()
+                .map(|row| row.iter().zip(&e.pib).map(|(y, p)| y * p).sum())
+                .collect();
+        for (name, got, want) in [
+            ("eval τ", e.tau.clone(), tau.clone()),
+            (
+                "eval τ with friction",
+                ev.evaluate(&params, &s, true).expect("evaluates").tau,
+                tau_f.clone(),
+            ),
+            ("eval B", flat(&e.b), b.clone()),
+            ("eval g", e.g.clone(), g.clone()),
+            ("eval C q̇", got_cqd, cqd.clone()),
+            ("eval J", flat(&e.j), jac.clone()),
+            ("eval pose", flat(&e.pose), pose.clone()),
+            ("eval Y π", ypi, tau_f.clone()),
+            ("eval Y_b π_b", ybpib, tau_f.clone()),
+        ] {
+            worst = worst.max(agree(&format!("coupled arm: {name}"), &got, &want));
+        }
+
+        let x = dyngen::codegen::EvalInput {
+            q: &s.q,
+            qd: &s.qd,
+            qdd: &s.qdd,
+            tau: &tau_f,
+            pi: &pi,
+            params: &[],
+        };
+        let f = |name: &str| {
+            lw.function(name)
+                .unwrap_or_else(|| panic!("no {name}"))
+                .eval(&lw, &x)
+        };
+        let times = |y: &[f64], p: &[f64]| -> Vec<f64> {
+            y.chunks(p.len())
+                .map(|row| row.iter().zip(p).map(|(a, b)| a * b).sum())
+                .collect()
+        };
+        let cq = f("coriolis");
+        let gen_cqd: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| cq[i * 3 + j] * s.qd[j]).sum())
+            .collect();
+        for (name, got, want) in [
+            ("inverse_dynamics", f("inverse_dynamics"), tau_f.clone()),
+            ("friction", f("friction"), friction.clone()),
+            ("inertia", f("inertia"), b.clone()),
+            ("gravity", f("gravity"), g.clone()),
+            ("coriolis q̇", gen_cqd, cqd.clone()),
+            ("jacobian", f("jacobian"), jac.clone()),
+            ("forward_kinematics", f("forward_kinematics"), pose.clone()),
+            ("forward_dynamics", f("forward_dynamics"), s.qdd.clone()),
+            ("regressor π", times(&f("regressor"), &pi), tau_f.clone()),
+            (
+                "base_regressor π_b",
+                times(&f("base_regressor"), &pib),
+                tau_f.clone(),
+            ),
+        ] {
+            worst = worst.max(agree(
+                &format!("coupled arm, generated: {name}"),
+                &got,
+                &want,
+            ));
+        }
+    }
+    eprintln!("coupled arm: worst relative error {worst:.1e}");
+}
+
+/// Couplings that would not stay polynomial in the leader's cos and sin are errors at the
+/// `<mimic>` element, with the hint to lock the follower.
+#[test]
+fn unsupported_mimic_couplings_on_the_chain_are_errors() {
+    let opts = LoadOptions {
+        tip: Some("l5".into()),
+        ..LoadOptions::default()
+    };
+    for (text, want) in [
+        (coupled_arm(true, "2", "prismatic"), "multiplier 2"),
+        (
+            coupled_arm(true, "-1", "revolute"),
+            "revolute and a prismatic",
+        ),
+    ] {
+        let e = Robot::from_urdf("arm.urdf", &text, &opts)
+            .expect_err("unsupported coupling")
+            .to_string();
+        assert!(e.contains(want), "{e}");
+        assert!(e.contains("arm.urdf:"), "{e}");
+        assert!(e.contains("--lock"), "{e}");
     }
 }

@@ -43,8 +43,10 @@ pub(super) fn limit_consts(
     };
     let (inf, ninf) = (quote!(#ty::INFINITY), quote!(#ty::NEG_INFINITY));
     let mut rows: [Vec<TokenStream>; 4] = Default::default();
-    for (i, l) in robot.links.iter().enumerate() {
-        let m = &l.limits;
+    // Per coordinate: a coupled joint's follower adds no entry (the leader's limits are the
+    // coordinate's).
+    for (i, &link) in robot.coordinates().iter().enumerate() {
+        let m = &robot.links[link].limits;
         rows[0].push(num(&m.lower, ninf.clone(), i)?);
         rows[1].push(num(&m.upper, inf.clone(), i)?);
         rows[2].push(num(&m.velocity, inf.clone(), i)?);

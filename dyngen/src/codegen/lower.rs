@@ -94,7 +94,10 @@ impl Leaves {
         for (k, v) in params.iter().enumerate() {
             map.insert(*v, Leaf::Input(Input::Param(k as u32)));
         }
-        for (i, l) in robot.links.iter().enumerate() {
+        // Input i is coordinate i: with coupled joints the followers' variables have no leaf
+        // (the reduced model is written in the leaders').
+        for (i, &link) in robot.coordinates().iter().enumerate() {
+            let l = &robot.links[link];
             let i = i as u32;
             match l.q {
                 JointVar::Revolute { angle } => {
@@ -102,7 +105,7 @@ impl Leaves {
                     map.insert(Var::sin(angle), Leaf::Input(Input::Sin(i)));
                 }
                 JointVar::Prismatic { d } => {
-                    map.insert(d, Leaf::Disp(i, offset_value(robot, i as usize, values)?));
+                    map.insert(d, Leaf::Disp(i, offset_value(robot, link, values)?));
                 }
             }
             map.insert(l.qd, Leaf::Input(Input::Qd(i)));

@@ -362,7 +362,9 @@ const HORNER_MAX_TERMS: usize = 20_000;
 #[allow(clippy::vec_init_then_push)] // one push per function, in emission order
 pub fn lower(robot: &Robot) -> Result<Lowered> {
     use Arg::*;
-    let n = robot.n();
+    let n = robot.dof();
+    // Coupled joints: the reduced closed forms only (the graphs run over every link's joint).
+    let coupled = !robot.coupled.is_empty();
     let values = robot.param_values(&[])?;
     let free: Vec<(String, Var)> = robot
         .params
@@ -378,8 +380,10 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let tau = model.tau(robot, true);
         ClosedForms { model, tau }
     });
-    let offsets = (0..n)
-        .map(|i| lower::offset_value(robot, i, &values))
+    let coords = robot.coordinates();
+    let offsets = coords
+        .iter()
+        .map(|&i| lower::offset_value(robot, i, &values))
         .collect::<Result<Vec<_>>>()?;
 
     let mut fs = Vec::new();
@@ -407,6 +411,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .as_ref()
                 .map(|r| (r, " in modified-DH frames and base-parameter form")),
         )
+        .filter(|_| !coupled)
         .collect();
     let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 5] = Default::default();
     for &(r, label) in &forms {
@@ -484,10 +489,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         }
     }
     let cheapest = |list: &mut Vec<(Graph, Vec<Id>, String)>| {
-        let k = (0..list.len())
-            .min_by_key(|&k| list[k].0.count(&list[k].1).arith())
-            .expect("one form at least");
-        list.swap_remove(k)
+        let k = (0..list.len()).min_by_key(|&k| list[k].0.count(&list[k].1).arith())?;
+        Some(list.swap_remove(k))
     };
     let [mut c_b, mut c_g, mut c_c, mut c_id, mut c_ke] = candidates;
     let kinetic_ne = cheapest(&mut c_ke);
@@ -497,7 +500,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         cheapest(&mut c_c),
         cheapest(&mut c_id),
     );
-    for (name, doc, args, shape, polys, (g, outs, label)) in [
+    for (name, doc, args, shape, polys, ne) in [
         (
             "inertia",
             "The joint-space inertia matrix B(q)",
@@ -531,6 +534,16 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             kinetic_ne,
         ),
     ] {
+        let Some((g, outs, label)) = ne else {
+            let polys = polys.expect("closed forms where there is no graph");
+            let mut c = build(&leaves, name, "", &args, shape, &polys)?;
+            c.doc = format!(
+                "{doc}, by Horner on the closed form ({} + − × ÷).",
+                c.ops().arith()
+            );
+            fs.push(c);
+            continue;
+        };
         let mut ne = Function {
             name,
             doc: String::new(),
@@ -576,50 +589,78 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         "The friction torques F_v q̇ + F_s sgn(q̇) (zero where the description declares none).",
         &[Qd],
         Shape::Vector(Dim::N),
-        &crate::lagrange::friction(robot).iter().collect::<Vec<_>>(),
+        &match &closed_forms {
+            Some(c) => c.model.friction.clone(),
+            None => crate::lagrange::friction(robot),
+        }
+        .iter()
+        .collect::<Vec<_>>(),
     )?);
     // Inverse dynamics: the customised Newton–Euler graph or the expanded closed forms,
     // whichever needs fewer operations (measured).
-    let (id_graph, id_out, id_label) = id_ne;
-    let mut ne = Function {
-        name: "inverse_dynamics",
-        doc: String::new(),
-        args: vec![Q, Qd, Qdd],
-        shape: Shape::Vector(Dim::N),
-        graph: id_graph,
-        outputs: id_out,
-    };
-    let ne_ops = ne.ops().arith();
     const TAU: &str = "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction";
-    let tau_polys = closed_forms
-        .as_ref()
-        .map(|c| c.tau.iter().collect::<Vec<_>>());
-    let chosen = match tau_polys {
+    let chosen = match id_ne {
         None => {
-            ne.doc = format!("{TAU} {id_label} ({ne_ops} + − × ÷; {NOT_DERIVED}).");
-            ne
+            let tau = &closed_forms
+                .as_ref()
+                .expect("closed forms where there is no graph")
+                .tau;
+            let mut c = build(
+                &leaves,
+                "inverse_dynamics",
+                "",
+                &[Q, Qd, Qdd],
+                Shape::Vector(Dim::N),
+                &tau.iter().collect::<Vec<_>>(),
+            )?;
+            c.doc = format!(
+                "{TAU} from the expanded closed forms ({} + − × ÷).",
+                c.ops().arith()
+            );
+            c
         }
-        Some(tau_polys) => match too_long_for_horner(&tau_polys, ne_ops) {
-            Some(terms) => {
-                ne.doc = format!(
-                    "{TAU} {id_label} ({ne_ops} + − × ÷; the expanded closed forms have {terms} \
-                     terms, too many for Horner to compete)."
-                );
-                ne
-            }
-            None => {
-                let closed = build(
-                    &leaves,
-                    "inverse_dynamics",
-                    "",
-                    &[Q, Qd, Qdd],
-                    Shape::Vector(Dim::N),
-                    &tau_polys,
-                )?;
-                let closed_ops = closed.ops().arith();
-                choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
-            }
-        },
+        Some((id_graph, id_out, id_label)) => {
+            let mut ne = Function {
+                name: "inverse_dynamics",
+                doc: String::new(),
+                args: vec![Q, Qd, Qdd],
+                shape: Shape::Vector(Dim::N),
+                graph: id_graph,
+                outputs: id_out,
+            };
+            let ne_ops = ne.ops().arith();
+            let tau_polys = closed_forms
+                .as_ref()
+                .map(|c| c.tau.iter().collect::<Vec<_>>());
+            let chosen = match tau_polys {
+                None => {
+                    ne.doc = format!("{TAU} {id_label} ({ne_ops} + − × ÷; {NOT_DERIVED}).");
+                    ne
+                }
+                Some(tau_polys) => match too_long_for_horner(&tau_polys, ne_ops) {
+                    Some(terms) => {
+                        ne.doc = format!(
+                            "{TAU} {id_label} ({ne_ops} + − × ÷; the expanded closed forms have {terms} \
+                             terms, too many for Horner to compete)."
+                        );
+                        ne
+                    }
+                    None => {
+                        let closed = build(
+                            &leaves,
+                            "inverse_dynamics",
+                            "",
+                            &[Q, Qd, Qdd],
+                            Shape::Vector(Dim::N),
+                            &tau_polys,
+                        )?;
+                        let closed_ops = closed.ops().arith();
+                        choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
+                    }
+                },
+            };
+            chosen
+        }
     };
     fs.push(chosen);
     fs.push(forward_dynamics(
@@ -627,155 +668,180 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         robot,
         closed_forms.as_ref().map(|c| &c.model),
     )?);
-    // Regressors: Horner on the expanded columns, or the derivatives ∂τ/∂π of the
-    // Newton–Euler graph run with the standard parameters as inputs (it is linear in them),
-    // whichever needs fewer operations.
-    let std_leaves = {
-        let mut vars = free_vars.clone();
-        vars.extend(reg.params.iter().map(|p| p.var));
-        Leaves::new(&reg.robot, &values, &vars)?
-    };
-    let mut ne_graph = Graph::new();
-    let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, true, true)
-        .map_err(in_function("regressor"))?;
-    let wrt: Vec<Input> = (0..reg.p())
-        .map(|k| Input::Param((free_vars.len() + k) as u32))
-        .collect();
-    let (dgraph, cols) = ne_graph.derivatives(&ne_tau, &wrt);
-    // The same columns by projecting each link's unit wrenches onto the joint twists (in
-    // meeting frames chosen for the columns each function outputs): the description's
-    // frames, and for a standard-DH robot also the equivalent modified-DH frames (its
-    // inertial data then constant combinations of the same parameters).
-    let reg_equiv = modified_equivalent(&reg.robot);
-    let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
-    for (name, doc, shape, polys, idx) in [
-        (
-            "regressor",
-            "The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`)",
-            Shape::Matrix(Dim::N, Dim::P),
-            mat_of(&reg.y),
-            (0..reg.p()).collect::<Vec<_>>(),
-        ),
-        (
-            "base_regressor",
-            "The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`)",
-            Shape::Matrix(Dim::N, Dim::Pb),
-            mat_of(&bp.yb),
-            base_std.clone(),
-        ),
-    ] {
-        let outs: Vec<Id> = (0..n)
-            .flat_map(|i| idx.iter().map(move |&k| (i, k)))
-            .map(|(i, k)| cols[k][i])
-            .collect();
-        let (g, outs) = dgraph.substitute(&outs, |_| None);
-        let mut projections = Vec::new();
-        for (r, label) in std::iter::once((&reg.robot, "")).chain(
-            reg_equiv
-                .as_ref()
-                .map(|r| (r, " in the equivalent modified-DH frames")),
-        ) {
-            for combine in [true, false] {
-                let mut pg = Graph::sharing_negated_differences();
-                let pc = regressor_ne::regressor_columns(
-                    &mut pg,
-                    &leaves,
-                    r,
-                    &reg.params,
-                    combine,
-                    Some(&idx),
-                )?;
-                projections.push((pg, pc, label));
-            }
-        }
-        let (projected, plabel) = projections
-            .iter()
-            .map(|(pgraph, pcols, label)| {
-                let pouts: Vec<Id> = (0..n)
-                    .flat_map(|i| idx.iter().map(move |&k| (i, k)))
-                    .map(|(i, k)| pcols[k][i])
-                    .collect();
-                let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
-                let f = Function {
-                    name,
-                    doc: String::new(),
-                    args: vec![Q, Qd, Qdd],
-                    shape,
-                    graph: pg,
-                    outputs: pouts,
-                };
-                (f, *label)
-            })
-            .min_by_key(|(f, _)| f.ops().arith())
-            .expect("one projection at least");
-        let mut ne = Function {
-            name,
-            doc: String::new(),
-            args: vec![Q, Qd, Qdd],
-            shape,
-            graph: g,
-            outputs: outs,
-        };
-        // Every standard parameter must have gone (τ is linear in them).
-        let std_left = ne.graph.uses(
-            &ne.outputs,
-            |i| matches!(i, Input::Param(k) if k as usize >= free_vars.len()),
-        );
-        let (ne_ops, proj_ops) = (ne.ops().arith(), projected.ops().arith());
-        let derivs = if std_left {
-            "the Newton–Euler derivatives would keep standard parameters".to_string()
-        } else {
-            format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
-        };
-        let mut best = if !std_left && ne_ops < proj_ops {
-            ne.doc = format!(
-                "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
-                 ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
-                 would need {proj_ops})"
-            );
-            (ne, ne_ops)
-        } else {
-            let mut p = projected;
-            p.doc = format!(
-                "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
-                 Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
-                 + − × ÷; {derivs})"
-            );
-            (p, proj_ops)
-        };
-        if polys.is_empty() {
-            best.0.doc = format!(
-                "{}; the expanded columns were not derived (numeric angles make them long).",
-                best.0.doc
-            );
-            fs.push(best.0);
-            continue;
-        }
-        if let Some(terms) = too_long_for_horner(&polys, best.1) {
-            best.0.doc = format!(
-                "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
-                best.0.doc
-            );
-            fs.push(best.0);
-            continue;
-        }
-        let closed = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
-        let closed_ops = closed.ops().arith();
-        if closed_ops < best.1 {
-            let mut c = closed;
+    if coupled {
+        // The reduced regressor's closed forms.
+        for (name, doc, shape, polys) in [
+            (
+                "regressor",
+                "The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`)",
+                Shape::Matrix(Dim::N, Dim::P),
+                mat_of(&reg.y),
+            ),
+            (
+                "base_regressor",
+                "The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`)",
+                Shape::Matrix(Dim::N, Dim::Pb),
+                mat_of(&bp.yb),
+            ),
+        ] {
+            let mut c = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
             c.doc = format!(
-                "{doc}, by Horner on the expanded columns ({closed_ops} + − × ÷; the \
-                 Newton–Euler forms would need {})",
-                best.1
+                "{doc}, by Horner on the expanded columns ({} + − × ÷).",
+                c.ops().arith()
             );
-            best = (c, closed_ops);
-        } else {
-            best.0.doc = format!(
-                "{}; Horner on the expanded columns would need {closed_ops}.",
-                best.0.doc
-            );
+            fs.push(c);
         }
-        fs.push(best.0);
+    } else {
+        // Regressors: Horner on the expanded columns, or the derivatives ∂τ/∂π of the
+        // Newton–Euler graph run with the standard parameters as inputs (it is linear in them),
+        // whichever needs fewer operations.
+        let std_leaves = {
+            let mut vars = free_vars.clone();
+            vars.extend(reg.params.iter().map(|p| p.var));
+            Leaves::new(&reg.robot, &values, &vars)?
+        };
+        let mut ne_graph = Graph::new();
+        let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, true, true)
+            .map_err(in_function("regressor"))?;
+        let wrt: Vec<Input> = (0..reg.p())
+            .map(|k| Input::Param((free_vars.len() + k) as u32))
+            .collect();
+        let (dgraph, cols) = ne_graph.derivatives(&ne_tau, &wrt);
+        // The same columns by projecting each link's unit wrenches onto the joint twists (in
+        // meeting frames chosen for the columns each function outputs): the description's
+        // frames, and for a standard-DH robot also the equivalent modified-DH frames (its
+        // inertial data then constant combinations of the same parameters).
+        let reg_equiv = modified_equivalent(&reg.robot);
+        let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
+        for (name, doc, shape, polys, idx) in [
+            (
+                "regressor",
+                "The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`)",
+                Shape::Matrix(Dim::N, Dim::P),
+                mat_of(&reg.y),
+                (0..reg.p()).collect::<Vec<_>>(),
+            ),
+            (
+                "base_regressor",
+                "The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`)",
+                Shape::Matrix(Dim::N, Dim::Pb),
+                mat_of(&bp.yb),
+                base_std.clone(),
+            ),
+        ] {
+            let outs: Vec<Id> = (0..n)
+                .flat_map(|i| idx.iter().map(move |&k| (i, k)))
+                .map(|(i, k)| cols[k][i])
+                .collect();
+            let (g, outs) = dgraph.substitute(&outs, |_| None);
+            let mut projections = Vec::new();
+            for (r, label) in std::iter::once((&reg.robot, "")).chain(
+                reg_equiv
+                    .as_ref()
+                    .map(|r| (r, " in the equivalent modified-DH frames")),
+            ) {
+                for combine in [true, false] {
+                    let mut pg = Graph::sharing_negated_differences();
+                    let pc = regressor_ne::regressor_columns(
+                        &mut pg,
+                        &leaves,
+                        r,
+                        &reg.params,
+                        combine,
+                        Some(&idx),
+                    )?;
+                    projections.push((pg, pc, label));
+                }
+            }
+            let (projected, plabel) = projections
+                .iter()
+                .map(|(pgraph, pcols, label)| {
+                    let pouts: Vec<Id> = (0..n)
+                        .flat_map(|i| idx.iter().map(move |&k| (i, k)))
+                        .map(|(i, k)| pcols[k][i])
+                        .collect();
+                    let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
+                    let f = Function {
+                        name,
+                        doc: String::new(),
+                        args: vec![Q, Qd, Qdd],
+                        shape,
+                        graph: pg,
+                        outputs: pouts,
+                    };
+                    (f, *label)
+                })
+                .min_by_key(|(f, _)| f.ops().arith())
+                .expect("one projection at least");
+            let mut ne = Function {
+                name,
+                doc: String::new(),
+                args: vec![Q, Qd, Qdd],
+                shape,
+                graph: g,
+                outputs: outs,
+            };
+            // Every standard parameter must have gone (τ is linear in them).
+            let std_left = ne.graph.uses(
+                &ne.outputs,
+                |i| matches!(i, Input::Param(k) if k as usize >= free_vars.len()),
+            );
+            let (ne_ops, proj_ops) = (ne.ops().arith(), projected.ops().arith());
+            let derivs = if std_left {
+                "the Newton–Euler derivatives would keep standard parameters".to_string()
+            } else {
+                format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
+            };
+            let mut best = if !std_left && ne_ops < proj_ops {
+                ne.doc = format!(
+                    "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
+                     ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
+                     would need {proj_ops})"
+                );
+                (ne, ne_ops)
+            } else {
+                let mut p = projected;
+                p.doc = format!(
+                    "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
+                     Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
+                     + − × ÷; {derivs})"
+                );
+                (p, proj_ops)
+            };
+            if polys.is_empty() {
+                best.0.doc = format!(
+                    "{}; the expanded columns were not derived (numeric angles make them long).",
+                    best.0.doc
+                );
+                fs.push(best.0);
+                continue;
+            }
+            if let Some(terms) = too_long_for_horner(&polys, best.1) {
+                best.0.doc = format!(
+                    "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
+                    best.0.doc
+                );
+                fs.push(best.0);
+                continue;
+            }
+            let closed = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
+            let closed_ops = closed.ops().arith();
+            if closed_ops < best.1 {
+                let mut c = closed;
+                c.doc = format!(
+                    "{doc}, by Horner on the expanded columns ({closed_ops} + − × ÷; the \
+                     Newton–Euler forms would need {})",
+                    best.1
+                );
+                best = (c, closed_ops);
+            } else {
+                best.0.doc = format!(
+                    "{}; Horner on the expanded columns would need {closed_ops}.",
+                    best.0.doc
+                );
+            }
+            fs.push(best.0);
+        }
     }
     // Each value's sign chosen to need fewest negations (same + − × ÷).
     for f in &mut fs {
@@ -843,8 +909,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .iter()
                 .map(|row| {
                     row.iter()
-                        .zip(&robot.links)
-                        .map(|(j, l)| &robot.dt(j) * &Poly::var(l.qd))
+                        .zip(&c.model.coords)
+                        .map(|(j, &l)| &robot.dt(j) * &Poly::var(robot.links[l].qd))
                         .sum()
                 })
                 .collect();
@@ -966,10 +1032,9 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         n,
         p: reg.p(),
         pb: bp.len(),
-        revolute: robot
-            .links
+        revolute: coords
             .iter()
-            .map(|l| l.joint == JointKind::Revolute)
+            .map(|&l| robot.links[l].joint == JointKind::Revolute)
             .collect(),
         offsets,
         params: free.into_iter().map(|f| f.0).collect(),
@@ -987,7 +1052,12 @@ fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: Option<&Model>) -> Re
     // Without closed forms, or with a closed-form B too long for Horner (see
     // `too_long_for_horner`), B comes from the composite-rigid-body graph and n(q, q̇) from
     // Newton–Euler.
+    let coupled = !robot.coupled.is_empty();
     let closed = model.filter(|model| {
+        if coupled {
+            // The reduced closed forms are the only route (the graphs run over every link).
+            return true;
+        }
         let terms: usize = (0..robot.n())
             .flat_map(|i| (0..=i).map(move |j| (i, j)))
             .map(|(i, j)| model.b[i][j].len())
@@ -998,6 +1068,7 @@ fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: Option<&Model>) -> Re
         lower::Strategy::ALL
             .into_iter()
             .flat_map(|s| [(Some((model, s)), false), (Some((model, s)), true)])
+            .filter(|(_, ne)| !(coupled && *ne))
             .collect()
     } else {
         vec![(None, true)]
@@ -1020,7 +1091,7 @@ fn forward_dynamics_with(
     closed: Option<(&Model, lower::Strategy)>,
     newton_euler_bias: bool,
 ) -> Result<Function> {
-    let n = robot.n();
+    let n = robot.dof();
     let mut g = Graph::new();
     let mut b = vec![vec![0; n]; n];
     // B by Horner on its closed form with `strategy`, or (`None`) by the composite-rigid-body

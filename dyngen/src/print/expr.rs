@@ -90,9 +90,12 @@ fn trig_name(robot: &Robot, t: &Trig, format: Format) -> String {
         }
     }
     let letter = if t.sin { 's' } else { 'c' };
+    // Numbered by coordinate (with coupled joints the links of followers have none).
+    let coords = robot.coordinates();
+    let number = |j: usize| coords.iter().position(|&c| c == j).unwrap_or(j) + 1;
     let (text, latex) = super::index_names(
-        robot.n(),
-        &t.joints.iter().map(|j| j + 1).collect::<Vec<_>>(),
+        robot.dof(),
+        &t.joints.iter().map(|&j| number(j)).collect::<Vec<_>>(),
     );
     match format {
         Format::Text => format!("{letter}{text}"),

@@ -510,7 +510,7 @@ fn section(robot: &Robot, model: &Model, part: Part) -> Section {
             empty: none,
         },
         Part::Jacobian => {
-            let jac = model.kin.jacobian(robot);
+            let jac = &model.jacobian;
             let mut entries = Vec::new();
             for (r, row) in jac.iter().enumerate() {
                 for (j, v) in row.iter().enumerate() {
@@ -584,7 +584,43 @@ fn summary(robot: &Robot) -> String {
         _ => format!("{conv} DH and general joint placements"),
     };
     let joints = if robot.n() == 1 { "joint" } else { "joints" };
-    format!("{}: {} {joints} ({kinds}), {conv}", robot.name, robot.n())
+    let coupled = match robot.coupled.len() {
+        0 => String::new(),
+        c => {
+            let pairs: Vec<String> = robot
+                .coupled
+                .iter()
+                .map(|c| {
+                    format!(
+                        "the joint of {} follows {}",
+                        link_joint(robot, c.follower),
+                        link_joint(robot, c.leader)
+                    )
+                })
+                .collect();
+            format!(
+                "; {c} coupled, so {} coordinates ({})",
+                robot.dof(),
+                pairs.join(", ")
+            )
+        }
+    };
+    format!(
+        "{}: {} {joints} ({kinds}), {conv}{coupled}",
+        robot.name,
+        robot.n()
+    )
+}
+
+/// The name of link `i`'s joint coordinate (`q2`) or, for a follower, its link's name.
+fn link_joint(robot: &Robot, i: usize) -> String {
+    match robot.coordinates().iter().position(|&c| c == i) {
+        Some(r) => format!("q{}", r + 1),
+        None => robot.links[i]
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("link {}", i + 1)),
+    }
 }
 
 /// Width of a text line.

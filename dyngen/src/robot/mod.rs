@@ -325,6 +325,28 @@ pub struct Robot {
     pub pi: Var,
     /// Contact wrench h = (f, μ) the end effector exerts on the environment.
     pub wrench: [Var; 6],
+    /// Joints of the chain that follow another (URDF `<mimic>`), in chain order: each of their
+    /// links is derived as a free joint, and the model then keeps only the leaders'
+    /// coordinates (see [`crate::coupling`]). Empty for every other robot.
+    pub coupled: Vec<Coupled>,
+}
+
+/// A chain joint that follows another: q_follower = multiplier · q_leader + offset (a URDF
+/// `<mimic>` whose leader is a coordinate of the chain). Both are links of [`Robot::links`]
+/// of the same kind; a revolute follower has multiplier ±1, so that its cos and sin stay
+/// polynomial in the leader's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coupled {
+    /// Index of the follower's link.
+    pub follower: usize,
+    /// Index of the leader's link (itself not a follower).
+    pub leader: usize,
+    /// The multiplier k.
+    pub multiplier: Q,
+    /// The offset c (rad or m).
+    pub offset: Q,
+    /// (cos c, sin c), exact, for a revolute follower; (1, 0) for a prismatic one.
+    pub offset_trig: (Q, Q),
 }
 
 struct Ctx<'a> {
@@ -562,7 +584,21 @@ impl Robot {
         out
     }
 
-    /// Number of joints.
+    /// The links that are coordinates of the model, in order: every link but the followers of
+    /// [`Robot::coupled`] (all of them for a robot without couplings).
+    pub fn coordinates(&self) -> Vec<usize> {
+        (0..self.n())
+            .filter(|i| self.coupled.iter().all(|c| c.follower != *i))
+            .collect()
+    }
+
+    /// Number of coordinates of the model (degrees of freedom): [`Robot::n`] less the
+    /// followers of [`Robot::coupled`].
+    pub fn dof(&self) -> usize {
+        self.n() - self.coupled.len()
+    }
+
+    /// Number of joints (links), followers of [`Robot::coupled`] included.
     pub fn n(&self) -> usize {
         self.links.len()
     }
@@ -1157,6 +1193,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
         base,
         tool,
         const_angles,
+        coupled: Vec::new(),
         pi,
         wrench,
     })

@@ -17,6 +17,12 @@
 //!   Steiner's theorem), and the frames after the last coordinate make the tool transform.
 //!   What hangs from the root without a coordinate in between is the fixed base and does not
 //!   enter the model; nor does anything above the root.
+//! - A mimic joint on the chain whose leader is a coordinate of the chain (directly or through
+//!   other followers) is a coupled joint ([`super::Coupled`]): a link of the chain whose
+//!   coordinate is the leader's (see [`crate::coupling`]). Its symbols are named `cf1`,
+//!   `qdf1`, …; the coordinates are numbered 1, 2, … in chain order. A coupling that would not
+//!   stay polynomial in the leader's cos and sin (revolute with prismatic, a revolute
+//!   multiplier other than ±1) is an error at its `<mimic>`.
 //! - Gravity is `[0, 0, -g]` with the parameter `g = 9.81` (`--set g=…`), or
 //!   [`LoadOptions::gravity`].
 //! - Numbers are exact: a decimal is its rational; an rpy angle within 1e-12 of a multiple of
@@ -596,7 +602,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     for &j in &path {
         on_path[j] = true;
     }
-    let roles = joint_roles(&rd, &tree, &on_path, &path, &locks)?;
+    let (roles, follow) = joint_roles(&rd, &tree, &on_path, &path, &locks)?;
     let coords: Vec<usize> = path
         .iter()
         .copied()
@@ -617,11 +623,51 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         Poly::var(params[0].var)
     };
     let n = coords.len();
+    // Symbol names: the coordinates numbered 1, 2, … in chain order, the followers of coupled
+    // joints `f1`, `f2`, … (they never appear in the model: it is written in the leaders').
+    let labels: Vec<String> = {
+        let (mut r, mut f) = (0, 0);
+        coords
+            .iter()
+            .map(|j| {
+                if follow.contains_key(j) {
+                    f += 1;
+                    format!("f{f}")
+                } else {
+                    r += 1;
+                    r.to_string()
+                }
+            })
+            .collect()
+    };
+    let link_of = |j: usize| coords.iter().position(|&c| c == j).expect("a coordinate");
+    let coupled: Vec<super::Coupled> = coords
+        .iter()
+        .filter_map(|&j| {
+            let f = follow.get(&j)?;
+            let offset_trig = if joints[j].kind.revolute() {
+                let (c, s) = angle_trig(&Poly::constant(f.offset.clone()), pi);
+                (
+                    c.as_constant().expect("constant"),
+                    s.as_constant().expect("constant"),
+                )
+            } else {
+                (Q::int(1), Q::int(0))
+            };
+            Some(super::Coupled {
+                follower: link_of(j),
+                leader: link_of(f.leader),
+                multiplier: f.multiplier.clone(),
+                offset: f.offset.clone(),
+                offset_trig,
+            })
+        })
+        .collect();
     let qvars: Vec<JointVar> = coords
         .iter()
         .enumerate()
         .map(|(i, &j)| {
-            let k = i + 1;
+            let k = &labels[i];
             if joints[j].kind == Kind::Prismatic {
                 JointVar::Prismatic {
                     d: symbols.add_plain(
@@ -668,7 +714,8 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                 }
                 JointUse::Coordinate(i) => {
                     let i = *i;
-                    let (qd, qdd, sgn) = symbols.add_joint_rates(i, jt.kind == Kind::Prismatic);
+                    let (qd, qdd, sgn) =
+                        symbols.add_joint_rates_labelled(i, &labels[i], jt.kind == Kind::Prismatic);
                     out[i] = Some(coordinate_link(
                         &rd,
                         jt,
@@ -732,6 +779,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         const_angles: Vec::new(),
         pi,
         wrench,
+        coupled,
     })
 }
 
@@ -790,15 +838,28 @@ fn joint_roles(
     on_path: &[bool],
     path: &[usize],
     locks: &HashMap<usize, Poly>,
-) -> R<Vec<JointUse>> {
+) -> R<(Vec<JointUse>, HashMap<usize, Follow>)> {
     let joints = &tree.joints;
     let mut roles: Vec<Option<JointUse>> = vec![None; joints.len()];
+    let movable = |j: usize| joints[j].kind.coordinate() && !locks.contains_key(&j);
+    let free: Vec<bool> = (0..joints.len())
+        .map(|j| on_path[j] && movable(j) && joints[j].mimic.is_none())
+        .collect();
+    // Followers on the chain: a mimic joint whose leader (through other followers on the
+    // chain) is a free coordinate of the chain.
+    let mut follow = HashMap::new();
+    for &j in path {
+        if movable(j) && joints[j].mimic.is_some() {
+            if let Some(f) = chain_leader(rd, tree, j, on_path, &free, locks)? {
+                follow.insert(j, f);
+            }
+        }
+    }
     let mut next = 0;
     for &j in path {
-        let jt = &joints[j];
-        if jt.kind == Kind::Fixed {
+        if joints[j].kind == Kind::Fixed {
             roles[j] = Some(JointUse::Fixed);
-        } else if jt.kind.coordinate() && !locks.contains_key(&j) && jt.mimic.is_none() {
+        } else if free[j] || follow.contains_key(&j) {
             roles[j] = Some(JointUse::Coordinate(next));
             next += 1;
         }
@@ -808,10 +869,109 @@ fn joint_roles(
         let mut seen = Vec::new();
         held_role(rd, tree, j, on_path, locks, &mut roles, &mut seen)?;
     }
-    Ok(roles
+    let roles = roles
         .into_iter()
         .map(|r| r.expect("every joint classified"))
-        .collect())
+        .collect();
+    Ok((roles, follow))
+}
+
+/// A follower on the chain: its leading joint (a free coordinate of the chain) and
+/// q = multiplier · q_leader + offset.
+#[derive(Clone, Debug)]
+struct Follow {
+    leader: usize,
+    multiplier: Q,
+    offset: Q,
+}
+
+/// The free coordinate of the chain that mimic joint `j` (on the chain) follows, directly or
+/// through other followers on the chain, with the composed coupling; `None` when the chain of
+/// mimics leaves the chain's free coordinates (the joint is then held, see [`held_role`]).
+/// A coupling whose follower would not stay polynomial in its leader's cos and sin (a
+/// revolute joint following a prismatic one or the reverse, a revolute multiplier other than
+/// ±1) is an error at its `<mimic>`.
+fn chain_leader(
+    rd: &Reader,
+    tree: &Tree,
+    j: usize,
+    on_path: &[bool],
+    free: &[bool],
+    locks: &HashMap<usize, Poly>,
+) -> R<Option<Follow>> {
+    let joints = &tree.joints;
+    let jt = &joints[j];
+    let (mut k, mut c) = (Q::int(1), Q::int(0));
+    let mut cur = j;
+    let mut seen = vec![j];
+    loop {
+        let m = joints[cur].mimic.as_ref().expect("a mimic joint");
+        // q_j = k q_cur + c and q_cur = m q_leader + o, so q_j = k m q_leader + (k o + c).
+        c = &(&k * &m.offset) + &c;
+        k = &k * &m.multiplier;
+        let leader = tree.joint_by_name[&m.leader];
+        let lt = &joints[leader];
+        if free[leader] {
+            let bad = if lt.kind.revolute() != jt.kind.revolute() {
+                Some((
+                    "joint",
+                    format!(
+                        "joint `{}` ({}) on the chain mimics `{}` ({}): a coupling between a revolute and a prismatic joint is not polynomial in the leader's cos and sin",
+                        jt.name, kind_name(jt.kind), lt.name, kind_name(lt.kind)
+                    ),
+                ))
+            } else if jt.kind.revolute() && k != Q::int(1) && k != Q::int(-1) {
+                Some((
+                    "multiplier",
+                    format!(
+                        "joint `{}` on the chain mimics `{}` with multiplier {k}: a revolute follower on the chain must have multiplier 1 or -1 (cos k·q is not polynomial in cos q and sin q otherwise)",
+                        jt.name, lt.name
+                    ),
+                ))
+            } else {
+                None
+            };
+            if let Some((attr, msg)) = bad {
+                let node = jt.mimic.as_ref().expect("a mimic joint").node;
+                return Err(rd.attr_at(node, attr, 0, msg).with_hint(format!(
+                    "lock the follower with `--lock {}=VALUE` (macro: `lock = \"{}=VALUE\"`), or end the chain before it with `--tip`",
+                    jt.name, jt.name
+                )));
+            }
+            return Ok(Some(Follow {
+                leader,
+                multiplier: k,
+                offset: c,
+            }));
+        }
+        let follows_on = on_path[leader]
+            && lt.kind.coordinate()
+            && !locks.contains_key(&leader)
+            && lt.mimic.is_some();
+        if !follows_on {
+            return Ok(None);
+        }
+        if seen.contains(&leader) {
+            let node = jt.mimic.as_ref().expect("a mimic joint").node;
+            return Err(rd
+                .at(node, format!("the <mimic> elements of joint `{}` form a cycle", jt.name))
+                .with_hint("a mimic joint follows a joint that does not (directly or indirectly) follow it"));
+        }
+        if seen.len() >= MAX_MIMIC_DEPTH {
+            let node = jt.mimic.as_ref().expect("a mimic joint").node;
+            return Err(rd
+                .at(
+                    node,
+                    format!(
+                        "joint `{}` ends a chain of more than {MAX_MIMIC_DEPTH} mimic joints",
+                        jt.name
+                    ),
+                )
+                .with_hint("let the followers mimic the leading joint directly"));
+        }
+        seen.push(leader);
+        cur = leader;
+    }
 }
 
 /// The longest chain of mimic joints followed (each following the next), a bound on the
