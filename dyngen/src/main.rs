@@ -366,8 +366,17 @@ fn run(cli: Cli) -> Result<String, Error> {
             // A state of the wrong length fails before the model is derived.
             if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
                 let n = r.dof();
+                let what = if r.coupled.is_empty() {
+                    "joints".to_string()
+                } else {
+                    format!(
+                        "coordinates ({} joints, {} of them coupled)",
+                        r.n(),
+                        r.coupled.len()
+                    )
+                };
                 return Err(Error::Invalid(format!(
-                    "`q` has {} values but the robot has {n} joints: give {n}",
+                    "`q` has {} values but the robot has {n} {what}: give {n}",
                     q.len()
                 )));
             }

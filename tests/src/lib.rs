@@ -512,7 +512,8 @@ impl RefRobot {
     }
 }
 
-fn sgn(x: f64) -> f64 {
+/// sgn(x), 0 at 0 (as the generated friction reads it).
+pub fn sgn(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {

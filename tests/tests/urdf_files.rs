@@ -710,15 +710,7 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
             .collect();
         let pose: Vec<f64> = rf.pose(&q).iter().flatten().copied().collect();
         // Friction of the free joints (the reference has none), coupled: Aᵀ f(A q̇).
-        let sgn = |x: f64| {
-            if x > 0.0 {
-                1.0
-            } else if x < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
+        let sgn = dyngen_tests::sgn;
         let mut f_full = vec![0.0; 5];
         f_full[3] = 0.5 * qd[3] + 0.1 * sgn(qd[3]);
         f_full[4] = 0.2 * qd[4] + 0.05 * sgn(qd[4]);
