@@ -80,21 +80,30 @@ fn bench(c: &mut Criterion) {
             eprintln!("{here} is not here: skipped");
             continue;
         }
-        g.bench_function(BenchmarkId::new("print", label), |b| {
-            b.iter(|| {
-                let r = load(file, tip, root);
-                let m = Model::new(&r);
-                black_box(render(&r, &m, Part::MODEL, Format::Text))
-            })
-        });
+        // `print` of the chains it warns for (an estimated output above 10 MB) takes minutes a
+        // run: not measured.
+        let r = load(file, tip, root);
+        let b = dyngen::lagrange::inertia_matrix(&r);
+        match dyngen::print::size_warning(&r, &b, Part::MODEL) {
+            Some(w) => eprintln!("print {label}: not measured: {w}"),
+            None => {
+                g.bench_function(BenchmarkId::new("print", label), |b| {
+                    b.iter(|| {
+                        let r = load(file, tip, root);
+                        let m = Model::new(&r);
+                        black_box(render(&r, &m, Part::MODEL, Format::Text))
+                    })
+                });
+            }
+        }
         g.bench_function(BenchmarkId::new("eval", label), |b| {
             b.iter(|| {
                 let r = load(file, tip, root);
                 let p = r.param_values(&[]).expect("values");
                 let s = State {
-                    q: vec![0.1; r.n()],
-                    qd: vec![0.2; r.n()],
-                    qdd: vec![0.3; r.n()],
+                    q: vec![0.1; r.dof()],
+                    qd: vec![0.2; r.dof()],
+                    qdd: vec![0.3; r.dof()],
                 };
                 black_box(
                     Evaluator::new(&r)
