@@ -51,11 +51,6 @@ impl Model {
         }
     }
 
-    /// The model with every link's joint free, coupled or not.
-    pub fn free(robot: &Robot) -> Model {
-        Model::free_with_inertia(robot, inertia_matrix(robot))
-    }
-
     /// The model restricted to the coordinates by `red`.
     fn reduced(self, robot: &Robot, red: &crate::coupling::Reduction) -> Model {
         let v3 = |v: &V3| -> V3 { std::array::from_fn(|k| red.poly(&v[k])) };

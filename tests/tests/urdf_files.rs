@@ -636,6 +636,18 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
     };
     let r = from_text(&coupled_arm(true, "-1", "prismatic"), &opts);
     assert_eq!((r.n(), r.dof()), (5, 3), "j3 and j5 follow j2 and j4");
+    // The reduced model's structure, exactly: B = Bᵀ and Ḃ − 2C skew-symmetric.
+    let m = Model::new(&r);
+    let nm = m.n_matrix(&r);
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!(m.b[i][j] == m.b[j][i], "B is symmetric ({i}, {j})");
+            assert!(
+                (&nm[i][j] + &nm[j][i]).is_zero(),
+                "Ḃ − 2C is skew ({i}, {j})"
+            );
+        }
+    }
     let rf = UrdfRef::new(
         &coupled_arm(false, "-1", "prismatic"),
         None,
