@@ -122,18 +122,7 @@ impl Reduction {
 
     /// Aᵀ M A (M over the links × links).
     pub fn matrix(&self, m: &[Vec<Poly>]) -> Vec<Vec<Poly>> {
-        let mut out = vec![vec![Poly::zero(); self.dof]; self.dof];
-        for (i, row) in m.iter().enumerate() {
-            let (r, ki) = self.row(i);
-            for (j, x) in row.iter().enumerate() {
-                if x.is_zero() {
-                    continue;
-                }
-                let (s, kj) = self.row(j);
-                out[r][s] += &self.poly(x).scale(&(ki * kj));
-            }
-        }
-        out
+        self.columns(&self.rows(m))
     }
 
     /// Aᵀ M (M over the links × anything: a regressor).
@@ -185,12 +174,8 @@ impl Reduction {
 
     /// The links' positions from the coordinates': q = A q_r + c.
     pub fn positions(&self, q: &[f64]) -> Vec<f64> {
-        (0..self.n())
-            .map(|j| {
-                let (r, k) = self.row(j);
-                k.to_f64() * q[r] + self.offsets[j]
-            })
-            .collect()
+        let aq = self.rates(q);
+        aq.iter().zip(&self.offsets).map(|(x, c)| x + c).collect()
     }
 
     /// The links' rates from the coordinates': A q̇_r (or A q̈_r).

@@ -334,9 +334,10 @@ fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
 /// forms (B, C, g, T, τ and the regressor's columns): an entirely numeric robot of 7 joints or
 /// more, or with numeric angles kept by their residues (see
 /// [`crate::numeric::evaluates_recursively`]). Their closed forms grow with every joint while
-/// the graphs grow as n² at most, and on such a chain Horner on them has never beaten the
-/// graphs (PR2, TIAGo, iCub, Romeo arms); deriving them was nearly all of the lowering's time.
-/// Its base parameters come from the exact numeric recursion.
+/// the graphs grow as n² at most: on the PR2, TIAGo, iCub and Bravo chains the generator had
+/// already chosen the graphs for B, g, C, T, τ and the regressors (same operation counts), and
+/// deriving the closed forms was nearly all of the lowering's time. Its base parameters come
+/// from the exact numeric recursion; the kinematic functions see `kinematic_graphs`.
 fn graph_only(robot: &Robot) -> bool {
     crate::numeric::evaluates_recursively(robot)
 }
@@ -395,15 +396,19 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     // are polynomial, on the base-parameter form: the base standard parameters replaced by
     // π_b and the regrouped ones by zero (Y π' = Y_b π_b = Y π exactly), which folds away
     // whatever the regrouping made redundant. Each output takes whichever graph is cheaper.
-    let base_form = base_parameter_robot(robot, &reg, &bp);
+    // (None of the graphs for a robot with coupled joints: they run over every link's joint.)
+    let base_form = (!coupled)
+        .then(|| base_parameter_robot(robot, &reg, &bp))
+        .flatten();
     // A standard-DH robot also runs in the equivalent modified-DH frames (joint axes along
     // the frames' z axes through their origins), which saves the axis-offset terms.
-    let equiv = modified_equivalent(robot);
+    let equiv = (!coupled).then(|| modified_equivalent(robot)).flatten();
     let equiv_base = equiv.as_ref().and_then(|e| {
         let (reg, bp) = regressor_and_base(e);
         base_parameter_robot(e, &reg, &bp)
     });
     let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
+        .filter(|_| !coupled)
         .chain(base_form.as_ref().map(|r| (r, " in base-parameter form")))
         .chain(equiv.as_ref().map(|r| (r, " in modified-DH frames")))
         .chain(
@@ -411,7 +416,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .as_ref()
                 .map(|r| (r, " in modified-DH frames and base-parameter form")),
         )
-        .filter(|_| !coupled)
         .collect();
     let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 5] = Default::default();
     for &(r, label) in &forms {
@@ -879,111 +883,46 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             outputs,
         });
     }
-    const POSE: &str = "The end-effector pose (4×4 homogeneous transform, base and tool included)";
-    const JACOBIAN: &str =
-        "The geometric Jacobian of the end effector (6×N, rows v then ω, world frame)";
-    const JDOT: &str = "J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration";
-    const POTENTIAL: &str = "The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}";
     match &closed_forms {
-        Some(c) => {
-            let pose = c.model.kin.ee.to_mat4();
-            fs.push(build(
-                &leaves,
-                "forward_kinematics",
-                &format!("{POSE}."),
-                &[Q],
-                Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
-                &pose.iter().flatten().collect::<Vec<_>>(),
-            )?);
-            fs.push(build(
-                &leaves,
-                "jacobian",
-                &format!("{JACOBIAN}."),
-                &[Q],
-                Shape::Matrix(Dim::Lit(6), Dim::N),
-                &mat_of(&c.model.jacobian),
-            )?);
-            let jdot: Vec<Poly> = c
-                .model
-                .jacobian
-                .iter()
-                .map(|row| {
-                    row.iter()
-                        .zip(&c.model.coords)
-                        .map(|(j, &l)| &robot.dt(j) * &Poly::var(robot.links[l].qd))
-                        .sum()
-                })
-                .collect();
-            fs.push(build(
-                &leaves,
-                "jacobian_dot_qdot",
-                &format!("{JDOT}."),
-                &[Q, Qd],
-                Shape::Vector(Dim::Lit(6)),
-                &jdot.iter().collect::<Vec<_>>(),
-            )?);
-            fs.push(build(
-                &leaves,
-                "potential_energy",
-                &format!("{POTENTIAL}."),
-                &[Q],
-                Shape::Scalar,
-                &[&c.model.potential],
-            )?);
-        }
+        Some(c) => fs.extend(kinematic_closed_forms(
+            &leaves,
+            robot,
+            &c.model.kin.ee,
+            &c.model.jacobian,
+            &c.model.coords,
+            &c.model.potential,
+        )?),
         None => {
-            let on_graph = |name: &'static str,
-                            doc: String,
-                            args: Vec<Arg>,
-                            shape: Shape,
-                            f: &dyn Fn(&mut Graph) -> Result<Vec<Id>>|
-             -> Result<Function> {
-                let mut g = Graph::sharing_negated_differences();
-                let outs = f(&mut g).map_err(in_function(name))?;
-                // (None of them takes q̈: the forward recursion's q̈ inputs are zero.)
-                let (graph, outputs) =
-                    g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
-                Ok(Function {
-                    name,
-                    doc,
-                    args,
-                    shape,
-                    graph,
-                    outputs,
-                })
-            };
-            let composed = "composed link by link on the expression graph";
-            fs.push(on_graph(
-                "forward_kinematics",
-                format!("{POSE}, {composed}."),
-                vec![Q],
-                Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
-                &|g| frames::pose(g, &leaves, robot),
-            )?);
-            fs.push(on_graph(
-                "jacobian",
-                format!("{JACOBIAN}, from the joint axes of the world frames {composed}."),
-                vec![Q],
-                Shape::Matrix(Dim::Lit(6), Dim::N),
-                &|g| frames::jacobian(g, &leaves, robot),
-            )?);
-            fs.push(on_graph(
-                "jacobian_dot_qdot",
-                format!(
-                    "{JDOT}: the end effector's acceleration at q̈ = 0 without gravity, from \
-                     the Newton–Euler forward recursion on the expression graph."
-                ),
-                vec![Q, Qd],
-                Shape::Vector(Dim::Lit(6)),
-                &|g| frames::jacobian_dot_qdot(g, &leaves, robot),
-            )?);
-            fs.push(on_graph(
-                "potential_energy",
-                format!("{POTENTIAL}, with the world frames {composed}."),
-                vec![Q],
-                Shape::Scalar,
-                &|g| Ok(vec![frames::potential_energy(g, &leaves, robot)?]),
-            )?);
+            let graphs = kinematic_graphs(&leaves, robot)?;
+            // Exact angles keep these closed forms short (the PR2's U: 51 operations by Horner,
+            // 88 on the graph): derive them and keep whichever is cheaper, function by
+            // function. Residue angles make them long: the graphs only.
+            if crate::recursive::has_residues(robot) {
+                fs.extend(graphs);
+            } else {
+                let kin = crate::kinematics::Kinematics::new(robot);
+                let closed = kinematic_closed_forms(
+                    &leaves,
+                    robot,
+                    &kin.ee,
+                    &kin.jacobian(robot),
+                    &robot.coordinates(),
+                    &crate::lagrange::potential_energy(robot, &kin),
+                )?;
+                for (g, mut c) in graphs.into_iter().zip(closed) {
+                    let (go, co) = (g.ops().arith(), c.ops().arith());
+                    fs.push(if co < go {
+                        c.doc = format!(
+                            "{}, by Horner on the closed form ({co} + − × ÷; on the graph it \
+                             would need {go}).",
+                            c.doc.trim_end_matches('.')
+                        );
+                        c
+                    } else {
+                        g
+                    });
+                }
+            }
         }
     }
 
@@ -1044,6 +983,128 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         pi,
         pib,
     })
+}
+
+const POSE: &str = "The end-effector pose (4×4 homogeneous transform, base and tool included)";
+const JACOBIAN: &str =
+    "The geometric Jacobian of the end effector (6×N, rows v then ω, world frame)";
+const JDOT: &str = "J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration";
+const POTENTIAL: &str = "The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}";
+
+/// `forward_kinematics`, `jacobian`, `jacobian_dot_qdot` and `potential_energy` by Horner on
+/// their closed forms (the end-effector frame `ee`, the Jacobian over the coordinates `coords`,
+/// U).
+fn kinematic_closed_forms(
+    leaves: &Leaves,
+    robot: &Robot,
+    ee: &crate::kinematics::Frame,
+    jacobian: &[Vec<Poly>],
+    coords: &[usize],
+    potential: &Poly,
+) -> Result<Vec<Function>> {
+    use Arg::*;
+    let mut fs = Vec::with_capacity(4);
+    let pose = ee.to_mat4();
+    fs.push(build(
+        leaves,
+        "forward_kinematics",
+        &format!("{POSE}."),
+        &[Q],
+        Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
+        &pose.iter().flatten().collect::<Vec<_>>(),
+    )?);
+    fs.push(build(
+        leaves,
+        "jacobian",
+        &format!("{JACOBIAN}."),
+        &[Q],
+        Shape::Matrix(Dim::Lit(6), Dim::N),
+        &mat_of(jacobian),
+    )?);
+    let jdot: Vec<Poly> = jacobian
+        .iter()
+        .map(|row| {
+            row.iter()
+                .zip(coords)
+                .map(|(j, &l)| &robot.dt(j) * &Poly::var(robot.links[l].qd))
+                .sum()
+        })
+        .collect();
+    fs.push(build(
+        leaves,
+        "jacobian_dot_qdot",
+        &format!("{JDOT}."),
+        &[Q, Qd],
+        Shape::Vector(Dim::Lit(6)),
+        &jdot.iter().collect::<Vec<_>>(),
+    )?);
+    fs.push(build(
+        leaves,
+        "potential_energy",
+        &format!("{POTENTIAL}."),
+        &[Q],
+        Shape::Scalar,
+        &[potential],
+    )?);
+    Ok(fs)
+}
+
+/// The same four functions on the expression graph, from world frames composed link by link.
+fn kinematic_graphs(leaves: &Leaves, robot: &Robot) -> Result<Vec<Function>> {
+    use Arg::*;
+    let mut fs = Vec::with_capacity(4);
+    let on_graph = |name: &'static str,
+                    doc: String,
+                    args: Vec<Arg>,
+                    shape: Shape,
+                    f: &dyn Fn(&mut Graph) -> Result<Vec<Id>>|
+     -> Result<Function> {
+        let mut g = Graph::sharing_negated_differences();
+        let outs = f(&mut g).map_err(in_function(name))?;
+        // (None of them takes q̈: the forward recursion's q̈ inputs are zero.)
+        let (graph, outputs) = g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+        Ok(Function {
+            name,
+            doc,
+            args,
+            shape,
+            graph,
+            outputs,
+        })
+    };
+    let composed = "composed link by link on the expression graph";
+    fs.push(on_graph(
+        "forward_kinematics",
+        format!("{POSE}, {composed}."),
+        vec![Q],
+        Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
+        &|g| frames::pose(g, leaves, robot),
+    )?);
+    fs.push(on_graph(
+        "jacobian",
+        format!("{JACOBIAN}, from the joint axes of the world frames {composed}."),
+        vec![Q],
+        Shape::Matrix(Dim::Lit(6), Dim::N),
+        &|g| frames::jacobian(g, leaves, robot),
+    )?);
+    fs.push(on_graph(
+        "jacobian_dot_qdot",
+        format!(
+            "{JDOT}: the end effector's acceleration at q̈ = 0 without gravity, from \
+             the Newton–Euler forward recursion on the expression graph."
+        ),
+        vec![Q, Qd],
+        Shape::Vector(Dim::Lit(6)),
+        &|g| frames::jacobian_dot_qdot(g, leaves, robot),
+    )?);
+    fs.push(on_graph(
+        "potential_energy",
+        format!("{POTENTIAL}, with the world frames {composed}."),
+        vec![Q],
+        Shape::Scalar,
+        &|g| Ok(vec![frames::potential_energy(g, leaves, robot)?]),
+    )?);
+    Ok(fs)
 }
 
 /// q̈ = B⁻¹(τ − n) by an unrolled LDLᵀ factorisation of B in the graph.
