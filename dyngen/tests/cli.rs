@@ -613,16 +613,20 @@ fn print_planar2() {
 
 /// A closed pipe (`dyngen … | head -1`) ends the program quietly with status 141, as `cat`
 /// killed by SIGPIPE; it used to panic ("failed printing to stdout", status 101).
+///
+/// The RX90's printed model (about 290 kB) is larger than a pipe's buffer (64 kB on Linux), so
+/// the write blocks until the reading end is closed and then fails, however late this thread
+/// closes it; planar2's 2 kB fitted in the buffer and the run succeeded when dyngen was quicker.
 #[test]
 fn a_closed_pipe_ends_quietly() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_dyngen"))
-        .args(["print", "robots/planar2.yaml"])
+        .args(["print", "robots/rx90.yaml"])
         .current_dir(root())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("dyngen runs");
-    // Close the reading end before dyngen writes anything: its write gets EPIPE.
+    // Close the reading end: the write that does not fit in the buffer gets EPIPE.
     drop(child.stdout.take());
     let out = child.wait_with_output().expect("dyngen ends");
     let stderr = String::from_utf8_lossy(&out.stderr);
