@@ -29,6 +29,7 @@ pub mod lagrange;
 pub mod linsolve;
 pub mod numeric;
 pub mod outfile;
+mod par;
 pub mod poly;
 pub mod print;
 pub mod recursive;

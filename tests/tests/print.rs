@@ -5,7 +5,7 @@
 //! `c12`/`s123` shorthands) and compared with the model's polynomial in normal form.
 
 use dyngen::print::{self, render, Atom, Format, Part, Trig};
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Model, Poly, Robot, Role};
 use std::collections::HashMap;
 use std::process::Command;
 
@@ -256,6 +256,39 @@ fn folding_expands_back_exactly() {
         for p in polys {
             let folded = print::fold_angles(&r, p);
             assert_eq!(&print::fold::expand(&r, &folded), p, "{name}");
+        }
+    }
+}
+
+/// The printout folds each polynomial once, up to a rational factor, and in parallel
+/// (`print::Folds`): its fold of λ·p is the direct fold of λ·p, term for term, for every
+/// entry the printout meets (B, the Christoffel symbols, C q̇'s coefficients, g, τ's).
+#[test]
+fn shared_folds_are_the_direct_folds() {
+    for name in ["puma560", "stanford", "ur5"] {
+        let r = load(name);
+        let m = Model::new(&r);
+        let tau = m.tau(&r, true);
+        let polys: Vec<&Poly> =
+            m.b.iter()
+                .flatten()
+                .chain(m.c.iter().flatten())
+                .chain(&m.g)
+                .chain(&tau)
+                .collect();
+        let folds = print::folds(&r, polys.iter().copied());
+        let scale = dyngen::Q::frac(-3, 7);
+        let motion = |v: dyngen::Var| {
+            v.kind() == dyngen::poly::VarKind::Plain
+                && matches!(
+                    r.symbols.role(v),
+                    Role::Qd(_) | Role::Qdd(_) | Role::SgnQd(_) | Role::Wrench(_)
+                )
+        };
+        for (_, p) in polys.iter().flat_map(|p| p.group_by(motion)) {
+            assert_eq!(folds.fold(&r, &p), print::fold_angles(&r, &p), "{name}");
+            let q = p.scale(&scale);
+            assert_eq!(folds.fold(&r, &q), print::fold_angles(&r, &q), "{name}");
         }
     }
 }

@@ -428,8 +428,38 @@ impl Q {
 
     /// Exact decimal text if the denominator is of the form 2^a 5^b, e.g. `0.18645124`.
     pub fn to_decimal_string(&self) -> Option<String> {
-        if self.is_residue() {
-            return None;
+        match self {
+            Q::Residue(_) => return None,
+            // Most long coefficients are not decimals: decide that without big integers.
+            Q::Small(r) => {
+                let mut den = r.denom().unsigned_abs();
+                let (mut a2, mut a5) = (0u32, 0u32);
+                while den % 2 == 0 {
+                    den /= 2;
+                    a2 += 1;
+                }
+                while den % 5 == 0 {
+                    den /= 5;
+                    a5 += 1;
+                }
+                if den != 1 {
+                    return None;
+                }
+                // numer · 10^k / denom = numer · 2^(k−a2) · 5^(k−a5), when it fits.
+                let k = a2.max(a5);
+                let scaled = 2i128
+                    .checked_pow(k - a2)
+                    .and_then(|f| 5i128.checked_pow(k - a5).and_then(|g| f.checked_mul(g)))
+                    .and_then(|f| r.numer().checked_mul(&f));
+                if let Some(scaled) = scaled {
+                    return Some(decimal_point(
+                        scaled < 0,
+                        scaled.unsigned_abs().to_string(),
+                        k as usize,
+                    ));
+                }
+            }
+            Q::Big(_) => {}
         }
         let b = self.big();
         let mut den = b.denom().clone();
@@ -449,20 +479,31 @@ impl Q {
         }
         let k = a2.max(a5);
         let scaled = b.numer() * num_traits::pow(BigInt::from(10), k) / b.denom();
-        let neg = scaled.is_negative();
-        let digits = scaled.abs().to_string();
-        let s = if k == 0 {
-            digits
-        } else if digits.len() > k {
-            format!(
-                "{}.{}",
-                &digits[..digits.len() - k],
-                &digits[digits.len() - k..]
-            )
-        } else {
-            format!("0.{}{}", "0".repeat(k - digits.len()), digits)
-        };
-        Some(if neg { format!("-{s}") } else { s })
+        Some(decimal_point(
+            scaled.is_negative(),
+            scaled.abs().to_string(),
+            k,
+        ))
+    }
+}
+
+/// `digits` (an integer's decimal digits) divided by 10^k, as a decimal, negated if `neg`.
+fn decimal_point(neg: bool, digits: String, k: usize) -> String {
+    let s = if k == 0 {
+        digits
+    } else if digits.len() > k {
+        format!(
+            "{}.{}",
+            &digits[..digits.len() - k],
+            &digits[digits.len() - k..]
+        )
+    } else {
+        format!("0.{}{}", "0".repeat(k - digits.len()), digits)
+    };
+    if neg {
+        format!("-{s}")
+    } else {
+        s
     }
 }
 

@@ -1,9 +1,9 @@
 //! The readable expression tree: angle sums folded, terms grouped by their state part with the
 //! parameter coefficients in parentheses, factors in a fixed order.
 
-use super::fold::{fold_angles, Atom, FoldedTerm, Trig};
+use super::fold::{Atom, FoldedTerm, Folds, Trig};
 use super::Format;
-use crate::poly::{Poly, Var, VarKind, Q};
+use crate::poly::{Monomial, Poly, Var, VarKind, Q};
 use crate::robot::{JointVar, Robot};
 use crate::symbols::Role;
 use num_integer::Integer;
@@ -467,25 +467,44 @@ impl Builder<'_> {
 /// Folds the angle sums of `p` and groups its terms for display.
 ///
 /// The coefficient of each motion monomial (q̈, q̇, sgn(q̇), h) is folded separately
-/// ([`fold_angles`]). The result is a [`Expr::Sum`]: terms grouped by their motion part (q̈, q̇, sgn(q̇), h; in
+/// ([`fold_angles`](super::fold_angles)). The result is a [`Expr::Sum`]: terms grouped by their motion part (q̈, q̇, sgn(q̇), h; in
 /// the order of B q̈ + C q̇ + friction + g, motion-free terms last), each coefficient grouped
 /// by its configuration part (joint cosines/sines and displacements, constant part first,
 /// then by degree and joint), parameter coefficients in parentheses when they have several
 /// terms, common factors (a parameter monomial, the sign, a shortening numeric content)
 /// pulled out in front.
 pub fn expr(robot: &Robot, p: &Poly) -> Expr {
-    // Each motion group's coefficient is folded on its own, so that each may use the angle
-    // basis that suits it (the q̇1² coefficient of T in c23, the q̇2² one in c3).
-    let is_motion = |v: Var| {
+    expr_with(robot, p, &Folds::default())
+}
+
+/// The coefficients of `p`'s motion monomials (q̈, q̇, sgn(q̇), h), each folded on its own so
+/// that each may use the angle basis that suits it (the q̇1² coefficient of T in c23, the
+/// q̇2² one in c3).
+fn motion_groups(robot: &Robot, p: &Poly) -> Vec<(Monomial, Poly)> {
+    p.group_by(|v: Var| {
         v.kind() == VarKind::Plain
             && matches!(
                 robot.symbols.role(v),
                 Role::Qd(_) | Role::Qdd(_) | Role::SgnQd(_) | Role::Wrench(_)
             )
-    };
+    })
+}
+
+/// The folds of every polynomial that [`expr_with`] will meet in `polys`, computed in
+/// parallel.
+pub fn folds<'a>(robot: &Robot, polys: impl IntoIterator<Item = &'a Poly>) -> Folds {
+    let coefs: Vec<Poly> = polys
+        .into_iter()
+        .flat_map(|p| motion_groups(robot, p).into_iter().map(|(_, c)| c))
+        .collect();
+    Folds::new(robot, coefs)
+}
+
+/// [`expr`], folding through `folds` (computed once for the entries of one printout).
+pub fn expr_with(robot: &Robot, p: &Poly, folds: &Folds) -> Expr {
     let mut folded = Vec::new();
-    for (key, coef) in p.group_by(is_motion) {
-        for mut t in fold_angles(robot, &coef) {
+    for (key, coef) in motion_groups(robot, p) {
+        for mut t in folds.fold(robot, &coef) {
             t.factors
                 .extend(key.factors().map(|(v, e)| (Atom::Var(v), e)));
             folded.push(t);

@@ -6,40 +6,9 @@
 
 use crate::poly::{Monomial, Poly, Var, VarKind, Q};
 use crate::robot::{JointVar, Robot};
+use rustc_hash::FxHashMap as HashMap;
 use smallvec::SmallVec;
 use std::collections::hash_map::Entry;
-use std::hash::{BuildHasherDefault, Hasher};
-
-/// A small, fast, deterministic hasher (the multiply-rotate scheme of rustc's FxHasher).
-#[derive(Default)]
-struct Fx(u64);
-
-impl Hasher for Fx {
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut b = [0u8; 8];
-            b[..chunk.len()].copy_from_slice(chunk);
-            self.write_u64(u64::from_le_bytes(b));
-        }
-    }
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_u32(&mut self, x: u32) {
-        self.write_u64(u64::from(x));
-    }
-    fn write_usize(&mut self, x: usize) {
-        self.write_u64(x as u64);
-    }
-    fn write_u8(&mut self, x: u8) {
-        self.write_u64(u64::from(x));
-    }
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-type HashMap<K, V> = std::collections::HashMap<K, V, BuildHasherDefault<Fx>>;
 
 /// The cosine or sine of a sum of revolute joint angles θ_{j1} + θ_{j2} + ….
 ///
@@ -325,6 +294,76 @@ pub fn fold_angles(robot: &Robot, p: &Poly) -> Vec<FoldedTerm> {
             FoldedTerm { coef, factors }
         })
         .collect()
+}
+
+/// [`fold_angles`] of many polynomials of one robot, computed once each and in parallel.
+///
+/// Folding commutes with scaling (`fold(λp) = λ·fold(p)`: which folds are made depends on
+/// the terms present, on equalities and ratios of coefficients and on their signs relative to
+/// each other), so each polynomial is folded divided by its first exact coefficient. The
+/// printed model meets the same polynomials many times: C's coefficient of q̇_k is c_ijk, and
+/// the equations of motion repeat the entries of B and the Christoffel symbols (doubled).
+///
+/// Residues compare by their exact value, not by their `f64`: a polynomial may be printed
+/// with the digits of an earlier, equal one reached by another rounding path. Which one is
+/// "earlier" is the order given to [`Folds::new`], so the output stays deterministic.
+#[derive(Default)]
+pub struct Folds {
+    index: HashMap<Poly, usize>,
+    folded: Vec<Vec<FoldedTerm>>,
+}
+
+/// `p` as λ·u, λ its first exact coefficient (1 if it has none), so that exact coefficients
+/// stay exact (a residue's quotient would be a residue).
+fn normalized(p: &Poly) -> (Q, Poly) {
+    let lead = p
+        .terms()
+        .iter()
+        .map(|(_, c)| c)
+        .find(|c| !c.is_residue())
+        .cloned()
+        .unwrap_or(Q::ONE);
+    let unit = p.scale(&(&Q::ONE / &lead));
+    (lead, unit)
+}
+
+impl Folds {
+    /// Folds `polys`, each distinct one (up to a rational factor) once, on all cores.
+    pub fn new(robot: &Robot, polys: impl IntoIterator<Item = Poly>) -> Folds {
+        let mut index = HashMap::default();
+        let mut units = Vec::new();
+        for p in polys {
+            if p.is_zero() {
+                continue;
+            }
+            let (_, unit) = normalized(&p);
+            if let Entry::Vacant(v) = index.entry(unit) {
+                units.push(v.key().clone());
+                v.insert(units.len() - 1);
+            }
+        }
+        let folded = crate::par::map(&units, |u| fold_angles(robot, u));
+        Folds { index, folded }
+    }
+
+    /// The folded form of `p`, equal to [`fold_angles`]`(robot, p)` for a polynomial that
+    /// [`Folds::new`] did not see.
+    pub fn fold(&self, robot: &Robot, p: &Poly) -> Vec<FoldedTerm> {
+        if p.is_zero() {
+            return Vec::new();
+        }
+        let (lead, unit) = normalized(p);
+        let Some(&i) = self.index.get(&unit) else {
+            return fold_angles(robot, p);
+        };
+        self.folded[i]
+            .iter()
+            .map(|t| FoldedTerm {
+                coef: &t.coef * &lead,
+                factors: t.factors.clone(),
+            })
+            .collect()
+    }
 }
 
 /// The cosine and sine of the angle sum of `t`, expanded exactly.

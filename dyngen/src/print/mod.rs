@@ -31,8 +31,8 @@ pub mod fold;
 mod layout;
 mod regressor;
 
-pub use expr::{atom_name, expr, number, Expr};
-pub use fold::{fold_angles, Atom, FoldedTerm, Trig};
+pub use expr::{atom_name, expr, expr_with, folds, number, Expr};
+pub use fold::{fold_angles, Atom, FoldedTerm, Folds, Trig};
 
 use crate::poly::Poly;
 use crate::robot::{Convention, JointKind, Robot};
@@ -646,9 +646,9 @@ pub fn render(robot: &Robot, model: &Model, parts: &[Part], format: Format) -> S
 }
 
 /// One entry as text lines `  name = …` (continuations indented, starting with `+ `/`- `).
-fn text_entry(robot: &Robot, e: &Entry, out: &mut String) {
+fn text_entry(robot: &Robot, e: &Entry, folds: &Folds, out: &mut String) {
     let prefix = format!("  {} = ", e.name.text);
-    let pieces = expr(robot, &e.value).pieces(robot, Format::Text);
+    let pieces = expr_with(robot, &e.value, folds).pieces(robot, Format::Text);
     let measure = |p: &Piece| match p {
         Piece::Text(s) | Piece::Open(s) | Piece::Close(s) => s.chars().count() as f64,
         Piece::Op(_) => 3.0,
@@ -686,7 +686,23 @@ fn text_entry(robot: &Robot, e: &Entry, out: &mut String) {
     out.push('\n');
 }
 
+/// Every entry of `secs` rendered by `entry`, in order, on all cores.
+fn rendered_entries(
+    robot: &Robot,
+    secs: &[Section],
+    entry: fn(&Robot, &Entry, &Folds, &mut String),
+) -> Vec<String> {
+    let entries: Vec<&Entry> = secs.iter().flat_map(|s| &s.entries).collect();
+    let folds = folds(robot, entries.iter().map(|e| &e.value));
+    crate::par::map(&entries, |e| {
+        let mut out = String::new();
+        entry(robot, e, &folds, &mut out);
+        out
+    })
+}
+
 fn render_text(robot: &Robot, secs: &[Section]) -> String {
+    let mut entries = rendered_entries(robot, secs, text_entry).into_iter();
     let mut out = format!("# {}\n", summary(robot));
     if let Some(d) = &robot.description {
         out.push_str(&format!("# {d}\n"));
@@ -703,8 +719,8 @@ fn render_text(robot: &Robot, secs: &[Section]) -> String {
         if s.entries.is_empty() {
             out.push_str(&format!("  {}\n", s.empty.text));
         }
-        for e in &s.entries {
-            text_entry(robot, e, &mut out);
+        for text in entries.by_ref().take(s.entries.len()) {
+            out.push_str(&text);
         }
     }
     out
@@ -754,8 +770,8 @@ fn latex_escape(s: &str) -> String {
 
 /// One entry as `align*` rows: `name &= … \\`, continued with `&\quad` rows; parentheses open
 /// across a break are closed with `\right.` and reopened with `\left.`.
-fn latex_entry(robot: &Robot, e: &Entry, out: &mut String) {
-    let pieces = expr(robot, &e.value).pieces(robot, Format::Latex);
+fn latex_entry(robot: &Robot, e: &Entry, folds: &Folds, out: &mut String) {
+    let pieces = expr_with(robot, &e.value, folds).pieces(robot, Format::Latex);
     let measure = |p: &Piece| match p {
         Piece::Text(s) | Piece::Open(s) | Piece::Close(s) => layout::latex_width(s),
         Piece::Op(_) => 2.0,
@@ -793,6 +809,7 @@ fn latex_entry(robot: &Robot, e: &Entry, out: &mut String) {
 }
 
 fn render_latex(robot: &Robot, secs: &[Section]) -> String {
+    let mut entries = rendered_entries(robot, secs, latex_entry).into_iter();
     let mut out = String::new();
     out.push_str("\\documentclass[10pt,a4paper]{article}\n");
     out.push_str("\\usepackage[margin=2cm]{geometry}\n");
@@ -822,8 +839,8 @@ fn render_latex(robot: &Robot, secs: &[Section]) -> String {
             continue;
         }
         out.push_str("\\begin{align*}\n");
-        for (i, e) in s.entries.iter().enumerate() {
-            latex_entry(robot, e, &mut out);
+        for (i, text) in entries.by_ref().take(s.entries.len()).enumerate() {
+            out.push_str(&text);
             out.push_str(if i + 1 < s.entries.len() {
                 " \\\\\n"
             } else {
