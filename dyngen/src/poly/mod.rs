@@ -193,6 +193,19 @@ fn push_reduced(mono: Monomial, coef: Q, out: &mut Vec<(Monomial, Q)>) {
     push_reduced(base.with_exp(cv, ce + 2), -coef, out);
 }
 
+/// Adds `c · m` to a sum kept as a hash map (zero coefficients are dropped by the caller).
+fn accumulate(acc: &mut rustc_hash::FxHashMap<Monomial, Q>, m: Monomial, c: Q) {
+    match acc.entry(m) {
+        std::collections::hash_map::Entry::Occupied(mut e) => {
+            let v = e.get() + &c;
+            *e.get_mut() = v;
+        }
+        std::collections::hash_map::Entry::Vacant(e) => {
+            e.insert(c);
+        }
+    }
+}
+
 /// An exact multivariate polynomial in normal form.
 #[derive(Clone, PartialEq, Eq, Hash, Default, Debug)]
 pub struct Poly {
@@ -415,6 +428,41 @@ impl Poly {
         &Poly::from_unsorted(keep) + &acc
     }
 
+    /// Substitutes several variables simultaneously, in one pass over the terms: each term's
+    /// substituted part (a product of powers of the values, computed once per exponent
+    /// pattern) times its remaining monomial is accumulated in a hash map. A value may contain
+    /// a substituted variable (it is not substituted again).
+    pub fn subs_simultaneous(&self, values: &[(Var, Poly)]) -> Poly {
+        type Exps = SmallVec<[u32; 4]>;
+        let mut products: rustc_hash::FxHashMap<Exps, Poly> = Default::default();
+        let mut acc: rustc_hash::FxHashMap<Monomial, Q> = Default::default();
+        acc.reserve(self.terms.len());
+        let mut reduced = Vec::new();
+        for (m, c) in &self.terms {
+            let exps: Exps = values.iter().map(|(v, _)| m.exp(*v)).collect();
+            if exps.iter().all(|&e| e == 0) {
+                accumulate(&mut acc, m.clone(), c.clone());
+                continue;
+            }
+            let rest = values.iter().fold(m.clone(), |r, (v, _)| r.with_exp(*v, 0));
+            let product = products.entry(exps).or_insert_with_key(|exps| {
+                values
+                    .iter()
+                    .zip(exps)
+                    .fold(Poly::one(), |p, ((_, value), &e)| &p * &value.pow(e))
+            });
+            for (fm, fc) in &product.terms {
+                push_reduced(rest.mul_raw(fm), c * fc, &mut reduced);
+                for (m, c) in reduced.drain(..) {
+                    accumulate(&mut acc, m, c);
+                }
+            }
+        }
+        let mut terms: Vec<(Monomial, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        Poly { terms }
+    }
+
     /// Substitutes several variables at once (values must not contain the substituted
     /// variables for the result to be independent of order).
     pub fn subs_all(&self, values: &[(Var, Poly)]) -> Poly {
@@ -559,15 +607,7 @@ impl Mul<&Poly> for &Poly {
                 out.clear();
                 push_reduced(ma.mul_raw(mb), ca * cb, &mut out);
                 for (m, c) in out.drain(..) {
-                    match acc.entry(m) {
-                        std::collections::hash_map::Entry::Occupied(mut e) => {
-                            let v = e.get() + &c;
-                            *e.get_mut() = v;
-                        }
-                        std::collections::hash_map::Entry::Vacant(e) => {
-                            e.insert(c);
-                        }
-                    }
+                    accumulate(&mut acc, m, c);
                 }
             }
         }

@@ -114,7 +114,7 @@ impl Residue {
             }
         };
         (d != 0).then(|| Residue {
-            res: mul_mod(n, inv_mod(d)),
+            res: if d == 1 { n } else { mul_mod(n, inv_mod(d)) },
             val: q.to_f64(),
         })
     }
@@ -127,7 +127,8 @@ impl Residue {
         for d in [1i128, 2] {
             let x = self.val * d as f64;
             let k = x.round();
-            if (x - k).abs() <= 1e-9 * k.abs().max(1.0) && k.abs() < 1e15 {
+            // k = 0 cannot match: the residue is not zero.
+            if k != 0.0 && (x - k).abs() <= 1e-9 * k.abs().max(1.0) && k.abs() < 1e15 {
                 let e = Q::Small(Ratio::new(k as i128, d));
                 if Residue::of(&e).is_some_and(|r| r.res == self.res) {
                     return e;

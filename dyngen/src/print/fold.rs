@@ -125,7 +125,7 @@ fn rebase(robot: &Robot, p: &Poly, masks: &mut Masks) -> Poly {
         // θ_k = ψ − ψ_prev.
         let cth = &(&cn * &cp) + &(&sn * &sp);
         let sth = &(&sn * &cp) - &(&cn * &sp);
-        let cand = cur.subs(ck, &cth).subs(sk, &sth);
+        let cand = cur.subs_simultaneous(&[(ck, cth), (sk, sth)]);
         if cand.len() < cur.len() {
             cur = cand;
             chain[t] = (new, mp | mk);
