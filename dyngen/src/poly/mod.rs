@@ -706,6 +706,26 @@ mod tests {
         Poly::var(Var::plain(k))
     }
 
+    /// One simultaneous pass equals the two substitutions in turn (the values do not contain
+    /// the substituted variables), including the s² → 1 − c² rewrite of the products; and it
+    /// is simultaneous where they would differ (swapping x1 and x2).
+    #[test]
+    fn simultaneous_substitution_equals_sequential() {
+        let p = &(&(&c(1) * &c(1)) * &x(3)) + &(&(&s(1) * &c(1)) * &s(2)) - &(&s(1) * &x(3)).pow(3)
+            + Poly::int(2);
+        let (cv, sv) = (
+            &(&c(4) * &c(2)) + &(&s(4) * &s(2)),
+            &(&s(4) * &c(2)) - &(&c(4) * &s(2)),
+        );
+        let seq = p.subs(Var::cos(1), &cv).subs(Var::sin(1), &sv);
+        let sim = p.subs_simultaneous(&[(Var::cos(1), cv), (Var::sin(1), sv)]);
+        assert_eq!(sim, seq);
+        assert!(!sim.contains(Var::cos(1)) && !sim.contains(Var::sin(1)));
+        let q = &(&x(1) * &x(1)) - &x(2);
+        let swapped = q.subs_simultaneous(&[(Var::plain(1), x(2)), (Var::plain(2), x(1))]);
+        assert_eq!(swapped, &(&x(2) * &x(2)) - &x(1));
+    }
+
     #[test]
     fn pythagoras_cancels() {
         let one = &(&c(1) * &c(1)) + &(&s(1) * &s(1));
