@@ -58,15 +58,7 @@ impl T {
     }
 }
 
-type Tv = SmallVec<[(T, u32); 4]>;
-
-/// Term key during folding: the non-trig part of the monomial and the joint trig factors
-/// (sorted).
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
-struct Key {
-    rest: Monomial,
-    trig: Tv,
-}
+type Tv = SmallVec<[(T, u32); 8]>;
 
 /// Joint masks of the angles that may be folded: revolute joint angles (by symbol index)
 /// and the angle sums introduced by [`rebase`].
@@ -155,7 +147,7 @@ fn remove_trig(trig: &[(T, u32)], t: T) -> Tv {
     out
 }
 
-fn add_to(map: &mut HashMap<Key, Q>, key: Key, q: &Q) {
+fn add_to(map: &mut HashMap<Tv, Q>, key: Tv, q: &Q) {
     if q.is_zero() {
         return;
     }
@@ -174,25 +166,54 @@ fn add_to(map: &mut HashMap<Key, Q>, key: Key, q: &Q) {
     }
 }
 
-/// Tries one fold with `key` as the `c_A c_B` (cosine) or `s_A c_B` (sine) side. With
-/// `exact`, only folds that consume both terms entirely are made.
-fn try_fold(map: &mut HashMap<Key, Q>, key: &Key, exact: bool) -> bool {
+/// The partner of `key` in a fold of `ta` and `tb`: one factor of each replaced by its
+/// cosine/sine counterpart (`c1 c2 x → s1 s2 x`), built in one pass (this is the lookup
+/// that nearly every attempt makes and that nearly always misses).
+fn partner(key: &[(T, u32)], ta: T, tb: T) -> Tv {
+    let mut out = Tv::new();
+    let (fa, fb) = (ta.flip(), tb.flip());
+    let mut extra = [(fa, 1u32), (fb, 1u32)];
+    for &(x, e) in key {
+        let e = e - u32::from(x == ta) - u32::from(x == tb);
+        // The flipped factors meet their counterparts (same mask, other kind) here or not at
+        // all: merge them in.
+        let mut e2 = e;
+        for (f, n) in extra.iter_mut() {
+            if *f == x && *n > 0 {
+                e2 += *n;
+                *n = 0;
+            }
+        }
+        if e2 > 0 {
+            out.push((x, e2));
+        }
+    }
+    for (f, n) in extra {
+        if n > 0 {
+            match out.binary_search_by(|(x, _)| x.cmp(&f)) {
+                Ok(i) => out[i].1 += n,
+                Err(i) => out.insert(i, (f, n)),
+            }
+        }
+    }
+    out
+}
+
+/// Tries one fold with `key` as the `c_A c_B` (cosine) or `s_A c_B` (sine) side, among the
+/// terms of one non-trigonometric monomial (folds never change it). With `exact`, only
+/// folds that consume both terms entirely are made.
+fn try_fold(map: &mut HashMap<Tv, Q>, key: &Tv, exact: bool) -> bool {
     let Some(k) = map.get(key).cloned() else {
         return false;
     };
-    let atoms = &key.trig;
-    for a in 0..atoms.len() {
-        for b in 0..atoms.len() {
-            let (ta, tb) = (atoms[a].0, atoms[b].0);
+    for a in 0..key.len() {
+        for b in 0..key.len() {
+            let (ta, tb) = (key[a].0, key[b].0);
             // B is a cosine; A is a sine (sine fold) or a cosine (cosine fold, unordered).
             if a == b || tb.sin || (!ta.sin && a > b) || ta.mask & tb.mask != 0 {
                 continue;
             }
-            let base = remove_trig(&remove_trig(&key.trig, ta), tb);
-            let pkey = Key {
-                rest: key.rest.clone(),
-                trig: add_trig(add_trig(base.clone(), ta.flip()), tb.flip()),
-            };
+            let pkey = partner(key, ta, tb);
             let Some(p) = map.get(&pkey) else { continue };
             // cos(A+B) = cA cB − sA sB: k cA cB + p sA sB needs p = −k.
             // sin(A+B) = sA cB + cA sB: k sA cB + p cA sB needs p = k.
@@ -218,10 +239,7 @@ fn try_fold(map: &mut HashMap<Key, Q>, key: &Key, exact: bool) -> bool {
             };
             add_to(
                 map,
-                Key {
-                    rest: key.rest.clone(),
-                    trig: add_trig(base, sum),
-                },
+                add_trig(remove_trig(&remove_trig(key, ta), tb), sum),
                 &t,
             );
             return true;
@@ -231,8 +249,8 @@ fn try_fold(map: &mut HashMap<Key, Q>, key: &Key, exact: bool) -> bool {
 }
 
 /// One sweep over all terms (in key order); returns whether anything folded.
-fn sweep(map: &mut HashMap<Key, Q>, exact: bool) -> bool {
-    let mut keys: Vec<Key> = map.keys().filter(|k| k.trig.len() >= 2).cloned().collect();
+fn sweep(map: &mut HashMap<Tv, Q>, exact: bool) -> bool {
+    let mut keys: Vec<Tv> = map.keys().filter(|k| k.len() >= 2).cloned().collect();
     keys.sort_unstable();
     let mut any = false;
     for key in &keys {
@@ -242,6 +260,17 @@ fn sweep(map: &mut HashMap<Key, Q>, exact: bool) -> bool {
         }
     }
     any
+}
+
+/// Folds the terms of one non-trigonometric monomial: folds that consume both terms first,
+/// until none is left; then one pass of partial folds; repeated until nothing changes.
+fn fold_group(map: &mut HashMap<Tv, Q>) {
+    loop {
+        while sweep(map, true) {}
+        if !sweep(map, false) {
+            break;
+        }
+    }
 }
 
 /// Folds the sums of revolute joint angles in `p`.
@@ -255,7 +284,9 @@ fn sweep(map: &mut HashMap<Key, Q>, exact: bool) -> bool {
 pub fn fold_angles(robot: &Robot, p: &Poly) -> Vec<FoldedTerm> {
     let mut masks = joint_masks(robot);
     let p = rebase(robot, p, &mut masks);
-    let mut map: HashMap<Key, Q> = HashMap::with_capacity_and_hasher(p.len(), Default::default());
+    // Folds never change the non-trigonometric part of a term: each part's terms are folded
+    // on their own (the same folds, in the same order, as over all terms at once).
+    let mut groups: HashMap<Monomial, HashMap<Tv, Q>> = HashMap::default();
     for (m, c) in p.terms() {
         let mut rest = Monomial::one();
         let mut trig = Tv::new();
@@ -272,28 +303,26 @@ pub fn fold_angles(robot: &Robot, p: &Poly) -> Vec<FoldedTerm> {
             }
         }
         trig.sort_unstable();
-        add_to(&mut map, Key { rest, trig }, c);
+        add_to(groups.entry(rest).or_default(), trig, c);
     }
-    loop {
-        while sweep(&mut map, true) {}
-        if !sweep(&mut map, false) {
-            break;
-        }
-    }
-    let mut terms: Vec<(Key, Q)> = map.into_iter().collect();
-    terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-    terms
-        .into_iter()
-        .map(|(k, coef)| {
+    let mut groups: Vec<(Monomial, HashMap<Tv, Q>)> = groups.into_iter().collect();
+    groups.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+    let mut out = Vec::new();
+    for (rest, mut map) in groups {
+        fold_group(&mut map);
+        let mut terms: Vec<(Tv, Q)> = map.into_iter().collect();
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        out.extend(terms.into_iter().map(|(trig, coef)| {
             let mut factors: Vec<(Atom, u32)> =
-                k.rest.factors().map(|(v, e)| (Atom::Var(v), e)).collect();
-            for (t, e) in k.trig {
+                rest.factors().map(|(v, e)| (Atom::Var(v), e)).collect();
+            for (t, e) in trig {
                 let joints = (0..64).filter(|j| t.mask >> j & 1 == 1).collect();
                 factors.push((Atom::Trig(Trig { joints, sin: t.sin }), e));
             }
             FoldedTerm { coef, factors }
-        })
-        .collect()
+        }));
+    }
+    out
 }
 
 /// [`fold_angles`] of many polynomials of one robot, computed once each and in parallel.
