@@ -624,6 +624,75 @@ fn coupled_arm(mimic: bool, j3_multiplier: &str, j5_type: &str) -> String {
     )
 }
 
+/// A coordinate's limits are its leader's narrowed by its followers': j3 = −q2 + 0.3 within
+/// [−1, 0.8] bounds q2 to [−0.5, 1.3], and j5 = 0.5 q4 + 0.01 within [0, 0.05] bounds q4 to
+/// [−0.02, 0.08]; velocities |k q̇| ≤ v_f. Effort stays the leader's.
+#[test]
+fn coupled_coordinates_have_the_intersection_of_the_joint_limits() {
+    let limit = |lo: f64, hi: f64, v: f64, e: f64| {
+        format!("<limit lower=\"{lo}\" upper=\"{hi}\" velocity=\"{v}\" effort=\"{e}\"/>")
+    };
+    let text = coupled_arm(true, "-1", "prismatic")
+        .replace(
+            "<axis xyz=\"0 1 0\"/></joint>\n  <joint name=\"j3\"",
+            &format!(
+                "<axis xyz=\"0 1 0\"/>{}</joint>\n  <joint name=\"j3\"",
+                limit(-2.0, 2.0, 3.0, 50.0)
+            ),
+        )
+        .replace(
+            "<mimic joint=\"j2\"",
+            &format!("{}<mimic joint=\"j2\"", limit(-1.0, 0.8, 2.0, 10.0)),
+        )
+        .replace(
+            "<axis xyz=\"1 0 0\"/><dynamics",
+            &format!(
+                "<axis xyz=\"1 0 0\"/>{}<dynamics",
+                limit(-0.1, 0.1, 0.5, 80.0)
+            ),
+        )
+        .replace(
+            "<mimic joint=\"j4\"",
+            &format!("{}<mimic joint=\"j4\"", limit(0.0, 0.05, 0.2, 5.0)),
+        );
+    let opts = LoadOptions {
+        tip: Some("l5".into()),
+        ..LoadOptions::default()
+    };
+    let r = from_text(&text, &opts);
+    assert_eq!(r.dof(), 3);
+    let code = dyngen::codegen::generate(&r, &Default::default()).expect("generates");
+    let row = |name: &str| -> Vec<f64> {
+        let head = format!("pub const {name}: [f64; N] = [");
+        let start = code.find(&head).expect(name) + head.len();
+        let body = &code[start..];
+        let body = &body[..body.find(']').expect("closing bracket")];
+        body.split(',')
+            .map(|x| match x.trim() {
+                "f64::INFINITY" => f64::INFINITY,
+                "f64::NEG_INFINITY" => f64::NEG_INFINITY,
+                x => x.parse().unwrap_or_else(|_| panic!("{name}: {x}")),
+            })
+            .collect()
+    };
+    let close = |a: &[f64], b: &[f64]| {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| x == y || (x - y).abs() < 1e-12)
+    };
+    let inf = f64::INFINITY;
+    for (name, want) in [
+        ("Q_MIN", [-inf, -0.5, -0.02]),
+        ("Q_MAX", [inf, 1.3, 0.08]),
+        ("QD_MAX", [inf, 2.0, 0.4]),
+        ("TAU_MAX", [inf, 50.0, 80.0]),
+    ] {
+        let got = row(name);
+        assert!(close(&got, &want), "{name}: {got:?}, expected {want:?}");
+    }
+}
+
 /// A mimic coupling on the chain is the model in which both joints are free (the independent
 /// reference, on the arm without `<mimic>`) with the coupling imposed afterwards:
 /// q = A q_r + c, τ_r = Aᵀ τ, B_r = Aᵀ B A, g_r = Aᵀ g, C_r q̇_r = Aᵀ C q̇, J_r = J A. Checked

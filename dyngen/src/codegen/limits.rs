@@ -20,9 +20,9 @@ pub(super) fn limit_consts(
         return Ok(quote!());
     }
     let values = robot.param_values(&[])?;
-    let num = |p: &Option<crate::Poly>, default: TokenStream, i: usize| -> Result<TokenStream> {
+    let value = |p: &Option<crate::Poly>, i: usize| -> Result<Option<f64>> {
         let Some(p) = p else {
-            return Ok(default);
+            return Ok(None);
         };
         let mut missing = false;
         let x = p.eval(&mut |v| {
@@ -39,20 +39,41 @@ pub(super) fn limit_consts(
                 robot.file
             )));
         }
-        Ok(lit(x))
+        Ok(Some(x))
     };
-    let (inf, ninf) = (quote!(#ty::INFINITY), quote!(#ty::NEG_INFINITY));
-    let mut rows: [Vec<TokenStream>; 4] = Default::default();
-    // Per coordinate: a coupled joint's follower adds no entry (the leader's limits are the
-    // coordinate's).
+    let mut rows: [Vec<f64>; 4] = Default::default();
+    // Per coordinate: the leader's limits, narrowed by those of the joints that follow it
+    // (q_f = k q_l + c within [lo_f, hi_f] and |k q̇_l| ≤ v_f). Effort stays the leader's: the
+    // coordinate's force is the sum over the coupled joints, which the followers' own limits
+    // do not bound.
     for (i, &link) in robot.coordinates().iter().enumerate() {
         let m = &robot.links[link].limits;
-        rows[0].push(num(&m.lower, ninf.clone(), i)?);
-        rows[1].push(num(&m.upper, inf.clone(), i)?);
-        rows[2].push(num(&m.velocity, inf.clone(), i)?);
-        rows[3].push(num(&m.effort, inf.clone(), i)?);
+        let mut lo = value(&m.lower, i)?.unwrap_or(f64::NEG_INFINITY);
+        let mut hi = value(&m.upper, i)?.unwrap_or(f64::INFINITY);
+        let mut vel = value(&m.velocity, i)?.unwrap_or(f64::INFINITY);
+        for c in robot.coupled.iter().filter(|c| c.leader == link) {
+            let f = &robot.links[c.follower].limits;
+            let (k, off) = (c.multiplier.to_f64(), c.offset.to_f64());
+            // (±∞ − c)/k is the right infinity for either sign of k.
+            let a = (value(&f.lower, i)?.unwrap_or(f64::NEG_INFINITY) - off) / k;
+            let b = (value(&f.upper, i)?.unwrap_or(f64::INFINITY) - off) / k;
+            lo = lo.max(a.min(b));
+            hi = hi.min(a.max(b));
+            if let Some(v) = value(&f.velocity, i)? {
+                vel = vel.min(v / k.abs());
+            }
+        }
+        rows[0].push(lo);
+        rows[1].push(hi);
+        rows[2].push(vel);
+        rows[3].push(value(&m.effort, i)?.unwrap_or(f64::INFINITY));
     }
-    let [lo, hi, vel, eff] = rows;
+    let constant = |x: &f64| match *x {
+        x if x == f64::INFINITY => quote!(#ty::INFINITY),
+        x if x == f64::NEG_INFINITY => quote!(#ty::NEG_INFINITY),
+        x => lit(x),
+    };
+    let [lo, hi, vel, eff] = rows.map(|r| r.iter().map(constant).collect::<Vec<_>>());
     Ok(quote! {
         /// Lower joint position limits (rad or m; −∞ where none is declared).
         #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
