@@ -80,8 +80,8 @@ fn bench(c: &mut Criterion) {
             eprintln!("{here} is not here: skipped");
             continue;
         }
-        // `print` of the chains it warns for (an estimated output above 10 MB) takes minutes a
-        // run: not measured.
+        // `print` of the chains it warns for (an estimated output above 10 MB, 37–48 s a run)
+        // would take the bench ten samples of that: not measured here (README: one run each).
         let r = load(file, tip, root);
         let b = dyngen::lagrange::inertia_matrix(&r);
         match dyngen::print::size_warning(&r, &b, Part::MODEL) {

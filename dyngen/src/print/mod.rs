@@ -271,7 +271,7 @@ pub fn size_warning(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> Option<St
     let terms: usize = b.iter().flatten().map(|p| p.len()).sum();
     Some(format!(
         "the closed forms of `{}` are long (B(q) has {terms} terms): the parts asked for would \
-         print about {} MB, which takes minutes; print fewer with `--only` (e.g. `--only B,g`), \
+         print about {} MB, which takes tens of seconds or more; print fewer with `--only` (e.g. `--only B,g`), \
          or use `eval` or `generate`, which do not expand them",
         robot.name,
         bytes.div_ceil(1_000_000)
