@@ -10,7 +10,7 @@
 //! q_d,i(t) = q0_i + A (1 − cos 2π f t) (rest at q0 at t = 0, a swing of 2A with period 1/f),
 //! with critically damped gains K_p = ω_n², K_d = 2 ω_n.
 
-use crate::codegen::{self, EvalInput, Function, Lowered};
+use crate::codegen::{self, EvalInput, Func, Function, Lowered};
 use crate::error::{Error, Result};
 use crate::outfile::AtomicFile;
 use crate::robot::Robot;
@@ -27,26 +27,13 @@ use std::path::{Path, PathBuf};
 /// The largest number of joints `dyngen simulate` handles.
 pub const MAX_JOINTS: usize = 12;
 
-const NAMES: [&str; 11] = [
-    "inverse_dynamics",
-    "inertia",
-    "coriolis",
-    "gravity",
-    "friction",
-    "forward_dynamics",
-    "forward_kinematics",
-    "jacobian",
-    "jacobian_dot_qdot",
-    "kinetic_energy",
-    "potential_energy",
-];
-
 /// A robot's lowered model evaluated by interpreting its expression graphs.
 #[derive(Clone, Debug)]
 pub struct Interpreter {
     lowered: Lowered,
     params: Vec<f64>,
-    fns: [usize; 11],
+    /// Index in `lowered.functions` of each of [`Func::MODEL`].
+    fns: [usize; Func::MODEL.len()],
 }
 
 impl Interpreter {
@@ -65,13 +52,13 @@ impl Interpreter {
                 lowered.params.join(", ")
             )));
         }
-        let mut fns = [0; 11];
-        for (k, name) in NAMES.iter().enumerate() {
+        let mut fns = [0; Func::MODEL.len()];
+        for (k, func) in Func::MODEL.iter().enumerate() {
             fns[k] = lowered
                 .functions
                 .iter()
-                .position(|f| f.name == *name)
-                .ok_or_else(|| Error::Invalid(format!("lowered model has no `{name}`")))?;
+                .position(|f| f.func == *func)
+                .ok_or_else(|| Error::Invalid(format!("lowered model has no `{}`", func.name())))?;
         }
         Ok(Interpreter {
             lowered,
@@ -95,11 +82,15 @@ impl Interpreter {
         &self.lowered
     }
 
-    fn f(&self, k: usize) -> &Function {
+    fn f(&self, func: Func) -> &Function {
+        let k = Func::MODEL
+            .iter()
+            .position(|f| *f == func)
+            .expect("a method of the Model trait");
         &self.lowered.functions[self.fns[k]]
     }
 
-    fn eval(&self, k: usize, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
+    fn eval(&self, func: Func, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
         let x = EvalInput {
             q,
             qd,
@@ -108,7 +99,7 @@ impl Interpreter {
             pi: &[],
             params: &self.params,
         };
-        self.f(k).eval(&self.lowered, &x)
+        self.f(func).eval(&self.lowered, &x)
     }
 
     /// The model with `N` joints.
@@ -147,37 +138,37 @@ fn mat<const R: usize, const C: usize>(v: &[f64]) -> [[f64; C]; R] {
 
 impl<const N: usize> Model<N> for Interpreted<'_, N> {
     fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        vec_n(&self.0.eval(0, q, qd, qdd, &[]))
+        vec_n(&self.0.eval(Func::InverseDynamics, q, qd, qdd, &[]))
     }
     fn inertia(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        mat(&self.0.eval(1, q, &[], &[], &[]))
+        mat(&self.0.eval(Func::Inertia, q, &[], &[], &[]))
     }
     fn coriolis(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
-        mat(&self.0.eval(2, q, qd, &[], &[]))
+        mat(&self.0.eval(Func::Coriolis, q, qd, &[], &[]))
     }
     fn gravity(&self, q: &[f64; N]) -> [f64; N] {
-        vec_n(&self.0.eval(3, q, &[], &[], &[]))
+        vec_n(&self.0.eval(Func::Gravity, q, &[], &[], &[]))
     }
     fn friction(&self, qd: &[f64; N]) -> [f64; N] {
-        vec_n(&self.0.eval(4, &[], qd, &[], &[]))
+        vec_n(&self.0.eval(Func::Friction, &[], qd, &[], &[]))
     }
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
-        vec_n(&self.0.eval(5, q, qd, &[], tau))
+        vec_n(&self.0.eval(Func::ForwardDynamics, q, qd, &[], tau))
     }
     fn forward_kinematics(&self, q: &[f64; N]) -> [[f64; 4]; 4] {
-        mat(&self.0.eval(6, q, &[], &[], &[]))
+        mat(&self.0.eval(Func::ForwardKinematics, q, &[], &[], &[]))
     }
     fn jacobian(&self, q: &[f64; N]) -> [[f64; N]; 6] {
-        mat(&self.0.eval(7, q, &[], &[], &[]))
+        mat(&self.0.eval(Func::Jacobian, q, &[], &[], &[]))
     }
     fn jacobian_dot_qdot(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
-        vec_n(&self.0.eval(8, q, qd, &[], &[]))
+        vec_n(&self.0.eval(Func::JacobianDotQdot, q, qd, &[], &[]))
     }
     fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64 {
-        self.0.eval(9, q, qd, &[], &[])[0]
+        self.0.eval(Func::KineticEnergy, q, qd, &[], &[])[0]
     }
     fn potential_energy(&self, q: &[f64; N]) -> f64 {
-        self.0.eval(10, q, &[], &[], &[])[0]
+        self.0.eval(Func::PotentialEnergy, q, &[], &[], &[])[0]
     }
 }
 

@@ -96,6 +96,43 @@ fn assert_close(robot: &str, what: &str, got: &[f64], want: &[f64], tol: f64) {
     dyngen_tests::assert_close(&format!("{robot}: {what}"), got, want, tol);
 }
 
+/// Every module has each function of the one list (`codegen::Func`) once, π and π_b as
+/// `PI`/`PIB`, and emits each under the list's name, the `_with` variant beside it.
+#[test]
+fn every_module_has_each_listed_function_once() {
+    use codegen::Func;
+    for name in ["planar2", "puma560", "panda"] {
+        let r = load(name);
+        let lw = codegen::lower(&r).expect("lowers");
+        let mut got: Vec<Func> = lw.functions.iter().map(|f| f.func).collect();
+        got.sort_unstable();
+        let mut want: Vec<Func> = Func::ALL
+            .into_iter()
+            .filter(|f| !matches!(f, Func::StandardParameters | Func::BaseParameterValues))
+            .collect();
+        want.sort_unstable();
+        assert_eq!(got, want, "{name}");
+        assert_eq!(
+            (lw.pi.func, lw.pib.func),
+            (Func::StandardParameters, Func::BaseParameterValues)
+        );
+        let code = codegen::source_of(&lw, &r, &Options::default()).expect("emits");
+        for f in &lw.functions {
+            assert!(
+                code.contains(&format!("pub fn {}(", f.name())),
+                "{name}: {}",
+                f.name()
+            );
+            if f.args().contains(&codegen::Arg::Q) {
+                assert!(
+                    code.contains(&format!("pub fn {}_with(", f.name())),
+                    "{name}"
+                );
+            }
+        }
+    }
+}
+
 fn f<'a>(l: &'a Lowered, name: &str) -> &'a Function {
     l.function(name)
         .unwrap_or_else(|| panic!("no function {name}"))

@@ -21,6 +21,7 @@
 pub mod crba;
 pub mod expand;
 mod frames;
+mod functions;
 pub mod graph;
 mod limits;
 pub mod linear;
@@ -75,6 +76,8 @@ pub struct Options {
     pub runtime: bool,
 }
 
+pub use functions::Func;
+
 /// An argument of a generated function (besides `p: &Params`).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Arg {
@@ -117,14 +120,10 @@ pub enum Shape {
 /// One generated function: its graph and outputs (row-major).
 #[derive(Clone, Debug)]
 pub struct Function {
-    /// Name (`inertia`, …).
-    pub name: &'static str,
-    /// What it computes (first line of its doc comment).
+    /// Which function (its name, arguments and shape).
+    pub func: Func,
+    /// What it computes and how (its doc comment).
     pub doc: String,
-    /// Arguments, in order.
-    pub args: Vec<Arg>,
-    /// Shape of the result.
-    pub shape: Shape,
     /// The expression graph.
     pub graph: Graph,
     /// Output nodes, row-major.
@@ -132,6 +131,21 @@ pub struct Function {
 }
 
 impl Function {
+    /// Name (`inertia`, …).
+    pub fn name(&self) -> &'static str {
+        self.func.name()
+    }
+
+    /// Arguments, in order.
+    pub fn args(&self) -> &'static [Arg] {
+        self.func.args()
+    }
+
+    /// Shape of the result.
+    pub fn shape(&self) -> Shape {
+        self.func.shape()
+    }
+
     /// Operation counts of what is emitted (sin/cos excluded: see [`Lowered::sincos`]).
     pub fn ops(&self) -> OpCount {
         self.graph.count(&self.outputs)
@@ -219,7 +233,12 @@ pub struct Lowered {
 impl Lowered {
     /// The function called `name`.
     pub fn function(&self, name: &str) -> Option<&Function> {
-        self.functions.iter().find(|f| f.name == name)
+        self.functions.iter().find(|f| f.name() == name)
+    }
+
+    /// The function `func`, if emitted.
+    pub fn get(&self, func: Func) -> Option<&Function> {
+        self.functions.iter().find(|f| f.func == func)
     }
 
     /// Number of sin_cos evaluations in `Trig::new` (one per revolute joint).
@@ -244,14 +263,7 @@ fn in_function(name: &str) -> impl Fn(Error) -> Error + '_ {
     }
 }
 
-fn build(
-    leaves: &Leaves,
-    name: &'static str,
-    doc: &str,
-    args: &[Arg],
-    shape: Shape,
-    polys: &[&Poly],
-) -> Result<Function> {
+fn build(leaves: &Leaves, func: Func, doc: &str, polys: &[&Poly]) -> Result<Function> {
     // The Horner variable order is measured, not guessed: every strategy is tried and the
     // graph with the fewest operations is kept (the first on ties).
     let mut best: Option<(usize, Graph, Vec<Id>)> = None;
@@ -259,7 +271,7 @@ fn build(
         let mut g = Graph::new();
         let out = leaves
             .lower_all(&mut g, polys, s)
-            .map_err(in_function(name))?;
+            .map_err(in_function(func.name()))?;
         let (g, out) = linear::share_linear_forms(&g, &out);
         let ops = g.count(&out).arith();
         if best.as_ref().is_none_or(|b| ops < b.0) {
@@ -268,10 +280,8 @@ fn build(
     }
     let (_, graph, outputs) = best.unwrap_or_default();
     Ok(Function {
-        name,
+        func,
         doc: doc.to_string(),
-        args: args.to_vec(),
-        shape,
         graph,
         outputs,
     })
@@ -362,7 +372,6 @@ const HORNER_MAX_TERMS: usize = 20_000;
 /// value, or the model contains a symbol the generated code cannot take as input.
 #[allow(clippy::vec_init_then_push)] // one push per function, in emission order
 pub fn lower(robot: &Robot) -> Result<Lowered> {
-    use Arg::*;
     let n = robot.dof();
     // Coupled joints: the reduced closed forms only (the graphs run over every link's joint).
     let coupled = !robot.coupled.is_empty();
@@ -504,43 +513,32 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         cheapest(&mut c_c),
         cheapest(&mut c_id),
     );
-    for (name, doc, args, shape, polys, ne) in [
+    for (func, polys, ne) in [
         (
-            "inertia",
-            "The joint-space inertia matrix B(q)",
-            vec![Q],
-            Shape::Matrix(Dim::N, Dim::N),
+            Func::Inertia,
             closed_forms.as_ref().map(|c| mat_of(&c.model.b)),
             inertia_ne,
         ),
         (
-            "gravity",
-            "The gravity torques g(q)",
-            vec![Q],
-            Shape::Vector(Dim::N),
+            Func::Gravity,
             closed_forms.as_ref().map(|c| c.model.g.iter().collect()),
             gravity_ne,
         ),
         (
-            "coriolis",
-            "The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k)",
-            vec![Q, Qd],
-            Shape::Matrix(Dim::N, Dim::N),
+            Func::Coriolis,
             closed_forms.as_ref().map(|c| mat_of(&c.model.c)),
             coriolis_ne,
         ),
         (
-            "kinetic_energy",
-            "The kinetic energy T = ½ q̇ᵀ B(q) q̇",
-            vec![Q, Qd],
-            Shape::Scalar,
+            Func::KineticEnergy,
             closed_forms.as_ref().map(|c| vec![&c.model.kinetic]),
             kinetic_ne,
         ),
     ] {
+        let doc = func.about();
         let Some((g, outs, label)) = ne else {
             let polys = polys.expect("closed forms where there is no graph");
-            let mut c = build(&leaves, name, "", &args, shape, &polys)?;
+            let mut c = build(&leaves, func, "", &polys)?;
             c.doc = format!(
                 "{doc}, by Horner on the closed form ({} + − × ÷).",
                 c.ops().arith()
@@ -549,10 +547,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             continue;
         };
         let mut ne = Function {
-            name,
+            func,
             doc: String::new(),
-            args,
-            shape,
             graph: g,
             outputs: outs,
         };
@@ -570,7 +566,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             fs.push(ne);
             continue;
         }
-        let closed = build(&leaves, name, "", &ne.args, shape, &polys)?;
+        let closed = build(&leaves, func, "", &polys)?;
         let closed_ops = closed.ops().arith();
         if ne_ops < closed_ops {
             ne.doc = format!(
@@ -589,10 +585,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     }
     fs.push(build(
         &leaves,
-        "friction",
-        "The friction torques F_v q̇ + F_s sgn(q̇) (zero where the description declares none).",
-        &[Qd],
-        Shape::Vector(Dim::N),
+        Func::Friction,
+        Func::Friction.about(),
         &match &closed_forms {
             Some(c) => c.model.friction.clone(),
             None => crate::lagrange::friction(robot),
@@ -602,7 +596,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     )?);
     // Inverse dynamics: the customised Newton–Euler graph or the expanded closed forms,
     // whichever needs fewer operations (measured).
-    const TAU: &str = "Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction";
+    let tau_doc = Func::InverseDynamics.about();
     let chosen = match id_ne {
         None => {
             let tau = &closed_forms
@@ -611,24 +605,20 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .tau;
             let mut c = build(
                 &leaves,
-                "inverse_dynamics",
+                Func::InverseDynamics,
                 "",
-                &[Q, Qd, Qdd],
-                Shape::Vector(Dim::N),
                 &tau.iter().collect::<Vec<_>>(),
             )?;
             c.doc = format!(
-                "{TAU} from the expanded closed forms ({} + − × ÷).",
+                "{tau_doc} from the expanded closed forms ({} + − × ÷).",
                 c.ops().arith()
             );
             c
         }
         Some((id_graph, id_out, id_label)) => {
             let mut ne = Function {
-                name: "inverse_dynamics",
+                func: Func::InverseDynamics,
                 doc: String::new(),
-                args: vec![Q, Qd, Qdd],
-                shape: Shape::Vector(Dim::N),
                 graph: id_graph,
                 outputs: id_out,
             };
@@ -638,26 +628,19 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .map(|c| c.tau.iter().collect::<Vec<_>>());
             let chosen = match tau_polys {
                 None => {
-                    ne.doc = format!("{TAU} {id_label} ({ne_ops} + − × ÷; {NOT_DERIVED}).");
+                    ne.doc = format!("{tau_doc} {id_label} ({ne_ops} + − × ÷; {NOT_DERIVED}).");
                     ne
                 }
                 Some(tau_polys) => match too_long_for_horner(&tau_polys, ne_ops) {
                     Some(terms) => {
                         ne.doc = format!(
-                            "{TAU} {id_label} ({ne_ops} + − × ÷; the expanded closed forms have {terms} \
+                            "{tau_doc} {id_label} ({ne_ops} + − × ÷; the expanded closed forms have {terms} \
                              terms, too many for Horner to compete)."
                         );
                         ne
                     }
                     None => {
-                        let closed = build(
-                            &leaves,
-                            "inverse_dynamics",
-                            "",
-                            &[Q, Qd, Qdd],
-                            Shape::Vector(Dim::N),
-                            &tau_polys,
-                        )?;
+                        let closed = build(&leaves, Func::InverseDynamics, "", &tau_polys)?;
                         let closed_ops = closed.ops().arith();
                         choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
                     }
@@ -674,23 +657,14 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     )?);
     if coupled {
         // The reduced regressor's closed forms.
-        for (name, doc, shape, polys) in [
-            (
-                "regressor",
-                "The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`)",
-                Shape::Matrix(Dim::N, Dim::P),
-                mat_of(&reg.y),
-            ),
-            (
-                "base_regressor",
-                "The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`)",
-                Shape::Matrix(Dim::N, Dim::Pb),
-                mat_of(&bp.yb),
-            ),
+        for (func, polys) in [
+            (Func::Regressor, mat_of(&reg.y)),
+            (Func::BaseRegressor, mat_of(&bp.yb)),
         ] {
-            let mut c = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
+            let mut c = build(&leaves, func, "", &polys)?;
             c.doc = format!(
-                "{doc}, by Horner on the expanded columns ({} + − × ÷).",
+                "{}, by Horner on the expanded columns ({} + − × ÷).",
+                func.about(),
                 c.ops().arith()
             );
             fs.push(c);
@@ -717,22 +691,15 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         // inertial data then constant combinations of the same parameters).
         let reg_equiv = modified_equivalent(&reg.robot);
         let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
-        for (name, doc, shape, polys, idx) in [
+        for (func, polys, idx) in [
             (
-                "regressor",
-                "The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`)",
-                Shape::Matrix(Dim::N, Dim::P),
+                Func::Regressor,
                 mat_of(&reg.y),
                 (0..reg.p()).collect::<Vec<_>>(),
             ),
-            (
-                "base_regressor",
-                "The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`)",
-                Shape::Matrix(Dim::N, Dim::Pb),
-                mat_of(&bp.yb),
-                base_std.clone(),
-            ),
+            (Func::BaseRegressor, mat_of(&bp.yb), base_std.clone()),
         ] {
+            let doc = func.about();
             let outs: Vec<Id> = (0..n)
                 .flat_map(|i| idx.iter().map(move |&k| (i, k)))
                 .map(|(i, k)| cols[k][i])
@@ -766,10 +733,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                         .collect();
                     let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
                     let f = Function {
-                        name,
+                        func,
                         doc: String::new(),
-                        args: vec![Q, Qd, Qdd],
-                        shape,
                         graph: pg,
                         outputs: pouts,
                     };
@@ -778,10 +743,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .min_by_key(|(f, _)| f.ops().arith())
                 .expect("one projection at least");
             let mut ne = Function {
-                name,
+                func,
                 doc: String::new(),
-                args: vec![Q, Qd, Qdd],
-                shape,
                 graph: g,
                 outputs: outs,
             };
@@ -828,7 +791,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 fs.push(best.0);
                 continue;
             }
-            let closed = build(&leaves, name, "", &[Q, Qd, Qdd], shape, &polys)?;
+            let closed = build(&leaves, func, "", &polys)?;
             let closed_ops = closed.ops().arith();
             if closed_ops < best.1 {
                 let mut c = closed;
@@ -874,11 +837,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         }
         let (graph, outputs) = linear::share_linear_forms(&graph, &outputs);
         fs.push(Function {
-            name: "base_parameters",
-            doc: "The base parameters π_b = K π of standard parameters π (order of `PI`)."
-                .to_string(),
-            args: vec![Pi],
-            shape: Shape::Vector(Dim::Pb),
+            func: Func::BaseParameters,
+            doc: Func::BaseParameters.about().to_string(),
             graph,
             outputs,
         });
@@ -938,10 +898,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         })
         .collect::<Result<Vec<_>>>()?;
     let pi = Function {
-        name: "standard_parameters",
-        doc: "The standard parameters π from the description.".to_string(),
-        args: vec![],
-        shape: Shape::Vector(Dim::P),
+        func: Func::StandardParameters,
+        doc: Func::StandardParameters.about().to_string(),
         graph: graph.clone(),
         outputs: pi_ids.clone(),
     };
@@ -959,10 +917,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     }
     let (graph, pib_out) = linear::share_linear_forms(&graph, &pib_out);
     let pib = Function {
-        name: "base_parameter_values",
-        doc: "The base parameters π_b from the description.".to_string(),
-        args: vec![],
-        shape: Shape::Vector(Dim::Pb),
+        func: Func::BaseParameterValues,
+        doc: Func::BaseParameterValues.about().to_string(),
         graph,
         outputs: pib_out,
     };
@@ -985,11 +941,10 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     })
 }
 
-const POSE: &str = "The end-effector pose (4×4 homogeneous transform, base and tool included)";
-const JACOBIAN: &str =
-    "The geometric Jacobian of the end effector (6×N, rows v then ω, world frame)";
-const JDOT: &str = "J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration";
-const POTENTIAL: &str = "The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}";
+const POSE: &str = Func::ForwardKinematics.about();
+const JACOBIAN: &str = Func::Jacobian.about();
+const JDOT: &str = Func::JacobianDotQdot.about();
+const POTENTIAL: &str = Func::PotentialEnergy.about();
 
 /// `forward_kinematics`, `jacobian`, `jacobian_dot_qdot` and `potential_energy` by Horner on
 /// their closed forms (the end-effector frame `ee`, the Jacobian over the coordinates `coords`,
@@ -1002,23 +957,18 @@ fn kinematic_closed_forms(
     coords: &[usize],
     potential: &Poly,
 ) -> Result<Vec<Function>> {
-    use Arg::*;
     let mut fs = Vec::with_capacity(4);
     let pose = ee.to_mat4();
     fs.push(build(
         leaves,
-        "forward_kinematics",
+        Func::ForwardKinematics,
         &format!("{POSE}."),
-        &[Q],
-        Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
         &pose.iter().flatten().collect::<Vec<_>>(),
     )?);
     fs.push(build(
         leaves,
-        "jacobian",
+        Func::Jacobian,
         &format!("{JACOBIAN}."),
-        &[Q],
-        Shape::Matrix(Dim::Lit(6), Dim::N),
         &mat_of(jacobian),
     )?);
     let jdot: Vec<Poly> = jacobian
@@ -1032,18 +982,14 @@ fn kinematic_closed_forms(
         .collect();
     fs.push(build(
         leaves,
-        "jacobian_dot_qdot",
+        Func::JacobianDotQdot,
         &format!("{JDOT}."),
-        &[Q, Qd],
-        Shape::Vector(Dim::Lit(6)),
         &jdot.iter().collect::<Vec<_>>(),
     )?);
     fs.push(build(
         leaves,
-        "potential_energy",
+        Func::PotentialEnergy,
         &format!("{POTENTIAL}."),
-        &[Q],
-        Shape::Scalar,
         &[potential],
     )?);
     Ok(fs)
@@ -1051,57 +997,43 @@ fn kinematic_closed_forms(
 
 /// The same four functions on the expression graph, from world frames composed link by link.
 fn kinematic_graphs(leaves: &Leaves, robot: &Robot) -> Result<Vec<Function>> {
-    use Arg::*;
     let mut fs = Vec::with_capacity(4);
-    let on_graph = |name: &'static str,
-                    doc: String,
-                    args: Vec<Arg>,
-                    shape: Shape,
-                    f: &dyn Fn(&mut Graph) -> Result<Vec<Id>>|
-     -> Result<Function> {
-        let mut g = Graph::sharing_negated_differences();
-        let outs = f(&mut g).map_err(in_function(name))?;
-        // (None of them takes q̈: the forward recursion's q̈ inputs are zero.)
-        let (graph, outputs) = g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
-        Ok(Function {
-            name,
-            doc,
-            args,
-            shape,
-            graph,
-            outputs,
-        })
-    };
+    let on_graph =
+        |func: Func, doc: String, f: &dyn Fn(&mut Graph) -> Result<Vec<Id>>| -> Result<Function> {
+            let mut g = Graph::sharing_negated_differences();
+            let outs = f(&mut g).map_err(in_function(func.name()))?;
+            // (None of them takes q̈: the forward recursion's q̈ inputs are zero.)
+            let (graph, outputs) =
+                g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+            Ok(Function {
+                func,
+                doc,
+                graph,
+                outputs,
+            })
+        };
     let composed = "composed link by link on the expression graph";
     fs.push(on_graph(
-        "forward_kinematics",
+        Func::ForwardKinematics,
         format!("{POSE}, {composed}."),
-        vec![Q],
-        Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
         &|g| frames::pose(g, leaves, robot),
     )?);
     fs.push(on_graph(
-        "jacobian",
+        Func::Jacobian,
         format!("{JACOBIAN}, from the joint axes of the world frames {composed}."),
-        vec![Q],
-        Shape::Matrix(Dim::Lit(6), Dim::N),
         &|g| frames::jacobian(g, leaves, robot),
     )?);
     fs.push(on_graph(
-        "jacobian_dot_qdot",
+        Func::JacobianDotQdot,
         format!(
             "{JDOT}: the end effector's acceleration at q̈ = 0 without gravity, from \
              the Newton–Euler forward recursion on the expression graph."
         ),
-        vec![Q, Qd],
-        Shape::Vector(Dim::Lit(6)),
         &|g| frames::jacobian_dot_qdot(g, leaves, robot),
     )?);
     fs.push(on_graph(
-        "potential_energy",
+        Func::PotentialEnergy,
         format!("{POTENTIAL}, with the world frames {composed}."),
-        vec![Q],
-        Shape::Scalar,
         &|g| Ok(vec![frames::potential_energy(g, leaves, robot)?]),
     )?);
     Ok(fs)
@@ -1240,13 +1172,8 @@ fn forward_dynamics_with(
     let (g, out) = g.substitute(&out, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
     let (g, out) = linear::share_linear_forms(&g, &out);
     Ok(Function {
-        name: "forward_dynamics",
-        doc: "Forward dynamics q̈ = B(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − friction), by an unrolled \
-              LDLᵀ factorisation of B (no allocation, no pivoting: B is positive definite); n from the \
-              closed forms or from Newton–Euler with q̈ = 0, whichever needs fewer operations."
-            .to_string(),
-        args: vec![Arg::Q, Arg::Qd, Arg::Tau],
-        shape: Shape::Vector(Dim::N),
+        func: Func::ForwardDynamics,
+        doc: Func::ForwardDynamics.about().to_string(),
         graph: g,
         outputs: out,
     })
@@ -1515,7 +1442,7 @@ impl Emitter<'_> {
             stmts.push(quote!(v[#k] = #e;));
         }
         let out = |id: Id| -> TokenStream { render(self, g, &inline, &slot, id, false).0 };
-        let result = match f.shape {
+        let result = match f.shape() {
             Shape::Scalar => out(f.outputs[0]),
             Shape::Vector(_) => {
                 let items = f.outputs.iter().map(|&o| out(o));
@@ -1557,8 +1484,8 @@ impl Emitter<'_> {
 
     fn function(&self, f: &Function) -> TokenStream {
         let ty = &self.ty;
-        let name = format_ident!("{}", f.name);
-        let ret = self.ret_type(f.shape);
+        let name = format_ident!("{}", f.name());
+        let ret = self.ret_type(f.shape());
         let body = self.body(f);
         let p_arg = if f.uses_params() {
             quote!(p: &Params,)
@@ -1586,11 +1513,11 @@ impl Emitter<'_> {
             #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma, clippy::similar_names)]
         };
         let doc1 = format!(" {}", f.doc);
-        if f.args.contains(&Arg::Q) {
-            let rest: Vec<Arg> = f.args.iter().copied().filter(|a| *a != Arg::Q).collect();
+        if f.args().contains(&Arg::Q) {
+            let rest: Vec<Arg> = f.args().iter().copied().filter(|a| *a != Arg::Q).collect();
             let (decl, pass): (Vec<_>, Vec<_>) = rest.iter().map(|a| arg(*a)).unzip();
-            let all: Vec<_> = f.args.iter().map(|a| arg(*a).0).collect();
-            let with = format_ident!("{}_with", f.name);
+            let all: Vec<_> = f.args().iter().map(|a| arg(*a).0).collect();
+            let with = format_ident!("{}_with", f.name());
             let doc_with =
                 format!("{doc1} With the joint trig table `t` computed once by `Trig::new`.");
             let ops_with = self.ops_doc(f, false);
@@ -1613,7 +1540,7 @@ impl Emitter<'_> {
                 }
             }
         } else {
-            let decl: Vec<_> = f.args.iter().map(|a| arg(*a).0).collect();
+            let decl: Vec<_> = f.args().iter().map(|a| arg(*a).0).collect();
             let ops = self.ops_doc(f, false);
             quote! {
                 #[doc = #doc1]
@@ -1695,13 +1622,13 @@ impl Emitter<'_> {
 
     fn values(&self, f: &Function, cname: &str, doc: &str, names: &[String]) -> TokenStream {
         let ty = &self.ty;
-        let d = self.dim(match f.shape {
+        let d = self.dim(match f.shape() {
             Shape::Vector(d) => d,
             _ => Dim::Lit(0),
         });
         let names_doc = format!(" {doc} Order: {}.", names.join(", "));
         if f.uses_params() {
-            let name = format_ident!("{}", f.name);
+            let name = format_ident!("{}", f.name());
             let body = self.body(f);
             let ops = self.ops_doc(f, false);
             quote! {
@@ -1788,8 +1715,8 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
                     if g.as_const(o).is_none() {
                         return Err(Error::Invalid(format!(
                             "code generation: internal error: entry {} of `{}` is not a constant",
-                            entry_name(lowered, f.shape, k),
-                            f.name
+                            entry_name(lowered, f.shape(), k),
+                            f.name()
                         )));
                     }
                 }
@@ -1814,8 +1741,8 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
         };
         return Err(Error::Invalid(format!(
             "code generation: entry {} of `{}` has the constant {what}; {help}",
-            entry_name(lowered, f.shape, entry),
-            f.name
+            entry_name(lowered, f.shape(), entry),
+            f.name()
         )));
     }
     Ok(())
@@ -2071,37 +1998,36 @@ fn base_parameter_robot(robot: &Robot, reg: &Regressor, bp: &BaseParams) -> Opti
     Some(r)
 }
 
+/// A dimension of a `dyngen_rt::Model<N>` method's result (`N` or a literal).
+fn runtime_dim(d: Dim) -> TokenStream {
+    match d {
+        Dim::N => quote!(N),
+        Dim::P => quote!(P),
+        Dim::Pb => quote!(PB),
+        Dim::Lit(k) => {
+            let k = proc_macro2::Literal::usize_unsuffixed(k);
+            quote!(#k)
+        }
+    }
+}
+
 /// `impl ::dyngen_rt::Model<N>` by calls to the generated functions of the same names.
 fn runtime_impl(lowered: &Lowered) -> TokenStream {
     let symbolic = !lowered.params.is_empty();
-    let methods = [
-        (
-            "inverse_dynamics",
-            &[Arg::Q, Arg::Qd, Arg::Qdd][..],
-            quote!([f64; N]),
-        ),
-        ("inertia", &[Arg::Q][..], quote!([[f64; N]; N])),
-        ("coriolis", &[Arg::Q, Arg::Qd][..], quote!([[f64; N]; N])),
-        ("gravity", &[Arg::Q][..], quote!([f64; N])),
-        ("friction", &[Arg::Qd][..], quote!([f64; N])),
-        (
-            "forward_dynamics",
-            &[Arg::Q, Arg::Qd, Arg::Tau][..],
-            quote!([f64; N]),
-        ),
-        ("forward_kinematics", &[Arg::Q][..], quote!([[f64; 4]; 4])),
-        ("jacobian", &[Arg::Q][..], quote!([[f64; N]; 6])),
-        (
-            "jacobian_dot_qdot",
-            &[Arg::Q, Arg::Qd][..],
-            quote!([f64; 6]),
-        ),
-        ("kinetic_energy", &[Arg::Q, Arg::Qd][..], quote!(f64)),
-        ("potential_energy", &[Arg::Q][..], quote!(f64)),
-    ]
-    .into_iter()
-    .map(|(name, args, ret)| {
-        let id = format_ident!("{}", name);
+    let methods = Func::MODEL.iter().map(|&func| {
+        let id = format_ident!("{}", func.name());
+        let args = func.args();
+        let ret = match func.shape() {
+            Shape::Scalar => quote!(f64),
+            Shape::Vector(d) => {
+                let d = runtime_dim(d);
+                quote!([f64; #d])
+            }
+            Shape::Matrix(r, c) => {
+                let (r, c) = (runtime_dim(r), runtime_dim(c));
+                quote!([[f64; #c]; #r])
+            }
+        };
         let names: Vec<Ident> = args
             .iter()
             .map(|a| {
@@ -2118,7 +2044,7 @@ fn runtime_impl(lowered: &Lowered) -> TokenStream {
             })
             .collect();
         let pass_p = lowered
-            .function(name)
+            .get(func)
             .is_some_and(Function::uses_params)
             .then(|| quote!(self,));
         quote! {
@@ -2183,7 +2109,7 @@ pub fn op_counts(lowered: &Lowered) -> Vec<(&'static str, OpCount)> {
     lowered
         .functions
         .iter()
-        .map(|f| (f.name, f.ops()))
+        .map(|f| (f.name(), f.ops()))
         .collect()
 }
 
