@@ -46,7 +46,7 @@ pub enum Func {
 }
 
 impl Func {
-    /// Every generated function.
+    /// Every generated function (the `dyngen_rt::Model<N>` methods first, in the trait's order).
     pub const ALL: [Func; 16] = [
         Func::InverseDynamics,
         Func::Inertia,
@@ -66,20 +66,9 @@ impl Func {
         Func::BaseParameterValues,
     ];
 
-    /// The methods of `dyngen_rt::Model<N>`, in the trait's order.
-    pub const MODEL: [Func; 11] = [
-        Func::InverseDynamics,
-        Func::Inertia,
-        Func::Coriolis,
-        Func::Gravity,
-        Func::Friction,
-        Func::ForwardDynamics,
-        Func::ForwardKinematics,
-        Func::Jacobian,
-        Func::JacobianDotQdot,
-        Func::KineticEnergy,
-        Func::PotentialEnergy,
-    ];
+    /// The methods of `dyngen_rt::Model<N>`, in the trait's order: the first eleven of
+    /// [`Func::ALL`].
+    pub const MODEL: &'static [Func] = Func::ALL.split_at(11).0;
 
     /// The Rust name of the generated function (and of the trait method).
     pub const fn name(self) -> &'static str {
@@ -197,7 +186,6 @@ mod tests {
         names.dedup();
         assert_eq!(names.len(), Func::ALL.len());
         for f in Func::MODEL {
-            assert!(Func::ALL.contains(&f));
             assert!(
                 f.args().iter().any(|a| matches!(a, Arg::Q | Arg::Qd)),
                 "{f:?}"
