@@ -39,8 +39,7 @@ fn normalized(stderr: &str) -> String {
     let mut lines: Vec<&str> = stderr
         .lines()
         .filter(|l| {
-            !l.starts_with("error: aborting due to")
-                && !l.starts_with("For more information about")
+            !l.starts_with("error: aborting due to") && !l.starts_with("For more information about")
         })
         .collect();
     while lines.last().is_some_and(|l| l.trim().is_empty()) {
