@@ -166,39 +166,6 @@ fn add_to(map: &mut HashMap<Tv, Q>, key: Tv, q: &Q) {
     }
 }
 
-/// The partner of `key` in a fold of `ta` and `tb`: one factor of each replaced by its
-/// cosine/sine counterpart (`c1 c2 x → s1 s2 x`), built in one pass (this is the lookup
-/// that nearly every attempt makes and that nearly always misses).
-fn partner(key: &[(T, u32)], ta: T, tb: T) -> Tv {
-    let mut out = Tv::new();
-    let (fa, fb) = (ta.flip(), tb.flip());
-    let mut extra = [(fa, 1u32), (fb, 1u32)];
-    for &(x, e) in key {
-        let e = e - u32::from(x == ta) - u32::from(x == tb);
-        // The flipped factors meet their counterparts (same mask, other kind) here or not at
-        // all: merge them in.
-        let mut e2 = e;
-        for (f, n) in extra.iter_mut() {
-            if *f == x && *n > 0 {
-                e2 += *n;
-                *n = 0;
-            }
-        }
-        if e2 > 0 {
-            out.push((x, e2));
-        }
-    }
-    for (f, n) in extra {
-        if n > 0 {
-            match out.binary_search_by(|(x, _)| x.cmp(&f)) {
-                Ok(i) => out[i].1 += n,
-                Err(i) => out.insert(i, (f, n)),
-            }
-        }
-    }
-    out
-}
-
 /// Tries one fold with `key` as the `c_A c_B` (cosine) or `s_A c_B` (sine) side, among the
 /// terms of one non-trigonometric monomial (folds never change it). With `exact`, only
 /// folds that consume both terms entirely are made.
@@ -213,7 +180,8 @@ fn try_fold(map: &mut HashMap<Tv, Q>, key: &Tv, exact: bool) -> bool {
             if a == b || tb.sin || (!ta.sin && a > b) || ta.mask & tb.mask != 0 {
                 continue;
             }
-            let pkey = partner(key, ta, tb);
+            let base = remove_trig(&remove_trig(key, ta), tb);
+            let pkey = add_trig(add_trig(base.clone(), ta.flip()), tb.flip());
             let Some(p) = map.get(&pkey) else { continue };
             // cos(A+B) = cA cB − sA sB: k cA cB + p sA sB needs p = −k.
             // sin(A+B) = sA cB + cA sB: k sA cB + p cA sB needs p = k.
@@ -237,11 +205,7 @@ fn try_fold(map: &mut HashMap<Tv, Q>, key: &Tv, exact: bool) -> bool {
                 mask: ta.mask | tb.mask,
                 sin: ta.sin,
             };
-            add_to(
-                map,
-                add_trig(remove_trig(&remove_trig(key, ta), tb), sum),
-                &t,
-            );
+            add_to(map, add_trig(base, sum), &t);
             return true;
         }
     }
