@@ -193,8 +193,11 @@ fn push_reduced(mono: Monomial, coef: Q, out: &mut Vec<(Monomial, Q)>) {
     push_reduced(base.with_exp(cv, ce + 2), -coef, out);
 }
 
-/// Adds `c · m` to a sum kept as a hash map (zero coefficients are dropped by the caller).
-fn accumulate(acc: &mut rustc_hash::FxHashMap<Monomial, Q>, m: Monomial, c: Q) {
+/// A sum kept as a hash map from monomial to coefficient (zeros are dropped at the end).
+type Accumulator = rustc_hash::FxHashMap<Monomial, Q>;
+
+/// Adds `c · m` to a sum kept as a hash map.
+fn accumulate(acc: &mut Accumulator, m: Monomial, c: Q) {
     match acc.entry(m) {
         std::collections::hash_map::Entry::Occupied(mut e) => {
             let v = e.get() + &c;
@@ -203,6 +206,19 @@ fn accumulate(acc: &mut rustc_hash::FxHashMap<Monomial, Q>, m: Monomial, c: Q) {
         std::collections::hash_map::Entry::Vacant(e) => {
             e.insert(c);
         }
+    }
+}
+
+/// Adds `coef · mono` in normal form (see [`push_reduced`]); `scratch` is left empty.
+fn accumulate_reduced(
+    acc: &mut Accumulator,
+    mono: Monomial,
+    coef: Q,
+    scratch: &mut Vec<(Monomial, Q)>,
+) {
+    push_reduced(mono, coef, scratch);
+    for (m, c) in scratch.drain(..) {
+        accumulate(acc, m, c);
     }
 }
 
@@ -253,6 +269,13 @@ impl Poly {
             push_reduced(mono, coef, &mut out);
         }
         Poly::from_unsorted(out)
+    }
+
+    /// The polynomial of an accumulated sum: its non-zero terms, sorted.
+    fn from_accumulated(acc: Accumulator) -> Poly {
+        let mut terms: Vec<(Monomial, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        Poly { terms }
     }
 
     /// Builds a polynomial from arbitrary (possibly repeated) normal-form terms.
@@ -435,7 +458,7 @@ impl Poly {
     pub fn subs_simultaneous(&self, values: &[(Var, Poly)]) -> Poly {
         type Exps = SmallVec<[u32; 4]>;
         let mut products: rustc_hash::FxHashMap<Exps, Poly> = Default::default();
-        let mut acc: rustc_hash::FxHashMap<Monomial, Q> = Default::default();
+        let mut acc = Accumulator::default();
         acc.reserve(self.terms.len());
         let mut reduced = Vec::new();
         for (m, c) in &self.terms {
@@ -452,15 +475,10 @@ impl Poly {
                     .fold(Poly::one(), |p, ((_, value), &e)| &p * &value.pow(e))
             });
             for (fm, fc) in &product.terms {
-                push_reduced(rest.mul_raw(fm), c * fc, &mut reduced);
-                for (m, c) in reduced.drain(..) {
-                    accumulate(&mut acc, m, c);
-                }
+                accumulate_reduced(&mut acc, rest.mul_raw(fm), c * fc, &mut reduced);
             }
         }
-        let mut terms: Vec<(Monomial, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        Poly { terms }
+        Poly::from_accumulated(acc)
     }
 
     /// Substitutes several variables at once (values must not contain the substituted
@@ -600,20 +618,15 @@ impl Mul<&Poly> for &Poly {
         }
         // Many products usually collapse onto few monomials: accumulate in a hash map, then
         // sort only the distinct monomials.
-        let mut acc: rustc_hash::FxHashMap<Monomial, Q> = rustc_hash::FxHashMap::default();
+        let mut acc = Accumulator::default();
         acc.reserve(self.terms.len() + rhs.terms.len());
         for (ma, ca) in &self.terms {
             for (mb, cb) in &rhs.terms {
                 out.clear();
-                push_reduced(ma.mul_raw(mb), ca * cb, &mut out);
-                for (m, c) in out.drain(..) {
-                    accumulate(&mut acc, m, c);
-                }
+                accumulate_reduced(&mut acc, ma.mul_raw(mb), ca * cb, &mut out);
             }
         }
-        let mut terms: Vec<(Monomial, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        Poly { terms }
+        Poly::from_accumulated(acc)
     }
 }
 impl Neg for &Poly {
