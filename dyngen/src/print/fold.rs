@@ -58,7 +58,7 @@ impl T {
     }
 }
 
-type Tv = SmallVec<[(T, u32); 8]>;
+type Tv = SmallVec<[(T, u32); 4]>;
 
 /// Joint masks of the angles that may be folded: revolute joint angles (by symbol index)
 /// and the angle sums introduced by [`rebase`].
@@ -323,25 +323,24 @@ fn normalized(p: &Poly) -> (Q, Poly) {
 impl Folds {
     /// Folds `polys`, each distinct one (up to a rational factor) once, on all cores.
     pub fn new(robot: &Robot, polys: impl IntoIterator<Item = Poly>) -> Folds {
-        let mut index = HashMap::default();
-        let mut units = Vec::new();
-        for p in polys {
-            if p.is_zero() {
-                continue;
-            }
-            let (_, unit) = normalized(&p);
-            if let Entry::Vacant(v) = index.entry(unit) {
-                units.push(v.key().clone());
-                v.insert(units.len() - 1);
-            }
+        let mut index: HashMap<Poly, usize> = HashMap::default();
+        for p in polys.into_iter().filter(|p| !p.is_zero()) {
+            let next = index.len();
+            index.entry(normalized(&p).1).or_insert(next);
         }
-        let folded = crate::par::map(&units, |u| fold_angles(robot, u));
+        // In order of first appearance (which one of equal residue polynomials is folded).
+        let mut units: Vec<(&Poly, usize)> = index.iter().map(|(u, &i)| (u, i)).collect();
+        units.sort_unstable_by_key(|&(_, i)| i);
+        let folded = crate::par::map(&units, |&(u, _)| fold_angles(robot, u));
         Folds { index, folded }
     }
 
     /// The folded form of `p`, equal to [`fold_angles`]`(robot, p)` for a polynomial that
     /// [`Folds::new`] did not see.
     pub fn fold(&self, robot: &Robot, p: &Poly) -> Vec<FoldedTerm> {
+        if self.index.is_empty() {
+            return fold_angles(robot, p);
+        }
         if p.is_zero() {
             return Vec::new();
         }
