@@ -7,7 +7,7 @@
 #[path = "support/mod.rs"]
 mod out;
 
-use dyngen::simulate::{plot_svg, Panel};
+use dyngen_cli::simulate::{plot_svg, Panel};
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{ComputedTorque, CosineSwing, Reference, Sampling, SimOptions, Simulator};
 use dyngen_rt::Model;
@@ -69,7 +69,7 @@ fn main() {
         max_err(&nofric)
     );
     let (csv, svg) = out::paths("computed_torque");
-    out::write_csv(&csv, &dyngen::simulate::csv_header(6), &rows);
+    out::write_csv(&csv, &dyngen_cli::simulate::csv_header(6), &rows);
     let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let col = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<_>>();
     let err = |e: &[[f64; 6]], i: usize| e.iter().map(|x| x[i] * 1e3).collect::<Vec<_>>();

@@ -10,8 +10,8 @@
 mod out;
 
 use dyngen::identify::{identify, Sample};
-use dyngen::simulate::{plot_svg, Panel};
 use dyngen::{LoadOptions, Robot};
+use dyngen_cli::simulate::{plot_svg, Panel};
 use dyngen_rt::sim::{ComputedTorque, SimOptions, Simulator};
 use generated_examples::puma560;
 

@@ -6,7 +6,7 @@
 #[path = "support/mod.rs"]
 mod out;
 
-use dyngen::simulate::{plot_svg, Panel};
+use dyngen_cli::simulate::{plot_svg, Panel};
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{Passive, SimOptions, Simulator};
 use dyngen_rt::Model;
@@ -40,7 +40,7 @@ fn main() {
         drift / e0.abs().max(tmax)
     );
     let (csv, svg) = out::paths("passive");
-    out::write_csv(&csv, &dyngen::simulate::csv_header(6), &rows);
+    out::write_csv(&csv, &dyngen_cli::simulate::csv_header(6), &rows);
     let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let col = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<_>>();
     let panels = [

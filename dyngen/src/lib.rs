@@ -23,6 +23,7 @@ pub mod codegen;
 pub mod coupling;
 pub mod error;
 pub mod expr;
+#[cfg(feature = "identify")]
 pub mod identify;
 pub mod kinematics;
 pub mod lagrange;
@@ -35,7 +36,6 @@ pub mod print;
 pub mod recursive;
 pub mod regressor;
 pub mod robot;
-pub mod simulate;
 pub mod symbols;
 
 pub use error::{Diagnostic, Error, Pos, Result};

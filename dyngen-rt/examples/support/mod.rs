@@ -21,7 +21,10 @@ pub fn write_csv(path: &std::path::Path, header: &str, rows: &[Vec<f64>]) {
     let mut s = String::from(header);
     s.push('\n');
     for r in rows {
-        let line: Vec<String> = r.iter().map(|&x| dyngen::simulate::csv_float(x)).collect();
+        let line: Vec<String> = r
+            .iter()
+            .map(|&x| dyngen_cli::simulate::csv_float(x))
+            .collect();
         s.push_str(&line.join(","));
         s.push('\n');
     }

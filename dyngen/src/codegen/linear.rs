@@ -15,22 +15,21 @@
 //! is kept only if it evaluates fewer `+ − × ÷` than the input.
 
 use super::graph::{Graph, Id, Input, Node};
-use num_bigint::BigInt;
-use num_integer::Integer;
-use num_rational::BigRational;
-use num_traits::{Float, One, Signed, ToPrimitive, Zero};
+use dashu_int::ops::{Gcd, UnsignedAbs};
+use dashu_int::IBig;
+use dashu_ratio::RBig;
 use std::collections::BTreeMap;
 
 /// An exact dyadic rational m · 2^e, normalised (m odd, or m = 0 and e = 0) so that equal
 /// values are equal structurally. Sums and products of f64 values stay dyadic.
 #[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
 struct Coef {
-    m: BigInt,
+    m: IBig,
     e: i64,
 }
 
 impl Coef {
-    fn new(m: BigInt, e: i64) -> Coef {
+    fn new(m: IBig, e: i64) -> Coef {
         match m.trailing_zeros() {
             None => Coef::default(),
             Some(z) => Coef {
@@ -44,18 +43,24 @@ impl Coef {
         if !x.is_finite() {
             return None;
         }
-        let (mant, exp, sign) = x.integer_decode();
-        Some(Coef::new(
-            BigInt::from(mant) * i64::from(sign),
-            i64::from(exp),
-        ))
+        if x == 0.0 {
+            return Some(Coef::default());
+        }
+        // x = ± mant · 2^exp with a 53-bit mant (subnormals: the stored bits).
+        let bits = x.to_bits();
+        let raw_exp = ((bits >> 52) & 0x7ff) as i64;
+        let frac = bits & ((1 << 52) - 1);
+        let (mant, exp) = if raw_exp == 0 {
+            (frac, -1074)
+        } else {
+            (frac | (1 << 52), raw_exp - 1075)
+        };
+        let sign = if x < 0.0 { -1 } else { 1 };
+        Some(Coef::new(IBig::from(mant) * sign, exp))
     }
 
     fn one() -> Coef {
-        Coef {
-            m: BigInt::one(),
-            e: 0,
-        }
+        Coef { m: IBig::ONE, e: 0 }
     }
 
     fn is_zero(&self) -> bool {
@@ -67,12 +72,12 @@ impl Coef {
     }
 
     fn is_negative(&self) -> bool {
-        self.m.is_negative()
+        self.m < IBig::ZERO
     }
 
     fn abs(&self) -> Coef {
         Coef {
-            m: self.m.abs(),
+            m: IBig::from((&self.m).unsigned_abs()),
             e: self.e,
         }
     }
@@ -110,15 +115,17 @@ impl Coef {
     /// power of two)`.
     fn ratio(&self, o: &Coef) -> Ratio {
         let (mut n, mut d) = (self.m.clone(), o.m.clone());
-        if d.is_negative() {
+        if d < IBig::ZERO {
             n = -n;
             d = -d;
         }
         if !d.is_one() {
             // Mantissas of f64 products: mostly small enough for a machine-word gcd.
-            let g = match (n.to_i128(), d.to_i128()) {
-                (Some(a), Some(b)) => BigInt::from(a.gcd(&b)),
-                _ => n.gcd(&d),
+            let g = match (i128::try_from(&n), i128::try_from(&d)) {
+                (Ok(a), Ok(b)) => {
+                    IBig::from(crate::poly::gcd_u128(a.unsigned_abs(), b.unsigned_abs()))
+                }
+                _ => IBig::from((&n).gcd(&d)),
             };
             if !g.is_one() {
                 n /= &g;
@@ -130,15 +137,15 @@ impl Coef {
 
     /// The nearest f64, if finite.
     fn float(&self) -> Option<f64> {
-        float_of(&(self.m.clone(), BigInt::one(), self.e))
+        float_of(&(self.m.clone(), IBig::ONE, self.e))
     }
 }
 
 /// n / d · 2^e.
-type Ratio = (BigInt, BigInt, i64);
+type Ratio = (IBig, IBig, i64);
 
 fn is_unit(r: &Ratio) -> bool {
-    r.2 == 0 && r.1.is_one() && r.0.abs().is_one()
+    r.2 == 0 && r.1.is_one() && (&r.0).unsigned_abs().is_one()
 }
 
 /// The nearest f64 of a ratio, if finite.
@@ -149,9 +156,7 @@ fn float_of((n, d, e): &Ratio) -> Option<f64> {
     } else {
         d <<= (-*e) as usize;
     }
-    BigRational::new_raw(n, d)
-        .to_f64()
-        .filter(|x| x.is_finite())
+    Some(RBig::from_parts_signed(n, d).to_f64().value()).filter(|x| x.is_finite())
 }
 
 /// A term of a linear form: a leaf's node id in the input graph, or `base + k` for the `k`-th
@@ -493,7 +498,9 @@ fn classify(
             Node::Div(a, b) => match (f(a), f(b)) {
                 // Division by a power of two (other constant divisors are folded into
                 // multiplications when the graph is built).
-                (Some(a), Some(b)) if b.is_constant() && b.constant.m.abs().is_one() => {
+                (Some(a), Some(b))
+                    if b.is_constant() && (&b.constant.m).unsigned_abs().is_one() =>
+                {
                     Some(a.scaled(&Coef {
                         m: b.constant.m.clone(),
                         e: -b.constant.e,

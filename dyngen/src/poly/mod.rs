@@ -8,7 +8,8 @@
 
 mod rational;
 
-pub use rational::{Residue, Q};
+pub(crate) use rational::gcd_u128;
+pub use rational::{Residue, Small, Q};
 
 use smallvec::SmallVec;
 use std::cmp::Ordering;

@@ -3,12 +3,9 @@
 //! `RBig`, whose Lehmer gcd keeps the long coefficients of numeric constant angles cheap
 //! (15× num-rational's binary gcd on 1,000–2,000-bit sums of products, measured).
 
-use dashu_int::ops::BitTest;
+use dashu_int::ops::{BitTest, UnsignedAbs};
+use dashu_int::{IBig, UBig};
 use dashu_ratio::RBig;
-use num_bigint::BigInt;
-use num_integer::Integer;
-use num_rational::{BigRational, Ratio};
-use num_traits::{CheckedAdd, CheckedDiv, CheckedMul, CheckedSub, One, Signed, ToPrimitive, Zero};
 use std::cmp::Ordering;
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -17,12 +14,137 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 #[derive(Clone)]
 pub enum Q {
     /// Fits in `i128 / i128` (always normalised, denominator > 0).
-    Small(Ratio<i128>),
+    Small(Small),
     /// Anything larger.
     Big(Box<RBig>),
     /// A rational whose digits are not kept, only its residue and its `f64` (see
     /// [`Q::residue`]).
     Residue(Residue),
+}
+
+/// A reduced fraction n/d of `i128`s with d > 0: the fast path of [`Q`]. Its arithmetic is
+/// checked; [`Q`] falls back to big rationals when a result does not fit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Small {
+    n: i128,
+    d: i128,
+}
+
+/// The gcd of |a| and |b| (binary, Stein), 0 only for a = b = 0.
+pub(crate) fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// The gcd of `i128`s as an `i128` (`None` only for gcd 2¹²⁷, of i128::MIN with itself or 0).
+fn gcd_i128(a: i128, b: i128) -> Option<i128> {
+    i128::try_from(gcd_u128(a.unsigned_abs(), b.unsigned_abs())).ok()
+}
+
+impl Small {
+    /// n/d reduced, with d > 0; `None` for d = 0 or when the reduced form does not fit.
+    pub fn new(n: i128, d: i128) -> Option<Small> {
+        if d == 0 {
+            return None;
+        }
+        if n == 0 {
+            return Some(Small { n: 0, d: 1 });
+        }
+        let g = gcd_i128(n, d)?;
+        let (n, d) = (n / g, d / g);
+        if d < 0 {
+            Some(Small {
+                n: n.checked_neg()?,
+                d: d.checked_neg()?,
+            })
+        } else {
+            Some(Small { n, d })
+        }
+    }
+
+    /// An integer.
+    pub const fn int(n: i128) -> Small {
+        Small { n, d: 1 }
+    }
+
+    /// The numerator.
+    pub fn numer(&self) -> i128 {
+        self.n
+    }
+
+    /// The denominator (> 0).
+    pub fn denom(&self) -> i128 {
+        self.d
+    }
+
+    fn is_integer(&self) -> bool {
+        self.d == 1
+    }
+
+    fn checked_add(&self, o: &Small) -> Option<Small> {
+        if self.d == o.d {
+            return Small::new(self.n.checked_add(o.n)?, self.d);
+        }
+        let g = gcd_i128(self.d, o.d)?;
+        let (a, b) = (self.d / g, o.d / g);
+        let n = self.n.checked_mul(b)?.checked_add(o.n.checked_mul(a)?)?;
+        Small::new(n, self.d.checked_mul(b)?)
+    }
+
+    fn checked_sub(&self, o: &Small) -> Option<Small> {
+        self.checked_add(&Small {
+            n: o.n.checked_neg()?,
+            d: o.d,
+        })
+    }
+
+    fn checked_mul(&self, o: &Small) -> Option<Small> {
+        // Cross-reduced first, so that the product is reduced and overflows only if it must.
+        let g1 = gcd_i128(self.n, o.d)?.max(1);
+        let g2 = gcd_i128(o.n, self.d)?.max(1);
+        let n = (self.n / g1).checked_mul(o.n / g2)?;
+        let d = (self.d / g2).checked_mul(o.d / g1)?;
+        Some(if n == 0 {
+            Small::int(0)
+        } else {
+            Small { n, d }
+        })
+    }
+
+    fn checked_div(&self, o: &Small) -> Option<Small> {
+        self.checked_mul(&o.recip()?)
+    }
+
+    /// 1/x (`None` for 0, or for i128::MIN's inverse).
+    fn recip(&self) -> Option<Small> {
+        match self.n.signum() {
+            0 => None,
+            1 => Some(Small {
+                n: self.d,
+                d: self.n,
+            }),
+            _ => Some(Small {
+                n: self.d.checked_neg()?,
+                d: self.n.checked_neg()?,
+            }),
+        }
+    }
 }
 
 /// The prime 2⁶¹ − 1 that residues are taken modulo.
@@ -104,12 +226,11 @@ impl Residue {
     fn of(q: &Q) -> Option<Residue> {
         let (n, d) = match q {
             Q::Residue(r) => return Some(*r),
-            Q::Small(r) => (i128_mod(*r.numer()), i128_mod(*r.denom())),
+            Q::Small(r) => (i128_mod(r.n), i128_mod(r.d)),
             Q::Big(b) => {
-                let p = dashu_int::IBig::from(P);
+                let p = IBig::from(P);
                 let n = i128::try_from(b.numerator() % &p).expect("below p");
-                let d = i128::try_from(dashu_int::IBig::from(b.denominator().clone()) % &p)
-                    .expect("below p");
+                let d = i128::try_from(IBig::from(b.denominator().clone()) % &p).expect("below p");
                 (i128_mod(n), i128_mod(d))
             }
         };
@@ -129,7 +250,7 @@ impl Residue {
             let k = x.round();
             // k = 0 cannot match: the residue is not zero.
             if k != 0.0 && (x - k).abs() <= 1e-9 * k.abs().max(1.0) && k.abs() < 1e15 {
-                let e = Q::Small(Ratio::new(k as i128, d));
+                let e = Q::Small(Small::new(k as i128, d).expect("d > 0"));
                 if Residue::of(&e).is_some_and(|r| r.res == self.res) {
                     return e;
                 }
@@ -201,54 +322,39 @@ impl Q {
     }
 
     /// Zero.
-    pub const ZERO: Q = Q::Small(Ratio::new_raw(0, 1));
+    pub const ZERO: Q = Q::Small(Small::int(0));
     /// One.
-    pub const ONE: Q = Q::Small(Ratio::new_raw(1, 1));
+    pub const ONE: Q = Q::Small(Small::int(1));
 
     /// An integer.
     pub fn int(n: i64) -> Q {
-        Q::Small(Ratio::from_integer(n as i128))
+        Q::Small(Small::int(n.into()))
     }
 
     /// `num / den`; panics only if `den == 0` (callers check).
     pub fn frac(num: i64, den: i64) -> Q {
-        Q::Small(Ratio::new(num as i128, den as i128))
+        Q::from_i128(num.into(), den.into())
     }
 
-    /// From big integers (normalised).
-    pub fn from_big(num: BigInt, den: BigInt) -> Q {
-        Self::norm(BigRational::new(num, den))
-    }
-
-    /// From a num-rational big rational (normalised).
-    fn norm(b: BigRational) -> Q {
-        match (b.numer().to_i128(), b.denom().to_i128()) {
-            (Some(n), Some(d)) => Q::Small(Ratio::new_raw(n, d)),
-            _ => {
-                let n: dashu_int::IBig = b.numer().to_string().parse().expect("integer text");
-                let d: dashu_int::UBig = b.denom().to_string().parse().expect("integer text");
-                Q::Big(Box::new(RBig::from_parts(n, d)))
-            }
-        }
+    /// From big integers (normalised); panics only if `den == 0`.
+    pub fn from_big(num: IBig, den: IBig) -> Q {
+        Self::from_rbig(RBig::from_parts_signed(num, den))
     }
 
     /// From a dashu big rational (reduced), small when it fits.
-    fn from_rbig(b: RBig) -> Q {
+    pub(crate) fn from_rbig(b: RBig) -> Q {
         match (
             i128::try_from(b.numerator()),
             i128::try_from(b.denominator()),
         ) {
-            (Ok(n), Ok(d)) => Q::Small(Ratio::new_raw(n, d)),
+            (Ok(n), Ok(d)) => Q::Small(Small { n, d }),
             _ => Q::Big(Box::new(b)),
         }
     }
 
     fn rbig(&self) -> RBig {
         match self {
-            Q::Small(r) => RBig::from_parts(
-                dashu_int::IBig::from(*r.numer()),
-                dashu_int::UBig::from(*r.denom() as u128),
-            ),
+            Q::Small(r) => RBig::from_parts(IBig::from(r.n), UBig::from(r.d as u128)),
             Q::Big(b) => (**b).clone(),
             Q::Residue(r) => Self::from_f64(r.val).rbig(),
         }
@@ -262,17 +368,6 @@ impl Q {
         }
     }
 
-    fn big(&self) -> BigRational {
-        match self {
-            Q::Small(r) => BigRational::new_raw(BigInt::from(*r.numer()), BigInt::from(*r.denom())),
-            Q::Big(b) => BigRational::new_raw(
-                b.numerator().to_string().parse().expect("integer text"),
-                b.denominator().to_string().parse().expect("integer text"),
-            ),
-            Q::Residue(r) => Self::from_f64(r.val).big(),
-        }
-    }
-
     /// Parses an exact decimal such as `0.4318`, `-12`, `1.5e-3`, `.5` (see
     /// [`crate::expr::parse_number`] for the limits and the reason of a failure).
     pub fn parse_decimal(s: &str) -> Option<Q> {
@@ -281,17 +376,16 @@ impl Q {
 
     /// `±digits · 10^scale`, for `digits` a non-empty string of ASCII digits.
     pub(crate) fn from_decimal_digits(neg: bool, digits: &str, scale: i64) -> Q {
-        let mut num: BigInt = digits.parse().unwrap_or_else(|_| BigInt::zero());
+        let mut num: IBig = digits.parse().unwrap_or(IBig::ZERO);
         if neg {
             num = -num;
         }
-        let ten = BigInt::from(10);
-        let q = if scale >= 0 {
-            BigRational::from_integer(num * num_traits::pow(ten, scale as usize))
+        let ten = IBig::from(10);
+        if scale >= 0 {
+            Self::from_rbig(RBig::from(num * ten.pow(scale as usize)))
         } else {
-            BigRational::new(num, num_traits::pow(ten, scale.unsigned_abs() as usize))
-        };
-        Self::norm(q)
+            Self::from_big(num, ten.pow(scale.unsigned_abs() as usize))
+        }
     }
 
     /// The size in bits: those of the numerator plus those of the denominator.
@@ -299,7 +393,7 @@ impl Q {
         match self {
             Q::Small(r) => {
                 let b = |x: u128| u64::from(128 - x.leading_zeros());
-                b(r.numer().unsigned_abs()) + b(r.denom().unsigned_abs())
+                b(r.n.unsigned_abs()) + b(r.d.unsigned_abs())
             }
             Q::Big(b) => (b.numerator().bit_len() + b.denominator().bit_len()) as u64,
             Q::Residue(_) => 64,
@@ -309,7 +403,7 @@ impl Q {
     /// Is this zero?
     pub fn is_zero(&self) -> bool {
         match self {
-            Q::Small(r) => r.is_zero(),
+            Q::Small(r) => r.n == 0,
             Q::Big(b) => b.is_zero(),
             Q::Residue(_) => false,
         }
@@ -318,7 +412,7 @@ impl Q {
     /// Is this one?
     pub fn is_one(&self) -> bool {
         match self {
-            Q::Small(r) => r.is_one(),
+            Q::Small(r) => r.n == 1 && r.d == 1,
             Q::Big(b) => b.is_one(),
             Q::Residue(_) => false,
         }
@@ -327,7 +421,7 @@ impl Q {
     /// Is this negative?
     pub fn is_negative(&self) -> bool {
         match self {
-            Q::Small(r) => r.is_negative(),
+            Q::Small(r) => r.n < 0,
             Q::Big(b) => b.sign() == dashu_int::Sign::Negative,
             Q::Residue(r) => r.val < 0.0,
         }
@@ -355,11 +449,11 @@ impl Q {
     pub fn to_f64(&self) -> f64 {
         match self {
             Q::Small(r) => {
-                let (n, d) = (*r.numer(), *r.denom());
+                let (n, d) = (r.n, r.d);
                 if n.unsigned_abs() < (1u128 << 53) && d < (1i128 << 53) {
                     n as f64 / d as f64
                 } else {
-                    self.big().to_f64().unwrap_or(f64::NAN)
+                    self.rbig().to_f64().value()
                 }
             }
             Q::Big(b) => b.to_f64().value(),
@@ -370,7 +464,7 @@ impl Q {
     /// The integer value, if this is a small integer.
     pub fn to_i64(&self) -> Option<i64> {
         match self {
-            Q::Small(r) if r.is_integer() => i64::try_from(*r.numer()).ok(),
+            Q::Small(r) if r.is_integer() => i64::try_from(r.n).ok(),
             _ => None,
         }
     }
@@ -378,7 +472,7 @@ impl Q {
     /// The largest integer not above this value.
     pub fn floor(&self) -> Q {
         match self {
-            Q::Small(r) => Q::Small(r.floor()),
+            Q::Small(r) => Q::Small(Small::int(r.n.div_euclid(r.d))),
             Q::Big(b) => Self::from_rbig(RBig::from(b.floor())),
             Q::Residue(r) => Self::from_f64(r.val.floor()),
         }
@@ -386,12 +480,16 @@ impl Q {
 
     /// The exact value of a finite `f64` (zero for NaN or infinities).
     pub fn from_f64(x: f64) -> Q {
-        BigRational::from_float(x).map_or(Q::ZERO, Self::norm)
+        RBig::try_from(x).map_or(Q::ZERO, Self::from_rbig)
     }
 
-    /// From numerator and denominator (`den != 0`), normalised.
+    /// From numerator and denominator, normalised; panics only if `den == 0`.
     pub fn from_i128(num: i128, den: i128) -> Q {
-        Q::Small(Ratio::new(num, den))
+        assert!(den != 0, "zero denominator");
+        match Small::new(num, den) {
+            Some(r) => Q::Small(r),
+            None => Self::from_big(num.into(), den.into()),
+        }
     }
 
     /// Multiplicative inverse (`None` for zero).
@@ -400,7 +498,10 @@ impl Q {
             return None;
         }
         Some(match self {
-            Q::Small(r) => Q::Small(r.recip()),
+            Q::Small(r) => match r.recip() {
+                Some(r) => Q::Small(r),
+                None => Self::from_rbig(RBig::ONE / self.rbig()),
+            },
             Q::Big(b) => Self::from_rbig(RBig::ONE / &**b),
             Q::Residue(_) => Residue::binop(&Q::ONE, self, '/'),
         })
@@ -421,7 +522,7 @@ impl Q {
     /// Numerator and denominator as decimal strings.
     pub fn parts(&self) -> (String, String) {
         match self {
-            Q::Small(r) => (r.numer().to_string(), r.denom().to_string()),
+            Q::Small(r) => (r.n.to_string(), r.d.to_string()),
             Q::Big(b) => (b.numerator().to_string(), b.denominator().to_string()),
             Q::Residue(r) => (format!("{:e}", r.val), "1".into()),
         }
@@ -433,7 +534,7 @@ impl Q {
             Q::Residue(_) => return None,
             // Most long coefficients are not decimals: decide that without big integers.
             Q::Small(r) => {
-                let mut den = r.denom().unsigned_abs();
+                let mut den = r.d.unsigned_abs();
                 let (mut a2, mut a5) = (0u32, 0u32);
                 while den % 2 == 0 {
                     den /= 2;
@@ -451,7 +552,7 @@ impl Q {
                 let scaled = 2i128
                     .checked_pow(k - a2)
                     .and_then(|f| 5i128.checked_pow(k - a5).and_then(|g| f.checked_mul(g)))
-                    .and_then(|f| r.numer().checked_mul(&f));
+                    .and_then(|f| r.n.checked_mul(f));
                 if let Some(scaled) = scaled {
                     return Some(decimal_point(
                         scaled < 0,
@@ -462,15 +563,12 @@ impl Q {
             }
             Q::Big(_) => {}
         }
-        let b = self.big();
-        let mut den = b.denom().clone();
-        let two = BigInt::from(2);
-        let five = BigInt::from(5);
-        let (mut a2, mut a5) = (0usize, 0usize);
-        while den.is_even() {
-            den /= &two;
-            a2 += 1;
-        }
+        let b = self.rbig();
+        let mut den = b.denominator().clone();
+        let a2 = den.trailing_zeros().unwrap_or(0);
+        den >>= a2;
+        let five = UBig::from(5u8);
+        let mut a5 = 0usize;
         while (&den % &five).is_zero() {
             den /= &five;
             a5 += 1;
@@ -479,10 +577,10 @@ impl Q {
             return None;
         }
         let k = a2.max(a5);
-        let scaled = b.numer() * num_traits::pow(BigInt::from(10), k) / b.denom();
+        let scaled = b.numerator() * IBig::from(10).pow(k) / IBig::from(b.denominator().clone());
         Some(decimal_point(
-            scaled.is_negative(),
-            scaled.abs().to_string(),
+            scaled < IBig::ZERO,
+            (&scaled).unsigned_abs().to_string(),
             k,
         ))
     }
@@ -561,10 +659,7 @@ impl Ord for Q {
         match (self, other) {
             (Q::Small(a), Q::Small(b)) => {
                 // Cross-multiplication may overflow; fall back to big when it does.
-                match (
-                    a.numer().checked_mul(b.denom()),
-                    b.numer().checked_mul(a.denom()),
-                ) {
+                match (a.n.checked_mul(b.d), b.n.checked_mul(a.d)) {
                     (Some(x), Some(y)) => x.cmp(&y),
                     _ => self.rb().cmp(&other.rb()),
                 }
@@ -620,7 +715,7 @@ impl Neg for Q {
     type Output = Q;
     fn neg(self) -> Q {
         match self {
-            Q::Small(r) if *r.numer() != i128::MIN => Q::Small(-r),
+            Q::Small(r) if r.n != i128::MIN => Q::Small(Small { n: -r.n, d: r.d }),
             Q::Residue(r) => Q::Residue(Residue {
                 res: if r.res == 0 { 0 } else { P - r.res },
                 val: -r.val,
@@ -687,10 +782,10 @@ mod tests {
     #[test]
     fn residues_decide_identities_exactly() {
         // An exact rational point with a 79-bit denominator, kept by its residue.
-        let (p, q) = (BigInt::from(1), BigInt::from(408_163_265_306i64));
+        let (p, q) = (IBig::from(1), IBig::from(408_163_265_306i64));
         let d = &q * &q + &p * &p;
         let c_exact = Q::from_big(&q * &q - &p * &p, d.clone());
-        let s_exact = Q::from_big(BigInt::from(2) * &p * &q, d);
+        let s_exact = Q::from_big(IBig::from(2) * &p * &q, d);
         let (c, s) = (c_exact.residue(), s_exact.residue());
         assert!(c.is_residue() && s.is_residue());
         assert_eq!(

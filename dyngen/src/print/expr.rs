@@ -3,11 +3,9 @@
 
 use super::fold::{Atom, FoldedTerm, Folds, Trig};
 use super::Format;
-use crate::poly::{Monomial, Poly, Var, VarKind, Q};
+use crate::poly::{gcd_u128, Monomial, Poly, Var, VarKind, Q};
 use crate::robot::{JointVar, Robot};
 use crate::symbols::Role;
-use num_integer::Integer;
-use num_rational::Ratio;
 use std::collections::{BTreeMap, HashMap};
 
 /// A readable expression, as produced by [`expr`].
@@ -217,18 +215,18 @@ fn coef_cost(q: &Q) -> usize {
 
 /// The positive gcd of rationals (`None` if any is big or on overflow).
 fn gcd(qs: &[&Q]) -> Option<Q> {
-    let mut num: i128 = 0;
-    let mut den: i128 = 1;
+    let mut num: u128 = 0;
+    let mut den: u128 = 1;
     for q in qs {
         let Q::Small(r) = q else { return None };
-        num = num.gcd(r.numer());
-        let g = den.gcd(r.denom());
-        den = (den / g).checked_mul(*r.denom())?;
+        num = gcd_u128(num, r.numer().unsigned_abs());
+        let d = r.denom().unsigned_abs();
+        den = (den / gcd_u128(den, d)).checked_mul(d)?;
     }
     if num == 0 {
         return None;
     }
-    Some(Q::Small(Ratio::new(num, den)))
+    Some(Q::from_i128(num.try_into().ok()?, den.try_into().ok()?))
 }
 
 /// Splits `Σ c_i m_i` into `content · common · Σ (c_i / content) (m_i / common)`: `common` is
@@ -562,8 +560,8 @@ fn rounded(x: f64) -> String {
 /// `(numerator, denominator)` of a non-integer with denominator ≤ 12 and |numerator| ≤ 100.
 fn small_fraction(q: &Q) -> Option<(i128, i128)> {
     match q {
-        Q::Small(r) if !r.is_integer() && *r.denom() <= 12 && r.numer().abs() <= 100 => {
-            Some((*r.numer(), *r.denom()))
+        Q::Small(r) if r.denom() != 1 && r.denom() <= 12 && r.numer().abs() <= 100 => {
+            Some((r.numer(), r.denom()))
         }
         _ => None,
     }

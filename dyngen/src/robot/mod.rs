@@ -1200,10 +1200,42 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
 }
 
 /// The principal moments (eigenvalues) of a symmetric 3×3 tensor.
+///
+/// Cyclic Jacobi rotations (Golub & Van Loan, §8.5): each zeroes one off-diagonal entry; the
+/// sweeps converge quadratically and stop when the off-diagonal part is below round-off of
+/// the diagonal. Accurate to round-off of the largest moment, as the checks need.
 pub(crate) fn principal_moments(f: &[[f64; 3]; 3]) -> [f64; 3] {
-    let mat = nalgebra::Matrix3::from_fn(|a, b| f[a][b]);
-    let ev = mat.symmetric_eigenvalues();
-    [ev[0], ev[1], ev[2]]
+    let mut a = *f;
+    for _sweep in 0..32 {
+        let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
+        let diag = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+        if off <= f64::EPSILON * 1e-3 * diag || off == 0.0 || !off.is_finite() {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            // The rotation (c, s) that zeroes a[p][q], with |θ| ≤ π/4.
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let t = if theta == 0.0 { 1.0 } else { t };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            // A ← Jᵀ A J, with J the rotation in the (p, q) plane.
+            for k in 0..3 {
+                let (akp, akq) = (a[k][p], a[k][q]);
+                a[k][p] = c * akp - s * akq;
+                a[k][q] = s * akp + c * akq;
+            }
+            for k in 0..3 {
+                let (apk, aqk) = (a[p][k], a[q][k]);
+                a[p][k] = c * apk - s * aqk;
+                a[q][k] = s * apk + c * aqk;
+            }
+        }
+    }
+    [a[0][0], a[1][1], a[2][2]]
 }
 
 /// The smallest principal moment of a symmetric 3×3 tensor.
@@ -1517,13 +1549,21 @@ fn mat4(
         .map(|(i, j)| out[i][j].as_constant().map(|q| q.to_f64()))
         .collect();
     if let Some(v) = num {
-        let r = nalgebra::Matrix3::from_row_slice(&v);
-        let err = (r * r.transpose() - nalgebra::Matrix3::identity())
-            .abs()
-            .max();
-        if err > 1e-6 || r.determinant() < 0.0 {
+        let r = |i: usize, j: usize| v[3 * i + j];
+        // The largest entry of |R Rᵀ − I|, and det R.
+        let err = (0..9)
+            .map(|k| {
+                let (i, j) = (k / 3, k % 3);
+                let dot: f64 = (0..3).map(|l| r(i, l) * r(j, l)).sum();
+                (dot - if i == j { 1.0 } else { 0.0 }).abs()
+            })
+            .fold(0.0, f64::max);
+        let det = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1))
+            - r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0))
+            + r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
+        if err > 1e-6 || det < 0.0 {
             return Err(ctx
-                .diag(m.pos, format!("the rotation part of {what} is not a rotation (|R Rᵀ − I| = {err:.2e}, det R = {:.4})", r.determinant()))
+                .diag(m.pos, format!("the rotation part of {what} is not a rotation (|R Rᵀ − I| = {err:.2e}, det R = {det:.4})"))
                 .with_hint("the upper-left 3x3 block must be orthonormal with determinant +1"));
         }
     } else {
@@ -1700,9 +1740,9 @@ const EXACT_POINT_BITS: u64 = 32;
 /// denominators are kept by their residues ([`Q::residue`]), which keep every identity and
 /// zero test exact at the cost of small-rational arithmetic.
 pub(crate) fn rational_point(x: f64) -> (Q, Q) {
-    use num_bigint::BigInt;
-    use num_rational::BigRational;
-    use num_traits::{Signed, Zero};
+    use dashu_int::ops::{Abs, BitTest, UnsignedAbs};
+    use dashu_int::IBig;
+    use dashu_ratio::RBig;
     use std::f64::consts::FRAC_PI_2;
     // Large angles: reduce through the accurately reduced sin and cos.
     let x = if x.abs() > 1e6 {
@@ -1712,34 +1752,29 @@ pub(crate) fn rational_point(x: f64) -> (Q, Q) {
     };
     let m = (x / FRAC_PI_2).round();
     let phi = x - m * FRAC_PI_2;
-    let t = BigRational::from_float((phi / 2.0).tan()).unwrap_or_else(BigRational::zero);
-    let tol = BigRational::from_float(ANGLE_TOLERANCE / 2.0).expect("finite");
+    let t = RBig::try_from((phi / 2.0).tan()).unwrap_or(RBig::ZERO);
+    let tol = RBig::try_from(ANGLE_TOLERANCE / 2.0).expect("finite");
     // Convergents h/k of the continued fraction of t, until |t − h/k| ≤ tol.
-    let (mut h0, mut k0, mut h1, mut k1) = (
-        BigInt::from(0),
-        BigInt::from(1),
-        BigInt::from(1),
-        BigInt::from(0),
-    );
+    let (mut h0, mut k0, mut h1, mut k1) = (IBig::ZERO, IBig::ONE, IBig::ONE, IBig::ZERO);
     let mut rest = t.clone();
     loop {
-        let a = rest.floor().to_integer();
+        let a = rest.floor();
         let (h2, k2) = (&a * &h1 + &h0, &a * &k1 + &k0);
         (h0, k0, h1, k1) = (h1, k1, h2, k2);
-        let err = (&t - BigRational::new(h1.clone(), k1.clone())).abs();
-        let frac = &rest - BigRational::from_integer(a);
+        let err = (&t - RBig::from_parts_signed(h1.clone(), k1.clone())).abs();
+        let frac = &rest - RBig::from(a);
         if err <= tol || frac.is_zero() {
             break;
         }
-        rest = frac.recip();
+        rest = RBig::ONE / frac;
     }
     let (p, q) = (h1, k1);
     let d = &q * &q + &p * &p;
     let c = Q::from_big(&q * &q - &p * &p, d.clone());
-    let s = Q::from_big(BigInt::from(2) * &p * &q, d.clone());
+    let s = Q::from_big(IBig::from(2) * &p * &q, d.clone());
     // Long denominators would make the closed forms' coefficients thousands of bits long:
     // such points are kept by their residues (exact identities, f64 values).
-    let (c, s) = if d.bits() > EXACT_POINT_BITS {
+    let (c, s) = if d.unsigned_abs().bit_len() as u64 > EXACT_POINT_BITS {
         (c.residue(), s.residue())
     } else {
         (c, s)
@@ -1764,6 +1799,41 @@ pub(crate) fn normalise_angle_key(key: Poly) -> (Poly, bool) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn principal_moments_are_the_eigenvalues() {
+        // R diag(λ) Rᵀ for rotations R about skew axes: the moments come back to round-off.
+        for (lambda, (a, b)) in [
+            ([1.0, 2.0, 3.0], (0.3, 1.1)),
+            ([0.0, 0.0, 0.25], (-0.7, 0.4)),
+            ([2.0, 2.0, 5.0], (1.3, -2.2)),
+            ([-3.5e-8, 0.02, 0.021], (0.2, 0.9)),
+            ([1e-35, 4e-30, 4e-30], (2.0, 0.1)),
+        ] {
+            let (ca, sa, cb, sb) = (f64::cos(a), f64::sin(a), f64::cos(b), f64::sin(b));
+            // R = Rz(a) Rx(b)
+            let r = [
+                [ca, -sa * cb, sa * sb],
+                [sa, ca * cb, -ca * sb],
+                [0.0, sb, cb],
+            ];
+            let mut f = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    f[i][j] = (0..3).map(|k| r[i][k] * lambda[k] * r[j][k]).sum();
+                }
+            }
+            let mut got = principal_moments(&f);
+            got.sort_by(f64::total_cmp);
+            let scale = lambda.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for k in 0..3 {
+                assert!(
+                    (got[k] - lambda[k]).abs() <= 1e-14 * scale,
+                    "{lambda:?}: {got:?}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn reserved_names() {

@@ -232,7 +232,7 @@ enum Cmd {
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
         /// Most steps (CSV rows) a run may take; checked before the simulation starts.
-        #[arg(long, value_name = "N", default_value_t = dyngen::simulate::MAX_STEPS)]
+        #[arg(long, value_name = "N", default_value_t = dyngen_cli::simulate::MAX_STEPS)]
         max_steps: u64,
     },
 }
@@ -537,7 +537,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             set,
             max_steps,
         } => {
-            use dyngen::simulate::{self, ControllerKind, Interpreter};
+            use dyngen_cli::simulate::{self, ControllerKind, Interpreter};
             // Before any work: the step cap and outputs that would clobber an input.
             simulate::check_steps(duration, dt, max_steps)?;
             let mut outputs = vec![("--csv", csv.as_path())];

@@ -2,8 +2,8 @@
 //! conservation without torque and friction, dissipation with viscous friction, the energy
 //! balance, and computed-torque tracking on the nominal model.
 
-use dyngen::simulate::Interpreter;
 use dyngen::{LoadOptions, Robot};
+use dyngen_cli::simulate::Interpreter;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{ComputedTorque, CosineSwing, Passive, Reference, SimOptions, Simulator};
 use dyngen_rt::Model;

@@ -2,8 +2,8 @@
 //! geometric and the ZYZ analytical Jacobian: finite differences, B_A computed both ways, the
 //! operational-space equation along the joint dynamics, and singular configurations.
 
-use dyngen::simulate::Interpreter;
 use dyngen::{LoadOptions, Robot};
+use dyngen_cli::simulate::Interpreter;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::linalg::{mat_mul, mat_vec, transpose, Lu};
 use dyngen_rt::opspace::{

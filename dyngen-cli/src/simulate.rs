@@ -1,5 +1,5 @@
 //! Simulation of a robot known only at run time (`dyngen simulate`): the lowered expression
-//! graphs of [`codegen::lower`] are interpreted behind the [`dyngen_rt::Model`] trait and
+//! graphs of [`dyngen::codegen::lower`] are interpreted behind the [`dyngen_rt::Model`] trait and
 //! integrated by [`dyngen_rt::sim`], with the trajectory written as CSV and plotted as SVG.
 //!
 //! The interpreter evaluates the same graphs the code generator emits, so a simulation here
@@ -10,10 +10,10 @@
 //! q_d,i(t) = q0_i + A (1 − cos 2π f t) (rest at q0 at t = 0, a swing of 2A with period 1/f),
 //! with critically damped gains K_p = ω_n², K_d = 2 ω_n.
 
-use crate::codegen::{self, EvalInput, Func, Function, Lowered};
-use crate::error::{Error, Result};
-use crate::outfile::AtomicFile;
-use crate::robot::Robot;
+use dyngen::codegen::{self, EvalInput, Func, Function, Lowered};
+use dyngen::error::{Error, Result};
+use dyngen::outfile::AtomicFile;
+use dyngen::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
     ComputedTorque, Controller, CosineSwing, GravityCompensation, Integrator, Passive, Reference,
@@ -499,7 +499,7 @@ fn record<M: Model<N>, const N: usize>(
 ) -> Result<Summary> {
     let steps = check_steps(cfg.duration, cfg.dt, cfg.max_steps)?;
     let mut sim = Simulator::new(m, opts, q0, qd0).map_err(sim_error)?;
-    let io = |e: std::io::Error| crate::outfile::write_error(&cfg.csv, &e);
+    let io = |e: std::io::Error| dyngen::outfile::write_error(&cfg.csv, &e);
     // Written to a temporary file renamed over the target at the end, so that a failed run
     // leaves an existing file untouched.
     let mut csv_file = AtomicFile::create(&cfg.csv)?;
