@@ -81,13 +81,11 @@ impl fmt::Display for Diagnostic {
 impl std::error::Error for Diagnostic {}
 
 /// Errors of the dyngen library.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug)]
 pub enum Error {
     /// A problem in a robot description or other user input, with its location.
-    #[error("{0}")]
     Input(Box<Diagnostic>),
     /// A file could not be read.
-    #[error("{path}: cannot read file: {source}")]
     Io {
         /// The path as given.
         path: String,
@@ -95,11 +93,32 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A free symbol has no value where a number is needed.
-    #[error("symbol `{0}` has no value; give it one in `params:` or with `--set {0}=VALUE`")]
     Unbound(String),
     /// A request that does not fit the model (e.g. a state vector of the wrong length).
-    #[error("{0}")]
     Invalid(String),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Input(d) => d.fmt(f),
+            Error::Io { path, source } => write!(f, "{path}: cannot read file: {source}"),
+            Error::Unbound(s) => write!(
+                f,
+                "symbol `{s}` has no value; give it one in `params:` or with `--set {s}=VALUE`"
+            ),
+            Error::Invalid(s) => f.write_str(s),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
 }
 
 impl From<Diagnostic> for Error {

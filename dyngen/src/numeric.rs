@@ -10,16 +10,17 @@ use crate::symbols::Role;
 use std::collections::HashMap;
 
 /// A joint state: positions, velocities, accelerations.
-#[derive(Clone, Debug, PartialEq, Default, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serialize", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serialize", serde(deny_unknown_fields))]
 pub struct State {
     /// Joint positions q.
     pub q: Vec<f64>,
     /// Joint velocities q̇ (zero if absent).
-    #[serde(default)]
+    #[cfg_attr(feature = "serialize", serde(default))]
     pub qd: Vec<f64>,
     /// Joint accelerations q̈ (zero if absent).
-    #[serde(default)]
+    #[cfg_attr(feature = "serialize", serde(default))]
     pub qdd: Vec<f64>,
 }
 
@@ -203,30 +204,31 @@ fn unbound(robot: &Robot, v: Var) -> Error {
 }
 
 /// The numeric model at one state, as printed by `dyngen eval`.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serialize", derive(serde::Serialize))]
 pub struct Evaluation {
     /// B(q).
-    #[serde(rename = "B")]
+    #[cfg_attr(feature = "serialize", serde(rename = "B"))]
     pub b: Vec<Vec<f64>>,
     /// C(q, q̇).
-    #[serde(rename = "C")]
+    #[cfg_attr(feature = "serialize", serde(rename = "C"))]
     pub c: Vec<Vec<f64>>,
     /// g(q).
     pub g: Vec<f64>,
     /// τ = B q̈ + C q̇ + g (+ friction when asked).
     pub tau: Vec<f64>,
     /// Geometric Jacobian of the end effector, 6×n (rows v then ω).
-    #[serde(rename = "J")]
+    #[cfg_attr(feature = "serialize", serde(rename = "J"))]
     pub j: Vec<Vec<f64>>,
     /// End-effector pose, 4×4.
     pub pose: Vec<Vec<f64>>,
     /// Regressor Y(q, q̇, q̈), n×p (friction columns included when the robot declares friction).
-    #[serde(rename = "Y")]
+    #[cfg_attr(feature = "serialize", serde(rename = "Y"))]
     pub y: Vec<Vec<f64>>,
     /// Standard parameters π from the description.
     pub pi: Vec<f64>,
     /// Base regressor Y_b, n×p_b.
-    #[serde(rename = "Yb")]
+    #[cfg_attr(feature = "serialize", serde(rename = "Yb"))]
     pub yb: Vec<Vec<f64>>,
     /// Base parameters π_b = K π.
     pub pib: Vec<f64>,

@@ -748,9 +748,126 @@ impl Graph {
     }
 }
 
+/// The number of `+ − × ÷` nodes reachable from a list of roots, kept up to date as the roots
+/// change: each node holds the count of its live parents and roots, so a change walks only the
+/// nodes that become live or dead. [`LiveOps::set_roots`] gives what a fresh walk from the new
+/// roots would count.
+#[derive(Debug, Default)]
+pub(crate) struct LiveOps {
+    refs: Vec<u32>,
+    roots: Vec<Id>,
+    ops: usize,
+}
+
+impl LiveOps {
+    /// Makes `roots` the roots (position by position) and returns the live operation count.
+    pub(crate) fn set_roots(&mut self, g: &Graph, roots: &[Id]) -> usize {
+        self.refs.resize(g.nodes.len(), 0);
+        if self.roots.len() != roots.len() {
+            for r in std::mem::take(&mut self.roots) {
+                self.release(g, r);
+            }
+            self.roots = vec![Id::MAX; roots.len()];
+        }
+        for (p, &new) in roots.iter().enumerate() {
+            let old = self.roots[p];
+            if old != new {
+                // The new root first, so that shared nodes never die and come back.
+                self.acquire(g, new);
+                if old != Id::MAX {
+                    self.release(g, old);
+                }
+                self.roots[p] = new;
+            }
+        }
+        self.ops
+    }
+
+    fn acquire(&mut self, g: &Graph, id: Id) {
+        let mut stack = vec![id];
+        while let Some(id) = stack.pop() {
+            let r = &mut self.refs[id as usize];
+            *r += 1;
+            if *r == 1 {
+                self.follow(g, id, &mut stack, true);
+            }
+        }
+    }
+
+    fn release(&mut self, g: &Graph, id: Id) {
+        let mut stack = vec![id];
+        while let Some(id) = stack.pop() {
+            let r = &mut self.refs[id as usize];
+            *r -= 1;
+            if *r == 0 {
+                self.follow(g, id, &mut stack, false);
+            }
+        }
+    }
+
+    /// A node that became live (or dead): its operation counted (or not), its children next.
+    fn follow(&mut self, g: &Graph, id: Id, stack: &mut Vec<Id>, live: bool) {
+        match g.node(id) {
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                if live {
+                    self.ops += 1;
+                } else {
+                    self.ops -= 1;
+                }
+                stack.push(a);
+                stack.push(b);
+            }
+            Node::Neg(a) | Node::Sqrt(a) => stack.push(a),
+            Node::Const(_) | Node::Input(_) => {}
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The incremental count equals a fresh count after every change of roots, on a random
+    /// graph with shared subexpressions.
+    #[test]
+    fn live_ops_follow_the_roots() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |k: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % k as u64) as usize
+        };
+        let mut g = Graph::new();
+        let mut ids: Vec<Id> = (0..4).map(|k| g.input(Input::Q(k))).collect();
+        for _ in 0..300 {
+            let (a, b) = (ids[next(ids.len())], ids[next(ids.len())]);
+            let id = match next(6) {
+                0 => g.add(a, b),
+                1 => g.sub(a, b),
+                2 => g.mul(a, b),
+                3 => g.div(a, b),
+                4 => g.neg(a),
+                _ => g.sqrt(a),
+            };
+            ids.push(id);
+        }
+        let mut live = LiveOps::default();
+        let mut roots: Vec<Id> = (0..6).map(|_| ids[next(ids.len())]).collect();
+        for step in 0..200 {
+            if step == 100 {
+                // A change of length starts afresh.
+                roots.push(ids[next(ids.len())]);
+            }
+            let p = next(roots.len());
+            roots[p] = ids[next(ids.len())];
+            assert_eq!(
+                live.set_roots(&g, &roots),
+                g.count(&roots).arith(),
+                "step {step}"
+            );
+        }
+    }
 
     /// Chosen signs keep every output's value and the `+ − × ÷` count, and take the
     /// negations a sign can travel away from: here `−(x·y)` and `−(x·y − z)` as outputs

@@ -383,13 +383,31 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         .map(|p| (p.name.clone(), p.var))
         .collect();
     let free_vars: Vec<Var> = free.iter().map(|f| f.1).collect();
-    let (reg, bp) = regressor_and_base(robot);
-    let leaves = Leaves::new(&reg.robot, &values, &free_vars)?;
-    let closed_forms = (!graph_only(robot)).then(|| {
-        let model = Model::new(robot);
-        let tau = model.tau(robot, true);
-        ClosedForms { model, tau }
+    // The symbolic steps, three at a time: the regressor and base parameters of the
+    // description, its closed forms, and the modified-DH equivalent with its base-parameter
+    // form.
+    let ((reg, bp), closed_forms, (equiv, equiv_base)) = std::thread::scope(|s| {
+        // A standard-DH robot also runs in the equivalent modified-DH frames (joint axes along
+        // the frames' z axes through their origins), which saves the axis-offset terms.
+        let equivalent = s.spawn(|| {
+            let equiv = (!coupled).then(|| modified_equivalent(robot)).flatten();
+            let equiv_base = equiv.as_ref().and_then(|e| {
+                let (reg, bp) = regressor_and_base(e);
+                base_parameter_robot(e, &reg, &bp)
+            });
+            (equiv, equiv_base)
+        });
+        let closed = s.spawn(|| {
+            (!graph_only(robot)).then(|| {
+                let model = Model::new(robot);
+                let tau = model.tau(robot, true);
+                ClosedForms { model, tau }
+            })
+        });
+        let rb = regressor_and_base(robot);
+        (rb, crate::par::join(closed), crate::par::join(equivalent))
     });
+    let leaves = Leaves::new(&reg.robot, &values, &free_vars)?;
     let coords = robot.coordinates();
     let offsets = coords
         .iter()
@@ -400,7 +418,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     // B, g and C: Horner on the closed forms, or read off the Newton–Euler graph (B = ∂τ/∂q̈;
     // g = τ(q, 0, 0); C = ½ ∂(C q̇)/∂q̇, exact for the Christoffel form since c_ijk = c_ikj),
     // whichever needs fewer operations.
-    let nn = n as u32;
     // Newton–Euler runs on the description's own inertial data and, where the base parameters
     // are polynomial, on the base-parameter form: the base standard parameters replaced by
     // π_b and the regrouped ones by zero (Y π' = Y_b π_b = Y π exactly), which folds away
@@ -409,13 +426,6 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     let base_form = (!coupled)
         .then(|| base_parameter_robot(robot, &reg, &bp))
         .flatten();
-    // A standard-DH robot also runs in the equivalent modified-DH frames (joint axes along
-    // the frames' z axes through their origins), which saves the axis-offset terms.
-    let equiv = (!coupled).then(|| modified_equivalent(robot)).flatten();
-    let equiv_base = equiv.as_ref().and_then(|e| {
-        let (reg, bp) = regressor_and_base(e);
-        base_parameter_robot(e, &reg, &bp)
-    });
     let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
         .filter(|_| !coupled)
         .chain(base_form.as_ref().map(|r| (r, " in base-parameter form")))
@@ -426,82 +436,14 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .map(|r| (r, " in modified-DH frames and base-parameter form")),
         )
         .collect();
-    let mut candidates: [Vec<(Graph, Vec<Id>, String)>; 5] = Default::default();
-    for &(r, label) in &forms {
-        let mut ne_g = Graph::sharing_negated_differences();
-        let ne_tau = rnea::newton_euler(&mut ne_g, &leaves, r, true, false)
-            .map_err(in_function("gravity"))?;
-        let mut ne_v = Graph::sharing_negated_differences();
-        let ne_vel = rnea::newton_euler(&mut ne_v, &leaves, r, false, false)
-            .map_err(in_function("coriolis"))?;
-        let inertia_ne = {
-            let wrt: Vec<Input> = (0..nn).map(Input::Qdd).collect();
-            let (g, cols) = ne_g.derivatives(&ne_tau, &wrt);
-            let outs: Vec<Id> = (0..n)
-                .flat_map(|i| (0..n).map(move |j| (i, j)))
-                .map(|(i, j)| cols[j][i])
-                .collect();
-            g.substitute(&outs, |i| {
-                matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
-            })
-        };
-        let gravity_ne = ne_g.substitute(&ne_tau, |i| {
-            matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
-        });
-        let coriolis_ne = {
-            let (v, vout) = ne_v.substitute(&ne_vel, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
-            let wrt: Vec<Input> = (0..nn).map(Input::Qd).collect();
-            let (mut g, cols) = v.derivatives(&vout, &wrt);
-            let half = g.constant(0.5);
-            let outs: Vec<Id> = (0..n)
-                .flat_map(|i| (0..n).map(move |j| (i, j)))
-                .map(|(i, j)| cols[j][i])
-                .collect::<Vec<_>>()
-                .into_iter()
-                .map(|d| g.mul(half, d))
-                .collect();
-            g.substitute(&outs, |_| None)
-        };
-        let mut ke_g = Graph::sharing_negated_differences();
-        let ke =
-            rnea::kinetic_energy(&mut ke_g, &leaves, r).map_err(in_function("kinetic_energy"))?;
-        let (ke_g, ke) = ke_g.substitute(&[ke], |_| None);
-        let (ke_g, ke) = linear::share_linear_forms(&ke_g, &ke);
-        candidates[4].push((
-            ke_g,
-            ke,
-            format!("from the link velocities of the Newton–Euler forward recursion{label}"),
-        ));
-        let mut id_g = Graph::sharing_negated_differences();
-        let id_out = rnea::newton_euler(&mut id_g, &leaves, r, true, true)
-            .map_err(in_function("inverse_dynamics"))?;
-        let mut crba_g = Graph::sharing_negated_differences();
-        let crba_out =
-            crba::composite_rigid_body(&mut crba_g, &leaves, r).map_err(in_function("inertia"))?;
-        let crba_out = crba_g.substitute(&crba_out, |_| None);
-        let crba_out = linear::share_linear_forms(&crba_out.0, &crba_out.1);
-        candidates[0].push((
-            crba_out.0,
-            crba_out.1,
-            format!("by the composite-rigid-body algorithm on the expression graph{label}"),
-        ));
-        for (slot, (g, outs)) in [inertia_ne, gravity_ne, coriolis_ne, (id_g, id_out)]
-            .into_iter()
-            .enumerate()
-        {
-            let method = if slot == 3 {
-                format!(
-                    "by the customised recursive Newton–Euler algorithm on the expression \
-                     graph{label}"
-                )
-            } else {
-                format!("read off the customised Newton–Euler graph{label}")
-            };
-            let (g, outs) = linear::share_linear_forms(&g, &outs);
-            candidates[slot].push((g, outs, method));
+    // Each form's candidates, the forms in parallel (in order: ties keep the first).
+    let mut candidates: [Vec<Candidate>; 5] = Default::default();
+    for form in crate::par::map(&forms, |&(r, label)| form_candidates(&leaves, r, label)) {
+        for (list, c) in candidates.iter_mut().zip(form?) {
+            list.extend(c);
         }
     }
-    let cheapest = |list: &mut Vec<(Graph, Vec<Id>, String)>| {
+    let cheapest = |list: &mut Vec<Candidate>| {
         let k = (0..list.len()).min_by_key(|&k| list[k].0.count(&list[k].1).arith())?;
         Some(list.swap_remove(k))
     };
@@ -691,39 +633,70 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         // inertial data then constant combinations of the same parameters).
         let reg_equiv = modified_equivalent(&reg.robot);
         let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
-        for (func, polys, idx) in [
+        let families = [
             (
                 Func::Regressor,
                 mat_of(&reg.y),
                 (0..reg.p()).collect::<Vec<_>>(),
             ),
             (Func::BaseRegressor, mat_of(&bp.yb), base_std.clone()),
-        ] {
+        ];
+        // (frames, combine first): the greedy searches of the meeting frames.
+        let settings: Vec<(&Robot, &str, bool)> = std::iter::once((&reg.robot, ""))
+            .chain(
+                reg_equiv
+                    .as_ref()
+                    .map(|r| (r, " in the equivalent modified-DH frames")),
+            )
+            .flat_map(|(r, label)| [true, false].map(|combine| (r, label, combine)))
+            .collect();
+        // Every family's searches, and its Horner form where it is short enough to be built
+        // whatever the searches find, run in parallel.
+        let jobs: Vec<(usize, Option<usize>)> = (0..families.len())
+            .flat_map(|f| {
+                let polys = &families[f].1;
+                let closed = !polys.is_empty() && too_long_for_horner(polys, 0).is_none();
+                (0..settings.len())
+                    .map(move |k| (f, Some(k)))
+                    .chain(closed.then_some((f, None)))
+            })
+            .collect();
+        let mut done = crate::par::map(&jobs, |&(f, setting)| {
+            let (func, polys, idx) = &families[f];
+            match setting {
+                Some(k) => {
+                    let (r, label, combine) = settings[k];
+                    let mut pg = Graph::sharing_negated_differences();
+                    regressor_ne::regressor_columns(
+                        &mut pg,
+                        &leaves,
+                        r,
+                        &reg.params,
+                        combine,
+                        Some(idx),
+                    )
+                    .map(|pc| Job::Projected(pg, pc, label))
+                }
+                None => build(&leaves, *func, "", polys).map(Job::Closed),
+            }
+        })
+        .into_iter();
+        for (f, (func, polys, idx)) in families.iter().enumerate() {
+            let (func, idx) = (*func, idx.clone());
+            let mut projections = Vec::new();
+            let mut closed = None;
+            for _ in jobs.iter().filter(|j| j.0 == f) {
+                match done.next().expect("one result per job")? {
+                    Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
+                    Job::Closed(c) => closed = Some(c),
+                }
+            }
             let doc = func.about();
             let outs: Vec<Id> = (0..n)
                 .flat_map(|i| idx.iter().map(move |&k| (i, k)))
                 .map(|(i, k)| cols[k][i])
                 .collect();
             let (g, outs) = dgraph.substitute(&outs, |_| None);
-            let mut projections = Vec::new();
-            for (r, label) in std::iter::once((&reg.robot, "")).chain(
-                reg_equiv
-                    .as_ref()
-                    .map(|r| (r, " in the equivalent modified-DH frames")),
-            ) {
-                for combine in [true, false] {
-                    let mut pg = Graph::sharing_negated_differences();
-                    let pc = regressor_ne::regressor_columns(
-                        &mut pg,
-                        &leaves,
-                        r,
-                        &reg.params,
-                        combine,
-                        Some(&idx),
-                    )?;
-                    projections.push((pg, pc, label));
-                }
-            }
             let (projected, plabel) = projections
                 .iter()
                 .map(|(pgraph, pcols, label)| {
@@ -783,7 +756,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 fs.push(best.0);
                 continue;
             }
-            if let Some(terms) = too_long_for_horner(&polys, best.1) {
+            if let Some(terms) = too_long_for_horner(polys, best.1) {
                 best.0.doc = format!(
                     "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
                     best.0.doc
@@ -791,7 +764,10 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 fs.push(best.0);
                 continue;
             }
-            let closed = build(&leaves, func, "", &polys)?;
+            let closed = match closed {
+                Some(c) => c,
+                None => build(&leaves, func, "", polys)?,
+            };
             let closed_ops = closed.ops().arith();
             if closed_ops < best.1 {
                 let mut c = closed;
@@ -945,6 +921,97 @@ const POSE: &str = Func::ForwardKinematics.about();
 const JACOBIAN: &str = Func::Jacobian.about();
 const JDOT: &str = Func::JacobianDotQdot.about();
 const POTENTIAL: &str = Func::PotentialEnergy.about();
+
+/// A finished job of the regressors' parallel step: a projection search's graph and columns
+/// (with the frames' label), or a Horner form.
+enum Job<'a> {
+    Projected(Graph, Vec<Vec<Id>>, &'a str),
+    Closed(Function),
+}
+
+/// A candidate graph for an output family: the graph, its outputs and how it was built.
+type Candidate = (Graph, Vec<Id>, String);
+
+/// The Newton–Euler and composite-rigid-body candidates of one robot form (`label` says which)
+/// for [B, g, C, τ, T]: B, g and C read off the Newton–Euler graph, B also by the composite
+/// rigid bodies, τ by the customised Newton–Euler algorithm, T from the link velocities.
+fn form_candidates(leaves: &Leaves, r: &Robot, label: &str) -> Result<[Vec<Candidate>; 5]> {
+    let nn = r.dof() as u32;
+    let n = r.dof();
+    let mut out: [Vec<Candidate>; 5] = Default::default();
+    let mut ne_g = Graph::sharing_negated_differences();
+    let ne_tau =
+        rnea::newton_euler(&mut ne_g, leaves, r, true, false).map_err(in_function("gravity"))?;
+    let mut ne_v = Graph::sharing_negated_differences();
+    let ne_vel =
+        rnea::newton_euler(&mut ne_v, leaves, r, false, false).map_err(in_function("coriolis"))?;
+    let inertia_ne = {
+        let wrt: Vec<Input> = (0..nn).map(Input::Qdd).collect();
+        let (g, cols) = ne_g.derivatives(&ne_tau, &wrt);
+        let outs: Vec<Id> = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| cols[j][i])
+            .collect();
+        g.substitute(&outs, |i| {
+            matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
+        })
+    };
+    let gravity_ne = ne_g.substitute(&ne_tau, |i| {
+        matches!(i, Input::Qd(_) | Input::Qdd(_)).then_some(0.0)
+    });
+    let coriolis_ne = {
+        let (v, vout) = ne_v.substitute(&ne_vel, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+        let wrt: Vec<Input> = (0..nn).map(Input::Qd).collect();
+        let (mut g, cols) = v.derivatives(&vout, &wrt);
+        let half = g.constant(0.5);
+        let outs: Vec<Id> = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| cols[j][i])
+            .collect::<Vec<_>>()
+            .into_iter()
+            .map(|d| g.mul(half, d))
+            .collect();
+        g.substitute(&outs, |_| None)
+    };
+    let mut ke_g = Graph::sharing_negated_differences();
+    let ke = rnea::kinetic_energy(&mut ke_g, leaves, r).map_err(in_function("kinetic_energy"))?;
+    let (ke_g, ke) = ke_g.substitute(&[ke], |_| None);
+    let (ke_g, ke) = linear::share_linear_forms(&ke_g, &ke);
+    out[4].push((
+        ke_g,
+        ke,
+        format!("from the link velocities of the Newton–Euler forward recursion{label}"),
+    ));
+    let mut id_g = Graph::sharing_negated_differences();
+    let id_out = rnea::newton_euler(&mut id_g, leaves, r, true, true)
+        .map_err(in_function("inverse_dynamics"))?;
+    let mut crba_g = Graph::sharing_negated_differences();
+    let crba_out =
+        crba::composite_rigid_body(&mut crba_g, leaves, r).map_err(in_function("inertia"))?;
+    let crba_out = crba_g.substitute(&crba_out, |_| None);
+    let crba_out = linear::share_linear_forms(&crba_out.0, &crba_out.1);
+    out[0].push((
+        crba_out.0,
+        crba_out.1,
+        format!("by the composite-rigid-body algorithm on the expression graph{label}"),
+    ));
+    for (slot, (g, outs)) in [inertia_ne, gravity_ne, coriolis_ne, (id_g, id_out)]
+        .into_iter()
+        .enumerate()
+    {
+        let method = if slot == 3 {
+            format!(
+                "by the customised recursive Newton–Euler algorithm on the expression \
+                 graph{label}"
+            )
+        } else {
+            format!("read off the customised Newton–Euler graph{label}")
+        };
+        let (g, outs) = linear::share_linear_forms(&g, &outs);
+        out[slot].push((g, outs, method));
+    }
+    Ok(out)
+}
 
 /// `forward_kinematics`, `jacobian`, `jacobian_dot_qdot` and `potential_energy` by Horner on
 /// their closed forms (the end-effector frame `ee`, the Jacobian over the coordinates `coords`,
@@ -2091,8 +2158,6 @@ pub fn generate(robot: &Robot, opts: &Options) -> Result<String> {
 /// As [`tokens_of`].
 pub fn source_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<String> {
     let tokens = tokens_of(lowered, robot, opts)?;
-    let file: syn::File = syn::parse2(tokens)
-        .map_err(|e| Error::Invalid(format!("code generation produced invalid Rust: {e}")))?;
     let source = if opts.source.is_empty() {
         robot.file.clone()
     } else {
@@ -2100,17 +2165,21 @@ pub fn source_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Str
     };
     Ok(format!(
         "// @generated by dyngen from {source} — do not edit\n{}",
-        layout(&file)
+        layout(tokens)?
     ))
 }
 
-/// The source text of `file`: laid out by prettyplease with the `pretty` feature (the
-/// default), else on one line as the token stream prints.
-fn layout(file: &syn::File) -> String {
+/// The source text of a module's tokens: parsed and laid out by prettyplease with the `pretty`
+/// feature (the default), else on one line as the token stream prints.
+fn layout(tokens: TokenStream) -> Result<String> {
     #[cfg(feature = "pretty")]
-    return prettyplease::unparse(file);
+    {
+        let file: syn::File = syn::parse2(tokens)
+            .map_err(|e| Error::Invalid(format!("code generation produced invalid Rust: {e}")))?;
+        Ok(prettyplease::unparse(&file))
+    }
     #[cfg(not(feature = "pretty"))]
-    return quote::ToTokens::to_token_stream(file).to_string();
+    Ok(tokens.to_string())
 }
 
 /// Per-function operation counts, `(name, ops)`, in emission order.

@@ -13,7 +13,7 @@
 //! (e_z, 0) and the projection is free. Which frame each (parameter, link, joint) meets in is
 //! chosen greedily by the operation count of the columns asked for.
 
-use super::graph::{Graph, Id, Input, Node};
+use super::graph::{Graph, Id, Input, LiveOps};
 use super::lower::Leaves;
 use super::rnea::{add, cross, dot, euler, forward, lower_v, mtv, mv, scale, u_times, zero, V};
 use crate::error::Result;
@@ -303,31 +303,15 @@ pub fn regressor_columns(
     let mut choice = start(wanted.is_some());
     if let Some(wanted) = wanted {
         // `Graph::count` scans every node, and the trials leave many dead ones: count the
-        // live `+ − × ÷` by a walk from the outputs instead (`seen` holds the walk's stamp).
-        let mut seen: Vec<u32> = Vec::new();
-        let mut stamp = 0u32;
+        // live `+ − × ÷` of the wanted columns instead, updated by what each trial changes.
+        let mut live = LiveOps::default();
         let mut cost = |g: &mut Graph, proj: &mut Cache, choice: &[Vec<usize>]| -> usize {
             let cols = assemble(g, proj, choice);
-            seen.resize(g.nodes().len(), 0);
-            stamp += 1;
-            let mut stack: Vec<Id> = wanted.iter().flat_map(|&k| cols[k].clone()).collect();
-            let mut ops = 0;
-            while let Some(id) = stack.pop() {
-                if seen[id as usize] == stamp {
-                    continue;
-                }
-                seen[id as usize] = stamp;
-                match g.node(id) {
-                    Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                        ops += 1;
-                        stack.push(a);
-                        stack.push(b);
-                    }
-                    Node::Neg(a) | Node::Sqrt(a) => stack.push(a),
-                    Node::Const(_) | Node::Input(_) => {}
-                }
-            }
-            ops
+            let roots: Vec<Id> = wanted
+                .iter()
+                .flat_map(|&k| cols[k].iter().copied())
+                .collect();
+            live.set_roots(g, &roots)
         };
         // Moves on one item, on all of a link's items, or on those of them with a force
         // (which alone need the twists' v parts); a group's moves range over the joints and
