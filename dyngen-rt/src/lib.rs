@@ -4,10 +4,28 @@
 //! `dyngen generate --runtime`, or the build.rs `Builder` with `.runtime(true)`) implements
 //! [`Model`] — on the unit struct `Robot` when every parameter has a value, on `Params` when
 //! some are symbolic — so everything here works on any generated robot. The crate is
-//! `#![no_std]` and allocation-free.
+//! `#![no_std]` and allocation-free. With the feature `macros` it re-exports
+//! [`dynamics!`](macro@dynamics), so that a firmware crate needs this one dependency.
+//!
+//! ```
+//! // (paths are relative to the crate's Cargo.toml)
+//! dyngen_macros::dynamics!("../robots/puma560.yaml", runtime = true);
+//! use dyngen_rt::Model;
+//!
+//! /// The torque that holds any model still at q.
+//! fn holding_torque<const N: usize>(m: &impl Model<N>, q: &[f64; N]) -> [f64; N] {
+//!     m.inverse_dynamics(q, &[0.0; N], &[0.0; N])
+//! }
+//! let q = [0.0, -0.5, 0.3, 0.0, 0.2, 0.0];
+//! let (tau, g) = (holding_torque(&puma560::Robot, &q), puma560::Robot.gravity(&q));
+//! assert!((0..6).all(|i| (tau[i] - g[i]).abs() <= 1e-12 * (1.0 + g[i].abs())));
+//! ```
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+
+#[cfg(feature = "macros")]
+pub use dyngen_macros::dynamics;
 
 pub mod adapters;
 pub mod hybrid;

@@ -26,6 +26,7 @@ dyngen_macros::dynamics!(
     math = libm,
     runtime = true
 );
-dyngen_macros::dynamics!("../robots/scara.yaml", math = libm, runtime = true);
+// Through dyngen-rt's re-export (feature `macros`): firmware needs only dyngen-rt.
+dyngen_rt::dynamics!("../robots/scara.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/stanford.yaml", math = libm, runtime = true);
 dyngen_macros::dynamics!("../robots/ur5.yaml", math = libm, runtime = true);
