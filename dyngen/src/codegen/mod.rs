@@ -372,7 +372,72 @@ const HORNER_MAX_TERMS: usize = 20_000;
 /// value, or the model contains a symbol the generated code cannot take as input.
 #[allow(clippy::vec_init_then_push)] // one push per function, in emission order
 pub fn lower(robot: &Robot) -> Result<Lowered> {
-    let n = robot.dof();
+    let (ing, forms) = ingredients(robot)?;
+    let coords = robot.coordinates();
+    let offsets = coords
+        .iter()
+        .map(|&i| lower::offset_value(robot, i, &ing.values))
+        .collect::<Result<Vec<_>>>()?;
+    let [inertia, gravity, coriolis, inverse, kinetic] = graph_candidates(&ing, &forms)?;
+    let mut fs = dynamics_functions(&ing, [inertia, gravity, coriolis, kinetic])?;
+    fs.push(friction_function(&ing)?);
+    fs.push(inverse_dynamics_function(&ing, inverse)?);
+    fs.push(forward_dynamics(
+        &ing.leaves,
+        robot,
+        ing.closed_forms.as_ref().map(|c| &c.model),
+    )?);
+    fs.extend(regressor_functions(&ing)?);
+    choose_signs(&mut fs);
+    fs.push(base_parameters_function(&ing)?);
+    fs.extend(kinematic_functions(&ing)?);
+    let (pi, pib) = parameter_value_functions(&ing)?;
+    Ok(Lowered {
+        name: robot.name.clone(),
+        n: robot.dof(),
+        p: ing.reg.p(),
+        pb: ing.bp.len(),
+        revolute: coords
+            .iter()
+            .map(|&l| robot.links[l].joint == JointKind::Revolute)
+            .collect(),
+        offsets,
+        params: ing.free_names.clone(),
+        std_names: ing.reg.params.iter().map(|p| p.name.clone()).collect(),
+        base_names: ing.bp.params.iter().map(|p| p.name.clone()).collect(),
+        functions: fs,
+        pi,
+        pib,
+    })
+}
+
+/// What every step of [`lower`] reads: the description, its leaves (inputs, constants and
+/// `Params` fields), the regressor with the base parameters, and the closed forms where they
+/// are derived.
+struct Ingredients<'a> {
+    robot: &'a Robot,
+    /// Coupled joints: the reduced closed forms only (the graphs run over every link's joint).
+    coupled: bool,
+    values: std::collections::HashMap<Var, f64>,
+    /// The parameters without a value (`Params` fields, in order), and their names.
+    free_vars: Vec<Var>,
+    free_names: Vec<String>,
+    reg: Regressor,
+    bp: BaseParams,
+    leaves: Leaves,
+    closed_forms: Option<ClosedForms>,
+}
+
+/// The robot forms the graphs run on besides the description: its base-parameter form, the
+/// modified-DH equivalent and that one's base-parameter form.
+struct Forms {
+    base: Option<Robot>,
+    equiv: Option<Robot>,
+    equiv_base: Option<Robot>,
+}
+
+/// The ingredients and the other forms.
+fn ingredients(robot: &Robot) -> Result<(Ingredients<'_>, Forms)> {
     // Coupled joints: the reduced closed forms only (the graphs run over every link's joint).
     let coupled = !robot.coupled.is_empty();
     let values = robot.param_values(&[])?;
@@ -408,53 +473,80 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         (rb, crate::par::join(closed), crate::par::join(equivalent))
     });
     let leaves = Leaves::new(&reg.robot, &values, &free_vars)?;
-    let coords = robot.coordinates();
-    let offsets = coords
-        .iter()
-        .map(|&i| lower::offset_value(robot, i, &values))
-        .collect::<Result<Vec<_>>>()?;
-
-    let mut fs = Vec::new();
-    // B, g and C: Horner on the closed forms, or read off the Newton–Euler graph (B = ∂τ/∂q̈;
-    // g = τ(q, 0, 0); C = ½ ∂(C q̇)/∂q̇, exact for the Christoffel form since c_ijk = c_ikj),
-    // whichever needs fewer operations.
     // Newton–Euler runs on the description's own inertial data and, where the base parameters
     // are polynomial, on the base-parameter form: the base standard parameters replaced by
     // π_b and the regrouped ones by zero (Y π' = Y_b π_b = Y π exactly), which folds away
-    // whatever the regrouping made redundant. Each output takes whichever graph is cheaper.
-    // (None of the graphs for a robot with coupled joints: they run over every link's joint.)
-    let base_form = (!coupled)
+    // whatever the regrouping made redundant. (None of the graphs for a robot with coupled
+    // joints: they run over every link's joint.)
+    let base = (!coupled)
         .then(|| base_parameter_robot(robot, &reg, &bp))
         .flatten();
+    let ing = Ingredients {
+        robot,
+        coupled,
+        values,
+        free_vars,
+        free_names: free.into_iter().map(|f| f.0).collect(),
+        reg,
+        bp,
+        leaves,
+        closed_forms,
+    };
+    Ok((
+        ing,
+        Forms {
+            base,
+            equiv,
+            equiv_base,
+        },
+    ))
+}
+
+/// The cheapest graph candidate of each output family [B, g, C, τ, T] over the robot forms:
+/// B, g and C read off the Newton–Euler graph (B = ∂τ/∂q̈; g = τ(q, 0, 0); C = ½ ∂(C q̇)/∂q̇,
+/// exact for the Christoffel form since c_ijk = c_ikj) or, for B, by the composite rigid
+/// bodies; `None` for a robot with coupled joints.
+fn graph_candidates(ing: &Ingredients<'_>, forms: &Forms) -> Result<[Option<Candidate>; 5]> {
+    let (robot, leaves) = (ing.robot, &ing.leaves);
     let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
-        .filter(|_| !coupled)
-        .chain(base_form.as_ref().map(|r| (r, " in base-parameter form")))
-        .chain(equiv.as_ref().map(|r| (r, " in modified-DH frames")))
+        .filter(|_| !ing.coupled)
+        .chain(forms.base.as_ref().map(|r| (r, " in base-parameter form")))
+        .chain(forms.equiv.as_ref().map(|r| (r, " in modified-DH frames")))
         .chain(
-            equiv_base
+            forms
+                .equiv_base
                 .as_ref()
                 .map(|r| (r, " in modified-DH frames and base-parameter form")),
         )
         .collect();
     // Each form's candidates, the forms in parallel (in order: ties keep the first).
     let mut candidates: [Vec<Candidate>; 5] = Default::default();
-    for form in crate::par::map(&forms, |&(r, label)| form_candidates(&leaves, r, label)) {
+    for form in crate::par::map(&forms, |&(r, label)| form_candidates(leaves, r, label)) {
         for (list, c) in candidates.iter_mut().zip(form?) {
             list.extend(c);
         }
     }
-    let cheapest = |list: &mut Vec<Candidate>| {
-        let k = (0..list.len()).min_by_key(|&k| list[k].0.count(&list[k].1).arith())?;
-        Some(list.swap_remove(k))
-    };
-    let [mut c_b, mut c_g, mut c_c, mut c_id, mut c_ke] = candidates;
-    let kinetic_ne = cheapest(&mut c_ke);
-    let (inertia_ne, gravity_ne, coriolis_ne, id_ne) = (
-        cheapest(&mut c_b),
-        cheapest(&mut c_g),
-        cheapest(&mut c_c),
-        cheapest(&mut c_id),
-    );
+    Ok(candidates.map(|mut list| pick_cheapest(&mut list)))
+}
+
+/// The candidate with the fewest `+ − × ÷` (the first on ties), taken out of `list`.
+fn pick_cheapest(list: &mut Vec<Candidate>) -> Option<Candidate> {
+    let k = (0..list.len()).min_by_key(|&k| list[k].0.count(&list[k].1).arith())?;
+    Some(list.swap_remove(k))
+}
+
+/// B, g, C and T: Horner on the closed forms or the cheapest graph, whichever needs fewer
+/// operations.
+fn dynamics_functions(
+    ing: &Ingredients<'_>,
+    [inertia_ne, gravity_ne, coriolis_ne, kinetic_ne]: [Option<Candidate>; 4],
+) -> Result<Vec<Function>> {
+    let Ingredients {
+        leaves,
+        closed_forms,
+        ..
+    } = ing;
+    let mut fs = Vec::new();
     for (func, polys, ne) in [
         (
             Func::Inertia,
@@ -480,7 +572,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let doc = func.about();
         let Some((g, outs, label)) = ne else {
             let polys = polys.expect("closed forms where there is no graph");
-            let mut c = build(&leaves, func, "", &polys)?;
+            let mut c = build(leaves, func, "", &polys)?;
             c.doc = format!(
                 "{doc}, by Horner on the closed form ({} + − × ÷).",
                 c.ops().arith()
@@ -508,7 +600,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             fs.push(ne);
             continue;
         }
-        let closed = build(&leaves, func, "", &polys)?;
+        let closed = build(leaves, func, "", &polys)?;
         let closed_ops = closed.ops().arith();
         if ne_ops < closed_ops {
             ne.doc = format!(
@@ -525,8 +617,19 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             fs.push(c);
         }
     }
-    fs.push(build(
-        &leaves,
+    Ok(fs)
+}
+
+/// F_v q̇ + F_s sgn(q̇), by Horner.
+fn friction_function(ing: &Ingredients<'_>) -> Result<Function> {
+    let Ingredients {
+        robot,
+        leaves,
+        closed_forms,
+        ..
+    } = ing;
+    build(
+        leaves,
         Func::Friction,
         Func::Friction.about(),
         &match &closed_forms {
@@ -535,9 +638,17 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         }
         .iter()
         .collect::<Vec<_>>(),
-    )?);
-    // Inverse dynamics: the customised Newton–Euler graph or the expanded closed forms,
-    // whichever needs fewer operations (measured).
+    )
+}
+
+/// Inverse dynamics: the customised Newton–Euler graph or the expanded closed forms,
+/// whichever needs fewer operations (measured).
+fn inverse_dynamics_function(ing: &Ingredients<'_>, id_ne: Option<Candidate>) -> Result<Function> {
+    let Ingredients {
+        leaves,
+        closed_forms,
+        ..
+    } = ing;
     let tau_doc = Func::InverseDynamics.about();
     let chosen = match id_ne {
         None => {
@@ -546,7 +657,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 .expect("closed forms where there is no graph")
                 .tau;
             let mut c = build(
-                &leaves,
+                leaves,
                 Func::InverseDynamics,
                 "",
                 &tau.iter().collect::<Vec<_>>(),
@@ -582,7 +693,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                         ne
                     }
                     None => {
-                        let closed = build(&leaves, Func::InverseDynamics, "", &tau_polys)?;
+                        let closed = build(leaves, Func::InverseDynamics, "", &tau_polys)?;
                         let closed_ops = closed.ops().arith();
                         choose_inverse_dynamics(ne, ne_ops, closed, closed_ops, &id_label)
                     }
@@ -591,19 +702,32 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             chosen
         }
     };
-    fs.push(chosen);
-    fs.push(forward_dynamics(
-        &leaves,
+    Ok(chosen)
+}
+
+/// The regressors Y and Y_b: Horner on the expanded columns, the derivatives ∂τ/∂π of the
+/// Newton–Euler graph, or the projections of the links' unit wrenches onto the joint twists,
+/// whichever needs fewest operations.
+fn regressor_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
+    let Ingredients {
         robot,
-        closed_forms.as_ref().map(|c| &c.model),
-    )?);
-    if coupled {
+        coupled,
+        values,
+        free_vars,
+        reg,
+        bp,
+        leaves,
+        ..
+    } = ing;
+    let n = robot.dof();
+    let mut fs = Vec::new();
+    if *coupled {
         // The reduced regressor's closed forms.
         for (func, polys) in [
             (Func::Regressor, mat_of(&reg.y)),
             (Func::BaseRegressor, mat_of(&bp.yb)),
         ] {
-            let mut c = build(&leaves, func, "", &polys)?;
+            let mut c = build(leaves, func, "", &polys)?;
             c.doc = format!(
                 "{}, by Horner on the expanded columns ({} + − × ÷).",
                 func.about(),
@@ -618,7 +742,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let std_leaves = {
             let mut vars = free_vars.clone();
             vars.extend(reg.params.iter().map(|p| p.var));
-            Leaves::new(&reg.robot, &values, &vars)?
+            Leaves::new(&reg.robot, values, &vars)?
         };
         let mut ne_graph = Graph::new();
         let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, true, true)
@@ -669,7 +793,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                     let mut pg = Graph::sharing_negated_differences();
                     regressor_ne::regressor_columns(
                         &mut pg,
-                        &leaves,
+                        leaves,
                         r,
                         &reg.params,
                         combine,
@@ -677,7 +801,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                     )
                     .map(|pc| Job::Projected(pg, pc, label))
                 }
-                None => build(&leaves, *func, "", polys).map(Job::Closed),
+                None => build(leaves, *func, "", polys).map(Job::Closed),
             }
         })
         .into_iter();
@@ -766,7 +890,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             }
             let closed = match closed {
                 Some(c) => c,
-                None => build(&leaves, func, "", polys)?,
+                None => build(leaves, func, "", polys)?,
             };
             let closed_ops = closed.ops().arith();
             if closed_ops < best.1 {
@@ -786,8 +910,12 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             fs.push(best.0);
         }
     }
-    // Each value's sign chosen to need fewest negations (same + − × ÷).
-    for f in &mut fs {
+    Ok(fs)
+}
+
+/// Each value's sign chosen to need fewest negations (same + − × ÷).
+fn choose_signs(fs: &mut [Function]) {
+    for f in fs {
         let (g, outs) = f.graph.with_chosen_signs(&f.outputs);
         let (old, new) = (f.graph.count(&f.outputs), g.count(&outs));
         if new.neg < old.neg && new.arith() <= old.arith() {
@@ -795,7 +923,11 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             f.outputs = outs;
         }
     }
-    // π_b = K π, from an argument π.
+}
+
+/// π_b = K π, from an argument π.
+fn base_parameters_function(ing: &Ingredients<'_>) -> Result<Function> {
+    let (leaves, bp) = (&ing.leaves, &ing.bp);
     {
         let mut graph = Graph::new();
         let mut outputs = Vec::new();
@@ -812,16 +944,28 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             outputs.push(acc);
         }
         let (graph, outputs) = linear::share_linear_forms(&graph, &outputs);
-        fs.push(Function {
+        Ok(Function {
             func: Func::BaseParameters,
             doc: Func::BaseParameters.about().to_string(),
             graph,
             outputs,
-        });
+        })
     }
+}
+
+/// The forward kinematics, Jacobian and potential energy: the closed forms or the graphs,
+/// the cheaper function by function (the graphs only with residue angles).
+fn kinematic_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
+    let Ingredients {
+        robot,
+        leaves,
+        closed_forms,
+        ..
+    } = ing;
+    let mut fs = Vec::new();
     match &closed_forms {
         Some(c) => fs.extend(kinematic_closed_forms(
-            &leaves,
+            leaves,
             robot,
             &c.model.kin.ee,
             &c.model.jacobian,
@@ -829,7 +973,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             &c.model.potential,
         )?),
         None => {
-            let graphs = kinematic_graphs(&leaves, robot)?;
+            let graphs = kinematic_graphs(leaves, robot)?;
             // Exact angles keep these closed forms short (the PR2's U: 51 operations by Horner,
             // 88 on the graph): derive them and keep whichever is cheaper, function by
             // function. Residue angles make them long: the graphs only.
@@ -838,7 +982,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             } else {
                 let kin = crate::kinematics::Kinematics::new(robot);
                 let closed = kinematic_closed_forms(
-                    &leaves,
+                    leaves,
                     robot,
                     &kin.ee,
                     &kin.jacobian(robot),
@@ -861,8 +1005,12 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             }
         }
     }
+    Ok(fs)
+}
 
-    // π and π_b from the description.
+/// π and π_b from the description.
+fn parameter_value_functions(ing: &Ingredients<'_>) -> Result<(Function, Function)> {
+    let (leaves, reg, bp) = (&ing.leaves, &ing.reg, &ing.bp);
     let mut graph = Graph::new();
     let pi_ids = reg
         .params
@@ -898,23 +1046,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         graph,
         outputs: pib_out,
     };
-    Ok(Lowered {
-        name: robot.name.clone(),
-        n,
-        p: reg.p(),
-        pb: bp.len(),
-        revolute: coords
-            .iter()
-            .map(|&l| robot.links[l].joint == JointKind::Revolute)
-            .collect(),
-        offsets,
-        params: free.into_iter().map(|f| f.0).collect(),
-        std_names: reg.params.iter().map(|p| p.name.clone()).collect(),
-        base_names: bp.params.iter().map(|p| p.name.clone()).collect(),
-        functions: fs,
-        pi,
-        pib,
-    })
+    Ok((pi, pib))
 }
 
 const POSE: &str = Func::ForwardKinematics.about();
