@@ -768,6 +768,54 @@ mod tests {
         assert_eq!(Q::frac(1, 3).to_string(), "1/3");
     }
 
+    /// The i128 fast path agrees with exact big-rational arithmetic, on small values and on
+    /// values near the i128 limits (where it overflows and falls back), and a result is
+    /// `Small` exactly when it fits.
+    #[test]
+    fn small_arithmetic_is_exact() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let edges = [i128::MIN, i128::MIN + 1, i128::MAX, i128::MAX - 1, 1, -1, 0];
+        let mut pick = |big: bool| -> i128 {
+            match next() % 4 {
+                0 => edges[(next() % edges.len() as u64) as usize],
+                1 if big => (i128::from(next()) << 64 | i128::from(next())) >> (next() % 120),
+                _ => (next() % 2000) as i128 - 1000,
+            }
+        };
+        for k in 0..20_000 {
+            let big = k % 2 == 0;
+            let (n1, d1, n2, d2) = (pick(big), pick(big), pick(big), pick(big));
+            if d1 == 0 || d2 == 0 {
+                continue;
+            }
+            let (a, b) = (Q::from_i128(n1, d1), Q::from_i128(n2, d2));
+            let exact = |x: i128, y: i128| RBig::from_parts_signed(IBig::from(x), IBig::from(y));
+            assert_eq!(a.rbig(), exact(n1, d1), "{n1}/{d1}");
+            let (ra, rb) = (a.rbig(), b.rbig());
+            let mut results = vec![
+                (&a + &b, &ra + &rb),
+                (&a - &b, &ra - &rb),
+                (&a * &b, &ra * &rb),
+            ];
+            if !b.is_zero() {
+                results.push((&a / &b, &ra / &rb));
+            }
+            for (got, want) in results {
+                assert_eq!(got.rbig(), want, "{n1}/{d1} and {n2}/{d2}");
+                let fits = i128::try_from(want.numerator()).is_ok()
+                    && i128::try_from(want.denominator()).is_ok();
+                assert_eq!(matches!(got, Q::Small(_)), fits, "{want}");
+            }
+            assert_eq!(a.cmp(&b), ra.cmp(&rb));
+        }
+    }
+
     #[test]
     fn overflow_falls_back_to_big_and_back() {
         let big = Q::int(i64::MAX);
