@@ -3,25 +3,11 @@
 //! agrees with the course's closed-form equations of the two-link planar arm.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-/// The workspace root, where `robots/` is.
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("workspace root")
-        .to_path_buf()
-}
-
-/// Runs `dyngen` from the workspace root.
-fn dyngen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dyngen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("dyngen runs")
-}
+mod common;
+use common::{dyngen, root};
 
 /// Writes `text` to a fresh file `name` in a directory of its own for test `test`.
 fn temp_file(test: &str, name: &str, text: &str) -> String {

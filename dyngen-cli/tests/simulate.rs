@@ -1,22 +1,10 @@
 //! `dyngen simulate`: the CSV's header and rows, the plot, and bad input as clean errors.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("workspace root")
-        .to_path_buf()
-}
-
-fn dyngen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dyngen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("dyngen runs")
-}
+mod common;
+use common::dyngen;
 
 fn out_path(test: &str, name: &str) -> String {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))

@@ -3,23 +3,9 @@
 //! `file:line:col`.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("workspace root")
-        .to_path_buf()
-}
-
-fn dyngen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dyngen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("dyngen runs")
-}
+mod common;
+use common::dyngen;
 
 fn stdout(args: &[&str]) -> String {
     let out = dyngen(args);

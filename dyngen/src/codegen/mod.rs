@@ -806,7 +806,7 @@ fn regressor_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
         })
         .into_iter();
         for (f, (func, polys, idx)) in families.iter().enumerate() {
-            let (func, idx) = (*func, idx.clone());
+            let func = *func;
             let mut projections = Vec::new();
             let mut closed = None;
             for _ in jobs.iter().filter(|j| j.0 == f) {
