@@ -170,6 +170,34 @@ impl<const N: usize> Model<N> for Interpreted<'_, N> {
     fn potential_energy(&self, q: &[f64; N]) -> f64 {
         self.0.eval(Func::PotentialEnergy, q, &[], &[], &[])[0]
     }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N]) {
+        let v = self
+            .0
+            .eval(Func::InverseDynamicsDerivatives, q, qd, qdd, &[]);
+        (mat(&v), mat(&v[N * N..]))
+    }
+    fn inertia_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        mat(&self.0.eval(Func::InertiaInverse, q, &[], &[], &[]))
+    }
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]) {
+        let v = self
+            .0
+            .eval(Func::ForwardDynamicsDerivatives, q, qd, &[], tau);
+        (mat(&v), mat(&v[N * N..]), mat(&v[2 * N * N..]))
+    }
+    fn gravity_jacobian(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        mat(&self.0.eval(Func::GravityJacobian, q, &[], &[], &[]))
+    }
 }
 
 /// Which controller `dyngen simulate` runs.

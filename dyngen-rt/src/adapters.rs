@@ -37,6 +37,28 @@ impl<M: Model<N> + ?Sized, const N: usize> Model<N> for &M {
     fn potential_energy(&self, q: &[f64; N]) -> f64 {
         (**self).potential_energy(q)
     }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N]) {
+        (**self).inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn inertia_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        (**self).inertia_inverse(q)
+    }
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]) {
+        (**self).forward_dynamics_derivatives(q, qd, tau)
+    }
+    fn gravity_jacobian(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        (**self).gravity_jacobian(q)
+    }
 }
 
 /// `model` with its friction replaced by F_v q̇ + F_s sgn(q̇) (diagonal, joint side).
@@ -141,5 +163,37 @@ impl<M: Model<N>, const N: usize> Model<N> for WithFriction<M, N> {
     }
     fn potential_energy(&self, q: &[f64; N]) -> f64 {
         self.model.potential_energy(q)
+    }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N]) {
+        let (dq, mut dqd) = self.model.inverse_dynamics_derivatives(q, qd, qdd);
+        let old = self.model_viscous(qd);
+        for i in 0..N {
+            dqd[i][i] += self.viscous[i] - old[i];
+        }
+        (dq, dqd)
+    }
+    fn inertia_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.model.inertia_inverse(q)
+    }
+    fn gravity_jacobian(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.model.gravity_jacobian(q)
+    }
+}
+
+impl<M: Model<N>, const N: usize> WithFriction<M, N> {
+    /// The model's own viscous coefficients F_v, read off its diagonal friction on the side of
+    /// each q̇_i's sign (f(2s) − f(s) = F_v s for s = ±1: the Coulomb term cancels).
+    fn model_viscous(&self, qd: &[f64; N]) -> [f64; N] {
+        let s: [f64; N] = core::array::from_fn(|i| if qd[i] < 0.0 { -1.0 } else { 1.0 });
+        let (f1, f2) = (
+            self.model.friction(&s),
+            self.model.friction(&s.map(|x| 2.0 * x)),
+        );
+        core::array::from_fn(|i| (f2[i] - f1[i]) * s[i])
     }
 }

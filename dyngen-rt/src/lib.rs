@@ -60,4 +60,58 @@ pub trait Model<const N: usize> {
     fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64;
     /// U(q).
     fn potential_energy(&self, q: &[f64; N]) -> f64;
+    /// (∂τ/∂q, ∂τ/∂q̇) of [`Model::inverse_dynamics`], `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B):
+    /// friction included, with sgn(q̇) taken as constant (zero derivative away from q̇_j = 0).
+    #[allow(clippy::type_complexity)]
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N]);
+    /// B(q)⁻¹. The default inverts [`Model::inertia`] by Cholesky (NaN where B is not
+    /// positive definite); generated models emit it unrolled.
+    fn inertia_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        let b = self.inertia(q);
+        let Some(l) = linalg::cholesky(&b, 0.0) else {
+            return [[f64::NAN; N]; N];
+        };
+        let mut inv = [[0.0; N]; N];
+        for j in 0..N {
+            let mut e = [0.0; N];
+            e[j] = 1.0;
+            let x = linalg::cholesky_solve(&l, &e);
+            for i in 0..N {
+                inv[i][j] = x[i];
+            }
+        }
+        inv
+    }
+    /// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of [`Model::forward_dynamics`], `d[i][j] = ∂q̈_i/∂x_j`:
+    /// ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ). The default composes
+    /// [`Model::forward_dynamics`], [`Model::inverse_dynamics_derivatives`] and
+    /// [`Model::inertia_inverse`]; generated models emit it in one piece.
+    #[allow(clippy::type_complexity)]
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]) {
+        let qdd = self.forward_dynamics(q, qd, tau);
+        let (dq, dqd) = self.inverse_dynamics_derivatives(q, qd, &qdd);
+        let inv = self.inertia_inverse(q);
+        let minus_inv_times = |d: &[[f64; N]; N]| {
+            let mut r = linalg::mat_mul(&inv, d);
+            for row in &mut r {
+                for x in row {
+                    *x = -*x;
+                }
+            }
+            r
+        };
+        (minus_inv_times(&dq), minus_inv_times(&dqd), inv)
+    }
+    /// ∂g/∂q, `d[i][j] = ∂g_i/∂q_j` (the gravity stiffness of impedance control).
+    fn gravity_jacobian(&self, q: &[f64; N]) -> [[f64; N]; N];
 }

@@ -17,6 +17,8 @@
 //! #     fn jacobian_dot_qdot(&self, _: &[f64; 1], _: &[f64; 1]) -> [f64; 6] { [0.0; 6] }
 //! #     fn kinetic_energy(&self, _: &[f64; 1], qd: &[f64; 1]) -> f64 { 0.5 * qd[0] * qd[0] }
 //! #     fn potential_energy(&self, q: &[f64; 1]) -> f64 { -9.81 * q[0].cos() }
+//! #     fn inverse_dynamics_derivatives(&self, q: &[f64; 1], _: &[f64; 1], _: &[f64; 1]) -> ([[f64; 1]; 1], [[f64; 1]; 1]) { ([[9.81 * q[0].cos()]], [[0.0]]) }
+//! #     fn gravity_jacobian(&self, q: &[f64; 1]) -> [[f64; 1]; 1] { [[9.81 * q[0].cos()]] }
 //! # }
 //! let robot = Pendulum; // any generated model: `puma560::Robot`, `planar2::Params { … }`
 //! let mut sim = Simulator::new(&robot, SimOptions::rk4(1e-3), [0.5], [0.0]).unwrap();

@@ -187,6 +187,17 @@ impl Model<2> for Degenerate {
     fn potential_energy(&self, _: &[f64; 2]) -> f64 {
         0.0
     }
+    fn inverse_dynamics_derivatives(
+        &self,
+        _: &[f64; 2],
+        _: &[f64; 2],
+        _: &[f64; 2],
+    ) -> ([[f64; 2]; 2], [[f64; 2]; 2]) {
+        ([[0.0; 2]; 2], [[0.0; 2]; 2])
+    }
+    fn gravity_jacobian(&self, _: &[f64; 2]) -> [[f64; 2]; 2] {
+        [[0.0; 2]; 2]
+    }
 }
 
 #[test]

@@ -646,4 +646,189 @@ pub mod planar2 {
     pub fn potential_energy(p: &Params, q: &[f64; N]) -> f64 {
         potential_energy_with(p, &Trig::new(q))
     }
+    /// The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as constant (its derivative is zero away from q̇_j = 0): forward-mode derivatives of the graph of `inverse_dynamics`. With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn inverse_dynamics_derivatives_with(
+        p: &Params,
+        t: &Trig,
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N]) {
+        let mut v: [f64; 8] = [0.0; 8];
+        v[0] = t.s[0] * p.g;
+        v[1] = t.c[0] * p.g;
+        v[2] = -(qd[0] + qd[1]);
+        v[3] = p.l2 * p.m2;
+        v[4] = v[3] * (-(t.s[1] * v[1]) - t.c[1] * v[0]);
+        v[5] = v[3]
+            * (t.c[1] * (p.a1 * (qd[0] * qd[0]) - v[0])
+                - t.s[1] * (v[1] + p.a1 * qdd[0]));
+        v[6] = v[3] * (t.s[1] * (p.a1 * (qd[0] + qd[0])));
+        v[7] = p.a1 * (t.s[1] * (v[3] * (v[2] + v[2])));
+        (
+            [
+                [
+                    v[4] - v[0] * (p.a1 * p.m2 + p.l1 * p.m1),
+                    v[5]
+                        - p.a1
+                            * (t.c[1] * (v[3] * (v[2] * v[2]))
+                                + t.s[1] * ((qdd[0] + qdd[1]) * v[3])),
+                ],
+                [v[4], v[5]],
+            ],
+            [[v[6] + v[7], v[7]], [v[6], 0.0]],
+        )
+    }
+    /// The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as constant (its derivative is zero away from q̇_j = 0): forward-mode derivatives of the graph of `inverse_dynamics`.
+    ///
+    /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn inverse_dynamics_derivatives(
+        p: &Params,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N]) {
+        inverse_dynamics_derivatives_with(p, &Trig::new(q), qd, qdd)
+    }
+    /// The inverse B(q)⁻¹ of the inertia matrix, as L⁻ᵀ D⁻¹ L⁻¹ from an unrolled LDLᵀ factorisation of B from `inertia` (no pivoting: B is positive definite). With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 14 mul, 8 add/sub, 0 neg, 2 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn inertia_inverse_with(p: &Params, t: &Trig) -> [[f64; N]; N] {
+        let mut v: [f64; 7] = [0.0; 7];
+        v[0] = p.m2 * (p.l2 * p.l2) + p.I2;
+        v[1] = p.a1 * (t.c[1] * (p.m2 * p.l2));
+        v[2] = v[0] + v[1];
+        v[3] = -1.0
+            / (p.m1 * (p.l1 * p.l1) + p.I1 - (-2.0 * v[1] - v[0] - p.a1 * p.a1 * p.m2));
+        v[4] = v[2] * v[3];
+        v[5] = 1.0 / (v[0] + v[2] * v[4]);
+        v[6] = v[4] * v[5];
+        [[v[4] * v[6] - v[3], v[6]], [v[6], v[5]]]
+    }
+    /// The inverse B(q)⁻¹ of the inertia matrix, as L⁻ᵀ D⁻¹ L⁻¹ from an unrolled LDLᵀ factorisation of B from `inertia` (no pivoting: B is positive definite).
+    ///
+    /// Operations: 14 mul, 8 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn inertia_inverse(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
+        inertia_inverse_with(p, &Trig::new(q))
+    }
+    /// The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken as constant): q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈. With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn forward_dynamics_derivatives_with(
+        p: &Params,
+        t: &Trig,
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]) {
+        let mut v: [f64; 26] = [0.0; 26];
+        v[0] = p.m2 * p.l2;
+        v[1] = p.m2 * (p.l2 * p.l2) + p.I2;
+        v[2] = p.a1 * (t.c[1] * v[0]);
+        v[3] = v[1] + v[2];
+        v[4] = t.s[0] * p.g;
+        v[5] = t.c[0] * p.g;
+        v[6] = qd[0] + qd[1];
+        v[7] = v[4] - p.a1 * (qd[0] * qd[0]);
+        v[8] = v[0] * (v[6] * v[6]);
+        v[9] = v[0] * (t.s[1] * v[7] - t.c[1] * v[5]);
+        v[10] = p.a1 * p.m2 + p.m1 * p.l1;
+        v[11] = tau[0] - (v[5] * v[10] - v[9] - p.a1 * (t.s[1] * v[8]));
+        v[12] = -1.0
+            / (p.m1 * (p.l1 * p.l1) + p.I1 - (-2.0 * v[2] - v[1] - p.a1 * p.a1 * p.m2));
+        v[13] = v[3] * v[12];
+        v[14] = 1.0 / (v[1] + v[3] * v[13]);
+        v[15] = v[14] * (v[9] + tau[1] + v[11] * v[13]);
+        v[16] = v[13] * v[15] - v[11] * v[12];
+        v[17] = v[0] * (t.s[1] * v[5] + t.c[1] * v[4]);
+        v[18] = v[17] + v[4] * v[10];
+        v[19] = v[0] * (t.c[1] * v[7] + t.s[1] * (v[5] + p.a1 * v[16]));
+        v[20] = v[19] + p.a1 * (t.c[1] * v[8] + t.s[1] * (v[0] * (v[15] + v[16])));
+        v[21] = v[0] * (t.s[1] * (p.a1 * (qd[0] + qd[0])));
+        v[22] = p.a1 * (t.s[1] * (v[0] * (v[6] + v[6])));
+        v[23] = v[22] - v[21];
+        v[24] = v[13] * v[14];
+        v[25] = v[13] * v[24] - v[12];
+        (
+            [
+                [v[18] * v[25] + v[17] * v[24], v[20] * v[25] + v[19] * v[24]],
+                [v[18] * v[24] + v[14] * v[17], v[20] * v[24] + v[14] * v[19]],
+            ],
+            [
+                [v[23] * v[25] - v[21] * v[24], v[22] * v[25]],
+                [v[23] * v[24] - v[14] * v[21], v[22] * v[24]],
+            ],
+            [[v[25], v[24]], [v[24], v[14]]],
+        )
+    }
+    /// The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken as constant): q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈.
+    ///
+    /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn forward_dynamics_derivatives(
+        p: &Params,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]) {
+        forward_dynamics_derivatives_with(p, &Trig::new(q), qd, tau)
+    }
+    /// The gravity Jacobian ∂g/∂q, `d[i][j] = ∂g_i/∂q_j`: forward-mode derivatives of the graph of `gravity`. With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 9 mul, 3 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn gravity_jacobian_with(p: &Params, t: &Trig) -> [[f64; N]; N] {
+        let mut v: [f64; 2] = [0.0; 2];
+        v[0] = t.s[0] * p.g;
+        v[1] = -(p.l2 * p.m2 * (t.s[1] * (t.c[0] * p.g) + t.c[1] * v[0]));
+        [[v[1] - v[0] * (p.a1 * p.m2 + p.l1 * p.m1), v[1]], [v[1], v[1]]]
+    }
+    /// The gravity Jacobian ∂g/∂q, `d[i][j] = ∂g_i/∂q_j`: forward-mode derivatives of the graph of `gravity`.
+    ///
+    /// Operations: 9 mul, 3 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn gravity_jacobian(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
+        gravity_jacobian_with(p, &Trig::new(q))
+    }
 }

@@ -3,7 +3,8 @@
 //! are evaluated directly, without compiling the emitted code).
 
 use dyngen::codegen::{self, EvalInput, Function, Lowered, Options};
-use dyngen::{LoadOptions, Robot};
+use dyngen::numeric::{Binding, State};
+use dyngen::{LoadOptions, Model, Poly, Robot};
 use dyngen_tests::{rel_err, robot_paths, scale_of, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -526,4 +527,218 @@ fn builder_writes_the_same_module() {
     let _ = std::fs::remove_file(&out);
     assert!(text.contains("pub mod two {"));
     assert_eq!(text, b.source().expect("source"));
+}
+
+/// Richardson-extrapolated central difference of `f` along `e` at `x`: (4 D(h/2) − D(h)) / 3
+/// with D(h) = (f(x + h e) − f(x − h e)) / 2h, exact to O(h⁴).
+fn richardson(f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64], k: usize, h: f64) -> Vec<f64> {
+    let d = |h: f64| -> Vec<f64> {
+        let (mut p, mut m) = (x.to_vec(), x.to_vec());
+        p[k] += h;
+        m[k] -= h;
+        let (a, b) = (f(&p), f(&m));
+        a.iter().zip(&b).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+    };
+    let (d1, d2) = (d(h), d(h / 2.0));
+    d1.iter()
+        .zip(&d2)
+        .map(|(a, b)| (4.0 * b - a) / 3.0)
+        .collect()
+}
+
+/// The Jacobian `[i][j] = ∂f_i/∂x_j` of `f` at `x` by [`richardson`], row-major.
+fn jacobian_by_differences(f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64], h: f64) -> Vec<f64> {
+    let cols: Vec<Vec<f64>> = (0..x.len()).map(|k| richardson(f, x, k, h)).collect();
+    let m = cols.first().map_or(0, Vec::len);
+    (0..m)
+        .flat_map(|i| cols.iter().map(move |c| c[i]))
+        .collect()
+}
+
+/// x = A⁻¹ b by Gaussian elimination with partial pivoting (A row-major, n × n).
+fn solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
+    let n = b.len();
+    let mut m: Vec<Vec<f64>> = a
+        .iter()
+        .zip(b)
+        .map(|(r, &x)| [r.clone(), vec![x]].concat())
+        .collect();
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))
+            .expect("rows");
+        m.swap(c, p);
+        for r in c + 1..n {
+            let f = m[r][c] / m[c][c];
+            for k in c..=n {
+                m[r][k] -= f * m[c][k];
+            }
+        }
+    }
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        x[i] = (m[i][n] - (i + 1..n).map(|k| m[i][k] * x[k]).sum::<f64>()) / m[i][i];
+    }
+    x
+}
+
+/// The derivative functions of `r`'s lowered module against Richardson-extrapolated central
+/// differences of the independent reference (τ by its Newton–Euler, q̈ by solving its B), on
+/// `states` random states, to 1e-7 relative; and B⁻¹ B = I to 1e-12.
+fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
+    let lw = codegen::lower(r).expect("lowers");
+    let mut vals = r.param_values(&[]).expect("values");
+    let params: Vec<f64> = lw
+        .params
+        .iter()
+        .map(|name| {
+            let p = r.params.iter().find(|p| &p.name == name).expect("param");
+            let x = rng.gen_range(0.5..2.0);
+            vals.insert(p.var, x);
+            x
+        })
+        .collect();
+    let reference = RefRobot::new(r, &vals);
+    let (n, name) = (r.n(), r.name.clone());
+    let fd_ref = |q: &[f64], qd: &[f64], tau: &[f64]| -> Vec<f64> {
+        let bias = reference.rnea(q, qd, &vec![0.0; n], true, true);
+        let rhs: Vec<f64> = tau.iter().zip(&bias).map(|(t, b)| t - b).collect();
+        solve(&reference.inertia(q), &rhs)
+    };
+    for _ in 0..states {
+        let mut v = |s: f64| (0..n).map(|_| rng.gen_range(-s..s)).collect::<Vec<f64>>();
+        let (q, mut qd, qdd) = (v(3.0), v(2.0), v(2.0));
+        // sgn(q̇) is constant where the differences are taken.
+        for x in &mut qd {
+            if x.abs() < 0.01 {
+                *x += 0.02_f64.copysign(*x);
+            }
+        }
+        let x = EvalInput {
+            q: &q,
+            qd: &qd,
+            qdd: &qdd,
+            tau: &[],
+            pi: &[],
+            params: &params,
+        };
+        let h = 1e-3;
+        let d = f(&lw, "inverse_dynamics_derivatives").eval(&lw, &x);
+        let dq_ref = jacobian_by_differences(&|q| reference.rnea(q, &qd, &qdd, true, true), &q, h);
+        let dqd_ref =
+            jacobian_by_differences(&|qd| reference.rnea(&q, qd, &qdd, true, true), &qd, h);
+        assert_close(&name, "∂τ/∂q", &d[..n * n], &dq_ref, 1e-7);
+        assert_close(&name, "∂τ/∂q̇", &d[n * n..], &dqd_ref, 1e-7);
+
+        let dg = f(&lw, "gravity_jacobian").eval(&lw, &x);
+        let zero = vec![0.0; n];
+        let dg_ref =
+            jacobian_by_differences(&|q| reference.rnea(q, &zero, &zero, true, false), &q, h);
+        assert_close(&name, "∂g/∂q", &dg, &dg_ref, 1e-7);
+
+        let b = f(&lw, "inertia").eval(&lw, &x);
+        let inv = f(&lw, "inertia_inverse").eval(&lw, &x);
+        let prod: Vec<f64> = (0..n * n)
+            .map(|k| (0..n).map(|m| inv[k / n * n + m] * b[m * n + k % n]).sum())
+            .collect();
+        let eye: Vec<f64> = (0..n * n)
+            .map(|k| f64::from(u8::from(k / n == k % n)))
+            .collect();
+        assert_close(&name, "B⁻¹ B", &prod, &eye, 1e-12);
+
+        let tau = reference.rnea(&q, &qd, &qdd, true, true);
+        let xf = EvalInput {
+            tau: &tau,
+            qdd: &[f64::NAN; 8][..n],
+            ..x
+        };
+        let dfd = f(&lw, "forward_dynamics_derivatives").eval(&lw, &xf);
+        let dfq = jacobian_by_differences(&|q| fd_ref(q, &qd, &tau), &q, h);
+        let dfqd = jacobian_by_differences(&|qd| fd_ref(&q, qd, &tau), &qd, h);
+        let dftau = jacobian_by_differences(&|t| fd_ref(&q, &qd, t), &tau, h);
+        assert_close(&name, "∂q̈/∂q", &dfd[..n * n], &dfq, 1e-7);
+        assert_close(&name, "∂q̈/∂q̇", &dfd[n * n..2 * n * n], &dfqd, 1e-7);
+        assert_close(&name, "∂q̈/∂τ", &dfd[2 * n * n..], &dftau, 1e-7);
+        assert_close(&name, "∂q̈/∂τ = B⁻¹", &dfd[2 * n * n..], &inv, 1e-12);
+    }
+}
+
+/// Every derivative function agrees with differences of the independent reference, on every
+/// robot in robots/ and on random robots that are not there.
+#[test]
+fn derivatives_agree_with_differences_of_the_reference() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(15);
+    for path in robot_paths() {
+        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        check_derivatives(&r, &mut rng, 1000);
+    }
+    for k in 0..8 {
+        let yaml = random_robot_yaml(&mut rng, 2 + k % 6);
+        let r = Robot::from_text(&format!("random{k}.yaml"), &yaml, &LoadOptions::default())
+            .expect("loads");
+        check_derivatives(&r, &mut rng, 1000);
+    }
+}
+
+/// The derivatives are identities of the normal form: ∂τ/∂q̇ ≡ 2C + ∂friction/∂q̇ exactly (from
+/// c_ijk = c_ikj), and the generated graphs equal the closed forms' derivatives ∂τ/∂q
+/// (= ∂B/∂q q̈ + ∂(C q̇)/∂q + ∂g/∂q) and ∂g/∂q on random states to 1e-12, on every robot in
+/// robots/ whose closed forms are derived.
+#[test]
+fn derivatives_are_the_closed_forms_derivatives() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(16);
+    for path in robot_paths() {
+        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let m = Model::new(&r);
+        let tau = m.tau(&r, true);
+        let (n, name) = (m.n, r.name.clone());
+        let qd_var = |j: usize| r.links[m.coords[j]].qd;
+        let dq = |p: &Poly, j: usize| r.diff_q(p, m.coords[j]);
+        for i in 0..n {
+            for j in 0..n {
+                let lhs = tau[i].diff_var(qd_var(j));
+                let rhs = &(&m.c[i][j] * &Poly::int(2)) + &m.friction[i].diff_var(qd_var(j));
+                assert!(
+                    lhs == rhs,
+                    "{name}: ∂τ{}/∂q̇{} ≢ 2 c{0}{1} + ∂f/∂q̇",
+                    i + 1,
+                    j + 1
+                );
+            }
+        }
+        let lw = codegen::lower(&r).expect("lowers");
+        let vals = r.param_values(&[]).expect("values");
+        if !lw.params.is_empty() {
+            continue;
+        }
+        for _ in 0..20 {
+            let mut v = |s: f64| (0..n).map(|_| rng.gen_range(-s..s)).collect::<Vec<f64>>();
+            let st = State {
+                q: v(3.0),
+                qd: v(2.0),
+                qdd: v(2.0),
+            };
+            let bind = Binding::new(&r, &vals, &st).expect("binds");
+            let x = EvalInput {
+                q: &st.q,
+                qd: &st.qd,
+                qdd: &st.qdd,
+                ..Default::default()
+            };
+            let d = f(&lw, "inverse_dynamics_derivatives").eval(&lw, &x);
+            let dg = f(&lw, "gravity_jacobian").eval(&lw, &x);
+            let mut want = (Vec::new(), Vec::new(), Vec::new());
+            for i in 0..n {
+                for j in 0..n {
+                    want.0.push(bind.eval(&dq(&tau[i], j)).expect("evaluates"));
+                    want.1
+                        .push(bind.eval(&tau[i].diff_var(qd_var(j))).expect("evaluates"));
+                    want.2.push(bind.eval(&dq(&m.g[i], j)).expect("evaluates"));
+                }
+            }
+            assert_close(&name, "∂τ/∂q (closed form)", &d[..n * n], &want.0, 1e-12);
+            assert_close(&name, "∂τ/∂q̇ (closed form)", &d[n * n..], &want.1, 1e-12);
+            assert_close(&name, "∂g/∂q (closed form)", &dg, &want.2, 1e-12);
+        }
+    }
 }

@@ -141,6 +141,40 @@ impl Model<2> for Planar2 {
         let (s1, s12) = (q[0].sin(), (q[0] + q[1]).sin());
         (self.m1 * self.l1 + self.m2 * self.a1) * self.g * s1 + self.m2 * self.l2 * self.g * s12
     }
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        qdd: &[f64; 2],
+    ) -> ([[f64; 2]; 2], [[f64; 2]; 2]) {
+        // B and C depend on q2 only: b11' = 2k s2', b12' = k s2' with k = −m2 a1 l2, and
+        // C q̇ = h (2 q̇1 q̇2 + q̇2², −q̇1²) with h = −m2 a1 l2 sin q2.
+        let k = self.m2 * self.a1 * self.l2;
+        let (s2, c2) = (q[1].sin(), q[1].cos());
+        let (h, dh) = (-k * s2, -k * c2);
+        let dg = self.gravity_jacobian(q);
+        let t1 =
+            -2.0 * k * s2 * qdd[0] - k * s2 * qdd[1] + dh * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]);
+        let t2 = -k * s2 * qdd[0] - dh * qd[0] * qd[0];
+        (
+            [[dg[0][0], dg[0][1] + t1], [dg[1][0], dg[1][1] + t2]],
+            [
+                [2.0 * h * qd[1], 2.0 * h * (qd[0] + qd[1])],
+                [-2.0 * h * qd[0], 0.0],
+            ],
+        )
+    }
+    fn gravity_jacobian(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        let (s1, s12) = (q[0].sin(), (q[0] + q[1]).sin());
+        let d2 = -self.m2 * self.l2 * self.g * s12;
+        [
+            [
+                -(self.m1 * self.l1 + self.m2 * self.a1) * self.g * s1 + d2,
+                d2,
+            ],
+            [d2, d2],
+        ]
+    }
 }
 
 /// Elbow-down inverse kinematics of the planar arm for the end-effector point (x, y).

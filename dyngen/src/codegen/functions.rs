@@ -33,6 +33,14 @@ pub enum Func {
     KineticEnergy,
     /// U(q).
     PotentialEnergy,
+    /// (∂τ/∂q, ∂τ/∂q̇).
+    InverseDynamicsDerivatives,
+    /// B(q)⁻¹.
+    InertiaInverse,
+    /// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹).
+    ForwardDynamicsDerivatives,
+    /// ∂g/∂q.
+    GravityJacobian,
     /// Y(q, q̇, q̈).
     Regressor,
     /// Y_b(q, q̇, q̈).
@@ -47,7 +55,7 @@ pub enum Func {
 
 impl Func {
     /// Every generated function (the `dyngen_rt::Model<N>` methods first, in the trait's order).
-    pub const ALL: [Func; 16] = [
+    pub const ALL: [Func; 20] = [
         Func::InverseDynamics,
         Func::Inertia,
         Func::Coriolis,
@@ -59,6 +67,10 @@ impl Func {
         Func::JacobianDotQdot,
         Func::KineticEnergy,
         Func::PotentialEnergy,
+        Func::InverseDynamicsDerivatives,
+        Func::InertiaInverse,
+        Func::ForwardDynamicsDerivatives,
+        Func::GravityJacobian,
         Func::Regressor,
         Func::BaseRegressor,
         Func::BaseParameters,
@@ -66,9 +78,9 @@ impl Func {
         Func::BaseParameterValues,
     ];
 
-    /// The methods of `dyngen_rt::Model<N>`, in the trait's order: the first eleven of
+    /// The methods of `dyngen_rt::Model<N>`, in the trait's order: the first fifteen of
     /// [`Func::ALL`].
-    pub const MODEL: &'static [Func] = Func::ALL.split_at(11).0;
+    pub const MODEL: &'static [Func] = Func::ALL.split_at(15).0;
 
     /// The Rust name of the generated function (and of the trait method).
     pub const fn name(self) -> &'static str {
@@ -84,6 +96,10 @@ impl Func {
             Func::JacobianDotQdot => "jacobian_dot_qdot",
             Func::KineticEnergy => "kinetic_energy",
             Func::PotentialEnergy => "potential_energy",
+            Func::InverseDynamicsDerivatives => "inverse_dynamics_derivatives",
+            Func::InertiaInverse => "inertia_inverse",
+            Func::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
+            Func::GravityJacobian => "gravity_jacobian",
             Func::Regressor => "regressor",
             Func::BaseRegressor => "base_regressor",
             Func::BaseParameters => "base_parameters",
@@ -95,15 +111,20 @@ impl Func {
     /// The arguments, in order (besides `p: &Params`).
     pub const fn args(self) -> &'static [Arg] {
         match self {
-            Func::InverseDynamics | Func::Regressor | Func::BaseRegressor => &[Q, Qd, Qdd],
+            Func::InverseDynamics
+            | Func::Regressor
+            | Func::BaseRegressor
+            | Func::InverseDynamicsDerivatives => &[Q, Qd, Qdd],
             Func::Inertia
+            | Func::InertiaInverse
+            | Func::GravityJacobian
             | Func::Gravity
             | Func::ForwardKinematics
             | Func::Jacobian
             | Func::PotentialEnergy => &[Q],
             Func::Coriolis | Func::JacobianDotQdot | Func::KineticEnergy => &[Q, Qd],
             Func::Friction => &[Qd],
-            Func::ForwardDynamics => &[Q, Qd, Tau],
+            Func::ForwardDynamics | Func::ForwardDynamicsDerivatives => &[Q, Qd, Tau],
             Func::BaseParameters => &[Pi],
             Func::StandardParameters | Func::BaseParameterValues => &[],
         }
@@ -115,7 +136,11 @@ impl Func {
             Func::InverseDynamics | Func::Gravity | Func::Friction | Func::ForwardDynamics => {
                 Shape::Vector(Dim::N)
             }
-            Func::Inertia | Func::Coriolis => Shape::Matrix(Dim::N, Dim::N),
+            Func::Inertia | Func::Coriolis | Func::InertiaInverse | Func::GravityJacobian => {
+                Shape::Matrix(Dim::N, Dim::N)
+            }
+            Func::InverseDynamicsDerivatives => Shape::Matrices(2, Dim::N, Dim::N),
+            Func::ForwardDynamicsDerivatives => Shape::Matrices(3, Dim::N, Dim::N),
             Func::ForwardKinematics => Shape::Matrix(Dim::Lit(4), Dim::Lit(4)),
             Func::Jacobian => Shape::Matrix(Dim::Lit(6), Dim::N),
             Func::JacobianDotQdot => Shape::Vector(Dim::Lit(6)),
@@ -158,6 +183,18 @@ impl Func {
             }
             Func::KineticEnergy => "The kinetic energy T = ½ q̇ᵀ B(q) q̇",
             Func::PotentialEnergy => "The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}",
+            Func::InverseDynamicsDerivatives => {
+                "The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` \
+                 (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as \
+                 constant (its derivative is zero away from q̇_j = 0)"
+            }
+            Func::InertiaInverse => "The inverse B(q)⁻¹ of the inertia matrix",
+            Func::ForwardDynamicsDerivatives => {
+                "The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, \
+                 `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken \
+                 as constant)"
+            }
+            Func::GravityJacobian => "The gravity Jacobian ∂g/∂q, `d[i][j] = ∂g_i/∂q_j`",
             Func::Regressor => {
                 "The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`)"
             }

@@ -360,28 +360,28 @@ impl Graph {
     /// Partial derivatives of `outputs` with respect to each input of `wrt` (forward mode,
     /// folded as they are built), in a new graph: returns it with `ids[k][o]` = ∂output_o/∂wrt_k.
     pub fn derivatives(&self, outputs: &[Id], wrt: &[Input]) -> (Graph, Vec<Vec<Id>>) {
+        self.directional(outputs, wrt.len(), |g, x, k| {
+            (x == wrt[k]).then(|| g.constant(1.0))
+        })
+    }
+
+    /// Directional derivatives of `outputs` in `dirs` directions (forward mode on the DAG,
+    /// folded as they are built), in a new graph: `seed(g, x, k)` gives the derivative of input
+    /// `x` in direction `k` as a node of `g` (`None`: zero), which is how the chain rule enters
+    /// through leaves that are functions of the variables (∂cos θ/∂θ = −sin θ). Returns the
+    /// graph with `ids[k][o]` = the derivative of output `o` in direction `k`.
+    pub fn directional(
+        &self,
+        outputs: &[Id],
+        dirs: usize,
+        mut seed: impl FnMut(&mut Graph, Input, usize) -> Option<Id>,
+    ) -> (Graph, Vec<Vec<Id>>) {
         let live = self.live(outputs);
         let mut g = Graph::new();
-        let mut val: Vec<Id> = vec![0; self.nodes.len()];
-        for (i, n) in self.nodes.iter().enumerate() {
-            if !live[i] {
-                continue;
-            }
-            let m = |k: Id| val[k as usize];
-            val[i] = match *n {
-                Node::Const(b) => g.constant(f64::from_bits(b)),
-                Node::Input(x) => g.input(x),
-                Node::Add(a, b) => g.add(m(a), m(b)),
-                Node::Sub(a, b) => g.sub(m(a), m(b)),
-                Node::Mul(a, b) => g.mul(m(a), m(b)),
-                Node::Neg(a) => g.neg(m(a)),
-                Node::Div(a, b) => g.div(m(a), m(b)),
-                Node::Sqrt(a) => g.sqrt(m(a)),
-            };
-        }
+        let val = g.import_live(self, &live, |g, x| g.input(x));
         let zero = g.constant(0.0);
-        let mut all = Vec::with_capacity(wrt.len());
-        for &w in wrt {
+        let mut all = Vec::with_capacity(dirs);
+        for k in 0..dirs {
             let mut d: Vec<Id> = vec![zero; self.nodes.len()];
             for (i, n) in self.nodes.iter().enumerate() {
                 if !live[i] {
@@ -391,13 +391,7 @@ impl Graph {
                 let v = |k: Id| val[k as usize];
                 d[i] = match *n {
                     Node::Const(_) => zero,
-                    Node::Input(x) => {
-                        if x == w {
-                            g.constant(1.0)
-                        } else {
-                            zero
-                        }
-                    }
+                    Node::Input(x) => seed(&mut g, x, k).unwrap_or(zero),
                     Node::Add(a, b) => g.add(dd(a), dd(b)),
                     Node::Sub(a, b) => g.sub(dd(a), dd(b)),
                     Node::Mul(a, b) => {
@@ -423,6 +417,48 @@ impl Graph {
             all.push(outputs.iter().map(|&o| d[o as usize]).collect());
         }
         (g, all)
+    }
+
+    /// Inserts the nodes of `other` that `outputs` need into this graph (folded again, shared
+    /// with what is already here), each input `x` of `other` replaced by `leaf(self, x)`;
+    /// returns the outputs' ids in this graph.
+    pub fn import(
+        &mut self,
+        other: &Graph,
+        outputs: &[Id],
+        leaf: impl FnMut(&mut Graph, Input) -> Id,
+    ) -> Vec<Id> {
+        let live = other.live(outputs);
+        let map = self.import_live(other, &live, leaf);
+        outputs.iter().map(|&o| map[o as usize]).collect()
+    }
+
+    /// [`Graph::import`] of the `live` nodes of `other`: the map from its ids to ours (0 for
+    /// the others).
+    fn import_live(
+        &mut self,
+        other: &Graph,
+        live: &[bool],
+        mut leaf: impl FnMut(&mut Graph, Input) -> Id,
+    ) -> Vec<Id> {
+        let mut map: Vec<Id> = vec![0; other.nodes.len()];
+        for (i, n) in other.nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            let m = |k: Id| map[k as usize];
+            map[i] = match *n {
+                Node::Const(b) => self.constant(f64::from_bits(b)),
+                Node::Input(x) => leaf(self, x),
+                Node::Add(a, b) => self.add(m(a), m(b)),
+                Node::Sub(a, b) => self.sub(m(a), m(b)),
+                Node::Mul(a, b) => self.mul(m(a), m(b)),
+                Node::Neg(a) => self.neg(m(a)),
+                Node::Div(a, b) => self.div(m(a), m(b)),
+                Node::Sqrt(a) => self.sqrt(m(a)),
+            };
+        }
+        map
     }
 
     /// The same outputs with each value's sign chosen to need as few negations as possible:

@@ -19,6 +19,7 @@
 //! ```
 
 pub mod crba;
+mod derivatives;
 pub mod expand;
 mod frames;
 mod functions;
@@ -115,6 +116,9 @@ pub enum Shape {
     Vector(Dim),
     /// `[[T; cols]; rows]`.
     Matrix(Dim, Dim),
+    /// A tuple of `count` matrices `[[T; cols]; rows]` (outputs one matrix after the other,
+    /// each row-major).
+    Matrices(usize, Dim, Dim),
 }
 
 /// One generated function: its graph and outputs (row-major).
@@ -391,6 +395,9 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     choose_signs(&mut fs);
     fs.push(base_parameters_function(&ing)?);
     fs.extend(kinematic_functions(&ing)?);
+    let mut ds = derivative_functions(&fs, robot.dof());
+    choose_signs(&mut ds);
+    fs.extend(ds);
     let (pi, pib) = parameter_value_functions(&ing)?;
     Ok(Lowered {
         name: robot.name.clone(),
@@ -618,6 +625,23 @@ fn dynamics_functions(
         }
     }
     Ok(fs)
+}
+
+/// ∂τ/∂q and ∂τ/∂q̇, B⁻¹, the forward dynamics' derivatives and ∂g/∂q, from the chosen
+/// functions `fs`.
+fn derivative_functions(fs: &[Function], n: usize) -> Vec<Function> {
+    let get = |func: Func| {
+        fs.iter()
+            .find(|f| f.func == func)
+            .expect("the dynamics functions are lowered first")
+    };
+    let (tau, inertia) = (get(Func::InverseDynamics), get(Func::Inertia));
+    let dtau =
+        derivatives::inverse_dynamics_derivatives(tau, get(Func::Coriolis), get(Func::Friction), n);
+    let minv = derivatives::inertia_inverse(inertia, n);
+    let dfd = derivatives::forward_dynamics_derivatives(inertia, tau, &dtau, n);
+    let dg = derivatives::gravity_jacobian(get(Func::Gravity), n);
+    vec![dtau, minv, dfd, dg]
 }
 
 /// F_v q̇ + F_s sgn(q̇), by Horner.
@@ -1326,46 +1350,7 @@ fn forward_dynamics_with(
         let t = g.input(Input::Tau(i as u32));
         rhs.push(g.sub(t, x));
     }
-    // l[i][k] = L_ik, ld[i][k] = L_ik d_k (k < i), inv[k] = 1/d_k.
-    let mut l = vec![vec![0; n]; n];
-    let mut ld = vec![vec![0; n]; n];
-    let mut inv = vec![0; n];
-    let one = g.constant(1.0);
-    for j in 0..n {
-        let mut d = b[j][j];
-        for k in 0..j {
-            let t = g.mul(l[j][k], ld[j][k]);
-            d = g.sub(d, t);
-        }
-        inv[j] = g.div(one, d);
-        for i in j + 1..n {
-            let mut x = b[i][j];
-            for k in 0..j {
-                let t = g.mul(l[i][k], ld[j][k]);
-                x = g.sub(x, t);
-            }
-            ld[i][j] = x;
-            l[i][j] = g.mul(x, inv[j]);
-        }
-    }
-    let mut y = vec![0; n];
-    for i in 0..n {
-        let mut x = rhs[i];
-        for k in 0..i {
-            let t = g.mul(l[i][k], y[k]);
-            x = g.sub(x, t);
-        }
-        y[i] = x;
-    }
-    let mut out = vec![0; n];
-    for i in (0..n).rev() {
-        let mut x = g.mul(y[i], inv[i]);
-        for k in i + 1..n {
-            let t = g.mul(l[k][i], out[k]);
-            x = g.sub(x, t);
-        }
-        out[i] = x;
-    }
+    let out = derivatives::Ldlt::factor(&mut g, &b).solve(&mut g, &rhs);
     // q̈ is the unknown: it must not be read (Newton–Euler's bias pass may have q̈ terms that
     // the leaves did not zero, e.g. rotor inertias).
     let (g, out) = g.substitute(&out, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
@@ -1434,6 +1419,20 @@ impl Emitter<'_> {
                 let (r, c) = (self.dim(r), self.dim(c));
                 quote!([[#ty; #c]; #r])
             }
+            Shape::Matrices(k, r, c) => {
+                let m = self.ret_type(Shape::Matrix(r, c));
+                let ms = (0..k).map(|_| &m);
+                quote!((#(#ms),*))
+            }
+        }
+    }
+
+    fn len(&self, d: Dim) -> usize {
+        match d {
+            Dim::N => self.lowered.n,
+            Dim::P => self.lowered.p,
+            Dim::Pb => self.lowered.pb,
+            Dim::Lit(k) => k,
         }
     }
 
@@ -1648,17 +1647,22 @@ impl Emitter<'_> {
                 quote!([#(#items),*])
             }
             Shape::Matrix(_, c) => {
-                let cols = match c {
-                    Dim::N => self.lowered.n,
-                    Dim::P => self.lowered.p,
-                    Dim::Pb => self.lowered.pb,
-                    Dim::Lit(k) => k,
-                };
-                let rows = f.outputs.chunks(cols.max(1)).map(|row| {
+                let rows = f.outputs.chunks(self.len(c).max(1)).map(|row| {
                     let items = row.iter().map(|&o| out(o));
                     quote!([#(#items),*])
                 });
                 quote!([#(#rows),*])
+            }
+            Shape::Matrices(_, r, c) => {
+                let size = (self.len(r) * self.len(c)).max(1);
+                let mats = f.outputs.chunks(size).map(|m| {
+                    let rows = m.chunks(self.len(c).max(1)).map(|row| {
+                        let items = row.iter().map(|&o| out(o));
+                        quote!([#(#items),*])
+                    });
+                    quote!([#(#rows),*])
+                });
+                quote!((#(#mats),*))
             }
         };
         quote! { #(#stmts)* #result }
@@ -1962,6 +1966,16 @@ fn entry_name(lowered: &Lowered, shape: Shape, k: usize) -> String {
             let c = len(c).max(1);
             format!("({}, {})", k / c + 1, k % c + 1)
         }
+        Shape::Matrices(_, r, c) => {
+            let (size, c) = ((len(r) * len(c)).max(1), len(c).max(1));
+            let e = k % size;
+            format!(
+                "{} of the result, ({}, {})",
+                k / size + 1,
+                e / c + 1,
+                e % c + 1
+            )
+        }
     }
 }
 
@@ -2225,6 +2239,11 @@ fn runtime_impl(lowered: &Lowered) -> TokenStream {
             Shape::Matrix(r, c) => {
                 let (r, c) = (runtime_dim(r), runtime_dim(c));
                 quote!([[f64; #c]; #r])
+            }
+            Shape::Matrices(k, r, c) => {
+                let (r, c) = (runtime_dim(r), runtime_dim(c));
+                let ms = (0..k).map(|_| quote!([[f64; #c]; #r]));
+                quote!((#(#ms),*))
             }
         };
         let names: Vec<Ident> = args
