@@ -184,6 +184,10 @@ enum Cmd {
         /// Also implement `dyngen_rt::Model<N>` (f64; the crate then depends on dyngen-rt).
         #[arg(long)]
         runtime: bool,
+        /// Fuse each product that feeds one sum into a multiply-add (`mul_add`) where the
+        /// target has FMA (e.g. built with `-C target-cpu=native`); needs std math.
+        #[arg(long, conflicts_with = "libm")]
+        fma: bool,
     },
     /// Simulate the direct dynamics (RK4 or semi-implicit Euler) under a controller and write
     /// the trajectory as CSV (t,q1..qn,qd1..qdn,tau1..taun,T,U,E; one row per step, t = 0
@@ -491,6 +495,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             libm,
             module,
             runtime,
+            fma,
         } => {
             if let Some(path) = &output {
                 check_outputs(&[&robot], &[("-o", path)])?;
@@ -510,6 +515,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 },
                 source: robot.display().to_string(),
                 runtime,
+                fma,
             };
             let code = dyngen::codegen::generate(&r, &opts)?;
             match output {

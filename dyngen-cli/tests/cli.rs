@@ -876,3 +876,27 @@ fn identify_streams_and_locates_errors() {
     let err = fails(&dyngen(&args));
     has(&err, &["bad.csv:3002:1", "not valid UTF-8"]);
 }
+
+/// `generate --fma` writes the products that feed one sum as `fma(x, y, c)` calls of a helper
+/// that uses `mul_add` only where the target has FMA; with `--libm` it is refused (core has no
+/// stable multiply-add).
+#[test]
+fn generate_fma() {
+    let out = dyngen(&["generate", "robots/planar2.yaml", "--fma"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let src = String::from_utf8_lossy(&out.stdout);
+    assert!(src.contains("fn fma(") && src.contains("#[cfg(target_feature = \"fma\")]"));
+    assert!(
+        src.matches("fma(").count() > 10,
+        "few fused products:\n{src}"
+    );
+    let plain = dyngen(&["generate", "robots/planar2.yaml"]);
+    assert!(!String::from_utf8_lossy(&plain.stdout).contains("fma("));
+    let out = dyngen(&["generate", "robots/planar2.yaml", "--fma", "--libm"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--libm"));
+}

@@ -155,6 +155,21 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     }
                 }
             }
+            "fma" => {
+                opts.fma = match v.as_str() {
+                    "true" => true,
+                    "false" => false,
+                    _ => {
+                        return Err(syn::Error::new(
+                            value.span(),
+                            format!(
+                                "`fma = {v}`: expected `true` (fused multiply-adds where the \
+                                 target has FMA) or `false`"
+                            ),
+                        ))
+                    }
+                }
+            }
             // URDF only: the link the chain ends at, the one it starts at, locked joints.
             "tip" => load.tip = Some(v),
             "root" => load.root = Some(v),
@@ -178,7 +193,7 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     format!(
                         "unknown setting `{other}`; the settings are `module = NAME`, \
                          `scalar = f64|f32`, `math = std|libm`, `runtime = true|false`, \
-                         `gravity = \"[gx, gy, gz]\"` and, for URDF, `tip = \"LINK\"`, \
+                         `fma = true|false`, `gravity = \"[gx, gy, gz]\"` and, for URDF, `tip = \"LINK\"`, \
                          `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`"
                     ),
                 ))
@@ -229,6 +244,14 @@ mod tests {
             (
                 quote!("robots/planar2.yaml", scalar = f16),
                 "expected `f64` or `f32`",
+            ),
+            (
+                quote!("robots/planar2.yaml", fma = maybe),
+                "`fma = maybe`: expected `true`",
+            ),
+            (
+                quote!("robots/planar2.yaml", fma = true, math = libm),
+                "`fma = true` needs `math = std`",
             ),
             // A repeated setting was accepted silently (the last one won).
             (

@@ -75,6 +75,11 @@ pub struct Options {
     /// parameter has a value, on `Params` otherwise. The downstream crate depends on
     /// `dyngen-rt`.
     pub runtime: bool,
+    /// Write each product that feeds one sum as a fused multiply-add (`mul_add`, one
+    /// rounding), on targets compiled with the `fma` feature (e.g. `-C target-cpu=native` on
+    /// x86-64 since Haswell, aarch64); elsewhere the same code computes `a * b + c`. Needs
+    /// `math = std` (core has no fused multiply-add on stable Rust).
+    pub fma: bool,
 }
 
 pub use functions::Func;
@@ -1371,6 +1376,7 @@ struct Emitter<'a> {
     ty: TokenStream,
     scalar: Scalar,
     math: Math,
+    fma: bool,
 }
 
 fn ident(name: &str) -> Ident {
@@ -1567,7 +1573,31 @@ impl Emitter<'_> {
                     t
                 }
             };
+            // A product used only here, as fma's factors.
+            let product = |k: Id| match g.node(k) {
+                Node::Mul(x, y) if e.fma && inline[k as usize] => Some((x, y)),
+                _ => None,
+            };
             match n {
+                Node::Add(a, b) if product(b).or(product(a)).is_some() => {
+                    let ((x, y), c) = match product(b) {
+                        Some(xy) => (xy, a),
+                        None => (product(a).expect("checked"), b),
+                    };
+                    let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
+                    (quote!(fma(#x, #y, #c)), 4)
+                }
+                Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
+                    // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
+                    if let Some((x, y)) = product(b) {
+                        let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
+                        (quote!(fma(-#x, #y, #c)), 4)
+                    } else {
+                        let (x, y) = product(a).expect("checked");
+                        let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
+                        (quote!(fma(#x, #y, -#c)), 4)
+                    }
+                }
                 Node::Add(a, b) => {
                     let (a, b) = (child(a, 1), child(b, 2));
                     (quote!(#a + #b), 1)
@@ -2014,7 +2044,15 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         },
         scalar: opts.scalar,
         math: opts.math,
+        fma: opts.fma,
     };
+    if opts.fma && opts.math == Math::Libm {
+        return Err(Error::Invalid(
+            "code generation: `fma = true` needs `math = std`: core has no fused multiply-add \
+             on stable Rust; drop one of the two settings"
+                .to_string(),
+        ));
+    }
     let ty = &e.ty;
     let (n, p, pb) = (
         Literal::usize_unsuffixed(lowered.n),
@@ -2047,6 +2085,25 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         robot.name, lowered.n, lowered.p, lowered.pb
     );
     let trig = e.trig();
+    let fma = if opts.fma {
+        quote! {
+            /// a·b + c with one rounding where the target has fused multiply-add instructions,
+            /// else a·b + c.
+            #[inline(always)]
+            fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
+                #[cfg(target_feature = "fma")]
+                {
+                    a.mul_add(b, c)
+                }
+                #[cfg(not(target_feature = "fma"))]
+                {
+                    a * b + c
+                }
+            }
+        }
+    } else {
+        quote!()
+    };
     let pi = e.values(
         &lowered.pi,
         "PI",
@@ -2084,6 +2141,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             pub const PB: usize = #pb;
             #params
             #trig
+            #fma
             #pi
             #pib
             #limits
@@ -2418,6 +2476,12 @@ impl Builder {
     /// Also implement `dyngen_rt::Model<N>` (f64 only; the crate depends on `dyngen-rt`).
     pub fn runtime(mut self, on: bool) -> Builder {
         self.opts.runtime = on;
+        self
+    }
+
+    /// Fused multiply-adds where the target has FMA (see [`Options::fma`]).
+    pub fn fma(mut self, on: bool) -> Builder {
+        self.opts.fma = on;
         self
     }
 
