@@ -569,3 +569,34 @@ pub fn assert_close(what: &str, got: &[f64], want: &[f64], tol: f64) {
         );
     }
 }
+
+/// A numeric modified-DH chain of `n` revolute joints: twists 0, π/2, −π/2 in turn, lengths
+/// and inertial data from a fixed deterministic sequence (physically consistent tensors).
+pub fn chain_yaml(n: usize) -> String {
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move |lo: f64, hi: f64| {
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        let u = (x.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+        ((lo + (hi - lo) * u) * 1000.0).round() / 1000.0
+    };
+    let mut y = format!("name: chain{n}\ndh: modified\ngravity: [0, 0, -9.81]\nlinks:\n");
+    for i in 0..n {
+        let alpha = ["0", "pi/2", "-pi/2"][i % 3];
+        let a = if i % 2 == 1 { next(0.05, 0.3) } else { 0.0 };
+        let d = if i % 3 == 1 { next(0.05, 0.3) } else { 0.0 };
+        let (m, c) = (
+            next(0.5, 3.0),
+            [next(-0.05, 0.05), next(-0.05, 0.05), next(-0.05, 0.05)],
+        );
+        // Principal moments in [0.01, 0.02]: each at most the sum of the other two.
+        let (p, q, r) = (next(0.01, 0.02), next(0.01, 0.02), next(0.01, 0.02));
+        y += &format!(
+            "  - {{joint: revolute, a: {a}, alpha: \"{alpha}\", d: {d}, theta: 0, mass: {m}, \
+             com: [{}, {}, {}], inertia: [{p}, {q}, {r}, 0, 0, 0]}}\n",
+            c[0], c[1], c[2]
+        );
+    }
+    y
+}

@@ -405,7 +405,7 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
             // q̈ is what forward dynamics computes: it must not read it.
             let xf = EvalInput {
                 tau: &tau_ref,
-                qdd: &[f64::NAN; 8][..n],
+                qdd: &vec![f64::NAN; n],
                 ..x
             };
             let acc = f(&lw, "forward_dynamics").eval(&lw, &xf);
@@ -649,7 +649,7 @@ fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
         let tau = reference.rnea(&q, &qd, &qdd, true, true);
         let xf = EvalInput {
             tau: &tau,
-            qdd: &[f64::NAN; 8][..n],
+            qdd: &vec![f64::NAN; n],
             ..x
         };
         let dfd = f(&lw, "forward_dynamics_derivatives").eval(&lw, &xf);
@@ -741,4 +741,19 @@ fn derivatives_are_the_closed_forms_derivatives() {
             assert_close(&name, "∂g/∂q (closed form)", &dg, &want.2, 1e-12);
         }
     }
+}
+
+/// A 20-joint numeric chain (graphs only, no search of the regressors' meeting frames, no
+/// kinematic closed forms) agrees with the reference in every function and every derivative.
+#[test]
+fn a_twenty_joint_chain_agrees_with_the_reference() {
+    let r = Robot::from_text(
+        "chain20.yaml",
+        &dyngen_tests::chain_yaml(20),
+        &LoadOptions::default(),
+    )
+    .expect("loads");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(20);
+    check_against_reference(&r, &mut rng, 3);
+    check_derivatives(&r, &mut rng, 3);
 }

@@ -371,6 +371,11 @@ struct ClosedForms {
     tau: Vec<Poly>,
 }
 
+/// Chains of more joints than this skip the regressors' greedy search of meeting frames (about
+/// n⁴ trials: 1.2 s at 12 joints, 11 s at 20) and the kinematic closed forms of exact-angle
+/// chains (which grow about 2× per joint).
+const SEARCH_MAX_JOINTS: usize = 12;
+
 /// Closed forms with fewer terms than this are always lowered by Horner and measured.
 const HORNER_MAX_TERMS: usize = 20_000;
 
@@ -820,13 +825,16 @@ fn regressor_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
                 Some(k) => {
                     let (r, label, combine) = settings[k];
                     let mut pg = Graph::sharing_negated_differences();
+                    // The greedy search of the meeting frames costs about n⁴ trials: long
+                    // chains meet in the joints' own frames.
+                    let search = (n <= SEARCH_MAX_JOINTS).then_some(idx.as_slice());
                     regressor_ne::regressor_columns(
                         &mut pg,
                         leaves,
                         r,
                         &reg.params,
                         combine,
-                        Some(idx),
+                        search,
                     )
                     .map(|pc| Job::Projected(pg, pc, label))
                 }
@@ -1005,8 +1013,9 @@ fn kinematic_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
             let graphs = kinematic_graphs(leaves, robot)?;
             // Exact angles keep these closed forms short (the PR2's U: 51 operations by Horner,
             // 88 on the graph): derive them and keep whichever is cheaper, function by
-            // function. Residue angles make them long: the graphs only.
-            if crate::recursive::has_residues(robot) {
+            // function. Residue angles make them long: the graphs only. Past a dozen joints
+            // they grow about 2× per joint even so: the graphs only.
+            if crate::recursive::has_residues(robot) || robot.dof() > SEARCH_MAX_JOINTS {
                 fs.extend(graphs);
             } else {
                 let kin = crate::kinematics::Kinematics::new(robot);
@@ -1371,6 +1380,17 @@ fn forward_dynamics_with(
 // ---------------------------------------------------------------------------------------------
 // Emission.
 
+/// The largest number of shared values a generated function computes in one piece (see
+/// `Emitter::body`).
+const PART_SLOTS: usize = 2048;
+
+/// The lints the generated functions allow.
+fn allow_attribute() -> TokenStream {
+    quote! {
+        #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma, clippy::similar_names)]
+    }
+}
+
 struct Emitter<'a> {
     lowered: &'a Lowered,
     ty: TokenStream,
@@ -1489,7 +1509,12 @@ impl Emitter<'_> {
     /// so that even functions with thousands of them compile in debug builds: one `let` per
     /// value would nest thousands of debug-info scopes), nodes used once are inlined into
     /// their user up to a small depth, then the result expression.
-    fn body(&self, f: &Function) -> TokenStream {
+    ///
+    /// A function with more than [`PART_SLOTS`] shared values is split into parts of that many
+    /// assignments, each an `#[inline(never)]` inner function of the same arguments (`decl`,
+    /// called with `pass`) writing into `v`: the optimiser's cost grows faster than the length
+    /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
+    fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {
         const MAX_DEPTH: usize = 6;
         let g = &f.graph;
         let live = g.live(&f.outputs);
@@ -1643,7 +1668,7 @@ impl Emitter<'_> {
                 Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
             }
         }
-        let mut stmts = Vec::new();
+        let mut sgns = Vec::new();
         let ty = &self.ty;
         let (one, zero) = (self.lit(1.0), self.lit(0.0));
         for (i, n) in nodes.iter().enumerate() {
@@ -1651,23 +1676,47 @@ impl Emitter<'_> {
                 if let Node::Input(Input::Sgn(k)) = n {
                     let v = format_ident!("sgn{}", *k as usize);
                     let kk = Literal::usize_unsuffixed(*k as usize);
-                    stmts.push(quote! {
+                    sgns.push(quote! {
                         let #v: #ty = if qd[#kk] > #zero { #one } else if qd[#kk] < #zero { -#one } else { #zero };
                     });
                 }
             }
         }
-        if slots > 0 {
-            let k = Literal::usize_unsuffixed(slots);
-            stmts.push(quote!(let mut v: [#ty; #k] = [#zero; #k];));
-        }
-        for i in 0..nodes.len() {
-            if slot[i] == usize::MAX {
-                continue;
+        let mut stmts = Vec::new();
+        let size = Literal::usize_unsuffixed(slots);
+        let assigns: Vec<TokenStream> = (0..nodes.len())
+            .filter(|&i| slot[i] != usize::MAX)
+            .map(|i| {
+                let k = Literal::usize_unsuffixed(slot[i]);
+                let (e, _) = render(self, g, &inline, &slot, i as Id, true);
+                quote!(v[#k] = #e;)
+            })
+            .collect();
+        if slots > PART_SLOTS {
+            let allow = allow_attribute();
+            for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
+                let name = format_ident!("part{}", k);
+                stmts.push(quote! {
+                    #allow
+                    #[inline(never)]
+                    fn #name(v: &mut [#ty; #size], #decl) {
+                        #(#sgns)*
+                        #(#part)*
+                    }
+                });
             }
-            let k = Literal::usize_unsuffixed(slot[i]);
-            let (e, _) = render(self, g, &inline, &slot, i as Id, true);
-            stmts.push(quote!(v[#k] = #e;));
+        }
+        stmts.extend(sgns);
+        if slots > 0 {
+            stmts.push(quote!(let mut v: [#ty; #size] = [#zero; #size];));
+        }
+        if slots > PART_SLOTS {
+            for k in 0..assigns.len().div_ceil(PART_SLOTS) {
+                let name = format_ident!("part{}", k);
+                stmts.push(quote!(#name(&mut v, #pass);));
+            }
+        } else {
+            stmts.extend(assigns);
         }
         let out = |id: Id| -> TokenStream { render(self, g, &inline, &slot, id, false).0 };
         let result = match f.shape() {
@@ -1719,7 +1768,6 @@ impl Emitter<'_> {
         let ty = &self.ty;
         let name = format_ident!("{}", f.name());
         let ret = self.ret_type(f.shape());
-        let body = self.body(f);
         let p_arg = if f.uses_params() {
             quote!(p: &Params,)
         } else {
@@ -1742,13 +1790,16 @@ impl Emitter<'_> {
             let d = self.dim(d);
             (quote!(#id: &[#ty; #d]), quote!(#id))
         };
-        let allow = quote! {
-            #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma, clippy::similar_names)]
-        };
+        let allow = allow_attribute();
         let doc1 = format!(" {}", f.doc);
         if f.args().contains(&Arg::Q) {
             let rest: Vec<Arg> = f.args().iter().copied().filter(|a| *a != Arg::Q).collect();
             let (decl, pass): (Vec<_>, Vec<_>) = rest.iter().map(|a| arg(*a)).unzip();
+            let body = self.body(
+                f,
+                &quote!(#p_arg t: &Trig, #(#decl),*),
+                &quote!(#p_pass t, #(#pass),*),
+            );
             let all: Vec<_> = f.args().iter().map(|a| arg(*a).0).collect();
             let with = format_ident!("{}_with", f.name());
             let doc_with =
@@ -1773,7 +1824,8 @@ impl Emitter<'_> {
                 }
             }
         } else {
-            let decl: Vec<_> = f.args().iter().map(|a| arg(*a).0).collect();
+            let (decl, pass): (Vec<_>, Vec<_>) = f.args().iter().map(|a| arg(*a)).unzip();
+            let body = self.body(f, &quote!(#p_arg #(#decl),*), &quote!(#p_pass #(#pass),*));
             let ops = self.ops_doc(f, false);
             quote! {
                 #[doc = #doc1]
@@ -1862,7 +1914,7 @@ impl Emitter<'_> {
         let names_doc = format!(" {doc} Order: {}.", names.join(", "));
         if f.uses_params() {
             let name = format_ident!("{}", f.name());
-            let body = self.body(f);
+            let body = self.body(f, &quote!(p: &Params), &quote!(p));
             let ops = self.ops_doc(f, false);
             quote! {
                 #[doc = #names_doc]
