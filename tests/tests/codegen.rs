@@ -309,23 +309,30 @@ fn random_robots_agree_with_the_reference() {
     }
 }
 
+/// Random values in [0.5, 2) for the `Params` fields of `lw` (the free symbols of `r`), and the
+/// reference with them.
+fn random_params(r: &Robot, lw: &Lowered, rng: &mut impl Rng) -> (Vec<f64>, RefRobot) {
+    let mut vals = r.param_values(&[]).expect("values");
+    let params: Vec<f64> = lw
+        .params
+        .iter()
+        .map(|name| {
+            let p = r.params.iter().find(|p| &p.name == name).expect("param");
+            let x = rng.gen_range(0.5..2.0);
+            vals.insert(p.var, x);
+            x
+        })
+        .collect();
+    let reference = RefRobot::new(r, &vals);
+    (params, reference)
+}
+
 /// Evaluates every function of `r`'s lowered module (its free symbols set at random) on
 /// `states` random states against the reference.
 fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
     {
         let lw = codegen::lower(r).expect("lowers");
-        let mut vals = r.param_values(&[]).expect("values");
-        let params: Vec<f64> = lw
-            .params
-            .iter()
-            .map(|name| {
-                let p = r.params.iter().find(|p| &p.name == name).expect("param");
-                let x = rng.gen_range(0.5..2.0);
-                vals.insert(p.var, x);
-                x
-            })
-            .collect();
-        let reference = RefRobot::new(r, &vals);
+        let (params, reference) = random_params(r, &lw, rng);
         let n = r.n();
         let name = r.name.clone();
         let pi = lw.pi.eval(
@@ -587,18 +594,7 @@ fn solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
 /// `states` random states, to 1e-7 relative; and B⁻¹ B = I to 1e-12.
 fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
     let lw = codegen::lower(r).expect("lowers");
-    let mut vals = r.param_values(&[]).expect("values");
-    let params: Vec<f64> = lw
-        .params
-        .iter()
-        .map(|name| {
-            let p = r.params.iter().find(|p| &p.name == name).expect("param");
-            let x = rng.gen_range(0.5..2.0);
-            vals.insert(p.var, x);
-            x
-        })
-        .collect();
-    let reference = RefRobot::new(r, &vals);
+    let (params, reference) = random_params(r, &lw, rng);
     let (n, name) = (r.n(), r.name.clone());
     let fd_ref = |q: &[f64], qd: &[f64], tau: &[f64]| -> Vec<f64> {
         let bias = reference.rnea(q, qd, &vec![0.0; n], true, true);

@@ -69,6 +69,18 @@ impl Parse for Input {
     }
 }
 
+/// A `true|false` setting `key`, whose `true` means `meaning`.
+fn flag(value: &Value, key: &str, meaning: &str) -> syn::Result<bool> {
+    match value.text().as_str() {
+        "true" => Ok(true),
+        "false" => Ok(false),
+        v => Err(syn::Error::new(
+            value.span(),
+            format!("`{key} = {v}`: expected `true` ({meaning}) or `false`"),
+        )),
+    }
+}
+
 /// The hidden, test-only setting `dynamics!("…", __dyngen_test_panic = "message")`, which
 /// makes the expansion panic with `message` (see the proc-macro crate's compile-fail tests).
 #[doc(hidden)]
@@ -140,35 +152,9 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     }
                 }
             }
-            "runtime" => {
-                opts.runtime = match v.as_str() {
-                    "true" => true,
-                    "false" => false,
-                    _ => {
-                        return Err(syn::Error::new(
-                            value.span(),
-                            format!(
-                                "`runtime = {v}`: expected `true` (also implement \
-                                 dyngen_rt::Model) or `false`"
-                            ),
-                        ))
-                    }
-                }
-            }
+            "runtime" => opts.runtime = flag(value, "runtime", "also implement dyngen_rt::Model")?,
             "fma" => {
-                opts.fma = match v.as_str() {
-                    "true" => true,
-                    "false" => false,
-                    _ => {
-                        return Err(syn::Error::new(
-                            value.span(),
-                            format!(
-                                "`fma = {v}`: expected `true` (fused multiply-adds where the \
-                                 target has FMA) or `false`"
-                            ),
-                        ))
-                    }
-                }
+                opts.fma = flag(value, "fma", "fused multiply-adds where the target has FMA")?
             }
             // URDF only: the link the chain ends at, the one it starts at, locked joints.
             "tip" => load.tip = Some(v),
