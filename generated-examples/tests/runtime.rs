@@ -81,3 +81,53 @@ fn symbolic_robots_implement_the_runtime_model_on_params() {
         ge::planar2::potential_energy(&p, &[0.3, 0.2])
     );
 }
+
+/// `WithFriction` replaces the model's friction in the derivatives too: ∂τ/∂q̇ of the PUMA 560
+/// with its friction replaced by other viscous coefficients (and with none) against central
+/// differences of the adapter's own `inverse_dynamics`, and ∂q̈/∂q̇ against those of its
+/// `forward_dynamics`.
+#[test]
+fn with_friction_derivatives_are_the_adapters() {
+    use dyngen_rt::adapters::WithFriction;
+    let (q, qd, qdd) = (
+        [0.3, -0.5, 0.4, 0.1, 0.6, -0.2],
+        [0.7, -0.4, 0.9, -1.1, 0.5, 0.8],
+        [0.2, 0.1, -0.3, 0.4, -0.5, 0.6],
+    );
+    let h = 1e-6;
+    for m in [
+        WithFriction::viscous(ge::puma560::Robot, [1.0, 2.0, 3.0, 0.5, 0.25, 0.125]),
+        WithFriction::none(ge::puma560::Robot),
+    ] {
+        let (_, dqd) = m.inverse_dynamics_derivatives(&q, &qd, &qdd);
+        let tau = m.inverse_dynamics(&q, &qd, &qdd);
+        let (_, dfd, _) = m.forward_dynamics_derivatives(&q, &qd, &tau);
+        for j in 0..6 {
+            let (mut p, mut n) = (qd, qd);
+            p[j] += h;
+            n[j] -= h;
+            let (tp, tn) = (
+                m.inverse_dynamics(&q, &p, &qdd),
+                m.inverse_dynamics(&q, &n, &qdd),
+            );
+            let (ap, an) = (
+                m.forward_dynamics(&q, &p, &tau),
+                m.forward_dynamics(&q, &n, &tau),
+            );
+            for i in 0..6 {
+                let d = (tp[i] - tn[i]) / (2.0 * h);
+                assert!(
+                    (dqd[i][j] - d).abs() <= 1e-5 * (1.0 + d.abs()),
+                    "∂τ{i}/∂q̇{j}: {} vs {d}",
+                    dqd[i][j]
+                );
+                let d = (ap[i] - an[i]) / (2.0 * h);
+                assert!(
+                    (dfd[i][j] - d).abs() <= 1e-5 * (1.0 + d.abs()),
+                    "∂q̈{i}/∂q̇{j}: {} vs {d}",
+                    dfd[i][j]
+                );
+            }
+        }
+    }
+}

@@ -197,7 +197,7 @@ pub(super) fn forward_dynamics_derivatives(
 }
 
 /// An unrolled LDLᵀ factorisation B = L D Lᵀ in a graph (no pivoting: B is positive definite):
-/// `l[i][k]` = L_ik and `ld[i][k]` = L_ik d_k for k < i, `inv[k]` = 1/d_k.
+/// `l[i][k]` = L_ik for k < i, `inv[k]` = 1/d_k.
 pub(super) struct Ldlt {
     l: Vec<Vec<Id>>,
     inv: Vec<Id>,
@@ -208,6 +208,7 @@ impl Ldlt {
     pub(super) fn factor(g: &mut Graph, b: &[Vec<Id>]) -> Ldlt {
         let n = b.len();
         let mut l = vec![vec![0; n]; n];
+        // ld[i][k] = L_ik d_k.
         let mut ld = vec![vec![0; n]; n];
         let mut inv = vec![0; n];
         let one = g.constant(1.0);

@@ -250,6 +250,16 @@ impl Lowered {
         self.functions.iter().find(|f| f.func == func)
     }
 
+    /// The size of a dimension.
+    pub fn len(&self, d: Dim) -> usize {
+        match d {
+            Dim::N => self.n,
+            Dim::P => self.p,
+            Dim::Pb => self.pb,
+            Dim::Lit(k) => k,
+        }
+    }
+
     /// Number of sin_cos evaluations in `Trig::new` (one per revolute joint).
     pub fn sincos(&self) -> usize {
         self.revolute.iter().filter(|r| **r).count()
@@ -1454,12 +1464,7 @@ impl Emitter<'_> {
     }
 
     fn len(&self, d: Dim) -> usize {
-        match d {
-            Dim::N => self.lowered.n,
-            Dim::P => self.lowered.p,
-            Dim::Pb => self.lowered.pb,
-            Dim::Lit(k) => k,
-        }
+        self.lowered.len(d)
     }
 
     fn input(&self, i: Input) -> TokenStream {
@@ -1719,28 +1724,24 @@ impl Emitter<'_> {
             stmts.extend(assigns);
         }
         let out = |id: Id| -> TokenStream { render(self, g, &inline, &slot, id, false).0 };
+        // Row-major outputs as `[[…], …]` with `cols` per row.
+        let matrix = |outs: &[Id], cols: usize| -> TokenStream {
+            let rows = outs.chunks(cols.max(1)).map(|row| {
+                let items = row.iter().map(|&o| out(o));
+                quote!([#(#items),*])
+            });
+            quote!([#(#rows),*])
+        };
         let result = match f.shape() {
             Shape::Scalar => out(f.outputs[0]),
             Shape::Vector(_) => {
                 let items = f.outputs.iter().map(|&o| out(o));
                 quote!([#(#items),*])
             }
-            Shape::Matrix(_, c) => {
-                let rows = f.outputs.chunks(self.len(c).max(1)).map(|row| {
-                    let items = row.iter().map(|&o| out(o));
-                    quote!([#(#items),*])
-                });
-                quote!([#(#rows),*])
-            }
+            Shape::Matrix(_, c) => matrix(&f.outputs, self.len(c)),
             Shape::Matrices(_, r, c) => {
                 let size = (self.len(r) * self.len(c)).max(1);
-                let mats = f.outputs.chunks(size).map(|m| {
-                    let rows = m.chunks(self.len(c).max(1)).map(|row| {
-                        let items = row.iter().map(|&o| out(o));
-                        quote!([#(#items),*])
-                    });
-                    quote!([#(#rows),*])
-                });
+                let mats = f.outputs.chunks(size).map(|m| matrix(m, self.len(c)));
                 quote!((#(#mats),*))
             }
         };
@@ -2035,12 +2036,7 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
 
 /// `(i, j)` (1-based) of the `k`-th output of a matrix-valued function, or `i` of a vector.
 fn entry_name(lowered: &Lowered, shape: Shape, k: usize) -> String {
-    let len = |d: Dim| match d {
-        Dim::N => lowered.n,
-        Dim::P => lowered.p,
-        Dim::Pb => lowered.pb,
-        Dim::Lit(l) => l,
-    };
+    let len = |d: Dim| lowered.len(d);
     match shape {
         Shape::Scalar => "1".to_string(),
         Shape::Vector(_) => format!("{}", k + 1),
