@@ -1,6 +1,6 @@
 //! The hybrid controller (hybrid-force-control.md §5.6–§5.11) and the constrained simulator.
 //!
-//! Stated tolerances (also in the README's "Hybrid position/force control"):
+//! Stated tolerances (also in docs/runtime.md, "Hybrid position/force control"):
 //! - decoupling on random data (n = 7, m = 6, k = 2): [s̈; λ] = u to 1e-9 (relative);
 //! - planar arm on a wall, exact model, u_λ = λ_d, 1 kHz with the torque held over a step:
 //!   after 1 s, |s − s_d| < 1e-5 m and |ṡ − ṡ_d| < 2e-5 m/s (what is left is the O(dt) effect

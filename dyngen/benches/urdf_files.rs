@@ -81,7 +81,7 @@ fn bench(c: &mut Criterion) {
             continue;
         }
         // `print` of the chains it warns for (an estimated output above 10 MB, 37–48 s a run)
-        // would take the bench ten samples of that: not measured here (README: one run each).
+        // would take the bench ten samples of that: not measured here (docs/urdf.md: one run each).
         let r = load(file, tip, root);
         let b = dyngen::lagrange::inertia_matrix(&r);
         match dyngen::print::size_warning(&r, &b, Part::MODEL) {

@@ -85,9 +85,9 @@ const CHAINS: &[Chain] = &[
     },
 ];
 
-/// Chains whose closed forms are large (angles a hair off a quarter turn: see the README's
-/// URDF section): 55 s for all of them in release, minutes in the test profile; run with
-/// `DYNGEN_SLOW_URDF=1`, in release.
+/// Chains whose closed forms are large (angles a hair off a quarter turn: see docs/urdf.md,
+/// "Residues for long denominators"): 55 s for all of them in release, minutes in the test
+/// profile; run with `DYNGEN_SLOW_URDF=1`, in release.
 const SLOW_CHAINS: &[Chain] = &[
     Chain {
         file: "bluevolta_bravo7_gripper.urdf",
