@@ -181,7 +181,8 @@ enum Cmd {
         /// Module name (default: the robot's name).
         #[arg(long)]
         module: Option<String>,
-        /// Also implement `dyngen_rt::Model<N>` (f64; the crate then depends on dyngen-rt).
+        /// Also implement `dyngen_rt::Model<N>` (f64 or generic; the crate then depends on
+        /// dyngen-rt).
         #[arg(long)]
         runtime: bool,
         /// Fuse each product that feeds one sum into a multiply-add (`mul_add`) where the
@@ -258,6 +259,8 @@ enum ControllerArg {
 enum ScalarArg {
     F64,
     F32,
+    /// Every function generic over `T: dyngen_rt::Real` (the crate depends on dyngen-rt).
+    Generic,
 }
 
 /// The exit status after a write to a closed pipe: 128 + SIGPIPE, what a shell reports for
@@ -507,6 +510,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 scalar: match scalar {
                     ScalarArg::F64 => dyngen::codegen::Scalar::F64,
                     ScalarArg::F32 => dyngen::codegen::Scalar::F32,
+                    ScalarArg::Generic => dyngen::codegen::Scalar::Generic,
                 },
                 math: if libm {
                     dyngen::codegen::Math::Libm

@@ -900,3 +900,54 @@ fn generate_fma() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--libm"));
 }
+
+/// `--scalar generic`: every function generic over `T: dyngen_rt::Real`, constants in f64,
+/// and the settings that only mean something for f64/f32 refused.
+#[test]
+fn generate_generic() {
+    let out = dyngen(&[
+        "generate",
+        "robots/rx90.urdf",
+        "--scalar",
+        "generic",
+        "--runtime",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let src = String::from_utf8_lossy(&out.stdout);
+    for want in [
+        "pub struct Trig<T = f64>",
+        "impl<T: ::dyngen_rt::Real> Trig<T>",
+        "pub fn inverse_dynamics<T: ::dyngen_rt::Real>(",
+        "pub fn inertia_with<T: ::dyngen_rt::Real>(t: &Trig<T>) -> [[T; N]; N]",
+        "pub const Q_MAX: [f64; N]",
+        "pub const PI: [f64; P]",
+        "T::from_f64(",
+        "impl ::dyngen_rt::Model<N> for Robot",
+    ] {
+        assert!(src.contains(want), "lacks `{want}`");
+    }
+    assert!(!src.contains("libm") && !src.contains(": f64 ="));
+    // Coulomb friction without comparisons (SIMD lanes have none).
+    let out = dyngen(&["generate", "robots/puma560.yaml", "--scalar", "generic"]);
+    let src = String::from_utf8_lossy(&out.stdout);
+    assert!(src.contains("let sgn0: T = qd[0].sgn();") && !src.contains(" > "));
+    for (flag, why) in [("--fma", "`fma = true`"), ("--libm", "`math = libm`")] {
+        let out = dyngen(&[
+            "generate",
+            "robots/planar2.yaml",
+            "--scalar",
+            "generic",
+            flag,
+        ]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(why) && err.contains("scalar = generic"),
+            "{err}"
+        );
+    }
+}

@@ -60,12 +60,12 @@ fn no_panic<T>(what: &str, budget: Duration, f: impl FnOnce() -> T) -> T {
     r
 }
 
-/// Generation through every face — `generate` (f64 and f32), the Builder and the macro's
+/// Generation through every face — `generate` (f64, f32 and generic), the Builder and the macro's
 /// `expand` — ends in an error containing all of `want`, without a panic.
 #[track_caller]
 fn generation_fails(text: &str, want: &[&str]) {
     let robot = load(text).expect("loads");
-    for scalar in [Scalar::F64, Scalar::F32] {
+    for scalar in [Scalar::F64, Scalar::F32, Scalar::Generic] {
         let opts = Options {
             scalar,
             ..Options::default()

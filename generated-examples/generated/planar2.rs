@@ -658,6 +658,7 @@ pub mod planar2 {
         clippy::possible_missing_comma,
         clippy::similar_names
     )]
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn inverse_dynamics_derivatives_with(
         p: &Params,
@@ -693,6 +694,7 @@ pub mod planar2 {
     /// The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as constant (its derivative is zero away from q̇_j = 0): forward-mode derivatives of the graph of `inverse_dynamics`.
     ///
     /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn inverse_dynamics_derivatives(
         p: &Params,
@@ -746,6 +748,7 @@ pub mod planar2 {
         clippy::possible_missing_comma,
         clippy::similar_names
     )]
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn forward_dynamics_derivatives_with(
         p: &Params,
@@ -796,6 +799,7 @@ pub mod planar2 {
     /// The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken as constant): q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈.
     ///
     /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn forward_dynamics_derivatives(
         p: &Params,

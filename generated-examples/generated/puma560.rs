@@ -2927,6 +2927,7 @@ pub mod puma560 {
         clippy::possible_missing_comma,
         clippy::similar_names
     )]
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn inverse_dynamics_derivatives_with(
         t: &Trig,
@@ -3547,6 +3548,7 @@ pub mod puma560 {
     /// The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as constant (its derivative is zero away from q̇_j = 0): forward-mode derivatives of the graph of `inverse_dynamics`.
     ///
     /// Operations: 901 mul, 690 add/sub, 0 neg, 0 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn inverse_dynamics_derivatives(
         q: &[f64; N],
@@ -3777,6 +3779,7 @@ pub mod puma560 {
         clippy::possible_missing_comma,
         clippy::similar_names
     )]
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn forward_dynamics_derivatives_with(
         t: &Trig,
@@ -4930,6 +4933,7 @@ pub mod puma560 {
     /// The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken as constant): q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈.
     ///
     /// Operations: 1613 mul, 1311 add/sub, 10 neg, 6 div, 0 sqrt; plus 6 sin_cos in `Trig::new`.
+    #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn forward_dynamics_derivatives(
         q: &[f64; N],

@@ -3,7 +3,7 @@
 //! becomes a `compile_error!` on the string literal (or on the offending setting), never a
 //! panic.
 
-use super::{generate_tokens, Math, Options, Scalar};
+use super::{generate_tokens, Options};
 use crate::robot::{LoadOptions, Robot};
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -126,31 +126,14 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                 opts.module = Some(v);
             }
             "scalar" => {
-                opts.scalar = match v.as_str() {
-                    "f64" => Scalar::F64,
-                    "f32" => Scalar::F32,
-                    _ => {
-                        return Err(syn::Error::new(
-                            value.span(),
-                            format!("`scalar = {v}`: expected `f64` or `f32`"),
-                        ))
-                    }
-                }
+                opts.scalar = v.parse().map_err(|e: String| {
+                    syn::Error::new(value.span(), format!("`scalar = {v}`: {e}"))
+                })?
             }
             "math" => {
-                opts.math = match v.as_str() {
-                    "std" => Math::Std,
-                    "libm" => Math::Libm,
-                    _ => {
-                        return Err(syn::Error::new(
-                            value.span(),
-                            format!(
-                                "`math = {v}`: expected `std` (f64::sin/cos, needs std) or \
-                                 `libm` (::libm::sin/cos, for no_std)"
-                            ),
-                        ))
-                    }
-                }
+                opts.math = v.parse().map_err(|e: String| {
+                    syn::Error::new(value.span(), format!("`math = {v}`: {e}"))
+                })?
             }
             "runtime" => opts.runtime = flag(value, "runtime", "also implement dyngen_rt::Model")?,
             "fma" => {
@@ -178,7 +161,7 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                     key.span(),
                     format!(
                         "unknown setting `{other}`; the settings are `module = NAME`, \
-                         `scalar = f64|f32`, `math = std|libm`, `runtime = true|false`, \
+                         `scalar = f64|f32|generic`, `math = std|libm`, `runtime = true|false`, \
                          `fma = true|false`, `gravity = \"[gx, gy, gz]\"` and, for URDF, `tip = \"LINK\"`, \
                          `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`"
                     ),
@@ -229,7 +212,19 @@ mod tests {
             ),
             (
                 quote!("robots/planar2.yaml", scalar = f16),
-                "expected `f64` or `f32`",
+                "`scalar = f16`: expected `f64`, `f32` or `generic`",
+            ),
+            (
+                quote!("robots/planar2.yaml", math = fast),
+                "`math = fast`: expected `std`",
+            ),
+            (
+                quote!("robots/planar2.yaml", scalar = generic, fma = true),
+                "`fma = true` applies to `scalar = f64` and `f32`",
+            ),
+            (
+                quote!("robots/planar2.yaml", scalar = generic, math = libm),
+                "`math = libm` applies to `scalar = f64` and `f32`",
             ),
             (
                 quote!("robots/planar2.yaml", fma = maybe),

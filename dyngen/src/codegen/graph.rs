@@ -691,7 +691,7 @@ impl Graph {
                 }
             };
         }
-        let outs = outputs
+        let outs: Vec<Id> = outputs
             .iter()
             .map(|&o| {
                 let (b, s) = base[o as usize];
@@ -705,6 +705,19 @@ impl Graph {
                 }
             })
             .collect();
+        // Two nodes that are each other's negation (u − v and v − u, both kept without
+        // `share_negated`) become one node when one of them is stored negated, so a sum of
+        // the two became `x − x` (rejected by clippy::eq_op downstream): fold such graphs
+        // once more, through the folding constructors.
+        let live = g.live(&outs);
+        let degenerate = g
+            .nodes
+            .iter()
+            .enumerate()
+            .any(|(i, n)| live[i] && matches!(*n, Node::Sub(a, b) if a == b));
+        if degenerate {
+            return g.substitute(&outs, |_| None);
+        }
         (g, outs)
     }
 
@@ -942,6 +955,43 @@ mod tests {
             let got = h.eval(&houts, &mut input);
             assert_eq!(want, got);
         }
+    }
+
+    /// `u − v` and `v − u` are two nodes without `share_negated`; storing the second negated
+    /// makes them one, and their sum `x − x` (clippy::eq_op in the generated code): it folds
+    /// to zero instead.
+    #[test]
+    fn chosen_signs_leave_no_difference_of_a_node_with_itself() {
+        let mut g = Graph::new();
+        let (a, b, c) = (
+            g.input(Input::Q(0)),
+            g.input(Input::Q(1)),
+            g.input(Input::Q(2)),
+        );
+        let (d1, d2) = (g.sub(a, b), g.sub(b, a));
+        assert_ne!(d1, d2);
+        let s = g.add(d1, d2);
+        let o1 = g.mul(c, s);
+        // −(v − u)·u: stored as (u − v)·u, without a negation, once v − u is stored negated.
+        let p = g.mul(d2, a);
+        let o2 = g.neg(p);
+        let outs = [o1, o2, d1];
+        let before = g.count(&outs);
+        let (h, houts) = g.with_chosen_signs(&outs);
+        let live = h.live(&houts);
+        for (i, n) in h.nodes().iter().enumerate() {
+            assert!(
+                !(live[i] && matches!(*n, Node::Sub(x, y) if x == y)),
+                "x − x at node {i}"
+            );
+        }
+        assert_eq!(h.as_const(houts[0]), Some(0.0));
+        assert!(h.count(&houts).arith() < before.arith());
+        let mut input = |i: Input| match i {
+            Input::Q(k) => [0.3, -1.2, 2.0][k as usize],
+            _ => 0.0,
+        };
+        assert_eq!(h.eval(&houts, &mut input), g.eval(&outs, &mut input));
     }
 
     /// With both signs of a difference shared, `b − a` is `−(a − b)` while `a − b` exists; once

@@ -40,7 +40,7 @@ use lower::Leaves;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-/// Scalar type of the generated code.
+/// Scalar type of the generated code (`FromStr`: `f64`, `f32`, `generic`).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum Scalar {
     /// `f64`.
@@ -48,9 +48,29 @@ pub enum Scalar {
     F64,
     /// `f32`.
     F32,
+    /// Every function generic over `T: dyngen_rt::Real` (f64, f32, dual numbers, SIMD lanes,
+    /// intervals); literals are `T::from_f64(x)`, sin/cos and sqrt are `Real`'s. The
+    /// downstream crate depends on `dyngen-rt`. Constants (`PI`, `PIB`, limits) stay `f64`.
+    Generic,
 }
 
-/// Where `sin`/`cos` come from in `Trig::new`.
+impl std::str::FromStr for Scalar {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Scalar, String> {
+        match s {
+            "f64" => Ok(Scalar::F64),
+            "f32" => Ok(Scalar::F32),
+            "generic" => Ok(Scalar::Generic),
+            _ => Err(
+                "expected `f64`, `f32` or `generic` (every function generic over \
+                      `T: dyngen_rt::Real`)"
+                    .to_string(),
+            ),
+        }
+    }
+}
+
+/// Where `sin`/`cos` come from in `Trig::new` (`FromStr`: `std`, `libm`).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum Math {
     /// The inherent `f64::sin`/`cos` methods (needs `std`).
@@ -58,6 +78,21 @@ pub enum Math {
     Std,
     /// `::libm::sin`/`cos` (the downstream crate depends on `libm`; works under `no_std`).
     Libm,
+}
+
+impl std::str::FromStr for Math {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Math, String> {
+        match s {
+            "std" => Ok(Math::Std),
+            "libm" => Ok(Math::Libm),
+            _ => Err(
+                "expected `std` (f64::sin/cos, needs std) or `libm` (::libm::sin/cos, \
+                      for no_std)"
+                    .to_string(),
+            ),
+        }
+    }
 }
 
 /// Code-generation settings.
@@ -1421,13 +1456,69 @@ impl Emitter<'_> {
     fn lit(&self, x: f64) -> TokenStream {
         let a = x.abs();
         let l = match self.scalar {
-            Scalar::F64 => Literal::f64_unsuffixed(a),
+            Scalar::F64 | Scalar::Generic => Literal::f64_unsuffixed(a),
             Scalar::F32 => Literal::f32_unsuffixed(a as f32),
         };
-        if x < 0.0 {
-            quote!(-#l)
+        match (self.generic(), x < 0.0) {
+            (true, true) => quote!(T::from_f64(-#l)),
+            (true, false) => quote!(T::from_f64(#l)),
+            (false, true) => quote!(-#l),
+            (false, false) => quote!(#l),
+        }
+    }
+
+    /// Whether every function is generic over `T: dyngen_rt::Real`.
+    fn generic(&self) -> bool {
+        self.scalar == Scalar::Generic
+    }
+
+    /// The generic parameter list of every function (empty for f64 and f32).
+    fn tparam(&self) -> TokenStream {
+        if self.generic() {
+            quote!(<T: ::dyngen_rt::Real>)
         } else {
-            quote!(#l)
+            quote!()
+        }
+    }
+
+    /// The trig table's type in signatures.
+    fn trig_ty(&self) -> TokenStream {
+        if self.generic() {
+            quote!(Trig<T>)
+        } else {
+            quote!(Trig)
+        }
+    }
+
+    /// The run-time parameters' type in signatures.
+    fn params_ty(&self) -> TokenStream {
+        if self.generic() {
+            quote!(Params<T>)
+        } else {
+            quote!(Params)
+        }
+    }
+
+    /// The type of the module's constants (`PI`, `PIB`, limits): `f64` in a generic module.
+    fn data_ty(&self) -> TokenStream {
+        if self.generic() {
+            quote!(f64)
+        } else {
+            self.ty.clone()
+        }
+    }
+
+    /// A literal of [`Emitter::data_ty`].
+    fn data_lit(&self, x: f64) -> TokenStream {
+        if self.generic() {
+            let l = Literal::f64_unsuffixed(x.abs());
+            if x < 0.0 {
+                quote!(-#l)
+            } else {
+                quote!(#l)
+            }
+        } else {
+            self.lit(x)
         }
     }
 
@@ -1655,7 +1746,7 @@ impl Emitter<'_> {
                 }
                 Node::Sqrt(a) => {
                     let t = match (e.math, e.scalar) {
-                        (Math::Std, _) => {
+                        (Math::Std, _) | (_, Scalar::Generic) => {
                             let a = child(a, 4);
                             quote!(#a.sqrt())
                         }
@@ -1681,8 +1772,12 @@ impl Emitter<'_> {
                 if let Node::Input(Input::Sgn(k)) = n {
                     let v = format_ident!("sgn{}", *k as usize);
                     let kk = Literal::usize_unsuffixed(*k as usize);
-                    sgns.push(quote! {
-                        let #v: #ty = if qd[#kk] > #zero { #one } else if qd[#kk] < #zero { -#one } else { #zero };
+                    sgns.push(if self.generic() {
+                        quote!(let #v: #ty = qd[#kk].sgn();)
+                    } else {
+                        quote! {
+                            let #v: #ty = if qd[#kk] > #zero { #one } else if qd[#kk] < #zero { -#one } else { #zero };
+                        }
                     });
                 }
             }
@@ -1699,12 +1794,13 @@ impl Emitter<'_> {
             .collect();
         if slots > PART_SLOTS {
             let allow = allow_attribute();
+            let tp = self.tparam();
             for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
                 let name = format_ident!("part{}", k);
                 stmts.push(quote! {
                     #allow
                     #[inline(never)]
-                    fn #name(v: &mut [#ty; #size], #decl) {
+                    fn #name #tp(v: &mut [#ty; #size], #decl) {
                         #(#sgns)*
                         #(#part)*
                     }
@@ -1767,10 +1863,11 @@ impl Emitter<'_> {
 
     fn function(&self, f: &Function) -> TokenStream {
         let ty = &self.ty;
+        let (tp, trig, params) = (self.tparam(), self.trig_ty(), self.params_ty());
         let name = format_ident!("{}", f.name());
         let ret = self.ret_type(f.shape());
         let p_arg = if f.uses_params() {
-            quote!(p: &Params,)
+            quote!(p: &#params,)
         } else {
             quote!()
         };
@@ -1791,14 +1888,18 @@ impl Emitter<'_> {
             let d = self.dim(d);
             (quote!(#id: &[#ty; #d]), quote!(#id))
         };
-        let allow = allow_attribute();
+        let mut allow = allow_attribute();
+        // A tuple of three N×N matrices is clippy::type_complexity.
+        let tuple = matches!(f.shape(), Shape::Matrices(..))
+            .then(|| quote!(#[allow(clippy::type_complexity)]));
+        allow.extend(tuple.clone());
         let doc1 = format!(" {}", f.doc);
         if f.args().contains(&Arg::Q) {
             let rest: Vec<Arg> = f.args().iter().copied().filter(|a| *a != Arg::Q).collect();
             let (decl, pass): (Vec<_>, Vec<_>) = rest.iter().map(|a| arg(*a)).unzip();
             let body = self.body(
                 f,
-                &quote!(#p_arg t: &Trig, #(#decl),*),
+                &quote!(#p_arg t: &#trig, #(#decl),*),
                 &quote!(#p_pass t, #(#pass),*),
             );
             let all: Vec<_> = f.args().iter().map(|a| arg(*a).0).collect();
@@ -1813,14 +1914,15 @@ impl Emitter<'_> {
                 #[doc = #ops_with]
                 #allow
                 #[must_use]
-                pub fn #with(#p_arg t: &Trig, #(#decl),*) -> #ret {
+                pub fn #with #tp(#p_arg t: &#trig, #(#decl),*) -> #ret {
                     #body
                 }
                 #[doc = #doc1]
                 #[doc = ""]
                 #[doc = #ops_plain]
+                #tuple
                 #[must_use]
-                pub fn #name(#p_arg #(#all),*) -> #ret {
+                pub fn #name #tp(#p_arg #(#all),*) -> #ret {
                     #with(#p_pass &Trig::new(q), #(#pass),*)
                 }
             }
@@ -1834,7 +1936,7 @@ impl Emitter<'_> {
                 #[doc = #ops]
                 #allow
                 #[must_use]
-                pub fn #name(#p_arg #(#decl),*) -> #ret {
+                pub fn #name #tp(#p_arg #(#decl),*) -> #ret {
                     #body
                 }
             }
@@ -1866,11 +1968,12 @@ impl Emitter<'_> {
                 let o = self.lit(off);
                 quote!(q[#k] + #o)
             };
-            let call = match (self.math, self.scalar) {
-                (Math::Std, _) if off == 0.0 => quote!(#arg.sin_cos()),
-                (Math::Std, _) => quote!((#arg).sin_cos()),
-                (Math::Libm, Scalar::F64) => quote!(::libm::sincos(#arg)),
-                (Math::Libm, Scalar::F32) => quote!(::libm::sincosf(#arg)),
+            let method = self.math == Math::Std || self.generic();
+            let call = match self.scalar {
+                _ if method && off == 0.0 => quote!(#arg.sin_cos()),
+                _ if method => quote!((#arg).sin_cos()),
+                Scalar::F32 => quote!(::libm::sincosf(#arg)),
+                Scalar::F64 | Scalar::Generic => quote!(::libm::sincos(#arg)),
             };
             let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
             lets.push(quote!(let (#si, #ci) = #call;));
@@ -1883,10 +1986,19 @@ impl Emitter<'_> {
              by the `*_with` functions.",
             lw.sincos()
         );
+        let (def, imp, trig) = if self.generic() {
+            (
+                quote!(Trig<T = f64>),
+                quote!(impl<T: ::dyngen_rt::Real> Trig<T>),
+                quote!(Trig<T>),
+            )
+        } else {
+            (quote!(Trig), quote!(impl Trig), quote!(Trig))
+        };
         quote! {
             #[doc = #doc]
             #[derive(Clone, Copy, Debug, PartialEq)]
-            pub struct Trig {
+            pub struct #def {
                 /// Joint positions q.
                 pub q: [#ty; N],
                 /// cos θ_i.
@@ -1894,11 +2006,11 @@ impl Emitter<'_> {
                 /// sin θ_i.
                 pub s: [#ty; N],
             }
-            impl Trig {
+            #imp {
                 /// Computes the table for joint positions `q`.
                 #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 #[must_use]
-                pub fn new(q: &[#ty; N]) -> Trig {
+                pub fn new(q: &[#ty; N]) -> #trig {
                     #(#lets)*
                     Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
                 }
@@ -1915,7 +2027,8 @@ impl Emitter<'_> {
         let names_doc = format!(" {doc} Order: {}.", names.join(", "));
         if f.uses_params() {
             let name = format_ident!("{}", f.name());
-            let body = self.body(f, &quote!(p: &Params), &quote!(p));
+            let (tp, params) = (self.tparam(), self.params_ty());
+            let body = self.body(f, &quote!(p: &#params), &quote!(p));
             let ops = self.ops_doc(f, false);
             quote! {
                 #[doc = #names_doc]
@@ -1923,7 +2036,7 @@ impl Emitter<'_> {
                 #[doc = #ops]
                 #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 #[must_use]
-                pub fn #name(p: &Params) -> [#ty; #d] {
+                pub fn #name #tp(p: &#params) -> [#ty; #d] {
                     #body
                 }
             }
@@ -1932,11 +2045,12 @@ impl Emitter<'_> {
             let items = f
                 .outputs
                 .iter()
-                .map(|&o| self.lit(f.graph.as_const(o).unwrap_or(f64::NAN)));
+                .map(|&o| self.data_lit(f.graph.as_const(o).unwrap_or(f64::NAN)));
+            let data = self.data_ty();
             quote! {
                 #[doc = #names_doc]
                 #[allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
-                pub const #c: [#ty; #d] = [#(#items),*];
+                pub const #c: [#data; #d] = [#(#items),*];
             }
         }
     }
@@ -1966,14 +2080,14 @@ pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
 /// [`Error::Invalid`] naming the function, the output entry and the value.
 pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
     let bad = |x: f64| match scalar {
-        Scalar::F64 => !x.is_finite(),
+        Scalar::F64 | Scalar::Generic => !x.is_finite(),
         Scalar::F32 => {
             let y = x as f32;
             !y.is_finite() || (x != 0.0 && y == 0.0)
         }
     };
     let ty = match scalar {
-        Scalar::F64 => "f64",
+        Scalar::F64 | Scalar::Generic => "f64",
         Scalar::F32 => "f32",
     };
     let help = "help: give the description's values in SI units, with magnitudes well inside \
@@ -2089,11 +2203,33 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         ty: match opts.scalar {
             Scalar::F64 => quote!(f64),
             Scalar::F32 => quote!(f32),
+            Scalar::Generic => quote!(T),
         },
         scalar: opts.scalar,
         math: opts.math,
         fma: opts.fma,
     };
+    if opts.scalar == Scalar::Generic {
+        for (on, setting, what) in [
+            (
+                opts.fma,
+                "fma = true",
+                "a product and a sum are `T`'s operators",
+            ),
+            (
+                opts.math == Math::Libm,
+                "math = libm",
+                "sin/cos and sqrt are `T`'s `dyngen_rt::Real` methods",
+            ),
+        ] {
+            if on {
+                return Err(Error::Invalid(format!(
+                    "code generation: `{setting}` applies to `scalar = f64` and `f32`; with \
+                     `scalar = generic`, {what}: drop one of the two settings"
+                )));
+            }
+        }
+    }
     if opts.fma && opts.math == Math::Libm {
         return Err(Error::Invalid(
             "code generation: `fma = true` needs `math = std`: core has no fused multiply-add \
@@ -2115,11 +2251,16 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             let doc = format!(" The symbol `{name}` of the description.");
             quote!(#[doc = #doc] pub #f: #ty)
         });
+        let def = if e.generic() {
+            quote!(Params<T = f64>)
+        } else {
+            quote!(Params)
+        };
         quote! {
             /// Symbols of the description without a value, supplied at run time.
             #[derive(Clone, Copy, Debug, Default, PartialEq)]
             #[allow(non_snake_case)]
-            pub struct Params { #(#fields),* }
+            pub struct #def { #(#fields),* }
         }
     };
     let source = if opts.source.is_empty() {
@@ -2127,11 +2268,17 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
     } else {
         opts.source.clone()
     };
-    let mdoc = format!(
+    let mut mdoc = format!(
         " Dynamics of `{}` generated by dyngen from `{source}`: {} joints, {} standard and {} base \
          parameters.",
         robot.name, lowered.n, lowered.p, lowered.pb
     );
+    if e.generic() {
+        mdoc.push_str(
+            " Every function is generic over its number type `T: dyngen_rt::Real` (f64, f32, \
+             dual numbers, SIMD lanes, …); the constants are f64.",
+        );
+    }
     let trig = e.trig();
     let fma = if opts.fma {
         quote! {
@@ -2165,12 +2312,12 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         &lowered.base_names,
     );
     let funcs = lowered.functions.iter().map(|f| e.function(f));
-    let limits = limits::limit_consts(robot, ty, &|x| e.lit(x))?;
+    let limits = limits::limit_consts(robot, &e.data_ty(), &|x| e.data_lit(x))?;
     let runtime = if opts.runtime {
-        if opts.scalar != Scalar::F64 {
+        if opts.scalar == Scalar::F32 {
             return Err(Error::Invalid(
                 "code generation: `runtime = true` implements dyngen_rt::Model, which is f64 \
-                 only; drop `scalar = f32` or the runtime setting"
+                 (or generic) only; drop `scalar = f32` or the runtime setting"
                     .to_string(),
             ));
         }

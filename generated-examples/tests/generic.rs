@@ -1,0 +1,393 @@
+//! `scalar = generic`: one module, generic over `T: dyngen_rt::Real`, run on three number
+//! types.
+//!
+//! - On `f64` it gives the same bits as the `f64` module generated with `math = libm` (the
+//!   same operations in the same order; `Real for f64` takes sin/cos from libm).
+//! - On a forward-mode dual number it reproduces the generated derivative functions
+//!   (`inverse_dynamics_derivatives`, `forward_dynamics_derivatives`, `gravity_jacobian`),
+//!   which are built by an independent route (forward mode on the expression graph, and
+//!   −B⁻¹∂τ/∂x from one LDLᵀ).
+//! - On `wide::f64x4` every lane is the scalar call on that lane's state.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+use dyngen_rt::Real;
+use generated_examples::{planar2, planar2_generic, puma560, puma560_generic as gen};
+use rand::{Rng, SeedableRng};
+
+const N: usize = puma560::N;
+
+/// The same bits: `{:?}` of an f64 is its shortest round-trip form, so equal strings mean
+/// equal values, −0 and +0 told apart.
+#[track_caller]
+fn same<A: core::fmt::Debug>(what: &str, got: A, want: A) {
+    assert_eq!(format!("{got:?}"), format!("{want:?}"), "{what}");
+}
+
+fn state(rng: &mut impl Rng, r: f64) -> [f64; N] {
+    core::array::from_fn(|_| rng.gen_range(-r..r))
+}
+
+#[test]
+fn generic_module_on_f64_is_the_libm_module_bit_for_bit() {
+    same("PI", gen::PI, puma560::PI);
+    same("PIB", gen::PIB, puma560::PIB);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    for _ in 0..300 {
+        let (q, qd, qdd, tau) = (
+            state(&mut rng, 3.0),
+            state(&mut rng, 2.0),
+            state(&mut rng, 2.0),
+            state(&mut rng, 20.0),
+        );
+        let (t, tg) = (puma560::Trig::new(&q), gen::Trig::new(&q));
+        same("Trig", (tg.q, tg.c, tg.s), (t.q, t.c, t.s));
+        same(
+            "inverse_dynamics",
+            gen::inverse_dynamics(&q, &qd, &qdd),
+            puma560::inverse_dynamics(&q, &qd, &qdd),
+        );
+        same("inertia", gen::inertia(&q), puma560::inertia(&q));
+        same(
+            "coriolis",
+            gen::coriolis(&q, &qd),
+            puma560::coriolis(&q, &qd),
+        );
+        same("gravity", gen::gravity(&q), puma560::gravity(&q));
+        same("friction", gen::friction(&qd), puma560::friction(&qd));
+        same(
+            "forward_dynamics",
+            gen::forward_dynamics(&q, &qd, &tau),
+            puma560::forward_dynamics(&q, &qd, &tau),
+        );
+        same(
+            "regressor",
+            gen::regressor(&q, &qd, &qdd),
+            puma560::regressor(&q, &qd, &qdd),
+        );
+        same(
+            "base_regressor",
+            gen::base_regressor(&q, &qd, &qdd),
+            puma560::base_regressor(&q, &qd, &qdd),
+        );
+        same(
+            "forward_kinematics",
+            gen::forward_kinematics(&q),
+            puma560::forward_kinematics(&q),
+        );
+        same("jacobian", gen::jacobian(&q), puma560::jacobian(&q));
+        same(
+            "jacobian_dot_qdot",
+            gen::jacobian_dot_qdot(&q, &qd),
+            puma560::jacobian_dot_qdot(&q, &qd),
+        );
+        same(
+            "energies",
+            (gen::kinetic_energy(&q, &qd), gen::potential_energy(&q)),
+            (
+                puma560::kinetic_energy(&q, &qd),
+                puma560::potential_energy(&q),
+            ),
+        );
+        same(
+            "inverse_dynamics_derivatives",
+            gen::inverse_dynamics_derivatives(&q, &qd, &qdd),
+            puma560::inverse_dynamics_derivatives(&q, &qd, &qdd),
+        );
+        same(
+            "inertia_inverse",
+            gen::inertia_inverse(&q),
+            puma560::inertia_inverse(&q),
+        );
+        same(
+            "forward_dynamics_derivatives",
+            gen::forward_dynamics_derivatives(&q, &qd, &tau),
+            puma560::forward_dynamics_derivatives(&q, &qd, &tau),
+        );
+        same(
+            "gravity_jacobian",
+            gen::gravity_jacobian(&q),
+            puma560::gravity_jacobian(&q),
+        );
+        let pi: [f64; puma560::P] = core::array::from_fn(|_| rng.gen_range(-1.0..1.0));
+        same(
+            "base_parameters",
+            gen::base_parameters(&pi),
+            puma560::base_parameters(&pi),
+        );
+    }
+}
+
+/// A symbolic description: `Params<T>`, and its run-time parameters as `T` too.
+#[test]
+fn generic_params_on_f64_are_the_libm_module_bit_for_bit() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(8);
+    for _ in 0..300 {
+        let mut x = |lo: f64, hi: f64| rng.gen_range(lo..hi);
+        let p = planar2::Params {
+            a1: x(0.2, 1.0),
+            a2: x(0.2, 1.0),
+            l1: x(0.1, 0.5),
+            l2: x(0.1, 0.5),
+            m1: x(0.5, 5.0),
+            m2: x(0.5, 5.0),
+            I1: x(0.01, 0.5),
+            I2: x(0.01, 0.5),
+            g: 9.81,
+        };
+        let pg = planar2_generic::Params {
+            a1: p.a1,
+            a2: p.a2,
+            l1: p.l1,
+            l2: p.l2,
+            m1: p.m1,
+            m2: p.m2,
+            I1: p.I1,
+            I2: p.I2,
+            g: p.g,
+        };
+        let (q, qd, qdd) = (
+            [x(-3.0, 3.0), x(-3.0, 3.0)],
+            [x(-2.0, 2.0), x(-2.0, 2.0)],
+            [x(-2.0, 2.0), x(-2.0, 2.0)],
+        );
+        same(
+            "inverse_dynamics",
+            planar2_generic::inverse_dynamics(&pg, &q, &qd, &qdd),
+            planar2::inverse_dynamics(&p, &q, &qd, &qdd),
+        );
+        same(
+            "inverse_dynamics_derivatives",
+            planar2_generic::inverse_dynamics_derivatives(&pg, &q, &qd, &qdd),
+            planar2::inverse_dynamics_derivatives(&p, &q, &qd, &qdd),
+        );
+        same(
+            "standard_parameters",
+            planar2_generic::standard_parameters(&pg),
+            planar2::standard_parameters(&p),
+        );
+        same(
+            "base_parameter_values",
+            planar2_generic::base_parameter_values(&pg),
+            planar2::base_parameter_values(&p),
+        );
+    }
+}
+
+/// A forward-mode dual number with `K` partial derivatives: x = v + Σ d_k ε_k, ε_j ε_k = 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Dual<const K: usize> {
+    v: f64,
+    d: [f64; K],
+}
+
+impl<const K: usize> Dual<K> {
+    /// The `k`-th independent variable at `v`.
+    fn var(v: f64, k: usize) -> Dual<K> {
+        let mut d = [0.0; K];
+        d[k] = 1.0;
+        Dual { v, d }
+    }
+    fn scaled(self, a: f64, b: Dual<K>, c: f64) -> Dual<K> {
+        // a·self.d + c·b.d
+        Dual {
+            v: 0.0,
+            d: core::array::from_fn(|k| a * self.d[k] + c * b.d[k]),
+        }
+    }
+}
+
+impl<const K: usize> Add for Dual<K> {
+    type Output = Dual<K>;
+    fn add(self, o: Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v + o.v,
+            ..self.scaled(1.0, o, 1.0)
+        }
+    }
+}
+impl<const K: usize> Sub for Dual<K> {
+    type Output = Dual<K>;
+    fn sub(self, o: Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v - o.v,
+            ..self.scaled(1.0, o, -1.0)
+        }
+    }
+}
+impl<const K: usize> Mul for Dual<K> {
+    type Output = Dual<K>;
+    fn mul(self, o: Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v * o.v,
+            ..self.scaled(o.v, o, self.v)
+        }
+    }
+}
+impl<const K: usize> Div for Dual<K> {
+    type Output = Dual<K>;
+    fn div(self, o: Dual<K>) -> Dual<K> {
+        let r = 1.0 / o.v;
+        Dual {
+            v: self.v * r,
+            ..self.scaled(r, o, -self.v * r * r)
+        }
+    }
+}
+impl<const K: usize> Neg for Dual<K> {
+    type Output = Dual<K>;
+    fn neg(self) -> Dual<K> {
+        Dual {
+            v: -self.v,
+            d: self.d.map(|x| -x),
+        }
+    }
+}
+impl<const K: usize> Real for Dual<K> {
+    fn from_f64(x: f64) -> Dual<K> {
+        Dual { v: x, d: [0.0; K] }
+    }
+    fn sin_cos(self) -> (Dual<K>, Dual<K>) {
+        let (s, c) = libm::sincos(self.v);
+        (
+            Dual {
+                v: s,
+                d: self.d.map(|x| c * x),
+            },
+            Dual {
+                v: c,
+                d: self.d.map(|x| -s * x),
+            },
+        )
+    }
+    fn sqrt(self) -> Dual<K> {
+        let r = libm::sqrt(self.v);
+        Dual {
+            v: r,
+            d: self.d.map(|x| x / (2.0 * r)),
+        }
+    }
+    fn sgn(self) -> Dual<K> {
+        Dual::from_f64(self.v.sgn())
+    }
+}
+
+/// `got` against `want` entry by entry, relative to the largest entry of `want`.
+#[track_caller]
+fn close(what: &str, got: &[f64], want: &[f64], tol: f64) {
+    assert_eq!(got.len(), want.len(), "{what}");
+    let scale = want.iter().fold(1.0f64, |a, b| a.max(b.abs()));
+    for (k, (a, b)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (a - b).abs() <= tol * scale,
+            "{what}[{k}]: dual numbers {a}, generated {b} (scale {scale})"
+        );
+    }
+}
+
+/// Column `k` of `d[i][k]`, i.e. ∂out/∂x_k, as a flat vector over i (row-major).
+fn flat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+/// ∂out_i/∂x_k from the dual parts of `out`, for k in `ks`, as `d[i][j]` row-major.
+fn jacobian<const K: usize>(out: &[Dual<K>], ks: core::ops::Range<usize>) -> Vec<f64> {
+    out.iter()
+        .flat_map(|o| ks.clone().map(move |k| o.d[k]))
+        .collect()
+}
+
+#[test]
+fn dual_numbers_reproduce_the_generated_derivatives() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+    for _ in 0..1000 {
+        let (q, qd, qdd, tau) = (
+            state(&mut rng, 3.0),
+            state(&mut rng, 2.0),
+            state(&mut rng, 2.0),
+            state(&mut rng, 20.0),
+        );
+        // Seeds 0..6: q, 6..12: q̇, 12..18: τ; q̈ constant.
+        let dq: [Dual<18>; N] = core::array::from_fn(|i| Dual::var(q[i], i));
+        let dqd: [Dual<18>; N] = core::array::from_fn(|i| Dual::var(qd[i], N + i));
+        let dtau: [Dual<18>; N] = core::array::from_fn(|i| Dual::var(tau[i], 2 * N + i));
+        let dqdd: [Dual<18>; N] = qdd.map(Dual::from_f64);
+
+        let t = gen::inverse_dynamics(&dq, &dqd, &dqdd);
+        let (dtau_dq, dtau_dqd) = puma560::inverse_dynamics_derivatives(&q, &qd, &qdd);
+        close(
+            "τ",
+            &t.map(|x| x.v),
+            &puma560::inverse_dynamics(&q, &qd, &qdd),
+            1e-14,
+        );
+        close("∂τ/∂q", &jacobian(&t, 0..N), &flat(&dtau_dq), 1e-12);
+        close("∂τ/∂q̇", &jacobian(&t, N..2 * N), &flat(&dtau_dqd), 1e-12);
+        // ∂τ/∂q̈ = B, through the generic inertia (no seed on q̈ needed).
+        assert!(jacobian(&t, 2 * N..3 * N).iter().all(|&x| x == 0.0));
+
+        let a = gen::forward_dynamics(&dq, &dqd, &dtau);
+        let (da_dq, da_dqd, da_dtau) = puma560::forward_dynamics_derivatives(&q, &qd, &tau);
+        close(
+            "q̈",
+            &a.map(|x| x.v),
+            &puma560::forward_dynamics(&q, &qd, &tau),
+            1e-13,
+        );
+        close("∂q̈/∂q", &jacobian(&a, 0..N), &flat(&da_dq), 1e-11);
+        close("∂q̈/∂q̇", &jacobian(&a, N..2 * N), &flat(&da_dqd), 1e-11);
+        close("∂q̈/∂τ", &jacobian(&a, 2 * N..3 * N), &flat(&da_dtau), 1e-11);
+
+        let g = gen::gravity(&dq);
+        close(
+            "∂g/∂q",
+            &jacobian(&g, 0..N),
+            &flat(&puma560::gravity_jacobian(&q)),
+            1e-12,
+        );
+    }
+}
+
+#[test]
+fn simd_lanes_are_scalar_calls() {
+    use wide::f64x4;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(10);
+    for _ in 0..250 {
+        let lanes: [[[f64; N]; 3]; 4] = core::array::from_fn(|_| {
+            [
+                state(&mut rng, 3.0),
+                state(&mut rng, 2.0),
+                state(&mut rng, 2.0),
+            ]
+        });
+        let pack = |j: usize| -> [f64x4; N] {
+            core::array::from_fn(|i| {
+                f64x4::from(core::array::from_fn::<f64, 4, _>(|l| lanes[l][j][i]))
+            })
+        };
+        let (q, qd, qdd) = (pack(0), pack(1), pack(2));
+        let tau = gen::inverse_dynamics(&q, &qd, &qdd);
+        let b = gen::inertia(&q);
+        let (dq, _) = gen::inverse_dynamics_derivatives(&q, &qd, &qdd);
+        for (l, [ql, qdl, qddl]) in lanes.iter().enumerate() {
+            let lane = |x: &f64x4| x.to_array()[l];
+            close(
+                "τ lane",
+                &tau.map(|x| lane(&x)),
+                &puma560::inverse_dynamics(ql, qdl, qddl),
+                1e-13,
+            );
+            close(
+                "B lane",
+                &flat(&b.map(|r| r.map(|x| lane(&x)))),
+                &flat(&puma560::inertia(ql)),
+                1e-13,
+            );
+            close(
+                "∂τ/∂q lane",
+                &flat(&dq.map(|r| r.map(|x| lane(&x)))),
+                &flat(&puma560::inverse_dynamics_derivatives(ql, qdl, qddl).0),
+                1e-13,
+            );
+        }
+    }
+}

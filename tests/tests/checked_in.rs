@@ -1,0 +1,60 @@
+//! The checked-in generated modules (`generated-examples/generated/`, what `dyngen generate
+//! robots/NAME.yaml` prints) compiled as a user's crate compiles them: included in this std
+//! target, where CI's `cargo clippy --all-targets -- -D warnings` lints them as it lints a
+//! crate that includes a module written by `dyngen generate` or `Builder` (the macro's output
+//! is not linted). Their τ agrees with the independent Newton–Euler reference.
+
+include!("../../generated-examples/generated/planar2.rs");
+include!("../../generated-examples/generated/puma560.rs");
+
+use dyngen::{LoadOptions, Robot};
+use dyngen_tests::{assert_close, RefRobot};
+use rand::{Rng, SeedableRng};
+
+#[test]
+fn checked_in_puma560_is_the_reference() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
+    let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    let reference = RefRobot::new(&r, &r.param_values(&[]).expect("values"));
+    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+    for _ in 0..100 {
+        let mut v =
+            |s: f64| -> [f64; puma560::N] { core::array::from_fn(|_| rng.gen_range(-s..s)) };
+        let (q, qd, qdd) = (v(3.0), v(2.0), v(2.0));
+        let want = reference.rnea(&q, &qd, &qdd, true, true);
+        assert_close("τ", &puma560::inverse_dynamics(&q, &qd, &qdd), &want, 1e-10);
+        let (dq, _) = puma560::inverse_dynamics_derivatives(&q, &qd, &qdd);
+        assert!(dq.iter().flatten().all(|x| x.is_finite()));
+    }
+}
+
+#[test]
+fn checked_in_planar2_is_the_course_model() {
+    // b11 = I1 + I2 + m1 l1² + m2 (a1² + l2² + 2 a1 l2 c2) + … (course, two-link planar arm).
+    let p = planar2::Params {
+        a1: 1.0,
+        a2: 0.8,
+        l1: 0.5,
+        l2: 0.4,
+        m1: 2.0,
+        m2: 1.5,
+        I1: 0.1,
+        I2: 0.05,
+        g: 9.81,
+    };
+    let q = [0.3, -0.7];
+    let b = planar2::inertia(&p, &q);
+    let c2 = q[1].cos();
+    let b11 = p.I1
+        + p.m1 * p.l1 * p.l1
+        + p.I2
+        + p.m2 * (p.a1 * p.a1 + p.l2 * p.l2 + 2.0 * p.a1 * p.l2 * c2);
+    let b12 = p.I2 + p.m2 * (p.l2 * p.l2 + p.a1 * p.l2 * c2);
+    let b22 = p.I2 + p.m2 * p.l2 * p.l2;
+    assert_close(
+        "B",
+        &[b[0][0], b[0][1], b[1][0], b[1][1]],
+        &[b11, b12, b12, b22],
+        1e-14,
+    );
+}
