@@ -125,26 +125,44 @@ pub struct JointState {
 /// Is `robot` entirely numeric (no symbol but the joint state's), so that the recursion can
 /// evaluate it?
 pub fn is_numeric(robot: &Robot) -> bool {
-    let state = |v: Var| crate::regressor::is_state(robot, v) || v == robot.pi;
-    let ok = |p: &Poly| p.vars().into_iter().all(state);
-    let mat4 = |m: &Option<[[Poly; 4]; 4]>| m.as_ref().is_none_or(|m| m.iter().flatten().all(ok));
+    let ok = numeric_in(robot);
+    geometry_is_numeric(robot)
+        && robot.links[..robot.n()].iter().all(|l| {
+            ok(&l.mass)
+                && l.first_moment.iter().all(&ok)
+                && l.inertia_origin.iter().flatten().all(&ok)
+                && [&l.viscous, &l.coulomb]
+                    .iter()
+                    .all(|x| x.as_ref().is_none_or(&ok))
+                && l.motor.as_ref().is_none_or(|(a, b)| ok(a) && ok(b))
+        })
+}
+
+/// Whether a polynomial of `robot` has no symbol besides the joint state (and π).
+fn numeric_in(robot: &Robot) -> impl Fn(&Poly) -> bool + '_ {
+    move |p: &Poly| {
+        p.vars()
+            .into_iter()
+            .all(|v| crate::regressor::is_state(robot, v) || v == robot.pi)
+    }
+}
+
+/// Whether the kinematics and gravity of `robot` are numeric (the joint transforms, axes,
+/// base, tool and gravity; no kept constant angle), whatever its inertial data and friction:
+/// then the regressor's column dependencies, and so the base parameters, are exact numbers
+/// (they depend on the geometry and gravity only).
+pub fn geometry_is_numeric(robot: &Robot) -> bool {
+    let ok = numeric_in(robot);
+    let mat4 = |m: &Option<[[Poly; 4]; 4]>| m.as_ref().is_none_or(|m| m.iter().flatten().all(&ok));
     robot.const_angles.is_empty()
-        && robot.gravity.iter().all(ok)
+        && robot.gravity.iter().all(&ok)
         && mat4(&robot.base)
         && mat4(&robot.tool)
         && (0..robot.n()).all(|i| {
-            let l = &robot.links[i];
             let f = dh_transform(robot, i);
-            f.r.iter().flatten().chain(&f.p).all(ok)
-                && ok(&l.mass)
-                && l.first_moment.iter().all(ok)
-                && l.inertia_origin.iter().flatten().all(ok)
-                && [&l.viscous, &l.coulomb]
-                    .iter()
-                    .all(|x| x.as_ref().is_none_or(ok))
-                && l.motor.as_ref().is_none_or(|(a, b)| ok(a) && ok(b))
-                && match l.axis() {
-                    JointAxis::Own(u) => u.iter().all(ok),
+            f.r.iter().flatten().chain(&f.p).all(&ok)
+                && match robot.links[i].axis() {
+                    JointAxis::Own(u) => u.iter().all(&ok),
                     JointAxis::Previous => true,
                 }
         })

@@ -753,3 +753,39 @@ fn a_twenty_joint_chain_agrees_with_the_reference() {
     check_against_reference(&r, &mut rng, 3);
     check_derivatives(&r, &mut rng, 3);
 }
+
+/// A 12-joint chain whose payload (the last link's mass and centre of mass) and one link's
+/// mass are free symbols: lowered from the graphs alone, as a numeric chain is (its closed
+/// forms with symbolic inertial data were what took minutes), with the symbols as `Params`
+/// fields, and agreeing with the reference for random values of them.
+#[test]
+fn a_long_chain_with_free_inertial_symbols_is_lowered_from_the_graphs() {
+    let yaml = dyngen_tests::chain_yaml(12);
+    let mut lines: Vec<String> = yaml.lines().map(str::to_string).collect();
+    let mass = |l: &str| {
+        let k = l.find("mass: ").expect("mass") + 6;
+        let e = k + l[k..].find(',').expect("comma");
+        (k, e)
+    };
+    let (k, e) = mass(&lines[8]);
+    lines[8].replace_range(k..e, "m5");
+    let last = lines.len() - 1;
+    let (k, e) = mass(&lines[last]);
+    lines[last].replace_range(k..e, "mp");
+    let c = lines[last].find("com: [").expect("com") + 6;
+    let ce = c + lines[last][c..].find(',').expect("comma");
+    lines[last].replace_range(c..ce, "cx");
+    lines.insert(3, "params: {m5: ~, mp: ~, cx: ~}".to_string());
+    let text = lines.join("\n");
+    let r = Robot::from_text("chain12p.yaml", &text, &LoadOptions::default()).expect("loads");
+    let start = std::time::Instant::now();
+    let lw = codegen::lower(&r).expect("lowers");
+    let secs = start.elapsed().as_secs_f64();
+    assert_eq!(lw.params, ["m5", "mp", "cx"]);
+    let f = lw.get(codegen::Func::Inertia).expect("inertia");
+    assert!(f.doc.contains("closed forms were not derived"), "{}", f.doc);
+    eprintln!("12-joint chain with 3 free inertial symbols lowered in {secs:.1} s");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(12);
+    check_against_reference(&r, &mut rng, 3);
+    check_derivatives(&r, &mut rng, 3);
+}

@@ -395,15 +395,20 @@ fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
 }
 
 /// Whether `robot` is lowered from the expression graphs alone, without deriving its closed
-/// forms (B, C, g, T, τ and the regressor's columns): an entirely numeric robot of 7 joints or
-/// more, or with numeric angles kept by their residues (see
-/// [`crate::numeric::evaluates_recursively`]). Their closed forms grow with every joint while
+/// forms (B, C, g, T, τ and the regressor's columns): a robot with numeric kinematics and
+/// gravity (its inertial data and friction may be free symbols) of 7 joints or more, or with
+/// numeric angles kept by their residues (as [`crate::numeric::evaluates_recursively`] for
+/// numeric robots). Their closed forms grow with every joint while
 /// the graphs grow as n² at most: on the PR2, TIAGo, iCub and Bravo chains the generator had
 /// already chosen the graphs for B, g, C, T, τ and the regressors (same operation counts), and
 /// deriving the closed forms was nearly all of the lowering's time. Its base parameters come
 /// from the exact numeric recursion; the kinematic functions see `kinematic_graphs`.
 fn graph_only(robot: &Robot) -> bool {
-    crate::numeric::evaluates_recursively(robot)
+    // Free inertial symbols (a payload mass, an unknown tensor) do not change the base
+    // parameters, which the numeric geometry fixes: the graphs take them as `Params` fields.
+    crate::recursive::geometry_is_numeric(robot)
+        && robot.coupled.is_empty()
+        && (robot.n() >= 7 || crate::recursive::has_residues(robot))
 }
 
 /// What the documentation of a graph-only function says of its closed forms.
