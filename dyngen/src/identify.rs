@@ -254,7 +254,7 @@ impl YbProgram {
                 continue;
             }
             let a = |k: Id| -> Result<u32> {
-                match at.get(k as usize) {
+                match at.get(k.index()) {
                     Some(&x) if x != u32::MAX => Ok(x),
                     _ => Err(Error::Invalid("graph not in order".into())),
                 }
@@ -273,7 +273,7 @@ impl YbProgram {
         }
         let outs = outs
             .iter()
-            .map(|&o| match at.get(o as usize) {
+            .map(|&o| match at.get(o.index()) {
                 Some(&x) if x != u32::MAX => Ok(x),
                 _ => Err(Error::Invalid("output not live".into())),
             })

@@ -30,14 +30,14 @@ fn sub(g: &mut Graph, a: V, b: V) -> V {
 
 /// `R I Rᵀ` for symmetric `I`, computing only the upper triangle.
 fn rotate_sym(g: &mut Graph, r: &M, i: &M) -> M {
-    let mut ri = [[0; 3]; 3];
+    let mut ri = [[Id::UNSET; 3]; 3];
     for a in 0..3 {
         for b in 0..3 {
             let col = [i[0][b], i[1][b], i[2][b]];
             ri[a][b] = dot(g, r[a], col);
         }
     }
-    let mut out = [[0; 3]; 3];
+    let mut out = [[Id::UNSET; 3]; 3];
     for a in 0..3 {
         for b in a..3 {
             let x = dot(g, ri[a], r[b]);
@@ -62,7 +62,7 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
     let mut axis: Vec<(V, V)> = Vec::with_capacity(n);
     for i in 0..n {
         let a = dh_transform(robot, i);
-        let mut r = [[0; 3]; 3];
+        let mut r = [[Id::UNSET; 3]; 3];
         for (row, rrow) in r.iter_mut().zip(&a.r) {
             for (x, p) in row.iter_mut().zip(rrow) {
                 *x = leaves.lower(g, p)?;
@@ -71,7 +71,7 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
         rot.push(r);
         pos.push(lower_v(g, leaves, &a.p)?);
         let pp = pdot(&a.p, &a.p);
-        let mut s = [[0; 3]; 3];
+        let mut s = [[Id::UNSET; 3]; 3];
         for x in 0..3 {
             for y in x..3 {
                 let mut e = -&(&a.p[x] * &a.p[y]);
@@ -110,7 +110,7 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
                 let two = g.constant(2.0);
                 g.mul(two, ph)
             };
-            let mut i2 = [[0; 3]; 3];
+            let mut i2 = [[Id::UNSET; 3]; 3];
             for x in 0..3 {
                 for y in x..3 {
                     let a1 = g.mul(p[x], hr[y]);

@@ -207,10 +207,10 @@ impl Ldlt {
     /// Factors B, reading `b[i][j]` for `j ≤ i`.
     pub(super) fn factor(g: &mut Graph, b: &[Vec<Id>]) -> Ldlt {
         let n = b.len();
-        let mut l = vec![vec![0; n]; n];
+        let mut l = vec![vec![Id::UNSET; n]; n];
         // ld[i][k] = L_ik d_k.
-        let mut ld = vec![vec![0; n]; n];
-        let mut inv = vec![0; n];
+        let mut ld = vec![vec![Id::UNSET; n]; n];
+        let mut inv = vec![Id::UNSET; n];
         let one = g.constant(1.0);
         for j in 0..n {
             let mut d = b[j][j];
@@ -235,7 +235,7 @@ impl Ldlt {
     /// x = B⁻¹ rhs: forward substitution, scaling, back substitution.
     pub(super) fn solve(&self, g: &mut Graph, rhs: &[Id]) -> Vec<Id> {
         let (l, inv, n) = (&self.l, &self.inv, self.inv.len());
-        let mut y = vec![0; n];
+        let mut y = vec![Id::UNSET; n];
         for i in 0..n {
             let mut x = rhs[i];
             for k in 0..i {
@@ -244,7 +244,7 @@ impl Ldlt {
             }
             y[i] = x;
         }
-        let mut out = vec![0; n];
+        let mut out = vec![Id::UNSET; n];
         for i in (0..n).rev() {
             let mut x = g.mul(y[i], inv[i]);
             for k in i + 1..n {

@@ -18,7 +18,7 @@ struct GFrame {
 }
 
 fn lower_frame(g: &mut Graph, leaves: &Leaves, f: &Frame) -> Result<GFrame> {
-    let mut r = [[0; 3]; 3];
+    let mut r = [[Id::UNSET; 3]; 3];
     for (row, prow) in r.iter_mut().zip(&f.r) {
         for (x, p) in row.iter_mut().zip(prow) {
             *x = leaves.lower(g, p)?;
@@ -33,7 +33,7 @@ fn lower_frame(g: &mut Graph, leaves: &Leaves, f: &Frame) -> Result<GFrame> {
 /// `a ∘ b`.
 fn compose(g: &mut Graph, a: &GFrame, b: &GFrame) -> GFrame {
     let col = |m: &M, k: usize| [m[0][k], m[1][k], m[2][k]];
-    let mut r = [[0; 3]; 3];
+    let mut r = [[Id::UNSET; 3]; 3];
     for (i, row) in r.iter_mut().enumerate() {
         for (k, x) in row.iter_mut().enumerate() {
             *x = super::rnea::dot(g, a.r[i], col(&b.r, k));

@@ -8,8 +8,26 @@
 
 use rustc_hash::FxHashMap as HashMap;
 
-/// Index of a node in a [`Graph`].
-pub type Id = u32;
+/// A node of a [`Graph`]: its position in insertion order (a node's children have smaller
+/// ids, so ids sort topologically).
+#[derive(Copy, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+pub struct Id(u32);
+
+impl Id {
+    /// The node at position `i` of [`Graph::nodes`].
+    pub fn from_index(i: usize) -> Id {
+        Id(u32::try_from(i).expect("a graph has fewer than 2³² nodes"))
+    }
+
+    /// Not a node: the initial entry of a table of ids that is filled in afterwards (an
+    /// entry left unset panics when used as an index).
+    pub const UNSET: Id = Id(u32::MAX);
+
+    /// Its position in [`Graph::nodes`] (for tables indexed by node).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
 
 /// A leaf that is read at run time.
 #[derive(Copy, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
@@ -53,6 +71,34 @@ pub enum Node {
     Div(Id, Id),
     /// `√a`.
     Sqrt(Id),
+}
+
+impl Node {
+    /// The children of the node: two for a binary operation, one for `−a` and `√a`, none for
+    /// a constant or an input.
+    pub fn children(&self) -> impl Iterator<Item = Id> {
+        let (a, b) = match *self {
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                (Some(a), Some(b))
+            }
+            Node::Neg(a) | Node::Sqrt(a) => (Some(a), None),
+            Node::Const(_) | Node::Input(_) => (None, None),
+        };
+        a.into_iter().chain(b)
+    }
+
+    /// The same operation on the children mapped by `f` (a leaf unchanged).
+    pub fn map_children(self, mut f: impl FnMut(Id) -> Id) -> Node {
+        match self {
+            Node::Add(a, b) => Node::Add(f(a), f(b)),
+            Node::Sub(a, b) => Node::Sub(f(a), f(b)),
+            Node::Mul(a, b) => Node::Mul(f(a), f(b)),
+            Node::Div(a, b) => Node::Div(f(a), f(b)),
+            Node::Neg(a) => Node::Neg(f(a)),
+            Node::Sqrt(a) => Node::Sqrt(f(a)),
+            leaf @ (Node::Const(_) | Node::Input(_)) => leaf,
+        }
+    }
 }
 
 /// Operation counts of the nodes that are evaluated for a set of outputs.
@@ -110,17 +156,32 @@ impl Graph {
 
     /// The node at `id`.
     pub fn node(&self, id: Id) -> Node {
-        self.nodes[id as usize]
+        self.nodes[id.index()]
     }
 
     fn insert(&mut self, n: Node) -> Id {
         if let Some(&id) = self.index.get(&n) {
             return id;
         }
-        let id = self.nodes.len() as Id;
+        let id = Id::from_index(self.nodes.len());
         self.nodes.push(n);
         self.index.insert(n, id);
         id
+    }
+
+    /// `n` inserted through the folding constructors ([`Graph::add`] for `a + b`, …), so
+    /// folded as if built afresh.
+    pub fn fold(&mut self, n: Node) -> Id {
+        match n {
+            Node::Const(b) => self.constant(f64::from_bits(b)),
+            Node::Input(x) => self.input(x),
+            Node::Add(a, b) => self.add(a, b),
+            Node::Sub(a, b) => self.sub(a, b),
+            Node::Mul(a, b) => self.mul(a, b),
+            Node::Neg(a) => self.neg(a),
+            Node::Div(a, b) => self.div(a, b),
+            Node::Sqrt(a) => self.sqrt(a),
+        }
     }
 
     /// The constant value of a node, if it is one.
@@ -305,34 +366,29 @@ impl Graph {
         // now read nowhere else).
         let mut uses = vec![0u32; self.nodes.len()];
         for &o in outputs {
-            uses[o as usize] += 2;
+            uses[o.index()] += 2;
         }
         for (n, _) in self.nodes.iter().zip(&live).filter(|(_, l)| **l) {
-            match *n {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    uses[a as usize] += 1;
-                    uses[b as usize] += 1;
-                }
-                Node::Neg(a) | Node::Sqrt(a) => uses[a as usize] += 1,
-                Node::Const(_) | Node::Input(_) => {}
+            for c in n.children() {
+                uses[c.index()] += 1;
             }
         }
         let mut reversed = vec![false; self.nodes.len()];
         for (n, _) in self.nodes.iter().zip(&live).filter(|(_, l)| **l) {
             if let Node::Neg(a) = *n {
-                reversed[a as usize] =
-                    uses[a as usize] == 1 && matches!(self.nodes[a as usize], Node::Sub(..));
+                reversed[a.index()] =
+                    uses[a.index()] == 1 && matches!(self.nodes[a.index()], Node::Sub(..));
             }
         }
-        let mut map: Vec<Id> = vec![0; self.nodes.len()];
+        let mut map: Vec<Id> = vec![Id::UNSET; self.nodes.len()];
         for (i, n) in self.nodes.iter().enumerate() {
             if !live[i] || reversed[i] {
                 continue;
             }
-            let m = |k: Id| map[k as usize];
+            let m = |k: Id| map[k.index()];
             map[i] = match *n {
-                Node::Neg(a) if reversed[a as usize] => {
-                    let Node::Sub(x, y) = self.nodes[a as usize] else {
+                Node::Neg(a) if reversed[a.index()] => {
+                    let Node::Sub(x, y) = self.nodes[a.index()] else {
                         unreachable!("reversed nodes are differences")
                     };
                     let share = std::mem::replace(&mut g.share_negated, false);
@@ -340,20 +396,14 @@ impl Graph {
                     g.share_negated = share;
                     d
                 }
-                Node::Const(b) => g.constant(f64::from_bits(b)),
                 Node::Input(x) => match subst(x) {
                     Some(v) => g.constant(v),
                     None => g.input(x),
                 },
-                Node::Add(a, b) => g.add(m(a), m(b)),
-                Node::Sub(a, b) => g.sub(m(a), m(b)),
-                Node::Mul(a, b) => g.mul(m(a), m(b)),
-                Node::Neg(a) => g.neg(m(a)),
-                Node::Div(a, b) => g.div(m(a), m(b)),
-                Node::Sqrt(a) => g.sqrt(m(a)),
+                n => g.fold(n.map_children(m)),
             };
         }
-        let outs = outputs.iter().map(|&o| map[o as usize]).collect();
+        let outs = outputs.iter().map(|&o| map[o.index()]).collect();
         (g, outs)
     }
 
@@ -387,8 +437,8 @@ impl Graph {
                 if !live[i] {
                     continue;
                 }
-                let dd = |k: Id| d[k as usize];
-                let v = |k: Id| val[k as usize];
+                let dd = |k: Id| d[k.index()];
+                let v = |k: Id| val[k.index()];
                 d[i] = match *n {
                     Node::Const(_) => zero,
                     Node::Input(x) => seed(&mut g, x, k).unwrap_or(zero),
@@ -414,7 +464,7 @@ impl Graph {
                     }
                 };
             }
-            all.push(outputs.iter().map(|&o| d[o as usize]).collect());
+            all.push(outputs.iter().map(|&o| d[o.index()]).collect());
         }
         (g, all)
     }
@@ -430,32 +480,26 @@ impl Graph {
     ) -> Vec<Id> {
         let live = other.live(outputs);
         let map = self.import_live(other, &live, leaf);
-        outputs.iter().map(|&o| map[o as usize]).collect()
+        outputs.iter().map(|&o| map[o.index()]).collect()
     }
 
-    /// [`Graph::import`] of the `live` nodes of `other`: the map from its ids to ours (0 for
-    /// the others).
+    /// [`Graph::import`] of the `live` nodes of `other`: the map from its ids to ours
+    /// ([`Id::UNSET`] for the others).
     fn import_live(
         &mut self,
         other: &Graph,
         live: &[bool],
         mut leaf: impl FnMut(&mut Graph, Input) -> Id,
     ) -> Vec<Id> {
-        let mut map: Vec<Id> = vec![0; other.nodes.len()];
+        let mut map: Vec<Id> = vec![Id::UNSET; other.nodes.len()];
         for (i, n) in other.nodes.iter().enumerate() {
             if !live[i] {
                 continue;
             }
-            let m = |k: Id| map[k as usize];
+            let m = |k: Id| map[k.index()];
             map[i] = match *n {
-                Node::Const(b) => self.constant(f64::from_bits(b)),
                 Node::Input(x) => leaf(self, x),
-                Node::Add(a, b) => self.add(m(a), m(b)),
-                Node::Sub(a, b) => self.sub(m(a), m(b)),
-                Node::Mul(a, b) => self.mul(m(a), m(b)),
-                Node::Neg(a) => self.neg(m(a)),
-                Node::Div(a, b) => self.div(m(a), m(b)),
-                Node::Sqrt(a) => self.sqrt(m(a)),
+                n => self.fold(n.map_children(m)),
             };
         }
         map
@@ -472,28 +516,26 @@ impl Graph {
         let n = self.nodes.len();
         let live = self.live(outputs);
         // Every reference through negations: (base node, sign).
-        let mut base: Vec<(Id, i8)> = (0..n as Id).map(|i| (i, 1)).collect();
+        let mut base: Vec<(Id, i8)> = (0..n).map(|i| (Id::from_index(i), 1)).collect();
         for i in 0..n {
             if let Node::Neg(a) = self.nodes[i] {
-                let (b, s) = base[a as usize];
+                let (b, s) = base[a.index()];
                 base[i] = (b, -s);
             }
         }
         let konst = |i: Id| self.as_const(i);
+        // A negation is no user: its sign travels to its own users (through `base`).
         let kids = |i: usize| -> Vec<Id> {
             match self.nodes[i] {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    vec![a, b]
-                }
-                Node::Sqrt(a) => vec![a],
-                Node::Neg(_) | Node::Const(_) | Node::Input(_) => vec![],
+                Node::Neg(_) => Vec::new(),
+                n => n.children().collect(),
             }
         };
         let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
         for i in 0..n {
             if live[i] {
                 for c in kids(i) {
-                    let b = base[c as usize].0 as usize;
+                    let b = base[c.index()].0.index();
                     if !users[b].contains(&i) {
                         users[b].push(i);
                     }
@@ -502,14 +544,14 @@ impl Graph {
         }
         let mut out_signs: Vec<Vec<i8>> = vec![Vec::new(); n];
         for &o in outputs {
-            let (b, s) = base[o as usize];
-            out_signs[b as usize].push(s);
+            let (b, s) = base[o.index()];
+            out_signs[b.index()].push(s);
         }
         let mut p: Vec<i8> = vec![1; n];
         // The sign with which reference `c` enters node `u`'s stored value, for a sum's term:
         // a constant's own sign, else the stored node's.
         let term = |p: &[i8], u: usize, c: Id, neg: bool| -> i8 {
-            let (b, s) = base[c as usize];
+            let (b, s) = base[c.index()];
             let s = if neg { -s } else { s };
             match konst(b) {
                 Some(x) => {
@@ -519,7 +561,7 @@ impl Graph {
                         1
                     }
                 }
-                None => p[u] * s * p[b as usize],
+                None => p[u] * s * p[b.index()],
             }
         };
         let need = |p: &[i8], u: usize| -> usize {
@@ -529,17 +571,17 @@ impl Graph {
                     usize::from(term(p, u, a, false) < 0 && term(p, u, b, neg_b) < 0)
                 }
                 Node::Mul(a, b) | Node::Div(a, b) => {
-                    let (ba, sa) = base[a as usize];
-                    let (bb, sb) = base[b as usize];
+                    let (ba, sa) = base[a.index()];
+                    let (bb, sb) = base[b.index()];
                     if konst(ba).is_some() || konst(bb).is_some() {
                         0
                     } else {
-                        usize::from(p[u] * sa * p[ba as usize] * sb * p[bb as usize] < 0)
+                        usize::from(p[u] * sa * p[ba.index()] * sb * p[bb.index()] < 0)
                     }
                 }
                 Node::Sqrt(a) => {
-                    let (ba, sa) = base[a as usize];
-                    usize::from(konst(ba).is_none() && sa * p[ba as usize] < 0)
+                    let (ba, sa) = base[a.index()];
+                    usize::from(konst(ba).is_none() && sa * p[ba.index()] < 0)
                 }
                 Node::Neg(_) | Node::Const(_) | Node::Input(_) => 0,
             }
@@ -622,16 +664,16 @@ impl Graph {
             share_negated: self.share_negated,
             ..Graph::default()
         };
-        let mut stored: Vec<Id> = vec![0; n];
+        let mut stored: Vec<Id> = vec![Id::UNSET; n];
         // A reference entering with sign k: (|k|-normalised node, its sign).
         let operand = |g: &mut Graph, stored: &[Id], p: &[i8], c: Id, k: i8| -> (Id, i8) {
-            let (b, s) = base[c as usize];
+            let (b, s) = base[c.index()];
             match konst(b) {
                 Some(x) => {
                     let v = f64::from(k * s) * x;
                     (g.constant(v.abs()), if v < 0.0 { -1 } else { 1 })
                 }
-                None => (stored[b as usize], k * s * p[b as usize]),
+                None => (stored[b.index()], k * s * p[b.index()]),
             }
         };
         for i in 0..n {
@@ -663,8 +705,8 @@ impl Graph {
                 }
                 Node::Mul(a, b) | Node::Div(a, b) => {
                     let div = matches!(self.nodes[i], Node::Div(..));
-                    let (ba, sa) = base[a as usize];
-                    let (bb, sb) = base[b as usize];
+                    let (ba, sa) = base[a.index()];
+                    let (bb, sb) = base[b.index()];
                     let (x, sx) = operand(&mut g, &stored, &p, a, 1);
                     let (y, sy) = operand(&mut g, &stored, &p, b, 1);
                     // A constant factor takes the whole sign.
@@ -694,12 +736,12 @@ impl Graph {
         let outs: Vec<Id> = outputs
             .iter()
             .map(|&o| {
-                let (b, s) = base[o as usize];
+                let (b, s) = base[o.index()];
                 match konst(b) {
                     Some(x) => g.constant(f64::from(s) * x),
-                    None if s * p[b as usize] > 0 => stored[b as usize],
+                    None if s * p[b.index()] > 0 => stored[b.index()],
                     None => {
-                        let x = stored[b as usize];
+                        let x = stored[b.index()];
                         g.insert(Node::Neg(x))
                     }
                 }
@@ -725,19 +767,14 @@ impl Graph {
     pub fn live(&self, outputs: &[Id]) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
         for &o in outputs {
-            live[o as usize] = true;
+            live[o.index()] = true;
         }
         for i in (0..self.nodes.len()).rev() {
             if !live[i] {
                 continue;
             }
-            match self.nodes[i] {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    live[a as usize] = true;
-                    live[b as usize] = true;
-                }
-                Node::Neg(a) | Node::Sqrt(a) => live[a as usize] = true,
-                Node::Const(_) | Node::Input(_) => {}
+            for c in self.nodes[i].children() {
+                live[c.index()] = true;
             }
         }
         live
@@ -781,7 +818,7 @@ impl Graph {
             if !live[i] {
                 continue;
             }
-            let g = |k: Id| v[k as usize];
+            let g = |k: Id| v[k.index()];
             v[i] = match *n {
                 Node::Const(b) => f64::from_bits(b),
                 Node::Input(x) => input(x),
@@ -793,7 +830,7 @@ impl Graph {
                 Node::Sqrt(a) => g(a).sqrt(),
             };
         }
-        outputs.iter().map(|&o| v[o as usize]).collect()
+        outputs.iter().map(|&o| v[o.index()]).collect()
     }
 }
 
@@ -816,14 +853,14 @@ impl LiveOps {
             for r in std::mem::take(&mut self.roots) {
                 self.release(g, r);
             }
-            self.roots = vec![Id::MAX; roots.len()];
+            self.roots = vec![Id::UNSET; roots.len()];
         }
         for (p, &new) in roots.iter().enumerate() {
             let old = self.roots[p];
             if old != new {
                 // The new root first, so that shared nodes never die and come back.
                 self.acquire(g, new);
-                if old != Id::MAX {
+                if old != Id::UNSET {
                     self.release(g, old);
                 }
                 self.roots[p] = new;
@@ -835,7 +872,7 @@ impl LiveOps {
     fn acquire(&mut self, g: &Graph, id: Id) {
         let mut stack = vec![id];
         while let Some(id) = stack.pop() {
-            let r = &mut self.refs[id as usize];
+            let r = &mut self.refs[id.index()];
             *r += 1;
             if *r == 1 {
                 self.follow(g, id, &mut stack, true);
@@ -846,7 +883,7 @@ impl LiveOps {
     fn release(&mut self, g: &Graph, id: Id) {
         let mut stack = vec![id];
         while let Some(id) = stack.pop() {
-            let r = &mut self.refs[id as usize];
+            let r = &mut self.refs[id.index()];
             *r -= 1;
             if *r == 0 {
                 self.follow(g, id, &mut stack, false);
@@ -856,19 +893,18 @@ impl LiveOps {
 
     /// A node that became live (or dead): its operation counted (or not), its children next.
     fn follow(&mut self, g: &Graph, id: Id, stack: &mut Vec<Id>, live: bool) {
-        match g.node(id) {
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                if live {
-                    self.ops += 1;
-                } else {
-                    self.ops -= 1;
-                }
-                stack.push(a);
-                stack.push(b);
+        let n = g.node(id);
+        if matches!(
+            n,
+            Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Div(..)
+        ) {
+            if live {
+                self.ops += 1;
+            } else {
+                self.ops -= 1;
             }
-            Node::Neg(a) | Node::Sqrt(a) => stack.push(a),
-            Node::Const(_) | Node::Input(_) => {}
         }
+        stack.extend(n.children());
     }
 }
 

@@ -482,7 +482,7 @@ fn classify(
         if !live[i] {
             continue;
         }
-        let f = |k: Id| lin[k as usize].as_ref();
+        let f = |k: Id| lin[k.index()].as_ref();
         let mut form = match *n {
             Node::Const(b) => Coef::of(f64::from_bits(b)).map(Form::constant),
             Node::Input(x) if is_param(x) => Some(Form::leaf(i as Term)),
@@ -510,13 +510,8 @@ fn classify(
             },
         };
         if form.is_none() {
-            let param_only = match *n {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    f(a).is_some() && f(b).is_some()
-                }
-                Node::Neg(a) | Node::Sqrt(a) => f(a).is_some(),
-                Node::Const(_) | Node::Input(_) => false,
-            };
+            let param_only = !matches!(*n, Node::Const(_) | Node::Input(_))
+                && n.children().all(|c| f(c).is_some());
             if param_only {
                 form = Some(Form::leaf(i as Term));
                 atom[i] = true;
@@ -555,25 +550,18 @@ pub fn share_linear_forms_of(
     // The forms to compute: linear nodes that are outputs or read by a non-linear node.
     let mut needed = vec![false; lin.len()];
     for &o in outputs {
-        needed[o as usize] = lin[o as usize].is_some();
+        needed[o.index()] = lin[o.index()].is_some();
     }
     for (i, n) in g.nodes().iter().enumerate() {
         if !live[i] || (lin[i].is_some() && !atom[i]) {
             continue;
         }
         let mut mark = |k: Id| {
-            if lin[k as usize].is_some() {
-                needed[k as usize] = true;
+            if lin[k.index()].is_some() {
+                needed[k.index()] = true;
             }
         };
-        match *n {
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                mark(a);
-                mark(b);
-            }
-            Node::Neg(a) | Node::Sqrt(a) => mark(a),
-            Node::Const(_) | Node::Input(_) => {}
-        }
+        n.children().for_each(&mut mark);
     }
     let targets: Vec<usize> = (0..lin.len())
         .filter(|&i| needed[i] && lin[i].as_ref().is_some_and(|f| f.terms.len() >= 2))
@@ -652,7 +640,7 @@ fn rebuild(
         targets,
     } = *parts;
     let mut out = Graph::new();
-    let mut map: Vec<Id> = vec![0; g.nodes().len()];
+    let mut map: Vec<Id> = vec![Id::UNSET; g.nodes().len()];
     let refs = g.nodes().len() as Term;
     let mut emit = Emit {
         refs,
@@ -666,10 +654,9 @@ fn rebuild(
         if !live[i] {
             continue;
         }
-        let m = |k: Id| map[k as usize];
+        let m = |k: Id| map[k.index()];
         map[i] = match *n {
-            Node::Const(b) => out.constant(f64::from_bits(b)),
-            Node::Input(x) => out.input(x),
+            leaf @ (Node::Const(_) | Node::Input(_)) => out.fold(leaf),
             // A linear node read only by linear nodes is part of their forms.
             _ if lin[i].is_some() && !atom[i] && !needed[i] => continue,
             _ if lin[i].is_some() && !atom[i] => {
@@ -683,15 +670,10 @@ fn rebuild(
                     emit.form(&mut out, &map, &f.terms, &f.constant)?
                 }
             }
-            Node::Add(a, b) => out.add(m(a), m(b)),
-            Node::Sub(a, b) => out.sub(m(a), m(b)),
-            Node::Mul(a, b) => out.mul(m(a), m(b)),
-            Node::Neg(a) => out.neg(m(a)),
-            Node::Div(a, b) => out.div(m(a), m(b)),
-            Node::Sqrt(a) => out.sqrt(m(a)),
+            n => out.fold(n.map_children(m)),
         };
     }
-    let outs = outputs.iter().map(|&o| map[o as usize]).collect();
+    let outs = outputs.iter().map(|&o| map[o.index()]).collect();
     Some((out, outs))
 }
 

@@ -1373,7 +1373,7 @@ fn forward_dynamics_with(
 ) -> Result<Function> {
     let n = robot.dof();
     let mut g = Graph::new();
-    let mut b = vec![vec![0; n]; n];
+    let mut b = vec![vec![Id::UNSET; n]; n];
     // B by Horner on its closed form with `strategy`, or (`None`) by the composite-rigid-body
     // algorithm on the graph.
     match closed {
@@ -1386,7 +1386,7 @@ fn forward_dynamics_with(
             let mut it = ids.into_iter();
             for i in 0..n {
                 for j in 0..=i {
-                    b[i][j] = it.next().unwrap_or_default();
+                    b[i][j] = it.next().expect("one id per entry of the lower triangle");
                 }
             }
         }
@@ -1622,19 +1622,14 @@ impl Emitter<'_> {
         let nodes = g.nodes();
         let mut uses = vec![0usize; nodes.len()];
         for &o in &f.outputs {
-            uses[o as usize] += 1;
+            uses[o.index()] += 1;
         }
         for (i, n) in nodes.iter().enumerate() {
             if !live[i] {
                 continue;
             }
-            match *n {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    uses[a as usize] += 1;
-                    uses[b as usize] += 1;
-                }
-                Node::Neg(a) | Node::Sqrt(a) => uses[a as usize] += 1,
-                _ => {}
+            for c in n.children() {
+                uses[c.index()] += 1;
             }
         }
         // Which compound nodes are inlined, and the depth of the inlined expression.
@@ -1647,19 +1642,13 @@ impl Emitter<'_> {
                 continue;
             }
             let d = |k: Id| {
-                if inline[k as usize] {
-                    depth[k as usize]
+                if inline[k.index()] {
+                    depth[k.index()]
                 } else {
                     0
                 }
             };
-            let dd = 1 + match *n {
-                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                    d(a).max(d(b))
-                }
-                Node::Neg(a) | Node::Sqrt(a) => d(a),
-                _ => 0,
-            };
+            let dd = 1 + n.children().map(d).max().unwrap_or(0);
             depth[i] = dd;
             if uses[i] == 1 && dd <= MAX_DEPTH {
                 inline[i] = true;
@@ -1687,8 +1676,8 @@ impl Emitter<'_> {
                 Node::Input(x) => return (e.input(x), 4),
                 _ => {}
             }
-            if !top && !inline[id as usize] {
-                let k = Literal::usize_unsuffixed(slot[id as usize]);
+            if !top && !inline[id.index()] {
+                let k = Literal::usize_unsuffixed(slot[id.index()]);
                 return (quote!(v[#k]), 4);
             }
             let child = |c: Id, min: u8| -> TokenStream {
@@ -1701,7 +1690,7 @@ impl Emitter<'_> {
             };
             // A product used only here, as fma's factors.
             let product = |k: Id| match g.node(k) {
-                Node::Mul(x, y) if e.fma && inline[k as usize] => Some((x, y)),
+                Node::Mul(x, y) if e.fma && inline[k.index()] => Some((x, y)),
                 _ => None,
             };
             match n {
@@ -1793,7 +1782,7 @@ impl Emitter<'_> {
             .filter(|&i| slot[i] != usize::MAX)
             .map(|i| {
                 let k = Literal::usize_unsuffixed(slot[i]);
-                let (e, _) = render(self, g, &inline, &slot, i as Id, true);
+                let (e, _) = render(self, g, &inline, &slot, Id::from_index(i), true);
                 quote!(v[#k] = #e;)
             })
             .collect();

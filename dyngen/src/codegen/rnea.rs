@@ -35,7 +35,7 @@ pub(super) fn dot(g: &mut Graph, a: V, b: V) -> Id {
 }
 
 pub(super) fn cross(g: &mut Graph, a: V, b: V) -> V {
-    let mut c = [0; 3];
+    let mut c = [Id::UNSET; 3];
     for (i, ci) in c.iter_mut().enumerate() {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
         let x = g.mul(a[j], b[k]);
@@ -71,9 +71,9 @@ pub(super) fn u_entry(g: &mut Graph, w: V, wd: V, r: usize, c: usize) -> Id {
 /// (six products ω_a ω_b) are hash-consed, so every vector a link multiplies by U (its first
 /// moment, the next link's origin) shares them.
 pub(super) fn u_times(g: &mut Graph, w: V, wd: V, v: V) -> V {
-    let mut out = [0; 3];
+    let mut out = [Id::UNSET; 3];
     for (r, o) in out.iter_mut().enumerate() {
-        let mut terms = [0; 3];
+        let mut terms = [Id::UNSET; 3];
         for (c, t) in terms.iter_mut().enumerate() {
             let u = u_entry(g, w, wd, r, c);
             *t = g.mul(u, v[c]);
@@ -89,7 +89,7 @@ pub(super) fn u_times(g: &mut Graph, w: V, wd: V, v: V) -> V {
 /// Five products per component instead of the nine of `I ω̇` and `ω × (I ω)`, and the U
 /// entries are those the link's force `U (m r)` uses.
 pub(super) fn euler(g: &mut Graph, w: V, wd: V, io: &M) -> V {
-    let mut out = [0; 3];
+    let mut out = [Id::UNSET; 3];
     for (x, o) in out.iter_mut().enumerate() {
         let (y, z) = ((x + 1) % 3, (x + 2) % 3);
         let own = g.mul(io[x][x], wd[x]);
@@ -144,7 +144,7 @@ pub(super) fn link_inertials(
 ) -> Result<(Id, V, M)> {
     let m = leaves.lower(g, &l.mass)?;
     let h = lower_v(g, leaves, &l.first_moment)?;
-    let mut io = [[0; 3]; 3];
+    let mut io = [[Id::UNSET; 3]; 3];
     for x in 0..3 {
         for y in x..3 {
             let id = leaves.lower(g, &l.inertia_origin[x][y])?;
@@ -201,7 +201,7 @@ pub(super) fn forward(
         let a = crate::kinematics::dh_transform(robot, i);
         let back = a.inverse().p.map(|x| -&x);
         rao.push(lower_v(g, leaves, &back)?);
-        let mut r = [[0; 3]; 3];
+        let mut r = [[Id::UNSET; 3]; 3];
         for (row, rrow) in r.iter_mut().zip(&a.r) {
             for (x, p) in row.iter_mut().zip(rrow) {
                 *x = leaves.lower(g, p)?;
@@ -315,7 +315,7 @@ pub fn newton_euler(
     let n = robot.n();
     let Forward { rot, pos, links } = forward(g, leaves, robot, gravity)?;
     // Backward recursion: force and moment (about O_i) that link i−1 exerts on link i.
-    let mut tau = vec![0; n];
+    let mut tau = vec![Id::UNSET; n];
     let mut f_next: Option<(V, V)> = None; // (R_{i+1} f_{i+1}, R_{i+1} n_{i+1}) in frame i
     for i in (0..n).rev() {
         let l = &robot.links[i];
