@@ -50,6 +50,7 @@ fn load_options(keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
     LoadOptions {
         keep,
         set,
+        face: dyngen::Face::Cli,
         ..CHAIN.get().cloned().unwrap_or_default()
     }
 }
@@ -296,6 +297,14 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(out) => emit(&out),
+        Err(Error::Unbound(s)) => {
+            // The library names the description; here the command line can give the value.
+            note(&format!(
+                "error: symbol `{s}` has no value; give it one in the description's `params:` \
+                 or with `--set {s}=VALUE`"
+            ));
+            ExitCode::FAILURE
+        }
         Err(e) => {
             note(&format!("error: {e}"));
             ExitCode::FAILURE
@@ -520,6 +529,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 source: robot.display().to_string(),
                 runtime,
                 fma,
+                face: dyngen::Face::Cli,
             };
             let code = dyngen::codegen::generate(&r, &opts)?;
             match output {

@@ -935,7 +935,7 @@ fn generate_generic() {
     let out = dyngen(&["generate", "robots/puma560.yaml", "--scalar", "generic"]);
     let src = String::from_utf8_lossy(&out.stdout);
     assert!(src.contains("let sgn0: T = qd[0].sgn();") && !src.contains(" > "));
-    for (flag, why) in [("--fma", "`fma = true`"), ("--libm", "`math = libm`")] {
+    for (flag, why) in [("--fma", "`--fma`"), ("--libm", "`--libm`")] {
         let out = dyngen(&[
             "generate",
             "robots/planar2.yaml",
@@ -946,7 +946,7 @@ fn generate_generic() {
         assert!(!out.status.success());
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
-            err.contains(why) && err.contains("scalar = generic"),
+            err.contains(why) && err.contains("`--scalar generic`") && !err.contains(" = "),
             "{err}"
         );
     }

@@ -105,7 +105,7 @@ impl fmt::Display for Error {
             Error::Io { path, source } => write!(f, "{path}: cannot read file: {source}"),
             Error::Unbound(s) => write!(
                 f,
-                "symbol `{s}` has no value; give it one in `params:` or with `--set {s}=VALUE`"
+                "symbol `{s}` has no value; give it one in the description's `params:`"
             ),
             Error::Invalid(s) => f.write_str(s),
         }

@@ -36,6 +36,7 @@ pub mod print;
 pub mod recursive;
 pub mod regressor;
 pub mod robot;
+pub mod settings;
 pub mod symbols;
 
 pub use error::{Diagnostic, Error, Pos, Result};
@@ -43,4 +44,5 @@ pub use kinematics::Kinematics;
 pub use lagrange::Model;
 pub use poly::{Monomial, Poly, Var, Q};
 pub use robot::{LoadOptions, Robot};
+pub use settings::Face;
 pub use symbols::{Role, Symbols};

@@ -716,7 +716,11 @@ fn eval_states_with_non_finite_values() {
 fn set_of_an_unknown_parameter() {
     let r = numeric_robot();
     let msg = invalid(r.param_values(&[("zz".to_string(), 1.0)]));
-    assert!(msg.contains("`--set zz=…`"), "{msg}");
+    assert!(msg.contains("a value for `zz`"), "{msg}");
+    assert!(
+        !msg.contains("--"),
+        "library errors name no command-line flag: {msg}"
+    );
     assert!(msg.contains("has no parameter `zz`"), "{msg}");
     assert!(msg.contains("arm.yaml"), "{msg}");
     assert!(msg.contains("g, a1, l1, m1, I1"), "{msg}");
@@ -747,7 +751,11 @@ fn free_symbol_left_unset_in_eval() {
         Err(Error::Unbound(name)) => {
             assert!(names.contains(&name), "`{name}` is not a parameter");
             let shown = Error::Unbound(name.clone()).to_string();
-            assert!(shown.contains(&format!("--set {name}=VALUE")), "{shown}");
+            // The library names the description; the CLI adds `--set` (dyngen-cli's tests).
+            assert!(
+                shown.contains("`params:`") && !shown.contains("--set"),
+                "{shown}"
+            );
         }
         other => panic!("expected Error::Unbound, got {other:?}"),
     }
@@ -1318,39 +1326,55 @@ fn large_exact_angles_stay_exact() {
     );
 }
 
-/// Issue 16 (9): URDF-only options on a YAML description are errors, not ignored.
+/// Issue 16 (9): URDF-only options on a YAML description are errors, not ignored; each
+/// face names the setting its own way.
 #[test]
 fn urdf_options_on_yaml_are_errors() {
-    for (opts, flag) in [
+    use dyngen::Face;
+    for (opts, spelled) in [
         (
             LoadOptions {
                 tip: Some("l2".into()),
                 ..LoadOptions::default()
             },
-            "--tip",
+            ["--tip LINK", "tip = \"LINK\"", "Builder::tip(\"LINK\")"],
         ),
         (
             LoadOptions {
                 root: Some("l1".into()),
                 ..LoadOptions::default()
             },
-            "--root",
+            ["--root LINK", "root = \"LINK\"", "Builder::root(\"LINK\")"],
         ),
         (
             LoadOptions {
                 lock: vec![("j1".into(), "0".into())],
                 ..LoadOptions::default()
             },
-            "--lock",
+            [
+                "--lock JOINT=VALUE",
+                "lock = \"JOINT=VALUE\"",
+                "Builder::lock(\"JOINT\", \"VALUE\")",
+            ],
         ),
     ] {
-        let e = Robot::from_yaml(FILE, VALID, &opts)
-            .err()
-            .unwrap_or_else(|| panic!("{flag} on YAML must fail"))
-            .to_string();
-        assert!(
-            e.contains(&format!("`{flag}` applies to URDF files only")),
-            "{e}"
-        );
+        for (face, flag) in [Face::Cli, Face::Macro, Face::Library]
+            .into_iter()
+            .zip(spelled)
+        {
+            let opts = LoadOptions {
+                face,
+                ..opts.clone()
+            };
+            let e = Robot::from_yaml(FILE, VALID, &opts)
+                .err()
+                .unwrap_or_else(|| panic!("{flag} on YAML must fail"))
+                .to_string();
+            assert!(
+                e.contains(&format!("`{flag}` applies to URDF files only")),
+                "{e}"
+            );
+            assert_eq!(e.contains("--"), face == Face::Cli, "{e}");
+        }
     }
 }

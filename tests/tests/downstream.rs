@@ -103,7 +103,21 @@ links:
     let e = dyngen::codegen::generate(&r, &dyngen::codegen::Options::default())
         .expect_err("`fn` cannot name a module")
         .to_string();
-    for want in ["`fn`", "keyword", "module = NAME", "--module NAME"] {
+    for want in ["`fn`", "keyword", "`Builder::module(\"NAME\")`"] {
+        assert!(e.contains(want), "lacks `{want}`: {e}");
+    }
+    // The command line and the macro get their own spelling of the setting.
+    for (face, want) in [
+        (dyngen::Face::Cli, "`--module NAME`"),
+        (dyngen::Face::Macro, "`module = NAME`"),
+    ] {
+        let opts = dyngen::codegen::Options {
+            face,
+            ..Default::default()
+        };
+        let e = dyngen::codegen::generate(&r, &opts)
+            .expect_err("fails")
+            .to_string();
         assert!(e.contains(want), "lacks `{want}`: {e}");
     }
     let opts = dyngen::codegen::Options {

@@ -896,6 +896,18 @@ fn unsupported_mimic_couplings_on_the_chain_are_errors() {
             .to_string();
         assert!(e.contains(want), "{e}");
         assert!(e.contains("arm.urdf:"), "{e}");
-        assert!(e.contains("--lock"), "{e}");
+        assert!(
+            e.contains("`Builder::lock(\"j") && e.contains("\", \"VALUE\")`"),
+            "{e}"
+        );
+        // The command line's reader is told its flag.
+        let cli = LoadOptions {
+            face: dyngen::Face::Cli,
+            ..opts.clone()
+        };
+        let e = Robot::from_urdf("arm.urdf", &text, &cli)
+            .expect_err("unsupported coupling")
+            .to_string();
+        assert!(e.contains("`--lock j") && e.contains("=VALUE`"), "{e}");
     }
 }

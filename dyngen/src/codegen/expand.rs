@@ -5,6 +5,7 @@
 
 use super::{generate_tokens, Options};
 use crate::robot::{LoadOptions, Robot};
+use crate::settings::Face;
 use proc_macro2::TokenStream;
 use quote::quote;
 use syn::parse::{Parse, ParseStream};
@@ -104,9 +105,13 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
     let rel = lit.value();
     let mut opts = Options {
         source: rel.clone(),
+        face: Face::Macro,
         ..Options::default()
     };
-    let mut load = LoadOptions::default();
+    let mut load = LoadOptions {
+        face: Face::Macro,
+        ..LoadOptions::default()
+    };
     for (n, (key, value)) in input.settings.iter().enumerate() {
         if input.settings[..n].iter().any(|(k, _)| k == key) {
             return Err(syn::Error::new(
@@ -232,7 +237,7 @@ mod tests {
             ),
             (
                 quote!("robots/planar2.yaml", fma = true, math = libm),
-                "`fma = true` needs `math = std`",
+                "`fma = true` needs the std sin/cos (not `math = libm`)",
             ),
             // A repeated setting was accepted silently (the last one won).
             (

@@ -35,6 +35,7 @@ use crate::lagrange::Model;
 use crate::poly::{Poly, Var};
 use crate::regressor::{BaseParams, Regressor};
 use crate::robot::{JointKind, Robot};
+use crate::settings::{Face, Setting};
 use graph::{Graph, Id, Input, Node, OpCount};
 use lower::Leaves;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -115,6 +116,9 @@ pub struct Options {
     /// x86-64 since Haswell, aarch64); elsewhere the same code computes `a * b + c`. Needs
     /// `math = std` (core has no fused multiply-add on stable Rust).
     pub fma: bool,
+    /// Where these settings come from: errors spell them that way (`--module` for the
+    /// command line, `module = …` for the macro, `Builder::module` for the library).
+    pub face: Face,
 }
 
 pub use functions::Func;
@@ -2072,7 +2076,7 @@ pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the function, the output entry and the value.
-pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
+pub fn check_constants(lowered: &Lowered, scalar: Scalar, face: Face) -> Result<()> {
     let bad = |x: f64| match scalar {
         Scalar::F64 | Scalar::Generic => !x.is_finite(),
         Scalar::F32 => {
@@ -2084,9 +2088,12 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar) -> Result<()> {
         Scalar::F64 | Scalar::Generic => "f64",
         Scalar::F32 => "f32",
     };
-    let help = "help: give the description's values in SI units, with magnitudes well inside \
-                the range of the scalar type (f64: about 1e-308 to 1e308; f32: 1e-38 to 1e38); \
-                `scalar = f64` (or `--scalar f64`) holds far larger values than f32";
+    let help = format!(
+        "help: give the description's values in SI units, with magnitudes well inside the \
+         range of the scalar type (f64: about 1e-308 to 1e308; f32: 1e-38 to 1e38); {} holds \
+         far larger values than f32",
+        face.spell(Setting::Scalar("f64"))
+    );
     for (i, &off) in lowered.offsets.iter().enumerate() {
         if bad(off) {
             return Err(Error::Invalid(format!(
@@ -2178,8 +2185,8 @@ fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
     syn::parse_str(&module).map_err(|_| {
         Error::Invalid(format!(
             "code generation: {from} `{module}` is not a Rust identifier (or is a keyword); \
-             help: name the module with `module = NAME` (dynamics!), `--module NAME` (dyngen \
-             generate) or `Builder::module(NAME)`, using letters, digits and `_`"
+             help: name the module with {}, using letters, digits and `_`",
+            opts.face.spell(Setting::Module("NAME"))
         ))
     })
 }
@@ -2191,7 +2198,7 @@ fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
 /// the scalar type cannot hold (see [`check_constants`]).
 pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
     let module = module_ident(robot, opts)?;
-    check_constants(lowered, opts.scalar)?;
+    check_constants(lowered, opts.scalar, opts.face)?;
     let e = Emitter {
         lowered,
         ty: match opts.scalar {
@@ -2207,29 +2214,34 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         for (on, setting, what) in [
             (
                 opts.fma,
-                "fma = true",
+                Setting::Fma,
                 "a product and a sum are `T`'s operators",
             ),
             (
                 opts.math == Math::Libm,
-                "math = libm",
+                Setting::Libm,
                 "sin/cos and sqrt are `T`'s `dyngen_rt::Real` methods",
             ),
         ] {
             if on {
+                let spell = |s| opts.face.spell(s);
                 return Err(Error::Invalid(format!(
-                    "code generation: `{setting}` applies to `scalar = f64` and `f32`; with \
-                     `scalar = generic`, {what}: drop one of the two settings"
+                    "code generation: {} applies to {} and `f32`; with {}, {what}: drop one of \
+                     the two settings",
+                    spell(setting),
+                    spell(Setting::Scalar("f64")),
+                    spell(Setting::Scalar("generic")),
                 )));
             }
         }
     }
     if opts.fma && opts.math == Math::Libm {
-        return Err(Error::Invalid(
-            "code generation: `fma = true` needs `math = std`: core has no fused multiply-add \
-             on stable Rust; drop one of the two settings"
-                .to_string(),
-        ));
+        return Err(Error::Invalid(format!(
+            "code generation: {} needs the std sin/cos (not {}): core has no fused multiply-add \
+             on stable Rust; drop one of the two settings",
+            opts.face.spell(Setting::Fma),
+            opts.face.spell(Setting::Libm),
+        )));
     }
     let ty = &e.ty;
     let (n, p, pb) = (
@@ -2309,11 +2321,12 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
     let limits = limits::limit_consts(robot, &e.data_ty(), &|x| e.data_lit(x))?;
     let runtime = if opts.runtime {
         if opts.scalar == Scalar::F32 {
-            return Err(Error::Invalid(
-                "code generation: `runtime = true` implements dyngen_rt::Model, which is f64 \
-                 (or generic) only; drop `scalar = f32` or the runtime setting"
-                    .to_string(),
-            ));
+            return Err(Error::Invalid(format!(
+                "code generation: {} implements dyngen_rt::Model, which is f64 (or generic) \
+                 only; drop {} or the runtime setting",
+                opts.face.spell(Setting::Runtime),
+                opts.face.spell(Setting::Scalar("f32")),
+            )));
         }
         runtime_impl(lowered)
     } else {

@@ -9,6 +9,7 @@ pub use raw::{Convention, JointKind};
 use crate::error::{Diagnostic, Error, Pos, Result};
 use crate::expr::{self, ParseError};
 use crate::poly::{Poly, Var, Q};
+use crate::settings::{Face, Setting};
 use crate::symbols::{Role, Symbols};
 use raw::{RawInertia, RawMatrix, RawRobot, RawVec, Scalar};
 use std::collections::{BTreeSet, HashMap};
@@ -98,6 +99,9 @@ pub struct LoadOptions {
     /// The gravity vector g0 in the world frame, replacing the description's (`--gravity
     /// gx,gy,gz`; each component exact expression text over the description's parameters).
     pub gravity: Option<[String; 3]>,
+    /// Where these settings come from: diagnostics spell the settings that way (`--lock`
+    /// for the command line, `lock = "…"` for the macro).
+    pub face: Face,
 }
 
 impl LoadOptions {
@@ -657,7 +661,7 @@ impl Robot {
         for (name, _) in overrides {
             if !self.params.iter().any(|p| &p.name == name) {
                 return Err(Error::Invalid(format!(
-                    "`--set {name}=…`: {} has no parameter `{name}` (parameters: {})",
+                    "a value for `{name}`: {} has no parameter `{name}` (parameters: {})",
                     self.file,
                     self.params
                         .iter()
@@ -756,15 +760,15 @@ impl Robot {
 }
 
 fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Robot, Diagnostic> {
-    for (flag, given) in [
-        ("tip", opts.tip.is_some()),
-        ("root", opts.root.is_some()),
-        ("lock", !opts.lock.is_empty()),
+    for (setting, given) in [
+        (Setting::Tip("LINK"), opts.tip.is_some()),
+        (Setting::Root("LINK"), opts.root.is_some()),
+        (Setting::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
     ] {
         if given {
             return Err(Diagnostic::file(
                 ctx.file,
-                format!("`--{flag}` applies to URDF files only; {} is a YAML description", ctx.file),
+                format!("{} applies to URDF files only; {} is a YAML description", opts.face.spell(setting), ctx.file),
             )
             .with_hint("a YAML description is one serial chain already: remove the option, or edit the `links:` list"));
         }
@@ -796,8 +800,18 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                 })
             };
             let v = expr::parse(text, &mut resolve).map_err(|e| {
-                Diagnostic::file("--set", format!("`--set {name}={text}`: `{text}` is not a number ({})", e.message))
-                    .with_hint("give a number or an expression of parameters declared before it, e.g. `--set g=9.81`")
+                Diagnostic::file(
+                    opts.face.origin(Setting::Set(name, text)),
+                    format!(
+                        "{}: `{text}` is not a number ({})",
+                        opts.face.spell(Setting::Set(name, text)),
+                        e.message
+                    ),
+                )
+                .with_hint(format!(
+                    "give a number or an expression of parameters declared before it, e.g. {}",
+                    opts.face.spell(Setting::Set("g", "9.81"))
+                ))
             })?;
             set = Some(v);
         }
@@ -840,7 +854,11 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
         let names: Vec<&str> = raw.params.iter().map(|p| p.name.as_str()).collect();
         return Err(Diagnostic::file(
             ctx.file,
-            format!("`--set {name}=…`: {} has no parameter `{name}`", ctx.file),
+            format!(
+                "{}: {} has no parameter `{name}`",
+                opts.face.spell(Setting::Set(name, "…")),
+                ctx.file
+            ),
         )
         .with_hint(if names.is_empty() {
             "the description declares no parameters".to_string()
@@ -1154,7 +1172,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
         });
     }
     let gravity = match &opts.gravity {
-        Some(gv) => parse_gravity_override(gv, &mut |name: &str| {
+        Some(gv) => parse_gravity_override(gv, opts.face, &mut |name: &str| {
             if name == "pi" {
                 return Some(Poly::var(pi));
             }
@@ -1255,23 +1273,24 @@ pub(crate) fn round_off_moment(f: &[[f64; 3]; 3], mass: f64) -> f64 {
     (1e-9 * scale).max(1e-12 * mass.abs())
 }
 
-/// The gravity vector of `--gravity gx,gy,gz`, each component parsed over `resolve`.
+/// The gravity vector of `LoadOptions::gravity`, each component parsed over `resolve`.
 pub(crate) fn parse_gravity_override(
     gv: &[String; 3],
+    face: Face,
     resolve: &mut dyn FnMut(&str) -> Option<Poly>,
 ) -> std::result::Result<[Poly; 3], Diagnostic> {
     let mut out: [Poly; 3] = Default::default();
     for (k, text) in gv.iter().enumerate() {
         out[k] = expr::parse(text, resolve).map_err(|e| {
             Diagnostic::file(
-                "--gravity",
+                face.origin(Setting::Gravity("")),
                 format!(
                     "gravity component {} `{text}`: {}",
                     ["x", "y", "z"][k],
                     e.message
                 ),
             )
-            .with_hint("give g0 in the world frame as three numbers or expressions over the description's parameters, e.g. `--gravity 0,0,-9.81`")
+            .with_hint(format!("give g0 in the world frame as three numbers or expressions over the description's parameters, e.g. {}", face.spell(Setting::Gravity("0, 0, -9.81"))))
         })?;
     }
     Ok(out)

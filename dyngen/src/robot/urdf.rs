@@ -51,6 +51,7 @@ use crate::expr;
 use crate::kinematics::{axis_rotation, mat_mul, rpy_rotation, transpose, vadd, Frame, M3, V3};
 use crate::poly::{Poly, Var, Q};
 use crate::robot::JointKind;
+use crate::settings::{Face, Setting};
 use crate::symbols::{Role, Symbols};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
@@ -101,6 +102,8 @@ struct ULink<'a, 'i> {
 struct Reader<'a> {
     file: &'a str,
     doc: &'a Document<'a>,
+    /// How the hints spell the settings (`--tip` or `tip = "…"`).
+    face: Face,
 }
 
 impl<'a> Reader<'a> {
@@ -443,7 +446,7 @@ impl<'a, 'i> Tree<'a, 'i> {
     }
 
     /// The joints from `root` down to `tip`.
-    fn path(&self, file: &str, root: usize, tip: usize) -> R<Vec<usize>> {
+    fn path(&self, file: &str, face: Face, root: usize, tip: usize) -> R<Vec<usize>> {
         let mut p = Vec::new();
         let mut x = tip;
         while x != root {
@@ -455,7 +458,7 @@ impl<'a, 'i> Tree<'a, 'i> {
                         self.links[tip].name, self.links[root].name
                     ),
                 )
-                .with_hint("the chain runs from `--root` down to `--tip` (macro: `root = \"…\"`, `tip = \"…\"`): choose a root that is an ancestor of the tip"));
+                .with_hint(format!("the chain runs from {} down to {}: choose a root that is an ancestor of the tip", face.spell(Setting::Root("…")), face.spell(Setting::Tip("…")))));
             };
             p.push(j);
             x = self.joints[j].parent;
@@ -497,7 +500,8 @@ impl<'a, 'i> Tree<'a, 'i> {
                             movers.iter().map(|&j| format!("`{}`", self.joints[j].name)).collect::<Vec<_>>().join(", ")
                         ))
                         .with_hint(format!(
-                            "dyngen models one serial chain: choose its last link with `--tip LINK` (macro: `tip = \"LINK\"`), e.g. one of {}; the joints off the chain are locked",
+                            "dyngen models one serial chain: choose its last link with {}, e.g. one of {}; the joints off the chain are locked",
+                            rd.face.spell(Setting::Tip("LINK")),
                             leaves.join(", ")
                         )));
                 }
@@ -548,7 +552,11 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         Diagnostic::at(file, Pos::new(p.row, p.col), format!("XML error: {msg}"))
             .with_hint("the file must be well-formed XML (a URDF `<robot>` document)")
     })?;
-    let rd = Reader { file, doc: &doc };
+    let rd = Reader {
+        file,
+        doc: &doc,
+        face: opts.face,
+    };
     let robot_el = doc.root_element();
     if robot_el.tag_name().name() != "robot" {
         return Err(rd
@@ -575,7 +583,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     let path = match &opts.tip {
         Some(t) => {
             let tip = tree.link(file, t, "tip")?;
-            tree.path(file, root, tip)?
+            tree.path(file, rd.face, root, tip)?
         }
         None => tree.unique_path(&rd, root)?,
     };
@@ -583,13 +591,18 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     if let Some(&j) = path.iter().find(|&&j| joints[j].kind == Kind::Free) {
         let jt = &joints[j];
         return Err(rd
-            .attr_at(jt.node, "type", 0, format!(
-                "joint `{}` on the chain from `{}` to `{}` is floating or planar",
-                jt.name, links[root].name, links[tip].name
-            ))
+            .attr_at(
+                jt.node,
+                "type",
+                0,
+                format!(
+                    "joint `{}` on the chain from `{}` to `{}` is floating or planar",
+                    jt.name, links[root].name, links[tip].name
+                ),
+            )
             .with_hint(format!(
-                "dyngen models fixed-base chains: start the chain after it with `--root {}` (macro: `root = \"{}\"`)",
-                links[jt.child].name, links[jt.child].name
+                "dyngen models fixed-base chains: start the chain after it with {}",
+                rd.face.spell(Setting::Root(&links[jt.child].name))
             )));
     }
 
@@ -614,7 +627,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                 "the chain from `{}` to `{}` has no moving joint",
                 links[root].name, links[tip].name
             ))
-            .with_hint("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain (and not locked); choose the chain with `--root` and `--tip`"));
+            .with_hint(format!("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain (and not locked); choose the chain with {} and {}", rd.face.spell(Setting::Root("LINK")), rd.face.spell(Setting::Tip("LINK")))));
     }
     let params = gravity_param(file, opts, pi, &mut symbols)?;
     let g = if params[0].substituted {
@@ -758,7 +771,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     let (_, t_tip) = place[tip].clone().expect("placed");
     let tool = (t_tip != Frame::identity()).then(|| t_tip.to_mat4());
     let gravity = match &opts.gravity {
-        Some(gv) => gravity_override(gv, pi, &g)?,
+        Some(gv) => gravity_override(gv, opts.face, pi, &g)?,
         None => [Poly::zero(), Poly::zero(), -&g],
     };
 
@@ -783,10 +796,15 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     })
 }
 
-/// `--lock JOINT=VALUE`: joint index → exact value (a polynomial in π).
+/// The locked joints (`LoadOptions::lock`): joint index → exact value (a polynomial in π).
 fn parse_locks(rd: &Reader, tree: &Tree, opts: &LoadOptions, pi: Var) -> R<HashMap<usize, Poly>> {
     let mut out = HashMap::new();
+    let face = opts.face;
     for (name, text) in &opts.lock {
+        let (origin, lock) = (
+            face.origin(Setting::Lock(name, text)),
+            face.spell(Setting::Lock(name, text)),
+        );
         let Some(&j) = tree.joint_by_name.get(name) else {
             let mut names: Vec<&str> = tree
                 .joints
@@ -796,33 +814,43 @@ fn parse_locks(rd: &Reader, tree: &Tree, opts: &LoadOptions, pi: Var) -> R<HashM
                 .collect();
             names.sort_unstable();
             return Err(Diagnostic::file(
-                "--lock",
-                format!("`--lock {name}={text}`: {} has no joint `{name}`", rd.file),
+                &origin,
+                format!("{lock}: {} has no joint `{name}`", rd.file),
             )
             .with_hint(format!("moving joints: {}", names.join(", "))));
         };
         if !tree.joints[j].kind.coordinate() {
             return Err(Diagnostic::file(
-                "--lock",
-                format!("`--lock {name}={text}`: joint `{name}` of {} is not revolute, continuous or prismatic", rd.file),
+                &origin,
+                format!(
+                    "{lock}: joint `{name}` of {} is not revolute, continuous or prismatic",
+                    rd.file
+                ),
             )
-            .with_hint("only a revolute, continuous or prismatic joint can be locked at a position"));
+            .with_hint(
+                "only a revolute, continuous or prismatic joint can be locked at a position",
+            ));
         }
         let mut resolve = |id: &str| (id == "pi").then(|| Poly::var(pi));
         let v = expr::parse(text, &mut resolve)
             .ok()
-            .filter(|v| v.vars().iter().all(|&x| x == pi) && v.eval(&mut |_| std::f64::consts::PI).is_finite())
+            .filter(|v| {
+                v.vars().iter().all(|&x| x == pi)
+                    && v.eval(&mut |_| std::f64::consts::PI).is_finite()
+            })
             .ok_or_else(|| {
-                Diagnostic::file(
-                    "--lock",
-                    format!("`--lock {name}={text}`: `{text}` is not a number"),
+                Diagnostic::file(&origin, format!("{lock}: `{text}` is not a number")).with_hint(
+                    format!(
+                        "give the joint position in rad or m, e.g. {} or {}",
+                        face.spell(Setting::Lock("finger_joint", "0.04")),
+                        face.spell(Setting::Lock("wrist", "pi/2"))
+                    ),
                 )
-                .with_hint("give the joint position in rad or m, e.g. `--lock finger_joint=0.04` or `--lock wrist=pi/2`")
             })?;
         if out.insert(j, v).is_some() {
             return Err(
-                Diagnostic::file("--lock", format!("joint `{name}` is locked twice"))
-                    .with_hint("give each joint one `--lock`"),
+                Diagnostic::file(&origin, format!("joint `{name}` is locked twice"))
+                    .with_hint("give each joint one position"),
             );
         }
     }
@@ -934,8 +962,9 @@ fn chain_leader(
             if let Some((attr, msg)) = bad {
                 let node = jt.mimic.as_ref().expect("a mimic joint").node;
                 return Err(rd.attr_at(node, attr, 0, msg).with_hint(format!(
-                    "lock the follower with `--lock {}=VALUE` (macro: `lock = \"{}=VALUE\"`), or end the chain before it with `--tip`",
-                    jt.name, jt.name
+                    "lock the follower with {}, or end the chain before it with {}",
+                    rd.face.spell(Setting::Lock(&jt.name, "VALUE")),
+                    rd.face.spell(Setting::Tip("LINK"))
                 )));
             }
             return Ok(Some(Follow {
@@ -1022,7 +1051,7 @@ fn held_role(
                 if lk.revolute() != jt.kind.revolute() && !v.is_zero() {
                     return Err(rd
                         .at(m.node, format!("joint `{}` ({}) mimics `{}` ({}), which is held at a non-zero position", jt.name, kind_name(jt.kind), m.leader, kind_name(lk)))
-                        .with_hint(format!("lock `{}` explicitly with `--lock {}=VALUE`", jt.name, jt.name)));
+                        .with_hint(format!("lock `{}` explicitly with {}", jt.name, rd.face.spell(Setting::Lock(&jt.name, "VALUE")))));
                 }
                 JointUse::Held(&v.scale(&m.multiplier) + &Poly::constant(m.offset.clone()))
             }
@@ -1034,8 +1063,9 @@ fn held_role(
                         jt.name, m.leader
                     ))
                     .with_hint(format!(
-                        "coupled joints on the chain are not supported yet: lock the follower with `--lock {}=VALUE` (macro: `lock = \"{}=VALUE\"`), or end the chain before it with `--tip`",
-                        jt.name, jt.name
+                        "coupled joints on the chain are not supported yet: lock the follower with {}, or end the chain before it with {}",
+                        rd.face.spell(Setting::Lock(&jt.name, "VALUE")),
+                        rd.face.spell(Setting::Tip("LINK"))
                     )));
             }
             // Off the chain, following a coordinate: the branch cannot move with it in a serial
@@ -1439,12 +1469,16 @@ fn limits(rd: &Reader, jt: &UJoint, what: &str) -> R<Limits> {
     })
 }
 
-/// The parameter `g` (9.81, or `--set g=…`), the only parameter of a URDF robot.
+/// The parameter `g` (9.81, or given in `LoadOptions::set`), the only parameter of a URDF
+/// robot.
 fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols) -> R<Vec<Param>> {
     if let Some((name, _)) = opts.set.iter().find(|(n, _)| n != "g") {
         return Err(Diagnostic::file(
             file,
-            format!("`--set {name}=…`: {file} has no parameter `{name}`"),
+            format!(
+                "{}: {file} has no parameter `{name}`",
+                opts.face.spell(Setting::Set(name, "…"))
+            ),
         )
         .with_hint("a URDF robot has one parameter, `g` (gravity, 9.81 by default)"));
     }
@@ -1453,13 +1487,17 @@ fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols)
         let mut resolve = |id: &str| (id == "pi").then(|| Poly::var(pi));
         value = expr::parse(text, &mut resolve).map_err(|e| {
             Diagnostic::file(
-                "--set",
+                opts.face.origin(Setting::Set(name, text)),
                 format!(
-                    "`--set {name}={text}`: `{text}` is not a number ({})",
+                    "{}: `{text}` is not a number ({})",
+                    opts.face.spell(Setting::Set(name, text)),
                     e.message
                 ),
             )
-            .with_hint("give a number, e.g. `--set g=9.81`")
+            .with_hint(format!(
+                "give a number, e.g. {}",
+                opts.face.spell(Setting::Set("g", "9.81"))
+            ))
         })?;
     }
     let keep = match &opts.keep {
@@ -1477,8 +1515,8 @@ fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols)
 }
 
 /// `--gravity gx,gy,gz` over π and the parameter `g`.
-fn gravity_override(gv: &[String; 3], pi: Var, g: &Poly) -> R<[Poly; 3]> {
-    super::parse_gravity_override(gv, &mut |id: &str| match id {
+fn gravity_override(gv: &[String; 3], face: Face, pi: Var, g: &Poly) -> R<[Poly; 3]> {
+    super::parse_gravity_override(gv, face, &mut |id: &str| match id {
         "pi" => Some(Poly::var(pi)),
         "g" => Some(g.clone()),
         _ => None,

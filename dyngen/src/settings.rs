@@ -1,0 +1,142 @@
+//! How a setting is written on each face of dyngen, so that a diagnostic names the setting
+//! the way its reader gives it: `--lock j=0` on the command line, `lock = "j=0"` in
+//! `dynamics!`, `.lock("j", "0")` on the build.rs `Builder`. The library's messages never
+//! spell a command-line flag unless the settings came from the command line.
+
+/// Where the settings of a run come from (see [`crate::LoadOptions::face`] and
+/// [`crate::codegen::Options::face`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Face {
+    /// The Rust API: `LoadOptions`, `codegen::Options` and `codegen::Builder` (messages spell
+    /// the `Builder` method, whose name is the option's).
+    #[default]
+    Library,
+    /// The `dyngen` command line.
+    Cli,
+    /// The `dynamics!` macro.
+    Macro,
+}
+
+/// A setting with its value (placeholders such as `LINK` or `JOINT=VALUE` where a message
+/// shows the form).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Setting<'a> {
+    /// The URDF link the chain ends at.
+    Tip(&'a str),
+    /// The URDF link the chain starts at.
+    Root(&'a str),
+    /// A joint locked at a position: `(joint, value)`.
+    Lock(&'a str, &'a str),
+    /// A parameter given a value: `(name, value)`.
+    Set(&'a str, &'a str),
+    /// The gravity vector, `gx, gy, gz`.
+    Gravity(&'a str),
+    /// The generated module's name.
+    Module(&'a str),
+    /// The scalar type of the generated code.
+    Scalar(&'a str),
+    /// Fused multiply-adds in the generated code.
+    Fma,
+    /// sin/cos through libm in the generated code.
+    Libm,
+    /// `impl dyngen_rt::Model` in the generated code.
+    Runtime,
+}
+
+impl Face {
+    /// `s` as this face writes it, in backquotes.
+    pub fn spell(self, s: Setting<'_>) -> String {
+        use Setting as S;
+        let text = match (self, s) {
+            (Face::Cli, S::Tip(l)) => format!("--tip {l}"),
+            (Face::Cli, S::Root(l)) => format!("--root {l}"),
+            (Face::Cli, S::Lock(j, v)) => format!("--lock {j}={v}"),
+            (Face::Cli, S::Set(n, v)) => format!("--set {n}={v}"),
+            (Face::Cli, S::Gravity(g)) => format!("--gravity {}", g.replace(' ', "")),
+            (Face::Cli, S::Module(m)) => format!("--module {m}"),
+            (Face::Cli, S::Scalar(t)) => format!("--scalar {t}"),
+            (Face::Cli, S::Fma) => "--fma".to_string(),
+            (Face::Cli, S::Libm) => "--libm".to_string(),
+            (Face::Cli, S::Runtime) => "--runtime".to_string(),
+            (Face::Macro, S::Tip(l)) => format!("tip = \"{l}\""),
+            (Face::Macro, S::Root(l)) => format!("root = \"{l}\""),
+            (Face::Macro, S::Lock(j, v)) => format!("lock = \"{j}={v}\""),
+            (Face::Macro, S::Set(n, v)) => format!("{n}: {v}` in the description's `params:"),
+            (Face::Macro, S::Gravity(g)) => format!("gravity = \"[{g}]\""),
+            (Face::Macro, S::Module(m)) => format!("module = {m}"),
+            (Face::Macro, S::Scalar(t)) => format!("scalar = {t}"),
+            (Face::Macro, S::Fma) => "fma = true".to_string(),
+            (Face::Macro, S::Libm) => "math = libm".to_string(),
+            (Face::Macro, S::Runtime) => "runtime = true".to_string(),
+            (Face::Library, S::Tip(l)) => format!("Builder::tip(\"{l}\")"),
+            (Face::Library, S::Root(l)) => format!("Builder::root(\"{l}\")"),
+            (Face::Library, S::Lock(j, v)) => format!("Builder::lock(\"{j}\", \"{v}\")"),
+            (Face::Library, S::Set(n, v)) => format!("LoadOptions::set` entry `(\"{n}\", \"{v}\")"),
+            (Face::Library, S::Gravity(g)) => format!("Builder::gravity([{g}])"),
+            (Face::Library, S::Module(m)) => format!("Builder::module(\"{m}\")"),
+            (Face::Library, S::Scalar(t)) => {
+                format!("Builder::scalar(Scalar::{})", scalar_variant(t))
+            }
+            (Face::Library, S::Fma) => "Builder::fma(true)".to_string(),
+            (Face::Library, S::Libm) => "Builder::math(Math::Libm)".to_string(),
+            (Face::Library, S::Runtime) => "Builder::runtime(true)".to_string(),
+        };
+        format!("`{text}`")
+    }
+
+    /// Where a setting's value comes from, as the location of a diagnostic about it
+    /// (`--lock` on the command line, the setting `lock` of the macro).
+    pub fn origin(self, s: Setting<'_>) -> String {
+        let key = match s {
+            Setting::Tip(_) => "tip",
+            Setting::Root(_) => "root",
+            Setting::Lock(..) => "lock",
+            Setting::Set(..) => "set",
+            Setting::Gravity(_) => "gravity",
+            Setting::Module(_) => "module",
+            Setting::Scalar(_) => "scalar",
+            Setting::Fma => "fma",
+            Setting::Libm => "math",
+            Setting::Runtime => "runtime",
+        };
+        match self {
+            Face::Cli => format!("--{key}"),
+            Face::Macro => format!("setting `{key}`"),
+            Face::Library => format!("option `{key}`"),
+        }
+    }
+}
+
+/// `f64` → `F64`, `generic` → `Generic`: the `codegen::Scalar` variant of a scalar's name.
+fn scalar_variant(t: &str) -> String {
+    let mut c = t.chars();
+    c.next()
+        .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+        .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Face, Setting};
+
+    #[test]
+    fn each_face_spells_the_setting_its_way() {
+        let lock = Setting::Lock("finger", "0.04");
+        assert_eq!(Face::Cli.spell(lock), "`--lock finger=0.04`");
+        assert_eq!(Face::Macro.spell(lock), "`lock = \"finger=0.04\"`");
+        assert_eq!(
+            Face::Library.spell(lock),
+            "`Builder::lock(\"finger\", \"0.04\")`"
+        );
+        assert_eq!(
+            Face::Library.spell(Setting::Scalar("generic")),
+            "`Builder::scalar(Scalar::Generic)`"
+        );
+        assert_eq!(
+            Face::Cli.spell(Setting::Gravity("0, 0, -9.81")),
+            "`--gravity 0,0,-9.81`"
+        );
+        assert_eq!(Face::Cli.origin(lock), "--lock");
+        assert_eq!(Face::Macro.origin(lock), "setting `lock`");
+    }
+}
