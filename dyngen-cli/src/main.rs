@@ -359,7 +359,10 @@ fn run(cli: Cli) -> Result<String, Error> {
             };
             let b = dyngen::lagrange::inertia_matrix(&r);
             if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
-                eprintln!("warning: {w}");
+                eprintln!(
+                    "warning: {w}; print fewer with `--only` (e.g. `--only B,g`), or use `eval` \
+                     or `generate`, which do not expand them"
+                );
             }
             let model = Model::with_inertia(&r, b);
             let fmt = match format {

@@ -261,8 +261,9 @@ pub fn size_estimate(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> usize {
     b_bytes * tenths / 10
 }
 
-/// A warning for a print whose closed forms are long: the estimate (see [`size_estimate`]),
-/// the term count of B, and what to do instead. `None` below [`LONG_OUTPUT_BYTES`].
+/// A warning for a print whose closed forms are long: the estimate (see [`size_estimate`])
+/// and the term count of B (the caller says what to do instead). `None` below
+/// [`LONG_OUTPUT_BYTES`].
 pub fn size_warning(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> Option<String> {
     let bytes = size_estimate(robot, b, parts);
     if bytes <= LONG_OUTPUT_BYTES {
@@ -271,8 +272,7 @@ pub fn size_warning(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> Option<St
     let terms: usize = b.iter().flatten().map(|p| p.len()).sum();
     Some(format!(
         "the closed forms of `{}` are long (B(q) has {terms} terms): the parts asked for would \
-         print about {} MB, which takes tens of seconds or more; print fewer with `--only` (e.g. `--only B,g`), \
-         or use `eval` or `generate`, which do not expand them",
+         print about {} MB, which takes tens of seconds or more",
         robot.name,
         bytes.div_ceil(1_000_000)
     ))
