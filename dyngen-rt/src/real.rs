@@ -60,56 +60,40 @@ pub trait Real:
     fn sgn(self) -> Self;
 }
 
-impl Real for f64 {
-    #[inline(always)]
-    fn from_f64(x: f64) -> f64 {
-        x
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (f64, f64) {
-        libm::sincos(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> f64 {
-        libm::sqrt(self)
-    }
-    #[inline(always)]
-    fn sgn(self) -> f64 {
-        if self > 0.0 {
-            1.0
-        } else if self < 0.0 {
-            -1.0
-        } else {
-            0.0
+/// `Real` for a primitive float, with sin/cos and sqrt from libm.
+macro_rules! float_real {
+    ($t:ty, $sincos:path, $sqrt:path) => {
+        impl Real for $t {
+            /// Rounds to the nearest value of the type.
+            #[inline(always)]
+            #[allow(clippy::unnecessary_cast)]
+            fn from_f64(x: f64) -> $t {
+                x as $t
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> ($t, $t) {
+                $sincos(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> $t {
+                $sqrt(self)
+            }
+            #[inline(always)]
+            fn sgn(self) -> $t {
+                if self > 0.0 {
+                    1.0
+                } else if self < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
         }
-    }
+    };
 }
 
-impl Real for f32 {
-    /// Rounds to the nearest `f32`.
-    #[inline(always)]
-    fn from_f64(x: f64) -> f32 {
-        x as f32
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (f32, f32) {
-        libm::sincosf(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> f32 {
-        libm::sqrtf(self)
-    }
-    #[inline(always)]
-    fn sgn(self) -> f32 {
-        if self > 0.0 {
-            1.0
-        } else if self < 0.0 {
-            -1.0
-        } else {
-            0.0
-        }
-    }
-}
+float_real!(f64, libm::sincos, libm::sqrt);
+float_real!(f32, libm::sincosf, libm::sqrtf);
 
 /// Four `f64` lanes: one call of a generic function evaluates four states.
 #[cfg(feature = "wide")]

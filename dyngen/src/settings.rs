@@ -107,6 +107,25 @@ impl Face {
     }
 }
 
+impl Face {
+    /// The diagnostic for a value given to a parameter (`name = text`) that does not parse,
+    /// located at the setting, with `hint` (where `{}` is an example setting of `g`).
+    pub fn unparsed_value(
+        self,
+        name: &str,
+        text: &str,
+        why: &str,
+        hint: &str,
+    ) -> crate::Diagnostic {
+        let s = Setting::Set(name, text);
+        crate::Diagnostic::file(
+            self.origin(s),
+            format!("{}: `{text}` is not a number ({why})", self.spell(s)),
+        )
+        .with_hint(hint.replace("{}", &self.spell(Setting::Set("g", "9.81"))))
+    }
+}
+
 /// `f64` → `F64`, `generic` → `Generic`: the `codegen::Scalar` variant of a scalar's name.
 fn scalar_variant(t: &str) -> String {
     let mut c = t.chars();

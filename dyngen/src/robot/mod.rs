@@ -800,18 +800,12 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                 })
             };
             let v = expr::parse(text, &mut resolve).map_err(|e| {
-                Diagnostic::file(
-                    opts.face.origin(Setting::Set(name, text)),
-                    format!(
-                        "{}: `{text}` is not a number ({})",
-                        opts.face.spell(Setting::Set(name, text)),
-                        e.message
-                    ),
-                )
-                .with_hint(format!(
+                opts.face.unparsed_value(
+                    name,
+                    text,
+                    &e.message,
                     "give a number or an expression of parameters declared before it, e.g. {}",
-                    opts.face.spell(Setting::Set("g", "9.81"))
-                ))
+                )
             })?;
             set = Some(v);
         }

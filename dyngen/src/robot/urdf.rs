@@ -1486,18 +1486,8 @@ fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols)
     for (name, text) in opts.set.iter().filter(|(n, _)| n == "g") {
         let mut resolve = |id: &str| (id == "pi").then(|| Poly::var(pi));
         value = expr::parse(text, &mut resolve).map_err(|e| {
-            Diagnostic::file(
-                opts.face.origin(Setting::Set(name, text)),
-                format!(
-                    "{}: `{text}` is not a number ({})",
-                    opts.face.spell(Setting::Set(name, text)),
-                    e.message
-                ),
-            )
-            .with_hint(format!(
-                "give a number, e.g. {}",
-                opts.face.spell(Setting::Set("g", "9.81"))
-            ))
+            opts.face
+                .unparsed_value(name, text, &e.message, "give a number, e.g. {}")
         })?;
     }
     let keep = match &opts.keep {
