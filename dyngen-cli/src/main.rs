@@ -41,17 +41,12 @@ struct Cli {
     gravity: Option<String>,
 }
 
-/// The global chain options `--tip`, `--root`, `--lock`, `--gravity` (set once, before any
-/// description is loaded).
-static CHAIN: std::sync::OnceLock<LoadOptions> = std::sync::OnceLock::new();
-
-/// The load options of the global flags, with `keep` and `set` added.
-fn load_options(keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
+/// The load options of the global chain flags (`chain`), with `keep` and `set` added.
+fn load_options(chain: &LoadOptions, keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
     LoadOptions {
         keep,
         set,
-        face: dyngen::Face::Cli,
-        ..CHAIN.get().cloned().unwrap_or_default()
+        ..chain.clone()
     }
 }
 
@@ -72,6 +67,7 @@ fn chain_options(cli: &Cli) -> Result<LoadOptions, Error> {
         root: cli.root.clone(),
         lock,
         gravity,
+        face: dyngen::Face::Cli,
         ..LoadOptions::default()
     })
 }
@@ -326,10 +322,10 @@ fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, Error> {
         .collect()
 }
 
-/// Loads a description with `--set NAME=VALUE` overrides.
-fn load(robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
+/// Loads a description with the chain flags and `--set NAME=VALUE` overrides.
+fn load(chain: &LoadOptions, robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
     let set = parse_sets(set)?;
-    let r = Robot::from_file(robot, &load_options(Keep::None, set))?;
+    let r = Robot::from_file(robot, &load_options(chain, Keep::None, set))?;
     warn(&r);
     Ok(r)
 }
@@ -342,7 +338,7 @@ fn warn(r: &Robot) {
 }
 
 fn run(cli: Cli) -> Result<String, Error> {
-    let _ = CHAIN.set(chain_options(&cli)?);
+    let chain = chain_options(&cli)?;
     match cli.cmd {
         Cmd::Print {
             robot,
@@ -351,7 +347,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             symbolic,
         } => {
             let keep = if symbolic { Keep::All } else { Keep::None };
-            let r = Robot::from_file(&robot, &load_options(keep, Vec::new()))?;
+            let r = Robot::from_file(&robot, &load_options(&chain, keep, Vec::new()))?;
             warn(&r);
             let parts = match only {
                 Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
@@ -380,7 +376,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             friction,
             set,
         } => {
-            let r = load(&robot, &set)?;
+            let r = load(&chain, &robot, &set)?;
             let params = r.param_values(&[])?;
             // A state of the wrong length fails before the model is derived.
             if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
@@ -438,7 +434,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             }
         }
         Cmd::Identify { robot, data, set } => {
-            let r = load(&robot, &set)?;
+            let r = load(&chain, &robot, &set)?;
             let label = data.display().to_string();
             let file = std::fs::File::open(&data).map_err(|e| Error::Io {
                 path: label.clone(),
@@ -481,7 +477,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             if let Some(path) = &output {
                 check_outputs(&[&robot], &[("-o", path)])?;
             }
-            let r = load(&robot, &set)?;
+            let r = load(&chain, &robot, &set)?;
             let ex = Excitation {
                 harmonics,
                 base_freq_hz: freq,
@@ -515,7 +511,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             if let Some(path) = &output {
                 check_outputs(&[&robot], &[("-o", path)])?;
             }
-            let r = Robot::from_file(&robot, &load_options(Keep::None, Vec::new()))?;
+            let r = Robot::from_file(&robot, &load_options(&chain, Keep::None, Vec::new()))?;
             warn(&r);
             let opts = dyngen::codegen::Options {
                 module,
@@ -568,7 +564,7 @@ fn run(cli: Cli) -> Result<String, Error> {
                 outputs.push(("--plot", p.as_path()));
             }
             check_outputs(&[&robot], &outputs)?;
-            let r = load(&robot, &set)?;
+            let r = load(&chain, &robot, &set)?;
             let interp = Interpreter::new(&r)?;
             let cfg = simulate::Config {
                 q0: q0.unwrap_or_else(|| vec![0.0; r.dof()]),
