@@ -1445,6 +1445,67 @@ fn allow_attribute() -> TokenStream {
     }
 }
 
+/// Where each node of a function's graph goes in the emitted body: inlined into its only user
+/// (up to a small depth), or stored in slot `k` of the scratch array `v`.
+struct Slots {
+    inline: Vec<bool>,
+    /// The slot of each stored node (`usize::MAX` for the others).
+    slot: Vec<usize>,
+    /// The number of slots.
+    count: usize,
+}
+
+impl Slots {
+    fn of(f: &Function) -> Slots {
+        const MAX_DEPTH: usize = 6;
+        let g = &f.graph;
+        let live = g.live(&f.outputs);
+        let nodes = g.nodes();
+        let mut uses = vec![0usize; nodes.len()];
+        for &o in &f.outputs {
+            uses[o.index()] += 1;
+        }
+        for (i, n) in nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            for c in n.children() {
+                uses[c.index()] += 1;
+            }
+        }
+        // Which compound nodes are inlined, and the depth of the inlined expression.
+        let mut inline = vec![false; nodes.len()];
+        let mut depth = vec![0usize; nodes.len()];
+        let mut slot = vec![usize::MAX; nodes.len()];
+        let mut slots = 0usize;
+        for (i, n) in nodes.iter().enumerate() {
+            if !live[i] || matches!(n, Node::Const(_) | Node::Input(_)) {
+                continue;
+            }
+            let d = |k: Id| {
+                if inline[k.index()] {
+                    depth[k.index()]
+                } else {
+                    0
+                }
+            };
+            let dd = 1 + n.children().map(d).max().unwrap_or(0);
+            depth[i] = dd;
+            if uses[i] == 1 && dd <= MAX_DEPTH {
+                inline[i] = true;
+            } else {
+                slot[i] = slots;
+                slots += 1;
+            }
+        }
+        Slots {
+            inline,
+            slot,
+            count: slots,
+        }
+    }
+}
+
 struct Emitter<'a> {
     lowered: &'a Lowered,
     ty: TokenStream,
@@ -1609,7 +1670,6 @@ impl Emitter<'_> {
         }
     }
 
-    /// The body of a function: `let`s for shared nodes, then the result expression.
     /// The body of a function: shared intermediate results go to a scratch array `v` (flat,
     /// so that even functions with thousands of them compile in debug builds: one `let` per
     /// value would nest thousands of debug-info scopes), nodes used once are inlined into
@@ -1620,173 +1680,18 @@ impl Emitter<'_> {
     /// called with `pass`) writing into `v`: the optimiser's cost grows faster than the length
     /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
     fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {
-        const MAX_DEPTH: usize = 6;
-        let g = &f.graph;
-        let live = g.live(&f.outputs);
-        let nodes = g.nodes();
-        let mut uses = vec![0usize; nodes.len()];
-        for &o in &f.outputs {
-            uses[o.index()] += 1;
-        }
-        for (i, n) in nodes.iter().enumerate() {
-            if !live[i] {
-                continue;
-            }
-            for c in n.children() {
-                uses[c.index()] += 1;
-            }
-        }
-        // Which compound nodes are inlined, and the depth of the inlined expression.
-        let mut inline = vec![false; nodes.len()];
-        let mut depth = vec![0usize; nodes.len()];
-        let mut slot = vec![usize::MAX; nodes.len()];
-        let mut slots = 0usize;
-        for (i, n) in nodes.iter().enumerate() {
-            if !live[i] || matches!(n, Node::Const(_) | Node::Input(_)) {
-                continue;
-            }
-            let d = |k: Id| {
-                if inline[k.index()] {
-                    depth[k.index()]
-                } else {
-                    0
-                }
-            };
-            let dd = 1 + n.children().map(d).max().unwrap_or(0);
-            depth[i] = dd;
-            if uses[i] == 1 && dd <= MAX_DEPTH {
-                inline[i] = true;
-            } else {
-                slot[i] = slots;
-                slots += 1;
-            }
-        }
-        // Rendering with the minimal parentheses that keep the evaluation order:
-        // precedence 1 = + −, 2 = × ÷, 3 = unary −, 4 = atom.
-        fn render(
-            e: &Emitter<'_>,
-            g: &Graph,
-            inline: &[bool],
-            slot: &[usize],
-            id: Id,
-            top: bool,
-        ) -> (TokenStream, u8) {
-            let n = g.node(id);
-            match n {
-                Node::Const(b) => {
-                    let x = f64::from_bits(b);
-                    return (e.lit(x), if x < 0.0 { 3 } else { 4 });
-                }
-                Node::Input(x) => return (e.input(x), 4),
-                _ => {}
-            }
-            if !top && !inline[id.index()] {
-                let k = Literal::usize_unsuffixed(slot[id.index()]);
-                return (quote!(v[#k]), 4);
-            }
-            let child = |c: Id, min: u8| -> TokenStream {
-                let (t, p) = render(e, g, inline, slot, c, false);
-                if p < min {
-                    quote!((#t))
-                } else {
-                    t
-                }
-            };
-            // A product used only here, as fma's factors.
-            let product = |k: Id| match g.node(k) {
-                Node::Mul(x, y) if e.fma && inline[k.index()] => Some((x, y)),
-                _ => None,
-            };
-            match n {
-                Node::Add(a, b) if product(b).or(product(a)).is_some() => {
-                    let ((x, y), c) = match product(b) {
-                        Some(xy) => (xy, a),
-                        None => (product(a).expect("checked"), b),
-                    };
-                    let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
-                    (quote!(fma(#x, #y, #c)), 4)
-                }
-                Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
-                    // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
-                    if let Some((x, y)) = product(b) {
-                        let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
-                        (quote!(fma(-#x, #y, #c)), 4)
-                    } else {
-                        let (x, y) = product(a).expect("checked");
-                        let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
-                        (quote!(fma(#x, #y, -#c)), 4)
-                    }
-                }
-                Node::Add(a, b) => {
-                    let (a, b) = (child(a, 1), child(b, 2));
-                    (quote!(#a + #b), 1)
-                }
-                Node::Sub(a, b) => {
-                    let (a, b) = (child(a, 1), child(b, 2));
-                    (quote!(#a - #b), 1)
-                }
-                Node::Mul(a, b) => {
-                    let (a, b) = if g.as_const(b).is_some() {
-                        (b, a)
-                    } else {
-                        (a, b)
-                    };
-                    let (a, b) = (child(a, 2), child(b, 3));
-                    (quote!(#a * #b), 2)
-                }
-                Node::Div(a, b) => {
-                    let (a, b) = (child(a, 2), child(b, 3));
-                    (quote!(#a / #b), 2)
-                }
-                Node::Neg(a) => {
-                    let a = child(a, 3);
-                    (quote!(-#a), 3)
-                }
-                Node::Sqrt(a) => {
-                    let t = match (e.math, e.scalar) {
-                        (Math::Std, _) | (_, Scalar::Generic) => {
-                            let a = child(a, 4);
-                            quote!(#a.sqrt())
-                        }
-                        (Math::Libm, Scalar::F64) => {
-                            let a = child(a, 0);
-                            quote!(::libm::sqrt(#a))
-                        }
-                        (Math::Libm, Scalar::F32) => {
-                            let a = child(a, 0);
-                            quote!(::libm::sqrtf(#a))
-                        }
-                    };
-                    (t, 4)
-                }
-                Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
-            }
-        }
-        let mut sgns = Vec::new();
+        let s = Slots::of(f);
+        let sgns = self.sign_lets(f);
         let ty = &self.ty;
-        let (one, zero) = (self.lit(1.0), self.lit(0.0));
-        for (i, n) in nodes.iter().enumerate() {
-            if live[i] {
-                if let Node::Input(Input::Sgn(k)) = n {
-                    let v = format_ident!("sgn{}", *k as usize);
-                    let kk = Literal::usize_unsuffixed(*k as usize);
-                    sgns.push(if self.generic() {
-                        quote!(let #v: #ty = qd[#kk].sgn();)
-                    } else {
-                        quote! {
-                            let #v: #ty = if qd[#kk] > #zero { #one } else if qd[#kk] < #zero { -#one } else { #zero };
-                        }
-                    });
-                }
-            }
-        }
+        let zero = self.lit(0.0);
         let mut stmts = Vec::new();
+        let slots = s.count;
         let size = Literal::usize_unsuffixed(slots);
-        let assigns: Vec<TokenStream> = (0..nodes.len())
-            .filter(|&i| slot[i] != usize::MAX)
+        let assigns: Vec<TokenStream> = (0..s.slot.len())
+            .filter(|&i| s.slot[i] != usize::MAX)
             .map(|i| {
-                let k = Literal::usize_unsuffixed(slot[i]);
-                let (e, _) = render(self, g, &inline, &slot, Id::from_index(i), true);
+                let k = Literal::usize_unsuffixed(s.slot[i]);
+                let (e, _) = self.render(&f.graph, &s, Id::from_index(i), true);
                 quote!(v[#k] = #e;)
             })
             .collect();
@@ -1817,7 +1722,133 @@ impl Emitter<'_> {
         } else {
             stmts.extend(assigns);
         }
-        let out = |id: Id| -> TokenStream { render(self, g, &inline, &slot, id, false).0 };
+        let result = self.result(f, &s);
+        quote! { #(#stmts)* #result }
+    }
+
+    /// The expression of node `id` (of a stored node: its slot `v[k]`, unless `top`), with
+    /// its precedence: 1 = + −, 2 = × ÷, 3 = unary −, 4 = atom.
+    fn render(&self, g: &Graph, s: &Slots, id: Id, top: bool) -> (TokenStream, u8) {
+        let n = g.node(id);
+        match n {
+            Node::Const(b) => {
+                let x = f64::from_bits(b);
+                return (self.lit(x), if x < 0.0 { 3 } else { 4 });
+            }
+            Node::Input(x) => return (self.input(x), 4),
+            _ => {}
+        }
+        if !top && !s.inline[id.index()] {
+            let k = Literal::usize_unsuffixed(s.slot[id.index()]);
+            return (quote!(v[#k]), 4);
+        }
+        let child = |c: Id, min: u8| -> TokenStream {
+            let (t, p) = self.render(g, s, c, false);
+            if p < min {
+                quote!((#t))
+            } else {
+                t
+            }
+        };
+        // A product used only here, as fma's factors.
+        let product = |k: Id| match g.node(k) {
+            Node::Mul(x, y) if self.fma && s.inline[k.index()] => Some((x, y)),
+            _ => None,
+        };
+        match n {
+            Node::Add(a, b) if product(b).or(product(a)).is_some() => {
+                let ((x, y), c) = match product(b) {
+                    Some(xy) => (xy, a),
+                    None => (product(a).expect("checked"), b),
+                };
+                let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
+                (quote!(fma(#x, #y, #c)), 4)
+            }
+            Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
+                // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
+                if let Some((x, y)) = product(b) {
+                    let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
+                    (quote!(fma(-#x, #y, #c)), 4)
+                } else {
+                    let (x, y) = product(a).expect("checked");
+                    let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
+                    (quote!(fma(#x, #y, -#c)), 4)
+                }
+            }
+            Node::Add(a, b) => {
+                let (a, b) = (child(a, 1), child(b, 2));
+                (quote!(#a + #b), 1)
+            }
+            Node::Sub(a, b) => {
+                let (a, b) = (child(a, 1), child(b, 2));
+                (quote!(#a - #b), 1)
+            }
+            Node::Mul(a, b) => {
+                let (a, b) = if g.as_const(b).is_some() {
+                    (b, a)
+                } else {
+                    (a, b)
+                };
+                let (a, b) = (child(a, 2), child(b, 3));
+                (quote!(#a * #b), 2)
+            }
+            Node::Div(a, b) => {
+                let (a, b) = (child(a, 2), child(b, 3));
+                (quote!(#a / #b), 2)
+            }
+            Node::Neg(a) => {
+                let a = child(a, 3);
+                (quote!(-#a), 3)
+            }
+            Node::Sqrt(a) => {
+                let t = match (self.math, self.scalar) {
+                    (Math::Std, _) | (_, Scalar::Generic) => {
+                        let a = child(a, 4);
+                        quote!(#a.sqrt())
+                    }
+                    (Math::Libm, Scalar::F64) => {
+                        let a = child(a, 0);
+                        quote!(::libm::sqrt(#a))
+                    }
+                    (Math::Libm, Scalar::F32) => {
+                        let a = child(a, 0);
+                        quote!(::libm::sqrtf(#a))
+                    }
+                };
+                (t, 4)
+            }
+            Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
+        }
+    }
+
+    /// `let sgnK = sgn(q̇_K);` for each sign the function reads.
+    fn sign_lets(&self, f: &Function) -> Vec<TokenStream> {
+        let mut sgns = Vec::new();
+        let ty = &self.ty;
+        let (one, zero) = (self.lit(1.0), self.lit(0.0));
+        let live = f.graph.live(&f.outputs);
+        for (i, n) in f.graph.nodes().iter().enumerate() {
+            if live[i] {
+                if let Node::Input(Input::Sgn(k)) = n {
+                    let v = format_ident!("sgn{}", *k as usize);
+                    let kk = Literal::usize_unsuffixed(*k as usize);
+                    sgns.push(if self.generic() {
+                        quote!(let #v: #ty = qd[#kk].sgn();)
+                    } else {
+                        quote! {
+                            let #v: #ty = if qd[#kk] > #zero { #one } else if qd[#kk] < #zero { -#one } else { #zero };
+                        }
+                    });
+                }
+            }
+        }
+        sgns
+    }
+
+    /// The result expression: the outputs as a value of the function's shape.
+    fn result(&self, f: &Function, s: &Slots) -> TokenStream {
+        let g = &f.graph;
+        let out = |id: Id| -> TokenStream { self.render(g, s, id, false).0 };
         // Row-major outputs as `[[…], …]` with `cols` per row.
         let matrix = |outs: &[Id], cols: usize| -> TokenStream {
             let rows = outs.chunks(cols.max(1)).map(|row| {
@@ -1839,8 +1870,9 @@ impl Emitter<'_> {
                 quote!((#(#mats),*))
             }
         };
-        quote! { #(#stmts)* #result }
+        result
     }
+
     fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
         let o = f.ops();
         let mut s = format!(
