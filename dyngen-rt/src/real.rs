@@ -95,54 +95,48 @@ macro_rules! float_real {
 float_real!(f64, libm::sincos, libm::sqrt);
 float_real!(f32, libm::sincosf, libm::sqrtf);
 
-/// Four `f64` lanes: one call of a generic function evaluates four states.
+/// `Real` for a `wide` SIMD type of lane type `$lane`: every operation lane by lane.
 #[cfg(feature = "wide")]
-impl Real for wide::f64x4 {
-    #[inline(always)]
-    fn from_f64(x: f64) -> wide::f64x4 {
-        wide::f64x4::splat(x)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (wide::f64x4, wide::f64x4) {
-        wide::f64x4::sin_cos(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> wide::f64x4 {
-        wide::f64x4::sqrt(self)
-    }
-    #[inline(always)]
-    fn sgn(self) -> wide::f64x4 {
-        use wide::{CmpGt, CmpLt};
-        let zero = wide::f64x4::ZERO;
-        let one = wide::f64x4::ONE;
-        self.cmp_gt(zero).blend(one, zero) - self.cmp_lt(zero).blend(one, zero)
-    }
+macro_rules! simd_real {
+    ($t:ty, $lane:ty, $doc:literal) => {
+        #[doc = $doc]
+        impl Real for $t {
+            /// Rounds to the nearest lane value, in every lane.
+            #[inline(always)]
+            #[allow(clippy::unnecessary_cast)]
+            fn from_f64(x: f64) -> $t {
+                <$t>::splat(x as $lane)
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> ($t, $t) {
+                <$t>::sin_cos(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> $t {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn sgn(self) -> $t {
+                use wide::{CmpGt, CmpLt};
+                let (zero, one) = (<$t>::ZERO, <$t>::ONE);
+                self.cmp_gt(zero).blend(one, zero) - self.cmp_lt(zero).blend(one, zero)
+            }
+        }
+    };
 }
 
-/// Eight `f32` lanes: one call of a generic function evaluates eight states.
 #[cfg(feature = "wide")]
-impl Real for wide::f32x8 {
-    /// Rounds to the nearest `f32` in every lane.
-    #[inline(always)]
-    fn from_f64(x: f64) -> wide::f32x8 {
-        wide::f32x8::splat(x as f32)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (wide::f32x8, wide::f32x8) {
-        wide::f32x8::sin_cos(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> wide::f32x8 {
-        wide::f32x8::sqrt(self)
-    }
-    #[inline(always)]
-    fn sgn(self) -> wide::f32x8 {
-        use wide::{CmpGt, CmpLt};
-        let zero = wide::f32x8::ZERO;
-        let one = wide::f32x8::ONE;
-        self.cmp_gt(zero).blend(one, zero) - self.cmp_lt(zero).blend(one, zero)
-    }
-}
+simd_real!(
+    wide::f64x4,
+    f64,
+    "Four `f64` lanes: one call of a generic function evaluates four states."
+);
+#[cfg(feature = "wide")]
+simd_real!(
+    wide::f32x8,
+    f32,
+    "Eight `f32` lanes: one call of a generic function evaluates eight states."
+);
 
 #[cfg(test)]
 mod tests {

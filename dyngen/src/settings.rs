@@ -84,6 +84,26 @@ impl Face {
         format!("`{text}`")
     }
 
+    /// The diagnostic for a value given to a parameter (`name = text`) that does not parse
+    /// (`why`), located at the setting; `hint` is followed by an example setting of `g`.
+    pub fn unparsed_value(
+        self,
+        name: &str,
+        text: &str,
+        why: &str,
+        hint: &str,
+    ) -> crate::Diagnostic {
+        let s = Setting::Set(name, text);
+        crate::Diagnostic::file(
+            self.origin(s),
+            format!("{}: `{text}` is not a number ({why})", self.spell(s)),
+        )
+        .with_hint(format!(
+            "{hint}, e.g. {}",
+            self.spell(Setting::Set("g", "9.81"))
+        ))
+    }
+
     /// Where a setting's value comes from, as the location of a diagnostic about it
     /// (`--lock` on the command line, the setting `lock` of the macro).
     pub fn origin(self, s: Setting<'_>) -> String {
@@ -104,25 +124,6 @@ impl Face {
             Face::Macro => format!("setting `{key}`"),
             Face::Library => format!("option `{key}`"),
         }
-    }
-}
-
-impl Face {
-    /// The diagnostic for a value given to a parameter (`name = text`) that does not parse,
-    /// located at the setting, with `hint` (where `{}` is an example setting of `g`).
-    pub fn unparsed_value(
-        self,
-        name: &str,
-        text: &str,
-        why: &str,
-        hint: &str,
-    ) -> crate::Diagnostic {
-        let s = Setting::Set(name, text);
-        crate::Diagnostic::file(
-            self.origin(s),
-            format!("{}: `{text}` is not a number ({why})", self.spell(s)),
-        )
-        .with_hint(hint.replace("{}", &self.spell(Setting::Set("g", "9.81"))))
     }
 }
 

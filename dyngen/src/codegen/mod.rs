@@ -1448,6 +1448,8 @@ fn allow_attribute() -> TokenStream {
 /// Where each node of a function's graph goes in the emitted body: inlined into its only user
 /// (up to a small depth), or stored in slot `k` of the scratch array `v`.
 struct Slots {
+    /// The nodes the outputs need.
+    live: Vec<bool>,
     inline: Vec<bool>,
     /// The slot of each stored node (`usize::MAX` for the others).
     slot: Vec<usize>,
@@ -1499,6 +1501,7 @@ impl Slots {
             }
         }
         Slots {
+            live,
             inline,
             slot,
             count: slots,
@@ -1681,7 +1684,7 @@ impl Emitter<'_> {
     /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
     fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {
         let s = Slots::of(f);
-        let sgns = self.sign_lets(f);
+        let sgns = self.sign_lets(f, &s);
         let ty = &self.ty;
         let zero = self.lit(0.0);
         let mut stmts = Vec::new();
@@ -1822,13 +1825,12 @@ impl Emitter<'_> {
     }
 
     /// `let sgnK = sgn(q̇_K);` for each sign the function reads.
-    fn sign_lets(&self, f: &Function) -> Vec<TokenStream> {
+    fn sign_lets(&self, f: &Function, s: &Slots) -> Vec<TokenStream> {
         let mut sgns = Vec::new();
         let ty = &self.ty;
         let (one, zero) = (self.lit(1.0), self.lit(0.0));
-        let live = f.graph.live(&f.outputs);
         for (i, n) in f.graph.nodes().iter().enumerate() {
-            if live[i] {
+            if s.live[i] {
                 if let Node::Input(Input::Sgn(k)) = n {
                     let v = format_ident!("sgn{}", *k as usize);
                     let kk = Literal::usize_unsuffixed(*k as usize);

@@ -804,7 +804,7 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                     name,
                     text,
                     &e.message,
-                    "give a number or an expression of parameters declared before it, e.g. {}",
+                    "give a number or an expression of parameters declared before it",
                 )
             })?;
             set = Some(v);

@@ -1487,7 +1487,7 @@ fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols)
         let mut resolve = |id: &str| (id == "pi").then(|| Poly::var(pi));
         value = expr::parse(text, &mut resolve).map_err(|e| {
             opts.face
-                .unparsed_value(name, text, &e.message, "give a number, e.g. {}")
+                .unparsed_value(name, text, &e.message, "give a number")
         })?;
     }
     let keep = match &opts.keep {
