@@ -5,7 +5,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
 use dyngen::outfile::{check_outputs, write_atomic};
-use dyngen::print::{render, Format, Part};
+use dyngen::print::{render, Format, Part, Printout};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Model, Robot};
 use std::io::Write as _;
@@ -93,6 +93,11 @@ enum Cmd {
         /// Keep every parameter symbolic, even those with a value in the file.
         #[arg(long)]
         symbolic: bool,
+        /// Expand the closed forms even for a chain that is printed as its computation (7
+        /// joints or more with numeric data, or numeric angles that are not multiples of
+        /// pi/2): long, and slow.
+        #[arg(long)]
+        expand: bool,
     },
     /// Evaluate the model numerically and print JSON with B, C, g, tau, J, pose, Y, pi, Yb and pib.
     Eval {
@@ -345,6 +350,7 @@ fn run(cli: Cli) -> Result<String, Error> {
             format,
             only,
             symbolic,
+            expand,
         } => {
             let keep = if symbolic { Keep::All } else { Keep::None };
             let r = Robot::from_file(&robot, &load_options(&chain, keep, Vec::new()))?;
@@ -353,7 +359,24 @@ fn run(cli: Cli) -> Result<String, Error> {
                 Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
                 None => Part::MODEL.to_vec(),
             };
-            let b = dyngen::lagrange::inertia_matrix(&r);
+            let fmt = match format {
+                FormatArg::Text => Format::Text,
+                FormatArg::Latex => Format::Latex,
+            };
+            let b = match expand {
+                true => dyngen::lagrange::inertia_matrix(&r),
+                false => match Printout::of(&r, &parts) {
+                    Printout::Closed(b) => b,
+                    Printout::Steps => {
+                        note(&format!(
+                            "note: `{}` is printed as the computation of each part, not as \
+                             expanded closed forms; `--expand` expands them (long)",
+                            r.name
+                        ));
+                        return dyngen::print::render_steps(&r, &parts, fmt);
+                    }
+                },
+            };
             if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
                 eprintln!(
                     "warning: {w}; print fewer with `--only` (e.g. `--only B,g`), or use `eval` \
@@ -361,10 +384,6 @@ fn run(cli: Cli) -> Result<String, Error> {
                 );
             }
             let model = Model::with_inertia(&r, b);
-            let fmt = match format {
-                FormatArg::Text => Format::Text,
-                FormatArg::Latex => Format::Latex,
-            };
             Ok(render(&r, &model, &parts, fmt))
         }
         Cmd::Eval {

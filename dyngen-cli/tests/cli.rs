@@ -951,3 +951,22 @@ fn generate_generic() {
         );
     }
 }
+
+/// A 7-joint numeric arm prints as computations (a note on stderr says so and names
+/// `--expand`); `--expand` prints its closed forms instead.
+#[test]
+fn long_numeric_chains_print_as_computations_unless_expanded() {
+    let path = root().join("robots/panda.yaml");
+    let path = path.to_str().expect("utf-8");
+    let out = dyngen(&["print", path, "--only", "B,g"]);
+    let text = succeeds(&out);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    has(&stderr, &["computation of each part", "`--expand`"]);
+    assert!(text.contains("\n  x1 = "), "intermediate values:\n{text}");
+    assert!(text.contains("\n  b77 = ") && text.contains("\n  g7 = "), "{text}");
+    let out = dyngen(&["print", path, "--only", "g", "--expand"]);
+    let closed = succeeds(&out);
+    assert!(!closed.contains("x1 ="), "closed forms:\n{closed}");
+    assert!(closed.contains("\n  g7 = "), "{closed}");
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("computation of each part"));
+}

@@ -6,7 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::numeric::{Evaluator, State};
-use dyngen::print::{render, Format, Part};
+use dyngen::print::{render, render_steps, Format, Part, Printout};
 use dyngen::{LoadOptions, Model, Robot};
 use std::hint::black_box;
 use std::time::Duration;
@@ -80,22 +80,20 @@ fn bench(c: &mut Criterion) {
             eprintln!("{here} is not here: skipped");
             continue;
         }
-        // `print` of the chains it warns for (an estimated output above 10 MB, 37–48 s a run)
-        // would take the bench ten samples of that: not measured here (docs/urdf.md: one run each).
-        let r = load(file, tip, root);
-        let b = dyngen::lagrange::inertia_matrix(&r);
-        match dyngen::print::size_warning(&r, &b, Part::MODEL) {
-            Some(w) => eprintln!("print {label}: not measured: {w}"),
-            None => {
-                g.bench_function(BenchmarkId::new("print", label), |b| {
-                    b.iter(|| {
-                        let r = load(file, tip, root);
-                        let m = Model::new(&r);
-                        black_box(render(&r, &m, Part::MODEL, Format::Text))
-                    })
-                });
-            }
-        }
+        // `print` as the CLI runs it: the computations of the long chains, the closed forms
+        // of the others.
+        g.bench_function(BenchmarkId::new("print", label), |b| {
+            b.iter(|| {
+                let r = load(file, tip, root);
+                black_box(match Printout::of(&r, Part::MODEL) {
+                    Printout::Steps => render_steps(&r, Part::MODEL, Format::Text).expect("prints"),
+                    Printout::Closed(b) => {
+                        let m = Model::with_inertia(&r, b);
+                        render(&r, &m, Part::MODEL, Format::Text)
+                    }
+                })
+            })
+        });
         g.bench_function(BenchmarkId::new("eval", label), |b| {
             b.iter(|| {
                 let r = load(file, tip, root);

@@ -9,6 +9,7 @@ use dyngen::robot::{Convention, JointKind, Placement};
 use dyngen::{Poly, Robot};
 use std::collections::HashMap;
 
+pub mod printed;
 pub mod urdf_ref;
 
 type V = [f64; 3];

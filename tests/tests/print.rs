@@ -590,9 +590,18 @@ fn latex_compiles_with_pdflatex() {
     }
     let dir = std::env::temp_dir().join(format!("dyngen-print-latex-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    for name in ["planar2", "puma560"] {
-        let r = load(name);
-        let tex = render(&r, &Model::new(&r), Part::MODEL, Format::Latex);
+    // Panda (7 joints, numeric) is printed as computations.
+    let panda = load("panda");
+    let panda_steps = dyngen::print::render_steps(&panda, Part::MODEL, Format::Latex)
+        .expect("prints");
+    for (name, tex) in ["planar2", "puma560"]
+        .iter()
+        .map(|&name| {
+            let r = load(name);
+            (name, render(&r, &Model::new(&r), Part::MODEL, Format::Latex))
+        })
+        .chain([("panda_steps", panda_steps)])
+    {
         let file = dir.join(format!("{name}.tex"));
         std::fs::write(&file, tex).expect("write .tex");
         let out = Command::new("pdflatex")

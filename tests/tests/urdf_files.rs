@@ -6,10 +6,12 @@
 
 use dyngen::kinematics::Kinematics;
 use dyngen::numeric::{Binding, Evaluator, State};
+use dyngen::poly::Var;
 use dyngen::{LoadOptions, Model, Robot};
 use dyngen_tests::urdf_ref::UrdfRef;
 use dyngen_tests::{assert_close, rel_err, scale_of};
 use rand::{Rng, SeedableRng};
+use std::collections::HashMap;
 
 fn urdf_dir() -> Option<std::path::PathBuf> {
     let d = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf"));
@@ -321,6 +323,152 @@ fn every_chain_evaluates_recursively_as_the_reference() {
         }
         eprintln!("{what}: n = {n}, recursive evaluation, worst relative error {worst:.1e}");
     }
+}
+
+/// The values of the printout's names at state `s` with contact wrench `h`: cos and sin of
+/// each joint angle under the names the symbol table gives them, q, q̇, q̈, sgn(q̇) and h.
+fn printed_inputs(r: &Robot, s: &State, h: &[f64; 6]) -> HashMap<String, f64> {
+    let mut v = HashMap::new();
+    for (i, &l) in r.coordinates().iter().enumerate() {
+        let link = &r.links[l];
+        if let dyngen::robot::JointVar::Revolute { angle } = link.q {
+            v.insert(r.symbols.name(Var::cos(angle)).to_string(), s.q[i].cos());
+            v.insert(r.symbols.name(Var::sin(angle)).to_string(), s.q[i].sin());
+        }
+        v.insert(format!("q{}", i + 1), s.q[i]);
+        v.insert(r.symbols.name(link.qd).to_string(), s.qd[i]);
+        v.insert(r.symbols.name(link.qdd).to_string(), s.qdd[i]);
+        v.insert(r.symbols.name(link.sgn).to_string(), s.qd[i].signum());
+    }
+    for (k, x) in h.iter().enumerate() {
+        v.insert(format!("h{}", k + 1), *x);
+    }
+    v
+}
+
+/// The long chains `print` writes as computations (their closed forms are not derived): every
+/// entry, read back from the printed text by an independent evaluator, agrees with the
+/// independent reference: B, g, τ (less the printed friction), C q̇, the Christoffel symbols
+/// (Σ c_ijk q̇_j q̇_k = C q̇), J, Jᵀh, T = ½ q̇ᵀ B q̇, and ∂U/∂q = g (central differences).
+#[test]
+fn chains_printed_as_computations_evaluate_as_the_reference() {
+    let Some(dir) = urdf_dir() else {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(19);
+    let mut printed = 0;
+    for c in CHAINS.iter().chain(SLOW_CHAINS) {
+        let what = label(c);
+        let r = load(&dir, c);
+        let parts = dyngen::print::Part::MODEL;
+        if !matches!(
+            dyngen::print::Printout::of(&r, parts),
+            dyngen::print::Printout::Steps
+        ) {
+            continue;
+        }
+        printed += 1;
+        let rf = reference(&dir, c);
+        let text =
+            dyngen::print::render_steps(&r, parts, dyngen::print::Format::Text).expect("prints");
+        let n = r.n();
+        let idx = |i: usize, j: usize| dyngen::print::index_names(n, &[i + 1, j + 1]).0;
+        let mut worst = 0.0f64;
+        for _ in 0..3 {
+            let s = random_state(&mut rng, n);
+            let h: [f64; 6] = std::array::from_fn(|_| rng.gen_range(-1.0..1.0));
+            let v = dyngen_tests::printed::evaluate(&text, &printed_inputs(&r, &s, &h));
+            let at = |name: String| v[&name];
+            let b: Vec<f64> = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i.min(j), i.max(j))))
+                .map(|(i, j)| at(format!("b{}", idx(i, j))))
+                .collect();
+            let one =
+                |p: &str, i: usize| at(format!("{p}{}", dyngen::print::index_names(n, &[i + 1]).0));
+            let g: Vec<f64> = (0..n).map(|i| one("g", i)).collect();
+            let tau: Vec<f64> = (0..n)
+                .map(|i| one("tau", i) - v.get(&format!("f{}", i + 1)).copied().unwrap_or(0.0))
+                .collect();
+            let cqd: Vec<f64> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| at(format!("c{}", idx(i, j))) * s.qd[j])
+                        .sum()
+                })
+                .collect();
+            let christoffel: Vec<f64> = (0..n)
+                .map(|i| {
+                    let mut sum = 0.0;
+                    for j in 0..n {
+                        for k in j..n {
+                            let name = format!(
+                                "c{}",
+                                dyngen::print::index_names(n, &[i + 1, j + 1, k + 1]).0
+                            );
+                            let w = if j == k { 1.0 } else { 2.0 };
+                            sum += w * v.get(&name).copied().unwrap_or(0.0) * s.qd[j] * s.qd[k];
+                        }
+                    }
+                    sum
+                })
+                .collect();
+            let jac: Vec<f64> = (0..6)
+                .flat_map(|r| (0..n).map(move |j| (r, j)))
+                .map(|(r, j)| at(format!("J{}", idx(r, j))))
+                .collect();
+            let jth: Vec<f64> = (0..n).map(|i| one("JTh", i)).collect();
+            let rj = rf.jacobian(&s.q);
+            let want_jth: Vec<f64> = (0..n)
+                .map(|i| (0..6).map(|r| rj[r][i] * h[r]).sum())
+                .collect();
+            let rb = rf.inertia(&s.q);
+            let want_t: f64 = 0.5
+                * (0..n)
+                    .map(|i| (0..n).map(|j| s.qd[i] * rb[i][j] * s.qd[j]).sum::<f64>())
+                    .sum::<f64>();
+            let zero = vec![0.0; n];
+            let rg = rf.gravity_torque(&s.q);
+            let want_cqd: Vec<f64> = rf
+                .rnea(&s.q, &s.qd, &zero)
+                .iter()
+                .zip(&rg)
+                .map(|(t, g)| t - g)
+                .collect();
+            for (name, got, want) in [
+                ("B", b, flat(&rb)),
+                ("g", g, rg.clone()),
+                ("τ", tau, rf.rnea(&s.q, &s.qd, &s.qdd)),
+                ("C q̇", cqd, want_cqd.clone()),
+                ("Σ c_ijk q̇_j q̇_k", christoffel, want_cqd),
+                ("J", jac, flat(&rj)),
+                ("Jᵀh", jth, want_jth),
+                ("T", vec![at("T".into())], vec![want_t]),
+            ] {
+                worst = worst.max(agree(&format!("{what}: printed {name}"), &got, &want));
+            }
+            // ∂U/∂q_i = g_i, by central differences of the printed U.
+            let step = 1e-5;
+            let du: Vec<f64> = (0..n)
+                .map(|i| {
+                    let mut u = [0.0; 2];
+                    for (k, d) in [step, -step].iter().enumerate() {
+                        let mut t = s.clone();
+                        t.q[i] += d;
+                        u[k] = dyngen_tests::printed::evaluate(&text, &printed_inputs(&r, &t, &h))
+                            ["U"];
+                    }
+                    (u[0] - u[1]) / (2.0 * step)
+                })
+                .collect();
+            assert_close(&format!("{what}: printed ∂U/∂q"), &du, &rg, 1e-6);
+        }
+        eprintln!("{what}: printed as computations, worst relative error {worst:.1e}");
+    }
+    assert!(
+        printed >= 6,
+        "the long chains print as computations ({printed})"
+    );
 }
 
 /// A small arm: base → l1 (revolute z) → l2 (revolute y) → l3 (revolute z), l3 carrying a

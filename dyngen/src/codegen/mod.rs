@@ -407,7 +407,7 @@ fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
 /// already chosen the graphs for B, g, C, T, τ and the regressors (same operation counts), and
 /// deriving the closed forms was nearly all of the lowering's time. Its base parameters come
 /// from the exact numeric recursion; the kinematic functions see `kinematic_graphs`.
-fn graph_only(robot: &Robot) -> bool {
+pub fn graph_only(robot: &Robot) -> bool {
     // Free inertial symbols (a payload mass, an unknown tensor) do not change the base
     // parameters, which the numeric geometry fixes: the graphs take them as `Params` fields.
     crate::recursive::geometry_is_numeric(robot)
@@ -446,10 +446,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         .iter()
         .map(|&i| lower::offset_value(robot, i, &ing.values))
         .collect::<Result<Vec<_>>>()?;
-    let [inertia, gravity, coriolis, inverse, kinetic] = graph_candidates(&ing, &forms)?;
-    let mut fs = dynamics_functions(&ing, [inertia, gravity, coriolis, kinetic])?;
-    fs.push(friction_function(&ing)?);
-    fs.push(inverse_dynamics_function(&ing, inverse)?);
+    let mut fs = model_functions(&ing, &forms)?;
     fs.push(forward_dynamics(
         &ing.leaves,
         robot,
@@ -480,6 +477,31 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         pi,
         pib,
     })
+}
+
+/// B, g, C, T, friction and τ, each from its cheapest candidate.
+fn model_functions(ing: &Ingredients<'_>, forms: &Forms) -> Result<Vec<Function>> {
+    let [inertia, gravity, coriolis, inverse, kinetic] = graph_candidates(ing, forms)?;
+    let mut fs = dynamics_functions(ing, [inertia, gravity, coriolis, kinetic])?;
+    fs.push(friction_function(ing)?);
+    fs.push(inverse_dynamics_function(ing, inverse)?);
+    Ok(fs)
+}
+
+/// The functions of the model that a printout of a chain without closed forms reads
+/// ([`graph_only`]), lowered as for [`lower`] (the same graphs) but without the forward
+/// dynamics, the regressors and the derivatives: B, g, C, T, friction, τ, and the kinematic
+/// functions (the pose, J, J̇ q̇ and U). Returns them with the names of the inputs
+/// [`Input::Param`] (the free symbols, as [`Lowered::params`]).
+///
+/// # Errors
+/// As [`lower`].
+pub fn lower_model(robot: &Robot) -> Result<(Vec<Function>, Vec<String>)> {
+    let (ing, forms) = ingredients(robot)?;
+    let mut fs = model_functions(&ing, &forms)?;
+    choose_signs(&mut fs);
+    fs.extend(kinematic_functions(&ing)?);
+    Ok((fs, ing.free_names))
 }
 
 /// What every step of [`lower`] reads: the description, its leaves (inputs, constants and

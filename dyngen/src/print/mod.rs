@@ -30,9 +30,11 @@ mod expr;
 pub mod fold;
 mod layout;
 mod regressor;
+mod steps;
 
 pub use expr::{atom_name, expr, expr_with, folds, number, Expr};
 pub use fold::{fold_angles, Atom, FoldedTerm, Folds, Trig};
+pub use steps::render_steps;
 
 use crate::poly::Poly;
 use crate::robot::{Convention, JointKind, Robot};
@@ -237,6 +239,21 @@ pub const LONG_OUTPUT_BYTES: usize = 10_000_000;
 /// contact term small). B's size is its term count times the largest bytes per term seen,
 /// or, when that bound alone would pass [`LONG_OUTPUT_BYTES`], B's entries formatted.
 pub fn size_estimate(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> usize {
+    let (bound, tenths) = size_bound(b, parts);
+    if bound <= LONG_OUTPUT_BYTES {
+        return bound;
+    }
+    let n = b.len();
+    let b_bytes: usize = (0..n)
+        .flat_map(|i| &b[i][i..])
+        .map(|p| format_poly(robot, p, Format::Text).len())
+        .sum();
+    b_bytes * tenths / 10
+}
+
+/// The first, cheap bound of [`size_estimate`] (B's term count times the most bytes per term
+/// seen), with the parts' size relative to B's, in tenths.
+fn size_bound(b: &[Vec<Poly>], parts: &[Part]) -> (usize, usize) {
     let n = b.len();
     let tenths: usize = parts
         .iter()
@@ -250,15 +267,39 @@ pub fn size_estimate(robot: &Robot, b: &[Vec<Poly>], parts: &[Part]) -> usize {
         })
         .sum();
     let terms: usize = (0..n).flat_map(|i| &b[i][i..]).map(|p| p.len()).sum();
-    let bound = terms * BYTES_PER_B_TERM * tenths / 10;
-    if bound <= LONG_OUTPUT_BYTES {
-        return bound;
+    (terms * BYTES_PER_B_TERM * tenths / 10, tenths)
+}
+
+/// Closed forms whose printout would pass this bound ([`size_bound`]) are printed as
+/// computations instead, where the model has them ([`Printout::of`]).
+pub const STEPS_ABOVE_BYTES: usize = 1_000_000;
+
+/// How `print` writes a model.
+pub enum Printout {
+    /// As the computation of each part ([`render_steps`]).
+    Steps,
+    /// As closed forms, with the inertia matrix already derived (for [`Model::with_inertia`]).
+    Closed(Vec<Vec<Poly>>),
+}
+
+impl Printout {
+    /// The printout of `parts` of `robot`: its computations where its closed forms are not
+    /// derived ([`crate::codegen::graph_only`]) and, on chains of fewer than 7 joints, their
+    /// printout would pass [`STEPS_ABOVE_BYTES`]; the closed forms otherwise, and always when
+    /// a regressor part (`Y`, `pi`, `base`) is asked for.
+    pub fn of(robot: &Robot, parts: &[Part]) -> Printout {
+        if crate::codegen::graph_only(robot) && parts.iter().all(|p| !p.needs_regressor()) {
+            if robot.n() >= 7 {
+                return Printout::Steps;
+            }
+            let b = crate::lagrange::inertia_matrix(robot);
+            if size_bound(&b, parts).0 > STEPS_ABOVE_BYTES {
+                return Printout::Steps;
+            }
+            return Printout::Closed(b);
+        }
+        Printout::Closed(crate::lagrange::inertia_matrix(robot))
     }
-    let b_bytes: usize = (0..n)
-        .flat_map(|i| &b[i][i..])
-        .map(|p| format_poly(robot, p, Format::Text).len())
-        .sum();
-    b_bytes * tenths / 10
 }
 
 /// A warning for a print whose closed forms are long: the estimate (see [`size_estimate`])
@@ -336,11 +377,6 @@ pub fn index_names(n: usize, idx: &[usize]) -> (String, String) {
     }
 }
 
-fn indexed(n: usize, text: &str, latex: &str, idx: &[usize]) -> Label {
-    let (t, l) = index_names(n, idx);
-    Label::new(format!("{text}{t}"), format!("{latex}_{{{l}}}"))
-}
-
 fn has_friction(robot: &Robot) -> bool {
     robot
         .links
@@ -370,12 +406,37 @@ fn sections_with(robot: &Robot, model: &Model, parts: &[Part]) -> (Vec<Section>,
     (secs, lin.map(|l| l.reg.robot))
 }
 
-fn section(robot: &Robot, model: &Model, part: Part) -> Section {
-    let n = model.n;
-    let entry = |name: Label, value: &Poly| Entry {
-        name,
-        value: value.clone(),
+/// The name of entry `idx` (1-based) of `part` for `n` joints: `b12`, `c123`, `c12`, `g1`,
+/// `f1`, `tau1`, `J12`, `JTh1` (LaTeX `b_{12}`, …; the energies are `T` and `U`).
+fn entry_name(n: usize, part: Part, idx: &[usize]) -> Label {
+    let (t, l) = index_names(n, idx);
+    let (text, latex) = match part {
+        Part::B => ("b", "b"),
+        Part::Christoffel | Part::C => ("c", "c"),
+        Part::G => ("g", "g"),
+        Part::Friction => ("f", "f"),
+        Part::Tau => ("tau", "\\tau"),
+        Part::Jacobian => ("J", "J"),
+        Part::Contact => return Label::new(format!("JTh{t}"), format!("(J^{{T}} h)_{{{l}}}")),
+        Part::Energy | Part::Y | Part::Pi | Part::Base => {
+            unreachable!("no indexed entries of {part}")
+        }
     };
+    Label::new(format!("{text}{t}"), format!("{latex}_{{{l}}}"))
+}
+
+/// The (i, j) of B's upper triangle, row by row.
+fn upper(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..n).flat_map(move |i| (i..n).map(move |j| (i, j)))
+}
+
+/// The (i, j) of an r × c matrix, row by row.
+fn grid(r: usize, c: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..r).flat_map(move |i| (0..c).map(move |j| (i, j)))
+}
+
+/// A section's title, its note and what it says when it has no entries.
+fn heading(robot: &Robot, n: usize, part: Part) -> (Label, Option<Label>, Label) {
     let none = Label::new("(none)", "None.");
     match part {
         Part::B => {
@@ -387,95 +448,35 @@ fn section(robot: &Robot, model: &Model, part: Part) -> Section {
                     "Symmetric: $b_{21} = b_{12}$, $b_{31} = b_{13}$, \\dots; the upper triangle is listed.",
                 )),
             };
-            let entries = (0..n)
-                .flat_map(|i| (i..n).map(move |j| (i, j)))
-                .map(|(i, j)| entry(indexed(n, "b", "b", &[i + 1, j + 1]), &model.b[i][j]))
-                .collect();
-            Section {
-                part,
-                title: Label::new("B(q)", "Inertia matrix $B(q)$"),
-                note,
-                entries,
-                empty: none,
-            }
+            (Label::new("B(q)", "Inertia matrix $B(q)$"), note, none)
         }
-        Part::Christoffel => {
-            let mut entries = Vec::new();
-            for i in 0..n {
-                for j in 0..n {
-                    for k in j..n {
-                        let c = &model.christoffel[i][j][k];
-                        if !c.is_zero() {
-                            entries.push(entry(indexed(n, "c", "c", &[i + 1, j + 1, k + 1]), c));
-                        }
-                    }
-                }
-            }
-            Section {
-                part,
-                title: Label::new("Christoffel symbols", "Christoffel symbols"),
-                note: Some(Label::new(
-                    "c_ijk = c_ikj; listed for j <= k, zero symbols omitted",
-                    "$c_{ijk} = \\frac{1}{2}\\bigl(\\frac{\\partial b_{ij}}{\\partial q_k} + \\frac{\\partial b_{ik}}{\\partial q_j} - \\frac{\\partial b_{jk}}{\\partial q_i}\\bigr) = c_{ikj}$; listed for $j \\le k$, zero symbols omitted.",
-                )),
-                entries,
-                empty: Label::new("(all zero)", "All Christoffel symbols are zero."),
-            }
-        }
-        Part::C => {
-            let entries = (0..n)
-                .flat_map(|i| (0..n).map(move |j| (i, j)))
-                .map(|(i, j)| entry(indexed(n, "c", "c", &[i + 1, j + 1]), &model.c[i][j]))
-                .collect();
-            Section {
-                part,
-                title: Label::new("C(q, qd)", "Matrix $C(q, \\dot q)$"),
-                note: Some(Label::new(
-                    "c_ij = sum_k c_ijk qd_k",
-                    "$c_{ij} = \\sum_k c_{ijk} \\dot q_k$.",
-                )),
-                entries,
-                empty: none,
-            }
-        }
-        Part::G => {
-            let entries = (0..n)
-                .map(|i| entry(indexed(n, "g", "g", &[i + 1]), &model.g[i]))
-                .collect();
-            Section {
-                part,
-                title: Label::new("g(q)", "Gravity vector $g(q)$"),
-                note: None,
-                entries,
-                empty: none,
-            }
-        }
-        Part::Friction => {
-            let entries = if has_friction(robot) {
-                (0..n)
-                    .map(|i| entry(indexed(n, "f", "f", &[i + 1]), &model.friction[i]))
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            Section {
-                part,
-                title: Label::new("friction", "Friction"),
-                note: Some(Label::new(
-                    "f = Fv*qd + Fs*sgn(qd)",
-                    "$f = F_v \\dot q + F_s \\operatorname{sgn}(\\dot q)$.",
-                )),
-                entries,
-                empty: Label::new("(no friction declared)", "No friction is declared."),
-            }
-        }
+        Part::Christoffel => (
+            Label::new("Christoffel symbols", "Christoffel symbols"),
+            Some(Label::new(
+                "c_ijk = c_ikj; listed for j <= k, zero symbols omitted",
+                "$c_{ijk} = \\frac{1}{2}\\bigl(\\frac{\\partial b_{ij}}{\\partial q_k} + \\frac{\\partial b_{ik}}{\\partial q_j} - \\frac{\\partial b_{jk}}{\\partial q_i}\\bigr) = c_{ikj}$; listed for $j \\le k$, zero symbols omitted.",
+            )),
+            Label::new("(all zero)", "All Christoffel symbols are zero."),
+        ),
+        Part::C => (
+            Label::new("C(q, qd)", "Matrix $C(q, \\dot q)$"),
+            Some(Label::new(
+                "c_ij = sum_k c_ijk qd_k",
+                "$c_{ij} = \\sum_k c_{ijk} \\dot q_k$.",
+            )),
+            none,
+        ),
+        Part::G => (Label::new("g(q)", "Gravity vector $g(q)$"), None, none),
+        Part::Friction => (
+            Label::new("friction", "Friction"),
+            Some(Label::new(
+                "f = Fv*qd + Fs*sgn(qd)",
+                "$f = F_v \\dot q + F_s \\operatorname{sgn}(\\dot q)$.",
+            )),
+            Label::new("(no friction declared)", "No friction is declared."),
+        ),
         Part::Tau => {
-            let fr = has_friction(robot);
-            let tau = model.tau(robot, fr);
-            let entries = (0..n)
-                .map(|i| entry(indexed(n, "tau", "\\tau", &[i + 1]), &tau[i]))
-                .collect();
-            let (ft, fl) = if fr {
+            let (ft, fl) = if has_friction(robot) {
                 (
                     " + Fv*qd + Fs*sgn(qd)",
                     " + F_v \\dot q + F_s \\operatorname{sgn}(\\dot q)",
@@ -483,76 +484,96 @@ fn section(robot: &Robot, model: &Model, part: Part) -> Section {
             } else {
                 ("", "")
             };
-            Section {
-                part,
-                title: Label::new("equations of motion", "Equations of motion"),
-                note: Some(Label::new(
+            (
+                Label::new("equations of motion", "Equations of motion"),
+                Some(Label::new(
                     format!("tau = B(q)*qdd + C(q, qd)*qd{ft} + g(q); with contact, tau + J^T h"),
                     format!(
                         "$\\tau = B(q)\\,\\ddot q + C(q, \\dot q)\\,\\dot q{fl} + g(q)$; with a contact wrench $h$, the joints must supply $\\tau + J^T(q)\\,h$."
                     ),
                 )),
-                entries,
-                empty: none,
-            }
+                none,
+            )
         }
-        Part::Energy => Section {
-            part,
-            title: Label::new("energy", "Energy"),
-            note: Some(Label::new(
+        Part::Energy => (
+            Label::new("energy", "Energy"),
+            Some(Label::new(
                 "T = 1/2*qd^T*B(q)*qd, U = -sum_i m_i*g0^T*p_li",
                 "$T = \\frac{1}{2}\\dot q^T B(q)\\,\\dot q$, $U = -\\sum_i m_i\\, g_0^T p_{l_i}$.",
             )),
-            entries: vec![
-                entry(Label::new("T", "T"), &model.kinetic),
-                entry(Label::new("U", "U"), &model.potential),
-            ],
-            empty: none,
-        },
-        Part::Jacobian => {
-            let jac = &model.jacobian;
-            let mut entries = Vec::new();
-            for (r, row) in jac.iter().enumerate() {
-                for (j, v) in row.iter().enumerate() {
-                    let (t, l) = index_names(n, &[r + 1, j + 1]);
-                    entries.push(entry(Label::new(format!("J{t}"), format!("J_{{{l}}}")), v));
-                }
-            }
-            Section {
-                part,
-                title: Label::new("geometric Jacobian J(q)", "Geometric Jacobian $J(q)$"),
-                note: Some(Label::new(
-                    "rows vx, vy, vz, wx, wy, wz of the end effector in the base frame; columns: joints",
-                    "Rows $v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z$ of the end effector in the base frame; columns: joints.",
-                )),
-                entries,
-                empty: none,
-            }
-        }
+            none,
+        ),
+        Part::Jacobian => (
+            Label::new("geometric Jacobian J(q)", "Geometric Jacobian $J(q)$"),
+            Some(Label::new(
+                "rows vx, vy, vz, wx, wy, wz of the end effector in the base frame; columns: joints",
+                "Rows $v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z$ of the end effector in the base frame; columns: joints.",
+            )),
+            none,
+        ),
+        Part::Contact => (
+            Label::new("contact term J(q)^T h", "Contact term $J^T(q)\\,h$"),
+            Some(Label::new(
+                "h = [h1..h6] = [fx, fy, fz, mux, muy, muz], the wrench the end effector exerts on the environment",
+                "$h = [h_1 \\dots h_6] = [f_x, f_y, f_z, \\mu_x, \\mu_y, \\mu_z]$, the wrench the end effector exerts on the environment; the model reads $B\\ddot q + C\\dot q + g = \\tau - J^T h$.",
+            )),
+            none,
+        ),
         Part::Y | Part::Pi | Part::Base => {
             unreachable!("regressor parts are built by regressor::Linear")
         }
-        Part::Contact => {
-            let entries = (0..n)
-                .map(|i| {
-                    let (t, l) = index_names(n, &[i + 1]);
-                    entry(
-                        Label::new(format!("JTh{t}"), format!("(J^{{T}} h)_{{{l}}}")),
-                        &model.contact[i],
-                    )
-                })
-                .collect();
-            Section {
-                part,
-                title: Label::new("contact term J(q)^T h", "Contact term $J^T(q)\\,h$"),
-                note: Some(Label::new(
-                    "h = [h1..h6] = [fx, fy, fz, mux, muy, muz], the wrench the end effector exerts on the environment",
-                    "$h = [h_1 \\dots h_6] = [f_x, f_y, f_z, \\mu_x, \\mu_y, \\mu_z]$, the wrench the end effector exerts on the environment; the model reads $B\\ddot q + C\\dot q + g = \\tau - J^T h$.",
-                )),
-                entries,
-                empty: none,
-            }
+    }
+}
+
+fn section(robot: &Robot, model: &Model, part: Part) -> Section {
+    let n = model.n;
+    let name = |idx: &[usize]| entry_name(n, part, idx);
+    let entry = |name: Label, value: &Poly| Entry {
+        name,
+        value: value.clone(),
+    };
+    let entries = match part {
+        Part::B => upper(n)
+            .map(|(i, j)| entry(name(&[i + 1, j + 1]), &model.b[i][j]))
+            .collect(),
+        Part::Christoffel => grid(n, n)
+            .flat_map(|(i, j)| (j..n).map(move |k| (i, j, k)))
+            .filter(|&(i, j, k)| !model.christoffel[i][j][k].is_zero())
+            .map(|(i, j, k)| entry(name(&[i + 1, j + 1, k + 1]), &model.christoffel[i][j][k]))
+            .collect(),
+        Part::C => grid(n, n)
+            .map(|(i, j)| entry(name(&[i + 1, j + 1]), &model.c[i][j]))
+            .collect(),
+        Part::G => (0..n).map(|i| entry(name(&[i + 1]), &model.g[i])).collect(),
+        Part::Friction if has_friction(robot) => (0..n)
+            .map(|i| entry(name(&[i + 1]), &model.friction[i]))
+            .collect(),
+        Part::Friction => Vec::new(),
+        Part::Tau => {
+            let tau = model.tau(robot, has_friction(robot));
+            (0..n).map(|i| entry(name(&[i + 1]), &tau[i])).collect()
         }
+        Part::Energy => vec![
+            entry(Label::new("T", "T"), &model.kinetic),
+            entry(Label::new("U", "U"), &model.potential),
+        ],
+        Part::Jacobian => grid(model.jacobian.len(), n)
+            .map(|(r, j)| entry(name(&[r + 1, j + 1]), &model.jacobian[r][j]))
+            .collect(),
+        Part::Contact => (0..n)
+            .map(|i| entry(name(&[i + 1]), &model.contact[i]))
+            .collect(),
+        Part::Y | Part::Pi | Part::Base => {
+            unreachable!("regressor parts are built by regressor::Linear")
+        }
+    };
+    let (title, note, empty) = heading(robot, n, part);
+    Section {
+        part,
+        title,
+        note,
+        entries,
+        empty,
     }
 }
 
@@ -647,21 +668,20 @@ pub fn render(robot: &Robot, model: &Model, parts: &[Part], format: Format) -> S
 
 /// One entry as text lines `  name = …` (continuations indented, starting with `+ `/`- `).
 fn text_entry(robot: &Robot, e: &Entry, folds: &Folds, out: &mut String) {
-    let prefix = format!("  {} = ", e.name.text);
     let pieces = expr_with(robot, &e.value, folds).pieces(robot, Format::Text);
+    text_lines(&e.name.text, &pieces, out);
+}
+
+/// `  name = pieces` as text lines, broken before a `+`/`-` where a line would pass
+/// [`TEXT_WIDTH`].
+fn text_lines(name: &str, pieces: &[Piece], out: &mut String) {
+    let prefix = format!("  {name} = ");
     let measure = |p: &Piece| match p {
         Piece::Text(s) | Piece::Open(s) | Piece::Close(s) => s.chars().count() as f64,
         Piece::Op(_) => 3.0,
     };
     let w = prefix.chars().count();
-    let br = layout::breaks(
-        &pieces,
-        TEXT_WIDTH as f64,
-        w as f64,
-        w as f64,
-        2.0,
-        &measure,
-    );
+    let br = layout::breaks(pieces, TEXT_WIDTH as f64, w as f64, w as f64, 2.0, &measure);
     out.push_str(&prefix);
     let mut next = br.iter().peekable();
     for (i, p) in pieces.iter().enumerate() {
@@ -701,14 +721,48 @@ fn rendered_entries(
     })
 }
 
+/// A section with its entries rendered (each one's lines or rows).
+struct Rendered<'a> {
+    title: &'a Label,
+    note: Option<&'a Label>,
+    empty: &'a Label,
+    entries: Vec<String>,
+}
+
+/// The sections of `secs` with their entries rendered by `entry` (on all cores).
+fn rendered<'a>(
+    robot: &Robot,
+    secs: &'a [Section],
+    entry: fn(&Robot, &Entry, &Folds, &mut String),
+) -> Vec<Rendered<'a>> {
+    let mut entries = rendered_entries(robot, secs, entry).into_iter();
+    secs.iter()
+        .map(|s| Rendered {
+            title: &s.title,
+            note: s.note.as_ref(),
+            empty: &s.empty,
+            entries: entries.by_ref().take(s.entries.len()).collect(),
+        })
+        .collect()
+}
+
 fn render_text(robot: &Robot, secs: &[Section]) -> String {
-    let mut entries = rendered_entries(robot, secs, text_entry).into_iter();
+    text_document(robot, None, &rendered(robot, secs, text_entry))
+}
+
+/// The text printout: the header (with `remark` as comment lines), then each section.
+fn text_document(robot: &Robot, remark: Option<&Label>, secs: &[Rendered<'_>]) -> String {
     let mut out = format!("# {}\n", summary(robot));
     if let Some(d) = &robot.description {
         out.push_str(&format!("# {d}\n"));
     }
     if let Some(s) = &robot.source {
         out.push_str(&format!("# source: {s}\n"));
+    }
+    if let Some(r) = remark {
+        for line in r.text.lines() {
+            out.push_str(&format!("# {line}\n"));
+        }
     }
     for s in secs {
         out.push('\n');
@@ -719,8 +773,8 @@ fn render_text(robot: &Robot, secs: &[Section]) -> String {
         if s.entries.is_empty() {
             out.push_str(&format!("  {}\n", s.empty.text));
         }
-        for text in entries.by_ref().take(s.entries.len()) {
-            out.push_str(&text);
+        for text in &s.entries {
+            out.push_str(text);
         }
     }
     out
@@ -772,13 +826,19 @@ fn latex_escape(s: &str) -> String {
 /// across a break are closed with `\right.` and reopened with `\left.`.
 fn latex_entry(robot: &Robot, e: &Entry, folds: &Folds, out: &mut String) {
     let pieces = expr_with(robot, &e.value, folds).pieces(robot, Format::Latex);
+    latex_rows(&e.name.latex, &pieces, out);
+}
+
+/// `name &= pieces` as `align*` rows (without the final `\\`), broken before a `+`/`-`
+/// where a row would pass [`LATEX_WIDTH`].
+fn latex_rows(name: &str, pieces: &[Piece], out: &mut String) {
     let measure = |p: &Piece| match p {
         Piece::Text(s) | Piece::Open(s) | Piece::Close(s) => layout::latex_width(s),
         Piece::Op(_) => 2.0,
     };
-    let first = layout::latex_width(&e.name.latex) + 2.0;
-    let br = layout::breaks(&pieces, LATEX_WIDTH, first, first + 1.5, 2.0, &measure);
-    out.push_str(&format!("{} &= ", e.name.latex));
+    let first = layout::latex_width(name) + 2.0;
+    let br = layout::breaks(pieces, LATEX_WIDTH, first, first + 1.5, 2.0, &measure);
+    out.push_str(&format!("{name} &= "));
     let mut depth = 0usize;
     let mut next = br.iter().peekable();
     for (i, p) in pieces.iter().enumerate() {
@@ -809,7 +869,11 @@ fn latex_entry(robot: &Robot, e: &Entry, folds: &Folds, out: &mut String) {
 }
 
 fn render_latex(robot: &Robot, secs: &[Section]) -> String {
-    let mut entries = rendered_entries(robot, secs, latex_entry).into_iter();
+    latex_document(robot, None, &rendered(robot, secs, latex_entry))
+}
+
+/// The LaTeX document: the header (with `remark` as a paragraph), then each section.
+fn latex_document(robot: &Robot, remark: Option<&Label>, secs: &[Rendered<'_>]) -> String {
     let mut out = String::new();
     out.push_str("\\documentclass[10pt,a4paper]{article}\n");
     out.push_str("\\usepackage[margin=2cm]{geometry}\n");
@@ -829,6 +893,9 @@ fn render_latex(robot: &Robot, secs: &[Section]) -> String {
         out.push_str(&format!("Source: {}\n\n", latex_escape(s)));
     }
     out.push_str("Notation: $c_{i} = \\cos\\vartheta_{i}$, $s_{i} = \\sin\\vartheta_{i}$, $c_{ij\\dots} = \\cos(\\vartheta_{i} + \\vartheta_{j} + \\dots)$, $s_{ij\\dots} = \\sin(\\vartheta_{i} + \\vartheta_{j} + \\dots)$.\n");
+    if let Some(r) = remark {
+        out.push_str(&format!("\n{}\n", r.latex));
+    }
     for s in secs {
         out.push_str(&format!("\n\\subsection*{{{}}}\n", s.title.latex));
         if let Some(n) = &s.note {
@@ -839,8 +906,8 @@ fn render_latex(robot: &Robot, secs: &[Section]) -> String {
             continue;
         }
         out.push_str("\\begin{align*}\n");
-        for (i, text) in entries.by_ref().take(s.entries.len()).enumerate() {
-            out.push_str(&text);
+        for (i, text) in s.entries.iter().enumerate() {
+            out.push_str(text);
             out.push_str(if i + 1 < s.entries.len() {
                 " \\\\\n"
             } else {

@@ -1,0 +1,700 @@
+//! The printout of a chain whose closed forms are not derived
+//! ([`crate::codegen::graph_only`]: numeric chains of 7 joints or more, and numeric angles kept
+//! by their residues) and are long ([`super::Printout::of`]). Their expanded closed forms run
+//! to megabytes, so each part is printed as
+//! the computation that evaluates it, the expression graph the generated code runs: the values
+//! used more than once are named `x1`, `x2`, … in evaluation order, then each entry is written
+//! over them. The Christoffel symbols are the graph's derivatives of B
+//! (c_ijk = ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i)).
+
+use super::{
+    entry_name, grid, has_friction, heading, latex_document, latex_rows, text_document, text_lines,
+    upper, Format, Label, Part, Rendered,
+};
+use crate::codegen::graph::{Graph, Id, Input, Node};
+use crate::codegen::{Func, Function};
+use crate::error::Result;
+use crate::robot::{JointVar, Robot};
+use expr_pieces::Writer;
+
+/// Why the closed forms of `robot` are not expanded, for the printout's header.
+fn reason(robot: &Robot) -> &'static str {
+    if crate::recursive::has_residues(robot) {
+        "its numeric angles are not multiples of pi/2"
+    } else {
+        "it has 7 joints or more with numeric geometry"
+    }
+}
+
+/// One section: its heading and its entries, each a node of the section's graph (or, for the
+/// contact term, a sum written over the Jacobian's entries).
+struct Steps {
+    part: Part,
+    graph: Graph,
+    entries: Vec<(Label, Value)>,
+}
+
+enum Value {
+    Node(Id),
+    /// Σ_r J_ri h_r: the (row, name) of the non-zero Jacobian entries of the column.
+    Contact(Vec<(usize, Label)>),
+}
+
+/// Renders `parts` of `robot` as computations (see the module documentation). The output is
+/// deterministic.
+///
+/// # Errors
+/// As [`crate::codegen::lower_model`].
+pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<String> {
+    let (functions, params) = crate::codegen::lower_model(robot)?;
+    let get = |func: Func| {
+        functions
+            .iter()
+            .find(|f| f.func == func)
+            .expect("lower_model lowers every function of the model")
+    };
+    let n = robot.dof();
+    let secs: Vec<Steps> = parts
+        .iter()
+        .map(|&part| steps(robot, part, n, &get))
+        .collect();
+    let names = Names::new(robot, params);
+    let headings: Vec<_> = secs.iter().map(|s| heading(robot, n, s.part)).collect();
+    let notes: Vec<Option<Label>> = secs
+        .iter()
+        .zip(&headings)
+        .map(|(s, (_, note, _))| with_ops(note.as_ref(), s))
+        .collect();
+    let rendered: Vec<Rendered<'_>> = secs
+        .iter()
+        .zip(&headings)
+        .zip(&notes)
+        .map(|((s, (title, _, empty)), note)| Rendered {
+            title,
+            note: note.as_ref(),
+            empty,
+            entries: section_lines(&names, s, format),
+        })
+        .collect();
+    let why = reason(robot);
+    let remark = Label::new(
+        format!(
+            "The closed forms are not expanded ({why}: they would run to megabytes).\nEach part \
+             is the computation that evaluates it, as the generated code does: x1, x2, ... are \
+             the values used more than once,\nin order; constants are the f64 values of the \
+             model's exact coefficients."
+        ),
+        format!(
+            "The closed forms are not expanded ({}: they would run to megabytes). Each part is \
+             the computation that evaluates it, as the generated code does: $x_1, x_2, \\dots$ \
+             are the values used more than once, in order; constants are the \\texttt{{f64}} \
+             values of the model's exact coefficients.",
+            why.replace("pi/2", "$\\pi/2$")
+        ),
+    );
+    Ok(match format {
+        Format::Text => text_document(robot, Some(&remark), &rendered),
+        Format::Latex => latex_document(robot, Some(&remark), &rendered),
+    })
+}
+
+/// The section's note with its operation count appended.
+fn with_ops(note: Option<&Label>, s: &Steps) -> Option<Label> {
+    let outs: Vec<Id> = s
+        .entries
+        .iter()
+        .filter_map(|(_, v)| match v {
+            Value::Node(id) => Some(*id),
+            Value::Contact(_) => None,
+        })
+        .collect();
+    if outs.is_empty() {
+        return note.cloned();
+    }
+    let ops = s.graph.count(&outs).arith();
+    let (t, l) = (
+        format!("{ops} + - * /"),
+        format!("{ops} operations $+ - \\times \\div$."),
+    );
+    Some(match note {
+        Some(n) => Label::new(format!("{}; {t}", n.text), format!("{} {l}", n.latex)),
+        None => Label::new(t, l),
+    })
+}
+
+/// The graph and the entries of `part`.
+fn steps<'a>(robot: &Robot, part: Part, n: usize, get: &impl Fn(Func) -> &'a Function) -> Steps {
+    let mut graph = Graph::new();
+    let name = |idx: &[usize]| entry_name(n, part, idx);
+    let take = |g: &mut Graph, f: &Function, picks: &[usize]| -> Vec<Id> {
+        let outs: Vec<Id> = picks.iter().map(|&k| f.outputs[k]).collect();
+        g.import(&f.graph, &outs, |g, x| g.input(x))
+    };
+    let entries: Vec<(Label, Value)> = match part {
+        Part::B | Part::C | Part::G | Part::Friction | Part::Tau | Part::Jacobian => {
+            let (func, idx): (Func, Vec<Vec<usize>>) = match part {
+                Part::B => (Func::Inertia, upper(n).map(|(i, j)| vec![i, j]).collect()),
+                Part::C => (
+                    Func::Coriolis,
+                    grid(n, n).map(|(i, j)| vec![i, j]).collect(),
+                ),
+                Part::G => (Func::Gravity, (0..n).map(|i| vec![i]).collect()),
+                Part::Friction if has_friction(robot) => {
+                    (Func::Friction, (0..n).map(|i| vec![i]).collect())
+                }
+                Part::Friction => (Func::Friction, Vec::new()),
+                Part::Tau => (Func::InverseDynamics, (0..n).map(|i| vec![i]).collect()),
+                _ => (
+                    Func::Jacobian,
+                    grid(6, n).map(|(r, j)| vec![r, j]).collect(),
+                ),
+            };
+            let cols = if idx.first().is_some_and(|i| i.len() == 2) {
+                n
+            } else {
+                1
+            };
+            let picks: Vec<usize> = idx
+                .iter()
+                .map(|i| i.iter().fold(0, |acc, &k| acc * cols + k))
+                .collect();
+            let ids = take(&mut graph, get(func), &picks);
+            idx.iter()
+                .zip(ids)
+                .map(|(i, id)| {
+                    let one: Vec<usize> = i.iter().map(|k| k + 1).collect();
+                    (name(&one), Value::Node(id))
+                })
+                .collect()
+        }
+        Part::Christoffel => christoffel(&mut graph, get(Func::Inertia), n),
+        Part::Energy => {
+            let t = take(&mut graph, get(Func::KineticEnergy), &[0]);
+            let u = take(&mut graph, get(Func::PotentialEnergy), &[0]);
+            vec![
+                (Label::new("T", "T"), Value::Node(t[0])),
+                (Label::new("U", "U"), Value::Node(u[0])),
+            ]
+        }
+        Part::Contact => {
+            let jac = get(Func::Jacobian);
+            (0..n)
+                .map(|i| {
+                    let rows = (0..6)
+                        .filter(|&r| jac.graph.as_const(jac.outputs[r * n + i]) != Some(0.0))
+                        .map(|r| (r, entry_name(n, Part::Jacobian, &[r + 1, i + 1])))
+                        .collect();
+                    (name(&[i + 1]), Value::Contact(rows))
+                })
+                .collect()
+        }
+        Part::Y | Part::Pi | Part::Base => unreachable!("no computation of {part}"),
+    };
+    Steps {
+        part,
+        graph,
+        entries,
+    }
+}
+
+/// The non-zero c_ijk (j ≤ k) from the derivatives of B's graph: ∂cos θ_k/∂q_k = −sin θ_k,
+/// ∂sin θ_k/∂q_k = cos θ_k, ∂d_k/∂q_k = 1.
+fn christoffel(graph: &mut Graph, inertia: &Function, n: usize) -> Vec<(Label, Value)> {
+    let (mut d, db) = inertia.graph.directional(&inertia.outputs, n, |g, x, k| {
+        let k = k as u32;
+        match x {
+            Input::Cos(i) if i == k => {
+                let s = g.input(Input::Sin(i));
+                Some(g.neg(s))
+            }
+            Input::Sin(i) if i == k => Some(g.input(Input::Cos(i))),
+            Input::Q(i) if i == k => Some(g.constant(1.0)),
+            _ => None,
+        }
+    });
+    let half = d.constant(0.5);
+    let mut found = Vec::new();
+    for (i, j) in grid(n, n) {
+        for k in j..n {
+            let a = d.add(db[k][i * n + j], db[j][i * n + k]);
+            let b = d.sub(a, db[i][j * n + k]);
+            let c = d.mul(half, b);
+            if d.as_const(c) != Some(0.0) {
+                found.push((i, j, k, c));
+            }
+        }
+    }
+    let outs: Vec<Id> = found.iter().map(|f| f.3).collect();
+    let ids = graph.import(&d, &outs, |g, x| g.input(x));
+    found
+        .iter()
+        .zip(ids)
+        .map(|(&(i, j, k, _), id)| {
+            (
+                entry_name(n, Part::Christoffel, &[i + 1, j + 1, k + 1]),
+                Value::Node(id),
+            )
+        })
+        .collect()
+}
+
+/// The names of the graph's inputs, as the closed forms write them.
+struct Names {
+    /// (text, LaTeX) of cos θ_i, sin θ_i, q_i, q̇_i, q̈_i, sgn(q̇_i) for each coordinate.
+    joints: Vec<[(String, String); 6]>,
+    /// The `Params` fields.
+    params: Vec<(String, String)>,
+}
+
+impl Names {
+    fn new(robot: &Robot, params: Vec<String>) -> Names {
+        let sym = |v| {
+            (
+                robot.symbols.name(v).to_string(),
+                robot.symbols.latex(v).to_string(),
+            )
+        };
+        let joints = robot
+            .coordinates()
+            .iter()
+            .enumerate()
+            .map(|(i, &l)| {
+                let link = &robot.links[l];
+                let (c, s) = match link.q {
+                    JointVar::Revolute { angle } => (
+                        sym(crate::poly::Var::cos(angle)),
+                        sym(crate::poly::Var::sin(angle)),
+                    ),
+                    JointVar::Prismatic { .. } => (
+                        (format!("cos(q{})", i + 1), format!("\\cos q_{{{}}}", i + 1)),
+                        (format!("sin(q{})", i + 1), format!("\\sin q_{{{}}}", i + 1)),
+                    ),
+                };
+                let q = (format!("q{}", i + 1), format!("q_{{{}}}", i + 1));
+                [c, s, q, sym(link.qd), sym(link.qdd), sym(link.sgn)]
+            })
+            .collect();
+        let params = params
+            .into_iter()
+            .map(|p| {
+                let latex = robot
+                    .params
+                    .iter()
+                    .find(|q| q.name == p)
+                    .map(|q| robot.symbols.latex(q.var).to_string())
+                    .unwrap_or_else(|| p.clone());
+                (p, latex)
+            })
+            .collect();
+        Names { joints, params }
+    }
+
+    fn input(&self, x: Input, format: Format) -> String {
+        let pick = |(t, l): &(String, String)| match format {
+            Format::Text => t.clone(),
+            Format::Latex => l.clone(),
+        };
+        let joint = |i: u32, k: usize| pick(&self.joints[i as usize][k]);
+        match x {
+            Input::Cos(i) => joint(i, 0),
+            Input::Sin(i) => joint(i, 1),
+            Input::Q(i) => joint(i, 2),
+            Input::Qd(i) => joint(i, 3),
+            Input::Qdd(i) => joint(i, 4),
+            Input::Sgn(i) => joint(i, 5),
+            Input::Param(k) => pick(&self.params[k as usize]),
+            Input::Tau(i) => pick(&(format!("tau{}", i + 1), format!("\\tau_{{{}}}", i + 1))),
+            Input::Pi(k) => pick(&(format!("pi{}", k + 1), format!("\\pi_{{{}}}", k + 1))),
+        }
+    }
+}
+
+/// Longest chain of inlined operations before a value is named anyway (keeps the printer's
+/// recursion shallow and the lines readable).
+const MAX_INLINE_DEPTH: usize = 24;
+
+/// The rendered intermediates and entries of a section.
+fn section_lines(names: &Names, s: &Steps, format: Format) -> Vec<String> {
+    let outs: Vec<Id> = s
+        .entries
+        .iter()
+        .filter_map(|(_, v)| match v {
+            Value::Node(id) => Some(*id),
+            Value::Contact(_) => None,
+        })
+        .collect();
+    let g = &s.graph;
+    let nodes = g.nodes();
+    let live = g.live(&outs);
+    // References to each node: by live users (through negations, which are never named) and
+    // by the entries.
+    let mut uses = vec![0usize; nodes.len()];
+    for (i, node) in nodes.iter().enumerate() {
+        if live[i] {
+            for c in node.children() {
+                uses[c.index()] += 1;
+            }
+        }
+    }
+    for o in &outs {
+        uses[o.index()] += 1;
+    }
+    let mut named = vec![false; nodes.len()];
+    let mut depth = vec![0usize; nodes.len()];
+    for (i, node) in nodes.iter().enumerate() {
+        if !live[i] || matches!(node, Node::Const(_) | Node::Input(_)) {
+            continue;
+        }
+        let d = 1 + node
+            .children()
+            .map(|c| {
+                if named[c.index()] {
+                    0
+                } else {
+                    depth[c.index()]
+                }
+            })
+            .max()
+            .unwrap_or(0);
+        let operation = !matches!(node, Node::Neg(_));
+        named[i] = operation && (uses[i] > 1 || d > MAX_INLINE_DEPTH);
+        depth[i] = if named[i] { 0 } else { d };
+    }
+    let mut label: Vec<Option<(String, String)>> = vec![None; nodes.len()];
+    let mut lines = Vec::new();
+    let mut count = 0;
+    for i in 0..nodes.len() {
+        if !named[i] {
+            continue;
+        }
+        count += 1;
+        let w = Writer {
+            graph: g,
+            names,
+            label: &label,
+            format,
+        };
+        let pieces = w.pieces(Id::from_index(i));
+        let name = (format!("x{count}"), format!("x_{{{count}}}"));
+        lines.push(line(&name, &pieces, format));
+        label[i] = Some(name);
+    }
+    let w = Writer {
+        graph: g,
+        names,
+        label: &label,
+        format,
+    };
+    for (name, v) in &s.entries {
+        let pieces = match v {
+            Value::Node(id) => match &label[id.index()] {
+                Some(l) => vec![expr_pieces::text(match format {
+                    Format::Text => &l.0,
+                    Format::Latex => &l.1,
+                })],
+                None => w.pieces(*id),
+            },
+            Value::Contact(rows) => expr_pieces::contact(rows, format),
+        };
+        lines.push(line(
+            &(name.text.clone(), name.latex.clone()),
+            &pieces,
+            format,
+        ));
+    }
+    lines
+}
+
+/// One `name = …` as text lines or `align*` rows (the rows joined by the document).
+fn line(name: &(String, String), pieces: &[super::Piece], format: Format) -> String {
+    let mut out = String::new();
+    match format {
+        Format::Text => text_lines(&name.0, pieces, &mut out),
+        Format::Latex => latex_rows(&name.1, pieces, &mut out),
+    }
+    out
+}
+
+/// Graph nodes as pieces of text or LaTeX: sums and products flattened through inlined
+/// nodes, signs pulled to the front, constants first in products.
+mod expr_pieces {
+    use super::super::Piece;
+    use super::{Format, Label, Names};
+    use crate::codegen::graph::{Graph, Id, Node};
+
+    pub(super) fn text(s: &str) -> Piece {
+        Piece::Text(s.to_string())
+    }
+
+    /// Σ_r J_ri h_r over the given rows.
+    pub(super) fn contact(rows: &[(usize, Label)], format: Format) -> Vec<Piece> {
+        if rows.is_empty() {
+            return vec![text("0")];
+        }
+        let mut out = Vec::new();
+        for (k, (r, name)) in rows.iter().enumerate() {
+            if k > 0 {
+                out.push(Piece::Op(false));
+            }
+            out.push(Piece::Text(match format {
+                Format::Text => format!("{}*h{}", name.text, r + 1),
+                Format::Latex => format!("{}\\, h_{{{}}}", name.latex, r + 1),
+            }));
+        }
+        out
+    }
+
+    /// What a node is written inside of.
+    #[derive(Copy, Clone, PartialEq)]
+    enum Ctx {
+        /// An entry, or a parenthesised or fraction part: a sum needs no parentheses.
+        Top,
+        /// A factor of a product or a divisor: sums (and, as divisors, products) get
+        /// parentheses.
+        Factor,
+        /// A divisor in text: products get parentheses too.
+        Divisor,
+    }
+
+    pub(super) struct Writer<'a> {
+        pub graph: &'a Graph,
+        pub names: &'a Names,
+        /// The names of the values written before (text, LaTeX).
+        pub label: &'a [Option<(String, String)>],
+        pub format: Format,
+    }
+
+    impl Writer<'_> {
+        /// The pieces of node `id` written out (its own name is not used).
+        pub(super) fn pieces(&self, id: Id) -> Vec<Piece> {
+            let mut out = Vec::new();
+            self.node(id, Ctx::Top, &mut out);
+            out
+        }
+
+        fn name(&self, id: Id) -> Option<&str> {
+            self.label[id.index()].as_ref().map(|l| match self.format {
+                Format::Text => l.0.as_str(),
+                Format::Latex => l.1.as_str(),
+            })
+        }
+
+        fn at(&self, id: Id) -> Node {
+            self.graph.nodes()[id.index()]
+        }
+
+        /// `(negated, id)` with negations and a negative constant's sign taken off.
+        fn unsigned(&self, id: Id) -> (bool, Id, Option<f64>) {
+            let mut neg = false;
+            let mut id = id;
+            loop {
+                if self.name(id).is_some() {
+                    return (neg, id, None);
+                }
+                match self.at(id) {
+                    Node::Neg(a) => {
+                        neg = !neg;
+                        id = a;
+                    }
+                    Node::Const(b) => {
+                        let x = f64::from_bits(b);
+                        return (neg ^ (x < 0.0), id, Some(x.abs()));
+                    }
+                    _ => return (neg, id, None),
+                }
+            }
+        }
+
+        /// The terms of an inlined sum: (minus, term).
+        fn terms(&self, id: Id, minus: bool, out: &mut Vec<(bool, Id)>) {
+            let (neg, id, _) = self.unsigned(id);
+            let minus = minus ^ neg;
+            if self.name(id).is_none() {
+                match self.at(id) {
+                    Node::Add(a, b) => {
+                        self.terms(a, minus, out);
+                        self.terms(b, minus, out);
+                        return;
+                    }
+                    Node::Sub(a, b) => {
+                        self.terms(a, minus, out);
+                        self.terms(b, !minus, out);
+                        return;
+                    }
+                    _ => {}
+                }
+            }
+            out.push((minus, id));
+        }
+
+        /// The factors of an inlined product, with its sign.
+        fn factors(&self, id: Id, neg: &mut bool, out: &mut Vec<Id>) {
+            let (n, id, _) = self.unsigned(id);
+            *neg ^= n;
+            if self.name(id).is_none() {
+                if let Node::Mul(a, b) = self.at(id) {
+                    self.factors(a, neg, out);
+                    self.factors(b, neg, out);
+                    return;
+                }
+            }
+            out.push(id);
+        }
+
+        fn node(&self, id: Id, ctx: Ctx, out: &mut Vec<Piece>) {
+            let (mut neg, core, _) = self.unsigned(id);
+            let inlined = self.name(core).is_none();
+            match self.at(core) {
+                Node::Add(..) | Node::Sub(..) if inlined => {
+                    // −(a + b) is written −a − b.
+                    let mut ts = Vec::new();
+                    self.terms(core, neg, &mut ts);
+                    let wrap = ctx != Ctx::Top;
+                    if wrap {
+                        self.open(out);
+                    }
+                    for (k, &(minus, t)) in ts.iter().enumerate() {
+                        let (n, fs) = self.product(t);
+                        let minus = minus ^ n;
+                        if k == 0 {
+                            if minus {
+                                out.push(text("-"));
+                            }
+                        } else {
+                            out.push(Piece::Op(minus));
+                        }
+                        self.factors_out(&fs, Ctx::Top, out);
+                    }
+                    if wrap {
+                        self.close(out);
+                    }
+                }
+                _ => {
+                    let fs = if inlined && matches!(self.at(core), Node::Mul(..)) {
+                        let (n, fs) = self.product(core);
+                        neg ^= n;
+                        fs
+                    } else {
+                        vec![core]
+                    };
+                    let wrap = (neg && ctx != Ctx::Top) || (fs.len() > 1 && ctx == Ctx::Divisor);
+                    if wrap {
+                        self.open(out);
+                    }
+                    if neg {
+                        out.push(text("-"));
+                    }
+                    self.factors_out(&fs, if wrap { Ctx::Top } else { ctx }, out);
+                    if wrap {
+                        self.close(out);
+                    }
+                }
+            }
+        }
+
+        /// The factors of a product (through inlined products and signs): its sign and the
+        /// factors, constants first, the rest in graph order.
+        fn product(&self, id: Id) -> (bool, Vec<Id>) {
+            let mut neg = false;
+            let mut fs = Vec::new();
+            self.factors(id, &mut neg, &mut fs);
+            let konst = |f: Id| self.name(f).is_none() && matches!(self.at(f), Node::Const(_));
+            fs.sort_by_key(|&f| (!konst(f), f));
+            (neg, fs)
+        }
+
+        /// Factors written side by side (`*` in text; a space, or `\cdot` before a number, in
+        /// LaTeX).
+        fn factors_out(&self, fs: &[Id], ctx: Ctx, out: &mut Vec<Piece>) {
+            for (k, &f) in fs.iter().enumerate() {
+                if k > 0 {
+                    let konst = self.name(f).is_none() && matches!(self.at(f), Node::Const(_));
+                    out.push(text(match (self.format, konst) {
+                        (Format::Text, _) => "*",
+                        (Format::Latex, true) => " \\cdot ",
+                        (Format::Latex, false) => " ",
+                    }));
+                }
+                self.atom(f, if fs.len() > 1 { Ctx::Factor } else { ctx }, out);
+            }
+        }
+
+        /// A node that is not a sum, product or negation written inline: its name, a
+        /// number, an input, a quotient or a square root (a sum or product inside, in
+        /// parentheses where `ctx` needs them).
+        fn atom(&self, id: Id, ctx: Ctx, out: &mut Vec<Piece>) {
+            let latex = self.format == Format::Latex;
+            if let Some(n) = self.name(id) {
+                out.push(text(n));
+                return;
+            }
+            match self.at(id) {
+                Node::Const(b) => out.push(Piece::Text(number(f64::from_bits(b).abs()))),
+                Node::Input(x) => out.push(Piece::Text(self.names.input(x, self.format))),
+                Node::Div(a, b) if latex => {
+                    out.push(text("\\frac{"));
+                    self.node(a, Ctx::Top, out);
+                    out.push(text("}{"));
+                    self.node(b, Ctx::Top, out);
+                    out.push(text("}"));
+                }
+                Node::Div(a, b) => {
+                    let wrap = ctx == Ctx::Divisor;
+                    if wrap {
+                        self.open(out);
+                    }
+                    self.node(a, Ctx::Factor, out);
+                    out.push(text("/"));
+                    self.node(b, Ctx::Divisor, out);
+                    if wrap {
+                        self.close(out);
+                    }
+                }
+                Node::Sqrt(a) => {
+                    out.push(text(if latex { "\\sqrt{" } else { "sqrt(" }));
+                    self.node(a, Ctx::Top, out);
+                    out.push(text(if latex { "}" } else { ")" }));
+                }
+                Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Neg(_) => {
+                    self.node(id, ctx, out)
+                }
+            }
+        }
+
+        fn open(&self, out: &mut Vec<Piece>) {
+            out.push(Piece::Open(
+                if self.format == Format::Latex {
+                    "\\left("
+                } else {
+                    "("
+                }
+                .to_string(),
+            ));
+        }
+
+        fn close(&self, out: &mut Vec<Piece>) {
+            out.push(Piece::Close(
+                if self.format == Format::Latex {
+                    "\\right)"
+                } else {
+                    ")"
+                }
+                .to_string(),
+            ));
+        }
+    }
+
+    /// The shortest decimal that reads back as `x` (`0.25`, `3.377e-9`).
+    fn number(x: f64) -> String {
+        let e = format!("{x:e}");
+        let exp: i32 = e
+            .split_once('e')
+            .and_then(|(_, k)| k.parse().ok())
+            .unwrap_or(0);
+        if (-4..15).contains(&exp) {
+            format!("{x}")
+        } else {
+            e
+        }
+    }
+}
