@@ -963,7 +963,10 @@ fn long_numeric_chains_print_as_computations_unless_expanded() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     has(&stderr, &["computation of each part", "`--expand`"]);
     assert!(text.contains("\n  x1 = "), "intermediate values:\n{text}");
-    assert!(text.contains("\n  b77 = ") && text.contains("\n  g7 = "), "{text}");
+    assert!(
+        text.contains("\n  b77 = ") && text.contains("\n  g7 = "),
+        "{text}"
+    );
     let out = dyngen(&["print", path, "--only", "g", "--expand"]);
     let closed = succeeds(&out);
     assert!(!closed.contains("x1 ="), "closed forms:\n{closed}");

@@ -592,13 +592,16 @@ fn latex_compiles_with_pdflatex() {
     std::fs::create_dir_all(&dir).expect("temp dir");
     // Panda (7 joints, numeric) is printed as computations.
     let panda = load("panda");
-    let panda_steps = dyngen::print::render_steps(&panda, Part::MODEL, Format::Latex)
-        .expect("prints");
+    let panda_steps =
+        dyngen::print::render_steps(&panda, Part::MODEL, Format::Latex).expect("prints");
     for (name, tex) in ["planar2", "puma560"]
         .iter()
         .map(|&name| {
             let r = load(name);
-            (name, render(&r, &Model::new(&r), Part::MODEL, Format::Latex))
+            (
+                name,
+                render(&r, &Model::new(&r), Part::MODEL, Format::Latex),
+            )
         })
         .chain([("panda_steps", panda_steps)])
     {

@@ -123,6 +123,27 @@ impl OpCount {
     }
 }
 
+/// An operand as the sign search sees it: the node behind its negations, the sign they give,
+/// and, for a constant, its sign (`1`, `-1`; `2` for zero; `0`: not a constant).
+#[derive(Copy, Clone)]
+struct SignRef {
+    base: u32,
+    sign: i8,
+    konst: i8,
+}
+
+/// A node as the sign search sees it: what kind of negation it may need, and its operands.
+enum SignOp {
+    /// `a + b` (or `a − b`, the second operand's sign flipped).
+    Sum(SignRef, SignRef),
+    /// `a · b` or `a / b`.
+    Product(SignRef, SignRef),
+    /// `√a`.
+    Sqrt(SignRef),
+    /// A leaf or a negation: never needs one.
+    Leaf,
+}
+
 /// The expression graph.
 #[derive(Clone, Debug, Default)]
 pub struct Graph {
@@ -542,55 +563,89 @@ impl Graph {
                 }
             }
         }
+        // The same lists flattened (the search reads them in its innermost loop).
+        let mut user_start: Vec<usize> = Vec::with_capacity(n + 1);
+        user_start.push(0);
+        let mut user_list: Vec<u32> = Vec::new();
+        for us in &users {
+            user_list.extend(us.iter().map(|&u| u as u32));
+            user_start.push(user_list.len());
+        }
+        drop(users);
+        let users_of = |v: usize| &user_list[user_start[v]..user_start[v + 1]];
         let mut out_signs: Vec<Vec<i8>> = vec![Vec::new(); n];
         for &o in outputs {
             let (b, s) = base[o.index()];
             out_signs[b.index()].push(s);
         }
         let mut p: Vec<i8> = vec![1; n];
-        // The sign with which reference `c` enters node `u`'s stored value, for a sum's term:
+        // Each node's operands, looked up once: the search evaluates `need` millions of times.
+        let refs: Vec<SignOp> = (0..n)
+            .map(|u| {
+                let r = |c: Id, neg: bool| {
+                    let (b, s) = base[c.index()];
+                    let konst = match konst(b) {
+                        None => 0,
+                        Some(x) if x == 0.0 => 2,
+                        Some(x) if x < 0.0 => -1,
+                        Some(_) => 1,
+                    };
+                    SignRef {
+                        base: b.index() as u32,
+                        sign: if neg { -s } else { s },
+                        konst,
+                    }
+                };
+                match self.nodes[u] {
+                    Node::Add(a, b) => SignOp::Sum(r(a, false), r(b, false)),
+                    Node::Sub(a, b) => SignOp::Sum(r(a, false), r(b, true)),
+                    Node::Mul(a, b) | Node::Div(a, b) => SignOp::Product(r(a, false), r(b, false)),
+                    Node::Sqrt(a) => SignOp::Sqrt(r(a, false)),
+                    Node::Neg(_) | Node::Const(_) | Node::Input(_) => SignOp::Leaf,
+                }
+            })
+            .collect();
+        // The sign with which reference `r` enters node `u`'s stored value, for a sum's term:
         // a constant's own sign, else the stored node's.
-        let term = |p: &[i8], u: usize, c: Id, neg: bool| -> i8 {
-            let (b, s) = base[c.index()];
-            let s = if neg { -s } else { s };
-            match konst(b) {
-                Some(x) => {
-                    if (f64::from(p[u] * s) * x) < 0.0 {
+        let term = |p: &[i8], u: usize, r: &SignRef| -> i8 {
+            match r.konst {
+                0 => p[u] * r.sign * p[r.base as usize],
+                2 => 1,
+                k => {
+                    if p[u] * r.sign * k < 0 {
                         -1
                     } else {
                         1
                     }
                 }
-                None => p[u] * s * p[b.index()],
             }
         };
         let need = |p: &[i8], u: usize| -> usize {
-            match self.nodes[u] {
-                Node::Add(a, b) | Node::Sub(a, b) => {
-                    let neg_b = matches!(self.nodes[u], Node::Sub(..));
-                    usize::from(term(p, u, a, false) < 0 && term(p, u, b, neg_b) < 0)
-                }
-                Node::Mul(a, b) | Node::Div(a, b) => {
-                    let (ba, sa) = base[a.index()];
-                    let (bb, sb) = base[b.index()];
-                    if konst(ba).is_some() || konst(bb).is_some() {
+            match &refs[u] {
+                SignOp::Sum(a, b) => usize::from(term(p, u, a) < 0 && term(p, u, b) < 0),
+                SignOp::Product(a, b) => {
+                    if a.konst != 0 || b.konst != 0 {
                         0
                     } else {
-                        usize::from(p[u] * sa * p[ba.index()] * sb * p[bb.index()] < 0)
+                        usize::from(
+                            p[u] * a.sign * p[a.base as usize] * b.sign * p[b.base as usize] < 0,
+                        )
                     }
                 }
-                Node::Sqrt(a) => {
-                    let (ba, sa) = base[a.index()];
-                    usize::from(konst(ba).is_none() && sa * p[ba.index()] < 0)
-                }
-                Node::Neg(_) | Node::Const(_) | Node::Input(_) => 0,
+                SignOp::Sqrt(a) => usize::from(a.konst == 0 && a.sign * p[a.base as usize] < 0),
+                SignOp::Leaf => 0,
             }
         };
         let out_cost = |p: &[i8], b: usize| -> usize {
             usize::from(out_signs[b].iter().any(|&s| s * p[b] < 0))
         };
         let local = |p: &[i8], v: usize| -> usize {
-            need(p, v) + users[v].iter().map(|&u| need(p, u)).sum::<usize>() + out_cost(p, v)
+            need(p, v)
+                + users_of(v)
+                    .iter()
+                    .map(|&u| need(p, u as usize))
+                    .sum::<usize>()
+                + out_cost(p, v)
         };
         let flippable: Vec<usize> = (0..n)
             .filter(|&i| {
@@ -638,6 +693,9 @@ impl Graph {
                 break;
             }
             let temp = 0.6 * (1.0 - f64::from(pass) / f64::from(passes)) + 0.02;
+            // The acceptance probabilities of small increases, computed once a pass (the same
+            // expression, so the same bits).
+            let odds: [f64; 8] = std::array::from_fn(|d| (-(d as f64) / temp).exp());
             for &v in &flippable {
                 let before = local(&p, v);
                 p[v] = -p[v];
@@ -646,7 +704,13 @@ impl Graph {
                 state ^= state >> 7;
                 state ^= state << 17;
                 let r = (state >> 11) as f64 / (1u64 << 53) as f64;
-                let accept = after <= before || r < (-((after - before) as f64) / temp).exp();
+                let accept = after <= before || {
+                    let d = after - before;
+                    r < match odds.get(d) {
+                        Some(&o) => o,
+                        None => (-(d as f64) / temp).exp(),
+                    }
+                };
                 if accept {
                     cost = cost + after - before;
                     if cost < best.0 {
