@@ -573,10 +573,11 @@ impl Graph {
         }
         drop(users);
         let users_of = |v: usize| &user_list[user_start[v]..user_start[v + 1]];
-        let mut out_signs: Vec<Vec<i8>> = vec![Vec::new(); n];
+        // The signs with which each node is an output: bit 0 for +, bit 1 for −.
+        let mut out_signs: Vec<u8> = vec![0; n];
         for &o in outputs {
             let (b, s) = base[o.index()];
-            out_signs[b.index()].push(s);
+            out_signs[b.index()] |= if s > 0 { 1 } else { 2 };
         }
         let mut p: Vec<i8> = vec![1; n];
         // Each node's operands, looked up once: the search evaluates `need` millions of times.
@@ -637,7 +638,9 @@ impl Graph {
             }
         };
         let out_cost = |p: &[i8], b: usize| -> usize {
-            usize::from(out_signs[b].iter().any(|&s| s * p[b] < 0))
+            // Stored with sign p, an output of the other sign needs a negation.
+            let other = if p[b] > 0 { 2 } else { 1 };
+            usize::from(out_signs[b] & other != 0)
         };
         let local = |p: &[i8], v: usize| -> usize {
             need(p, v)

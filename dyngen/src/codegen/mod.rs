@@ -1028,10 +1028,14 @@ fn regressor_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
 
 /// Each value's sign chosen to need fewest negations (same + − × ÷).
 fn choose_signs(fs: &mut [Function]) {
-    for f in fs {
+    // The functions are independent: searched on all cores.
+    let chosen = crate::par::map(fs, |f| {
         let (g, outs) = f.graph.with_chosen_signs(&f.outputs);
         let (old, new) = (f.graph.count(&f.outputs), g.count(&outs));
-        if new.neg < old.neg && new.arith() <= old.arith() {
+        (new.neg < old.neg && new.arith() <= old.arith()).then_some((g, outs))
+    });
+    for (f, c) in fs.iter_mut().zip(chosen) {
+        if let Some((g, outs)) = c {
             f.graph = g;
             f.outputs = outs;
         }
