@@ -1,7 +1,7 @@
 //! The `dyngen` command-line tool: print the symbolic model of a robot, evaluate it,
 //! generate exciting trajectories and identify its base parameters.
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
 use dyngen::outfile::{check_outputs, write_atomic};
@@ -81,167 +81,191 @@ enum FormatArg {
 #[derive(Subcommand)]
 enum Cmd {
     /// Print the symbolic model: B, Christoffel symbols, C, g, friction, equations of motion.
-    Print {
-        /// Robot description (YAML or URDF).
-        robot: PathBuf,
-        /// Output format.
-        #[arg(long, value_enum, default_value = "text")]
-        format: FormatArg,
-        /// Comma-separated parts to print (B, c, C, g, friction, tau, energy, J, contact, Y, pi, base).
-        #[arg(long, value_delimiter = ',')]
-        only: Option<Vec<String>>,
-        /// Keep every parameter symbolic, even those with a value in the file.
-        #[arg(long)]
-        symbolic: bool,
-        /// Expand the closed forms even for a chain that is printed as its computation (7
-        /// joints or more with numeric data, or numeric angles that are not multiples of
-        /// pi/2): long, and slow.
-        #[arg(long)]
-        expand: bool,
-    },
+    Print(PrintArgs),
     /// Evaluate the model numerically and print JSON with B, C, g, tau, J, pose, Y, pi, Yb and pib.
-    Eval {
-        /// Robot description (YAML or URDF).
-        robot: PathBuf,
-        /// Joint positions, comma-separated.
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        q: Option<Vec<f64>>,
-        /// Joint velocities (default zero).
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        qd: Option<Vec<f64>>,
-        /// Joint accelerations (default zero).
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        qdd: Option<Vec<f64>>,
-        /// A JSON file with an array of {"q": [...], "qd": [...], "qdd": [...]}.
-        #[arg(long, conflicts_with_all = ["q", "qd", "qdd"])]
-        states: Option<PathBuf>,
-        /// Include friction F_v q̇ + F_s sgn(q̇) in tau.
-        #[arg(long)]
-        friction: bool,
-        /// Give a free symbol a value or override one: name=value (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-    },
+    Eval(EvalArgs),
     /// Identify the base dynamic parameters from samples by least squares (SVD) and print JSON
     /// with names, pib, std_err, cond, residual and warnings; warnings also go to stderr.
-    Identify {
-        /// Robot description (YAML or URDF).
-        robot: PathBuf,
-        /// Samples: CSV with the header q1..qn,qd1..qdn,qdd1..qddn,tau1..taun.
-        #[arg(long, value_name = "SAMPLES.csv")]
-        data: PathBuf,
-        /// Give a free symbol a value or override one: name=value (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-    },
+    Identify(IdentifyArgs),
     /// Write samples of an exciting trajectory (a finite Fourier series per joint) with
     /// torques from the exact model (friction included) as CSV for `dyngen identify`.
-    Excite {
-        /// Robot description (YAML or URDF); every dynamic parameter needs a value.
-        robot: PathBuf,
-        /// Duration in seconds.
-        #[arg(long, default_value_t = 20.0)]
-        duration: f64,
-        /// Sampling rate in Hz.
-        #[arg(long, default_value_t = 100.0)]
-        rate: f64,
-        /// Number of harmonics.
-        #[arg(long, default_value_t = 5)]
-        harmonics: usize,
-        /// Fundamental frequency in Hz.
-        #[arg(long, default_value_t = 0.1)]
-        freq: f64,
-        /// Bound on |q_i − q0_i| (rad; m for prismatic joints).
-        #[arg(long, default_value_t = 0.8)]
-        amplitude: f64,
-        /// Seed of the random Fourier coefficients and of the noise.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Torque noise as a relative standard deviation (0.01 = 1 % of each joint's τ RMS).
-        #[arg(long, default_value_t = 0.0)]
-        noise: f64,
-        /// Give a free symbol a value or override one: name=value (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-        /// Output file (stdout if absent).
-        #[arg(short = 'o', long = "output", value_name = "SAMPLES.csv")]
-        output: Option<PathBuf>,
-    },
+    Excite(ExciteArgs),
     /// Generate a self-contained, allocation-free Rust module with the robot's dynamics.
-    Generate {
-        /// Robot description (YAML or URDF).
-        robot: PathBuf,
-        /// Output file (stdout if absent).
-        #[arg(short = 'o', long = "output", value_name = "FILE.rs")]
-        output: Option<PathBuf>,
-        /// Scalar type of the generated code.
-        #[arg(long, value_enum, default_value = "f64")]
-        scalar: ScalarArg,
-        /// Compute sin/cos with `::libm` instead of std (for no_std targets).
-        #[arg(long)]
-        libm: bool,
-        /// Module name (default: the robot's name).
-        #[arg(long)]
-        module: Option<String>,
-        /// Also implement `dyngen_rt::Model<N>` (f64 or generic; the crate then depends on
-        /// dyngen-rt).
-        #[arg(long)]
-        runtime: bool,
-        /// Fuse each product that feeds one sum into a multiply-add (`mul_add`) where the
-        /// target has FMA (e.g. built with `-C target-cpu=native`); needs std math.
-        #[arg(long, conflicts_with = "libm")]
-        fma: bool,
-    },
+    Generate(GenerateArgs),
     /// Simulate the direct dynamics (RK4 or semi-implicit Euler) under a controller and write
     /// the trajectory as CSV (t,q1..qn,qd1..qdn,tau1..taun,T,U,E; one row per step, t = 0
     /// included) and optionally an SVG plot of q and the energies.
-    Simulate {
-        /// Robot description (YAML); every parameter needs a value (`--set`).
-        robot: PathBuf,
-        /// Initial joint positions, comma-separated (default zero).
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        q0: Option<Vec<f64>>,
-        /// Initial joint velocities (default zero).
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        qd0: Option<Vec<f64>>,
-        /// Simulated time in seconds.
-        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-        duration: f64,
-        /// Time step in seconds.
-        #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
-        dt: f64,
-        /// Integration scheme.
-        #[arg(long, value_enum, default_value = "rk4")]
-        integrator: IntegratorArg,
-        /// Controller: passive (tau = 0), gravity-comp (tau = g(q)) or computed-torque
-        /// (tracks q0 + A (1 - cos 2 pi f t) on every joint).
-        #[arg(long, value_enum, default_value = "passive")]
-        controller: ControllerArg,
-        /// Amplitude A of the computed-torque reference (rad or m).
-        #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
-        ref_amplitude: f64,
-        /// Frequency f of the computed-torque reference (Hz).
-        #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
-        ref_freq: f64,
-        /// Natural frequency of the computed-torque error dynamics (rad/s): Kp = w^2, Kd = 2w.
-        #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
-        omega_n: f64,
-        /// Leave out the description's friction.
-        #[arg(long)]
-        no_friction: bool,
-        /// CSV output file.
-        #[arg(long, value_name = "OUT.csv")]
-        csv: PathBuf,
-        /// SVG plot of q and T, U, E against t.
-        #[arg(long, value_name = "OUT.svg")]
-        plot: Option<PathBuf>,
-        /// Give a free symbol a value or override one: name=value (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-        /// Most steps (CSV rows) a run may take; checked before the simulation starts.
-        #[arg(long, value_name = "N", default_value_t = dyngen_cli::simulate::MAX_STEPS)]
-        max_steps: u64,
-    },
+    Simulate(SimulateArgs),
+}
+
+/// The arguments of `dyngen print`.
+#[derive(Args)]
+struct PrintArgs {
+    /// Robot description (YAML or URDF).
+    robot: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: FormatArg,
+    /// Comma-separated parts to print (B, c, C, g, friction, tau, energy, J, contact, Y, pi, base).
+    #[arg(long, value_delimiter = ',')]
+    only: Option<Vec<String>>,
+    /// Keep every parameter symbolic, even those with a value in the file.
+    #[arg(long)]
+    symbolic: bool,
+    /// Expand the closed forms even for a chain that is printed as its computation (7
+    /// joints or more with numeric data, or numeric angles that are not multiples of
+    /// pi/2): long, and slow.
+    #[arg(long)]
+    expand: bool,
+}
+
+/// The arguments of `dyngen eval`.
+#[derive(Args)]
+struct EvalArgs {
+    /// Robot description (YAML or URDF).
+    robot: PathBuf,
+    /// Joint positions, comma-separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    q: Option<Vec<f64>>,
+    /// Joint velocities (default zero).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    qd: Option<Vec<f64>>,
+    /// Joint accelerations (default zero).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    qdd: Option<Vec<f64>>,
+    /// A JSON file with an array of {"q": [...], "qd": [...], "qdd": [...]}.
+    #[arg(long, conflicts_with_all = ["q", "qd", "qdd"])]
+    states: Option<PathBuf>,
+    /// Include friction F_v q̇ + F_s sgn(q̇) in tau.
+    #[arg(long)]
+    friction: bool,
+    /// Give a free symbol a value or override one: name=value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+}
+
+/// The arguments of `dyngen identify`.
+#[derive(Args)]
+struct IdentifyArgs {
+    /// Robot description (YAML or URDF).
+    robot: PathBuf,
+    /// Samples: CSV with the header q1..qn,qd1..qdn,qdd1..qddn,tau1..taun.
+    #[arg(long, value_name = "SAMPLES.csv")]
+    data: PathBuf,
+    /// Give a free symbol a value or override one: name=value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+}
+
+/// The arguments of `dyngen excite`.
+#[derive(Args)]
+struct ExciteArgs {
+    /// Robot description (YAML or URDF); every dynamic parameter needs a value.
+    robot: PathBuf,
+    /// Duration in seconds.
+    #[arg(long, default_value_t = 20.0)]
+    duration: f64,
+    /// Sampling rate in Hz.
+    #[arg(long, default_value_t = 100.0)]
+    rate: f64,
+    /// Number of harmonics.
+    #[arg(long, default_value_t = 5)]
+    harmonics: usize,
+    /// Fundamental frequency in Hz.
+    #[arg(long, default_value_t = 0.1)]
+    freq: f64,
+    /// Bound on |q_i − q0_i| (rad; m for prismatic joints).
+    #[arg(long, default_value_t = 0.8)]
+    amplitude: f64,
+    /// Seed of the random Fourier coefficients and of the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Torque noise as a relative standard deviation (0.01 = 1 % of each joint's τ RMS).
+    #[arg(long, default_value_t = 0.0)]
+    noise: f64,
+    /// Give a free symbol a value or override one: name=value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Output file (stdout if absent).
+    #[arg(short = 'o', long = "output", value_name = "SAMPLES.csv")]
+    output: Option<PathBuf>,
+}
+
+/// The arguments of `dyngen generate`.
+#[derive(Args)]
+struct GenerateArgs {
+    /// Robot description (YAML or URDF).
+    robot: PathBuf,
+    /// Output file (stdout if absent).
+    #[arg(short = 'o', long = "output", value_name = "FILE.rs")]
+    output: Option<PathBuf>,
+    /// Scalar type of the generated code.
+    #[arg(long, value_enum, default_value = "f64")]
+    scalar: ScalarArg,
+    /// Compute sin/cos with `::libm` instead of std (for no_std targets).
+    #[arg(long)]
+    libm: bool,
+    /// Module name (default: the robot's name).
+    #[arg(long)]
+    module: Option<String>,
+    /// Also implement `dyngen_rt::Model<N>` (f64 or generic; the crate then depends on
+    /// dyngen-rt).
+    #[arg(long)]
+    runtime: bool,
+    /// Fuse each product that feeds one sum into a multiply-add (`mul_add`) where the
+    /// target has FMA (e.g. built with `-C target-cpu=native`); needs std math.
+    #[arg(long, conflicts_with = "libm")]
+    fma: bool,
+}
+
+/// The arguments of `dyngen simulate`.
+#[derive(Args)]
+struct SimulateArgs {
+    /// Robot description (YAML); every parameter needs a value (`--set`).
+    robot: PathBuf,
+    /// Initial joint positions, comma-separated (default zero).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    q0: Option<Vec<f64>>,
+    /// Initial joint velocities (default zero).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    qd0: Option<Vec<f64>>,
+    /// Simulated time in seconds.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    duration: f64,
+    /// Time step in seconds.
+    #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
+    dt: f64,
+    /// Integration scheme.
+    #[arg(long, value_enum, default_value = "rk4")]
+    integrator: IntegratorArg,
+    /// Controller: passive (tau = 0), gravity-comp (tau = g(q)) or computed-torque
+    /// (tracks q0 + A (1 - cos 2 pi f t) on every joint).
+    #[arg(long, value_enum, default_value = "passive")]
+    controller: ControllerArg,
+    /// Amplitude A of the computed-torque reference (rad or m).
+    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    ref_amplitude: f64,
+    /// Frequency f of the computed-torque reference (Hz).
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    ref_freq: f64,
+    /// Natural frequency of the computed-torque error dynamics (rad/s): Kp = w^2, Kd = 2w.
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+    omega_n: f64,
+    /// Leave out the description's friction.
+    #[arg(long)]
+    no_friction: bool,
+    /// CSV output file.
+    #[arg(long, value_name = "OUT.csv")]
+    csv: PathBuf,
+    /// SVG plot of q and T, U, E against t.
+    #[arg(long, value_name = "OUT.svg")]
+    plot: Option<PathBuf>,
+    /// Give a free symbol a value or override one: name=value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Most steps (CSV rows) a run may take; checked before the simulation starts.
+    #[arg(long, value_name = "N", default_value_t = dyngen_cli::simulate::MAX_STEPS)]
+    max_steps: u64,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -345,288 +369,321 @@ fn warn(r: &Robot) {
 fn run(cli: Cli) -> Result<String, Error> {
     let chain = chain_options(&cli)?;
     match cli.cmd {
-        Cmd::Print {
-            robot,
-            format,
-            only,
-            symbolic,
-            expand,
-        } => {
-            let keep = if symbolic { Keep::All } else { Keep::None };
-            let r = Robot::from_file(&robot, &load_options(&chain, keep, Vec::new()))?;
-            warn(&r);
-            let parts = match only {
-                Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
-                None => Part::MODEL.to_vec(),
-            };
-            let fmt = match format {
-                FormatArg::Text => Format::Text,
-                FormatArg::Latex => Format::Latex,
-            };
-            let b = match expand {
-                true => dyngen::lagrange::inertia_matrix(&r),
-                false => match Printout::of(&r, &parts) {
-                    Printout::Closed(b) => b,
-                    Printout::Steps => {
-                        note(&format!(
-                            "note: `{}` is printed as the computation of each part, not as \
-                             expanded closed forms; `--expand` expands them (long)",
-                            r.name
-                        ));
-                        return dyngen::print::render_steps(&r, &parts, fmt);
-                    }
-                },
-            };
-            if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
-                eprintln!(
-                    "warning: {w}; print fewer with `--only` (e.g. `--only B,g`), or use `eval` \
-                     or `generate`, which do not expand them"
-                );
+        Cmd::Print(a) => print(&chain, a),
+        Cmd::Eval(a) => eval(&chain, a),
+        Cmd::Identify(a) => identify(&chain, a),
+        Cmd::Excite(a) => excite(&chain, a),
+        Cmd::Generate(a) => generate(&chain, a),
+        Cmd::Simulate(a) => simulate(&chain, a),
+    }
+}
+
+/// `dyngen print`.
+fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
+    let PrintArgs {
+        robot,
+        format,
+        only,
+        symbolic,
+        expand,
+    } = a;
+    let keep = if symbolic { Keep::All } else { Keep::None };
+    let r = Robot::from_file(&robot, &load_options(chain, keep, Vec::new()))?;
+    warn(&r);
+    let parts = match only {
+        Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
+        None => Part::MODEL.to_vec(),
+    };
+    let fmt = match format {
+        FormatArg::Text => Format::Text,
+        FormatArg::Latex => Format::Latex,
+    };
+    let b = match expand {
+        true => dyngen::lagrange::inertia_matrix(&r),
+        false => match Printout::of(&r, &parts) {
+            Printout::Closed(b) => b,
+            Printout::Steps => {
+                note(&format!(
+                    "note: `{}` is printed as the computation of each part, not as \
+                     expanded closed forms; `--expand` expands them (long)",
+                    r.name
+                ));
+                return dyngen::print::render_steps(&r, &parts, fmt);
             }
-            let model = Model::with_inertia(&r, b);
-            Ok(render(&r, &model, &parts, fmt))
-        }
-        Cmd::Eval {
-            robot,
-            q,
-            qd,
-            qdd,
-            states,
-            friction,
-            set,
-        } => {
-            let r = load(&chain, &robot, &set)?;
-            let params = r.param_values(&[])?;
-            // A state of the wrong length fails before the model is derived.
-            if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
-                let n = r.dof();
-                let what = if r.coupled.is_empty() {
-                    "joints".to_string()
-                } else {
-                    format!(
-                        "coordinates ({} joints, {} of them coupled)",
-                        r.n(),
-                        r.coupled.len()
-                    )
-                };
-                return Err(Error::Invalid(format!(
-                    "`q` has {} values but the robot has {n} {what}: give {n}",
-                    q.len()
-                )));
-            }
-            let ev = Evaluator::new(&r);
-            match states {
-                Some(path) => {
-                    let label = path.display().to_string();
-                    let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
-                        path: label.clone(),
-                        source: e,
-                    })?;
-                    let list: Vec<State> = serde_json::from_str(&text).map_err(|e| {
-                        Error::Input(Box::new(
-                            dyngen::Diagnostic::at(&label, dyngen::Pos::new(e.line() as u32, e.column() as u32), e.to_string())
-                                .with_hint("expected a JSON array of {\"q\": [...], \"qd\": [...], \"qdd\": [...]}"),
-                        ))
-                    })?;
-                    let mut out = Vec::with_capacity(list.len());
-                    for (k, s) in list.iter().enumerate() {
-                        let e = ev.evaluate(&params, s, friction).map_err(|e| match e {
-                            Error::Invalid(m) => {
-                                Error::Invalid(format!("{label}: state {}: {m}", k + 1))
-                            }
-                            other => other,
-                        })?;
-                        out.push(e);
-                    }
-                    Ok(serde_json::to_string_pretty(&out).expect("serialisable") + "\n")
-                }
-                None => {
-                    let q = q.ok_or_else(|| Error::Invalid("give the joint positions with `--q 0.1,0.2,…` or a file with `--states FILE`".into()))?;
-                    let s = State {
-                        q,
-                        qd: qd.unwrap_or_default(),
-                        qdd: qdd.unwrap_or_default(),
-                    };
-                    let e = ev.evaluate(&params, &s, friction)?;
-                    Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n")
-                }
-            }
-        }
-        Cmd::Identify { robot, data, set } => {
-            let r = load(&chain, &robot, &set)?;
-            let label = data.display().to_string();
-            let file = std::fs::File::open(&data).map_err(|e| Error::Io {
+        },
+    };
+    if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
+        eprintln!(
+            "warning: {w}; print fewer with `--only` (e.g. `--only B,g`), or use `eval` \
+             or `generate`, which do not expand them"
+        );
+    }
+    let model = Model::with_inertia(&r, b);
+    Ok(render(&r, &model, &parts, fmt))
+}
+
+/// `dyngen eval`.
+fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
+    let EvalArgs {
+        robot,
+        q,
+        qd,
+        qdd,
+        states,
+        friction,
+        set,
+    } = a;
+    let r = load(chain, &robot, &set)?;
+    let params = r.param_values(&[])?;
+    // A state of the wrong length fails before the model is derived.
+    if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
+        let n = r.dof();
+        let what = if r.coupled.is_empty() {
+            "joints".to_string()
+        } else {
+            format!(
+                "coordinates ({} joints, {} of them coupled)",
+                r.n(),
+                r.coupled.len()
+            )
+        };
+        return Err(Error::Invalid(format!(
+            "`q` has {} values but the robot has {n} {what}: give {n}",
+            q.len()
+        )));
+    }
+    let ev = Evaluator::new(&r);
+    match states {
+        Some(path) => {
+            let label = path.display().to_string();
+            let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
                 path: label.clone(),
                 source: e,
             })?;
-            // The rows stream from the file into the least-squares problem: memory does not
-            // grow with the number of samples.
-            let reader = identify::SampleReader::new(
-                &label,
-                std::io::BufReader::with_capacity(1 << 16, file),
-                r.dof(),
-            )?;
-            let in_file = |e: Error| match e {
-                Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
-                other => other,
-            };
-            let ident = identify::Identifier::new(&r, &[]).map_err(in_file)?;
-            let mut acc = ident.accumulator();
-            for s in reader {
-                acc.push(&s?).map_err(in_file)?;
+            let list: Vec<State> = serde_json::from_str(&text).map_err(|e| {
+                Error::Input(Box::new(
+                    dyngen::Diagnostic::at(
+                        &label,
+                        dyngen::Pos::new(e.line() as u32, e.column() as u32),
+                        e.to_string(),
+                    )
+                    .with_hint(
+                        "expected a JSON array of {\"q\": [...], \"qd\": [...], \"qdd\": [...]}",
+                    ),
+                ))
+            })?;
+            let mut out = Vec::with_capacity(list.len());
+            for (k, s) in list.iter().enumerate() {
+                let e = ev.evaluate(&params, s, friction).map_err(|e| match e {
+                    Error::Invalid(m) => Error::Invalid(format!("{label}: state {}: {m}", k + 1)),
+                    other => other,
+                })?;
+                out.push(e);
             }
-            let id = acc.finish().map_err(in_file)?;
-            for w in &id.warnings {
-                note(&format!("warning: {w}"));
-            }
-            Ok(serde_json::to_string_pretty(&id).expect("serialisable") + "\n")
+            Ok(serde_json::to_string_pretty(&out).expect("serialisable") + "\n")
         }
-        Cmd::Excite {
-            robot,
-            duration,
-            rate,
-            harmonics,
-            freq,
-            amplitude,
-            seed,
-            noise,
-            set,
-            output,
-        } => {
-            if let Some(path) = &output {
-                check_outputs(&[&robot], &[("-o", path)])?;
-            }
-            let r = load(&chain, &robot, &set)?;
-            let ex = Excitation {
-                harmonics,
-                base_freq_hz: freq,
-                amplitude,
-                seed,
+        None => {
+            let q = q.ok_or_else(|| {
+                Error::Invalid(
+                    "give the joint positions with `--q 0.1,0.2,…` or a file with `--states FILE`"
+                        .into(),
+                )
+            })?;
+            let s = State {
+                q,
+                qd: qd.unwrap_or_default(),
+                qdd: qdd.unwrap_or_default(),
             };
-            let samples = identify::excitation_samples(&r, &ex, duration, rate, noise)?;
-            let csv = identify::write_samples_csv(&samples, r.dof());
-            match output {
-                None => Ok(csv),
-                Some(path) => {
-                    write_atomic(&path, csv.as_bytes())?;
-                    note(&format!(
-                        "wrote {} samples to {}",
-                        samples.len(),
-                        path.display()
-                    ));
-                    Ok(String::new())
-                }
-            }
-        }
-        Cmd::Generate {
-            robot,
-            output,
-            scalar,
-            libm,
-            module,
-            runtime,
-            fma,
-        } => {
-            if let Some(path) = &output {
-                check_outputs(&[&robot], &[("-o", path)])?;
-            }
-            let r = Robot::from_file(&robot, &load_options(&chain, Keep::None, Vec::new()))?;
-            warn(&r);
-            let opts = dyngen::codegen::Options {
-                module,
-                scalar: match scalar {
-                    ScalarArg::F64 => dyngen::codegen::Scalar::F64,
-                    ScalarArg::F32 => dyngen::codegen::Scalar::F32,
-                    ScalarArg::Generic => dyngen::codegen::Scalar::Generic,
-                },
-                math: if libm {
-                    dyngen::codegen::Math::Libm
-                } else {
-                    dyngen::codegen::Math::Std
-                },
-                source: robot.display().to_string(),
-                runtime,
-                fma,
-                face: dyngen::Face::Cli,
-            };
-            let code = dyngen::codegen::generate(&r, &opts)?;
-            match output {
-                None => Ok(code),
-                Some(path) => {
-                    write_atomic(&path, code.as_bytes())?;
-                    Ok(String::new())
-                }
-            }
-        }
-        Cmd::Simulate {
-            robot,
-            q0,
-            qd0,
-            duration,
-            dt,
-            integrator,
-            controller,
-            ref_amplitude,
-            ref_freq,
-            omega_n,
-            no_friction,
-            csv,
-            plot,
-            set,
-            max_steps,
-        } => {
-            use dyngen_cli::simulate::{self, ControllerKind, Interpreter};
-            // Before any work: the step cap and outputs that would clobber an input.
-            simulate::check_steps(duration, dt, max_steps)?;
-            let mut outputs = vec![("--csv", csv.as_path())];
-            if let Some(p) = &plot {
-                outputs.push(("--plot", p.as_path()));
-            }
-            check_outputs(&[&robot], &outputs)?;
-            let r = load(&chain, &robot, &set)?;
-            let interp = Interpreter::new(&r)?;
-            let cfg = simulate::Config {
-                q0: q0.unwrap_or_else(|| vec![0.0; r.dof()]),
-                qd0: qd0.unwrap_or_default(),
-                duration,
-                dt,
-                integrator: match integrator {
-                    IntegratorArg::Rk4 => dyngen_rt::sim::Integrator::Rk4,
-                    IntegratorArg::Euler => dyngen_rt::sim::Integrator::SemiImplicitEuler,
-                },
-                controller: match controller {
-                    ControllerArg::Passive => ControllerKind::Passive,
-                    ControllerArg::GravityComp => ControllerKind::GravityComp,
-                    ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
-                },
-                no_friction,
-                ref_amplitude,
-                ref_freq,
-                omega_n,
-                csv: csv.clone(),
-                plot: plot.clone(),
-                progress: true,
-                max_steps,
-            };
-            let s = simulate::run(&interp, &cfg)?;
-            let mut out = format!(
-                "{}: {} rows (t = 0 to {} s, dt = {dt}) in {:.2} s; E(0) = {}, E(end) = {}, max |E - E(0)| relative = {:.3e}\n",
-                r.name,
-                s.rows,
-                (s.rows.saturating_sub(1)) as f64 * dt,
-                s.seconds,
-                s.e0,
-                s.e_end,
-                s.energy_drift
-            );
-            if let Some(e) = s.tracking_error {
-                out += &format!("computed torque: max |q_d - q| = {e:.3e}\n");
-            }
-            out += &format!("wrote {}\n", csv.display());
-            if let Some(p) = plot {
-                out += &format!("wrote {}\n", p.display());
-            }
-            Ok(out)
+            let e = ev.evaluate(&params, &s, friction)?;
+            Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n")
         }
     }
+}
+
+/// `dyngen identify`.
+fn identify(chain: &LoadOptions, a: IdentifyArgs) -> Result<String, Error> {
+    let IdentifyArgs { robot, data, set } = a;
+    let r = load(chain, &robot, &set)?;
+    let label = data.display().to_string();
+    let file = std::fs::File::open(&data).map_err(|e| Error::Io {
+        path: label.clone(),
+        source: e,
+    })?;
+    // The rows stream from the file into the least-squares problem: memory does not
+    // grow with the number of samples.
+    let reader = identify::SampleReader::new(
+        &label,
+        std::io::BufReader::with_capacity(1 << 16, file),
+        r.dof(),
+    )?;
+    let in_file = |e: Error| match e {
+        Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
+        other => other,
+    };
+    let ident = identify::Identifier::new(&r, &[]).map_err(in_file)?;
+    let mut acc = ident.accumulator();
+    for s in reader {
+        acc.push(&s?).map_err(in_file)?;
+    }
+    let id = acc.finish().map_err(in_file)?;
+    for w in &id.warnings {
+        note(&format!("warning: {w}"));
+    }
+    Ok(serde_json::to_string_pretty(&id).expect("serialisable") + "\n")
+}
+
+/// `dyngen excite`.
+fn excite(chain: &LoadOptions, a: ExciteArgs) -> Result<String, Error> {
+    let ExciteArgs {
+        robot,
+        duration,
+        rate,
+        harmonics,
+        freq,
+        amplitude,
+        seed,
+        noise,
+        set,
+        output,
+    } = a;
+    if let Some(path) = &output {
+        check_outputs(&[&robot], &[("-o", path)])?;
+    }
+    let r = load(chain, &robot, &set)?;
+    let ex = Excitation {
+        harmonics,
+        base_freq_hz: freq,
+        amplitude,
+        seed,
+    };
+    let samples = identify::excitation_samples(&r, &ex, duration, rate, noise)?;
+    let csv = identify::write_samples_csv(&samples, r.dof());
+    match output {
+        None => Ok(csv),
+        Some(path) => {
+            write_atomic(&path, csv.as_bytes())?;
+            note(&format!(
+                "wrote {} samples to {}",
+                samples.len(),
+                path.display()
+            ));
+            Ok(String::new())
+        }
+    }
+}
+
+/// `dyngen generate`.
+fn generate(chain: &LoadOptions, a: GenerateArgs) -> Result<String, Error> {
+    let GenerateArgs {
+        robot,
+        output,
+        scalar,
+        libm,
+        module,
+        runtime,
+        fma,
+    } = a;
+    if let Some(path) = &output {
+        check_outputs(&[&robot], &[("-o", path)])?;
+    }
+    let r = Robot::from_file(&robot, &load_options(chain, Keep::None, Vec::new()))?;
+    warn(&r);
+    let opts = dyngen::codegen::Options {
+        module,
+        scalar: match scalar {
+            ScalarArg::F64 => dyngen::codegen::Scalar::F64,
+            ScalarArg::F32 => dyngen::codegen::Scalar::F32,
+            ScalarArg::Generic => dyngen::codegen::Scalar::Generic,
+        },
+        math: if libm {
+            dyngen::codegen::Math::Libm
+        } else {
+            dyngen::codegen::Math::Std
+        },
+        source: robot.display().to_string(),
+        runtime,
+        fma,
+        face: dyngen::Face::Cli,
+    };
+    let code = dyngen::codegen::generate(&r, &opts)?;
+    match output {
+        None => Ok(code),
+        Some(path) => {
+            write_atomic(&path, code.as_bytes())?;
+            Ok(String::new())
+        }
+    }
+}
+
+/// `dyngen simulate`.
+fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
+    let SimulateArgs {
+        robot,
+        q0,
+        qd0,
+        duration,
+        dt,
+        integrator,
+        controller,
+        ref_amplitude,
+        ref_freq,
+        omega_n,
+        no_friction,
+        csv,
+        plot,
+        set,
+        max_steps,
+    } = a;
+    use dyngen_cli::simulate::{self, ControllerKind, Interpreter};
+    // Before any work: the step cap and outputs that would clobber an input.
+    simulate::check_steps(duration, dt, max_steps)?;
+    let mut outputs = vec![("--csv", csv.as_path())];
+    if let Some(p) = &plot {
+        outputs.push(("--plot", p.as_path()));
+    }
+    check_outputs(&[&robot], &outputs)?;
+    let r = load(chain, &robot, &set)?;
+    let interp = Interpreter::new(&r)?;
+    let cfg = simulate::Config {
+        q0: q0.unwrap_or_else(|| vec![0.0; r.dof()]),
+        qd0: qd0.unwrap_or_default(),
+        duration,
+        dt,
+        integrator: match integrator {
+            IntegratorArg::Rk4 => dyngen_rt::sim::Integrator::Rk4,
+            IntegratorArg::Euler => dyngen_rt::sim::Integrator::SemiImplicitEuler,
+        },
+        controller: match controller {
+            ControllerArg::Passive => ControllerKind::Passive,
+            ControllerArg::GravityComp => ControllerKind::GravityComp,
+            ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
+        },
+        no_friction,
+        ref_amplitude,
+        ref_freq,
+        omega_n,
+        csv: csv.clone(),
+        plot: plot.clone(),
+        progress: true,
+        max_steps,
+    };
+    let s = simulate::run(&interp, &cfg)?;
+    let mut out = format!(
+        "{}: {} rows (t = 0 to {} s, dt = {dt}) in {:.2} s; E(0) = {}, E(end) = {}, max |E - E(0)| relative = {:.3e}\n",
+        r.name,
+        s.rows,
+        (s.rows.saturating_sub(1)) as f64 * dt,
+        s.seconds,
+        s.e0,
+        s.e_end,
+        s.energy_drift
+    );
+    if let Some(e) = s.tracking_error {
+        out += &format!("computed torque: max |q_d - q| = {e:.3e}\n");
+    }
+    out += &format!("wrote {}\n", csv.display());
+    if let Some(p) = plot {
+        out += &format!("wrote {}\n", p.display());
+    }
+    Ok(out)
 }
