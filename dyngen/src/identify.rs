@@ -179,7 +179,10 @@ impl YbProgram {
         let leaves = lower::Leaves::new(robot, params, &[])?;
         let idx: Vec<usize> = base.params.iter().map(|b| b.std).collect();
         let mut best: Option<(usize, Graph, Vec<Id>)> = None;
-        for combine in [true, false] {
+        for combine in [
+            regressor_ne::Combine::SlotsFirst,
+            regressor_ne::Combine::ProjectionsAfter,
+        ] {
             let mut g = Graph::sharing_negated_differences();
             let cols = regressor_ne::regressor_columns(
                 &mut g,

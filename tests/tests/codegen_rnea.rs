@@ -3,7 +3,7 @@
 
 use dyngen::codegen::graph::{Graph, Input};
 use dyngen::codegen::lower::Leaves;
-use dyngen::codegen::rnea::newton_euler;
+use dyngen::codegen::rnea::{newton_euler, Terms};
 use dyngen::{LoadOptions, Robot};
 use dyngen_tests::{rel_err, robot_paths, RefRobot};
 use rand::{Rng, SeedableRng};
@@ -28,7 +28,7 @@ fn graph_newton_euler_matches_the_reference() {
         }
         let reference = RefRobot::new(&r, &vals);
         let mut g = Graph::new();
-        let tau = newton_euler(&mut g, &leaves, &r, true, true).expect("graph");
+        let tau = newton_euler(&mut g, &leaves, &r, Terms::ALL).expect("graph");
         let n = r.n();
         let offsets: Vec<f64> = r
             .links
@@ -85,7 +85,7 @@ fn op_counts_with_symbolic_standard_parameters() {
         let free: Vec<_> = reg.params.iter().map(|p| p.var).collect();
         let leaves = Leaves::new(r, &vals, &free).expect("leaves");
         let mut g = Graph::new();
-        let tau = newton_euler(&mut g, &leaves, r, true, true).expect("graph");
+        let tau = newton_euler(&mut g, &leaves, r, Terms::ALL).expect("graph");
         let ops = g.count(&tau);
         eprintln!(
             "{name} with symbolic standard parameters: {} mul, {} add ({} total)",

@@ -40,6 +40,7 @@ use graph::{Graph, Id, Input, Node, OpCount};
 use lower::Leaves;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
+use regressor_ne::Combine;
 
 /// Scalar type of the generated code (`FromStr`: `f64`, `f32`, `generic`).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -819,211 +820,263 @@ fn inverse_dynamics_function(ing: &Ingredients<'_>, id_ne: Option<Candidate>) ->
 /// Newton–Euler graph, or the projections of the links' unit wrenches onto the joint twists,
 /// whichever needs fewest operations.
 fn regressor_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
-    let Ingredients {
-        robot,
-        coupled,
-        values,
-        free_vars,
-        reg,
-        bp,
-        leaves,
-        ..
-    } = ing;
-    let n = robot.dof();
-    let mut fs = Vec::new();
-    if *coupled {
-        // The reduced regressor's closed forms.
-        for (func, polys) in [
-            (Func::Regressor, mat_of(&reg.y)),
-            (Func::BaseRegressor, mat_of(&bp.yb)),
-        ] {
-            let mut c = build(leaves, func, "", &polys)?;
-            c.doc = format!(
-                "{}, by Horner on the expanded columns ({} + − × ÷).",
-                func.about(),
-                c.ops().arith()
-            );
-            fs.push(c);
-        }
-    } else {
-        // Regressors: Horner on the expanded columns, or the derivatives ∂τ/∂π of the
-        // Newton–Euler graph run with the standard parameters as inputs (it is linear in them),
-        // whichever needs fewer operations.
-        let std_leaves = {
-            let mut vars = free_vars.clone();
-            vars.extend(reg.params.iter().map(|p| p.var));
-            Leaves::new(&reg.robot, values, &vars)?
-        };
-        let mut ne_graph = Graph::new();
-        let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, true, true)
-            .map_err(in_function("regressor"))?;
-        let wrt: Vec<Input> = (0..reg.p())
-            .map(|k| Input::Param((free_vars.len() + k) as u32))
-            .collect();
-        let (dgraph, cols) = ne_graph.derivatives(&ne_tau, &wrt);
-        // The same columns by projecting each link's unit wrenches onto the joint twists (in
-        // meeting frames chosen for the columns each function outputs): the description's
-        // frames, and for a standard-DH robot also the equivalent modified-DH frames (its
-        // inertial data then constant combinations of the same parameters).
-        let reg_equiv = modified_equivalent(&reg.robot);
-        let base_std: Vec<usize> = bp.params.iter().map(|b| b.std).collect();
-        let families = [
-            (
-                Func::Regressor,
-                mat_of(&reg.y),
-                (0..reg.p()).collect::<Vec<_>>(),
-            ),
-            (Func::BaseRegressor, mat_of(&bp.yb), base_std.clone()),
-        ];
-        // (frames, combine first): the greedy searches of the meeting frames.
-        let settings: Vec<(&Robot, &str, bool)> = std::iter::once((&reg.robot, ""))
-            .chain(
-                reg_equiv
-                    .as_ref()
-                    .map(|r| (r, " in the equivalent modified-DH frames")),
-            )
-            .flat_map(|(r, label)| [true, false].map(|combine| (r, label, combine)))
-            .collect();
-        // Every family's searches, and its Horner form where it is short enough to be built
-        // whatever the searches find, run in parallel.
-        let jobs: Vec<(usize, Option<usize>)> = (0..families.len())
-            .flat_map(|f| {
-                let polys = &families[f].1;
-                let closed = !polys.is_empty() && too_long_for_horner(polys, 0).is_none();
-                (0..settings.len())
-                    .map(move |k| (f, Some(k)))
-                    .chain(closed.then_some((f, None)))
-            })
-            .collect();
-        let mut done = crate::par::map(&jobs, |&(f, setting)| {
-            let (func, polys, idx) = &families[f];
-            match setting {
-                Some(k) => {
-                    let (r, label, combine) = settings[k];
-                    let mut pg = Graph::sharing_negated_differences();
-                    // The greedy search of the meeting frames costs about n⁴ trials: long
-                    // chains meet in the joints' own frames.
-                    let search = (n <= SEARCH_MAX_JOINTS).then_some(idx.as_slice());
-                    regressor_ne::regressor_columns(
-                        &mut pg,
-                        leaves,
-                        r,
-                        &reg.params,
-                        combine,
-                        search,
-                    )
-                    .map(|pc| Job::Projected(pg, pc, label))
-                }
-                None => build(leaves, *func, "", polys).map(Job::Closed),
-            }
+    if ing.coupled {
+        return coupled_regressors(ing);
+    }
+    let (reg, bp) = (&ing.reg, &ing.bp);
+    let families = [
+        RegressorFamily {
+            func: Func::Regressor,
+            polys: mat_of(&reg.y),
+            columns: (0..reg.p()).collect(),
+        },
+        RegressorFamily {
+            func: Func::BaseRegressor,
+            polys: mat_of(&bp.yb),
+            columns: bp.params.iter().map(|b| b.std).collect(),
+        },
+    ];
+    let derivatives = regressor_derivatives(ing)?;
+    let searched = regressor_searches(ing, &families)?;
+    families
+        .iter()
+        .zip(searched)
+        .map(|(family, (projections, closed))| {
+            let ne = derivative_candidate(ing, &derivatives, family);
+            pick_regressor(ing, family, ne, projections, closed)
         })
-        .into_iter();
-        for (f, (func, polys, idx)) in families.iter().enumerate() {
-            let func = *func;
-            let mut projections = Vec::new();
-            let mut closed = None;
-            for _ in jobs.iter().filter(|j| j.0 == f) {
-                match done.next().expect("one result per job")? {
-                    Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
-                    Job::Closed(c) => closed = Some(c),
-                }
+        .collect()
+}
+
+/// One of the regressors: the function, its expanded columns (empty where they are not
+/// derived) and the standard parameters of its columns.
+struct RegressorFamily<'a> {
+    func: Func,
+    polys: Vec<&'a Poly>,
+    columns: Vec<usize>,
+}
+
+/// A projection candidate: its graph, its columns `cols[k][i]` and how its frames were chosen.
+type Projection<'a> = (Graph, Vec<Vec<Id>>, &'a str);
+
+/// A robot with coupled joints: the reduced regressor's closed forms, by Horner.
+fn coupled_regressors(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
+    [
+        (Func::Regressor, mat_of(&ing.reg.y)),
+        (Func::BaseRegressor, mat_of(&ing.bp.yb)),
+    ]
+    .into_iter()
+    .map(|(func, polys)| {
+        let mut c = build(&ing.leaves, func, "", &polys)?;
+        c.doc = format!(
+            "{}, by Horner on the expanded columns ({} + − × ÷).",
+            func.about(),
+            c.ops().arith()
+        );
+        Ok(c)
+    })
+    .collect()
+}
+
+/// The derivatives ∂τ/∂π of the Newton–Euler graph run with the standard parameters as inputs
+/// (τ is linear in them): the graph and `cols[k][i]` = ∂τ_i/∂π_k.
+fn regressor_derivatives(ing: &Ingredients<'_>) -> Result<(Graph, Vec<Vec<Id>>)> {
+    let (reg, free_vars) = (&ing.reg, &ing.free_vars);
+    let std_leaves = {
+        let mut vars = free_vars.clone();
+        vars.extend(reg.params.iter().map(|p| p.var));
+        Leaves::new(&reg.robot, &ing.values, &vars)?
+    };
+    let mut ne_graph = Graph::new();
+    let ne_tau = rnea::newton_euler(&mut ne_graph, &std_leaves, &reg.robot, rnea::Terms::ALL)
+        .map_err(in_function("regressor"))?;
+    let wrt: Vec<Input> = (0..reg.p())
+        .map(|k| Input::Param((free_vars.len() + k) as u32))
+        .collect();
+    Ok(ne_graph.derivatives(&ne_tau, &wrt))
+}
+
+/// The derivative candidate of a family: its columns of ∂τ/∂π.
+fn derivative_candidate(
+    ing: &Ingredients<'_>,
+    (dgraph, cols): &(Graph, Vec<Vec<Id>>),
+    family: &RegressorFamily<'_>,
+) -> Function {
+    let outs: Vec<Id> = entries(ing.robot.dof(), &family.columns, cols);
+    let (graph, outputs) = dgraph.substitute(&outs, |_| None);
+    Function {
+        func: family.func,
+        doc: String::new(),
+        graph,
+        outputs,
+    }
+}
+
+/// The family's entries (row i, column k) of `cols[k][i]`, row-major.
+fn entries(n: usize, columns: &[usize], cols: &[Vec<Id>]) -> Vec<Id> {
+    (0..n)
+        .flat_map(|i| columns.iter().map(move |&k| cols[k][i]))
+        .collect()
+}
+
+/// The projection candidates of every family (each link's unit wrenches projected onto the
+/// joint twists, in meeting frames chosen for the family's columns: the description's frames,
+/// and for a standard-DH robot also the equivalent modified-DH frames, whose inertial data are
+/// constant combinations of the same parameters), and its Horner form where it is short
+/// enough to be built whatever the searches find: all run in parallel.
+fn regressor_searches<'f>(
+    ing: &Ingredients<'_>,
+    families: &[RegressorFamily<'_>],
+) -> Result<Vec<(Vec<Projection<'f>>, Option<Function>)>> {
+    let reg = &ing.reg;
+    let n = ing.robot.dof();
+    let reg_equiv = modified_equivalent(&reg.robot);
+    // (frames, label, combine first): the greedy searches of the meeting frames.
+    let settings: Vec<(&Robot, &'f str, Combine)> = std::iter::once((&reg.robot, ""))
+        .chain(
+            reg_equiv
+                .as_ref()
+                .map(|r| (r, " in the equivalent modified-DH frames")),
+        )
+        .flat_map(|(r, label)| {
+            [Combine::SlotsFirst, Combine::ProjectionsAfter].map(|combine| (r, label, combine))
+        })
+        .collect();
+    let jobs: Vec<(usize, Option<usize>)> = (0..families.len())
+        .flat_map(|f| {
+            let polys = &families[f].polys;
+            let closed = !polys.is_empty() && too_long_for_horner(polys, 0).is_none();
+            (0..settings.len())
+                .map(move |k| (f, Some(k)))
+                .chain(closed.then_some((f, None)))
+        })
+        .collect();
+    let mut done = crate::par::map(&jobs, |&(f, setting)| {
+        let family = &families[f];
+        match setting {
+            Some(k) => {
+                let (r, label, combine) = settings[k];
+                let mut pg = Graph::sharing_negated_differences();
+                // The greedy search of the meeting frames costs about n⁴ trials: long chains
+                // meet in the joints' own frames.
+                let search = (n <= SEARCH_MAX_JOINTS).then_some(family.columns.as_slice());
+                regressor_ne::regressor_columns(
+                    &mut pg,
+                    &ing.leaves,
+                    r,
+                    &reg.params,
+                    combine,
+                    search,
+                )
+                .map(|pc| Job::Projected(pg, pc, label))
             }
-            let doc = func.about();
-            let outs: Vec<Id> = (0..n)
-                .flat_map(|i| idx.iter().map(move |&k| (i, k)))
-                .map(|(i, k)| cols[k][i])
-                .collect();
-            let (g, outs) = dgraph.substitute(&outs, |_| None);
-            let (projected, plabel) = projections
-                .iter()
-                .map(|(pgraph, pcols, label)| {
-                    let pouts: Vec<Id> = (0..n)
-                        .flat_map(|i| idx.iter().map(move |&k| (i, k)))
-                        .map(|(i, k)| pcols[k][i])
-                        .collect();
-                    let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
-                    let f = Function {
-                        func,
-                        doc: String::new(),
-                        graph: pg,
-                        outputs: pouts,
-                    };
-                    (f, *label)
-                })
-                .min_by_key(|(f, _)| f.ops().arith())
-                .expect("one projection at least");
-            let mut ne = Function {
+            None => build(&ing.leaves, family.func, "", &family.polys).map(Job::Closed),
+        }
+    })
+    .into_iter();
+    let mut out = Vec::new();
+    for f in 0..families.len() {
+        let mut projections = Vec::new();
+        let mut closed = None;
+        for _ in jobs.iter().filter(|j| j.0 == f) {
+            match done.next().expect("one result per job")? {
+                Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
+                Job::Closed(c) => closed = Some(c),
+            }
+        }
+        out.push((projections, closed));
+    }
+    Ok(out)
+}
+
+/// The cheapest regressor of a family: the derivatives ∂τ/∂π, the cheapest projection, or
+/// Horner on the expanded columns (where they are derived and short enough), documented with
+/// the others' counts.
+fn pick_regressor(
+    ing: &Ingredients<'_>,
+    family: &RegressorFamily<'_>,
+    mut ne: Function,
+    projections: Vec<Projection<'_>>,
+    closed: Option<Function>,
+) -> Result<Function> {
+    let (func, polys) = (family.func, &family.polys);
+    let doc = func.about();
+    let n = ing.robot.dof();
+    let (projected, plabel) = projections
+        .iter()
+        .map(|(pgraph, pcols, label)| {
+            let pouts = entries(n, &family.columns, pcols);
+            let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
+            let f = Function {
                 func,
                 doc: String::new(),
-                graph: g,
-                outputs: outs,
+                graph: pg,
+                outputs: pouts,
             };
-            // Every standard parameter must have gone (τ is linear in them).
-            let std_left = ne.graph.uses(
-                &ne.outputs,
-                |i| matches!(i, Input::Param(k) if k as usize >= free_vars.len()),
-            );
-            let (ne_ops, proj_ops) = (ne.ops().arith(), projected.ops().arith());
-            let derivs = if std_left {
-                "the Newton–Euler derivatives would keep standard parameters".to_string()
-            } else {
-                format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
-            };
-            let mut best = if !std_left && ne_ops < proj_ops {
-                ne.doc = format!(
-                    "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
-                     ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
-                     would need {proj_ops})"
-                );
-                (ne, ne_ops)
-            } else {
-                let mut p = projected;
-                p.doc = format!(
-                    "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
-                     Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
-                     + − × ÷; {derivs})"
-                );
-                (p, proj_ops)
-            };
-            if polys.is_empty() {
-                best.0.doc = format!(
-                    "{}; the expanded columns were not derived (numeric angles make them long).",
-                    best.0.doc
-                );
-                fs.push(best.0);
-                continue;
-            }
-            if let Some(terms) = too_long_for_horner(polys, best.1) {
-                best.0.doc = format!(
-                    "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
-                    best.0.doc
-                );
-                fs.push(best.0);
-                continue;
-            }
-            let closed = match closed {
-                Some(c) => c,
-                None => build(leaves, func, "", polys)?,
-            };
-            let closed_ops = closed.ops().arith();
-            if closed_ops < best.1 {
-                let mut c = closed;
-                c.doc = format!(
-                    "{doc}, by Horner on the expanded columns ({closed_ops} + − × ÷; the \
-                     Newton–Euler forms would need {})",
-                    best.1
-                );
-                best = (c, closed_ops);
-            } else {
-                best.0.doc = format!(
-                    "{}; Horner on the expanded columns would need {closed_ops}.",
-                    best.0.doc
-                );
-            }
-            fs.push(best.0);
-        }
+            (f, *label)
+        })
+        .min_by_key(|(f, _)| f.ops().arith())
+        .expect("one projection at least");
+    // Every standard parameter must have gone (τ is linear in them).
+    let std_left = ne.graph.uses(
+        &ne.outputs,
+        |i| matches!(i, Input::Param(k) if k as usize >= ing.free_vars.len()),
+    );
+    let (ne_ops, proj_ops) = (ne.ops().arith(), projected.ops().arith());
+    let derivs = if std_left {
+        "the Newton–Euler derivatives would keep standard parameters".to_string()
+    } else {
+        format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
+    };
+    let mut best = if !std_left && ne_ops < proj_ops {
+        ne.doc = format!(
+            "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
+             ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
+             would need {proj_ops})"
+        );
+        (ne, ne_ops)
+    } else {
+        let mut p = projected;
+        p.doc = format!(
+            "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
+             Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
+             + − × ÷; {derivs})"
+        );
+        (p, proj_ops)
+    };
+    if polys.is_empty() {
+        best.0.doc = format!(
+            "{}; the expanded columns were not derived (numeric angles make them long).",
+            best.0.doc
+        );
+        return Ok(best.0);
     }
-    Ok(fs)
+    if let Some(terms) = too_long_for_horner(polys, best.1) {
+        best.0.doc = format!(
+            "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
+            best.0.doc
+        );
+        return Ok(best.0);
+    }
+    let closed = match closed {
+        Some(c) => c,
+        None => build(&ing.leaves, func, "", polys)?,
+    };
+    let closed_ops = closed.ops().arith();
+    if closed_ops < best.1 {
+        let mut c = closed;
+        c.doc = format!(
+            "{doc}, by Horner on the expanded columns ({closed_ops} + − × ÷; the \
+             Newton–Euler forms would need {})",
+            best.1
+        );
+        return Ok(c);
+    }
+    best.0.doc = format!(
+        "{}; Horner on the expanded columns would need {closed_ops}.",
+        best.0.doc
+    );
+    Ok(best.0)
 }
 
 /// Each value's sign chosen to need fewest negations (same + − × ÷).
@@ -1190,11 +1243,11 @@ fn form_candidates(leaves: &Leaves, r: &Robot, label: &str) -> Result<[Vec<Candi
     let n = r.dof();
     let mut out: [Vec<Candidate>; 5] = Default::default();
     let mut ne_g = Graph::sharing_negated_differences();
-    let ne_tau =
-        rnea::newton_euler(&mut ne_g, leaves, r, true, false).map_err(in_function("gravity"))?;
+    let ne_tau = rnea::newton_euler(&mut ne_g, leaves, r, rnea::Terms::RIGID)
+        .map_err(in_function("gravity"))?;
     let mut ne_v = Graph::sharing_negated_differences();
-    let ne_vel =
-        rnea::newton_euler(&mut ne_v, leaves, r, false, false).map_err(in_function("coriolis"))?;
+    let ne_vel = rnea::newton_euler(&mut ne_v, leaves, r, rnea::Terms::MOTION)
+        .map_err(in_function("coriolis"))?;
     let inertia_ne = {
         let wrt: Vec<Input> = (0..nn).map(Input::Qdd).collect();
         let (g, cols) = ne_g.derivatives(&ne_tau, &wrt);
@@ -1233,7 +1286,7 @@ fn form_candidates(leaves: &Leaves, r: &Robot, label: &str) -> Result<[Vec<Candi
         format!("from the link velocities of the Newton–Euler forward recursion{label}"),
     ));
     let mut id_g = Graph::sharing_negated_differences();
-    let id_out = rnea::newton_euler(&mut id_g, leaves, r, true, true)
+    let id_out = rnea::newton_euler(&mut id_g, leaves, r, rnea::Terms::ALL)
         .map_err(in_function("inverse_dynamics"))?;
     let mut crba_g = Graph::sharing_negated_differences();
     let crba_out =
@@ -1436,7 +1489,7 @@ fn forward_dynamics_with(
             let nv = model.n_vector(robot);
             leaves.lower_all(&mut g, &nv.iter().collect::<Vec<_>>(), strategy)?
         }
-        _ => rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, true, true)
+        _ => rnea::newton_euler(&mut g, &leaves.without_qdd(), robot, rnea::Terms::ALL)
             .map_err(in_function("forward_dynamics"))?,
     };
     let mut rhs = Vec::with_capacity(n);
@@ -2251,25 +2304,9 @@ fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
     })
 }
 
-/// Emits the module for an already lowered model.
-///
-/// # Errors
-/// [`Error::Invalid`] for a module name that is not an identifier, and for a constant that
-/// the scalar type cannot hold (see [`check_constants`]).
-pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
-    let module = module_ident(robot, opts)?;
-    check_constants(lowered, opts.scalar, opts.face)?;
-    let e = Emitter {
-        lowered,
-        ty: match opts.scalar {
-            Scalar::F64 => quote!(f64),
-            Scalar::F32 => quote!(f32),
-            Scalar::Generic => quote!(T),
-        },
-        scalar: opts.scalar,
-        math: opts.math,
-        fma: opts.fma,
-    };
+/// The combinations of settings that cannot be generated: a generic scalar with `fma` or
+/// `math = libm`, `fma` with `libm`, and the runtime trait in `f32`.
+fn check_settings(opts: &Options) -> Result<()> {
     if opts.scalar == Scalar::Generic {
         for (on, setting, what) in [
             (
@@ -2303,6 +2340,37 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             opts.face.spell(Setting::Libm),
         )));
     }
+    if opts.runtime && opts.scalar == Scalar::F32 {
+        return Err(Error::Invalid(format!(
+            "code generation: {} implements dyngen_rt::Model, which is f64 (or generic) \
+             only; drop {} or the runtime setting",
+            opts.face.spell(Setting::Runtime),
+            opts.face.spell(Setting::Scalar("f32")),
+        )));
+    }
+    Ok(())
+}
+
+/// Emits the module for an already lowered model.
+///
+/// # Errors
+/// [`Error::Invalid`] for a module name that is not an identifier, and for a constant that
+/// the scalar type cannot hold (see [`check_constants`]).
+pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
+    let module = module_ident(robot, opts)?;
+    check_constants(lowered, opts.scalar, opts.face)?;
+    let e = Emitter {
+        lowered,
+        ty: match opts.scalar {
+            Scalar::F64 => quote!(f64),
+            Scalar::F32 => quote!(f32),
+            Scalar::Generic => quote!(T),
+        },
+        scalar: opts.scalar,
+        math: opts.math,
+        fma: opts.fma,
+    };
+    check_settings(opts)?;
     let ty = &e.ty;
     let (n, p, pb) = (
         Literal::usize_unsuffixed(lowered.n),
@@ -2380,14 +2448,6 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
     let funcs = lowered.functions.iter().map(|f| e.function(f));
     let limits = limits::limit_consts(robot, &e.data_ty(), &|x| e.data_lit(x))?;
     let runtime = if opts.runtime {
-        if opts.scalar == Scalar::F32 {
-            return Err(Error::Invalid(format!(
-                "code generation: {} implements dyngen_rt::Model, which is f64 (or generic) \
-                 only; drop {} or the runtime setting",
-                opts.face.spell(Setting::Runtime),
-                opts.face.spell(Setting::Scalar("f32")),
-            )));
-        }
         runtime_impl(lowered)
     } else {
         quote!()

@@ -37,6 +37,17 @@ type Wrench = (V, V);
 /// Columns (indices into the parameters) with their coefficients.
 type Uses = Vec<(usize, Id)>;
 
+/// When a parameter's slot wrenches (the wrenches of the inertial slots it enters) are
+/// combined.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Combine {
+    /// Into one wrench before the projections.
+    SlotsFirst,
+    /// Each slot projected, the projections combined (cheaper when slots are shared by several
+    /// parameters).
+    ProjectionsAfter,
+}
+
 /// One wrench to project: a parameter's (or an inertial slot's) unit wrench on link `link`,
 /// carried back through the chain: `at[F]` is it at O_F in frame F (F = 0 the base frame,
 /// F = j + 1 link j's frame), for F ≤ link + 1.
@@ -51,9 +62,8 @@ struct Item {
 /// (of [`crate::regressor::Regressor`]), friction and rotor-inertia columns included.
 /// `robot`'s inertial data must be linear in the parameters' symbols: the regressor's own
 /// robot (each slot one symbol), or the same robot in other frames (each slot a constant
-/// combination of one link's symbols). With `combine_first` a parameter's slot wrenches are
-/// combined into one before the projections, else each slot is projected and the
-/// projections combined (cheaper when slots are shared by several parameters).
+/// combination of one link's symbols). `combine` says whether a parameter's slot wrenches are
+/// combined before or after the projections.
 ///
 /// With `wanted` (indices into `params`), the frame each wrench meets each joint's twist in is
 /// chosen greedily to minimise the operations of those columns (starting from link j's own
@@ -67,7 +77,7 @@ pub fn regressor_columns(
     leaves: &Leaves,
     robot: &Robot,
     params: &[StdParam],
-    combine_first: bool,
+    combine: Combine,
     wanted: Option<&[usize]>,
 ) -> Result<Vec<Vec<Id>>> {
     let n = robot.n();
@@ -223,7 +233,7 @@ pub fn regressor_columns(
             coef.push(cs);
         }
         let mut wrenches: Vec<(Wrench, Uses)> = Vec::new();
-        if combine_first {
+        if combine == Combine::SlotsFirst {
             // One wrench per parameter and link.
             for k in 0..params.len() {
                 let mut terms = Vec::new();
@@ -441,9 +451,13 @@ mod tests {
             vars.extend(reg.params.iter().map(|p| p.var));
             let std_leaves = Leaves::new(&reg.robot, &values, &vars).unwrap();
             let mut ng = Graph::new();
-            let tau =
-                super::super::rnea::newton_euler(&mut ng, &std_leaves, &reg.robot, true, true)
-                    .unwrap();
+            let tau = super::super::rnea::newton_euler(
+                &mut ng,
+                &std_leaves,
+                &reg.robot,
+                super::super::rnea::Terms::ALL,
+            )
+            .unwrap();
             let wrt: Vec<Input> = (0..reg.p())
                 .map(|k| Input::Param((free.len() + k) as u32))
                 .collect();
@@ -466,13 +480,13 @@ mod tests {
                 .chain(equiv.as_ref())
                 .enumerate()
             {
-                for combine in [true, false] {
+                for combine in [Combine::SlotsFirst, Combine::ProjectionsAfter] {
                     for wanted in [None, Some(all.as_slice()), Some(base.as_slice())] {
                         let mut g = Graph::new();
                         let cols =
                             regressor_columns(&mut g, &leaves, r, &reg.params, combine, wanted)
                                 .unwrap();
-                        let label = format!("frames {e}, combine {combine}, {wanted:?}");
+                        let label = format!("frames {e}, {combine:?}, {wanted:?}");
                         variants.push((label, g, flat(&cols)));
                     }
                 }

@@ -299,6 +299,33 @@ pub(super) fn forward(
     Ok(Forward { rot, pos, links })
 }
 
+/// The terms of τ the Newton–Euler recursion includes besides the inertial and velocity ones.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Terms {
+    /// The gravity torques g(q).
+    pub gravity: bool,
+    /// The friction torques F_v q̇ + F_s sgn(q̇).
+    pub friction: bool,
+}
+
+impl Terms {
+    /// Gravity and friction: the whole τ.
+    pub const ALL: Terms = Terms {
+        gravity: true,
+        friction: true,
+    };
+    /// Gravity without friction.
+    pub const RIGID: Terms = Terms {
+        gravity: true,
+        friction: false,
+    };
+    /// Neither: the inertial and velocity terms B q̈ + C q̇.
+    pub const MOTION: Terms = Terms {
+        gravity: false,
+        friction: false,
+    };
+}
+
 /// Joint torques τ (one graph node per joint) from the recursive Newton–Euler algorithm:
 /// τ = B q̈ + C q̇ + g (+ F_v q̇ + F_s sgn(q̇) with `friction`), rotor inertias k_r² I_m q̈
 /// included; `gravity = false` drops g (for building B column by column).
@@ -309,9 +336,9 @@ pub fn newton_euler(
     g: &mut Graph,
     leaves: &Leaves,
     robot: &Robot,
-    gravity: bool,
-    friction: bool,
+    terms: Terms,
 ) -> Result<Vec<Id>> {
+    let Terms { gravity, friction } = terms;
     let n = robot.n();
     let Forward { rot, pos, links } = forward(g, leaves, robot, gravity)?;
     // Backward recursion: force and moment (about O_i) that link i−1 exerts on link i.
