@@ -42,232 +42,258 @@ impl Linear {
     }
 
     pub fn sections(&self, part: Part) -> Vec<Section> {
-        let (n, p, pb) = (self.reg.robot.n(), self.reg.p(), self.base.len());
-        let none = Label::new("(none)", "None.");
-        let entry = |text: String, latex: String, value: Poly| Entry {
-            name: Label::new(text, latex),
-            value,
-        };
-        let mut out = Vec::new();
         match part {
-            Part::Pi => {
-                let entries = self
-                    .reg
-                    .params
-                    .iter()
-                    .map(|sp| entry(sp.name.clone(), latex_param(&sp.name), sp.value.clone()))
-                    .collect();
-                out.push(Section {
-                    part,
-                    title: Label::new(format!("standard parameters pi ({p})"), format!("Standard parameters $\\pi$ ({p})")),
-                    note: Some(Label::new(
-                        "per link, in link frame i about its origin: XX..ZZ = I_O entries, MX..MZ = m*r, M = m, IA = kr^2*Im, FV, FS",
-                        "Per link, in link frame $i$ about its origin: $XX\\dots ZZ$ the inertia tensor, $MX, MY, MZ = m\\,r$, $M = m$, $IA = k_r^2 I_m$, $FV$, $FS$.",
-                    )),
-                    entries,
-                    empty: none.clone(),
-                });
-                if let Some((groups, dep)) = &self.inspection {
-                    let entries = groups
-                        .iter()
-                        .enumerate()
-                        .map(|(k, g)| {
-                            let (t, l) = index_names(groups.len(), &[k + 1]);
-                            entry(format!("pi{t}"), format!("\\pi_{{{l}}}"), g.value.clone())
-                        })
-                        .collect();
-                    let minimal = dep.iter().all(Option::is_none);
-                    out.push(Section {
-                        part,
-                        title: Label::new("pi by inspection", "$\\pi$ by inspection"),
-                        note: Some(Label::new(
-                            format!(
-                                "the course's grouping of the dynamic symbols; {}",
-                                if minimal {
-                                    "minimal"
-                                } else {
-                                    "not minimal: see `base`"
-                                }
-                            ),
-                            format!(
-                                "The course's grouping of the dynamic symbols; {}.",
-                                if minimal {
-                                    "minimal"
-                                } else {
-                                    "not minimal (see the base parameters)"
-                                }
-                            ),
-                        )),
-                        entries,
-                        empty: none.clone(),
-                    });
-                }
-            }
-            Part::Base => {
-                let unid: Vec<&str> = self
-                    .base
-                    .unidentifiable
-                    .iter()
-                    .map(|&i| self.reg.params[i].name.as_str())
-                    .collect();
-                let entries = self
-                    .base
-                    .params
-                    .iter()
-                    .map(|b| {
-                        let terms: Vec<(Frac, Poly)> = b
-                            .combination
-                            .iter()
-                            .map(|(j, k)| (k.clone(), self.param_poly(*j)))
-                            .collect();
-                        let (t, l, value) = combination(&self.reg.robot, &b.name, &terms);
-                        entry(t, l, value)
-                    })
-                    .collect();
-                out.push(Section {
-                    part,
-                    title: Label::new(
-                        format!("base parameters pi_b = K pi (minimal: {pb} of {p})"),
-                        format!("Base parameters $\\pi_b = K\\pi$ (minimal: {pb} of {p})"),
+            Part::Pi => self.pi_sections(),
+            Part::Base => self.base_sections(),
+            Part::Y => self.y_sections(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The standard parameters, and the course's π by inspection.
+    fn pi_sections(&self) -> Vec<Section> {
+        let (part, p) = (Part::Pi, self.reg.p());
+        let none = Label::new("(none)", "None.");
+        let mut out = Vec::new();
+        let entries = self
+            .reg
+            .params
+            .iter()
+            .map(|sp| entry(sp.name.clone(), latex_param(&sp.name), sp.value.clone()))
+            .collect();
+        out.push(Section {
+            part,
+            title: Label::new(format!("standard parameters pi ({p})"), format!("Standard parameters $\\pi$ ({p})")),
+            note: Some(Label::new(
+                "per link, in link frame i about its origin: XX..ZZ = I_O entries, MX..MZ = m*r, M = m, IA = kr^2*Im, FV, FS",
+                "Per link, in link frame $i$ about its origin: $XX\\dots ZZ$ the inertia tensor, $MX, MY, MZ = m\\,r$, $M = m$, $IA = k_r^2 I_m$, $FV$, $FS$.",
+            )),
+            entries,
+            empty: none.clone(),
+        });
+        if let Some((groups, dep)) = &self.inspection {
+            let entries = groups
+                .iter()
+                .enumerate()
+                .map(|(k, g)| {
+                    let (t, l) = index_names(groups.len(), &[k + 1]);
+                    entry(format!("pi{t}"), format!("\\pi_{{{l}}}"), g.value.clone())
+                })
+                .collect();
+            let minimal = dep.iter().all(Option::is_none);
+            out.push(Section {
+                part,
+                title: Label::new("pi by inspection", "$\\pi$ by inspection"),
+                note: Some(Label::new(
+                    format!(
+                        "the course's grouping of the dynamic symbols; {}",
+                        if minimal {
+                            "minimal"
+                        } else {
+                            "not minimal: see `base`"
+                        }
                     ),
-                    note: Some(Label::new(
-                        format!(
-                            "unidentifiable (zero columns): {}",
-                            if unid.is_empty() {
-                                "none".to_string()
-                            } else {
-                                unid.join(", ")
-                            }
-                        ),
-                        format!(
-                            "Unidentifiable (zero columns): {}.",
-                            if unid.is_empty() {
-                                "none".to_string()
-                            } else {
-                                unid.iter()
-                                    .map(|u| format!("${}$", latex_param(u)))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            }
-                        ),
-                    )),
-                    entries,
-                    empty: none.clone(),
-                });
-                if let Some(values) = self.base.values(&self.reg.pi()) {
-                    let entries = self
-                        .base
-                        .params
-                        .iter()
-                        .zip(values)
-                        .map(|(b, v)| entry(b.name.clone(), latex_param(&b.name), v))
-                        .collect();
-                    out.push(Section {
-                        part,
-                        title: Label::new("base parameter values", "Base parameter values"),
-                        note: Some(Label::new("from the description", "From the description.")),
-                        entries,
-                        empty: none.clone(),
-                    });
-                }
-                if let Some((groups, dep)) = &self.inspection {
-                    let kept: Vec<usize> =
-                        (0..groups.len()).filter(|k| dep[*k].is_none()).collect();
-                    let entries = kept
-                        .iter()
-                        .enumerate()
-                        .map(|(m, &k)| {
-                            let mut terms = vec![(Frac::one(), groups[k].value.clone())];
-                            for (d, list) in dep.iter().enumerate() {
-                                for (j, coef) in list.iter().flatten() {
-                                    if *j == k {
-                                        terms.push((coef.clone(), groups[d].value.clone()));
-                                    }
-                                }
-                            }
-                            let (t, _) = index_names(kept.len(), &[m + 1]);
-                            let (text, latex, v) =
-                                combination(&self.reg.robot, &format!("pib{t}"), &terms);
-                            entry(text, latex, v)
-                        })
-                        .collect();
-                    out.push(Section {
-                        part,
-                        title: Label::new(
-                            format!(
-                                "minimal set of pi by inspection ({} of {})",
-                                kept.len(),
-                                groups.len()
-                            ),
-                            format!(
-                                "Minimal set of $\\pi$ by inspection ({} of {})",
-                                kept.len(),
-                                groups.len()
-                            ),
-                        ),
-                        note: Some(Label::new(
-                            "dependent columns regrouped into the earlier ones",
-                            "Dependent columns regrouped into the earlier ones.",
-                        )),
-                        entries,
-                        empty: none.clone(),
-                    });
-                }
-            }
-            Part::Y => {
-                let width = n.max(pb);
-                let mut entries = Vec::new();
-                for (i, row) in self.base.yb.iter().enumerate() {
-                    for (j, y) in row.iter().enumerate() {
-                        if !y.is_zero() {
-                            let (t, l) = index_names(width, &[i + 1, j + 1]);
-                            entries.push(entry(
-                                format!("yb{t}"),
-                                format!("y^{{b}}_{{{l}}}"),
-                                y.clone(),
-                            ));
+                    format!(
+                        "The course's grouping of the dynamic symbols; {}.",
+                        if minimal {
+                            "minimal"
+                        } else {
+                            "not minimal (see the base parameters)"
                         }
-                    }
-                }
-                let cols: Vec<&str> = self.base.params.iter().map(|b| b.name.as_str()).collect();
-                out.push(Section {
-                    part,
-                    title: Label::new(format!("base regressor Y_b ({n} x {pb})"), format!("Base regressor $Y_b$ (${n} \\times {pb}$)")),
-                    note: Some(Label::new(
-                        format!("tau = Y_b*pi_b; columns: {}; zero entries omitted", cols.join(", ")),
-                        "$\\tau = Y_b\\,\\pi_b$, columns in the order of $\\pi_b$; zero entries omitted.".to_string(),
-                    )),
-                    entries,
-                    empty: Label::new("(all zero)", "All entries are zero."),
-                });
-                if let Some((groups, _)) = &self.inspection {
-                    let width = n.max(groups.len());
-                    let mut entries = Vec::new();
-                    for i in 0..n {
-                        for (k, g) in groups.iter().enumerate() {
-                            let (t, l) = index_names(width, &[i + 1, k + 1]);
-                            entries.push(entry(
-                                format!("y{t}"),
-                                format!("y_{{{l}}}"),
-                                g.column[i].clone(),
-                            ));
-                        }
-                    }
-                    out.push(Section {
-                        part,
-                        title: Label::new("Y by inspection", "$Y$ by inspection"),
-                        note: Some(Label::new(
-                            "tau = Y*pi with pi by inspection",
-                            "$\\tau = Y\\pi$ with $\\pi$ by inspection.",
-                        )),
-                        entries,
-                        empty: none,
-                    });
-                }
-            }
-            _ => {}
+                    ),
+                )),
+                entries,
+                empty: none.clone(),
+            });
         }
         out
+    }
+
+    /// π_b = K π, the base parameters' values, and the minimal set of the course's π.
+    fn base_sections(&self) -> Vec<Section> {
+        let (part, p, pb) = (Part::Base, self.reg.p(), self.base.len());
+        let none = Label::new("(none)", "None.");
+        let mut out = Vec::new();
+        let unid: Vec<&str> = self
+            .base
+            .unidentifiable
+            .iter()
+            .map(|&i| self.reg.params[i].name.as_str())
+            .collect();
+        let entries = self
+            .base
+            .params
+            .iter()
+            .map(|b| {
+                let terms: Vec<(Frac, Poly)> = b
+                    .combination
+                    .iter()
+                    .map(|(j, k)| (k.clone(), self.param_poly(*j)))
+                    .collect();
+                let (t, l, value) = combination(&self.reg.robot, &b.name, &terms);
+                entry(t, l, value)
+            })
+            .collect();
+        out.push(Section {
+            part,
+            title: Label::new(
+                format!("base parameters pi_b = K pi (minimal: {pb} of {p})"),
+                format!("Base parameters $\\pi_b = K\\pi$ (minimal: {pb} of {p})"),
+            ),
+            note: Some(Label::new(
+                format!(
+                    "unidentifiable (zero columns): {}",
+                    if unid.is_empty() {
+                        "none".to_string()
+                    } else {
+                        unid.join(", ")
+                    }
+                ),
+                format!(
+                    "Unidentifiable (zero columns): {}.",
+                    if unid.is_empty() {
+                        "none".to_string()
+                    } else {
+                        unid.iter()
+                            .map(|u| format!("${}$", latex_param(u)))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                ),
+            )),
+            entries,
+            empty: none.clone(),
+        });
+        if let Some(values) = self.base.values(&self.reg.pi()) {
+            let entries = self
+                .base
+                .params
+                .iter()
+                .zip(values)
+                .map(|(b, v)| entry(b.name.clone(), latex_param(&b.name), v))
+                .collect();
+            out.push(Section {
+                part,
+                title: Label::new("base parameter values", "Base parameter values"),
+                note: Some(Label::new("from the description", "From the description.")),
+                entries,
+                empty: none.clone(),
+            });
+        }
+        if let Some((groups, dep)) = &self.inspection {
+            let kept: Vec<usize> = (0..groups.len()).filter(|k| dep[*k].is_none()).collect();
+            let entries = kept
+                .iter()
+                .enumerate()
+                .map(|(m, &k)| {
+                    let mut terms = vec![(Frac::one(), groups[k].value.clone())];
+                    for (d, list) in dep.iter().enumerate() {
+                        for (j, coef) in list.iter().flatten() {
+                            if *j == k {
+                                terms.push((coef.clone(), groups[d].value.clone()));
+                            }
+                        }
+                    }
+                    let (t, _) = index_names(kept.len(), &[m + 1]);
+                    let (text, latex, v) = combination(&self.reg.robot, &format!("pib{t}"), &terms);
+                    entry(text, latex, v)
+                })
+                .collect();
+            out.push(Section {
+                part,
+                title: Label::new(
+                    format!(
+                        "minimal set of pi by inspection ({} of {})",
+                        kept.len(),
+                        groups.len()
+                    ),
+                    format!(
+                        "Minimal set of $\\pi$ by inspection ({} of {})",
+                        kept.len(),
+                        groups.len()
+                    ),
+                ),
+                note: Some(Label::new(
+                    "dependent columns regrouped into the earlier ones",
+                    "Dependent columns regrouped into the earlier ones.",
+                )),
+                entries,
+                empty: none.clone(),
+            });
+        }
+        out
+    }
+
+    /// The base regressor Y_b, and the course's Y by inspection.
+    fn y_sections(&self) -> Vec<Section> {
+        let (part, n, pb) = (Part::Y, self.reg.robot.n(), self.base.len());
+        let none = Label::new("(none)", "None.");
+        let mut out = Vec::new();
+        let width = n.max(pb);
+        let mut entries = Vec::new();
+        for (i, row) in self.base.yb.iter().enumerate() {
+            for (j, y) in row.iter().enumerate() {
+                if !y.is_zero() {
+                    let (t, l) = index_names(width, &[i + 1, j + 1]);
+                    entries.push(entry(
+                        format!("yb{t}"),
+                        format!("y^{{b}}_{{{l}}}"),
+                        y.clone(),
+                    ));
+                }
+            }
+        }
+        let cols: Vec<&str> = self.base.params.iter().map(|b| b.name.as_str()).collect();
+        out.push(Section {
+            part,
+            title: Label::new(
+                format!("base regressor Y_b ({n} x {pb})"),
+                format!("Base regressor $Y_b$ (${n} \\times {pb}$)"),
+            ),
+            note: Some(Label::new(
+                format!(
+                    "tau = Y_b*pi_b; columns: {}; zero entries omitted",
+                    cols.join(", ")
+                ),
+                "$\\tau = Y_b\\,\\pi_b$, columns in the order of $\\pi_b$; zero entries omitted."
+                    .to_string(),
+            )),
+            entries,
+            empty: Label::new("(all zero)", "All entries are zero."),
+        });
+        if let Some((groups, _)) = &self.inspection {
+            let width = n.max(groups.len());
+            let mut entries = Vec::new();
+            for i in 0..n {
+                for (k, g) in groups.iter().enumerate() {
+                    let (t, l) = index_names(width, &[i + 1, k + 1]);
+                    entries.push(entry(
+                        format!("y{t}"),
+                        format!("y_{{{l}}}"),
+                        g.column[i].clone(),
+                    ));
+                }
+            }
+            out.push(Section {
+                part,
+                title: Label::new("Y by inspection", "$Y$ by inspection"),
+                note: Some(Label::new(
+                    "tau = Y*pi with pi by inspection",
+                    "$\\tau = Y\\pi$ with $\\pi$ by inspection.",
+                )),
+                entries,
+                empty: none,
+            });
+        }
+        out
+    }
+}
+
+/// An entry named `text` (LaTeX `latex`).
+fn entry(text: String, latex: String, value: Poly) -> Entry {
+    Entry {
+        name: Label::new(text, latex),
+        value,
     }
 }
 
