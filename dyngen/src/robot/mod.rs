@@ -3,6 +3,7 @@
 
 pub mod raw;
 pub mod urdf;
+mod yaml;
 
 pub use raw::{Convention, JointKind};
 
@@ -11,7 +12,7 @@ use crate::expr::{self, ParseError};
 use crate::poly::{Poly, Var, Q};
 use crate::settings::{Face, Setting};
 use crate::symbols::{Role, Symbols};
-use raw::{RawInertia, RawMatrix, RawRobot, RawVec, Scalar};
+use raw::{RawInertia, RawMatrix, RawVec, Scalar};
 use std::collections::{BTreeSet, HashMap};
 
 /// Which parameters with a value stay symbols in the derived model.
@@ -551,7 +552,7 @@ impl Robot {
                 .lines()
                 .collect(),
         };
-        Ok(build(&ctx, raw, opts)?)
+        Ok(yaml::build(&ctx, raw, opts)?)
     }
 
     /// What the description assumes but could not be checked when it was read: for a
@@ -759,119 +760,18 @@ impl Robot {
     }
 }
 
-fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Robot, Diagnostic> {
-    for (setting, given) in [
-        (Setting::Tip("LINK"), opts.tip.is_some()),
-        (Setting::Root("LINK"), opts.root.is_some()),
-        (Setting::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
-    ] {
-        if given {
-            return Err(Diagnostic::file(
-                ctx.file,
-                format!("{} applies to URDF files only; {} is a YAML description", opts.face.spell(setting), ctx.file),
-            )
-            .with_hint("a YAML description is one serial chain already: remove the option, or edit the `links:` list"));
-        }
-    }
-    let mut symbols = Symbols::new();
-    let pi = symbols.add_plain("pi", "\\pi", Role::Param);
-
-    // Parameters, in declaration order; each value may use earlier parameters.
-    let mut params: Vec<Param> = Vec::new();
-    for rp in &raw.params {
-        if is_reserved(&rp.name) {
-            return Err(ctx
-                .diag(rp.pos, format!("parameter name `{}` is reserved", rp.name))
-                .with_hint("names like c1, s12, q1, qd1, qdd1, h1, pi and sgn… denote model variables; rename the parameter"));
-        }
-        // Every `--set` for this parameter must parse; the last one wins.
-        let mut set: Option<Poly> = None;
-        for (name, text) in opts.set.iter().filter(|(n, _)| n == &rp.name) {
-            let mut resolve = |id: &str| -> Option<Poly> {
-                if id == "pi" {
-                    return Some(Poly::var(pi));
-                }
-                params.iter().find(|p| p.name == id).map(|p| {
-                    if p.substituted {
-                        p.value.clone().unwrap_or_default()
-                    } else {
-                        Poly::var(p.var)
-                    }
-                })
-            };
-            let v = expr::parse(text, &mut resolve).map_err(|e| {
-                opts.face.unparsed_value(
-                    name,
-                    text,
-                    &e.message,
-                    "give a number or an expression of parameters declared before it",
-                )
-            })?;
-            set = Some(v);
-        }
-        let value = match (&rp.value, set) {
-            (_, Some(v)) => Some(v),
-            (None, None) => None,
-            (Some(s), None) => Some(parse_with(ctx, s, &format!("the value of `{}`", rp.name), &symbols, &params).map_err(|d| {
-                // A parameter declared further down is not yet known here.
-                let later = raw.params.iter().find(|p| d.message.starts_with(&format!("unknown symbol `{}` ", p.name)));
-                match later {
-                    Some(p) if p.pos <= rp.pos => d.with_hint(format!("`{}` cannot be defined in terms of itself", p.name)),
-                    Some(p) => d.with_hint(format!(
-                        "`{}` is declared later, at line {}; a parameter's value may only use parameters declared before it, so move `{}` up",
-                        p.name, p.pos.line, p.name
-                    )),
-                    None => d,
-                }
-            })?),
-        };
-        let keep = match &opts.keep {
-            Keep::None => false,
-            Keep::All => true,
-            Keep::Names(n) => n.contains(&rp.name),
-        };
-        let var = symbols.add_plain(&rp.name, &latex_name(&rp.name), Role::Param);
-        let substituted = value.is_some() && !keep;
-        params.push(Param {
-            name: rp.name.clone(),
-            var,
-            value,
-            substituted,
-        });
-    }
-
-    if let Some((name, _)) = opts
-        .set
+/// The joint variables of a chain, created in chain order (so that their indices are
+/// stable): for joint i labelled k, the angle `c{k}`, `s{k}` of a revolute joint or the
+/// displacement `d{k}` of a prismatic one. Both readers create the symbols in one order: π,
+/// the parameters, these, per link q̇, q̈ and sgn q̇, then the contact wrench.
+pub(crate) fn joint_variables(
+    symbols: &mut Symbols,
+    joints: &[(JointKind, String)],
+) -> Vec<JointVar> {
+    joints
         .iter()
-        .find(|(n, _)| !raw.params.iter().any(|p| &p.name == n))
-    {
-        let names: Vec<&str> = raw.params.iter().map(|p| p.name.as_str()).collect();
-        return Err(Diagnostic::file(
-            ctx.file,
-            format!(
-                "{}: {} has no parameter `{name}`",
-                opts.face.spell(Setting::Set(name, "…")),
-                ctx.file
-            ),
-        )
-        .with_hint(if names.is_empty() {
-            "the description declares no parameters".to_string()
-        } else {
-            format!("parameters: {}", names.join(", "))
-        }));
-    }
-
-    let n = raw.links.len();
-    let mut links = Vec::with_capacity(n);
-    let mut angle_keys: HashMap<Poly, u32> = HashMap::new();
-    let mut const_angles: Vec<ConstAngle> = Vec::new();
-    let mut warnings: Vec<String> = Vec::new();
-
-    // Joint variables first so that their indices are stable.
-    let mut qvars = Vec::with_capacity(n);
-    for (i, rl) in raw.links.iter().enumerate() {
-        let k = i + 1;
-        let q = match rl.joint {
+        .enumerate()
+        .map(|(i, (kind, k))| match kind {
             JointKind::Revolute => JointVar::Revolute {
                 angle: symbols.add_angle(
                     (&format!("c{k}"), &format!("c_{{{k}}}")),
@@ -879,336 +779,11 @@ fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> std::result::Result<Ro
                     Role::JointAngle(i),
                 ),
             },
-            JointKind::Prismatic => {
-                let name = format!("d{k}");
-                if let Some(p) = raw.params.iter().find(|p| p.name == name) {
-                    return Err(ctx
-                        .diag(p.pos, format!("parameter `{name}` clashes with the variable of prismatic joint {k}"))
-                        .with_hint(format!("rename the parameter; `{name}` is the joint displacement")));
-                }
-                JointVar::Prismatic {
-                    d: symbols.add_plain(&name, &format!("d_{{{k}}}"), Role::JointDisp(i)),
-                }
-            }
-        };
-        qvars.push(q);
-    }
-    for (i, rl) in raw.links.iter().enumerate() {
-        let k = i + 1;
-        let (qd, qdd, sgn) = symbols.add_joint_rates(i, rl.joint == JointKind::Prismatic);
-        let lname = format!("link {k}");
-        let p = |s: &Scalar, what: &str, symbols: &Symbols| {
-            parse_with(ctx, s, &format!("{what} of {lname}"), symbols, &params)
-        };
-
-        let a = p(&rl.a, "`a`", &symbols)?;
-        let mut angle = |s: &Scalar,
-                         label: &str,
-                         symbols: &mut Symbols|
-         -> std::result::Result<(Poly, Poly), Diagnostic> {
-            let v = p(s, &format!("`{label}`"), symbols)?;
-            Ok(match classify_angle(&v, pi) {
-                Trig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
-                Trig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
-                Trig::Pair(key) => {
-                    let (key, flip) = normalise_angle_key(key);
-                    let idx = match angle_keys.get(&key) {
-                        Some(&i) => i,
-                        None => {
-                            let idx = symbols.add_angle(
-                                (&format!("c{label}{k}"), &format!("\\cos\\{label}_{{{k}}}")),
-                                (&format!("s{label}{k}"), &format!("\\sin\\{label}_{{{k}}}")),
-                                Role::ConstAngle,
-                            );
-                            angle_keys.insert(key.clone(), idx);
-                            const_angles.push(ConstAngle {
-                                index: idx,
-                                value: key,
-                            });
-                            idx
-                        }
-                    };
-                    let s = Poly::var(Var::sin(idx));
-                    (Poly::var(Var::cos(idx)), if flip { -s } else { s })
-                }
-            })
-        };
-        let general = rl.origin.is_some() || rl.axis.is_some();
-        let placement = if general {
-            let (xyz, rpy) = match &rl.origin {
-                Some(o) => (o.xyz.as_ref(), o.rpy.as_ref()),
-                None => (None, None),
-            };
-            let pos = match xyz {
-                Some(v) => vec3(
-                    ctx,
-                    v,
-                    &format!("`origin.xyz` of {lname}"),
-                    &symbols,
-                    &params,
-                )?,
-                None => Default::default(),
-            };
-            let mut rot = crate::kinematics::Frame::identity().r;
-            if let Some(v) = rpy {
-                // R = Rz(yaw) Ry(pitch) Rx(roll), each angle exact (or its own (cos, sin) pair).
-                let mut cs = Vec::with_capacity(3);
-                for (s, label) in v.items.iter().zip(["phi", "chi", "psi"]) {
-                    cs.push(angle(s, label, &mut symbols)?);
-                }
-                rot = crate::kinematics::rpy_rotation(cs.try_into().expect("three angles"));
-            }
-            let axis = match &rl.axis {
-                None => [Poly::zero(), Poly::zero(), Poly::one()],
-                Some(v) => {
-                    let u = vec3(ctx, v, &format!("`axis` of {lname}"), &symbols, &params)?;
-                    let exact = u
-                        .iter()
-                        .map(|p| p.as_constant())
-                        .collect::<Option<Vec<Q>>>();
-                    let unit = match exact {
-                        Some(q) => urdf::unit_axis(&q),
-                        None => {
-                            let n2: Poly = u.iter().map(|x| x * x).sum();
-                            (n2 == Poly::one()).then(|| u.clone())
-                        }
-                    };
-                    unit.ok_or_else(|| {
-                        ctx.diag(v.pos, format!("the `axis` of {lname} is not a unit vector"))
-                            .with_hint("dyngen keeps the axis exact: give a vector of length exactly 1 (e.g. `[0, 0, 1]`, `[0, -1, 0]`, `[0.6, 0.8, 0]`) or a multiple of a coordinate axis; for an oblique axis turn the joint frame with `rpy` so that the axis is a coordinate axis")
-                    })?
-                }
-            };
-            Placement::General { rot, pos, axis }
-        } else {
-            Placement::Dh(raw.dh)
-        };
-        let limits = match &rl.limits {
-            None => Limits::default(),
-            Some(l) => {
-                let get = |s: &Option<Scalar>, key: &str| {
-                    s.as_ref()
-                        .map(|s| p(s, &format!("`limits.{key}`"), &symbols))
-                        .transpose()
-                };
-                let limits = Limits {
-                    lower: get(&l.lower, "lower")?,
-                    upper: get(&l.upper, "upper")?,
-                    velocity: get(&l.velocity, "velocity")?,
-                    effort: get(&l.effort, "effort")?,
-                };
-                let constant = |p: &Option<Poly>| p.as_ref().and_then(Poly::as_constant);
-                if let (Some(lo), Some(hi), Some(at)) =
-                    (constant(&limits.lower), constant(&limits.upper), &l.upper)
-                {
-                    if hi < lo {
-                        return Err(ctx
-                            .diag(
-                                ctx.pos_in(at, 0),
-                                format!(
-                                    "`limits` of {lname}: upper {} is below lower {}",
-                                    hi.to_f64(),
-                                    lo.to_f64()
-                                ),
-                            )
-                            .with_hint("`lower` is the smallest allowed joint position and `upper` the largest; swap them"));
-                    }
-                }
-                for (key, value, raw) in [
-                    ("velocity", &limits.velocity, &l.velocity),
-                    ("effort", &limits.effort, &l.effort),
-                ] {
-                    if let (Some(x), Some(at)) = (constant(value), raw) {
-                        if x.is_negative() {
-                            return Err(ctx
-                                .diag(
-                                    ctx.pos_in(at, 0),
-                                    format!("negative `{key}` limit {} of {lname}", x.to_f64()),
-                                )
-                                .with_hint(format!("a `{key}` limit is a magnitude (|q̇| or |τ| at most this): write it without the sign")));
-                        }
-                    }
-                }
-                limits
-            }
-        };
-        let (cos_alpha, sin_alpha) = angle(&rl.alpha, "alpha", &mut symbols)?;
-        let (offset, d, cos_theta, sin_theta) = match qvars[i] {
-            JointVar::Revolute { angle: idx } => {
-                let off = snap_angle(&p(&rl.theta, "`theta`", &symbols)?, pi);
-                let d = p(&rl.d, "`d`", &symbols)?;
-                (off, d, Poly::var(Var::cos(idx)), Poly::var(Var::sin(idx)))
-            }
-            JointVar::Prismatic { d: dv } => {
-                let (ct, st) = angle(&rl.theta, "theta", &mut symbols)?;
-                let off = p(&rl.d, "`d`", &symbols)?;
-                (off, Poly::var(dv), ct, st)
-            }
-        };
-        let mass = p(&rl.mass, "`mass`", &symbols)?;
-        if let Some(m) = mass.as_constant() {
-            if m.is_negative() {
-                return Err(ctx
-                    .diag(
-                        ctx.pos_in(&rl.mass, 0),
-                        format!(
-                            "negative mass {} of {lname}",
-                            expr::truncate_text(&m.to_string())
-                        ),
-                    )
-                    .with_hint("a mass must be zero or positive"));
-            }
-        }
-        let com = vec3(
-            ctx,
-            &rl.com,
-            &format!("`com` of {lname}"),
-            &symbols,
-            &params,
-        )?;
-        let inertia = inertia(
-            ctx,
-            &rl.inertia,
-            &lname,
-            rl.inertia_check,
-            mass.as_constant().map(|m| m.to_f64()),
-            &symbols,
-            &params,
-            &mut warnings,
-        )?;
-        // A friction coefficient is a loss: negative would feed energy into the joint.
-        let friction = |s: &Scalar, key: &str, symbols: &Symbols| {
-            let v = p(s, &format!("`friction.{key}`"), symbols)?;
-            match v.as_constant() {
-                Some(c) if c.is_negative() => Err(ctx
-                    .diag(
-                        ctx.pos_in(s, 0),
-                        format!(
-                            "negative {key} friction {} of {lname}",
-                            expr::truncate_text(&c.to_string())
-                        ),
-                    )
-                    .with_hint(format!(
-                        "a friction coefficient must be zero or positive (the `{key}` torque \
-                         opposes the motion by itself)"
-                    ))),
-                _ => Ok(v),
-            }
-        };
-        let (viscous, coulomb) = match &rl.friction {
-            None => (None, None),
-            Some(f) => (
-                f.viscous
-                    .as_ref()
-                    .map(|s| friction(s, "viscous", &symbols))
-                    .transpose()?,
-                f.coulomb
-                    .as_ref()
-                    .map(|s| friction(s, "coulomb", &symbols))
-                    .transpose()?,
-            ),
-        };
-        let motor = match &rl.motor {
-            None => None,
-            Some(m) => {
-                let im = p(&m.inertia, "`motor.inertia`", &symbols)?;
-                if im.as_constant().is_some_and(|c| c.is_negative()) {
-                    return Err(ctx
-                        .diag(
-                            ctx.pos_in(&m.inertia, 0),
-                            format!("negative rotor inertia of {lname}"),
-                        )
-                        .with_hint("a rotor inertia must be zero or positive"));
-                }
-                let kr = match &m.gear_ratio {
-                    Some(s) => {
-                        let kr = p(s, "`motor.gear_ratio`", &symbols)?;
-                        if kr.is_zero() {
-                            return Err(ctx
-                                .diag(
-                                    ctx.pos_in(s, 0),
-                                    format!("gear ratio 0 for the motor of {lname}"),
-                                )
-                                .with_hint("the gear ratio k_r is rotor angle over joint angle and is never 0 (1 for a direct drive); to leave the rotor out, remove `motor`"));
-                        }
-                        kr
-                    }
-                    None => Poly::one(),
-                };
-                Some((im, kr))
-            }
-        };
-        let (first_moment, inertia_origin) = steiner(&mass, &com, &inertia);
-        links.push(Link {
-            name: rl.name.clone(),
-            joint: rl.joint,
-            q: qvars[i],
-            qd,
-            qdd,
-            sgn,
-            offset,
-            a,
-            d,
-            cos_theta,
-            sin_theta,
-            cos_alpha,
-            sin_alpha,
-            mass,
-            com,
-            inertia,
-            first_moment,
-            inertia_origin,
-            viscous,
-            coulomb,
-            motor,
-            placement,
-            limits,
-        });
-    }
-    let gravity = match &opts.gravity {
-        Some(gv) => parse_gravity_override(gv, opts.face, &mut |name: &str| {
-            if name == "pi" {
-                return Some(Poly::var(pi));
-            }
-            let p = params.iter().find(|p| p.name == name)?;
-            if p.substituted {
-                p.value.clone()
-            } else {
-                Some(Poly::var(p.var))
-            }
-        })?,
-        None => vec3(ctx, &raw.gravity, "`gravity`", &symbols, &params)?,
-    };
-    let base = raw
-        .base
-        .as_ref()
-        .map(|m| mat4(ctx, m, "`base`", &symbols, &params))
-        .transpose()?;
-    let tool = raw
-        .tool
-        .as_ref()
-        .map(|m| mat4(ctx, m, "`tool`", &symbols, &params))
-        .transpose()?;
-    let wrench = symbols.add_wrench();
-
-    Ok(Robot {
-        name: raw.name,
-        file: ctx.file.to_string(),
-        description: raw.description,
-        source: raw.source,
-        convention: raw.dh,
-        symbols,
-        params,
-        links,
-        gravity,
-        warnings,
-        base,
-        tool,
-        const_angles,
-        coupled: Vec::new(),
-        pi,
-        wrench,
-    })
+            JointKind::Prismatic => JointVar::Prismatic {
+                d: symbols.add_plain(&format!("d{k}"), &format!("d_{{{k}}}"), Role::JointDisp(i)),
+            },
+        })
+        .collect()
 }
 
 /// The principal moments (eigenvalues) of a symmetric 3×3 tensor.

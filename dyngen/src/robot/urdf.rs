@@ -676,30 +676,19 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             })
         })
         .collect();
-    let qvars: Vec<JointVar> = coords
+    let kinds: Vec<(JointKind, String)> = coords
         .iter()
-        .enumerate()
-        .map(|(i, &j)| {
-            let k = &labels[i];
-            if joints[j].kind == Kind::Prismatic {
-                JointVar::Prismatic {
-                    d: symbols.add_plain(
-                        &format!("d{k}"),
-                        &format!("d_{{{k}}}"),
-                        Role::JointDisp(i),
-                    ),
-                }
+        .zip(&labels)
+        .map(|(&j, k)| {
+            let kind = if joints[j].kind == Kind::Prismatic {
+                JointKind::Prismatic
             } else {
-                JointVar::Revolute {
-                    angle: symbols.add_angle(
-                        (&format!("c{k}"), &format!("c_{{{k}}}")),
-                        (&format!("s{k}"), &format!("s_{{{k}}}")),
-                        Role::JointAngle(i),
-                    ),
-                }
-            }
+                JointKind::Revolute
+            };
+            (kind, k.clone())
         })
         .collect();
+    let qvars = super::joint_variables(&mut symbols, &kinds);
     let motors = transmissions(&rd, robot_el)?;
 
     // Every link below the root: its body (0 the fixed base, i + 1 coordinate i's link) and
