@@ -544,14 +544,7 @@ fn angle_trig(v: &Poly, pi: Var) -> (Poly, Poly) {
 
 /// Reads a URDF file into a [`Robot`]; see the module docs.
 pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
-    let doc = Document::parse(text).map_err(|e| {
-        let p = e.pos();
-        let msg = e.to_string();
-        let suffix = format!(" at {}:{}", p.row, p.col);
-        let msg = msg.strip_suffix(&suffix).unwrap_or(&msg);
-        Diagnostic::at(file, Pos::new(p.row, p.col), format!("XML error: {msg}"))
-            .with_hint("the file must be well-formed XML (a URDF `<robot>` document)")
-    })?;
+    let doc = parse_document(file, text)?;
     let rd = Reader {
         file,
         doc: &doc,
@@ -574,37 +567,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     let name = sanitize(robot_el.attribute("name").unwrap_or("robot"));
     let tree = Tree::read(&rd, robot_el)?;
     let (links, joints) = (&tree.links, &tree.joints);
-
-    // The chain.
-    let root = match &opts.root {
-        Some(r) => tree.link(file, r, "root")?,
-        None => tree.root,
-    };
-    let path = match &opts.tip {
-        Some(t) => {
-            let tip = tree.link(file, t, "tip")?;
-            tree.path(file, rd.face, root, tip)?
-        }
-        None => tree.unique_path(&rd, root)?,
-    };
-    let tip = path.last().map_or(root, |&j| joints[j].child);
-    if let Some(&j) = path.iter().find(|&&j| joints[j].kind == Kind::Free) {
-        let jt = &joints[j];
-        return Err(rd
-            .attr_at(
-                jt.node,
-                "type",
-                0,
-                format!(
-                    "joint `{}` on the chain from `{}` to `{}` is floating or planar",
-                    jt.name, links[root].name, links[tip].name
-                ),
-            )
-            .with_hint(format!(
-                "dyngen models fixed-base chains: start the chain after it with {}",
-                rd.face.spell(Setting::Root(&links[jt.child].name))
-            )));
-    }
+    let (root, path, tip) = chain(&rd, &tree, opts)?;
 
     // Symbols, in the order the YAML reader creates them: π, parameters, joint variables,
     // per link q̇, q̈, sgn q̇, then the wrench.
@@ -635,47 +598,8 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     } else {
         Poly::var(params[0].var)
     };
-    let n = coords.len();
-    // Symbol names: the coordinates numbered 1, 2, … in chain order, the followers of coupled
-    // joints `f1`, `f2`, … (they never appear in the model: it is written in the leaders').
-    let labels: Vec<String> = {
-        let (mut r, mut f) = (0, 0);
-        coords
-            .iter()
-            .map(|j| {
-                if follow.contains_key(j) {
-                    f += 1;
-                    format!("f{f}")
-                } else {
-                    r += 1;
-                    r.to_string()
-                }
-            })
-            .collect()
-    };
-    let link_of = |j: usize| coords.iter().position(|&c| c == j).expect("a coordinate");
-    let coupled: Vec<super::Coupled> = coords
-        .iter()
-        .filter_map(|&j| {
-            let f = follow.get(&j)?;
-            let offset_trig = if joints[j].kind.revolute() {
-                let (c, s) = angle_trig(&Poly::constant(f.offset.clone()), pi);
-                (
-                    c.as_constant().expect("constant"),
-                    s.as_constant().expect("constant"),
-                )
-            } else {
-                (Q::int(1), Q::int(0))
-            };
-            Some(super::Coupled {
-                follower: link_of(j),
-                leader: link_of(f.leader),
-                multiplier: f.multiplier.clone(),
-                offset: f.offset.clone(),
-                offset_trig,
-            })
-        })
-        .collect();
+    let labels = coordinate_labels(&coords, &follow);
+    let coupled = couplings(&tree, &coords, &follow, pi);
     let kinds: Vec<(JointKind, String)> = coords
         .iter()
         .zip(&labels)
@@ -690,73 +614,20 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         .collect();
     let qvars = super::joint_variables(&mut symbols, &kinds);
     let motors = transmissions(&rd, robot_el)?;
-
-    // Every link below the root: its body (0 the fixed base, i + 1 coordinate i's link) and
-    // its pose in that body's frame.
-    let mut place: Vec<Option<(usize, Frame)>> = vec![None; links.len()];
-    place[root] = Some((0, Frame::identity()));
-    let mut out: Vec<Option<Link>> = (0..n).map(|_| None).collect();
     let mut warnings = Vec::new();
+    let walk = Walk {
+        rd: &rd,
+        tree: &tree,
+        roles: &roles,
+        labels: &labels,
+        qvars: &qvars,
+        motors: &motors,
+        pi,
+    };
     let order = tree.preorder(root);
-    for &l in &order {
-        let (b, t) = place[l].clone().expect("parents first");
-        for &j in &tree.children[l] {
-            let jt = &joints[j];
-            let what = format!("joint `{}`", jt.name);
-            let o = origin_frame(&rd, rd.child(jt.node, "origin"), &what, pi)?;
-            let at = t.compose(&o);
-            place[jt.child] = Some(match &roles[j] {
-                JointUse::Fixed => (b, at),
-                JointUse::Held(v) => {
-                    if b != 0 && jt.kind == Kind::Free {
-                        warnings.push(format!("{file}: floating joint `{}` is held at its origin: its subtree is carried rigidly by link `{}`", jt.name, links[l].name));
-                    }
-                    let m = motion(&rd, jt, &what, v, pi)?;
-                    (b, at.compose(&m))
-                }
-                JointUse::Coordinate(i) => {
-                    let i = *i;
-                    let (qd, qdd, sgn) =
-                        symbols.add_joint_rates_labelled(i, &labels[i], jt.kind == Kind::Prismatic);
-                    out[i] = Some(coordinate_link(
-                        &rd,
-                        jt,
-                        &what,
-                        at,
-                        qvars[i],
-                        (qd, qdd, sgn),
-                        &motors,
-                        &links[jt.child].name,
-                        pi,
-                    )?);
-                    (i + 1, Frame::identity())
-                }
-            });
-        }
-    }
-
-    // Inertial data: every link carried by a coordinate, placed in its body.
-    let mut bodies: Vec<Body> = (0..=n).map(|_| Body::new()).collect();
-    for &l in &order {
-        let (b, t) = place[l].as_ref().expect("placed");
-        if *b > 0 {
-            add_inertial(&rd, &links[l], t, &mut bodies[*b], pi, &mut warnings)?;
-        }
-    }
-    let mut out_links: Vec<Link> = out
-        .into_iter()
-        .map(|l| l.expect("every coordinate placed"))
-        .collect();
-    for (i, l) in out_links.iter_mut().enumerate() {
-        let body = &bodies[i + 1];
-        if body.inertials == 0 {
-            warnings.push(format!(
-                "{file}: link `{}` (moved by joint `{}`) and the links fixed to it have no <inertial>: it is taken as massless",
-                links[joints[coords[i]].child].name, joints[coords[i]].name
-            ));
-        }
-        body.set_inertials(l);
-    }
+    let (place, coordinate_links) = walk.place(root, &order, &mut symbols, &mut warnings)?;
+    let out_links =
+        walk.carry_inertials(&order, &place, coordinate_links, &coords, &mut warnings)?;
     let (_, t_tip) = place[tip].clone().expect("placed");
     let tool = (t_tip != Frame::identity()).then(|| t_tip.to_mat4());
     let gravity = match &opts.gravity {
@@ -783,6 +654,213 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         wrench,
         coupled,
     })
+}
+
+/// The XML document, or its parse error at its line and column.
+fn parse_document<'i>(file: &str, text: &'i str) -> R<Document<'i>> {
+    Document::parse(text).map_err(|e| {
+        let p = e.pos();
+        let msg = e.to_string();
+        let suffix = format!(" at {}:{}", p.row, p.col);
+        let msg = msg.strip_suffix(&suffix).unwrap_or(&msg);
+        Diagnostic::at(file, Pos::new(p.row, p.col), format!("XML error: {msg}"))
+            .with_hint("the file must be well-formed XML (a URDF `<robot>` document)")
+    })
+}
+
+/// The chain: its root link (the tree's, or `root`), its joints from the root to the tip
+/// (`tip`, needed where the tree branches) and the tip link; a floating or planar joint on it
+/// is an error naming `root`.
+fn chain(rd: &Reader, tree: &Tree, opts: &LoadOptions) -> R<(usize, Vec<usize>, usize)> {
+    let (file, links, joints) = (rd.file, &tree.links, &tree.joints);
+    let root = match &opts.root {
+        Some(r) => tree.link(file, r, "root")?,
+        None => tree.root,
+    };
+    let path = match &opts.tip {
+        Some(t) => {
+            let tip = tree.link(file, t, "tip")?;
+            tree.path(file, rd.face, root, tip)?
+        }
+        None => tree.unique_path(rd, root)?,
+    };
+    let tip = path.last().map_or(root, |&j| joints[j].child);
+    if let Some(&j) = path.iter().find(|&&j| joints[j].kind == Kind::Free) {
+        let jt = &joints[j];
+        return Err(rd
+            .attr_at(
+                jt.node,
+                "type",
+                0,
+                format!(
+                    "joint `{}` on the chain from `{}` to `{}` is floating or planar",
+                    jt.name, links[root].name, links[tip].name
+                ),
+            )
+            .with_hint(format!(
+                "dyngen models fixed-base chains: start the chain after it with {}",
+                rd.face.spell(Setting::Root(&links[jt.child].name))
+            )));
+    }
+    Ok((root, path, tip))
+}
+
+/// Symbol labels: the coordinates numbered 1, 2, … in chain order, the followers of coupled
+/// joints `f1`, `f2`, … (they never appear in the model: it is written in the leaders').
+fn coordinate_labels(coords: &[usize], follow: &HashMap<usize, Follow>) -> Vec<String> {
+    let (mut r, mut f) = (0, 0);
+    coords
+        .iter()
+        .map(|j| {
+            if follow.contains_key(j) {
+                f += 1;
+                format!("f{f}")
+            } else {
+                r += 1;
+                r.to_string()
+            }
+        })
+        .collect()
+}
+
+/// The couplings q_f = k q_l + c of the followers among the coordinates.
+fn couplings(
+    tree: &Tree,
+    coords: &[usize],
+    follow: &HashMap<usize, Follow>,
+    pi: Var,
+) -> Vec<super::Coupled> {
+    let link_of = |j: usize| coords.iter().position(|&c| c == j).expect("a coordinate");
+    coords
+        .iter()
+        .filter_map(|&j| {
+            let f = follow.get(&j)?;
+            let offset_trig = if tree.joints[j].kind.revolute() {
+                let (c, s) = angle_trig(&Poly::constant(f.offset.clone()), pi);
+                (
+                    c.as_constant().expect("constant"),
+                    s.as_constant().expect("constant"),
+                )
+            } else {
+                (Q::int(1), Q::int(0))
+            };
+            Some(super::Coupled {
+                follower: link_of(j),
+                leader: link_of(f.leader),
+                multiplier: f.multiplier.clone(),
+                offset: f.offset.clone(),
+                offset_trig,
+            })
+        })
+        .collect()
+}
+
+/// What the walk over the tree below the root reads.
+struct Walk<'r, 'a, 'i> {
+    rd: &'r Reader<'a>,
+    tree: &'r Tree<'a, 'i>,
+    roles: &'r [JointUse],
+    labels: &'r [String],
+    qvars: &'r [JointVar],
+    motors: &'r HashMap<String, (Poly, Poly)>,
+    pi: Var,
+}
+
+/// Where a link is: its body (0 the fixed base, i + 1 coordinate i's link) and its pose in
+/// that body's frame.
+type Place = Option<(usize, Frame)>;
+
+impl Walk<'_, '_, '_> {
+    /// Every link below the root placed in its body (parents first, in `order`), and each
+    /// coordinate's link (its joint rates created in chain order).
+    fn place(
+        &self,
+        root: usize,
+        order: &[usize],
+        symbols: &mut Symbols,
+        warnings: &mut Vec<String>,
+    ) -> R<(Vec<Place>, Vec<Option<Link>>)> {
+        let (rd, tree, pi) = (self.rd, self.tree, self.pi);
+        let (links, joints) = (&tree.links, &tree.joints);
+        let mut place: Vec<Place> = vec![None; links.len()];
+        place[root] = Some((0, Frame::identity()));
+        let mut out: Vec<Option<Link>> = (0..self.labels.len()).map(|_| None).collect();
+        for &l in order {
+            let (b, t) = place[l].clone().expect("parents first");
+            for &j in &tree.children[l] {
+                let jt = &joints[j];
+                let what = format!("joint `{}`", jt.name);
+                let o = origin_frame(rd, rd.child(jt.node, "origin"), &what, pi)?;
+                let at = t.compose(&o);
+                place[jt.child] = Some(match &self.roles[j] {
+                    JointUse::Fixed => (b, at),
+                    JointUse::Held(v) => {
+                        if b != 0 && jt.kind == Kind::Free {
+                            warnings.push(format!("{}: floating joint `{}` is held at its origin: its subtree is carried rigidly by link `{}`", rd.file, jt.name, links[l].name));
+                        }
+                        let m = motion(rd, jt, &what, v, pi)?;
+                        (b, at.compose(&m))
+                    }
+                    JointUse::Coordinate(i) => {
+                        let i = *i;
+                        let (qd, qdd, sgn) = symbols.add_joint_rates_labelled(
+                            i,
+                            &self.labels[i],
+                            jt.kind == Kind::Prismatic,
+                        );
+                        out[i] = Some(coordinate_link(
+                            rd,
+                            jt,
+                            &what,
+                            at,
+                            self.qvars[i],
+                            (qd, qdd, sgn),
+                            self.motors,
+                            &links[jt.child].name,
+                            pi,
+                        )?);
+                        (i + 1, Frame::identity())
+                    }
+                });
+            }
+        }
+        Ok((place, out))
+    }
+
+    /// The coordinates' links with the inertial data of every link they carry, placed in
+    /// their bodies (a body without any is massless, with a warning).
+    fn carry_inertials(
+        &self,
+        order: &[usize],
+        place: &[Place],
+        out: Vec<Option<Link>>,
+        coords: &[usize],
+        warnings: &mut Vec<String>,
+    ) -> R<Vec<Link>> {
+        let (links, joints) = (&self.tree.links, &self.tree.joints);
+        let mut bodies: Vec<Body> = (0..=out.len()).map(|_| Body::new()).collect();
+        for &l in order {
+            let (b, t) = place[l].as_ref().expect("placed");
+            if *b > 0 {
+                add_inertial(self.rd, &links[l], t, &mut bodies[*b], self.pi, warnings)?;
+            }
+        }
+        let mut out_links: Vec<Link> = out
+            .into_iter()
+            .map(|l| l.expect("every coordinate placed"))
+            .collect();
+        for (i, l) in out_links.iter_mut().enumerate() {
+            let body = &bodies[i + 1];
+            if body.inertials == 0 {
+                warnings.push(format!(
+                    "{}: link `{}` (moved by joint `{}`) and the links fixed to it have no <inertial>: it is taken as massless",
+                    self.rd.file, links[joints[coords[i]].child].name, joints[coords[i]].name
+                ));
+            }
+            body.set_inertials(l);
+        }
+        Ok(out_links)
+    }
 }
 
 /// The locked joints (`LoadOptions::lock`): joint index → exact value (a polynomial in π).
