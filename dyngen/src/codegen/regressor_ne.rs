@@ -15,7 +15,9 @@
 
 use super::graph::{Graph, Id, Input, LiveOps};
 use super::lower::Leaves;
-use super::rnea::{add, cross, dot, euler, forward, lower_v, mtv, mv, scale, u_times, zero, V};
+use super::rnea::{
+    add, cross, dot, euler, forward, lower_v, mtv, mv, scale, u_times, zero, Forward, V,
+};
 use crate::error::Result;
 use crate::regressor::{ParamKind, StdParam};
 use crate::robot::{JointAxis, JointKind, Robot};
@@ -80,20 +82,292 @@ pub fn regressor_columns(
     combine: Combine,
     wanted: Option<&[usize]>,
 ) -> Result<Vec<Vec<Id>>> {
-    let n = robot.n();
-    let fw = forward(g, leaves, robot, true)?;
-    // O_f − O_{f−1} in frame f (exact), to carry twists forward and moments back without
-    // rotating p.
-    let mut rel = Vec::with_capacity(n);
-    for f in 0..n {
-        let a = crate::kinematics::dh_transform(robot, f);
-        let back = a.inverse().p.map(|x| -&x);
-        rel.push(lower_v(g, leaves, &back)?);
+    let cols = Columns::new(g, leaves, robot, params, combine)?;
+    let mut proj = cols.empty_cache();
+    let choice = match wanted {
+        Some(wanted) => cols.search(g, &mut proj, wanted),
+        None => cols.start(false),
+    };
+    Ok(cols.assemble(g, &mut proj, &choice))
+}
+
+/// The unit wrench (f, n) at O_j of each of link j's ten inertial slots: the inertia tensor
+/// about O_j (six entries), the first moment m r (three) and the mass.
+const SLOTS: [(usize, usize); 10] = [
+    (0, 0),
+    (0, 1),
+    (0, 2),
+    (1, 1),
+    (1, 2),
+    (2, 2),
+    (3, 0),
+    (3, 1),
+    (3, 2),
+    (4, 0),
+];
+
+/// The projection of item `it` onto joint i's twist in frame F, built once: `proj[it][i][F]`.
+type Cache = Vec<Vec<Vec<Option<Id>>>>;
+
+/// A meeting frame for each (item, joint ≤ the item's link): `choice[it][i]`.
+type Choice = Vec<Vec<usize>>;
+
+/// What the columns are assembled from: the twists of the joints, the wrenches of the
+/// parameters carried back through the chain, and the columns that need no projection.
+struct Columns {
+    n: usize,
+    zero_v: V,
+    ez: V,
+    /// `twist[i][j − i]`: joint i's unit twist (axis u, velocity v of O_j) at O_j in frame j,
+    /// j ≥ i.
+    twist: Vec<Vec<(V, V)>>,
+    /// The first chain frame F joint i's twist reaches: its axis is z through O_F there
+    /// (standard DH: F = i, frame i − 1), else its own frame.
+    first: Vec<usize>,
+    revolute: Vec<bool>,
+    /// The rotor-inertia and friction columns, zeros elsewhere.
+    fixed: Vec<Vec<Id>>,
+    items: Vec<Item>,
+}
+
+impl Columns {
+    fn new(
+        g: &mut Graph,
+        leaves: &Leaves,
+        robot: &Robot,
+        params: &[StdParam],
+        combine: Combine,
+    ) -> Result<Columns> {
+        let n = robot.n();
+        let fw = forward(g, leaves, robot, true)?;
+        // O_f − O_{f−1} in frame f (exact), to carry twists forward and moments back without
+        // rotating p.
+        let mut rel = Vec::with_capacity(n);
+        for f in 0..n {
+            let a = crate::kinematics::dh_transform(robot, f);
+            let back = a.inverse().p.map(|x| -&x);
+            rel.push(lower_v(g, leaves, &back)?);
+        }
+        let zero_v = zero(g);
+        let (z, one) = (g.constant(0.0), g.constant(1.0));
+        let twist = twists(g, robot, &fw, &rel, zero_v);
+        let first = (0..n)
+            .map(|i| match robot.links[i].axis() {
+                JointAxis::Previous => i,
+                JointAxis::Own(_) => i + 1,
+            })
+            .collect();
+        let fixed = params
+            .iter()
+            .map(|sp| {
+                let local = match sp.kind {
+                    ParamKind::IA => Some(Input::Qdd(sp.link as u32)),
+                    ParamKind::FV => Some(Input::Qd(sp.link as u32)),
+                    ParamKind::FS => Some(Input::Sgn(sp.link as u32)),
+                    _ => None,
+                };
+                match local {
+                    Some(input) => {
+                        let x = g.input(input);
+                        (0..n).map(|i| if i == sp.link { x } else { z }).collect()
+                    }
+                    None => vec![z; n],
+                }
+            })
+            .collect();
+        let items = items(g, leaves, robot, params, combine, &fw, &rel, zero_v)?;
+        Ok(Columns {
+            n,
+            zero_v,
+            ez: [z, z, one],
+            twist,
+            first,
+            revolute: robot
+                .links
+                .iter()
+                .map(|l| l.joint == JointKind::Revolute)
+                .collect(),
+            fixed,
+            items,
+        })
     }
-    let zero_v = zero(g);
-    let (z, one) = (g.constant(0.0), g.constant(1.0));
-    let ez = [z, z, one];
-    // twist[i][j − i]: joint i's unit twist (axis u, velocity v of O_j) at O_j in frame j, j ≥ i.
+
+    /// Joint i's unit twist at O_f in frame f (chain frame f: (e_z, 0) or (0, e_z) where the
+    /// axis is z through the origin).
+    fn twist_at(&self, i: usize, f: usize) -> (V, V) {
+        if f == i {
+            if self.revolute[i] {
+                (self.ez, self.zero_v)
+            } else {
+                (self.zero_v, self.ez)
+            }
+        } else {
+            self.twist[i][f - 1 - i]
+        }
+    }
+
+    fn empty_cache(&self) -> Cache {
+        self.items
+            .iter()
+            .map(|it| vec![vec![None; it.link + 2]; it.link + 1])
+            .collect()
+    }
+
+    /// The columns with each item meeting each joint in the frame `choice` gives.
+    fn assemble(&self, g: &mut Graph, proj: &mut Cache, choice: &[Vec<usize>]) -> Vec<Vec<Id>> {
+        let mut cols = self.fixed.clone();
+        for ((it, ch), pr) in self.items.iter().zip(choice).zip(proj.iter_mut()) {
+            for (i, &f) in ch.iter().enumerate() {
+                let t = *pr[i][f].get_or_insert_with(|| {
+                    let (u, v) = self.twist_at(i, f);
+                    let (fo, mo) = it.at[f];
+                    let a = dot(g, u, mo);
+                    let b = dot(g, v, fo);
+                    g.add(a, b)
+                });
+                for &(k, c) in &it.uses {
+                    let x = g.mul(c, t);
+                    cols[k][i] = g.add(cols[k][i], x);
+                }
+            }
+        }
+        cols
+    }
+
+    /// Link j's own frame for every joint (the twists carried all the way, `own`), or the
+    /// full backward recursion.
+    fn start(&self, own: bool) -> Choice {
+        self.items
+            .iter()
+            .map(|it| {
+                (0..=it.link)
+                    .map(|i| if own { it.link + 1 } else { self.first[i] })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The meeting frames chosen greedily for the operations of the `wanted` columns.
+    fn search(&self, g: &mut Graph, proj: &mut Cache, wanted: &[usize]) -> Choice {
+        // `Graph::count` scans every node, and the trials leave many dead ones: count the live
+        // `+ − × ÷` of the wanted columns instead, updated by what each trial changes.
+        let mut live = LiveOps::default();
+        let mut cost = |g: &mut Graph, proj: &mut Cache, choice: &[Vec<usize>]| -> usize {
+            let cols = self.assemble(g, proj, choice);
+            let roots: Vec<Id> = wanted
+                .iter()
+                .flat_map(|&k| cols[k].iter().copied())
+                .collect();
+            live.set_roots(g, &roots)
+        };
+        let groups = self.groups(wanted);
+        // Greedy descent from both starts; the cheaper result is kept (the first on ties).
+        let mut found: Option<(usize, Choice)> = None;
+        for own in [true, false] {
+            let mut choice = self.start(own);
+            let mut best = cost(g, proj, &choice);
+            for _pass in 0..4 {
+                let mut improved = false;
+                for group in &groups {
+                    for (lo, hi, f, exact) in self.moves(group) {
+                        let old: Vec<Vec<usize>> =
+                            group.iter().map(|&it| choice[it].clone()).collect();
+                        for &it in group {
+                            for i in lo..=hi {
+                                choice[it][i] = if exact { f } else { f.max(self.first[i]) };
+                            }
+                        }
+                        if group.iter().zip(&old).all(|(&it, o)| choice[it] == *o) {
+                            continue;
+                        }
+                        let c = cost(g, proj, &choice);
+                        if c < best {
+                            best = c;
+                            improved = true;
+                        } else {
+                            for (&it, o) in group.iter().zip(old) {
+                                choice[it] = o;
+                            }
+                        }
+                    }
+                }
+                if !improved {
+                    break;
+                }
+            }
+            if found.as_ref().is_none_or(|f| best < f.0) {
+                found = Some((best, choice));
+            }
+        }
+        found.map_or_else(|| self.start(true), |(_, c)| c)
+    }
+
+    /// The groups of items the search moves together: each item of the wanted columns, all of
+    /// a link's items, those of them with a force (which alone need the twists' v parts), and
+    /// the items of two neighbouring links, or of link j and all after it.
+    fn groups(&self, wanted: &[usize]) -> Vec<Vec<usize>> {
+        let (items, n) = (&self.items, self.n);
+        let relevant: Vec<usize> = (0..items.len())
+            .filter(|&it| items[it].uses.iter().any(|(k, _)| wanted.contains(k)))
+            .collect();
+        let mut groups: Vec<Vec<usize>> = relevant.iter().map(|&it| vec![it]).collect();
+        for j in 0..n {
+            let all: Vec<usize> = relevant
+                .iter()
+                .copied()
+                .filter(|&it| items[it].link == j)
+                .collect();
+            let forced: Vec<usize> = all
+                .iter()
+                .copied()
+                .filter(|&it| items[it].at[j + 1].0 != self.zero_v)
+                .collect();
+            if forced.len() > 1 && forced.len() < all.len() {
+                groups.push(forced);
+            }
+            if all.len() > 1 {
+                groups.push(all);
+            }
+        }
+        for j in 0..n {
+            for last in [j + 1, n - 1] {
+                let span: Vec<usize> = relevant
+                    .iter()
+                    .copied()
+                    .filter(|&it| items[it].link >= j && items[it].link <= last)
+                    .collect();
+                if last > j && last < n && !span.is_empty() && !groups.contains(&span) {
+                    groups.push(span);
+                }
+            }
+        }
+        groups
+    }
+
+    /// A group's moves, over the joints and frames of its lowest link j: (joints lo..=hi,
+    /// frame F, exactly F or as far back as F): every joint as far back as F (down to its
+    /// first frame), or one joint in F.
+    fn moves(&self, group: &[usize]) -> Vec<(usize, usize, usize, bool)> {
+        let j = group
+            .iter()
+            .map(|&it| self.items[it].link)
+            .min()
+            .unwrap_or(0);
+        let mut moves: Vec<(usize, usize, usize, bool)> =
+            (0..=j + 1).map(|f| (0, j, f, false)).collect();
+        for i in 0..=j {
+            for f in self.first[i]..=j + 1 {
+                moves.push((i, i, f, true));
+            }
+        }
+        moves
+    }
+}
+
+/// `twist[i][j − i]`: joint i's unit twist at O_j in frame j, for j ≥ i, carried forward link
+/// by link.
+fn twists(g: &mut Graph, robot: &Robot, fw: &Forward, rel: &[V], zero_v: V) -> Vec<Vec<(V, V)>> {
+    let n = robot.n();
     let mut twist: Vec<Vec<(V, V)>> = vec![Vec::new(); n];
     for (i, tw) in twist.iter_mut().enumerate() {
         let k = &fw.links[i];
@@ -126,24 +400,23 @@ pub fn regressor_columns(
             tw.push((u2, v2));
         }
     }
-    // The first chain frame F joint i's twist reaches: its axis is z through O_F there
-    // (standard DH: F = i, frame i − 1), else its own frame.
-    let first: Vec<usize> = (0..n)
-        .map(|i| match robot.links[i].axis() {
-            JointAxis::Previous => i,
-            JointAxis::Own(_) => i + 1,
-        })
-        .collect();
-    let twist_at = |i: usize, f: usize| -> (V, V) {
-        if f == i {
-            match robot.links[i].joint {
-                JointKind::Revolute => (ez, zero_v),
-                JointKind::Prismatic => (zero_v, ez),
-            }
-        } else {
-            twist[i][f - 1 - i]
-        }
-    };
+    twist
+}
+
+/// The wrenches to project: for each link, one per parameter (`Combine::SlotsFirst`) or one
+/// per inertial slot, each carried back to every frame of the chain below it.
+#[allow(clippy::too_many_arguments)]
+fn items(
+    g: &mut Graph,
+    leaves: &Leaves,
+    robot: &Robot,
+    params: &[StdParam],
+    combine: Combine,
+    fw: &Forward,
+    rel: &[V],
+    zero_v: V,
+) -> Result<Vec<Item>> {
+    let (z, one) = (g.constant(0.0), g.constant(1.0));
     // A wrench at O_{f+1} in link f's frame, carried to O_f in frame f − 1 (chain frame f).
     let carry = |g: &mut Graph, f: usize, (fo, mo): (V, V)| -> (V, V) {
         let r = &fw.rot[f];
@@ -164,19 +437,6 @@ pub fn regressor_columns(
         e[a] = one;
         e
     };
-    // The unit wrench (f, n) at O_j of each of link j's ten inertial slots.
-    const SLOTS: [(usize, usize); 10] = [
-        (0, 0),
-        (0, 1),
-        (0, 2),
-        (1, 1),
-        (1, 2),
-        (2, 2),
-        (3, 0),
-        (3, 1),
-        (3, 2),
-        (4, 0),
-    ];
     let slot_poly = |j: usize, s: (usize, usize)| -> &crate::poly::Poly {
         let l = &robot.links[j];
         match s {
@@ -196,27 +456,10 @@ pub fn regressor_columns(
             (a, b) => (zero_v, slot_moment(g, k.w, k.wd, a, b)),
         }
     };
-    // The columns of the rotor-inertia and friction parameters, zeros elsewhere.
-    let mut fixed: Vec<Vec<Id>> = Vec::with_capacity(params.len());
-    for sp in params {
-        let local = match sp.kind {
-            ParamKind::IA => Some(Input::Qdd(sp.link as u32)),
-            ParamKind::FV => Some(Input::Qd(sp.link as u32)),
-            ParamKind::FS => Some(Input::Sgn(sp.link as u32)),
-            _ => None,
-        };
-        fixed.push(match local {
-            Some(input) => {
-                let x = g.input(input);
-                (0..n).map(|i| if i == sp.link { x } else { z }).collect()
-            }
-            None => vec![z; n],
-        });
-    }
     let inertial =
         |sp: &StdParam| !matches!(sp.kind, ParamKind::IA | ParamKind::FV | ParamKind::FS);
     let mut items: Vec<Item> = Vec::new();
-    for j in 0..n {
+    for j in 0..robot.n() {
         // Each slot's coefficient in each parameter (linear: a constant combination).
         let mut coef: Vec<Vec<(usize, Id)>> = Vec::with_capacity(SLOTS.len());
         for s in SLOTS {
@@ -272,148 +515,7 @@ pub fn regressor_columns(
             items.push(Item { link: j, at, uses });
         }
     }
-    // The projection of item `it` onto joint i's twist in frame F, built once:
-    // `proj[it][i][F]`.
-    type Cache = Vec<Vec<Vec<Option<Id>>>>;
-    let mut proj: Cache = items
-        .iter()
-        .map(|it| vec![vec![None; it.link + 2]; it.link + 1])
-        .collect();
-    let assemble = |g: &mut Graph, proj: &mut Cache, choice: &[Vec<usize>]| -> Vec<Vec<Id>> {
-        let mut cols = fixed.clone();
-        for ((it, ch), pr) in items.iter().zip(choice).zip(proj.iter_mut()) {
-            for (i, &f) in ch.iter().enumerate() {
-                let t = *pr[i][f].get_or_insert_with(|| {
-                    let (u, v) = twist_at(i, f);
-                    let (fo, mo) = it.at[f];
-                    let a = dot(g, u, mo);
-                    let b = dot(g, v, fo);
-                    g.add(a, b)
-                });
-                for &(k, c) in &it.uses {
-                    let x = g.mul(c, t);
-                    cols[k][i] = g.add(cols[k][i], x);
-                }
-            }
-        }
-        cols
-    };
-    // Link j's own frame for every joint (the twists carried all the way), or the full
-    // backward recursion.
-    let start = |own: bool| -> Vec<Vec<usize>> {
-        items
-            .iter()
-            .map(|it| {
-                (0..=it.link)
-                    .map(|i| if own { it.link + 1 } else { first[i] })
-                    .collect()
-            })
-            .collect()
-    };
-    let mut choice = start(wanted.is_some());
-    if let Some(wanted) = wanted {
-        // `Graph::count` scans every node, and the trials leave many dead ones: count the
-        // live `+ − × ÷` of the wanted columns instead, updated by what each trial changes.
-        let mut live = LiveOps::default();
-        let mut cost = |g: &mut Graph, proj: &mut Cache, choice: &[Vec<usize>]| -> usize {
-            let cols = assemble(g, proj, choice);
-            let roots: Vec<Id> = wanted
-                .iter()
-                .flat_map(|&k| cols[k].iter().copied())
-                .collect();
-            live.set_roots(g, &roots)
-        };
-        // Moves on one item, on all of a link's items, or on those of them with a force
-        // (which alone need the twists' v parts); a group's moves range over the joints and
-        // frames of its lowest link.
-        let relevant: Vec<usize> = (0..items.len())
-            .filter(|&it| items[it].uses.iter().any(|(k, _)| wanted.contains(k)))
-            .collect();
-        let mut groups: Vec<Vec<usize>> = relevant.iter().map(|&it| vec![it]).collect();
-        for j in 0..n {
-            let all: Vec<usize> = relevant
-                .iter()
-                .copied()
-                .filter(|&it| items[it].link == j)
-                .collect();
-            let forced: Vec<usize> = all
-                .iter()
-                .copied()
-                .filter(|&it| items[it].at[j + 1].0 != zero_v)
-                .collect();
-            if forced.len() > 1 && forced.len() < all.len() {
-                groups.push(forced);
-            }
-            if all.len() > 1 {
-                groups.push(all);
-            }
-        }
-        // And on the items of two neighbouring links, or of link j and all after it.
-        for j in 0..n {
-            for last in [j + 1, n - 1] {
-                let span: Vec<usize> = relevant
-                    .iter()
-                    .copied()
-                    .filter(|&it| items[it].link >= j && items[it].link <= last)
-                    .collect();
-                if last > j && last < n && !span.is_empty() && !groups.contains(&span) {
-                    groups.push(span);
-                }
-            }
-        }
-        // Greedy descent from both starts; the cheaper result is kept (the first on ties).
-        let mut found: Option<(usize, Vec<Vec<usize>>)> = None;
-        for own in [true, false] {
-            let mut choice = start(own);
-            let mut best = cost(g, &mut proj, &choice);
-            for _pass in 0..4 {
-                let mut improved = false;
-                for group in &groups {
-                    let j = group.iter().map(|&it| items[it].link).min().unwrap_or(0);
-                    // (joints lo..=hi, frame F, exactly F or as far back as F): every joint as
-                    // far back as F (down to its first frame), or one joint in F.
-                    let mut moves: Vec<(usize, usize, usize, bool)> =
-                        (0..=j + 1).map(|f| (0, j, f, false)).collect();
-                    for i in 0..=j {
-                        for f in first[i]..=j + 1 {
-                            moves.push((i, i, f, true));
-                        }
-                    }
-                    for (lo, hi, f, exact) in moves {
-                        let old: Vec<Vec<usize>> =
-                            group.iter().map(|&it| choice[it].clone()).collect();
-                        for &it in group {
-                            for i in lo..=hi {
-                                choice[it][i] = if exact { f } else { f.max(first[i]) };
-                            }
-                        }
-                        if group.iter().zip(&old).all(|(&it, o)| choice[it] == *o) {
-                            continue;
-                        }
-                        let c = cost(g, &mut proj, &choice);
-                        if c < best {
-                            best = c;
-                            improved = true;
-                        } else {
-                            for (&it, o) in group.iter().zip(old) {
-                                choice[it] = o;
-                            }
-                        }
-                    }
-                }
-                if !improved {
-                    break;
-                }
-            }
-            if found.as_ref().is_none_or(|f| best < f.0) {
-                found = Some((best, choice));
-            }
-        }
-        if let Some((_, c)) = found {
-            choice = c;
-        }
-    }
-    Ok(assemble(g, &mut proj, &choice))
+    Ok(items)
 }
 
 #[cfg(test)]
