@@ -7,7 +7,7 @@ use dyngen::numeric::{Evaluator, State};
 use dyngen::outfile::{check_outputs, write_atomic};
 use dyngen::print::{render, Format, Part, Printout};
 use dyngen::robot::Keep;
-use dyngen::{Error, LoadOptions, Model, Robot};
+use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -418,7 +418,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
              or `generate`, which do not expand them"
         );
     }
-    let model = Model::with_inertia(&r, b);
+    let model = SymbolicModel::with_inertia(&r, b);
     Ok(render(&r, &model, &parts, fmt))
 }
 

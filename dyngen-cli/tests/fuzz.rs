@@ -1,14 +1,14 @@
 //! Structure-aware fuzzing of the library's faces (issue 16): random robot descriptions —
 //! chains of 1–4 joints whose values are random expressions with deep nesting and huge or
 //! tiny numbers, random garbage, random URDF — are fed to `Robot::from_text`, and whatever
-//! loads to `Model::new`, `codegen::generate` and the macro's `expand` (small robots only).
+//! loads to `SymbolicModel::new`, `codegen::generate` and the macro's `expand` (small robots only).
 //! Every call must return (a result or an error) without panicking, within its budget.
 //!
 //! The case counts are kept small so that the suite runs in seconds in a debug build;
 //! `PROPTEST_CASES=1000 cargo test -p dyngen --test fuzz` fuzzes longer.
 
 use dyngen::codegen::{self, expand::expand, Options};
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -354,8 +354,8 @@ fn drive(file: &str, text: &str, deep: bool) {
     if !small {
         return;
     }
-    guarded("Model::new", text, Duration::from_secs(30), || {
-        Model::new(&robot);
+    guarded("SymbolicModel::new", text, Duration::from_secs(30), || {
+        SymbolicModel::new(&robot);
     });
     let _ = guarded("codegen::generate", text, Duration::from_secs(60), || {
         codegen::generate(&robot, &Options::default())

@@ -2,7 +2,7 @@
 //! and a synthetic chain, with numeric and with fully symbolic inertial parameters.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -57,7 +57,7 @@ fn derive(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("numeric", name), &text, |b, text| {
             b.iter(|| {
                 let r = Robot::from_yaml(name, text, &LoadOptions::default()).expect("loads");
-                black_box(Model::new(&r))
+                black_box(SymbolicModel::new(&r))
             })
         });
         g.bench_with_input(
@@ -68,7 +68,7 @@ fn derive(c: &mut Criterion) {
                     let r = Robot::from_yaml(name, text, &LoadOptions::default())
                         .expect("loads")
                         .with_symbolic_inertials();
-                    black_box(Model::new(&r))
+                    black_box(SymbolicModel::new(&r))
                 })
             },
         );
@@ -87,7 +87,7 @@ fn derive(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new(label, n), &text, |b, text| {
             b.iter(|| {
                 let r = Robot::from_yaml("chain", text, &LoadOptions::default()).expect("loads");
-                black_box(Model::new(&r))
+                black_box(SymbolicModel::new(&r))
             })
         });
     }

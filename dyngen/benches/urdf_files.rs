@@ -7,7 +7,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::numeric::{Evaluator, State};
 use dyngen::print::{render, render_steps, Format, Part, Printout};
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -88,7 +88,7 @@ fn bench(c: &mut Criterion) {
                 black_box(match Printout::of(&r, Part::MODEL) {
                     Printout::Steps => render_steps(&r, Part::MODEL, Format::Text).expect("prints"),
                     Printout::Closed(b) => {
-                        let m = Model::with_inertia(&r, b);
+                        let m = SymbolicModel::with_inertia(&r, b);
                         render(&r, &m, Part::MODEL, Format::Text)
                     }
                 })

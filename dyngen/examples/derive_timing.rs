@@ -1,5 +1,5 @@
 //! Quick timing of the derivation (benchmarks proper live in benches/).
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use std::time::Instant;
 fn main() {
     for arg in std::env::args().skip(1) {
@@ -11,7 +11,7 @@ fn main() {
             } else {
                 r0.clone()
             };
-            let m = Model::new(&r);
+            let m = SymbolicModel::new(&r);
             let n = r.n();
             let bsize: usize = (0..n)
                 .flat_map(|i| (i..n).map(move |j| (i, j)))

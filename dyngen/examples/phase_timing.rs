@@ -17,7 +17,7 @@ fn main() {
             b[0][0].len()
         );
         let t = Instant::now();
-        let m = dyngen::Model::new(&r);
+        let m = dyngen::SymbolicModel::new(&r);
         let cs: usize = m.c.iter().flatten().map(|p| p.len()).sum();
         let ks: usize = m
             .christoffel

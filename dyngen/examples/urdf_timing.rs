@@ -1,5 +1,5 @@
 //! Phase timings on a URDF chain: `urdf_timing FILE TIP [ROOT]`.
-use dyngen::{print, regressor::Regressor, LoadOptions, Model, Robot};
+use dyngen::{print, regressor::Regressor, LoadOptions, Robot, SymbolicModel};
 use std::time::Instant;
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
@@ -21,8 +21,8 @@ fn main() {
         .max();
     println!("B {:?} terms {bs} max coeff chars {bits:?}", t.elapsed());
     let t = Instant::now();
-    let m = Model::new(&r);
-    println!("Model::new {:?}", t.elapsed());
+    let m = SymbolicModel::new(&r);
+    println!("SymbolicModel::new {:?}", t.elapsed());
     let t = Instant::now();
     let reg = Regressor::new(&r);
     println!("Regressor::new {:?}", t.elapsed());

@@ -36,7 +36,7 @@
 use crate::codegen::graph::{Graph, Id, Input, Node};
 use crate::codegen::{lower, regressor_ne};
 use crate::error::{Diagnostic, Error, Pos, Result};
-use crate::lagrange::Model;
+use crate::lagrange::SymbolicModel;
 use crate::numeric::{Binding, State};
 use crate::poly::Var;
 use crate::regressor::{BaseParams, Regressor};
@@ -1278,7 +1278,7 @@ fn normal(rng: &mut impl Rng) -> f64 {
 
 /// Samples of an exciting trajectory ([`Excitation`]) at `rate_hz` for `duration` seconds
 /// (t_k = k / `rate_hz`, k = 0 … round(`duration`·`rate_hz`) − 1), with analytic q̇, q̈ and
-/// τ from the exact model ([`Model::new`], friction included) plus Gaussian noise of
+/// τ from the exact model ([`SymbolicModel::new`], friction included) plus Gaussian noise of
 /// standard deviation `noise` × (RMS of that joint's noiseless τ), e.g. 0.01 for 1 %.
 /// The trajectory depends only on `ex`; the noise is drawn after the coefficients from the
 /// same seed.
@@ -1347,7 +1347,7 @@ pub fn excitation_samples_with(
     let count = count as usize;
     let n = robot.dof();
     let params = robot.param_values(overrides)?;
-    let model = Model::new(robot);
+    let model = SymbolicModel::new(robot);
     let tau_polys = model.tau(robot, true);
 
     let mut rng = rand::rngs::StdRng::seed_from_u64(ex.seed);

@@ -7,7 +7,7 @@ use crate::robot::{JointAxis, JointKind, Robot};
 
 /// The joint-space dynamic model of a robot, exactly.
 #[derive(Clone, Debug)]
-pub struct Model {
+pub struct SymbolicModel {
     /// Number of coordinates (joints, less the followers of coupled joints).
     pub n: usize,
     /// The link of each coordinate ([`Robot::coordinates`]).
@@ -34,17 +34,17 @@ pub struct Model {
     pub contact: Vec<Poly>,
 }
 
-impl Model {
+impl SymbolicModel {
     /// Derives the model of `robot`.
-    pub fn new(robot: &Robot) -> Model {
-        Model::with_inertia(robot, inertia_matrix(robot))
+    pub fn new(robot: &Robot) -> SymbolicModel {
+        SymbolicModel::with_inertia(robot, inertia_matrix(robot))
     }
 
     /// Derives the model of `robot` from its inertia matrix `b` (as [`inertia_matrix`] gives
     /// it), for a caller that looked at B first. A robot with coupled joints gets the model of
     /// its coordinates (see [`crate::coupling`]).
-    pub fn with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> Model {
-        let free = Model::free_with_inertia(robot, b);
+    pub fn with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> SymbolicModel {
+        let free = SymbolicModel::free_with_inertia(robot, b);
         match crate::coupling::Reduction::of(robot) {
             None => free,
             Some(red) => free.reduced(robot, &red),
@@ -52,7 +52,7 @@ impl Model {
     }
 
     /// The model restricted to the coordinates by `red`.
-    fn reduced(self, robot: &Robot, red: &crate::coupling::Reduction) -> Model {
+    fn reduced(self, robot: &Robot, red: &crate::coupling::Reduction) -> SymbolicModel {
         let v3 = |v: &V3| -> V3 { std::array::from_fn(|k| red.poly(&v[k])) };
         let frame = |f: &Frame| Frame {
             r: std::array::from_fn(|i| v3(&f.r[i])),
@@ -64,7 +64,7 @@ impl Model {
             com: self.kin.com.iter().map(v3).collect(),
             ee: frame(&self.kin.ee),
         };
-        Model {
+        SymbolicModel {
             n: red.dof(),
             coords: robot.coordinates(),
             kin,
@@ -80,7 +80,7 @@ impl Model {
         }
     }
 
-    fn free_with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> Model {
+    fn free_with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> SymbolicModel {
         let n = robot.n();
         let kin = Kinematics::new(robot);
         let potential = potential_energy(robot, &kin);
@@ -141,7 +141,7 @@ impl Model {
                     .sum()
             })
             .collect();
-        Model {
+        SymbolicModel {
             n,
             coords: (0..n).collect(),
             kin,

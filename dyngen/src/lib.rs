@@ -3,7 +3,7 @@
 //! Exact symbolic dynamics of serial manipulators from a Denavit–Hartenberg description.
 //!
 //! ```
-//! use dyngen::{LoadOptions, Model, Robot};
+//! use dyngen::{LoadOptions, SymbolicModel, Robot};
 //! let yaml = r#"
 //! name: pendulum
 //! dh: standard
@@ -13,7 +13,7 @@
 //!   - { joint: revolute, a: l, alpha: 0, d: 0, theta: 0, mass: m, com: [0, 0, 0], inertia: [0, 0, I, 0, 0, 0] }
 //! "#;
 //! let robot = Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).unwrap();
-//! let model = Model::new(&robot);
+//! let model = SymbolicModel::new(&robot);
 //! assert_eq!(model.b[0][0], robot.formula("m*l^2 + I").unwrap());
 //! assert_eq!(model.g[0], robot.formula("m*g*l*c1").unwrap());
 //! ```
@@ -41,7 +41,7 @@ pub mod symbols;
 
 pub use error::{Diagnostic, Error, Pos, Result};
 pub use kinematics::Kinematics;
-pub use lagrange::Model;
+pub use lagrange::SymbolicModel;
 pub use poly::{Monomial, Poly, Var, Q};
 pub use robot::{LoadOptions, Robot};
 pub use settings::Face;

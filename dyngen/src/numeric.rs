@@ -1,7 +1,7 @@
 //! Numeric evaluation of the exact model at a joint state.
 
 use crate::error::{Error, Result};
-use crate::lagrange::Model;
+use crate::lagrange::SymbolicModel;
 use crate::poly::{Poly, Var, VarKind};
 use crate::recursive;
 use crate::regressor::{BaseParams, Regressor, StdParam};
@@ -244,7 +244,7 @@ pub struct Evaluator<'a> {
 enum Route {
     /// The closed forms: the model, the regressor and the base parameters.
     Closed {
-        model: Box<Model>,
+        model: Box<SymbolicModel>,
         reg: Box<Regressor>,
         base: BaseParams,
     },
@@ -276,7 +276,7 @@ impl<'a> Evaluator<'a> {
                 return e;
             }
         }
-        let model = Model::new(robot);
+        let model = SymbolicModel::new(robot);
         let reg = Regressor::new(robot);
         let base = reg.base_params();
         Evaluator {
@@ -332,7 +332,7 @@ impl<'a> Evaluator<'a> {
 /// [`Evaluator::evaluate`] through the closed forms.
 fn closed_evaluation(
     robot: &Robot,
-    model: &Model,
+    model: &SymbolicModel,
     reg: &Regressor,
     base: &BaseParams,
     params: &HashMap<Var, f64>,
@@ -487,7 +487,7 @@ impl Evaluation {
 /// [`Error::Invalid`] for a malformed state, [`Error::Unbound`] for a free symbol.
 pub fn evaluate(
     robot: &Robot,
-    model: &Model,
+    model: &SymbolicModel,
     params: &HashMap<Var, f64>,
     state: &State,
     with_friction: bool,

@@ -2,7 +2,7 @@
 //! τ ≡ Y π, exact base (minimal) parameters π_b = K π with τ ≡ Y_b π_b, and the course's
 //! grouping "by inspection" for descriptions whose dynamic parameters are symbols.
 
-use crate::lagrange::Model;
+use crate::lagrange::SymbolicModel;
 use crate::linsolve::{self, Frac};
 use crate::poly::{Monomial, Poly, Var, VarKind, Q};
 use crate::robot::Robot;
@@ -181,7 +181,7 @@ impl Regressor {
     /// Builds the standard parameters and the regressor of `robot`.
     pub fn new(robot: &Robot) -> Regressor {
         let (r, params) = standard_params(robot);
-        let model = Model::new(&r);
+        let model = SymbolicModel::new(&r);
         let tau = model.tau(&r, true);
         let y = tau
             .iter()
@@ -575,7 +575,7 @@ pub struct InspectionParam {
 /// (symbols that occur only in masses, centres of mass, inertias, friction and motors) are
 /// symbols, writes τ = Σ_k y_k π_k by grouping the monomials of the dynamic symbols whose
 /// columns are proportional. Ordered by link, then by degree.
-pub fn by_inspection(robot: &Robot, model: &Model) -> Vec<InspectionParam> {
+pub fn by_inspection(robot: &Robot, model: &SymbolicModel) -> Vec<InspectionParam> {
     let dynamic = dynamic_symbols(robot);
     let tau = model.tau(robot, true);
     let is_dyn = |v: Var| dynamic.contains_key(&v);

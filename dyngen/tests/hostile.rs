@@ -3,7 +3,7 @@
 //! (stack overflow) or unbounded work.
 
 use dyngen::codegen::{self, expand::expand, Builder, Options, Scalar};
-use dyngen::{Error, LoadOptions, Model, Robot};
+use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -402,7 +402,7 @@ fn model_on_large_values_stays_bounded() {
     let extra = "  a2: ~\n  b1: ~\n";
     let text = arm("\"(a2+b1+1)^20\"", "1", "\"(a2 + b1)^10\"", "", extra);
     let r = no_panic("load", Duration::from_secs(5), || load(&text)).expect("within budget");
-    no_panic("model", Duration::from_secs(60), || Model::new(&r));
+    no_panic("model", Duration::from_secs(60), || SymbolicModel::new(&r));
     let _ = Error::Unbound(String::new());
 }
 
@@ -416,7 +416,7 @@ fn high_powers_in_values_do_not_overflow_the_model() {
         "inertia: [\"x^64\", \"x^64\", \"x^64\"",
     );
     let r = load(&text).expect("loads");
-    no_panic("model", Duration::from_secs(60), || Model::new(&r));
+    no_panic("model", Duration::from_secs(60), || SymbolicModel::new(&r));
     no_panic("generate", Duration::from_secs(60), || {
         let _ = codegen::generate(&r, &Options::default());
     });
@@ -426,5 +426,5 @@ fn high_powers_in_values_do_not_overflow_the_model() {
         "links:\n  - {joint: revolute, a: \"x^64\", alpha: \"pi/2\", d: \"x^64\", theta: 0, mass: \"x^64\", com: [\"x^64\", \"x^64\", 0], inertia: [\"x^64\", \"x^64\", \"x^64\", 0, 0, 0]}\n",
     );
     let r = load(&two).expect("loads");
-    no_panic("model", Duration::from_secs(60), || Model::new(&r));
+    no_panic("model", Duration::from_secs(60), || SymbolicModel::new(&r));
 }

@@ -5,7 +5,7 @@
 
 use dyngen::numeric::{evaluate, State};
 use dyngen::robot::Keep;
-use dyngen::{Diagnostic, Error, LoadOptions, Model, Pos, Robot};
+use dyngen::{Diagnostic, Error, LoadOptions, Pos, Robot, SymbolicModel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::HashSet;
@@ -91,7 +91,7 @@ fn check(d: &Diagnostic, line: u32, col: u32, msg: &[&str], hint: &[&str]) {
 fn the_valid_document_loads() {
     let r = load(VALID).expect("VALID loads");
     assert_eq!(r.n(), 2);
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     assert_eq!(m.b.len(), 2);
 }
 
@@ -524,7 +524,7 @@ fn numeric_inertia_breaking_the_triangle_inequality_is_a_warning() {
     let r = load(&ok).expect("inertia_check: false accepts the tensor");
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
     assert_eq!(r.links[1].inertia[2][2], r.formula("3").unwrap());
-    let _ = Model::new(&r);
+    let _ = SymbolicModel::new(&r);
 }
 
 #[test]
@@ -633,7 +633,7 @@ fn invalid(e: dyngen::Result<impl std::fmt::Debug>) -> String {
 #[test]
 fn eval_states_of_the_wrong_length() {
     let r = numeric_robot();
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let p = r.param_values(&[]).unwrap();
     let st = |q: &[f64], qd: &[f64], qdd: &[f64]| State {
         q: q.to_vec(),
@@ -669,7 +669,7 @@ fn eval_states_of_the_wrong_length() {
 #[test]
 fn eval_states_with_non_finite_values() {
     let r = numeric_robot();
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let p = r.param_values(&[]).unwrap();
     let cases: [(State, &str); 4] = [
         (
@@ -730,10 +730,10 @@ fn set_of_an_unknown_parameter() {
     assert_eq!(p[&g.var], 1.0);
 }
 
-fn planar2() -> (Robot, Model) {
+fn planar2() -> (Robot, SymbolicModel) {
     let path = format!("{}/../robots/planar2.yaml", env!("CARGO_MANIFEST_DIR"));
     let r = Robot::from_file(path, &LoadOptions::default()).expect("planar2 loads");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     (r, m)
 }
 
@@ -776,7 +776,7 @@ fn free_symbol_left_unset_in_eval() {
             },
         )
         .unwrap();
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let p = r.param_values(&[]).unwrap();
         match evaluate(&r, &m, &p, &s, false) {
             Err(Error::Unbound(name)) => assert_eq!(&name, missing),
@@ -1096,7 +1096,7 @@ fn mutate(rng: &mut StdRng, text: &str, params: &[String]) -> String {
     }
 }
 
-/// A key identifying what `Model::new` depends on, to derive each distinct model only once.
+/// A key identifying what `SymbolicModel::new` depends on, to derive each distinct model only once.
 fn model_key(r: &Robot) -> String {
     format!(
         "{:?}",
@@ -1136,8 +1136,8 @@ fn fuzz_file(name: &str, original: &str, cases: usize, seed: u64) -> (usize, usi
             Ok(r) => {
                 ok += 1;
                 if r.n() <= 8 && seen.insert(model_key(&r)) {
-                    catch_unwind(AssertUnwindSafe(|| Model::new(&r))).unwrap_or_else(|_| {
-                        panic!("{name} case {case}: Model::new panicked on this input:\n{text}")
+                    catch_unwind(AssertUnwindSafe(|| SymbolicModel::new(&r))).unwrap_or_else(|_| {
+                        panic!("{name} case {case}: SymbolicModel::new panicked on this input:\n{text}")
                     });
                 }
             }

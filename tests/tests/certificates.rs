@@ -2,7 +2,7 @@
 //! h_iii ≡ 0, C q̇ ≡ Σ_jk h_ijk q̇_k q̇_j, g = ∂U/∂q, T = ½ q̇ᵀBq̇; and numerically B ≻ 0.
 
 use dyngen::numeric::{Binding, State};
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use rand::{Rng, SeedableRng};
 
 fn robots() -> Vec<Robot> {
@@ -20,7 +20,7 @@ fn robots() -> Vec<Robot> {
 #[test]
 fn symbolic_certificates_hold_for_every_robot() {
     for r in robots() {
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let n = r.n();
         let name = &r.name;
         for i in 0..n {
@@ -89,7 +89,7 @@ fn inertia_matrix_is_positive_definite_at_random_configurations() {
                 .entry(p.var)
                 .or_insert_with(|| rng.gen_range(0.5..2.0));
         }
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         for _ in 0..100 {
             let q: Vec<f64> = (0..r.n()).map(|_| rng.gen_range(-3.0..3.0)).collect();
             let bind = Binding::new(

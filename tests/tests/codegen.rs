@@ -4,7 +4,7 @@
 
 use dyngen::codegen::{self, EvalInput, Function, Lowered, Options};
 use dyngen::numeric::{Binding, State};
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, scale_of, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -685,7 +685,7 @@ fn derivatives_are_the_closed_forms_derivatives() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(16);
     for path in robot_paths() {
         let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let tau = m.tau(&r, true);
         let (n, name) = (m.n, r.name.clone());
         let qd_var = |j: usize| r.links[m.coords[j]].qd;

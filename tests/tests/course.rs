@@ -1,7 +1,7 @@
 //! The course's published formulas (../shared/course/dynamics.md) are the ground truth:
 //! each is stated as text, parsed into the canonical normal form and compared exactly.
 
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
@@ -16,7 +16,7 @@ fn f(r: &Robot, s: &str) -> Poly {
 #[test]
 fn planar2_inertia_matrix() {
     let r = load("planar2");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     assert_eq!(
         m.b[0][0],
         f(&r, "m1*l1^2 + I1 + m2*(a1^2 + l2^2 + 2*a1*l2*c2) + I2")
@@ -29,7 +29,7 @@ fn planar2_inertia_matrix() {
 #[test]
 fn planar2_christoffel_and_c() {
     let r = load("planar2");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let h = f(&r, "-m2*a1*l2*s2");
     let c = &m.christoffel;
     assert!(c[0][0][0].is_zero());
@@ -47,7 +47,7 @@ fn planar2_christoffel_and_c() {
 #[test]
 fn planar2_gravity_and_equations_of_motion() {
     let r = load("planar2");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     assert_eq!(m.g[0], f(&r, "(m1*l1 + m2*a1)*g*c1 + m2*g*l2*c12"));
     assert_eq!(m.g[1], f(&r, "m2*g*l2*c12"));
     let tau = m.tau(&r, false);
@@ -68,7 +68,7 @@ fn planar2_gravity_and_equations_of_motion() {
 #[test]
 fn cartesian2_model() {
     let r = load("cartesian2");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     assert_eq!(m.b[0][0], f(&r, "m1 + m2"));
     assert!(m.b[0][1].is_zero() && m.b[1][0].is_zero());
     assert_eq!(m.b[1][1], f(&r, "m2"));
@@ -83,7 +83,7 @@ fn cartesian2_model() {
 #[test]
 fn friction_terms_parse_back() {
     let r = load("puma560");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let fr = &m.friction[1];
     let fv = r.links[1].viscous.clone().expect("declared");
     let fs = r.links[1].coulomb.clone().expect("declared");

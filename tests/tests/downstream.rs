@@ -4,7 +4,7 @@
 mod common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::regressor::Regressor;
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use rand::SeedableRng;
 
 /// A general joint placement with a generic constant angle (an exact (cos, sin) pair) and
@@ -50,7 +50,7 @@ fn base_parameters_of_a_generic_angle_with_an_oblique_axis() {
         numeric_rank(&r, &reg, &mut rand::rngs::StdRng::seed_from_u64(3)),
         "base count ≠ numeric rank"
     );
-    let tau = Model::new(&r).tau(&r, true);
+    let tau = SymbolicModel::new(&r).tau(&r, true);
     assert_base_form_exact("oblique.yaml", &reg, &base, &tau);
 }
 
@@ -211,6 +211,6 @@ fn base_parameters_of_an_oblique_urdf_axis() {
         "base count ≠ numeric rank"
     );
     assert!(!base.regrouped.is_empty());
-    let tau = Model::new(&r).tau(&r, true);
+    let tau = SymbolicModel::new(&r).tau(&r, true);
     assert_base_form_exact("arm3.urdf", &reg, &base, &tau);
 }

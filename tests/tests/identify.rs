@@ -9,7 +9,7 @@ use dyngen::identify::{
 };
 use dyngen::numeric::{Binding, State};
 use dyngen::regressor::Regressor;
-use dyngen::{Error, LoadOptions, Model, Robot};
+use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
@@ -290,7 +290,7 @@ fn tiny_motion_is_reported_as_ill_conditioned() {
 #[test]
 fn one_joint_moving_is_reported_as_poorly_exciting() {
     let robot = load("puma560");
-    let model = Model::new(&robot);
+    let model = SymbolicModel::new(&robot);
     let tau = model.tau(&robot, true);
     let params = robot.param_values(&[]).expect("values");
     let mut samples = excitation_samples(&robot, &rich(), 20.0, 10.0, 0.0).expect("samples");

@@ -4,8 +4,8 @@
 //! round trip: every printed entry is parsed back with `Robot::formula` (which expands the
 //! `c12`/`s123` shorthands) and compared with the model's polynomial in normal form.
 
-use dyngen::print::{self, render, Atom, Format, Part, Trig};
-use dyngen::{LoadOptions, Model, Poly, Robot, Role};
+use dyngen::print::{self, render, Atom, Format, Part, SumTrig};
+use dyngen::{LoadOptions, Poly, Robot, Role, SymbolicModel};
 use std::collections::HashMap;
 use std::process::Command;
 
@@ -113,7 +113,7 @@ fn has_friction(r: &Robot) -> bool {
 }
 
 /// B (upper triangle), C, g and τ straight from the model, by section and entry name.
-fn expected(r: &Robot, m: &Model) -> HashMap<(String, String), Poly> {
+fn expected(r: &Robot, m: &SymbolicModel) -> HashMap<(String, String), Poly> {
     let n = r.n();
     let idx = |i: &[usize]| print::index_names(n, i).0;
     let mut e = HashMap::new();
@@ -150,7 +150,7 @@ fn expected(r: &Robot, m: &Model) -> HashMap<(String, String), Poly> {
 /// Renders `parts` as text, parses every entry back and compares it with the model: B, C, g
 /// and τ against the model directly, every part against `print::sections`.
 fn round_trip(r: &Robot, parts: &[Part]) -> String {
-    let m = Model::new(r);
+    let m = SymbolicModel::new(r);
     // Regressor entries name the standard parameters, which the regressor's robot knows.
     let reg_robot = parts
         .iter()
@@ -245,7 +245,7 @@ fn round_trip_modified_dh_robot() {
 fn folding_expands_back_exactly() {
     for name in ["planar2", "puma560", "stanford", "ur5"] {
         let r = load(name);
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let tau = m.tau(&r, true);
         let polys =
             m.b.iter()
@@ -267,7 +267,7 @@ fn folding_expands_back_exactly() {
 fn shared_folds_are_the_direct_folds() {
     for name in ["puma560", "stanford", "ur5"] {
         let r = load(name);
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let tau = m.tau(&r, true);
         let polys: Vec<&Poly> =
             m.b.iter()
@@ -333,7 +333,7 @@ fn folds_angle_sums_greedily() {
     assert_eq!(
         folded[0].factors,
         vec![(
-            Atom::Trig(Trig {
+            Atom::Trig(SumTrig {
                 joints: vec![0, 1, 2],
                 sin: false
             }),
@@ -376,7 +376,7 @@ fn grouping_factor_order_and_signs() {
 #[test]
 fn planar2_reads_like_the_course() {
     let r = load("planar2");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let text = render(&r, &m, Part::ALL, Format::Text);
     let lines: Vec<&str> = text.lines().collect();
     let has = |l: &str| assert!(lines.contains(&l), "missing `{l}` in\n{text}");
@@ -470,18 +470,23 @@ fn parts_parse_case_sensitively_with_helpful_errors() {
 #[test]
 fn sections_follow_the_requested_order_and_output_is_deterministic() {
     let r = load("ur5");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let a = render(&r, &m, &[Part::G, Part::B], Format::Text);
     assert!(a.find("g(q):").unwrap() < a.find("B(q) (").unwrap());
     assert_eq!(a, render(&r, &m, &[Part::G, Part::B], Format::Text));
     let r2 = load("ur5");
     assert_eq!(
         a,
-        render(&r2, &Model::new(&r2), &[Part::G, Part::B], Format::Text)
+        render(
+            &r2,
+            &SymbolicModel::new(&r2),
+            &[Part::G, Part::B],
+            Format::Text
+        )
     );
     // No friction declared: the section says so.
     let p = load("planar2");
-    let t = render(&p, &Model::new(&p), &[Part::Friction], Format::Text);
+    let t = render(&p, &SymbolicModel::new(&p), &[Part::Friction], Format::Text);
     assert!(
         t.contains("friction (f = Fv*qd + Fs*sgn(qd)):\n  (no friction declared)\n"),
         "{t}"
@@ -493,7 +498,7 @@ fn snapshot_planar2_text() {
     let r = load("planar2");
     insta::assert_snapshot!(
         "planar2_text",
-        render(&r, &Model::new(&r), Part::MODEL, Format::Text)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text)
     );
 }
 
@@ -502,7 +507,7 @@ fn snapshot_cartesian2_text() {
     let r = load("cartesian2");
     insta::assert_snapshot!(
         "cartesian2_text",
-        render(&r, &Model::new(&r), Part::MODEL, Format::Text)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text)
     );
 }
 
@@ -511,7 +516,7 @@ fn snapshot_puma560_text() {
     let r = load("puma560");
     insta::assert_snapshot!(
         "puma560_text",
-        render(&r, &Model::new(&r), Part::MODEL, Format::Text)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text)
     );
 }
 
@@ -520,7 +525,7 @@ fn snapshot_planar2_latex() {
     let r = load("planar2");
     insta::assert_snapshot!(
         "planar2_latex",
-        render(&r, &Model::new(&r), Part::MODEL, Format::Latex)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex)
     );
 }
 
@@ -531,7 +536,7 @@ fn snapshot_planar2_regressor_text() {
     let r = load("planar2");
     let text = render(
         &r,
-        &Model::new(&r),
+        &SymbolicModel::new(&r),
         &[Part::Pi, Part::Base, Part::Y],
         Format::Text,
     );
@@ -546,7 +551,7 @@ fn snapshot_planar2_regressor_text() {
 #[test]
 fn snapshot_puma560_base_parameters() {
     let r = load("puma560");
-    let text = render(&r, &Model::new(&r), &[Part::Base], Format::Text);
+    let text = render(&r, &SymbolicModel::new(&r), &[Part::Base], Format::Text);
     assert!(text.contains("minimal: 52 of 78"), "{text}");
     insta::assert_snapshot!("puma560_base_text", text);
 }
@@ -554,7 +559,7 @@ fn snapshot_puma560_base_parameters() {
 #[test]
 fn latex_document_structure() {
     let r = load("puma560");
-    let tex = render(&r, &Model::new(&r), Part::MODEL, Format::Latex);
+    let tex = render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex);
     assert!(tex.starts_with("\\documentclass"));
     assert!(tex.contains("\\usepackage{amsmath}") && tex.contains("\\allowdisplaybreaks"));
     assert!(tex.trim_end().ends_with("\\end{document}"));
@@ -600,7 +605,7 @@ fn latex_compiles_with_pdflatex() {
             let r = load(name);
             (
                 name,
-                render(&r, &Model::new(&r), Part::MODEL, Format::Latex),
+                render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex),
             )
         })
         .chain([("panda_steps", panda_steps)])
@@ -635,7 +640,7 @@ fn latex_compiles_with_pdflatex() {
     }
     // The regressor parts compile too.
     let r = load("planar2");
-    let tex = render(&r, &Model::new(&r), Part::ALL, Format::Latex);
+    let tex = render(&r, &SymbolicModel::new(&r), Part::ALL, Format::Latex);
     let file = dir.join("planar2_all.tex");
     std::fs::write(&file, tex).expect("write .tex");
     let out = Command::new("pdflatex")

@@ -3,7 +3,7 @@
 //! published URDF chains.
 
 use dyngen::numeric::{evaluate, Evaluation, Evaluator, State};
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use rand::{Rng, SeedableRng};
 
 fn close(what: &str, a: &[f64], b: &[f64]) -> f64 {
@@ -24,7 +24,7 @@ fn flat(m: &[Vec<f64>]) -> Vec<f64> {
 
 fn compare(what: &str, r: &Robot, rng: &mut impl Rng) -> f64 {
     let rec = Evaluator::recursive(r).expect("numeric robot");
-    let model = Model::new(r);
+    let model = SymbolicModel::new(r);
     let params = r.param_values(&[]).expect("values");
     let n = r.n();
     let mut worst = 0.0f64;

@@ -3,7 +3,7 @@
 //! geometric Jacobian) for every robot in robots/, at random states.
 
 use dyngen::numeric::{Binding, State};
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -17,7 +17,7 @@ fn lagrange_equals_newton_euler_reference() {
             vals.entry(p.var).or_insert_with(|| rng.gen_range(0.5..2.0));
         }
         let reference = RefRobot::new(&r, &vals);
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let tau_sym = m.tau(&r, true);
         let n = r.n();
         for _ in 0..200 {

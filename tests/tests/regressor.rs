@@ -6,7 +6,7 @@ mod common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::linsolve::Frac;
 use dyngen::regressor::{by_inspection, Regressor};
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use rand::SeedableRng;
 
 fn load(name: &str) -> Robot {
@@ -24,7 +24,7 @@ fn all_robots() -> Vec<Robot> {
 #[test]
 fn y_pi_and_yb_pib_reproduce_tau_for_every_robot() {
     for r in all_robots() {
-        let model = Model::new(&r);
+        let model = SymbolicModel::new(&r);
         let tau = model.tau(&r, true);
         let reg = Regressor::new(&r);
         assert_eq!(reg.y_times(&reg.pi()), tau, "{}: Y π ≠ τ", r.name);
@@ -121,7 +121,7 @@ fn known_base_parameter_counts() {
 #[test]
 fn planar2_by_inspection_is_the_courses_pi_and_y() {
     let r = load("planar2");
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let f = |s: &str| r.formula(s).expect("parses");
     let groups = by_inspection(&r, &m);
     let pi: Vec<Poly> = groups.iter().map(|g| g.value.clone()).collect();

@@ -4,7 +4,7 @@
 
 use dyngen::numeric::{Binding, State};
 use dyngen::regressor::Regressor;
-use dyngen::{LoadOptions, Model, Poly, Robot};
+use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, urdf_paths, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -37,7 +37,7 @@ fn rename(p: &Poly, from: &Robot, to: &Robot) -> Poly {
 fn same_model(yaml: &str, urdf: &str) {
     let (ry, ru) = (load(yaml), load(urdf));
     assert_eq!(ry.n(), ru.n());
-    let (my, mut mu) = (Model::new(&ry), Model::new(&ru));
+    let (my, mut mu) = (SymbolicModel::new(&ry), SymbolicModel::new(&ru));
     let map = |p: &Poly| rename(p, &ru, &ry);
     let mapv = |v: &[Poly]| v.iter().map(map).collect::<Vec<_>>();
     mu.b = mu.b.iter().map(|r| mapv(r)).collect();
@@ -101,7 +101,7 @@ fn urdf_models_agree_with_the_reference() {
         let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
         let vals = r.param_values(&[]).expect("values");
         let reference = RefRobot::new(&r, &vals);
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let tau_sym = m.tau(&r, true);
         let cqd_sym = m.c_qd(&r);
         let n = r.n();
@@ -315,7 +315,7 @@ fn yaml_general_placements_match_the_urdf() {
     let ry = Robot::from_yaml("arm.yaml", ARM_YAML, &LoadOptions::default()).expect("yaml loads");
     let ru = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("urdf loads");
     assert_eq!(ry.links[1].limits.effort, Some(Poly::int(10)));
-    let (my, mu) = (Model::new(&ry), Model::new(&ru));
+    let (my, mu) = (SymbolicModel::new(&ry), SymbolicModel::new(&ru));
     let vy = ry.param_values(&[]).expect("values");
     let vu = ru.param_values(&[]).expect("values");
     let reference = RefRobot::new(&ry, &vy);
@@ -349,7 +349,7 @@ fn yaml_general_placements_match_the_urdf() {
     let u2 = arm(&J2.replace("rpy=\"0.3 0 0\"", "rpy=\"1.5707963267948966 0 0\""));
     let ry = Robot::from_yaml("arm.yaml", &y2, &LoadOptions::default()).expect("yaml loads");
     let ru = Robot::from_urdf(FILE, &u2, &LoadOptions::default()).expect("urdf loads");
-    let (my, mu) = (Model::new(&ry), Model::new(&ru));
+    let (my, mu) = (SymbolicModel::new(&ry), SymbolicModel::new(&ru));
     assert_eq!(my.b, mu.b);
     assert_eq!(my.g, mu.g);
     assert_eq!(my.c, mu.c);
@@ -421,7 +421,7 @@ fn oblique_axes_are_normalised_exactly() {
             let got = bind.eval(&axis[k]).expect("axis");
             assert!((got - given[k] / n).abs() < 1e-14, "{xyz}: axis[{k}] {got}");
         }
-        let m = Model::new(&r);
+        let m = SymbolicModel::new(&r);
         let tau = bind.eval_vec(&m.tau(&r, true)).expect("tau");
         let want = RefRobot::new(&r, &vals).rnea(&st.q, &st.qd, &st.qdd, true, true);
         for i in 0..2 {

@@ -7,7 +7,7 @@
 use dyngen::kinematics::Kinematics;
 use dyngen::numeric::{Binding, Evaluator, State};
 use dyngen::poly::Var;
-use dyngen::{LoadOptions, Model, Robot};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use dyngen_tests::urdf_ref::UrdfRef;
 use dyngen_tests::{assert_close, rel_err, scale_of};
 use rand::{Rng, SeedableRng};
@@ -216,7 +216,7 @@ fn published_chains_agree_with_the_independent_reference() {
             r.const_angles.is_empty(),
             "{what}: numeric angles add no symbols"
         );
-        let model = Model::new(&r);
+        let model = SymbolicModel::new(&r);
         let kin = Kinematics::new(&r);
         let params = r.param_values(&[]).expect("values");
         let n = r.n();
@@ -516,7 +516,7 @@ fn locking_a_joint_equals_fixing_it_at_that_value() {
     let fixed = from_text(&arm("fixed", "0 0 0.3"), &to_l3(Vec::new()));
     assert_eq!(locked.n(), 2, "a chain joint locked leaves the chain");
     assert_eq!(fixed.n(), 2);
-    let (ml, mf) = (Model::new(&locked), Model::new(&fixed));
+    let (ml, mf) = (SymbolicModel::new(&locked), SymbolicModel::new(&fixed));
     assert!(ml.b == mf.b, "B of the locked arm equals the fixed one");
     assert!(ml.g == mf.g, "g of the locked arm equals the fixed one");
     assert!(ml.c == mf.c, "C of the locked arm equals the fixed one");
@@ -559,7 +559,7 @@ fn gravity_can_be_replaced() {
             ..LoadOptions::default()
         },
     );
-    let (me, mm) = (Model::new(&earth), Model::new(&moon));
+    let (me, mm) = (SymbolicModel::new(&earth), SymbolicModel::new(&moon));
     let ratio = earth.formula("1.62/9.81").unwrap();
     for (ge, gm) in me.g.iter().zip(&mm.g) {
         assert!(&(ge * &ratio) == gm, "g scales with |g0|");
@@ -722,7 +722,7 @@ fn print_size_estimate_bounds_the_output() {
             // B, energy; c, C, τ; g, J, contact (friction prints nothing to speak of).
             * (20 + (13 + 21 + 15) * b.len() + 3)
             / 10;
-        let model = Model::with_inertia(&r, b);
+        let model = SymbolicModel::with_inertia(&r, b);
         let printed = dyngen::print::render(&r, &model, parts, dyngen::print::Format::Text).len();
         for e in [estimate, formatted] {
             assert!(
@@ -854,7 +854,7 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
     let r = from_text(&coupled_arm(true, "-1", "prismatic"), &opts);
     assert_eq!((r.n(), r.dof()), (5, 3), "j3 and j5 follow j2 and j4");
     // The reduced model's structure, exactly: B = Bᵀ and Ḃ − 2C skew-symmetric.
-    let m = Model::new(&r);
+    let m = SymbolicModel::new(&r);
     let nm = m.n_matrix(&r);
     for i in 0..3 {
         for j in 0..3 {

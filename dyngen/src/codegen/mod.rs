@@ -31,7 +31,7 @@ pub mod regressor_ne;
 pub mod rnea;
 
 use crate::error::{Error, Result};
-use crate::lagrange::Model;
+use crate::lagrange::SymbolicModel;
 use crate::poly::{Poly, Var};
 use crate::regressor::{BaseParams, Regressor};
 use crate::robot::{JointKind, Robot};
@@ -422,7 +422,7 @@ const NOT_DERIVED: &str =
 
 /// The closed forms lowered by Horner as candidates, when they are derived.
 struct ClosedForms {
-    model: Model,
+    model: SymbolicModel,
     tau: Vec<Poly>,
 }
 
@@ -558,7 +558,7 @@ fn ingredients(robot: &Robot) -> Result<(Ingredients<'_>, Forms)> {
         });
         let closed = s.spawn(|| {
             (!graph_only(robot)).then(|| {
-                let model = Model::new(robot);
+                let model = SymbolicModel::new(robot);
                 let tau = model.tau(robot, true);
                 ClosedForms { model, tau }
             })
@@ -1410,7 +1410,11 @@ fn kinematic_graphs(leaves: &Leaves, robot: &Robot) -> Result<Vec<Function>> {
 }
 
 /// q̈ = B⁻¹(τ − n) by an unrolled LDLᵀ factorisation of B in the graph.
-fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: Option<&Model>) -> Result<Function> {
+fn forward_dynamics(
+    leaves: &Leaves,
+    robot: &Robot,
+    model: Option<&SymbolicModel>,
+) -> Result<Function> {
     let mut best: Option<Function> = None;
     // Without closed forms, or with a closed-form B too long for Horner (see
     // `too_long_for_horner`), B comes from the composite-rigid-body graph and n(q, q̇) from
@@ -1427,15 +1431,16 @@ fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: Option<&Model>) -> Re
             .sum();
         terms <= HORNER_MAX_TERMS
     });
-    let options: Vec<(Option<(&Model, lower::Strategy)>, bool)> = if let Some(model) = closed {
-        lower::Strategy::ALL
-            .into_iter()
-            .flat_map(|s| [(Some((model, s)), false), (Some((model, s)), true)])
-            .filter(|(_, ne)| !(coupled && *ne))
-            .collect()
-    } else {
-        vec![(None, true)]
-    };
+    let options: Vec<(Option<(&SymbolicModel, lower::Strategy)>, bool)> =
+        if let Some(model) = closed {
+            lower::Strategy::ALL
+                .into_iter()
+                .flat_map(|s| [(Some((model, s)), false), (Some((model, s)), true)])
+                .filter(|(_, ne)| !(coupled && *ne))
+                .collect()
+        } else {
+            vec![(None, true)]
+        };
     for (s, ne) in options {
         let f = forward_dynamics_with(leaves, robot, s, ne)?;
         if best
@@ -1451,7 +1456,7 @@ fn forward_dynamics(leaves: &Leaves, robot: &Robot, model: Option<&Model>) -> Re
 fn forward_dynamics_with(
     leaves: &Leaves,
     robot: &Robot,
-    closed: Option<(&Model, lower::Strategy)>,
+    closed: Option<(&SymbolicModel, lower::Strategy)>,
     newton_euler_bias: bool,
 ) -> Result<Function> {
     let n = robot.dof();

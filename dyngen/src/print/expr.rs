@@ -1,7 +1,7 @@
 //! The readable expression tree: angle sums folded, terms grouped by their state part with the
 //! parameter coefficients in parentheses, factors in a fixed order.
 
-use super::fold::{Atom, FoldedTerm, Folds, Trig};
+use super::fold::{Atom, FoldedTerm, Folds, SumTrig};
 use super::Format;
 use crate::poly::{gcd_u128, Monomial, Poly, Var, VarKind, Q};
 use crate::robot::{JointVar, Robot};
@@ -50,7 +50,7 @@ fn class(robot: &Robot, a: &Atom) -> (Class, usize) {
         Atom::Trig(t) => (Class::Trig, t.joints[0]),
         Atom::Var(v) => match robot.symbols.role(*v) {
             Role::Param | Role::ConstAngle => (Class::Param, 0),
-            // A joint-angle cosine/sine not folded into a Trig atom (not produced by
+            // A joint-angle cosine/sine not folded into a SumTrig atom (not produced by
             // fold_angles, but handled for robustness).
             Role::JointAngle(i) => (Class::Trig, i),
             Role::JointDisp(i) => (Class::Disp, i),
@@ -73,7 +73,7 @@ pub fn atom_name(robot: &Robot, a: &Atom, format: Format) -> String {
     }
 }
 
-fn trig_name(robot: &Robot, t: &Trig, format: Format) -> String {
+fn trig_name(robot: &Robot, t: &SumTrig, format: Format) -> String {
     if let [j] = t.joints[..] {
         if let JointVar::Revolute { angle } = robot.links[j].q {
             let v = if t.sin {
@@ -133,7 +133,7 @@ impl Atoms {
                 Atom::Trig(t) => t.joints.clone(),
                 _ => vec![j],
             };
-            let sin = matches!(a, Atom::Trig(Trig { sin: true, .. }))
+            let sin = matches!(a, Atom::Trig(SumTrig { sin: true, .. }))
                 || matches!(a, Atom::Var(v) if v.kind() == VarKind::Sin);
             (
                 c,

@@ -15,7 +15,7 @@ use std::collections::hash_map::Entry;
 /// `joints` are 0-based joint indices, sorted and distinct; a single joint is the plain
 /// `c_i`/`s_i`.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-pub struct Trig {
+pub struct SumTrig {
     /// The joints whose angles are summed (0-based, sorted, distinct, non-empty).
     pub joints: Vec<usize>,
     /// Sine (`true`) or cosine (`false`).
@@ -30,7 +30,7 @@ pub enum Atom {
     /// constant-angle cosines/sines, `d_i`, `qd_i`, `qdd_i`, `sgn(qd_i)`, `h_k`).
     Var(Var),
     /// The cosine/sine of a sum of revolute joint angles.
-    Trig(Trig),
+    Trig(SumTrig),
 }
 
 /// One term `coef · Π atom^exp` of a folded polynomial.
@@ -281,7 +281,7 @@ pub fn fold_angles(robot: &Robot, p: &Poly) -> Vec<FoldedTerm> {
                 rest.factors().map(|(v, e)| (Atom::Var(v), e)).collect();
             for (t, e) in trig {
                 let joints = (0..64).filter(|j| t.mask >> j & 1 == 1).collect();
-                factors.push((Atom::Trig(Trig { joints, sin: t.sin }), e));
+                factors.push((Atom::Trig(SumTrig { joints, sin: t.sin }), e));
             }
             FoldedTerm { coef, factors }
         }));
@@ -359,7 +359,7 @@ impl Folds {
 }
 
 /// The cosine and sine of the angle sum of `t`, expanded exactly.
-pub fn expand_trig(robot: &Robot, t: &Trig) -> Poly {
+pub fn expand_trig(robot: &Robot, t: &SumTrig) -> Poly {
     let (mut c, mut s) = (Poly::one(), Poly::zero());
     for &j in &t.joints {
         let JointVar::Revolute { angle } = robot.links[j].q else {

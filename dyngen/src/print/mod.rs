@@ -9,7 +9,7 @@
 //!
 //! ```
 //! use dyngen::print::{render, Format, Part};
-//! use dyngen::{LoadOptions, Model, Robot};
+//! use dyngen::{LoadOptions, SymbolicModel, Robot};
 //! let yaml = r#"
 //! name: pendulum
 //! dh: standard
@@ -19,7 +19,7 @@
 //!   - { joint: revolute, a: l, alpha: 0, d: 0, theta: 0, mass: m, com: [0, 0, 0], inertia: [0, 0, I, 0, 0, 0] }
 //! "#;
 //! let robot = Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).unwrap();
-//! let model = Model::new(&robot);
+//! let model = SymbolicModel::new(&robot);
 //! let parts = Part::parse_list("B,tau").unwrap();
 //! let text = render(&robot, &model, &parts, Format::Text);
 //! assert!(text.contains("  b11 = I + l^2*m\n"));
@@ -33,12 +33,12 @@ mod regressor;
 mod steps;
 
 pub use expr::{atom_name, expr, expr_with, folds, number, Expr};
-pub use fold::{fold_angles, Atom, FoldedTerm, Folds, Trig};
+pub use fold::{fold_angles, Atom, FoldedTerm, Folds, SumTrig};
 pub use steps::render_steps;
 
 use crate::poly::Poly;
 use crate::robot::{Convention, JointKind, Robot};
-use crate::Model;
+use crate::SymbolicModel;
 use expr::Piece;
 use std::fmt;
 use std::str::FromStr;
@@ -278,7 +278,7 @@ pub const STEPS_ABOVE_BYTES: usize = 1_000_000;
 pub enum Printout {
     /// As the computation of each part ([`render_steps`]).
     Steps,
-    /// As closed forms, with the inertia matrix already derived (for [`Model::with_inertia`]).
+    /// As closed forms, with the inertia matrix already derived (for [`SymbolicModel::with_inertia`]).
     Closed(Vec<Vec<Poly>>),
 }
 
@@ -385,13 +385,17 @@ fn has_friction(robot: &Robot) -> bool {
 }
 
 /// The sections for `parts`, in the order given.
-pub fn sections(robot: &Robot, model: &Model, parts: &[Part]) -> Vec<Section> {
+pub fn sections(robot: &Robot, model: &SymbolicModel, parts: &[Part]) -> Vec<Section> {
     sections_with(robot, model, parts).0
 }
 
 /// The sections, and the regressor's robot (whose symbol table names the standard
 /// parameters) when a regressor part was asked for.
-fn sections_with(robot: &Robot, model: &Model, parts: &[Part]) -> (Vec<Section>, Option<Robot>) {
+fn sections_with(
+    robot: &Robot,
+    model: &SymbolicModel,
+    parts: &[Part],
+) -> (Vec<Section>, Option<Robot>) {
     let lin = parts
         .iter()
         .any(|p| p.needs_regressor())
@@ -525,7 +529,7 @@ fn heading(robot: &Robot, n: usize, part: Part) -> (Label, Option<Label>, Label)
     }
 }
 
-fn section(robot: &Robot, model: &Model, part: Part) -> Section {
+fn section(robot: &Robot, model: &SymbolicModel, part: Part) -> Section {
     let n = model.n;
     let name = |idx: &[usize]| entry_name(n, part, idx);
     let entry = |name: Label, value: &Poly| Entry {
@@ -655,7 +659,7 @@ const LATEX_WIDTH: f64 = 76.0;
 /// one section per part (`B(q):`, `  b11 = …`). LaTeX: a standalone document with one
 /// `align*` per section. Zero entries of B, C, g, J, … are printed (`= 0`); zero Christoffel
 /// symbols are omitted. The output is deterministic.
-pub fn render(robot: &Robot, model: &Model, parts: &[Part], format: Format) -> String {
+pub fn render(robot: &Robot, model: &SymbolicModel, parts: &[Part], format: Format) -> String {
     // Regressor sections name the standard parameters, which live in the regressor's copy of
     // the symbol table (a superset of the robot's).
     let (secs, reg_robot) = sections_with(robot, model, parts);

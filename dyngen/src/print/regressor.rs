@@ -9,7 +9,7 @@ use crate::regressor::{
     by_inspection, dependencies, dynamic_symbols, BaseParams, InspectionParam, Regressor,
 };
 use crate::robot::Robot;
-use crate::Model;
+use crate::SymbolicModel;
 
 /// The regressor, base parameters and (for symbolic dynamic parameters) the course's grouping.
 pub(super) struct Linear {
@@ -19,7 +19,7 @@ pub(super) struct Linear {
 }
 
 impl Linear {
-    pub fn new(robot: &Robot, model: &Model) -> Linear {
+    pub fn new(robot: &Robot, model: &SymbolicModel) -> Linear {
         let reg = Regressor::new(robot);
         let base = reg.base_params();
         let inspection = if dynamic_symbols(robot).is_empty() {

@@ -12,7 +12,7 @@ use crate::expr::{self, ParseError};
 use crate::poly::{Poly, Var, Q};
 use crate::settings::{Face, Setting};
 use crate::symbols::{Role, Symbols};
-use raw::{RawInertia, RawMatrix, RawVec, Scalar};
+use raw::{RawInertia, RawMatrix, RawScalar, RawVec};
 use std::collections::{BTreeSet, HashMap};
 
 /// Which parameters with a value stay symbols in the derived model.
@@ -366,7 +366,7 @@ impl Ctx<'_> {
     /// escape sequences (`\t`, `\x41`), doubled single quotes and line breaks folded into the
     /// value (an expression continued on the next line) are accounted for. Where the two do not
     /// line up (e.g. an alias, whose value is written elsewhere) the scalar's start is returned.
-    fn pos_in(&self, s: &Scalar, offset: usize) -> Pos {
+    fn pos_in(&self, s: &RawScalar, offset: usize) -> Pos {
         let start = s.pos;
         let chars_of = |li: usize| self.lines.get(li).map(|l| l.chars().collect::<Vec<char>>());
         let (Some(mut li), Some(mut ci)) = (
@@ -451,7 +451,7 @@ impl Ctx<'_> {
         Diagnostic::at(self.file, pos, msg)
     }
 
-    fn parse_err(&self, s: &Scalar, what: &str, e: ParseError) -> Diagnostic {
+    fn parse_err(&self, s: &RawScalar, what: &str, e: ParseError) -> Diagnostic {
         let mut d = self.diag(self.pos_in(s, e.offset), format!("{} in {what}", e.message));
         if e.message.starts_with("unknown symbol") {
             let name = e
@@ -489,7 +489,7 @@ fn is_reserved(name: &str) -> bool {
 }
 
 /// The cosine and sine of a constant angle (see [`classify_angle`]).
-pub(crate) enum Trig {
+pub(crate) enum AngleTrig {
     /// A multiple of π/2: cosine and sine in {0, ±1}.
     Exact(i64, i64),
     /// A numeric angle: an exact rational point of the unit circle.
@@ -911,7 +911,7 @@ pub(crate) fn latex_name(name: &str) -> String {
 
 fn parse_with(
     ctx: &Ctx,
-    s: &Scalar,
+    s: &RawScalar,
     what: &str,
     symbols: &Symbols,
     params: &[Param],
@@ -1250,21 +1250,21 @@ pub(crate) fn rotation_conditions(m: &Mat4) -> Vec<RotationCondition> {
 /// 1e-12 of one included), an exact rational point of the unit circle for any other numeric
 /// angle (see [`rational_point`]), otherwise (an angle over free symbols) a pair keyed by the
 /// angle itself.
-pub(crate) fn classify_angle(v: &Poly, pi: Var) -> Trig {
+pub(crate) fn classify_angle(v: &Poly, pi: Var) -> AngleTrig {
     let v = reduce_turns(v, pi);
     if let Some(m) = quarter_turns(&v, pi) {
         let m = m.rem_euclid(4);
         let (c, s) = [(1, 0), (0, 1), (-1, 0), (0, -1)][m as usize];
-        return Trig::Exact(c, s);
+        return AngleTrig::Exact(c, s);
     }
     if v.vars().iter().all(|&x| x == pi) {
         let x = v.eval(&mut |_| std::f64::consts::PI);
         if x.is_finite() {
             let (c, s) = rational_point(x);
-            return Trig::Rational(c, s);
+            return AngleTrig::Rational(c, s);
         }
     }
-    Trig::Pair(v)
+    AngleTrig::Pair(v)
 }
 
 /// `k π + r` with the exact multiple k of π reduced modulo the full turn (k in [0, 2)), so

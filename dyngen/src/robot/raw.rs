@@ -25,7 +25,7 @@ use crate::error::{Diagnostic, Pos};
 /// A YAML number keeps its digits as written (`0.4318`, `1e-3`, `1.5707963267948966`); a YAML
 /// string keeps its value (without the quotes, if it was quoted).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Scalar {
+pub struct RawScalar {
     /// The exact text of the expression.
     pub text: String,
     /// Where the scalar starts.
@@ -38,7 +38,7 @@ pub struct RawParam {
     /// The parameter name (an identifier).
     pub name: String,
     /// Its value, or `None` for `~` (a free symbol).
-    pub value: Option<Scalar>,
+    pub value: Option<RawScalar>,
     /// Where the name is.
     pub pos: Pos,
 }
@@ -65,7 +65,7 @@ pub enum JointKind {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawVec {
     /// The entries, in order.
-    pub items: Vec<Scalar>,
+    pub items: Vec<RawScalar>,
     /// Where the sequence starts.
     pub pos: Pos,
 }
@@ -74,7 +74,7 @@ pub struct RawVec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawMatrix {
     /// The rows, each with the same number of entries.
-    pub rows: Vec<Vec<Scalar>>,
+    pub rows: Vec<Vec<RawScalar>>,
     /// Where the outer sequence starts.
     pub pos: Pos,
 }
@@ -92,9 +92,9 @@ pub enum RawInertia {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawFriction {
     /// Viscous friction coefficient, if given.
-    pub viscous: Option<Scalar>,
+    pub viscous: Option<RawScalar>,
     /// Coulomb friction coefficient, if given.
-    pub coulomb: Option<Scalar>,
+    pub coulomb: Option<RawScalar>,
     /// Where the mapping starts.
     pub pos: Pos,
 }
@@ -103,9 +103,9 @@ pub struct RawFriction {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawMotor {
     /// Rotor inertia.
-    pub inertia: Scalar,
+    pub inertia: RawScalar,
     /// Gear ratio; `None` means 1.
-    pub gear_ratio: Option<Scalar>,
+    pub gear_ratio: Option<RawScalar>,
     /// Where the mapping starts.
     pub pos: Pos,
 }
@@ -125,13 +125,13 @@ pub struct RawOrigin {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawLimits {
     /// Lower position limit.
-    pub lower: Option<Scalar>,
+    pub lower: Option<RawScalar>,
     /// Upper position limit.
-    pub upper: Option<Scalar>,
+    pub upper: Option<RawScalar>,
     /// Velocity limit.
-    pub velocity: Option<Scalar>,
+    pub velocity: Option<RawScalar>,
     /// Effort limit.
-    pub effort: Option<Scalar>,
+    pub effort: Option<RawScalar>,
     /// Where the mapping starts.
     pub pos: Pos,
 }
@@ -146,15 +146,15 @@ pub struct RawLink {
     /// Optional name of the link.
     pub name: Option<String>,
     /// DH `a`.
-    pub a: Scalar,
+    pub a: RawScalar,
     /// DH `alpha`.
-    pub alpha: Scalar,
+    pub alpha: RawScalar,
     /// DH `d`.
-    pub d: Scalar,
+    pub d: RawScalar,
     /// DH `theta`.
-    pub theta: Scalar,
+    pub theta: RawScalar,
     /// Link mass.
-    pub mass: Scalar,
+    pub mass: RawScalar,
     /// Centre of mass in the link frame (3 entries).
     pub com: RawVec,
     /// Inertia tensor about the centre of mass.
@@ -814,13 +814,13 @@ impl Walker<'_> {
     }
 
     /// An expression: a number or a non-empty string.
-    fn expr(&self, node: &Node, what: &str) -> Result<Scalar, Diagnostic> {
+    fn expr(&self, node: &Node, what: &str) -> Result<RawScalar, Diagnostic> {
         match &node.kind {
-            Kind::Num(t) => Ok(Scalar {
+            Kind::Num(t) => Ok(RawScalar {
                 text: t.clone(),
                 pos: node.pos,
             }),
-            Kind::Str(s) if !s.trim().is_empty() => Ok(Scalar {
+            Kind::Str(s) if !s.trim().is_empty() => Ok(RawScalar {
                 text: s.clone(),
                 pos: node.pos,
             }),
@@ -1156,7 +1156,7 @@ impl Walker<'_> {
 
         let mut joint = None;
         let mut name = None;
-        let mut dh: [Option<Scalar>; 5] = Default::default();
+        let mut dh: [Option<RawScalar>; 5] = Default::default();
         let mut com = None;
         let mut inertia = None;
         let mut friction = None;
@@ -1200,7 +1200,7 @@ impl Walker<'_> {
         let [a, alpha, d, theta, mass] = dh;
         let num = number;
         let general = origin.is_some() || axis.is_some();
-        let zero = || Scalar {
+        let zero = || RawScalar {
             text: "0".to_string(),
             pos,
         };
@@ -1214,7 +1214,10 @@ impl Walker<'_> {
                     .with_hint("give either the DH row `a`, `alpha`, `d`, `theta` or `origin: {xyz: [x, y, z], rpy: [roll, pitch, yaw]}` with `axis: [ux, uy, uz]`, not both"));
             }
         }
-        let dh_or = |s: Option<Scalar>, key: &str, example: &str| -> Result<Scalar, Diagnostic> {
+        let dh_or = |s: Option<RawScalar>,
+                     key: &str,
+                     example: &str|
+         -> Result<RawScalar, Diagnostic> {
             match s {
                 Some(s) => Ok(s),
                 None if general => Ok(zero()),
@@ -1542,8 +1545,8 @@ base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
             .unwrap_or_else(|| panic!("no hint in {d}"))
     }
 
-    fn s(text: &str, line: u32, col: u32) -> Scalar {
-        Scalar {
+    fn s(text: &str, line: u32, col: u32) -> RawScalar {
+        RawScalar {
             text: text.to_owned(),
             pos: Pos::new(line, col),
         }

@@ -43,8 +43,8 @@
 //!   `<sensor>`, `<safety_controller>`, `<calibration>`, meshes, namespaced tags) is ignored.
 
 use super::{
-    classify_angle, latex_name, rational_point, steiner, JointVar, Keep, Limits, Link, LoadOptions,
-    Param, Placement, Robot, Trig,
+    classify_angle, latex_name, rational_point, steiner, AngleTrig, JointVar, Keep, Limits, Link,
+    LoadOptions, Param, Placement, Robot,
 };
 use crate::error::{Diagnostic, Pos};
 use crate::expr;
@@ -532,10 +532,10 @@ enum JointUse {
 /// The exact (cos, sin) of a constant angle over π.
 fn angle_trig(v: &Poly, pi: Var) -> (Poly, Poly) {
     match classify_angle(v, pi) {
-        Trig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
-        Trig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
+        AngleTrig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
+        AngleTrig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
         // Only non-finite values get here; the reader rejects them before.
-        Trig::Pair(v) => {
+        AngleTrig::Pair(v) => {
             let (c, s) = rational_point(v.eval(&mut |_| std::f64::consts::PI));
             (Poly::constant(c), Poly::constant(s))
         }

@@ -3,11 +3,11 @@
 //! overrides), the joint variables created ([`super::joint_variables`], shared with the URDF
 //! reader), each link read by a [`LinkReader`], then gravity, base and tool.
 
-use super::raw::{RawLimits, RawLink, RawMotor, RawParam, RawRobot, Scalar};
+use super::raw::{RawLimits, RawLink, RawMotor, RawParam, RawRobot, RawScalar};
 use super::{
     classify_angle, inertia, is_reserved, joint_variables, latex_name, mat4, normalise_angle_key,
-    parse_gravity_override, parse_with, snap_angle, steiner, urdf, vec3, ConstAngle, Ctx,
-    JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot, Trig,
+    parse_gravity_override, parse_with, snap_angle, steiner, urdf, vec3, AngleTrig, ConstAngle,
+    Ctx, JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot,
 };
 use crate::error::Diagnostic;
 use crate::expr;
@@ -243,7 +243,7 @@ struct LinkReader<'a> {
 
 impl LinkReader<'_> {
     /// A value of link `k` (`what` names it in messages).
-    fn value(&self, s: &Scalar, what: &str, k: usize) -> R<Poly> {
+    fn value(&self, s: &RawScalar, what: &str, k: usize) -> R<Poly> {
         parse_with(
             self.ctx,
             s,
@@ -254,12 +254,12 @@ impl LinkReader<'_> {
     }
 
     /// The cosine and sine of the angle `label` (`alpha`, `theta`, `phi`, …) of link `k`.
-    fn angle(&mut self, s: &Scalar, label: &str, k: usize) -> R<(Poly, Poly)> {
+    fn angle(&mut self, s: &RawScalar, label: &str, k: usize) -> R<(Poly, Poly)> {
         let v = self.value(s, &format!("`{label}`"), k)?;
         Ok(match classify_angle(&v, self.pi) {
-            Trig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
-            Trig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
-            Trig::Pair(key) => {
+            AngleTrig::Exact(c, s) => (Poly::int(c), Poly::int(s)),
+            AngleTrig::Rational(c, s) => (Poly::constant(c), Poly::constant(s)),
+            AngleTrig::Pair(key) => {
                 let (key, flip) = normalise_angle_key(key);
                 let idx = match self.angle_keys.get(&key) {
                     Some(&i) => i,
@@ -443,7 +443,7 @@ impl LinkReader<'_> {
     /// The declared limits: `upper` not below `lower`, velocity and effort not negative.
     fn limits(&self, l: &RawLimits, k: usize) -> R<Limits> {
         let (ctx, lname) = (self.ctx, format!("link {k}"));
-        let get = |s: &Option<Scalar>, key: &str| {
+        let get = |s: &Option<RawScalar>, key: &str| {
             s.as_ref()
                 .map(|s| self.value(s, &format!("`limits.{key}`"), k))
                 .transpose()
@@ -490,7 +490,7 @@ impl LinkReader<'_> {
     }
 
     /// A friction coefficient: a loss, so not negative (that would feed energy into the joint).
-    fn friction(&self, s: &Scalar, key: &str, k: usize) -> R<Poly> {
+    fn friction(&self, s: &RawScalar, key: &str, k: usize) -> R<Poly> {
         let ctx = self.ctx;
         let v = self.value(s, &format!("`friction.{key}`"), k)?;
         match v.as_constant() {
