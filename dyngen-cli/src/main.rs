@@ -586,26 +586,24 @@ fn generate(chain: &LoadOptions, a: GenerateArgs) -> Result<String, Error> {
     if let Some(path) = &output {
         check_outputs(&[&robot], &[("-o", path)])?;
     }
-    let r = Robot::from_file(&robot, &load_options(chain, Keep::None, Vec::new()))?;
-    warn(&r);
-    let opts = dyngen::codegen::Options {
-        module,
-        scalar: match scalar {
-            ScalarArg::F64 => dyngen::codegen::Scalar::F64,
-            ScalarArg::F32 => dyngen::codegen::Scalar::F32,
-            ScalarArg::Generic => dyngen::codegen::Scalar::Generic,
-        },
-        math: if libm {
-            dyngen::codegen::Math::Libm
-        } else {
-            dyngen::codegen::Math::Std
-        },
-        source: robot.display().to_string(),
-        runtime,
-        fma,
-        face: dyngen::Face::Cli,
+    let mut opts = dyngen::Options::new(dyngen::Face::Cli);
+    opts.load = load_options(chain, Keep::None, Vec::new());
+    let g = &mut opts.generate;
+    g.module = module;
+    g.scalar = match scalar {
+        ScalarArg::F64 => dyngen::codegen::Scalar::F64,
+        ScalarArg::F32 => dyngen::codegen::Scalar::F32,
+        ScalarArg::Generic => dyngen::codegen::Scalar::Generic,
     };
-    let code = dyngen::codegen::generate(&r, &opts)?;
+    if libm {
+        g.math = dyngen::codegen::Math::Libm;
+    }
+    g.source = robot.display().to_string();
+    g.runtime = runtime;
+    g.fma = fma;
+    let r = Robot::from_file(&robot, &opts.load)?;
+    warn(&r);
+    let code = dyngen::codegen::generate(&r, &opts.generate)?;
     match output {
         None => Ok(code),
         Some(path) => {

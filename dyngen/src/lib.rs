@@ -44,5 +44,5 @@ pub use kinematics::Kinematics;
 pub use lagrange::SymbolicModel;
 pub use poly::{Monomial, Poly, Var, Q};
 pub use robot::{LoadOptions, Robot};
-pub use settings::Face;
+pub use settings::{Face, Options, SettingError};
 pub use symbols::{Role, Symbols};

@@ -3,9 +3,9 @@
 //! becomes a `compile_error!` on the string literal (or on the offending setting), never a
 //! panic.
 
-use super::{generate_tokens, Options};
-use crate::robot::{LoadOptions, Robot};
-use crate::settings::Face;
+use super::generate_tokens;
+use crate::robot::Robot;
+use crate::settings::{Face, SettingError};
 use proc_macro2::TokenStream;
 use quote::quote;
 use syn::parse::{Parse, ParseStream};
@@ -70,18 +70,6 @@ impl Parse for Input {
     }
 }
 
-/// A `true|false` setting `key`, whose `true` means `meaning`.
-fn flag(value: &Value, key: &str, meaning: &str) -> syn::Result<bool> {
-    match value.text().as_str() {
-        "true" => Ok(true),
-        "false" => Ok(false),
-        v => Err(syn::Error::new(
-            value.span(),
-            format!("`{key} = {v}`: expected `true` ({meaning}) or `false`"),
-        )),
-    }
-}
-
 /// The hidden, test-only setting `dynamics!("…", __dyngen_test_panic = "message")`, which
 /// makes the expansion panic with `message` (see the proc-macro crate's compile-fail tests).
 #[doc(hidden)]
@@ -103,15 +91,8 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
     let input: Input = syn::parse2(input)?;
     let lit = &input.path;
     let rel = lit.value();
-    let mut opts = Options {
-        source: rel.clone(),
-        face: Face::Macro,
-        ..Options::default()
-    };
-    let mut load = LoadOptions {
-        face: Face::Macro,
-        ..LoadOptions::default()
-    };
+    let mut opts = crate::Options::new(Face::Macro);
+    opts.generate.source = rel.clone();
     for (n, (key, value)) in input.settings.iter().enumerate() {
         if input.settings[..n].iter().any(|(k, _)| k == key) {
             return Err(syn::Error::new(
@@ -119,61 +100,23 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
                 format!("setting `{key}` is given twice; keep only one"),
             ));
         }
-        let v = value.text();
-        match key.to_string().as_str() {
-            "module" => {
-                if syn::parse_str::<Ident>(&v).is_err() {
-                    return Err(syn::Error::new(
-                        value.span(),
-                        format!("`module = {v}`: not a Rust identifier"),
-                    ));
-                }
-                opts.module = Some(v);
-            }
-            "scalar" => {
-                opts.scalar = v.parse().map_err(|e: String| {
-                    syn::Error::new(value.span(), format!("`scalar = {v}`: {e}"))
-                })?
-            }
-            "math" => {
-                opts.math = v.parse().map_err(|e: String| {
-                    syn::Error::new(value.span(), format!("`math = {v}`: {e}"))
-                })?
-            }
-            "runtime" => opts.runtime = flag(value, "runtime", "also implement dyngen_rt::Model")?,
-            "fma" => {
-                opts.fma = flag(value, "fma", "fused multiply-adds where the target has FMA")?
-            }
-            // URDF only: the link the chain ends at, the one it starts at, locked joints.
-            "tip" => load.tip = Some(v),
-            "root" => load.root = Some(v),
-            "lock" => {
-                load.lock = crate::robot::LoadOptions::parse_locks(&v)
-                    .map_err(|e| syn::Error::new(value.span(), format!("`lock = \"{v}\"`: {e}")))?
-            }
-            "gravity" => {
-                load.gravity = Some(crate::robot::LoadOptions::parse_gravity(&v).map_err(|e| {
-                    syn::Error::new(value.span(), format!("`gravity = \"{v}\"`: {e}"))
-                })?)
-            }
-            // Hidden and for tests only: panics with the given message, so that the
-            // proc-macro crate's test can show that a panic inside the expansion becomes a
-            // `compile_error!` at the macro boundary (`catch_unwind` in `dyngen-macros`)
-            // rather than an internal compiler error. Not a setting for users.
-            TEST_PANIC_SETTING => panic!("{v}"),
-            other => {
-                return Err(syn::Error::new(
-                    key.span(),
-                    format!(
-                        "unknown setting `{other}`; the settings are `module = NAME`, \
-                         `scalar = f64|f32|generic`, `math = std|libm`, `runtime = true|false`, \
-                         `fma = true|false`, `gravity = \"[gx, gy, gz]\"` and, for URDF, `tip = \"LINK\"`, \
-                         `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`"
-                    ),
-                ))
-            }
+        let (key_text, v) = (key.to_string(), value.text());
+        // Hidden and for tests only: panics with the given message, so that the proc-macro
+        // crate's test can show that a panic inside the expansion becomes a `compile_error!`
+        // at the macro boundary (`catch_unwind` in `dyngen-macros`) rather than an internal
+        // compiler error. Not a setting for users.
+        if key_text == TEST_PANIC_SETTING {
+            panic!("{v}");
         }
+        opts.set(&key_text, &v).map_err(|e| match e {
+            SettingError::Unknown(m) => syn::Error::new(key.span(), m),
+            SettingError::Value(m) => syn::Error::new(value.span(), m),
+        })?;
     }
+    let crate::Options {
+        load,
+        generate: opts,
+    } = opts;
     let full = std::path::Path::new(manifest_dir).join(&rel);
     let bytes = std::fs::read(&full).map_err(|e| {
         syn::Error::new(

@@ -2309,6 +2309,11 @@ fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
     })
 }
 
+/// Whether `name` is a Rust identifier (not a keyword): a valid module name.
+pub fn is_identifier(name: &str) -> bool {
+    syn::parse_str::<Ident>(name).is_ok()
+}
+
 /// The combinations of settings that cannot be generated: a generic scalar with `fma` or
 /// `math = libm`, `fma` with `libm`, and the runtime trait in `f32`.
 fn check_settings(opts: &Options) -> Result<()> {
@@ -2741,8 +2746,7 @@ pub fn op_counts(lowered: &Lowered) -> Vec<(&'static str, OpCount)> {
 #[derive(Clone, Debug)]
 pub struct Builder {
     path: std::path::PathBuf,
-    opts: Options,
-    load: crate::robot::LoadOptions,
+    opts: crate::Options,
 }
 
 impl Builder {
@@ -2750,26 +2754,20 @@ impl Builder {
     /// runs build scripts there).
     pub fn new(path: impl Into<std::path::PathBuf>) -> Builder {
         let path = path.into();
-        let source = path.display().to_string();
-        Builder {
-            path,
-            opts: Options {
-                source,
-                ..Options::default()
-            },
-            load: crate::robot::LoadOptions::default(),
-        }
+        let mut opts = crate::Options::new(Face::Library);
+        opts.generate.source = path.display().to_string();
+        Builder { path, opts }
     }
 
     /// URDF only: end the chain at this link (for a URDF whose joints branch).
     pub fn tip(mut self, link: impl Into<String>) -> Builder {
-        self.load.tip = Some(link.into());
+        self.opts.load.tip = Some(link.into());
         self
     }
 
     /// URDF only: start the chain at this link, held fixed as the base.
     pub fn root(mut self, link: impl Into<String>) -> Builder {
-        self.load.root = Some(link.into());
+        self.opts.load.root = Some(link.into());
         self
     }
 
@@ -2777,44 +2775,44 @@ impl Builder {
     /// `"0.04"` or `"pi/2"`); every moving joint off the chain is locked, at 0 unless given
     /// here.
     pub fn lock(mut self, joint: impl Into<String>, value: impl Into<String>) -> Builder {
-        self.load.lock.push((joint.into(), value.into()));
+        self.opts.load.lock.push((joint.into(), value.into()));
         self
     }
 
     /// The gravity vector g0 in the world frame (three exact expression texts, e.g.
     /// `["0", "0", "-9.81"]`), replacing the description's.
     pub fn gravity(mut self, g: [&str; 3]) -> Builder {
-        self.load.gravity = Some(g.map(str::to_string));
+        self.opts.load.gravity = Some(g.map(str::to_string));
         self
     }
 
     /// Scalar type.
     pub fn scalar(mut self, s: Scalar) -> Builder {
-        self.opts.scalar = s;
+        self.opts.generate.scalar = s;
         self
     }
 
     /// Source of sin/cos.
     pub fn math(mut self, m: Math) -> Builder {
-        self.opts.math = m;
+        self.opts.generate.math = m;
         self
     }
 
     /// Also implement `dyngen_rt::Model<N>` (f64 only; the crate depends on `dyngen-rt`).
     pub fn runtime(mut self, on: bool) -> Builder {
-        self.opts.runtime = on;
+        self.opts.generate.runtime = on;
         self
     }
 
     /// Fused multiply-adds where the target has FMA (see [`Options::fma`]).
     pub fn fma(mut self, on: bool) -> Builder {
-        self.opts.fma = on;
+        self.opts.generate.fma = on;
         self
     }
 
     /// Module name (default: the robot's name).
     pub fn module(mut self, name: impl Into<String>) -> Builder {
-        self.opts.module = Some(name.into());
+        self.opts.generate.module = Some(name.into());
         self
     }
 
@@ -2823,8 +2821,8 @@ impl Builder {
     /// # Errors
     /// Reading or parsing the description, or [`generate`]'s errors.
     pub fn source(&self) -> Result<String> {
-        let robot = Robot::from_file(&self.path, &self.load)?;
-        generate(&robot, &self.opts)
+        let robot = Robot::from_file(&self.path, &self.opts.load)?;
+        generate(&robot, &self.opts.generate)
     }
 
     /// Writes the module to `file`.
@@ -2847,14 +2845,15 @@ impl Builder {
         let out = std::env::var_os("OUT_DIR").ok_or_else(|| {
             Error::Invalid("OUT_DIR is not set: call this from a build script".to_string())
         })?;
-        let robot = Robot::from_file(&self.path, &self.load)?;
+        let robot = Robot::from_file(&self.path, &self.opts.load)?;
         let name = self
             .opts
+            .generate
             .module
             .clone()
             .unwrap_or_else(|| robot.name.clone());
         let file = std::path::Path::new(&out).join(format!("{name}.rs"));
-        let text = generate(&robot, &self.opts)?;
+        let text = generate(&robot, &self.opts.generate)?;
         std::fs::write(&file, text)
             .map_err(|e| Error::Invalid(format!("{}: cannot write file: {e}", file.display())))?;
         println!("cargo:rerun-if-changed={}", self.path.display());
