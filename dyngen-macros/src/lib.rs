@@ -27,6 +27,8 @@
 //! caught here, at the macro boundary, and becomes a `compile_error!` naming the description
 //! (instead of rustc's "proc macro panicked" with no context).
 
+#![warn(missing_docs)]
+
 use proc_macro::{TokenStream, TokenTree};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 

@@ -18,16 +18,22 @@
 //! assert!(code.contains("pub fn inverse_dynamics("));
 //! ```
 
-pub mod crba;
+mod crba;
 mod derivatives;
+/// The expansion of `dynamics!` (the `dyngen-macros` shim calls it).
+#[doc(hidden)]
 pub mod expand;
 mod frames;
 mod functions;
 pub mod graph;
 mod limits;
+/// Linear forms shared across outputs (internal; public for the tests).
+#[doc(hidden)]
 pub mod linear;
 pub mod lower;
-pub mod regressor_ne;
+pub(crate) mod regressor_ne;
+/// The customised Newton–Euler graphs (internal; public for the tests).
+#[doc(hidden)]
 pub mod rnea;
 
 use crate::error::{Error, Result};
