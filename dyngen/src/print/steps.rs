@@ -34,6 +34,19 @@ struct Steps {
     entries: Vec<(Label, Value)>,
 }
 
+impl Steps {
+    /// The graph nodes of the entries (the contact term's sums have none).
+    fn nodes(&self) -> Vec<Id> {
+        self.entries
+            .iter()
+            .filter_map(|(_, v)| match v {
+                Value::Node(id) => Some(*id),
+                Value::Contact(_) => None,
+            })
+            .collect()
+    }
+}
+
 enum Value {
     Node(Id),
     /// Σ_r J_ri h_r: the (row, name) of the non-zero Jacobian entries of the column.
@@ -100,14 +113,7 @@ pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<Str
 
 /// The section's note with its operation count appended.
 fn with_ops(note: Option<&Label>, s: &Steps) -> Option<Label> {
-    let outs: Vec<Id> = s
-        .entries
-        .iter()
-        .filter_map(|(_, v)| match v {
-            Value::Node(id) => Some(*id),
-            Value::Contact(_) => None,
-        })
-        .collect();
+    let outs = s.nodes();
     if outs.is_empty() {
         return note.cloned();
     }
@@ -315,14 +321,7 @@ const MAX_INLINE_DEPTH: usize = 24;
 
 /// The rendered intermediates and entries of a section.
 fn section_lines(names: &Names, s: &Steps, format: Format) -> Vec<String> {
-    let outs: Vec<Id> = s
-        .entries
-        .iter()
-        .filter_map(|(_, v)| match v {
-            Value::Node(id) => Some(*id),
-            Value::Contact(_) => None,
-        })
-        .collect();
+    let outs = s.nodes();
     let g = &s.graph;
     let nodes = g.nodes();
     let live = g.live(&outs);
