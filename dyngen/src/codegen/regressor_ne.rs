@@ -112,6 +112,49 @@ type Cache = Vec<Vec<Vec<Option<Id>>>>;
 /// A meeting frame for each (item, joint ≤ the item's link): `choice[it][i]`.
 type Choice = Vec<Vec<usize>>;
 
+/// The columns assembled item by item, with what each item changed, so that a trial of the
+/// search re-assembles only from its first changed item on. Items before it would add the
+/// same existing nodes again, so the graph grows exactly as with a full assembly.
+struct Partial {
+    cols: Vec<Vec<Id>>,
+    /// `undo[it]`: (k, i, the value of `cols[k][i]` before item `it` added to it), in order.
+    undo: Vec<Vec<(usize, usize, Id)>>,
+}
+
+/// What [`Partial::rewind`] took off: the logs of the items from its point on and the values
+/// it overwrote (in the order it overwrote them).
+type Kept = (Vec<Vec<(usize, usize, Id)>>, Vec<(usize, usize, Id)>);
+
+impl Partial {
+    /// Takes items `from..` off the columns; returns what [`Partial::restore`] needs to put
+    /// them back.
+    fn rewind(&mut self, from: usize) -> Kept {
+        let mut overwritten = Vec::new();
+        for it in (from..self.undo.len()).rev() {
+            for &(k, i, before) in self.undo[it].iter().rev() {
+                overwritten.push((k, i, self.cols[k][i]));
+                self.cols[k][i] = before;
+            }
+        }
+        (self.undo[from..].to_vec(), overwritten)
+    }
+
+    /// Undoes a trial applied after [`Partial::rewind`]`(from)` and puts back what it took off.
+    fn restore(&mut self, from: usize, (logs, overwritten): Kept) {
+        for it in (from..self.undo.len()).rev() {
+            for &(k, i, before) in self.undo[it].iter().rev() {
+                self.cols[k][i] = before;
+            }
+        }
+        for &(k, i, after) in overwritten.iter().rev() {
+            self.cols[k][i] = after;
+        }
+        for (slot, log) in self.undo[from..].iter_mut().zip(logs) {
+            *slot = log;
+        }
+    }
+}
+
 /// What the columns are assembled from: the twists of the joints, the wrenches of the
 /// parameters carried back through the chain, and the columns that need no projection.
 struct Columns {
@@ -252,8 +295,7 @@ impl Columns {
         // `Graph::count` scans every node, and the trials leave many dead ones: count the live
         // `+ − × ÷` of the wanted columns instead, updated by what each trial changes.
         let mut live = LiveOps::default();
-        let mut cost = |g: &mut Graph, proj: &mut Cache, choice: &[Vec<usize>]| -> usize {
-            let cols = self.assemble(g, proj, choice);
+        let mut cost = |g: &mut Graph, cols: &[Vec<Id>]| -> usize {
             let roots: Vec<Id> = wanted
                 .iter()
                 .flat_map(|&k| cols[k].iter().copied())
@@ -265,10 +307,17 @@ impl Columns {
         let mut found: Option<(usize, Choice)> = None;
         for own in [true, false] {
             let mut choice = self.start(own);
-            let mut best = cost(g, proj, &choice);
+            let mut acc = Partial {
+                cols: self.fixed.clone(),
+                undo: vec![Vec::new(); self.items.len()],
+            };
+            self.apply(g, proj, &choice, &mut acc, 0);
+            let mut best = cost(g, &acc.cols);
             for _pass in 0..4 {
                 let mut improved = false;
                 for group in &groups {
+                    // A trial re-assembles from the group's first item on.
+                    let from = group.iter().copied().min().unwrap_or(0);
                     for (lo, hi, f, exact) in self.moves(group) {
                         let old: Vec<Vec<usize>> =
                             group.iter().map(|&it| choice[it].clone()).collect();
@@ -280,11 +329,14 @@ impl Columns {
                         if group.iter().zip(&old).all(|(&it, o)| choice[it] == *o) {
                             continue;
                         }
-                        let c = cost(g, proj, &choice);
+                        let kept = acc.rewind(from);
+                        self.apply(g, proj, &choice, &mut acc, from);
+                        let c = cost(g, &acc.cols);
                         if c < best {
                             best = c;
                             improved = true;
                         } else {
+                            acc.restore(from, kept);
                             for (&it, o) in group.iter().zip(old) {
                                 choice[it] = o;
                             }
@@ -300,6 +352,38 @@ impl Columns {
             }
         }
         found.map_or_else(|| self.start(true), |(_, c)| c)
+    }
+
+    /// Adds items `from..` to `p.cols` as [`Columns::assemble`] does (the same graph operations
+    /// in the same order), logging each entry's value before it.
+    fn apply(
+        &self,
+        g: &mut Graph,
+        proj: &mut Cache,
+        choice: &[Vec<usize>],
+        p: &mut Partial,
+        from: usize,
+    ) {
+        for it in from..self.items.len() {
+            let item = &self.items[it];
+            let mut log = std::mem::take(&mut p.undo[it]);
+            log.clear();
+            for (i, &f) in choice[it].iter().enumerate() {
+                let t = *proj[it][i][f].get_or_insert_with(|| {
+                    let (u, v) = self.twist_at(i, f);
+                    let (fo, mo) = item.at[f];
+                    let a = dot(g, u, mo);
+                    let b = dot(g, v, fo);
+                    g.add(a, b)
+                });
+                for &(k, c) in &item.uses {
+                    let x = g.mul(c, t);
+                    log.push((k, i, p.cols[k][i]));
+                    p.cols[k][i] = g.add(p.cols[k][i], x);
+                }
+            }
+            p.undo[it] = log;
+        }
     }
 
     /// The groups of items the search moves together: each item of the wanted columns, all of
