@@ -471,6 +471,73 @@ fn chains_printed_as_computations_evaluate_as_the_reference() {
     );
 }
 
+/// The regressor parts of chains printed as computations: the standard parameters' values,
+/// π_b = K π and the base parameters' values (from the numeric recursion), and Y_b as a
+/// computation, all read back from the printed text: Y_b π_b equals the reference τ plus the
+/// printed friction, and π_b = K π evaluated at the printed π equals the printed π_b values.
+#[test]
+fn regressor_parts_printed_with_computations_give_tau() {
+    let Some(dir) = urdf_dir() else {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(23);
+    for c in [&CHAINS[1], &SLOW_CHAINS[3]] {
+        let what = label(c);
+        let r = load(&dir, c);
+        use dyngen::print::Part;
+        let parts = [Part::Pi, Part::Base, Part::Friction, Part::Y];
+        assert!(matches!(
+            dyngen::print::Printout::of(&r, &parts),
+            dyngen::print::Printout::Steps
+        ));
+        let text =
+            dyngen::print::render_steps(&r, &parts, dyngen::print::Format::Text).expect("prints");
+        let columns: Vec<&str> = text
+            .split_once("columns: ")
+            .and_then(|(_, rest)| rest.split_once("; zero entries omitted"))
+            .map(|(cols, _)| cols.split(", ").collect())
+            .expect("the base regressor names its columns");
+        let rf = reference(&dir, c);
+        let n = r.n();
+        let mut worst = 0.0f64;
+        for _ in 0..3 {
+            let s = random_state(&mut rng, n);
+            let v = dyngen_tests::printed::evaluate(&text, &printed_inputs(&r, &s, &[0.0; 6]));
+            let width = n.max(columns.len());
+            let tau: Vec<f64> = (0..n)
+                .map(|i| {
+                    columns
+                        .iter()
+                        .enumerate()
+                        .map(|(j, name)| {
+                            let y = dyngen::print::index_names(width, &[i + 1, j + 1]).0;
+                            v.get(&format!("yb{y}")).copied().unwrap_or(0.0) * v[*name]
+                        })
+                        .sum()
+                })
+                .collect();
+            let want: Vec<f64> = rf
+                .rnea(&s.q, &s.qd, &s.qdd)
+                .iter()
+                .enumerate()
+                .map(|(i, t)| t + v.get(&format!("f{}", i + 1)).copied().unwrap_or(0.0))
+                .collect();
+            worst = worst.max(agree(&format!("{what}: printed Y_b π_b"), &tau, &want));
+            // π_b = K π at the printed π (the text before the values section) is π_b.
+            let (combinations, _) = text
+                .split_once("\nbase parameter values")
+                .expect("a values section");
+            let k_pi =
+                dyngen_tests::printed::evaluate(combinations, &printed_inputs(&r, &s, &[0.0; 6]));
+            let (got, want): (Vec<f64>, Vec<f64>) =
+                columns.iter().map(|name| (k_pi[*name], v[*name])).unzip();
+            worst = worst.max(agree(&format!("{what}: printed K π"), &got, &want));
+        }
+        eprintln!("{what}: printed Y_b π_b, worst relative error {worst:.1e}");
+    }
+}
+
 /// A small arm: base → l1 (revolute z) → l2 (revolute y) → l3 (revolute z), l3 carrying a
 /// gripper finger on a prismatic joint that mimics nothing.
 fn arm(j3_type: &str, j3_rpy: &str) -> String {

@@ -389,7 +389,7 @@ fn choose_inverse_dynamics(
 /// ([`graph_only`]) the regressor's closed forms are not derived (its `y` is empty) and the
 /// base parameters come from exact elimination at random rational states
 /// ([`crate::recursive::Recursion::dependencies`]): the same set and coefficients.
-fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
+pub(crate) fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
     if graph_only(robot) {
         let (r, params) = crate::regressor::standard_params(robot);
         let bp = crate::recursive::Recursion::new(robot, &params).base_params();

@@ -37,6 +37,25 @@ impl Linear {
         }
     }
 
+    /// The standard and base parameters of a chain whose closed forms are not derived
+    /// ([`crate::codegen::graph_only`]): the base parameters from the exact numeric recursion
+    /// (the same set and coefficients), without the regressor's closed forms or the course's
+    /// grouping by inspection. Its `Pi` and `Base` sections are the closed-form ones; `Y` is
+    /// printed as a computation.
+    pub fn for_graphs(robot: &Robot) -> Linear {
+        let (reg, base) = crate::codegen::regressor_and_base(robot);
+        Linear {
+            reg,
+            base,
+            inspection: None,
+        }
+    }
+
+    /// The base parameters' names.
+    pub fn base_names(&self) -> Vec<&str> {
+        self.base.params.iter().map(|b| b.name.as_str()).collect()
+    }
+
     fn param_poly(&self, p: usize) -> Poly {
         Poly::var(self.reg.params[p].var)
     }
@@ -243,23 +262,13 @@ impl Linear {
                 }
             }
         }
-        let cols: Vec<&str> = self.base.params.iter().map(|b| b.name.as_str()).collect();
+        let (title, note, empty) = y_heading(n, &self.base_names());
         out.push(Section {
             part,
-            title: Label::new(
-                format!("base regressor Y_b ({n} x {pb})"),
-                format!("Base regressor $Y_b$ (${n} \\times {pb}$)"),
-            ),
-            note: Some(Label::new(
-                format!(
-                    "tau = Y_b*pi_b; columns: {}; zero entries omitted",
-                    cols.join(", ")
-                ),
-                "$\\tau = Y_b\\,\\pi_b$, columns in the order of $\\pi_b$; zero entries omitted."
-                    .to_string(),
-            )),
+            title,
+            note,
             entries,
-            empty: Label::new("(all zero)", "All entries are zero."),
+            empty,
         });
         if let Some((groups, _)) = &self.inspection {
             let width = n.max(groups.len());
@@ -287,6 +296,27 @@ impl Linear {
         }
         out
     }
+}
+
+/// The base regressor's title, note and empty text, for `n` joints and the base parameters
+/// `cols`.
+pub(super) fn y_heading(n: usize, cols: &[&str]) -> (Label, Option<Label>, Label) {
+    let pb = cols.len();
+    (
+        Label::new(
+            format!("base regressor Y_b ({n} x {pb})"),
+            format!("Base regressor $Y_b$ (${n} \\times {pb}$)"),
+        ),
+        Some(Label::new(
+            format!(
+                "tau = Y_b*pi_b; columns: {}; zero entries omitted",
+                cols.join(", ")
+            ),
+            "$\\tau = Y_b\\,\\pi_b$, columns in the order of $\\pi_b$; zero entries omitted."
+                .to_string(),
+        )),
+        Label::new("(all zero)", "All entries are zero."),
+    )
 }
 
 /// An entry named `text` (LaTeX `latex`).

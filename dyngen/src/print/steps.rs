@@ -7,9 +7,10 @@
 //! over them. The Christoffel symbols are the graph's derivatives of B
 //! (c_ijk = ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i)).
 
+use super::regressor::{y_heading, Linear};
 use super::{
-    entry_name, grid, has_friction, heading, latex_document, latex_rows, text_document, text_lines,
-    upper, Format, Label, Part, Rendered,
+    entry_name, grid, has_friction, heading, latex_document, latex_entry, latex_rows,
+    text_document, text_entry, text_lines, upper, Format, Label, Part, Rendered,
 };
 use crate::codegen::graph::{Graph, Id, Input, Node};
 use crate::codegen::{Func, Function};
@@ -29,7 +30,6 @@ fn reason(robot: &Robot) -> &'static str {
 /// One section: its heading and its entries, each a node of the section's graph (or, for the
 /// contact term, a sum written over the Jacobian's entries).
 struct Steps {
-    part: Part,
     graph: Graph,
     entries: Vec<(Label, Value)>,
 }
@@ -59,36 +59,67 @@ enum Value {
 /// # Errors
 /// As [`crate::codegen::lower_model`].
 pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<String> {
-    let (functions, params) = crate::codegen::lower_model(robot)?;
+    // The base regressor needs the whole lowering; the model's parts need less.
+    let (functions, params, base_names) = if parts.contains(&Part::Y) {
+        let l = crate::codegen::lower(robot)?;
+        (l.functions, l.params, l.base_names)
+    } else {
+        let (functions, params) = crate::codegen::lower_model(robot)?;
+        (functions, params, Vec::new())
+    };
     let get = |func: Func| {
         functions
             .iter()
             .find(|f| f.func == func)
-            .expect("lower_model lowers every function of the model")
+            .expect("the lowering has every function of the model")
     };
     let n = robot.dof();
-    let secs: Vec<Steps> = parts
+    let linear = parts
         .iter()
-        .map(|&part| steps(robot, part, n, &get))
-        .collect();
-    let names = Names::new(robot, params);
-    let headings: Vec<_> = secs.iter().map(|s| heading(robot, n, s.part)).collect();
-    let notes: Vec<Option<Label>> = secs
+        .any(|p| matches!(p, Part::Pi | Part::Base))
+        .then(|| Linear::for_graphs(robot));
+    // Each part: a computation with its heading, or (π, the base parameters) the closed-form
+    // sections of the numeric recursion's base parameters.
+    let pieces: Vec<Piece> = parts
         .iter()
-        .zip(&headings)
-        .map(|(s, (_, note, _))| with_ops(note.as_ref(), s))
-        .collect();
-    let rendered: Vec<Rendered<'_>> = secs
-        .iter()
-        .zip(&headings)
-        .zip(&notes)
-        .map(|((s, (title, _, empty)), note)| Rendered {
-            title,
-            note: note.as_ref(),
-            empty,
-            entries: section_lines(&names, s, format),
+        .map(|&part| match (part, &linear) {
+            (Part::Pi | Part::Base, Some(l)) => Piece::Closed(l.sections(part)),
+            _ => {
+                let s = steps(robot, part, n, &get);
+                let (title, note, empty) = match part {
+                    Part::Y => {
+                        let names: Vec<&str> = base_names.iter().map(String::as_str).collect();
+                        y_heading(n, &names)
+                    }
+                    _ => heading(robot, n, part),
+                };
+                let note = with_ops(note.as_ref(), &s);
+                Piece::Steps(Box::new((s, (title, note, empty))))
+            }
         })
         .collect();
+    let names = Names::new(robot, params);
+    // The closed-form sections name the standard parameters from the regressor's symbols.
+    let symbols = linear.as_ref().map_or(robot, |l| &l.reg.robot);
+    let entry = match format {
+        Format::Text => text_entry,
+        Format::Latex => latex_entry,
+    };
+    let mut rendered: Vec<Rendered<'_>> = Vec::new();
+    for piece in &pieces {
+        match piece {
+            Piece::Steps(b) => rendered.push({
+                let (s, (title, note, empty)) = &**b;
+                Rendered {
+                    title,
+                    note: note.as_ref(),
+                    empty,
+                    entries: section_lines(&names, s, format),
+                }
+            }),
+            Piece::Closed(secs) => rendered.extend(super::rendered(symbols, secs, entry)),
+        }
+    }
     let why = reason(robot);
     let remark = Label::new(
         format!(
@@ -109,6 +140,15 @@ pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<Str
         Format::Text => text_document(robot, Some(&remark), &rendered),
         Format::Latex => latex_document(robot, Some(&remark), &rendered),
     })
+}
+
+/// A section's title, note and what it says without entries.
+type Heading = (Label, Option<Label>, Label);
+
+/// A part of the printout: a computation with its heading, or closed-form sections.
+enum Piece {
+    Steps(Box<(Steps, Heading)>),
+    Closed(Vec<super::Section>),
 }
 
 /// The section's note with its operation count appended.
@@ -194,13 +234,30 @@ fn steps<'a>(robot: &Robot, part: Part, n: usize, get: &impl Fn(Func) -> &'a Fun
                 })
                 .collect()
         }
-        Part::Y | Part::Pi | Part::Base => unreachable!("no computation of {part}"),
+        Part::Y => {
+            let f = get(Func::BaseRegressor);
+            let pb = f.outputs.len() / n.max(1);
+            let width = n.max(pb);
+            let picks: Vec<(usize, usize)> = grid(n, pb)
+                .filter(|&(i, j)| f.graph.as_const(f.outputs[i * pb + j]) != Some(0.0))
+                .collect();
+            let outs: Vec<usize> = picks.iter().map(|&(i, j)| i * pb + j).collect();
+            let ids = take(&mut graph, f, &outs);
+            picks
+                .iter()
+                .zip(ids)
+                .map(|(&(i, j), id)| {
+                    let (t, l) = super::index_names(width, &[i + 1, j + 1]);
+                    (
+                        Label::new(format!("yb{t}"), format!("y^{{b}}_{{{l}}}")),
+                        Value::Node(id),
+                    )
+                })
+                .collect()
+        }
+        Part::Pi | Part::Base => unreachable!("{part} is printed from the base parameters"),
     };
-    Steps {
-        part,
-        graph,
-        entries,
-    }
+    Steps { graph, entries }
 }
 
 /// The non-zero c_ijk (j ≤ k) from the derivatives of B's graph: ∂cos θ_k/∂q_k = −sin θ_k,
