@@ -292,6 +292,88 @@ fn parse(text: &str) -> Result<(Vec<RawLink>, Vec<RawJoint>), String> {
     Ok((links, joints))
 }
 
+/// The joints from `root` to `tip_link`, root first; an error when `root` is not an ancestor.
+fn path_to(
+    links: &[RawLink],
+    joints: &[RawJoint],
+    parent_joint: &[Option<usize>],
+    root: usize,
+    tip_link: usize,
+) -> Result<Vec<usize>, String> {
+    // Tip → root, then reversed.
+    let mut path_joints = Vec::new();
+    let mut at = tip_link;
+    while at != root {
+        match parent_joint[at] {
+            Some(ji) => {
+                path_joints.push(ji);
+                at = joints[ji].parent;
+            }
+            None => {
+                return Err(format!(
+                    "root link {} is not an ancestor of tip link {}",
+                    links[root].name, links[tip_link].name
+                ))
+            }
+        }
+        if path_joints.len() > joints.len() {
+            return Err("the joints form a cycle".into());
+        }
+    }
+    path_joints.reverse();
+    Ok(path_joints)
+}
+
+/// The subtree below `root`, parents first, each joint moving as `motion_of` says; with the
+/// node of each link.
+fn subtree(
+    links: &[RawLink],
+    joints: &[RawJoint],
+    child_joints: &[Vec<usize>],
+    root: usize,
+    motion_of: impl Fn(usize) -> Motion,
+) -> Result<(Vec<Node>, HashMap<usize, usize>), String> {
+    let mut nodes = vec![Node {
+        parent: None,
+        m: links[root].m,
+        com: links[root].com,
+        inertia: links[root].inertia,
+        kind: Kind::Fixed,
+        rot: I3,
+        pos: [0.0; 3],
+        axis: [1.0, 0.0, 0.0],
+        motion: Motion::Held(0.0),
+    }];
+    let mut node_of_link = HashMap::from([(root, 0usize)]);
+    let mut link_of_node = vec![root];
+    let mut k = 0;
+    while k < nodes.len() {
+        let link = link_of_node[k];
+        for &ji in &child_joints[link] {
+            let j = &joints[ji];
+            if node_of_link.contains_key(&j.child) {
+                return Err("the joints form a cycle".into());
+            }
+            node_of_link.insert(j.child, nodes.len());
+            link_of_node.push(j.child);
+            let l = &links[j.child];
+            nodes.push(Node {
+                parent: Some(k),
+                m: l.m,
+                com: l.com,
+                inertia: l.inertia,
+                kind: j.kind,
+                rot: j.rot,
+                pos: j.pos,
+                axis: j.axis,
+                motion: motion_of(ji),
+            });
+        }
+        k += 1;
+    }
+    Ok((nodes, node_of_link))
+}
+
 impl UrdfRef {
     /// Reads the URDF `text` and sets up the chain from `root` to `tip`.
     ///
@@ -366,27 +448,7 @@ impl UrdfRef {
                 }
             }
         }
-        // Path joints, tip → root, then reversed.
-        let mut path_joints = Vec::new();
-        let mut at = tip_link;
-        while at != root {
-            match parent_joint[at] {
-                Some(ji) => {
-                    path_joints.push(ji);
-                    at = joints[ji].parent;
-                }
-                None => {
-                    return Err(format!(
-                        "root link {} is not an ancestor of tip link {tip}",
-                        links[root].name
-                    ))
-                }
-            }
-            if path_joints.len() > joints.len() {
-                return Err("the joints form a cycle".into());
-            }
-        }
-        path_joints.reverse();
+        let path_joints = path_to(&links, &joints, &parent_joint, root, tip_link)?;
         let on_path: Vec<bool> = {
             let mut v = vec![false; joints.len()];
             for &ji in &path_joints {
@@ -440,45 +502,7 @@ impl UrdfRef {
             }
             Motion::Held(0.0)
         };
-        // The subtree below the root, parents first.
-        let mut nodes = vec![Node {
-            parent: None,
-            m: links[root].m,
-            com: links[root].com,
-            inertia: links[root].inertia,
-            kind: Kind::Fixed,
-            rot: I3,
-            pos: [0.0; 3],
-            axis: [1.0, 0.0, 0.0],
-            motion: Motion::Held(0.0),
-        }];
-        let mut node_of_link = HashMap::from([(root, 0usize)]);
-        let mut link_of_node = vec![root];
-        let mut k = 0;
-        while k < nodes.len() {
-            let link = link_of_node[k];
-            for &ji in &child_joints[link] {
-                let j = &joints[ji];
-                if node_of_link.contains_key(&j.child) {
-                    return Err("the joints form a cycle".into());
-                }
-                node_of_link.insert(j.child, nodes.len());
-                link_of_node.push(j.child);
-                let l = &links[j.child];
-                nodes.push(Node {
-                    parent: Some(k),
-                    m: l.m,
-                    com: l.com,
-                    inertia: l.inertia,
-                    kind: j.kind,
-                    rot: j.rot,
-                    pos: j.pos,
-                    axis: j.axis,
-                    motion: motion_of(ji),
-                });
-            }
-            k += 1;
-        }
+        let (nodes, node_of_link) = subtree(&links, &joints, &child_joints, root, motion_of)?;
         let path = path_joints
             .iter()
             .map(|&ji| node_of_link[&joints[ji].child])
