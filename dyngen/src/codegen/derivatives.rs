@@ -8,7 +8,7 @@ use super::{linear, Func, Function};
 
 /// The derivative of leaf `x` with respect to joint coordinate `j` (θ_j = q_j + offset):
 /// ∂cos θ_j/∂q_j = −sin θ_j, ∂sin θ_j/∂q_j = cos θ_j, ∂q_j/∂q_j = 1; `None` for zero.
-fn d_dq(g: &mut Graph, x: Input, j: usize) -> Option<Id> {
+pub(crate) fn d_dq(g: &mut Graph, x: Input, j: usize) -> Option<Id> {
     let j = j as u32;
     match x {
         Input::Cos(i) if i == j => {

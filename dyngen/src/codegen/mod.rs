@@ -128,6 +128,7 @@ pub struct Options {
     pub face: Face,
 }
 
+pub(crate) use derivatives::d_dq;
 pub use functions::Func;
 
 /// An argument of a generated function (besides `p: &Params`).

@@ -533,6 +533,30 @@ pub(crate) enum Piece {
     Op(bool),
 }
 
+impl Piece {
+    /// An opening parenthesis in `format` (`\left(` in LaTeX).
+    pub(crate) fn open(format: Format) -> Piece {
+        Piece::Open(
+            match format {
+                Format::Latex => "\\left(",
+                Format::Text => "(",
+            }
+            .to_string(),
+        )
+    }
+
+    /// A closing parenthesis in `format` (`\right)` in LaTeX).
+    pub(crate) fn close(format: Format) -> Piece {
+        Piece::Close(
+            match format {
+                Format::Latex => "\\right)",
+                Format::Text => ")",
+            }
+            .to_string(),
+        )
+    }
+}
+
 /// `x` to [`ROUNDED_DIGITS`] significant digits, without trailing zeros (`0.785398163397`,
 /// `1.23456789012e-7`).
 fn rounded(x: f64) -> String {
@@ -656,14 +680,7 @@ impl Expr {
                 }
                 let paren = !top && ts.len() > 1;
                 if paren {
-                    out.push(Piece::Open(
-                        if format == Format::Latex {
-                            "\\left("
-                        } else {
-                            "("
-                        }
-                        .to_string(),
-                    ));
+                    out.push(Piece::open(format));
                 }
                 for (i, (neg, t)) in ts.iter().enumerate() {
                     if i == 0 {
@@ -676,14 +693,7 @@ impl Expr {
                     t.write(robot, format, out, false);
                 }
                 if paren {
-                    out.push(Piece::Close(
-                        if format == Format::Latex {
-                            "\\right)"
-                        } else {
-                            ")"
-                        }
-                        .to_string(),
-                    ));
+                    out.push(Piece::close(format));
                 }
             }
         }

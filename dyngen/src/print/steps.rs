@@ -260,21 +260,12 @@ fn steps<'a>(robot: &Robot, part: Part, n: usize, get: &impl Fn(Func) -> &'a Fun
     Steps { graph, entries }
 }
 
-/// The non-zero c_ijk (j ≤ k) from the derivatives of B's graph: ∂cos θ_k/∂q_k = −sin θ_k,
-/// ∂sin θ_k/∂q_k = cos θ_k, ∂d_k/∂q_k = 1.
+/// The non-zero c_ijk (j ≤ k) from the derivatives of B's graph with respect to each q_k
+/// (the chain rule at the trig-table leaves, as for ∂τ/∂q).
 fn christoffel(graph: &mut Graph, inertia: &Function, n: usize) -> Vec<(Label, Value)> {
-    let (mut d, db) = inertia.graph.directional(&inertia.outputs, n, |g, x, k| {
-        let k = k as u32;
-        match x {
-            Input::Cos(i) if i == k => {
-                let s = g.input(Input::Sin(i));
-                Some(g.neg(s))
-            }
-            Input::Sin(i) if i == k => Some(g.input(Input::Cos(i))),
-            Input::Q(i) if i == k => Some(g.constant(1.0)),
-            _ => None,
-        }
-    });
+    let (mut d, db) = inertia
+        .graph
+        .directional(&inertia.outputs, n, crate::codegen::d_dq);
     let half = d.constant(0.5);
     let mut found = Vec::new();
     for (i, j) in grid(n, n) {
@@ -718,25 +709,11 @@ mod expr_pieces {
         }
 
         fn open(&self, out: &mut Vec<Piece>) {
-            out.push(Piece::Open(
-                if self.format == Format::Latex {
-                    "\\left("
-                } else {
-                    "("
-                }
-                .to_string(),
-            ));
+            out.push(Piece::open(self.format));
         }
 
         fn close(&self, out: &mut Vec<Piece>) {
-            out.push(Piece::Close(
-                if self.format == Format::Latex {
-                    "\\right)"
-                } else {
-                    ")"
-                }
-                .to_string(),
-            ));
+            out.push(Piece::close(self.format));
         }
     }
 
