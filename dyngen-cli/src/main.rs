@@ -361,7 +361,11 @@ fn load(chain: &LoadOptions, robot: &std::path::Path, set: &[String]) -> Result<
 
 /// Prints the description's warnings to stderr.
 fn warn(r: &Robot) {
-    for w in r.warnings.iter().chain(&r.unchecked_conditions()) {
+    for w in r
+        .warnings()
+        .iter()
+        .chain(&dyngen::print::unchecked_conditions(r))
+    {
         note(&format!("warning: {w}"));
     }
 }
@@ -406,7 +410,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
                 note(&format!(
                     "note: `{}` is printed as the computation of each part, not as \
                      expanded closed forms; `--expand` expands them (long)",
-                    r.name
+                    r.name()
                 ));
                 return dyngen::print::render_steps(&r, &parts, fmt);
             }
@@ -438,13 +442,13 @@ fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
     // A state of the wrong length fails before the model is derived.
     if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
         let n = r.dof();
-        let what = if r.coupled.is_empty() {
+        let what = if r.coupled().is_empty() {
             "joints".to_string()
         } else {
             format!(
                 "coordinates ({} joints, {} of them coupled)",
                 r.n(),
-                r.coupled.len()
+                r.coupled().len()
             )
         };
         return Err(Error::Invalid(format!(
@@ -668,7 +672,7 @@ fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
     let s = simulate::run(&interp, &cfg)?;
     let mut out = format!(
         "{}: {} rows (t = 0 to {} s, dt = {dt}) in {:.2} s; E(0) = {}, E(end) = {}, max |E - E(0)| relative = {:.3e}\n",
-        r.name,
+        r.name(),
         s.rows,
         (s.rows.saturating_sub(1)) as f64 * dt,
         s.seconds,

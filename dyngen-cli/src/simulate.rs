@@ -48,7 +48,7 @@ impl Interpreter {
             return Err(Error::Invalid(format!(
                 "{}: simulation needs a value for every symbol; without one: {} (give each \
                  with `--set NAME=VALUE`)",
-                robot.name,
+                robot.name(),
                 lowered.params.join(", ")
             )));
         }

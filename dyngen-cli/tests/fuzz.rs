@@ -342,13 +342,13 @@ fn drive(file: &str, text: &str, deep: bool) {
         "unchecked_conditions",
         text,
         Duration::from_secs(10),
-        || robot.unchecked_conditions(),
+        || dyngen::print::unchecked_conditions(&robot),
     );
     if !deep || robot.n() > 2 {
         return;
     }
     let small = robot
-        .params
+        .params()
         .iter()
         .all(|p| p.value.as_ref().is_none_or(|v| v.len() <= 4));
     if !small {

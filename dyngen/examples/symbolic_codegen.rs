@@ -13,11 +13,7 @@ fn main() {
         .expect("usage: symbolic_codegen ROBOT [--rigid] [-o FILE]");
     let mut r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
     if args.iter().any(|a| a == "--rigid") {
-        for l in &mut r.links {
-            l.motor = None;
-            l.viscous = None;
-            l.coulomb = None;
-        }
+        r = r.rigid();
     }
     let r = r.with_symbolic_inertials();
     let t = std::time::Instant::now();

@@ -129,3 +129,15 @@ impl From<Diagnostic> for Error {
 
 /// Result type of the dyngen library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// `text`, shortened to its first and last few characters when it is long (for messages).
+pub fn truncate_text(text: &str) -> String {
+    const KEEP: usize = 24;
+    let n = text.chars().count();
+    if n <= 2 * KEEP + 8 {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(KEEP).collect();
+    let tail: String = text.chars().skip(n - KEEP).collect();
+    format!("{head}…{tail} ({n} characters)")
+}

@@ -2,178 +2,10 @@
 
 use crate::poly::Poly;
 use crate::robot::{Convention, JointAxis, JointKind, JointVar, Placement, Robot};
-
-/// A 3-vector of polynomials.
-pub type V3 = [Poly; 3];
-/// A 3×3 matrix of polynomials (row-major).
-pub type M3 = [[Poly; 3]; 3];
-
-/// `a · b`.
-pub fn dot(a: &V3, b: &V3) -> Poly {
-    [&a[0] * &b[0], &a[1] * &b[1], &a[2] * &b[2]]
-        .into_iter()
-        .sum()
-}
-
-/// `a × b`.
-pub fn cross(a: &V3, b: &V3) -> V3 {
-    [
-        &(&a[1] * &b[2]) - &(&a[2] * &b[1]),
-        &(&a[2] * &b[0]) - &(&a[0] * &b[2]),
-        &(&a[0] * &b[1]) - &(&a[1] * &b[0]),
-    ]
-}
-
-/// `a + b`.
-pub fn vadd(a: &V3, b: &V3) -> V3 {
-    std::array::from_fn(|i| &a[i] + &b[i])
-}
-
-/// `a − b`.
-pub fn vsub(a: &V3, b: &V3) -> V3 {
-    std::array::from_fn(|i| &a[i] - &b[i])
-}
-
-/// `M v`.
-pub fn mat_vec(m: &M3, v: &V3) -> V3 {
-    std::array::from_fn(|i| dot(&m[i], v))
-}
-
-/// `Mᵀ v`.
-pub fn mat_t_vec(m: &M3, v: &V3) -> V3 {
-    std::array::from_fn(|i| {
-        [&m[0][i] * &v[0], &m[1][i] * &v[1], &m[2][i] * &v[2]]
-            .into_iter()
-            .sum()
-    })
-}
-
-/// `A B`.
-pub fn mat_mul(a: &M3, b: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| &a[i][k] * &b[k][j]).sum()))
-}
-
-/// `Aᵀ`.
-pub fn transpose(a: &M3) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i].clone()))
-}
-
-/// The zero vector.
-pub fn zero3() -> V3 {
-    Default::default()
-}
-
-/// The unit vector along z.
-pub fn ez() -> V3 {
-    [Poly::zero(), Poly::zero(), Poly::one()]
-}
-
-/// A rigid transform: rotation `r` and translation `p` (frame a ← frame b).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Frame {
-    /// Rotation.
-    pub r: M3,
-    /// Origin of frame b in frame a.
-    pub p: V3,
-}
-
-impl Frame {
-    /// The identity.
-    pub fn identity() -> Frame {
-        let r = std::array::from_fn(|i| {
-            std::array::from_fn(|j| if i == j { Poly::one() } else { Poly::zero() })
-        });
-        Frame { r, p: zero3() }
-    }
-
-    /// From a 4×4 homogeneous matrix.
-    pub fn from_mat4(m: &crate::robot::Mat4) -> Frame {
-        Frame {
-            r: std::array::from_fn(|i| std::array::from_fn(|j| m[i][j].clone())),
-            p: std::array::from_fn(|i| m[i][3].clone()),
-        }
-    }
-
-    /// As a 4×4 homogeneous matrix.
-    pub fn to_mat4(&self) -> crate::robot::Mat4 {
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| match (i, j) {
-                (3, 3) => Poly::one(),
-                (3, _) => Poly::zero(),
-                (_, 3) => self.p[i].clone(),
-                _ => self.r[i][j].clone(),
-            })
-        })
-    }
-
-    /// `self · other`.
-    pub fn compose(&self, other: &Frame) -> Frame {
-        Frame {
-            r: mat_mul(&self.r, &other.r),
-            p: vadd(&mat_vec(&self.r, &other.p), &self.p),
-        }
-    }
-
-    /// The inverse transform (exact for rotations whose entries satisfy RᵀR = I symbolically).
-    pub fn inverse(&self) -> Frame {
-        let rt = transpose(&self.r);
-        let p = mat_vec(&rt, &self.p);
-        Frame {
-            r: rt,
-            p: std::array::from_fn(|i| -&p[i]),
-        }
-    }
-
-    /// Applies the transform to a point.
-    pub fn apply(&self, x: &V3) -> V3 {
-        vadd(&mat_vec(&self.r, x), &self.p)
-    }
-
-    /// The z axis (third column of the rotation).
-    pub fn z(&self) -> V3 {
-        std::array::from_fn(|i| self.r[i][2].clone())
-    }
-}
-
-/// URDF's roll-pitch-yaw rotation Rz(yaw) Ry(pitch) Rx(roll), from the (cos, sin) of roll,
-/// pitch and yaw.
-pub fn rpy_rotation(angles: [(Poly, Poly); 3]) -> M3 {
-    let [(cr, sr), (cp, sp), (cy, sy)] = angles;
-    let (o, z) = (Poly::one, Poly::zero);
-    let rx = [[o(), z(), z()], [z(), cr.clone(), -&sr], [z(), sr, cr]];
-    let ry = [
-        [cp.clone(), z(), sp.clone()],
-        [z(), o(), z()],
-        [-&sp, z(), cp],
-    ];
-    let rz = [[cy.clone(), -&sy, z()], [sy, cy, z()], [z(), z(), o()]];
-    mat_mul(&rz, &mat_mul(&ry, &rx))
-}
-
-/// The rotation by the angle with cosine `c` and sine `s` about the unit vector `u` (Rodrigues):
-/// R = c 1 + s [u]× + (1 − c) u uᵀ. For u = ±e_k the entries are exactly those of Rx, Ry, Rz.
-pub fn axis_rotation(u: &V3, c: &Poly, s: &Poly) -> M3 {
-    let one_c = &Poly::one() - c;
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            let mut e = &(&u[i] * &u[j]) * &one_c;
-            if i == j {
-                e += c;
-            } else {
-                // [u]× entry (i, j) = −ε_ijk u_k.
-                let k = 3 - i - j;
-                let sign = if (i + 1) % 3 == j { -1 } else { 1 };
-                let t = s * &u[k];
-                if sign < 0 {
-                    e -= &t;
-                } else {
-                    e += &t;
-                }
-            }
-            e
-        })
-    })
-}
+pub use crate::spatial::{
+    axis_rotation, cross, dot, ez, mat_mul, mat_t_vec, mat_vec, rpy_rotation, transpose, vadd,
+    vsub, zero3, Frame, M3, V3,
+};
 
 /// The transform of link `i` (0-based): frame i ← frame i+1 in 1-based DH numbering, i.e.
 /// A_{i+1} = frame (i) ← frame (i+1), from the link's DH row or its general placement.
@@ -226,8 +58,6 @@ pub struct Kinematics {
     pub frames: Vec<Frame>,
     /// For each joint j: (axis direction z, a point on the axis), in the world frame.
     pub axes: Vec<(V3, V3)>,
-    /// p_{l_i}: centre of mass of each link, world frame.
-    pub com: Vec<V3>,
     /// World ← end effector (frame n with the `tool` transform).
     pub ee: Frame,
 }
@@ -257,30 +87,23 @@ impl Kinematics {
                 }
             })
             .collect();
-        let com = (0..n)
-            .map(|i| frames[i + 1].apply(&robot.links[i].com))
-            .collect();
         let ee = match &robot.tool {
             Some(t) => frames[n].compose(&Frame::from_mat4(t)),
             None => frames[n].clone(),
         };
-        Kinematics {
-            frames,
-            axes,
-            com,
-            ee,
-        }
+        Kinematics { frames, axes, ee }
     }
 
-    /// The columns of J_P^{(l_i)} (position Jacobian of the CoM of link `i`, 0-based), world
-    /// frame; columns j > i are zero.
-    pub fn jp_link(&self, robot: &Robot, i: usize) -> Vec<V3> {
-        self.point_jacobian(robot, &self.com[i], i + 1).0
+    /// p_{l_i}: the centre of mass of link `i` (0-based), world frame; `None` where the
+    /// link's centre of mass is not a polynomial ([`crate::robot::Link::com`]).
+    pub fn com(&self, robot: &Robot, i: usize) -> Option<V3> {
+        Some(self.frames[i + 1].apply(&robot.links[i].com()?))
     }
 
-    /// The columns of J_O^{(l_i)}.
-    pub fn jo_link(&self, robot: &Robot, i: usize) -> Vec<V3> {
-        self.point_jacobian(robot, &self.com[i], i + 1).1
+    /// The columns of J_P^{(l_i)} and J_O^{(l_i)} (position and orientation Jacobians of the
+    /// centre of mass of link `i`, 0-based), world frame; columns j > i are zero.
+    pub fn link_jacobians(&self, robot: &Robot, i: usize) -> Option<(Vec<V3>, Vec<V3>)> {
+        Some(self.point_jacobian(robot, &self.com(robot, i)?, i + 1))
     }
 
     /// Linear and angular Jacobian columns of a point moved by the first `upto` joints.

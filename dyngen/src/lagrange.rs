@@ -61,7 +61,6 @@ impl SymbolicModel {
         let kin = Kinematics {
             frames: self.kin.frames.iter().map(frame).collect(),
             axes: self.kin.axes.iter().map(|(z, o)| (v3(z), v3(o))).collect(),
-            com: self.kin.com.iter().map(v3).collect(),
             ee: frame(&self.kin.ee),
         };
         SymbolicModel {
@@ -296,17 +295,17 @@ pub fn inertia_matrix(robot: &Robot) -> Vec<Vec<Poly>> {
                 JointKind::Revolute => (cross(o, z), z.clone()),
             })
             .unzip();
-        let mr = &link.first_moment;
+        let mr = link.first_moment();
         let iw: Vec<V3> = jw
             .iter()
-            .map(|w| mat_vec(&link.inertia_origin as &M3, w))
+            .map(|w| mat_vec(link.inertia_origin() as &M3, w))
             .collect();
         let wxmr: Vec<V3> = jw.iter().map(|w| cross(w, mr)).collect();
         for j in 0..=i {
             for k in j..=i {
                 let mut t = Poly::zero();
-                if !link.mass.is_zero() {
-                    t += &(&dot(&jv[j], &jv[k]) * &link.mass);
+                if !link.mass().is_zero() {
+                    t += &(&dot(&jv[j], &jv[k]) * link.mass());
                 }
                 t += &dot(&jv[j], &wxmr[k]);
                 t += &dot(&jv[k], &wxmr[j]);
@@ -337,8 +336,8 @@ pub fn potential_energy(robot: &Robot, kin: &Kinematics) -> Poly {
         .enumerate()
         .map(|(i, l)| {
             let f = &kin.frames[i + 1];
-            let mut mp: V3 = std::array::from_fn(|r| &f.p[r] * &l.mass);
-            let rmr = mat_vec(&f.r, &l.first_moment);
+            let mut mp: V3 = std::array::from_fn(|r| &f.p[r] * l.mass());
+            let rmr = mat_vec(&f.r, l.first_moment());
             mp = std::array::from_fn(|r| &mp[r] + &rmr[r]);
             -&dot(&robot.gravity, &mp)
         })

@@ -37,12 +37,14 @@ pub mod recursive;
 pub mod regressor;
 pub mod robot;
 pub mod settings;
+pub mod spatial;
 pub mod symbols;
 
+pub use codegen::run::{Options, SettingError};
 pub use error::{Diagnostic, Error, Pos, Result};
 pub use kinematics::Kinematics;
 pub use lagrange::SymbolicModel;
 pub use poly::{Monomial, Poly, Var, Q};
 pub use robot::{LoadOptions, Robot};
-pub use settings::{Face, Options, SettingError};
+pub use settings::Face;
 pub use symbols::{Role, Symbols};

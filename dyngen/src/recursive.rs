@@ -128,9 +128,9 @@ pub fn is_numeric(robot: &Robot) -> bool {
     let ok = numeric_in(robot);
     geometry_is_numeric(robot)
         && robot.links[..robot.n()].iter().all(|l| {
-            ok(&l.mass)
-                && l.first_moment.iter().all(&ok)
-                && l.inertia_origin.iter().flatten().all(&ok)
+            ok(l.mass())
+                && l.first_moment().iter().all(&ok)
+                && l.inertia_origin().iter().flatten().all(&ok)
                 && [&l.viscous, &l.coulomb]
                     .iter()
                     .all(|x| x.as_ref().is_none_or(&ok))

@@ -5,61 +5,11 @@
 use crate::lagrange::SymbolicModel;
 use crate::linsolve::{self, Frac};
 use crate::poly::{Monomial, Poly, Var, VarKind, Q};
-use crate::robot::Robot;
+use crate::robot::{Robot, PARAM_KINDS};
 use crate::symbols::Role;
 use std::collections::BTreeMap;
 
-/// What a standard parameter is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum ParamKind {
-    /// I_xx about the frame origin.
-    XX,
-    /// I_xy (tensor entry) about the frame origin.
-    XY,
-    /// I_xz.
-    XZ,
-    /// I_yy.
-    YY,
-    /// I_yz.
-    YZ,
-    /// I_zz.
-    ZZ,
-    /// m·r_x.
-    MX,
-    /// m·r_y.
-    MY,
-    /// m·r_z.
-    MZ,
-    /// Mass.
-    M,
-    /// Rotor inertia reflected through the gear, k_r² I_m.
-    IA,
-    /// Viscous friction coefficient.
-    FV,
-    /// Coulomb friction coefficient.
-    FS,
-}
-
-impl ParamKind {
-    /// The name prefix (`XX`, `MX`, `IA`, …).
-    pub fn prefix(self) -> &'static str {
-        match self {
-            ParamKind::XX => "XX",
-            ParamKind::XY => "XY",
-            ParamKind::XZ => "XZ",
-            ParamKind::YY => "YY",
-            ParamKind::YZ => "YZ",
-            ParamKind::ZZ => "ZZ",
-            ParamKind::MX => "MX",
-            ParamKind::MY => "MY",
-            ParamKind::MZ => "MZ",
-            ParamKind::M => "M",
-            ParamKind::IA => "IA",
-            ParamKind::FV => "FV",
-            ParamKind::FS => "FS",
-        }
-    }
-}
+pub use crate::robot::ParamKind;
 
 /// One standard dynamic parameter.
 #[derive(Clone, Debug)]
@@ -116,35 +66,12 @@ pub struct BaseParams {
 pub fn standard_params(robot: &Robot) -> (Robot, Vec<StdParam>) {
     let mut r = robot.clone();
     let mut params = Vec::new();
-    for i in 0..robot.n() {
-        let k = i + 1;
-        let l = &robot.links[i];
-        let io = &l.inertia_origin;
-        let mr = &l.first_moment;
-        let mut list: Vec<(ParamKind, Poly)> = vec![
-            (ParamKind::XX, io[0][0].clone()),
-            (ParamKind::XY, io[0][1].clone()),
-            (ParamKind::XZ, io[0][2].clone()),
-            (ParamKind::YY, io[1][1].clone()),
-            (ParamKind::YZ, io[1][2].clone()),
-            (ParamKind::ZZ, io[2][2].clone()),
-            (ParamKind::MX, mr[0].clone()),
-            (ParamKind::MY, mr[1].clone()),
-            (ParamKind::MZ, mr[2].clone()),
-            (ParamKind::M, l.mass.clone()),
-        ];
-        if let Some((im, kr)) = &l.motor {
-            list.push((ParamKind::IA, &(kr * kr) * im));
-        }
-        if let Some(fv) = &l.viscous {
-            list.push((ParamKind::FV, fv.clone()));
-        }
-        if let Some(fs) = &l.coulomb {
-            list.push((ParamKind::FS, fs.clone()));
-        }
-        let mut sym = BTreeMap::new();
-        for (kind, value) in list {
-            let p = r.fresh_param(&format!("{}{k}", kind.prefix()));
+    for (i, l) in robot.links.iter().enumerate() {
+        for kind in PARAM_KINDS {
+            let Some(value) = l.standard_param(kind) else {
+                continue;
+            };
+            let p = r.fresh_param(&format!("{}{}", kind.prefix(), i + 1));
             let var = p.vars()[0];
             params.push(StdParam {
                 name: r.symbols.name(var).to_string(),
@@ -153,25 +80,7 @@ pub fn standard_params(robot: &Robot) -> (Robot, Vec<StdParam>) {
                 var,
                 value,
             });
-            sym.insert(kind, p);
-        }
-        let s = |k: ParamKind| sym.get(&k).cloned().expect("declared");
-        let link = &mut r.links[i];
-        link.mass = s(ParamKind::M);
-        link.first_moment = [s(ParamKind::MX), s(ParamKind::MY), s(ParamKind::MZ)];
-        link.inertia_origin = [
-            [s(ParamKind::XX), s(ParamKind::XY), s(ParamKind::XZ)],
-            [s(ParamKind::XY), s(ParamKind::YY), s(ParamKind::YZ)],
-            [s(ParamKind::XZ), s(ParamKind::YZ), s(ParamKind::ZZ)],
-        ];
-        if link.motor.is_some() {
-            link.motor = Some((s(ParamKind::IA), Poly::one()));
-        }
-        if link.viscous.is_some() {
-            link.viscous = Some(s(ParamKind::FV));
-        }
-        if link.coulomb.is_some() {
-            link.coulomb = Some(s(ParamKind::FS));
+            r.links[i].set_standard_param(kind, p);
         }
     }
     (r, params)
@@ -233,6 +142,20 @@ impl Regressor {
 }
 
 impl BaseParams {
+    /// `robot` with its inertial data in base-parameter form: each base standard parameter
+    /// set to its π_b value and each regrouped or unidentifiable one to zero, so that
+    /// Y π' = Y_b π_b = Y π. `None` when a base parameter is not a polynomial of the
+    /// description's symbols.
+    pub fn robot(&self, robot: &Robot, reg: &Regressor) -> Option<Robot> {
+        let values = self.values(&reg.pi())?;
+        let mut pi = vec![Poly::zero(); reg.p()];
+        for (b, v) in self.params.iter().zip(values) {
+            pi[b.std] = v;
+        }
+        let params = reg.params.iter().zip(pi);
+        Some(robot.with_standard_params(params.map(|(sp, v)| (sp.link, sp.kind, v))))
+    }
+
     /// The base parameters from the dependencies of the regressor's columns (in the order of
     /// `params`), with the base regressor `yb`.
     pub fn from_dependencies(
@@ -676,9 +599,7 @@ pub fn dynamic_symbols(robot: &Robot) -> BTreeMap<Var, usize> {
     }
     let mut out = BTreeMap::new();
     for (i, l) in robot.links.iter().enumerate() {
-        let mut polys: Vec<&Poly> = vec![&l.mass];
-        polys.extend(l.com.iter());
-        polys.extend(l.inertia.iter().flatten());
+        let mut polys: Vec<&Poly> = l.inertial.polys().collect();
         polys.extend(l.viscous.iter());
         polys.extend(l.coulomb.iter());
         if let Some((a, b)) = &l.motor {

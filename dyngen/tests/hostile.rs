@@ -257,7 +257,7 @@ fn deep_expressions_in_values_are_errors() {
         let text = arm(&v, "1", "0.5", "", "");
         let r = std::thread::Builder::new()
             .stack_size(2 << 20)
-            .spawn(move || load(&text).map(|r| r.name))
+            .spawn(move || load(&text).map(|r| r.name().to_string()))
             .expect("thread")
             .join()
             .expect("no panic");
@@ -353,7 +353,7 @@ fn symbolic_base_is_checked_exactly() {
     // (R Rᵀ)_11 = 1 + k² is not constant; (R Rᵀ)_12 = 0 identically; det = 1 + k². So this
     // one is only "unchecked"; a matrix with a constant defect is an error:
     if let Ok(r) = &e {
-        assert!(!r.unchecked_conditions().is_empty());
+        assert!(!dyngen::print::unchecked_conditions(r).is_empty());
     }
     let e = load(&with_base(
         "[[k, 0, 0, 0], [0, 2, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]",
@@ -375,7 +375,7 @@ fn symbolic_base_is_checked_exactly() {
         "[[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]",
     ))
     .expect("a rotation for c² + s² = 1");
-    let notes = r.unchecked_conditions();
+    let notes = dyngen::print::unchecked_conditions(&r);
     assert!(!notes.is_empty());
     assert!(
         notes
@@ -388,12 +388,12 @@ fn symbolic_base_is_checked_exactly() {
         "[[0, -1, 0, k], [1, 0, 0, 2*k], [0, 0, 1, 0], [0, 0, 0, 1]]",
     ))
     .expect("a rotation");
-    assert!(r.unchecked_conditions().is_empty());
+    assert!(dyngen::print::unchecked_conditions(&r).is_empty());
     // A numeric description has nothing unchecked.
-    assert!(load(&arm("1", "1", "0.5", "", ""))
-        .unwrap()
-        .unchecked_conditions()
-        .is_empty());
+    assert!(
+        dyngen::print::unchecked_conditions(&load(&arm("1", "1", "0.5", "", "")).unwrap())
+            .is_empty()
+    );
 }
 
 // Model derivation on values at the edge of the budget stays fast.

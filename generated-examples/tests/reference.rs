@@ -301,7 +301,7 @@ check_numeric_robot!(ur5_matches_the_reference, ur5);
 fn symbolic_values(r: &Robot, rng: &mut StdRng) -> (HashMap<String, f64>, RefRobot) {
     let mut vals: HashMap<dyngen::Var, f64> = r.param_values(&[]).expect("values");
     let mut x = HashMap::new();
-    for p in &r.params {
+    for p in r.params() {
         let v = rng.gen_range(0.5..2.0);
         vals.insert(p.var, v);
         x.insert(p.name.clone(), v);

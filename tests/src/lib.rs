@@ -135,19 +135,19 @@ impl RefRobot {
     /// The numbers of a loaded description; `vals` gives every free symbol a value.
     pub fn new(r: &Robot, vals: &HashMap<dyngen::Var, f64>) -> RefRobot {
         let links = r
-            .links
+            .links()
             .iter()
             .map(|l| {
-                let revolute = l.joint == JointKind::Revolute;
+                let revolute = l.joint() == JointKind::Revolute;
                 let (d, theta) = if revolute {
-                    (num(&l.d, vals), num(&l.offset, vals))
+                    (num(l.d(), vals), num(l.offset(), vals))
                 } else {
                     (
-                        num(&l.offset, vals),
-                        angle_of(&l.cos_theta, &l.sin_theta, vals),
+                        num(l.offset(), vals),
+                        angle_of(l.cos_theta(), l.sin_theta(), vals),
                     )
                 };
-                let placement = match &l.placement {
+                let placement = match l.placement() {
                     Placement::Dh(c) => RefPlacement::Dh {
                         modified: *c == Convention::Modified,
                     },
@@ -159,29 +159,31 @@ impl RefRobot {
                         axis: std::array::from_fn(|i| num(&axis[i], vals)),
                     },
                 };
-                let mut inertia = [[0.0; 3]; 3];
-                for (i, row) in inertia.iter_mut().enumerate() {
-                    for (j, x) in row.iter_mut().enumerate() {
-                        *x = num(&l.inertia[i][j], vals);
-                    }
-                }
+                // The description holds m, m·r and I_O; the reference takes the centre of
+                // mass and the inertia about it, recovered here in f64.
+                let m = num(l.mass(), vals);
+                let h: [f64; 3] = std::array::from_fn(|k| num(&l.first_moment()[k], vals));
+                let com: [f64; 3] = if m == 0.0 { [0.0; 3] } else { h.map(|x| x / m) };
+                let cc: f64 = com.iter().map(|x| x * x).sum();
+                let inertia: [[f64; 3]; 3] = std::array::from_fn(|i| {
+                    std::array::from_fn(|j| {
+                        let shift = if i == j { cc } else { 0.0 } - com[i] * com[j];
+                        num(&l.inertia_origin()[i][j], vals) - m * shift
+                    })
+                });
                 RefLink {
                     revolute,
-                    a: num(&l.a, vals),
-                    alpha: angle_of(&l.cos_alpha, &l.sin_alpha, vals),
+                    a: num(l.a(), vals),
+                    alpha: angle_of(l.cos_alpha(), l.sin_alpha(), vals),
                     d,
                     theta,
-                    m: num(&l.mass, vals),
-                    com: [
-                        num(&l.com[0], vals),
-                        num(&l.com[1], vals),
-                        num(&l.com[2], vals),
-                    ],
+                    m,
+                    com,
                     inertia,
-                    fv: l.viscous.as_ref().map(|p| num(p, vals)).unwrap_or(0.0),
-                    fs: l.coulomb.as_ref().map(|p| num(p, vals)).unwrap_or(0.0),
+                    fv: l.viscous().map(|p| num(p, vals)).unwrap_or(0.0),
+                    fs: l.coulomb().map(|p| num(p, vals)).unwrap_or(0.0),
                     ia: l
-                        .motor
+                        .motor()
                         .as_ref()
                         .map(|(im, kr)| num(kr, vals).powi(2) * num(im, vals))
                         .unwrap_or(0.0),
@@ -189,7 +191,7 @@ impl RefRobot {
                 }
             })
             .collect();
-        let mat = |m: &Option<dyngen::robot::Mat4>| -> (M, V) {
+        let mat = |m: Option<&dyngen::robot::Mat4>| -> (M, V) {
             match m {
                 None => (
                     [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
@@ -209,15 +211,15 @@ impl RefRobot {
             }
         };
         RefRobot {
-            modified: r.convention == Convention::Modified,
+            modified: r.convention() == Convention::Modified,
             links,
             gravity: [
-                num(&r.gravity[0], vals),
-                num(&r.gravity[1], vals),
-                num(&r.gravity[2], vals),
+                num(&r.gravity()[0], vals),
+                num(&r.gravity()[1], vals),
+                num(&r.gravity()[2], vals),
             ],
-            base: mat(&r.base),
-            tool: mat(&r.tool),
+            base: mat(r.base()),
+            tool: mat(r.tool()),
         }
     }
 

@@ -57,7 +57,7 @@ fn load(text: &str) -> dyngen::Result<Robot> {
 #[track_caller]
 fn diag(text: &str) -> Diagnostic {
     match load(text) {
-        Ok(r) => panic!("expected an error, but `{}` loaded:\n{text}", r.name),
+        Ok(r) => panic!("expected an error, but `{}` loaded:\n{text}", r.name()),
         Err(Error::Input(d)) => *d,
         Err(e) => panic!("expected an input error with a position, got {e:?}"),
     }
@@ -507,8 +507,8 @@ fn numeric_inertia_breaking_the_triangle_inequality_is_a_warning() {
     // Positive semi-definite, but no rigid body has these moments: accepted with a warning
     // that names the place and the opt-out (the course's planar links are such tensors).
     let r = load(&bad).expect("a triangle-inequality violation is only a warning");
-    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
-    let w = &r.warnings[0];
+    assert_eq!(r.warnings().len(), 1, "{:?}", r.warnings());
+    let w = &r.warnings()[0];
     for piece in [
         "arm.yaml:26:14:",
         "`inertia` of link 2 breaks the triangle inequality",
@@ -522,8 +522,11 @@ fn numeric_inertia_breaking_the_triangle_inequality_is_a_warning() {
         "inertia: [1, 1, 3, 0, 0, 0]\n    inertia_check: false",
     );
     let r = load(&ok).expect("inertia_check: false accepts the tensor");
-    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
-    assert_eq!(r.links[1].inertia[2][2], r.formula("3").unwrap());
+    assert!(r.warnings().is_empty(), "{:?}", r.warnings());
+    assert_eq!(
+        r.links()[1].inertia_com().unwrap()[2][2],
+        r.formula("3").unwrap()
+    );
     let _ = SymbolicModel::new(&r);
 }
 
@@ -726,7 +729,7 @@ fn set_of_an_unknown_parameter() {
     assert!(msg.contains("g, a1, l1, m1, I1"), "{msg}");
     // A known one is fine and overrides the file's value.
     let p = r.param_values(&[("g".to_string(), 1.0)]).unwrap();
-    let g = r.params.iter().find(|p| p.name == "g").unwrap();
+    let g = r.params().iter().find(|p| p.name == "g").unwrap();
     assert_eq!(p[&g.var], 1.0);
 }
 
@@ -745,7 +748,7 @@ fn free_symbol_left_unset_in_eval() {
         qd: vec![0.0, 1.0],
         qdd: vec![1.0, 0.0],
     };
-    let names: Vec<String> = r.params.iter().map(|p| p.name.clone()).collect();
+    let names: Vec<String> = r.params().iter().map(|p| p.name.clone()).collect();
     let p = r.param_values(&[]).unwrap();
     match evaluate(&r, &m, &p, &s, false) {
         Err(Error::Unbound(name)) => {
@@ -1101,13 +1104,13 @@ fn model_key(r: &Robot) -> String {
     format!(
         "{:?}",
         (
-            r.convention,
-            &r.links,
-            &r.gravity,
-            &r.base,
-            &r.tool,
-            &r.const_angles,
-            r.params.len()
+            r.convention(),
+            &r.links(),
+            &r.gravity(),
+            &r.base(),
+            &r.tool(),
+            &r.const_angles(),
+            r.params().len()
         )
     )
 }
@@ -1293,11 +1296,11 @@ fn large_exact_angles_stay_exact() {
     let alpha = |text: &str| {
         let r = load(&edit("alpha: 0", &format!("alpha: \"{text}\"")))
             .unwrap_or_else(|e| panic!("`{text}` loads: {e}"));
-        assert!(r.const_angles.is_empty(), "`{text}` adds no symbol");
-        let l = &r.links[0];
+        assert!(r.const_angles().is_empty(), "`{text}` adds no symbol");
+        let l = &r.links()[0];
         (
-            l.cos_alpha.as_constant().expect("a number"),
-            l.sin_alpha.as_constant().expect("a number"),
+            l.cos_alpha().as_constant().expect("a number"),
+            l.sin_alpha().as_constant().expect("a number"),
         )
     };
     let (c, s) = alpha("1e19*pi");

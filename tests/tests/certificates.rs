@@ -22,7 +22,7 @@ fn symbolic_certificates_hold_for_every_robot() {
     for r in robots() {
         let m = SymbolicModel::new(&r);
         let n = r.n();
-        let name = &r.name;
+        let name = &r.name();
         for i in 0..n {
             for j in 0..n {
                 assert_eq!(m.b[i][j], m.b[j][i], "{name}: B symmetric at {i},{j}");
@@ -37,7 +37,7 @@ fn symbolic_certificates_hold_for_every_robot() {
                 );
             }
         }
-        let qd: Vec<Poly> = r.links.iter().map(|l| Poly::var(l.qd)).collect();
+        let qd: Vec<Poly> = r.links().iter().map(|l| Poly::var(l.qd())).collect();
         let cqd = m.c_qd(&r);
         for i in 0..n {
             assert!(m.h(&r, i, i, i).is_zero(), "{name}: h_iii ≠ 0 for i = {i}");
@@ -66,7 +66,7 @@ fn symbolic_certificates_hold_for_every_robot() {
                 r.diff_q(&m.potential, i),
                 "{name}: g_{i} ≠ ∂U/∂q_{i}"
             );
-            let dtdqd = r.dt(&m.kinetic.diff_var(r.links[i].qd));
+            let dtdqd = r.dt(&m.kinetic.diff_var(r.links()[i].qd()));
             let lagr = &(&dtdqd - &r.diff_q(&m.kinetic, i)) + &r.diff_q(&m.potential, i);
             assert_eq!(
                 lagr, tau[i],
@@ -84,7 +84,7 @@ fn inertia_matrix_is_positive_definite_at_random_configurations() {
         // Symbolic robots get random positive values for their free symbols (lengths, masses,
         // inertias), with CoM offsets inside the links.
         let mut params = params;
-        for p in &r.params {
+        for p in r.params() {
             params
                 .entry(p.var)
                 .or_insert_with(|| rng.gen_range(0.5..2.0));
@@ -109,7 +109,7 @@ fn inertia_matrix_is_positive_definite_at_random_configurations() {
             assert!(
                 min > 0.0,
                 "{}: B not positive definite (λmin = {min:e}) at {:?}",
-                r.name,
+                r.name(),
                 b
             );
         }

@@ -70,7 +70,7 @@ fn output_parses_and_has_every_item() {
                 _ => {}
             }
         }
-        let symbolic = !r.params.iter().all(|p| p.value.is_some());
+        let symbolic = !r.params().iter().all(|p| p.value.is_some());
         let mut required: Vec<&str> = REQUIRED_FNS.to_vec();
         required.extend(["N", "P", "PB", "Trig"]);
         if symbolic {
@@ -317,7 +317,7 @@ fn random_params(r: &Robot, lw: &Lowered, rng: &mut impl Rng) -> (Vec<f64>, RefR
         .params
         .iter()
         .map(|name| {
-            let p = r.params.iter().find(|p| &p.name == name).expect("param");
+            let p = r.params().iter().find(|p| &p.name == name).expect("param");
             let x = rng.gen_range(0.5..2.0);
             vals.insert(p.var, x);
             x
@@ -334,7 +334,7 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
         let lw = codegen::lower(r).expect("lowers");
         let (params, reference) = random_params(r, &lw, rng);
         let n = r.n();
-        let name = r.name.clone();
+        let name = r.name().to_string();
         let pi = lw.pi.eval(
             &lw,
             &EvalInput {
@@ -595,7 +595,7 @@ fn solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
 fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
     let lw = codegen::lower(r).expect("lowers");
     let (params, reference) = random_params(r, &lw, rng);
-    let (n, name) = (r.n(), r.name.clone());
+    let (n, name) = (r.n(), r.name().to_string());
     let fd_ref = |q: &[f64], qd: &[f64], tau: &[f64]| -> Vec<f64> {
         let bias = reference.rnea(q, qd, &vec![0.0; n], true, true);
         let rhs: Vec<f64> = tau.iter().zip(&bias).map(|(t, b)| t - b).collect();
@@ -687,8 +687,8 @@ fn derivatives_are_the_closed_forms_derivatives() {
         let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
         let m = SymbolicModel::new(&r);
         let tau = m.tau(&r, true);
-        let (n, name) = (m.n, r.name.clone());
-        let qd_var = |j: usize| r.links[m.coords[j]].qd;
+        let (n, name) = (m.n, r.name().to_string());
+        let qd_var = |j: usize| r.links()[m.coords[j]].qd();
         let dq = |p: &Poly, j: usize| r.diff_q(p, m.coords[j]);
         for i in 0..n {
             for j in 0..n {

@@ -16,7 +16,7 @@ fn graph_newton_euler_matches_the_reference() {
         let mut vals = r.param_values(&[]).expect("values");
         // Free symbols become run-time `Params` inputs, in declaration order.
         let free: Vec<_> = r
-            .params
+            .params()
             .iter()
             .filter(|p| !vals.contains_key(&p.var))
             .map(|p| p.var)
@@ -31,10 +31,10 @@ fn graph_newton_euler_matches_the_reference() {
         let tau = newton_euler(&mut g, &leaves, &r, Terms::ALL).expect("graph");
         let n = r.n();
         let offsets: Vec<f64> = r
-            .links
+            .links()
             .iter()
             .map(|l| {
-                l.offset
+                l.offset()
                     .eval(&mut |v| vals.get(&v).copied().unwrap_or(f64::NAN))
             })
             .collect();
@@ -57,7 +57,7 @@ fn graph_newton_euler_matches_the_reference() {
                 assert!(
                     rel_err(got[i], want[i], scale) < 1e-9,
                     "{}: tau{} {} vs {}",
-                    r.name,
+                    r.name(),
                     i + 1,
                     got[i],
                     want[i]
@@ -67,7 +67,10 @@ fn graph_newton_euler_matches_the_reference() {
         let ops = g.count(&tau);
         eprintln!(
             "{}: Newton–Euler on the graph: {} mul, {} add, {} neg",
-            r.name, ops.mul, ops.add, ops.neg
+            r.name(),
+            ops.mul,
+            ops.add,
+            ops.neg
         );
     }
 }
@@ -123,13 +126,8 @@ fn op_counts_with_symbolic_standard_parameters() {
 #[test]
 fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
     let path = format!("{}/../robots/puma560.yaml", env!("CARGO_MANIFEST_DIR"));
-    let mut r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
-    for l in &mut r.links {
-        l.motor = None;
-        l.viscous = None;
-        l.coulomb = None;
-    }
-    let r = r.with_symbolic_inertials();
+    let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    let r = r.rigid().with_symbolic_inertials();
     let lw = dyngen::codegen::lower(&r).expect("lowers");
     let ops: std::collections::HashMap<&str, usize> = dyngen::codegen::op_counts(&lw)
         .into_iter()

@@ -85,8 +85,8 @@ fn friction_terms_parse_back() {
     let r = load("puma560");
     let m = SymbolicModel::new(&r);
     let fr = &m.friction[1];
-    let fv = r.links[1].viscous.clone().expect("declared");
-    let fs = r.links[1].coulomb.clone().expect("declared");
+    let fv = r.links()[1].viscous().cloned().expect("declared");
+    let fs = r.links()[1].coulomb().cloned().expect("declared");
     let text = &(&fv * &f(&r, "qd2")) + &(&fs * &f(&r, "sgn(qd2)"));
     assert_eq!(*fr, text);
     assert!(r.formula("sgn(qd9)").is_err());

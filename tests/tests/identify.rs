@@ -114,15 +114,20 @@ fn noiseless_torques_are_identified_back_exactly() {
         let err = max_rel_err(&id.pib, &truth);
         eprintln!(
             "{}: {} samples, {} base parameters, cond {:.3e}, residual {:.3e}, max rel err {err:.3e}",
-            robot.name,
+            robot.name(),
             samples.len(),
             id.pib.len(),
             id.cond,
             id.residual
         );
         assert_eq!(id.names.len(), truth.len());
-        assert!(id.warnings.is_empty(), "{}: {:?}", robot.name, id.warnings);
-        assert!(err <= 1e-8, "{}: max relative error {err:e}", robot.name);
+        assert!(
+            id.warnings.is_empty(),
+            "{}: {:?}",
+            robot.name(),
+            id.warnings
+        );
+        assert!(err <= 1e-8, "{}: max relative error {err:e}", robot.name());
         assert!(id.std_err.iter().all(|s| s.is_finite()));
     }
     // The PUMA 560 with friction and rotor inertias has 52 base parameters.
@@ -188,7 +193,7 @@ fn one_percent_noise_gives_consistent_estimates() {
         eprintln!(
             "{}: 1 % noise, {} samples: cond {:.3e}, prediction error {:.3e}, max |error|/std_err {zmax:.2}, mean z² {z2:.2}, \
              {} well-excited parameters with max rel err {well_err:.3e}",
-            robot.name,
+            robot.name(),
             noisy.len(),
             id.cond,
             pred,
@@ -200,23 +205,27 @@ fn one_percent_noise_gives_consistent_estimates() {
                 id.names[j], truth[j], id.pib[j], id.std_err[j], z[j]
             );
         }
-        assert!(pred < 5e-3, "{}: prediction error {pred:e}", robot.name);
+        assert!(pred < 5e-3, "{}: prediction error {pred:e}", robot.name());
         assert!(
             zmax < 5.0,
             "{}: an estimate is {zmax} std_err off",
-            robot.name
+            robot.name()
         );
-        assert!((0.25..4.0).contains(&z2), "{}: mean z² = {z2}", robot.name);
+        assert!(
+            (0.25..4.0).contains(&z2),
+            "{}: mean z² = {z2}",
+            robot.name()
+        );
         assert!(
             well.len() >= min_well,
             "{}: only {} well-excited",
-            robot.name,
+            robot.name(),
             well.len()
         );
         assert!(
             well_err < 0.03,
             "{}: well-excited error {well_err}",
-            robot.name
+            robot.name()
         );
     }
 }
@@ -539,7 +548,7 @@ fn streaming_matches_the_dense_solution() {
         let d = ident.identify_dense(&samples).expect("dense");
         eprintln!(
             "{}: {} rows, cond {:.3e} / {:.3e}, residual {:.6e} / {:.6e}",
-            robot.name,
+            robot.name(),
             samples.len() * robot.n(),
             s.cond,
             d.cond,
@@ -611,7 +620,7 @@ fn every_robot_identifies_through_the_compiled_regressor() {
             continue; // free kinematic symbols
         };
         assert!(ident.uses_compiled_regressor(), "{}", path.display());
-        checked.push(robot.name.clone());
+        checked.push(robot.name().to_string());
     }
     eprintln!("compiled regressor: {checked:?}");
     assert!(checked.len() >= 6, "{checked:?}");

@@ -48,13 +48,13 @@ fn f(r: &Robot, s: &str) -> Poly {
 /// Parses a printed expression back; `sgn(qdK)` (not a formula name) is resolved here.
 fn parse_back(r: &Robot, text: &str) -> Poly {
     let mut t = text.to_string();
-    for (k, l) in r.links.iter().enumerate() {
-        t = t.replace(r.symbols.name(l.sgn), &format!("SGN{}", k + 1));
+    for (k, l) in r.links().iter().enumerate() {
+        t = t.replace(r.symbols().name(l.sgn()), &format!("SGN{}", k + 1));
     }
     let mut resolve = |name: &str| -> Option<Poly> {
         if let Some(k) = name.strip_prefix("SGN") {
             let k: usize = k.parse().ok()?;
-            return Some(Poly::var(r.links[k - 1].sgn));
+            return Some(Poly::var(r.links()[k - 1].sgn()));
         }
         r.formula(name).ok()
     };
@@ -107,9 +107,9 @@ fn entries(text: &str) -> Vec<(String, String, String)> {
 }
 
 fn has_friction(r: &Robot) -> bool {
-    r.links
+    r.links()
         .iter()
-        .any(|l| l.viscous.is_some() || l.coulomb.is_some())
+        .any(|l| l.viscous().is_some() || l.coulomb().is_some())
 }
 
 /// B (upper triangle), C, g and τ straight from the model, by section and entry name.
@@ -163,7 +163,12 @@ fn round_trip(r: &Robot, parts: &[Part]) -> String {
     let mut checked = 0;
     for (sec, name, rhs) in &printed {
         if let Some(p) = want.get(&(sec.clone(), name.clone())) {
-            assert_eq!(&parse_back(r, rhs), p, "{}: {sec}: {name} = {rhs}", r.name);
+            assert_eq!(
+                &parse_back(r, rhs),
+                p,
+                "{}: {sec}: {name} = {rhs}",
+                r.name()
+            );
             checked += 1;
         }
     }
@@ -172,9 +177,10 @@ fn round_trip(r: &Robot, parts: &[Part]) -> String {
         .filter(|(s, _)| parts.iter().any(|p| section_title(*p) == s))
         .count();
     assert_eq!(
-        checked, direct,
+        checked,
+        direct,
         "{}: every B, C, g, tau entry is printed once",
-        r.name
+        r.name()
     );
     let secs = print::sections(r, &m, parts);
     let all: Vec<(String, Poly)> = secs
@@ -189,11 +195,11 @@ fn round_trip(r: &Robot, parts: &[Part]) -> String {
         all.len(),
         printed.len(),
         "{}: one printed line per entry",
-        r.name
+        r.name()
     );
     for ((name, value), (_, pname, rhs)) in all.iter().zip(&printed) {
         assert_eq!(name, pname);
-        assert_eq!(&parse_back(pr, rhs), value, "{}: {name} = {rhs}", r.name);
+        assert_eq!(&parse_back(pr, rhs), value, "{}: {name} = {rhs}", r.name());
     }
     // The Christoffel symbols listed are exactly the non-zero ones with j <= k.
     if parts.contains(&Part::Christoffel) {
@@ -206,7 +212,7 @@ fn round_trip(r: &Robot, parts: &[Part]) -> String {
             .iter()
             .filter(|(s, _, _)| s == "Christoffel symbols")
             .count();
-        assert_eq!(listed, nonzero, "{}", r.name);
+        assert_eq!(listed, nonzero, "{}", r.name());
     }
     text
 }
@@ -281,7 +287,7 @@ fn shared_folds_are_the_direct_folds() {
         let motion = |v: dyngen::Var| {
             v.kind() == dyngen::poly::VarKind::Plain
                 && matches!(
-                    r.symbols.role(v),
+                    r.symbols().role(v),
                     Role::Qd(_) | Role::Qdd(_) | Role::SgnQd(_) | Role::Wrench(_)
                 )
         };

@@ -13,7 +13,7 @@ fn lagrange_equals_newton_euler_reference() {
     for path in robot_paths() {
         let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
         let mut vals = r.param_values(&[]).expect("values");
-        for p in &r.params {
+        for p in r.params() {
             vals.entry(p.var).or_insert_with(|| rng.gen_range(0.5..2.0));
         }
         let reference = RefRobot::new(&r, &vals);
@@ -35,7 +35,7 @@ fn lagrange_equals_newton_euler_reference() {
                 assert!(
                     rel_err(tau[i], tau_ref[i], scale) < 1e-9,
                     "{}: tau{} {} vs reference {}",
-                    r.name,
+                    r.name(),
                     i + 1,
                     tau[i],
                     tau_ref[i]
@@ -52,7 +52,7 @@ fn lagrange_equals_newton_euler_reference() {
                     assert!(
                         rel_err(b[i][j], b_ref[i][j], bscale) < 1e-9,
                         "{}: B{}{}",
-                        r.name,
+                        r.name(),
                         i + 1,
                         j + 1
                     );
@@ -76,7 +76,7 @@ fn lagrange_equals_newton_euler_reference() {
                     assert!(
                         (jac[i][j] - jac_ref[i][j]).abs() < 1e-9,
                         "{}: J{}{}",
-                        r.name,
+                        r.name(),
                         i + 1,
                         j + 1
                     );
@@ -87,7 +87,7 @@ fn lagrange_equals_newton_euler_reference() {
                     assert!(
                         (pose[i][j] - pose_ref[i][j]).abs() < 1e-9,
                         "{}: pose{}{}",
-                        r.name,
+                        r.name(),
                         i + 1,
                         j + 1
                     );

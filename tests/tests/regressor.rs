@@ -5,7 +5,7 @@
 mod common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::linsolve::Frac;
-use dyngen::regressor::{by_inspection, Regressor};
+use dyngen::regressor::{by_inspection, ParamKind, Regressor};
 use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use rand::SeedableRng;
 
@@ -27,9 +27,9 @@ fn y_pi_and_yb_pib_reproduce_tau_for_every_robot() {
         let model = SymbolicModel::new(&r);
         let tau = model.tau(&r, true);
         let reg = Regressor::new(&r);
-        assert_eq!(reg.y_times(&reg.pi()), tau, "{}: Y π ≠ τ", r.name);
+        assert_eq!(reg.y_times(&reg.pi()), tau, "{}: Y π ≠ τ", r.name());
         let base = reg.base_params();
-        assert_base_form_exact(&r.name, &reg, &base, &tau);
+        assert_base_form_exact(r.name(), &reg, &base, &tau);
     }
 }
 
@@ -40,32 +40,35 @@ fn base_counts_match_numeric_rank_for_every_robot() {
         let reg = Regressor::new(&r);
         let base = reg.base_params();
         let rank = numeric_rank(&r, &reg, &mut rng);
-        eprintln!("{}: {} base parameters of {}", r.name, base.len(), reg.p());
+        eprintln!(
+            "{}: {} base parameters of {}",
+            r.name(),
+            base.len(),
+            reg.p()
+        );
         assert_eq!(
             base.len(),
             rank,
             "{}: exact base count ≠ numeric rank",
-            r.name
+            r.name()
         );
     }
 }
 
-fn without_motors_and_friction(mut r: Robot) -> Robot {
-    for l in &mut r.links {
-        l.motor = None;
-        l.viscous = None;
-        l.coulomb = None;
-    }
-    r
+fn without_motors_and_friction(r: Robot) -> Robot {
+    r.rigid()
 }
 
-fn with_motors_and_friction(mut r: Robot) -> Robot {
-    for l in &mut r.links {
-        l.motor.get_or_insert((Poly::one(), Poly::one()));
-        l.viscous = Some(Poly::one());
-        l.coulomb = Some(Poly::one());
+fn with_motors_and_friction(r: Robot) -> Robot {
+    let mut set = Vec::new();
+    for (i, l) in r.links().iter().enumerate() {
+        if l.standard_param(ParamKind::IA).is_none() {
+            set.push((i, ParamKind::IA, Poly::one()));
+        }
+        set.push((i, ParamKind::FV, Poly::one()));
+        set.push((i, ParamKind::FS, Poly::one()));
     }
-    r
+    r.with_standard_params(set)
 }
 
 #[test]
@@ -169,24 +172,25 @@ fn standard_parameters_convert_back_to_the_description_exactly() {
             continue; // symbolic descriptions: the inverse needs numbers
         };
         let data = reg.link_data(&pi).expect("length");
-        for (l, d) in r.links.iter().zip(&data) {
+        for (l, d) in r.links().iter().zip(&data) {
             let q = |p: &Poly| p.as_constant().expect("numeric");
-            assert_eq!(d.mass, q(&l.mass), "{}: mass", r.name);
+            assert_eq!(d.mass, q(l.mass()), "{}: mass", r.name());
             if !d.mass.is_zero() {
+                let (com, inertia) = (l.com().expect("numeric"), l.inertia_com().expect("numeric"));
                 for k in 0..3 {
-                    assert_eq!(d.com[k], q(&l.com[k]), "{}: com", r.name);
+                    assert_eq!(d.com[k], q(&com[k]), "{}: com", r.name());
                     for j in 0..3 {
-                        assert_eq!(d.inertia[k][j], q(&l.inertia[k][j]), "{}: inertia", r.name);
+                        assert_eq!(d.inertia[k][j], q(&inertia[k][j]), "{}: inertia", r.name());
                     }
                 }
             }
-            assert_eq!(d.viscous, l.viscous.as_ref().map(q), "{}: viscous", r.name);
-            assert_eq!(d.coulomb, l.coulomb.as_ref().map(q), "{}: coulomb", r.name);
+            assert_eq!(d.viscous, l.viscous().map(q), "{}: viscous", r.name());
+            assert_eq!(d.coulomb, l.coulomb().map(q), "{}: coulomb", r.name());
             assert_eq!(
                 d.rotor,
-                l.motor.as_ref().map(|(im, kr)| q(&(kr * kr)) * q(im)),
+                l.motor().map(|(im, kr)| q(&(kr * kr)) * q(im)),
                 "{}: rotor",
-                r.name
+                r.name()
             );
         }
         assert!(reg.link_data(&pi[1..]).is_err());

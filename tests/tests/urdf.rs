@@ -23,9 +23,9 @@ fn rename(p: &Poly, from: &Robot, to: &Robot) -> Poly {
     p.map_terms(|mono, q| {
         let mut t = Poly::constant(q.clone());
         for (v, e) in mono.factors() {
-            let name = from.symbols.name(v);
-            let w = to.symbols.lookup(name).unwrap_or_else(|| {
-                panic!("symbol `{name}` of {} is not in {}", from.file, to.file)
+            let name = from.symbols().name(v);
+            let w = to.symbols().lookup(name).unwrap_or_else(|| {
+                panic!("symbol `{name}` of {} is not in {}", from.file(), to.file())
             });
             t = &t * &Poly::var(w).pow(e);
         }
@@ -119,7 +119,7 @@ fn urdf_models_agree_with_the_reference() {
                     assert!(
                         rel_err(got[i], want[i], scale) < 1e-9,
                         "{}: {what}[{i}] {} vs reference {}",
-                        r.name,
+                        r.name(),
                         got[i],
                         want[i]
                     );
@@ -202,11 +202,11 @@ const J2: &str = r#"  <joint name="j2" type="revolute">
 fn a_small_urdf_loads() {
     let r = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("loads");
     assert_eq!(r.n(), 2);
-    assert_eq!(r.name, "arm");
+    assert_eq!(r.name(), "arm");
     // rpy 0.3 is not a multiple of π/2: an exact rational point of the unit circle, no
     // symbol, within 1e-15 of the angle.
-    assert!(r.const_angles.is_empty());
-    let dyngen::robot::Placement::General { rot, .. } = &r.links[1].placement else {
+    assert!(r.const_angles().is_empty());
+    let dyngen::robot::Placement::General { rot, .. } = &r.links()[1].placement() else {
         panic!("a URDF joint has a general placement")
     };
     let (c, s) = (
@@ -275,10 +275,10 @@ fn tip_selects_a_branch() {
         };
         let r = Robot::from_urdf(FILE, &text, &opts).expect("loads with a tip");
         let k: String = r
-            .links
+            .links()
             .iter()
             .map(|l| {
-                if l.joint == dyngen::robot::JointKind::Revolute {
+                if l.joint() == dyngen::robot::JointKind::Revolute {
                     'R'
                 } else {
                     'P'
@@ -314,7 +314,7 @@ links:
 fn yaml_general_placements_match_the_urdf() {
     let ry = Robot::from_yaml("arm.yaml", ARM_YAML, &LoadOptions::default()).expect("yaml loads");
     let ru = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("urdf loads");
-    assert_eq!(ry.links[1].limits.effort, Some(Poly::int(10)));
+    assert_eq!(ry.links()[1].limits().effort, Some(Poly::int(10)));
     let (my, mu) = (SymbolicModel::new(&ry), SymbolicModel::new(&ru));
     let vy = ry.param_values(&[]).expect("values");
     let vu = ru.param_values(&[]).expect("values");
@@ -403,7 +403,7 @@ fn oblique_axes_are_normalised_exactly() {
     for xyz in ["0 0.7071 0.7071", "0.3 -0.5 0.7", "-2 1 0.5"] {
         let text = arm(&J2.replace("axis xyz=\"0 1 0\"", &format!("axis xyz=\"{xyz}\"")));
         let r = Robot::from_urdf(FILE, &text, &LoadOptions::default()).expect("loads");
-        let dyngen::robot::Placement::General { axis, .. } = &r.links[1].placement else {
+        let dyngen::robot::Placement::General { axis, .. } = &r.links()[1].placement() else {
             panic!("general placement expected");
         };
         let norm2: Poly = axis.iter().map(|a| a * a).sum();

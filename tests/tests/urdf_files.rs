@@ -140,13 +140,10 @@ fn load(dir: &std::path::Path, c: &Chain) -> Robot {
             .collect(),
         ..LoadOptions::default()
     };
-    let mut r = Robot::from_file(dir.join(c.file), &opts)
+    let r = Robot::from_file(dir.join(c.file), &opts)
         .unwrap_or_else(|e| panic!("{} --tip {}: {e}", c.file, c.tip));
     // The reference is rigid-body only.
-    for l in &mut r.links {
-        l.motor = None;
-    }
-    r
+    r.without_rotors()
 }
 
 fn reference(dir: &std::path::Path, c: &Chain) -> UrdfRef {
@@ -213,7 +210,7 @@ fn published_chains_agree_with_the_independent_reference() {
         let rf = reference(&dir, c);
         assert_eq!(r.n(), rf.n(), "{what}: joint count");
         assert!(
-            r.const_angles.is_empty(),
+            r.const_angles().is_empty(),
             "{what}: numeric angles add no symbols"
         );
         let model = SymbolicModel::new(&r);
@@ -330,15 +327,15 @@ fn every_chain_evaluates_recursively_as_the_reference() {
 fn printed_inputs(r: &Robot, s: &State, h: &[f64; 6]) -> HashMap<String, f64> {
     let mut v = HashMap::new();
     for (i, &l) in r.coordinates().iter().enumerate() {
-        let link = &r.links[l];
-        if let dyngen::robot::JointVar::Revolute { angle } = link.q {
-            v.insert(r.symbols.name(Var::cos(angle)).to_string(), s.q[i].cos());
-            v.insert(r.symbols.name(Var::sin(angle)).to_string(), s.q[i].sin());
+        let link = &r.links()[l];
+        if let dyngen::robot::JointVar::Revolute { angle } = link.q() {
+            v.insert(r.symbols().name(Var::cos(angle)).to_string(), s.q[i].cos());
+            v.insert(r.symbols().name(Var::sin(angle)).to_string(), s.q[i].sin());
         }
         v.insert(format!("q{}", i + 1), s.q[i]);
-        v.insert(r.symbols.name(link.qd).to_string(), s.qd[i]);
-        v.insert(r.symbols.name(link.qdd).to_string(), s.qdd[i]);
-        v.insert(r.symbols.name(link.sgn).to_string(), s.qd[i].signum());
+        v.insert(r.symbols().name(link.qd()).to_string(), s.qd[i]);
+        v.insert(r.symbols().name(link.qdd()).to_string(), s.qdd[i]);
+        v.insert(r.symbols().name(link.sgn()).to_string(), s.qd[i].signum());
     }
     for (k, x) in h.iter().enumerate() {
         v.insert(format!("h{}", k + 1), *x);
@@ -604,7 +601,12 @@ fn locking_a_joint_equals_fixing_it_at_that_value() {
             ..LoadOptions::default()
         },
     );
-    let l3 = |r: &Robot| (r.links[2].mass.clone(), r.links[2].first_moment.clone());
+    let l3 = |r: &Robot| {
+        (
+            r.links()[2].mass().clone(),
+            r.links()[2].first_moment().clone(),
+        )
+    };
     let ((mo, ho), (ms, hs)) = (l3(&open), l3(&shut));
     assert_eq!(mo, ms, "the finger's mass is carried in both");
     assert_eq!(
@@ -652,10 +654,10 @@ fn round_off_inertias_and_massless_links_are_warnings() {
         1,
     );
     let r = from_text(&text, &LoadOptions::default());
-    assert_eq!(r.warnings.len(), 2, "{:#?}", r.warnings);
-    assert!(r.warnings[0].contains("arm.urdf:3:") && r.warnings[0].contains("clamped"));
-    assert!(r.warnings[1].contains("link `l2`") && r.warnings[1].contains("massless"));
-    assert!(r.links[1].mass.is_zero());
+    assert_eq!(r.warnings().len(), 2, "{:#?}", r.warnings());
+    assert!(r.warnings()[0].contains("arm.urdf:3:") && r.warnings()[0].contains("clamped"));
+    assert!(r.warnings()[1].contains("link `l2`") && r.warnings()[1].contains("massless"));
+    assert!(r.links()[1].mass().is_zero());
     // A tensor negative beyond round-off stays an error.
     let bad = arm("revolute", "0 0 0").replacen("ixy=\"0.001\"", "ixy=\"0.5\"", 1);
     let e = Robot::from_urdf("arm.urdf", &bad, &LoadOptions::default())
@@ -702,8 +704,8 @@ fn locks_and_roots_that_cannot_be_are_errors() {
         "<axis xyz=\"0 0 1\"/><mimic joint=\"j2\" multiplier=\"-1\"/></joint>\n  <joint name=\"f\"",
     );
     let r = from_text(&mimic, &LoadOptions::default());
-    assert_eq!((r.n(), r.dof(), r.coupled.len()), (4, 3, 1));
-    assert_eq!((r.coupled[0].follower, r.coupled[0].leader), (2, 1));
+    assert_eq!((r.n(), r.dof(), r.coupled().len()), (4, 3, 1));
+    assert_eq!((r.coupled()[0].follower, r.coupled()[0].leader), (2, 1));
     // The same follower locked: loads, with j1, j2 and the finger f as coordinates.
     let r = from_text(
         &mimic,

@@ -4,8 +4,9 @@
 //! panic.
 
 use super::generate_tokens;
+use super::run::SettingError;
 use crate::robot::Robot;
-use crate::settings::{Face, SettingError};
+use crate::settings::Face;
 use proc_macro2::TokenStream;
 use quote::quote;
 use syn::parse::{Parse, ParseStream};

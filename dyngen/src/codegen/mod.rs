@@ -1,5 +1,5 @@
 //! Code generation: the model's closed forms are lowered to a hash-consed expression graph
-//! ([`graph`]) with a multivariate Horner scheme ([`lower`]) and emitted as a self-contained,
+//! ([`graph`]) with a multivariate Horner scheme ([`lower`](mod@lower)) and emitted as a self-contained,
 //! allocation-free, `#![no_std]`-compatible Rust module (`quote` → `prettyplease`).
 //!
 //! ```
@@ -35,6 +35,7 @@ pub(crate) mod regressor_ne;
 /// The customised Newton–Euler graphs (internal; public for the tests).
 #[doc(hidden)]
 pub mod rnea;
+pub mod run;
 
 use crate::error::{Error, Result};
 use crate::lagrange::SymbolicModel;
@@ -497,13 +498,13 @@ fn model_functions(ing: &Ingredients<'_>, forms: &Forms) -> Result<Vec<Function>
 }
 
 /// The functions of the model that a printout of a chain without closed forms reads
-/// ([`graph_only`]), lowered as for [`lower`] (the same graphs) but without the forward
+/// ([`graph_only`]), lowered as for [`lower`](fn@lower) (the same graphs) but without the forward
 /// dynamics, the regressors and the derivatives: B, g, C, T, friction, τ, and the kinematic
 /// functions (the pose, J, J̇ q̇ and U). Returns them with the names of the inputs
 /// [`Input::Param`] (the free symbols, as [`Lowered::params`]).
 ///
 /// # Errors
-/// As [`lower`].
+/// As [`lower`](fn@lower).
 pub fn lower_model(robot: &Robot) -> Result<(Vec<Function>, Vec<String>)> {
     let (ing, forms) = ingredients(robot)?;
     let mut fs = model_functions(&ing, &forms)?;
@@ -556,10 +557,10 @@ fn ingredients(robot: &Robot) -> Result<(Ingredients<'_>, Forms)> {
         // A standard-DH robot also runs in the equivalent modified-DH frames (joint axes along
         // the frames' z axes through their origins), which saves the axis-offset terms.
         let equivalent = s.spawn(|| {
-            let equiv = (!coupled).then(|| modified_equivalent(robot)).flatten();
+            let equiv = (!coupled).then(|| robot.modified_equivalent()).flatten();
             let equiv_base = equiv.as_ref().and_then(|e| {
                 let (reg, bp) = regressor_and_base(e);
-                base_parameter_robot(e, &reg, &bp)
+                bp.robot(e, &reg)
             });
             (equiv, equiv_base)
         });
@@ -579,9 +580,7 @@ fn ingredients(robot: &Robot) -> Result<(Ingredients<'_>, Forms)> {
     // π_b and the regrouped ones by zero (Y π' = Y_b π_b = Y π exactly), which folds away
     // whatever the regrouping made redundant. (None of the graphs for a robot with coupled
     // joints: they run over every link's joint.)
-    let base = (!coupled)
-        .then(|| base_parameter_robot(robot, &reg, &bp))
-        .flatten();
+    let base = (!coupled).then(|| bp.robot(robot, &reg)).flatten();
     let ing = Ingredients {
         robot,
         coupled,
@@ -937,7 +936,7 @@ fn regressor_searches<'f>(
 ) -> Result<Vec<(Vec<Projection<'f>>, Option<Function>)>> {
     let reg = &ing.reg;
     let n = ing.robot.dof();
-    let reg_equiv = modified_equivalent(&reg.robot);
+    let reg_equiv = reg.robot.modified_equivalent();
     // (frames, label, combine first): the greedy searches of the meeting frames.
     let settings: Vec<(&Robot, &'f str, Combine)> = std::iter::once((&reg.robot, ""))
         .chain(
@@ -2182,7 +2181,7 @@ impl Emitter<'_> {
 /// The generated module as tokens (`pub mod NAME { … }`), for the macro.
 ///
 /// # Errors
-/// As [`lower`], and [`Error::Invalid`] for a module name that is not an identifier.
+/// As [`lower`](fn@lower), and [`Error::Invalid`] for a module name that is not an identifier.
 pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
     module_ident(robot, opts)?;
     let lowered = lower(robot)?;
@@ -2488,124 +2487,6 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
             #runtime
         }
     })
-}
-
-/// A standard-DH robot rewritten in modified DH with the same joint variables and dynamics:
-/// link i's new frame is frame i−1 turned by θ_i and moved by d_i (so joint i is its z axis
-/// through its origin), reached by the previous link's (a, α); the last (a, α) moves into the
-/// tool. Inertial data are carried into the new frames exactly. `None` for a modified-DH
-/// robot.
-fn modified_equivalent(robot: &Robot) -> Option<Robot> {
-    use crate::kinematics::{dot as pdot, mat_mul, mat_vec, transpose};
-    use crate::robot::{Convention, Placement};
-    let standard =
-        |l: &crate::robot::Link| matches!(l.placement, Placement::Dh(Convention::Standard));
-    if robot.n() == 0 || !robot.links.iter().all(standard) {
-        return None;
-    }
-    let mut r = robot.clone();
-    r.convention = Convention::Modified;
-    for l in &mut r.links {
-        l.placement = Placement::Dh(Convention::Modified);
-    }
-    let n = robot.n();
-    for i in 0..n {
-        let old = &robot.links[i];
-        // Frame J_i (new) ← frame i (old): Rx(α_i) then Tx(a_i): x_J = R x + t.
-        let (ca, sa) = (&old.cos_alpha, &old.sin_alpha);
-        let z = Poly::zero;
-        let rot: [[Poly; 3]; 3] = [
-            [Poly::one(), z(), z()],
-            [z(), ca.clone(), -sa],
-            [z(), sa.clone(), ca.clone()],
-        ];
-        let t = [old.a.clone(), z(), z()];
-        let mv = |v: &[Poly; 3]| mat_vec(&rot, v);
-        let rot_sym = |m: &[[Poly; 3]; 3]| mat_mul(&mat_mul(&rot, m), &transpose(&rot));
-        let l = &mut r.links[i];
-        let hr = mv(&old.first_moment);
-        let th = pdot(&t, &hr);
-        let tt = pdot(&t, &t);
-        let ir = rot_sym(&old.inertia_origin);
-        l.inertia_origin = std::array::from_fn(|a| {
-            std::array::from_fn(|b| {
-                let mut e = &ir[a][b] - &(&(&t[a] * &hr[b]) + &(&hr[a] * &t[b]));
-                e = &e - &(&old.mass * &(&t[a] * &t[b]));
-                if a == b {
-                    e = &(&e + &(&th * &Poly::int(2))) + &(&old.mass * &tt);
-                }
-                e
-            })
-        });
-        l.first_moment = std::array::from_fn(|a| &hr[a] + &(&old.mass * &t[a]));
-        let c = mv(&old.com);
-        l.com = std::array::from_fn(|a| &c[a] + &t[a]);
-        l.inertia = rot_sym(&old.inertia);
-        // Reached from the previous new frame by the previous link's (a, α).
-        if i == 0 {
-            l.a = Poly::zero();
-            l.cos_alpha = Poly::one();
-            l.sin_alpha = Poly::zero();
-        } else {
-            let prev = &robot.links[i - 1];
-            l.a = prev.a.clone();
-            l.cos_alpha = prev.cos_alpha.clone();
-            l.sin_alpha = prev.sin_alpha.clone();
-        }
-    }
-    // Tool: Tx(a_n) Rx(α_n), then the old tool.
-    let last = &robot.links[n - 1];
-    let z = Poly::zero;
-    let (ca, sa) = (&last.cos_alpha, &last.sin_alpha);
-    let m: crate::robot::Mat4 = [
-        [Poly::one(), z(), z(), last.a.clone()],
-        [z(), ca.clone(), -sa, z()],
-        [z(), sa.clone(), ca.clone(), z()],
-        [z(), z(), z(), Poly::one()],
-    ];
-    r.tool = Some(match &robot.tool {
-        None => m,
-        Some(t) => std::array::from_fn(|a| {
-            std::array::from_fn(|b| (0..4).map(|k| &m[a][k] * &t[k][b]).sum())
-        }),
-    });
-    Some(r)
-}
-
-/// The robot with its inertial data in base-parameter form: each base standard parameter set
-/// to its π_b value and each regrouped or unidentifiable one to zero, so that Y π' = Y_b π_b =
-/// Y π. `None` when a base parameter is not a polynomial of the description's symbols.
-fn base_parameter_robot(robot: &Robot, reg: &Regressor, bp: &BaseParams) -> Option<Robot> {
-    use crate::regressor::ParamKind as K;
-    let values = bp.values(&reg.pi())?;
-    let mut pi = vec![Poly::zero(); reg.p()];
-    for (b, v) in bp.params.iter().zip(values) {
-        pi[b.std] = v;
-    }
-    let mut r = robot.clone();
-    for (sp, v) in reg.params.iter().zip(pi) {
-        let l = &mut r.links[sp.link];
-        let mut sym = |i: usize, j: usize| {
-            l.inertia_origin[i][j] = v.clone();
-            l.inertia_origin[j][i] = v.clone();
-        };
-        match sp.kind {
-            K::XX => sym(0, 0),
-            K::XY => sym(0, 1),
-            K::XZ => sym(0, 2),
-            K::YY => sym(1, 1),
-            K::YZ => sym(1, 2),
-            K::ZZ => sym(2, 2),
-            K::MX => l.first_moment[0] = v,
-            K::MY => l.first_moment[1] = v,
-            K::MZ => l.first_moment[2] = v,
-            K::M => l.mass = v,
-            K::IA => l.motor = Some((v, Poly::one())),
-            K::FV => l.viscous = Some(v),
-            K::FS => l.coulomb = Some(v),
-        }
-    }
-    Some(r)
 }
 
 /// A dimension of a `dyngen_rt::Model<N>` method's result (`N` or a literal).

@@ -524,9 +524,9 @@ fn items(
     let slot_poly = |j: usize, s: (usize, usize)| -> &crate::poly::Poly {
         let l = &robot.links[j];
         match s {
-            (3, a) => &l.first_moment[a],
-            (4, _) => &l.mass,
-            (a, b) => &l.inertia_origin[a][b],
+            (3, a) => &l.first_moment()[a],
+            (4, _) => l.mass(),
+            (a, b) => &l.inertia_origin()[a][b],
         }
     };
     let slot_wrench = |g: &mut Graph, j: usize, s: (usize, usize)| -> (V, V) {
@@ -656,7 +656,7 @@ mod tests {
                 state ^= state << 17;
                 (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
             };
-            let equiv = super::super::modified_equivalent(&reg.robot);
+            let equiv = reg.robot.modified_equivalent();
             // Both frames, combined first or not, the full backward recursion or the
             // meeting frames chosen for all columns and for the base columns.
             let all: Vec<usize> = (0..reg.p()).collect();

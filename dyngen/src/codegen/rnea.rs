@@ -142,12 +142,12 @@ pub(super) fn link_inertials(
     leaves: &Leaves,
     l: &crate::robot::Link,
 ) -> Result<(Id, V, M)> {
-    let m = leaves.lower(g, &l.mass)?;
-    let h = lower_v(g, leaves, &l.first_moment)?;
+    let m = leaves.lower(g, l.mass())?;
+    let h = lower_v(g, leaves, l.first_moment())?;
     let mut io = [[Id::UNSET; 3]; 3];
     for x in 0..3 {
         for y in x..3 {
-            let id = leaves.lower(g, &l.inertia_origin[x][y])?;
+            let id = leaves.lower(g, &l.inertia_origin()[x][y])?;
             io[x][y] = id;
             io[y][x] = id;
         }

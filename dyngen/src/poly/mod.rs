@@ -6,6 +6,7 @@
 //! `c^k` or `c^k s`: the normal form of ℚ[c, s]/(c² + s² − 1) per angle. Two polynomials are
 //! equal as functions iff their normal forms are identical, so `==` is a proof of equality.
 
+pub mod decimal;
 mod rational;
 
 pub(crate) use rational::gcd_u128;
@@ -339,6 +340,57 @@ impl Poly {
         Poly {
             terms: self.terms.iter().map(|(m, c)| (m.clone(), c * q)).collect(),
         }
+    }
+
+    /// The exact quotient `self / d`: `Some(q)` with `q · d == self`, `None` where `d` is zero
+    /// or does not divide `self`. Constant and one-term divisors divide term by term; others
+    /// (free of angles) by long division, and the quotient is checked by multiplying back.
+    pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
+        if d.is_zero() {
+            return None;
+        }
+        if let Some(c) = d.as_constant() {
+            return Some(self.scale(&c.recip()?));
+        }
+        if self.is_zero() {
+            return Some(Poly::zero());
+        }
+        if d.vars().iter().any(|v| v.kind() != VarKind::Plain) {
+            return None;
+        }
+        // Long division by the leading term (highest degree, then the largest monomial).
+        let lead = |p: &Poly| -> (Monomial, Q) {
+            let (m, c) = p
+                .terms
+                .iter()
+                .max_by(|a, b| (a.0.degree(), &a.0).cmp(&(b.0.degree(), &b.0)))
+                .expect("non-zero");
+            (m.clone(), c.clone())
+        };
+        let (dm, dc) = lead(d);
+        let inv = dc.recip()?;
+        let mut rest = self.clone();
+        let mut quotient = Poly::zero();
+        for _ in 0..4 * self.terms.len() + 16 {
+            if rest.is_zero() {
+                break;
+            }
+            let (rm, rc) = lead(&rest);
+            let mut qm = Monomial::one();
+            for (v, e) in rm.factors() {
+                let de = dm.exp(v);
+                if e > de {
+                    qm = qm.with_exp(v, e - de);
+                }
+            }
+            if dm.factors().any(|(v, e)| rm.exp(v) < e) {
+                return None;
+            }
+            let t = Poly::term(qm, &rc * &inv);
+            rest = &rest - &(&t * d);
+            quotient += &t;
+        }
+        (rest.is_zero() && &quotient * d == *self).then_some(quotient)
     }
 
     /// `self^e`.

@@ -369,9 +369,9 @@ impl Q {
     }
 
     /// Parses an exact decimal such as `0.4318`, `-12`, `1.5e-3`, `.5` (see
-    /// [`crate::expr::parse_number`] for the limits and the reason of a failure).
+    /// [`super::decimal::parse_number`] for the limits and the reason of a failure).
     pub fn parse_decimal(s: &str) -> Option<Q> {
-        crate::expr::parse_number(s).ok()
+        super::decimal::parse_number(s).ok()
     }
 
     /// `±digits · 10^scale`, for `digits` a non-empty string of ASCII digits.

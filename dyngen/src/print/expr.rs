@@ -600,7 +600,7 @@ pub const ROUNDED_DIGITS: usize = 12;
 
 /// A number in the given format: fractions with a small denominator as `p/q` (LaTeX
 /// `\frac{p}{q}`), integers and exact decimals as [`Q`]'s `Display`, other short fractions as
-/// `p/q`, and long ones rounded to [`ROUNDED_DIGITS`] significant digits.
+/// `p/q`, and long ones rounded to `ROUNDED_DIGITS` significant digits.
 pub fn number(q: &Q, format: Format) -> String {
     if q.is_residue() {
         return rounded(q.to_f64());

@@ -270,7 +270,7 @@ fn size_bound(b: &[Vec<Poly>], parts: &[Part]) -> (usize, usize) {
     (terms * BYTES_PER_B_TERM * tenths / 10, tenths)
 }
 
-/// Closed forms whose printout would pass this bound ([`size_bound`]) are printed as
+/// Closed forms whose printout would pass this bound (`size_bound`) are printed as
 /// computations instead, where the model has them ([`Printout::of`]).
 pub const STEPS_ABOVE_BYTES: usize = 1_000_000;
 
@@ -922,5 +922,35 @@ fn latex_document(robot: &Robot, remark: Option<&Label>, secs: &[Rendered<'_>]) 
         out.push_str("\\end{align*}\n");
     }
     out.push_str("\\end{document}\n");
+    out
+}
+
+/// What `robot`'s description assumes but could not be checked when it was read: for a
+/// `base` or `tool` transform with symbolic entries, each condition of R Rᵀ = I and
+/// det R = 1 that holds only for some values of the symbols (e.g. `c^2 + s^2 = 1` for a
+/// rotation written with free symbols `c`, `s`), as a sentence to show the user. A
+/// condition that fails for every value is an error when the description is read; an
+/// empty list means everything was checked.
+pub fn unchecked_conditions(robot: &Robot) -> Vec<String> {
+    let mut out = Vec::new();
+    for (name, m) in [("base", &robot.base), ("tool", &robot.tool)] {
+        let Some(m) = m else { continue };
+        for c in crate::robot::rotation_conditions(m) {
+            let v = &c.value + &Poly::constant(c.want.clone());
+            let shown = if c.what.contains("not checked") {
+                String::new()
+            } else {
+                format!(
+                    ": {} = {}",
+                    crate::expr::truncate_text(&format_poly(robot, &v, Format::Text)),
+                    c.want
+                )
+            };
+            out.push(format!(
+                "`{name}`: the rotation part has symbolic entries, so {} could not be checked{shown} is assumed",
+                c.what
+            ));
+        }
+    }
     out
 }

@@ -1,6 +1,7 @@
 //! The robot description: read from YAML ([`raw`]), then turned into exact polynomials over
 //! the model's symbols ([`Robot`]).
 
+mod forms;
 pub mod raw;
 pub mod urdf;
 mod yaml;
@@ -11,7 +12,10 @@ use crate::error::{Diagnostic, Error, Pos, Result};
 use crate::expr::{self, ParseError};
 use crate::poly::{Poly, Var, Q};
 use crate::settings::{Face, Setting};
+use crate::spatial::Inertial;
+pub use crate::spatial::Mat4;
 use crate::symbols::{Role, Symbols};
+pub use forms::{ParamKind, PARAM_KINDS};
 use raw::{RawInertia, RawMatrix, RawScalar, RawVec};
 use std::collections::{BTreeSet, HashMap};
 
@@ -222,54 +226,168 @@ pub enum JointVar {
 #[derive(Clone, Debug)]
 pub struct Link {
     /// Optional name.
-    pub name: Option<String>,
+    pub(crate) name: Option<String>,
     /// The joint type.
-    pub joint: JointKind,
+    pub(crate) joint: JointKind,
     /// The joint variable.
-    pub q: JointVar,
+    pub(crate) q: JointVar,
     /// q̇_i.
-    pub qd: Var,
+    pub(crate) qd: Var,
     /// q̈_i.
-    pub qdd: Var,
+    pub(crate) qdd: Var,
     /// sgn(q̇_i).
-    pub sgn: Var,
+    pub(crate) sgn: Var,
     /// Joint offset: θ for revolute, d for prismatic (exact; may contain π).
-    pub offset: Poly,
+    pub(crate) offset: Poly,
     /// DH a.
-    pub a: Poly,
+    pub(crate) a: Poly,
     /// DH d (the joint variable for prismatic joints).
-    pub d: Poly,
+    pub(crate) d: Poly,
     /// cos θ (the joint variable's cosine for revolute joints).
-    pub cos_theta: Poly,
+    pub(crate) cos_theta: Poly,
     /// sin θ.
-    pub sin_theta: Poly,
+    pub(crate) sin_theta: Poly,
     /// cos α.
-    pub cos_alpha: Poly,
+    pub(crate) cos_alpha: Poly,
     /// sin α.
-    pub sin_alpha: Poly,
-    /// Mass.
-    pub mass: Poly,
-    /// Centre of mass in link frame i.
-    pub com: [Poly; 3],
-    /// Inertia tensor about the CoM, link-frame axes.
-    pub inertia: [[Poly; 3]; 3],
-    /// First moment of inertia m·r (about the frame origin, link-frame axes).
-    pub first_moment: [Poly; 3],
-    /// Inertia tensor about the origin of link frame i (Steiner): I_C + m(rᵀr 1 − r rᵀ).
-    pub inertia_origin: [[Poly; 3]; 3],
+    pub(crate) sin_alpha: Poly,
+    /// Mass, first moment and inertia about the origin of link frame i, link-frame axes.
+    pub(crate) inertial: Inertial,
     /// Viscous friction coefficient.
-    pub viscous: Option<Poly>,
+    pub(crate) viscous: Option<Poly>,
     /// Coulomb friction coefficient.
-    pub coulomb: Option<Poly>,
+    pub(crate) coulomb: Option<Poly>,
     /// Rotor inertia and gear ratio.
-    pub motor: Option<(Poly, Poly)>,
+    pub(crate) motor: Option<(Poly, Poly)>,
     /// How the joint places the link (a DH row or a general origin + axis).
-    pub placement: Placement,
+    pub(crate) placement: Placement,
     /// Declared joint limits.
-    pub limits: Limits,
+    pub(crate) limits: Limits,
 }
 
 impl Link {
+    /// Optional name.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// The joint type.
+    pub fn joint(&self) -> JointKind {
+        self.joint
+    }
+
+    /// The joint variable.
+    pub fn q(&self) -> JointVar {
+        self.q
+    }
+
+    /// q̇_i.
+    pub fn qd(&self) -> Var {
+        self.qd
+    }
+
+    /// q̈_i.
+    pub fn qdd(&self) -> Var {
+        self.qdd
+    }
+
+    /// sgn(q̇_i).
+    pub fn sgn(&self) -> Var {
+        self.sgn
+    }
+
+    /// Joint offset: θ for revolute, d for prismatic (exact; may contain π).
+    pub fn offset(&self) -> &Poly {
+        &self.offset
+    }
+
+    /// DH a.
+    pub fn a(&self) -> &Poly {
+        &self.a
+    }
+
+    /// DH d (the joint variable for prismatic joints).
+    pub fn d(&self) -> &Poly {
+        &self.d
+    }
+
+    /// cos θ (the joint variable's cosine for revolute joints).
+    pub fn cos_theta(&self) -> &Poly {
+        &self.cos_theta
+    }
+
+    /// sin θ.
+    pub fn sin_theta(&self) -> &Poly {
+        &self.sin_theta
+    }
+
+    /// cos α.
+    pub fn cos_alpha(&self) -> &Poly {
+        &self.cos_alpha
+    }
+
+    /// sin α.
+    pub fn sin_alpha(&self) -> &Poly {
+        &self.sin_alpha
+    }
+
+    /// Viscous friction coefficient.
+    pub fn viscous(&self) -> Option<&Poly> {
+        self.viscous.as_ref()
+    }
+
+    /// Coulomb friction coefficient.
+    pub fn coulomb(&self) -> Option<&Poly> {
+        self.coulomb.as_ref()
+    }
+
+    /// Rotor inertia and gear ratio.
+    pub fn motor(&self) -> Option<&(Poly, Poly)> {
+        self.motor.as_ref()
+    }
+
+    /// How the joint places the link (a DH row or a general origin + axis).
+    pub fn placement(&self) -> &Placement {
+        &self.placement
+    }
+
+    /// Declared joint limits.
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    /// The link's inertial data: mass, first moment, inertia about the frame origin.
+    pub fn inertial(&self) -> &Inertial {
+        &self.inertial
+    }
+
+    /// The mass.
+    pub fn mass(&self) -> &Poly {
+        self.inertial.mass()
+    }
+
+    /// The first moment m·r about the frame origin, link-frame axes.
+    pub fn first_moment(&self) -> &[Poly; 3] {
+        self.inertial.first_moment()
+    }
+
+    /// The inertia tensor about the origin of link frame i, link-frame axes.
+    pub fn inertia_origin(&self) -> &[[Poly; 3]; 3] {
+        self.inertial.inertia_origin()
+    }
+
+    /// The centre of mass in link frame i, derived: `None` where it is not a polynomial (a
+    /// massless link, or a symbolic mass that does not divide the first moment).
+    pub fn com(&self) -> Option<[Poly; 3]> {
+        self.inertial.com()
+    }
+
+    /// The inertia tensor about the centre of mass, link-frame axes, derived (see
+    /// [`Link::com`]).
+    pub fn inertia_com(&self) -> Option<[[Poly; 3]; 3]> {
+        self.inertial.inertia_com()
+    }
+
     /// Where the joint's axis is (see [`JointAxis`]).
     pub fn axis(&self) -> JointAxis {
         match &self.placement {
@@ -292,48 +410,45 @@ pub struct ConstAngle {
     pub value: Poly,
 }
 
-/// A 4×4 homogeneous transform with polynomial entries.
-pub type Mat4 = [[Poly; 4]; 4];
-
 /// A robot: its symbols and exact description.
 #[derive(Clone, Debug)]
 pub struct Robot {
     /// The robot's name (a Rust identifier).
-    pub name: String,
+    pub(crate) name: String,
     /// The file it was read from, as given.
-    pub file: String,
+    pub(crate) file: String,
     /// Free-text description.
-    pub description: Option<String>,
+    pub(crate) description: Option<String>,
     /// Where the data come from.
-    pub source: Option<String>,
+    pub(crate) source: Option<String>,
     /// DH convention.
-    pub convention: Convention,
+    pub(crate) convention: Convention,
     /// Symbol table.
-    pub symbols: Symbols,
+    pub(crate) symbols: Symbols,
     /// Declared parameters, in order.
-    pub params: Vec<Param>,
+    pub(crate) params: Vec<Param>,
     /// Links 1..n.
-    pub links: Vec<Link>,
+    pub(crate) links: Vec<Link>,
     /// g0 in the world frame.
-    pub gravity: [Poly; 3],
+    pub(crate) gravity: [Poly; 3],
     /// What the reader accepted but a user should hear of (a massless link, a clamped
     /// round-off inertia, a tensor breaking the triangle inequality), one line each; the CLI
     /// prints them to stderr.
-    pub warnings: Vec<String>,
+    pub(crate) warnings: Vec<String>,
     /// World ← frame 0.
-    pub base: Option<Mat4>,
+    pub(crate) base: Option<Mat4>,
     /// Frame n ← end effector.
-    pub tool: Option<Mat4>,
+    pub(crate) tool: Option<Mat4>,
     /// Constant angles with symbol pairs.
-    pub const_angles: Vec<ConstAngle>,
+    pub(crate) const_angles: Vec<ConstAngle>,
     /// The symbol π.
-    pub pi: Var,
+    pub(crate) pi: Var,
     /// Contact wrench h = (f, μ) the end effector exerts on the environment.
-    pub wrench: [Var; 6],
+    pub(crate) wrench: [Var; 6],
     /// Joints of the chain that follow another (URDF `<mimic>`), in chain order: each of their
     /// links is derived as a free joint, and the model then keeps only the leaders'
     /// coordinates (see [`crate::coupling`]). Empty for every other robot.
-    pub coupled: Vec<Coupled>,
+    pub(crate) coupled: Vec<Coupled>,
 }
 
 /// A chain joint that follows another: q_follower = multiplier · q_leader + offset (a URDF
@@ -499,6 +614,90 @@ pub(crate) enum AngleTrig {
 }
 
 impl Robot {
+    /// Joints of the chain that follow another (URDF `<mimic>`), in chain order: each is
+    /// derived as a free joint, and the model keeps only the leaders' coordinates (see
+    /// [`crate::coupling`]). Empty for every other robot.
+    pub fn coupled(&self) -> &[Coupled] {
+        &self.coupled
+    }
+
+    /// The robot's name (a Rust identifier).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The file it was read from, as given.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// Free-text description.
+    pub fn description(&self) -> Option<&str> {
+        self.description.as_deref()
+    }
+
+    /// Where the data come from.
+    pub fn source(&self) -> Option<&str> {
+        self.source.as_deref()
+    }
+
+    /// DH convention.
+    pub fn convention(&self) -> Convention {
+        self.convention
+    }
+
+    /// Symbol table.
+    pub fn symbols(&self) -> &Symbols {
+        &self.symbols
+    }
+
+    /// Declared parameters, in order.
+    pub fn params(&self) -> &[Param] {
+        &self.params
+    }
+
+    /// Links 1..n.
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// g0 in the world frame.
+    pub fn gravity(&self) -> &[Poly; 3] {
+        &self.gravity
+    }
+
+    /// What the reader accepted but a user should hear of (a massless link, a clamped
+    /// round-off inertia, a tensor breaking the triangle inequality), one line each; the CLI
+    /// prints them to stderr.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// World ← frame 0.
+    pub fn base(&self) -> Option<&Mat4> {
+        self.base.as_ref()
+    }
+
+    /// Frame n ← end effector.
+    pub fn tool(&self) -> Option<&Mat4> {
+        self.tool.as_ref()
+    }
+
+    /// Constant angles with symbol pairs.
+    pub fn const_angles(&self) -> &[ConstAngle] {
+        &self.const_angles
+    }
+
+    /// The symbol π.
+    pub fn pi(&self) -> Var {
+        self.pi
+    }
+
+    /// Contact wrench h = (f, μ) the end effector exerts on the environment.
+    pub fn wrench(&self) -> [Var; 6] {
+        self.wrench
+    }
+
     /// Reads a robot description from a file: URDF when its name ends in `.urdf` (or
     /// `.xml`), the YAML description otherwise.
     ///
@@ -553,40 +752,6 @@ impl Robot {
                 .collect(),
         };
         Ok(yaml::build(&ctx, raw, opts)?)
-    }
-
-    /// What the description assumes but could not be checked when it was read: for a
-    /// `base` or `tool` transform with symbolic entries, each condition of R Rᵀ = I and
-    /// det R = 1 that holds only for some values of the symbols (e.g. `c^2 + s^2 = 1` for a
-    /// rotation written with free symbols `c`, `s`), as a sentence to show the user. A
-    /// condition that fails for every value is an error when the description is read; an
-    /// empty list means everything was checked.
-    pub fn unchecked_conditions(&self) -> Vec<String> {
-        let mut out = Vec::new();
-        for (name, m) in [("base", &self.base), ("tool", &self.tool)] {
-            let Some(m) = m else { continue };
-            for c in rotation_conditions(m) {
-                let v = &c.value + &Poly::constant(c.want.clone());
-                let shown = if c.what.contains("not checked") {
-                    String::new()
-                } else {
-                    format!(
-                        ": {} = {}",
-                        expr::truncate_text(&crate::print::format_poly(
-                            self,
-                            &v,
-                            crate::print::Format::Text
-                        )),
-                        c.want
-                    )
-                };
-                out.push(format!(
-                    "`{name}`: the rotation part has symbolic entries, so {} could not be checked{shown} is assumed",
-                    c.what
-                ));
-            }
-        }
-        out
     }
 
     /// The links that are coordinates of the model, in order: every link but the followers of
@@ -714,18 +879,10 @@ impl Robot {
     pub fn with_symbolic_inertials(&self) -> Robot {
         let mut r = self.clone();
         for i in 0..r.links.len() {
-            let k = i + 1;
-            let [xx, xy, xz, yy, yz, zz, mx, my, mz, m] =
-                ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"]
-                    .map(|c| r.fresh_param(&format!("{c}{k}")));
-            let l = &mut r.links[i];
-            l.mass = m;
-            l.first_moment = [mx, my, mz];
-            l.inertia_origin = [
-                [xx, xy.clone(), xz.clone()],
-                [xy, yy, yz.clone()],
-                [xz, yz, zz],
-            ];
+            for kind in &PARAM_KINDS[..10] {
+                let v = r.fresh_param(&format!("{}{}", kind.prefix(), i + 1));
+                r.links[i].set_standard_param(*kind, v);
+            }
         }
         r
     }
@@ -866,22 +1023,6 @@ pub(crate) fn parse_gravity_override(
 }
 
 /// m·r and the inertia about the frame origin, I_O = I_C + m (rᵀr 1 − r rᵀ).
-pub(crate) fn steiner(m: &Poly, r: &[Poly; 3], ic: &[[Poly; 3]; 3]) -> ([Poly; 3], [[Poly; 3]; 3]) {
-    let mr: [Poly; 3] = std::array::from_fn(|i| m * &r[i]);
-    let rr: Poly = r.iter().map(|x| x * x).sum();
-    let io = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            let shift = if i == j {
-                &rr - &(&r[i] * &r[j])
-            } else {
-                -&(&r[i] * &r[j])
-            };
-            &ic[i][j] + &(m * &shift)
-        })
-    });
-    (mr, io)
-}
-
 pub(crate) fn latex_name(name: &str) -> String {
     // m1 → m_{1}, I2 → I_{2}, l1 → l_{1}; keep anything else verbatim (underscores escaped).
     let split = name

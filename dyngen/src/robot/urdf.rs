@@ -27,7 +27,7 @@
 //!   [`LoadOptions::gravity`].
 //! - Numbers are exact: a decimal is its rational; an rpy angle within 1e-12 of a multiple of
 //!   π/2 is that multiple (exact 0/±1), any other angle an exact rational point of the unit
-//!   circle (see [`super::rational_point`]), so constant angles add no symbols. An axis of
+//!   circle (`rational_point`), so constant angles add no symbols. An axis of
 //!   length exactly 1 or along a coordinate axis is exact; any other direction is normalised
 //!   through two constant angles, so it is still exactly a unit vector.
 //! - `<inertial>`: `<origin xyz rpy>` of the inertial frame in the link frame, `<mass value>`,
@@ -43,15 +43,16 @@
 //!   `<sensor>`, `<safety_controller>`, `<calibration>`, meshes, namespaced tags) is ignored.
 
 use super::{
-    classify_angle, latex_name, rational_point, steiner, AngleTrig, JointVar, Keep, Limits, Link,
+    classify_angle, latex_name, rational_point, AngleTrig, JointVar, Keep, Limits, Link,
     LoadOptions, Param, Placement, Robot,
 };
 use crate::error::{Diagnostic, Pos};
 use crate::expr;
-use crate::kinematics::{axis_rotation, mat_mul, rpy_rotation, transpose, vadd, Frame, M3, V3};
 use crate::poly::{Poly, Var, Q};
 use crate::robot::JointKind;
 use crate::settings::{Face, Setting};
+use crate::spatial::Inertial;
+use crate::spatial::{axis_rotation, mat_mul, rpy_rotation, transpose, Frame, M3, V3};
 use crate::symbols::{Role, Symbols};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
@@ -838,7 +839,7 @@ impl Walk<'_, '_, '_> {
         warnings: &mut Vec<String>,
     ) -> R<Vec<Link>> {
         let (links, joints) = (&self.tree.links, &self.tree.joints);
-        let mut bodies: Vec<Body> = (0..=out.len()).map(|_| Body::new()).collect();
+        let mut bodies: Vec<Body> = (0..=out.len()).map(|_| Body::default()).collect();
         for &l in order {
             let (b, t) = place[l].as_ref().expect("placed");
             if *b > 0 {
@@ -857,7 +858,7 @@ impl Walk<'_, '_, '_> {
                     self.rd.file, links[joints[coords[i]].child].name, joints[coords[i]].name
                 ));
             }
-            body.set_inertials(l);
+            l.inertial = body.inertial.clone();
         }
         Ok(out_links)
     }
@@ -1246,11 +1247,7 @@ fn coordinate_link(
         sin_theta,
         cos_alpha: Poly::one(),
         sin_alpha: Poly::zero(),
-        mass: Poly::zero(),
-        com: Default::default(),
-        inertia: Default::default(),
-        first_moment: Default::default(),
-        inertia_origin: Default::default(),
+        inertial: Inertial::default(),
         viscous,
         coulomb,
         motor: motors.get(&jt.name).cloned(),
@@ -1301,53 +1298,12 @@ fn transmissions(rd: &Reader, robot: Node) -> R<HashMap<String, (Poly, Poly)>> {
     Ok(motors)
 }
 
-/// One moving link being assembled: mass, first moment and inertia about its frame origin.
+/// One moving link being assembled: the sum of the inertials merged into it, about its frame
+/// origin, and how many there were.
+#[derive(Default)]
 struct Body {
-    mass: Poly,
-    h: V3,
-    io: M3,
+    inertial: Inertial,
     inertials: usize,
-}
-
-impl Body {
-    fn new() -> Body {
-        Body {
-            mass: Poly::zero(),
-            h: Default::default(),
-            io: Default::default(),
-            inertials: 0,
-        }
-    }
-
-    /// Writes the body's inertial data into its link, with the CoM and the inertia about it
-    /// where the mass is a non-zero number.
-    fn set_inertials(&self, l: &mut Link) {
-        l.mass = self.mass.clone();
-        l.first_moment = self.h.clone();
-        l.inertia_origin = self.io.clone();
-        match self.mass.as_constant() {
-            Some(m) if !m.is_zero() => {
-                let inv = m.recip().expect("non-zero");
-                let c: V3 = std::array::from_fn(|k| self.h[k].scale(&inv));
-                let cc: Poly = c.iter().map(|x| x * x).sum();
-                l.inertia = std::array::from_fn(|a| {
-                    std::array::from_fn(|b| {
-                        let shift = if a == b {
-                            &cc - &(&c[a] * &c[b])
-                        } else {
-                            -&(&c[a] * &c[b])
-                        };
-                        &self.io[a][b] - &(&self.mass * &shift)
-                    })
-                });
-                l.com = c;
-            }
-            _ => {
-                l.com = Default::default();
-                l.inertia = self.io.clone();
-            }
-        }
-    }
 }
 
 /// Adds one link's `<inertial>` (if any), placed at `t` in the body frame.
@@ -1422,10 +1378,7 @@ fn add_inertial(
     let mp = Poly::constant(m);
     // Rotate into body axes and shift to the body origin: I_O += R I Rᵀ + m (rᵀr 1 − r rᵀ).
     let rot = mat_mul(&mat_mul(&f.r, &ic), &transpose(&f.r));
-    let (h, io) = steiner(&mp, &f.p, &rot);
-    body.mass += &mp;
-    body.h = vadd(&body.h, &h);
-    body.io = std::array::from_fn(|a| std::array::from_fn(|c| &body.io[a][c] + &io[a][c]));
+    body.inertial = body.inertial.plus(&Inertial::from_com(mp, &f.p, &rot));
     body.inertials += 1;
     Ok(())
 }

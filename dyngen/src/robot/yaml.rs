@@ -6,13 +6,14 @@
 use super::raw::{RawLimits, RawLink, RawMotor, RawParam, RawRobot, RawScalar};
 use super::{
     classify_angle, inertia, is_reserved, joint_variables, latex_name, mat4, normalise_angle_key,
-    parse_gravity_override, parse_with, snap_angle, steiner, urdf, vec3, AngleTrig, ConstAngle,
-    Ctx, JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot,
+    parse_gravity_override, parse_with, snap_angle, urdf, vec3, AngleTrig, ConstAngle, Ctx,
+    JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot,
 };
 use crate::error::Diagnostic;
 use crate::expr;
 use crate::poly::{Poly, Var, Q};
 use crate::settings::Setting;
+use crate::spatial::Inertial;
 use crate::symbols::{Role, Symbols};
 use std::collections::HashMap;
 
@@ -352,7 +353,6 @@ impl LinkReader<'_> {
             ),
         };
         let motor = rl.motor.as_ref().map(|m| self.motor(m, k)).transpose()?;
-        let (first_moment, inertia_origin) = steiner(&mass, &com, &inertia);
         Ok(Link {
             name: rl.name.clone(),
             joint: rl.joint,
@@ -367,11 +367,7 @@ impl LinkReader<'_> {
             sin_theta,
             cos_alpha,
             sin_alpha,
-            mass,
-            com,
-            inertia,
-            first_moment,
-            inertia_origin,
+            inertial: Inertial::from_com(mass, &com, &inertia),
             viscous,
             coulomb,
             motor,
@@ -402,13 +398,13 @@ impl LinkReader<'_> {
             )?,
             None => Default::default(),
         };
-        let mut rot = crate::kinematics::Frame::identity().r;
+        let mut rot = crate::spatial::Frame::identity().r;
         if let Some(v) = rpy {
             let mut cs = Vec::with_capacity(3);
             for (s, label) in v.items.iter().zip(["phi", "chi", "psi"]) {
                 cs.push(self.angle(s, label, k)?);
             }
-            rot = crate::kinematics::rpy_rotation(cs.try_into().expect("three angles"));
+            rot = crate::spatial::rpy_rotation(cs.try_into().expect("three angles"));
         }
         let axis = match &rl.axis {
             None => [Poly::zero(), Poly::zero(), Poly::one()],

@@ -10,7 +10,7 @@ use rand::Rng;
 /// not use it).
 pub fn numeric_rank(r: &Robot, reg: &Regressor, rng: &mut impl Rng) -> usize {
     let mut params = r.param_values(&[]).expect("values");
-    for p in &r.params {
+    for p in r.params() {
         params
             .entry(p.var)
             .or_insert_with(|| rng.gen_range(0.5..2.0));
