@@ -5,7 +5,7 @@
 //! Every call must return (a result or an error) without panicking, within its budget.
 //!
 //! The case counts are kept small so that the suite runs in seconds in a debug build;
-//! `PROPTEST_CASES=1000 cargo test -p dyngen --test fuzz` fuzzes longer.
+//! `PROPTEST_CASES=1000 cargo test -p dyngen-cli --test all fuzz::` fuzzes longer.
 
 use dyngen::codegen::{self, expand::expand, Options};
 use dyngen::{LoadOptions, Robot, SymbolicModel};

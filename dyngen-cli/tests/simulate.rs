@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::Output;
 
-mod common;
+use crate::common;
 use common::dyngen;
 
 fn out_path(test: &str, name: &str) -> String {

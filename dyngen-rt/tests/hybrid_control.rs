@@ -12,7 +12,7 @@
 //! - PUMA 560 (generated, viscous friction) sliding on a table at 0.1 m/s pressing 20 N:
 //!   after 1 s, ‖s − s_d‖ < 1e-6 (m, rad) and ‖λ − λ_d‖ < 1e-6 (N, N·m); max |φ| < 1e-9.
 
-mod common;
+use crate::common;
 
 use common::{planar_ik, Planar2, Rng};
 use dyngen_rt::adapters::WithFriction;

@@ -1,6 +1,6 @@
 //! Operational-space model on the hand-written planar arm (task [x, y]).
 
-mod common;
+use crate::common;
 
 use common::PLANAR2;
 use dyngen_rt::linalg::{mat_mul, mat_vec, transpose, Lu};

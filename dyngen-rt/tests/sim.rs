@@ -1,6 +1,6 @@
 //! Simulation tests on the hand-written course planar arm (independent of the generator).
 
-mod common;
+use crate::common;
 
 use common::{Planar2, PLANAR2};
 use dyngen_rt::adapters::WithFriction;

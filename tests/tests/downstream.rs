@@ -1,7 +1,7 @@
 //! Descriptions written the way outside users write them (not in `robots/`), which broke
 //! dyngen before being fixed here.
 
-mod common;
+use crate::common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::regressor::Regressor;
 use dyngen::{LoadOptions, Robot, SymbolicModel};

@@ -2,7 +2,7 @@
 //! from the literature, the numeric rank of stacked regressors, and the course's π for the
 //! planar arm "by inspection".
 
-mod common;
+use crate::common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::linsolve::Frac;
 use dyngen::regressor::{by_inspection, ParamKind, Regressor};
