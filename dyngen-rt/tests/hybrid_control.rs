@@ -29,21 +29,21 @@ fn control_law_decouples_motion_and_force() {
     // geometry (k = 2), the torque of the control law gives back [s̈; λ] = u exactly.
     let mut rng = Rng(0x5eed);
     for _ in 0..20 {
-        let a = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.next());
+        let a = SMatrix::<f64, 7, 7>::from_fn(|_, _| rng.uniform());
         let b = a * a.transpose() + SMatrix::identity() * 0.5;
-        let j = SMatrix::<f64, 6, 7>::from_fn(|_, _| rng.next());
-        let n = SVector::<f64, 7>::from_fn(|_, _| rng.next() * 10.0);
-        let jdqd = SVector::<f64, 6>::from_fn(|_, _| rng.next());
-        let tdsd = SVector::<f64, 6>::from_fn(|_, _| rng.next());
-        let q = SMatrix::<f64, 6, 6>::from_fn(|_, _| rng.next()).qr().q();
-        let t = q.fixed_columns::<2>(0) * SMatrix::<f64, 2, 2>::from_fn(|_, _| rng.next());
+        let j = SMatrix::<f64, 6, 7>::from_fn(|_, _| rng.uniform());
+        let n = SVector::<f64, 7>::from_fn(|_, _| rng.uniform() * 10.0);
+        let jdqd = SVector::<f64, 6>::from_fn(|_, _| rng.uniform());
+        let tdsd = SVector::<f64, 6>::from_fn(|_, _| rng.uniform());
+        let q = SMatrix::<f64, 6, 6>::from_fn(|_, _| rng.uniform()).qr().q();
+        let t = q.fixed_columns::<2>(0) * SMatrix::<f64, 2, 2>::from_fn(|_, _| rng.uniform());
         let y = q.fixed_columns::<4>(2)
-            * (SMatrix::<f64, 4, 4>::from_fn(|_, _| rng.next() * 0.3) + SMatrix::identity());
+            * (SMatrix::<f64, 4, 4>::from_fn(|_, _| rng.uniform() * 0.3) + SMatrix::identity());
         let g = TaskGeometry::new(t.into_owned(), y.into_owned()).unwrap();
         let d = TaskSpaceDynamics::from_matrices(b, n, j, jdqd).unwrap();
-        let u_s = SVector::<f64, 2>::from_fn(|_, _| rng.next());
-        let u_l = SVector::<f64, 4>::from_fn(|_, _| rng.next() * 20.0);
-        let tau0 = SVector::<f64, 7>::from_fn(|_, _| rng.next() * 5.0);
+        let u_s = SVector::<f64, 2>::from_fn(|_, _| rng.uniform());
+        let u_l = SVector::<f64, 4>::from_fn(|_, _| rng.uniform() * 20.0);
+        let tau0 = SVector::<f64, 7>::from_fn(|_, _| rng.uniform() * 5.0);
         let (tau, h_int) = d.torque(&g, &tdsd, &u_s, &u_l, &tau0);
         let (sdd, lambda) = d.contact_response(&g, &tdsd, &tau).unwrap();
         assert!(
@@ -296,9 +296,9 @@ fn generated_planar2_agrees_with_the_hand_written_model() {
     };
     let mut rng = Rng(7);
     for _ in 0..50 {
-        let q = [rng.next() * 3.0, rng.next() * 3.0];
-        let qd = [rng.next() * 2.0, rng.next() * 2.0];
-        let qdd = [rng.next(), rng.next()];
+        let q = [rng.uniform() * 3.0, rng.uniform() * 3.0];
+        let qd = [rng.uniform() * 2.0, rng.uniform() * 2.0];
+        let qdd = [rng.uniform(), rng.uniform()];
         let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
         assert!(close(
             &gen.inverse_dynamics(&q, &qd, &qdd),

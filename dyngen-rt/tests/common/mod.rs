@@ -189,7 +189,7 @@ pub fn planar_ik(m: &Planar2, x: f64, y: f64) -> [f64; 2] {
 pub struct Rng(pub u64);
 
 impl Rng {
-    pub fn next(&mut self) -> f64 {
+    pub fn uniform(&mut self) -> f64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
