@@ -498,6 +498,44 @@ fn numeric_inertia_not_positive_semi_definite() {
     );
 }
 
+/// The same tolerance as URDF's: a principal moment negative by round-off (here −1e-12, within
+/// 1e-9 of the largest) is clamped to 0 with one warning, as the URDF reader does; beyond it,
+/// an error.
+#[test]
+fn numeric_inertia_with_a_round_off_negative_moment_is_clamped() {
+    let text = edit(
+        "inertia: [0.1, 0.2, 0.25, 0, 0, 0]",
+        "inertia: [0.3, 0.3, -1e-12, 0, 0, 0]",
+    );
+    let r = load(&text).expect("a round-off negative moment is accepted");
+    let clamped: Vec<&String> = r
+        .warnings()
+        .iter()
+        .filter(|w| w.contains("clamped"))
+        .collect();
+    assert_eq!(clamped.len(), 1, "{:?}", r.warnings());
+    assert!(clamped[0].starts_with("arm.yaml:26:14:"), "{}", clamped[0]);
+    assert!(clamped[0].contains("-1.000e-12"), "{}", clamped[0]);
+    let ic = r.links()[1].inertia_com().expect("numeric mass");
+    let num = |p: &dyngen::Poly| p.as_constant().expect("numeric").to_f64();
+    assert!(
+        num(&ic[2][2]).abs() < 1e-24,
+        "I_zz raised to 0: {}",
+        num(&ic[2][2])
+    );
+    assert!(
+        (num(&ic[0][0]) - (0.3 + 1e-12)).abs() < 1e-16,
+        "{}",
+        num(&ic[0][0])
+    );
+    let beyond = edit(
+        "inertia: [0.1, 0.2, 0.25, 0, 0, 0]",
+        "inertia: [0.3, 0.3, -1e-6, 0, 0, 0]",
+    );
+    let e = load(&beyond).expect_err("beyond round-off");
+    assert!(e.to_string().contains("not positive semi-definite"), "{e}");
+}
+
 #[test]
 fn numeric_inertia_breaking_the_triangle_inequality_is_a_warning() {
     let bad = edit(

@@ -982,21 +982,53 @@ pub(crate) fn principal_moments(f: &[[f64; 3]; 3]) -> [f64; 3] {
     [a[0][0], a[1][1], a[2][2]]
 }
 
-/// The smallest principal moment of a symmetric 3×3 tensor.
-pub(crate) fn least_principal_moment(f: &[[f64; 3]; 3]) -> f64 {
-    principal_moments(f)
-        .into_iter()
-        .fold(f64::INFINITY, f64::min)
+/// A numeric inertia tensor as both readers check it (YAML and URDF alike).
+pub(crate) struct TensorCheck {
+    /// The principal moments, ascending.
+    pub moments: [f64; 3],
+    /// A negative principal moment within round-off (1e-9 of the largest, or the moment of
+    /// the body's mass at 1 µm, m · 1e-12 kg m², for the near-zero tensors published files
+    /// round to ±1e-20), clamped to 0 by raising the diagonal by its magnitude; 0 if none.
+    pub clamp: f64,
 }
 
-/// How negative a principal moment may be and still be round-off: 1e-9 of the largest
-/// principal moment, or the moment of the body's mass at 1 µm (m · 1e-12 kg m²), for the
-/// near-zero tensors that published files round to ±1e-20.
-pub(crate) fn round_off_moment(f: &[[f64; 3]; 3], mass: f64) -> f64 {
-    let scale = principal_moments(f)
-        .iter()
-        .fold(0.0f64, |a, b| a.max(b.abs()));
-    (1e-9 * scale).max(1e-12 * mass.abs())
+impl TensorCheck {
+    /// Checks the tensor `f` of a body of mass `mass`: `Err` with the principal moments
+    /// (ascending) when it is not positive semi-definite beyond round-off.
+    pub fn of(f: &[[f64; 3]; 3], mass: f64) -> std::result::Result<TensorCheck, [f64; 3]> {
+        let mut moments = principal_moments(f);
+        moments.sort_by(|a, b| a.total_cmp(b));
+        let scale = moments.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let tol = (1e-9 * scale).max(1e-12 * mass.abs());
+        match moments[0] {
+            least if least < -tol => Err(moments),
+            least if least < 0.0 => Ok(TensorCheck {
+                moments,
+                clamp: -least,
+            }),
+            _ => Ok(TensorCheck {
+                moments,
+                clamp: 0.0,
+            }),
+        }
+    }
+
+    /// Whether the moments break the triangle inequality I1 + I2 ≥ I3 by more than 1e-9 of the
+    /// largest (no rigid body has such moments, but the course's planar links and much
+    /// published data do).
+    pub fn breaks_triangle(&self) -> bool {
+        let ev = &self.moments;
+        let scale = ev.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        ev[0] + ev[1] < ev[2] - 1e-9 * scale
+    }
+
+    /// The warning line for a clamped tensor, `at` its position.
+    pub fn clamp_warning(&self, at: &str, what: &str) -> String {
+        format!(
+            "{at}: the inertia tensor in {what} has a round-off principal moment {:.3e}: clamped to 0 (diagonal raised by {:.3e})",
+            -self.clamp, self.clamp
+        )
+    }
 }
 
 /// The gravity vector of `LoadOptions::gravity`, each component parsed over `resolve`.
@@ -1135,7 +1167,7 @@ fn inertia(
     warnings: &mut Vec<String>,
 ) -> std::result::Result<[[Poly; 3]; 3], Diagnostic> {
     let what = format!("`inertia` of {lname}");
-    let (m, pos): ([[Poly; 3]; 3], Pos) = match ri {
+    let (mut m, pos): ([[Poly; 3]; 3], Pos) = match ri {
         RawInertia::Six(v) => {
             if v.items.len() != 6 {
                 return Err(ctx
@@ -1193,19 +1225,23 @@ fn inertia(
         .collect();
     if let Some(v) = num.filter(|_| check) {
         let f: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| v[3 * a + b]));
-        let mut ev = principal_moments(&f);
-        ev.sort_by(|a, b| a.total_cmp(b));
-        let tol = round_off_moment(&f, mass.unwrap_or(0.0));
-        if ev[0] < -tol {
-            return Err(ctx
-                .diag(pos, format!("{what} is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})", ev[0], ev[1], ev[2]))
-                .with_hint("check the signs of the products of inertia: the entries are the tensor's (Ixy = −∫xy dm); `inertia_check: false` on the link accepts published data as they are"));
+        let checked = TensorCheck::of(&f, mass.unwrap_or(0.0)).map_err(|ev| {
+            ctx.diag(pos, format!("{what} is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})", ev[0], ev[1], ev[2]))
+                .with_hint("check the signs of the products of inertia: the entries are the tensor's (Ixy = −∫xy dm); `inertia_check: false` on the link accepts published data as they are")
+        })?;
+        let at = format!("{}:{}:{}", ctx.file, pos.line, pos.col);
+        if checked.clamp > 0.0 {
+            let shift = Poly::constant(Q::from_f64(checked.clamp));
+            for (k, row) in m.iter_mut().enumerate() {
+                row[k] = &row[k] + &shift;
+            }
+            warnings.push(checked.clamp_warning(&at, &what));
         }
-        let scale = ev.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        if ev[0] + ev[1] < ev[2] - 1e-9 * scale {
+        if checked.breaks_triangle() {
+            let ev = checked.moments;
             warnings.push(format!(
-                "{}:{}:{}: {what} breaks the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e} (no rigid body has these moments; accepted as given; check the values, which are about the centre of mass, or add `inertia_check: false` to the link to silence this)",
-                ctx.file, pos.line, pos.col, ev[0], ev[1], ev[2]
+                "{at}: {what} breaks the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e} (no rigid body has these moments; accepted as given; check the values, which are about the centre of mass, or add `inertia_check: false` to the link to silence this)",
+                ev[0], ev[1], ev[2]
             ));
         }
     }

@@ -1355,22 +1355,16 @@ fn add_inertial(
     // Positive semi-definite up to round-off, which is clamped (a published tensor may fail
     // the triangle inequality; URDF has no way to say so knowingly, so that is not checked).
     let f: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| ic[a][b].to_f64()));
-    let least = super::least_principal_moment(&f);
-    if least < 0.0 {
-        let tol = super::round_off_moment(&f, m.to_f64());
-        if least < -tol {
-            return Err(rd
-                .at(in_el, format!("the inertia tensor in {what} is not positive semi-definite (smallest principal moment {least:.6e})"))
-                .with_hint("the entries are the tensor's (ixy = −∫xy dm); check their signs and values"));
-        }
-        let shift = Q::from_f64(-least);
+    let checked = super::TensorCheck::of(&f, m.to_f64()).map_err(|ev| {
+        rd.at(in_el, format!("the inertia tensor in {what} is not positive semi-definite (smallest principal moment {:.6e})", ev[0]))
+            .with_hint("the entries are the tensor's (ixy = −∫xy dm); check their signs and values")
+    })?;
+    if checked.clamp > 0.0 {
+        let shift = Q::from_f64(checked.clamp);
         for (k, row) in ic.iter_mut().enumerate() {
             row[k] = &row[k] + &shift;
         }
-        warnings.push(format!(
-            "{}: the inertia tensor in {what} has a round-off principal moment {least:.3e}: clamped to 0 (diagonal raised by {:.3e})",
-            rd.pos_label(in_el), -least
-        ));
+        warnings.push(checked.clamp_warning(&rd.pos_label(in_el), &what));
     }
     let ic: M3 = std::array::from_fn(|a| std::array::from_fn(|b| Poly::constant(ic[a][b].clone())));
     let o = origin_frame(rd, rd.child(inl, "origin"), &what, pi)?;
