@@ -917,30 +917,56 @@ impl Robot {
     }
 }
 
-/// The joint variables of a chain, created in chain order (so that their indices are
-/// stable): for joint i labelled k, the angle `c{k}`, `s{k}` of a revolute joint or the
-/// displacement `d{k}` of a prismatic one. Both readers create the symbols in one order: π,
-/// the parameters, these, per link q̇, q̈ and sgn q̇, then the contact wrench.
-pub(crate) fn joint_variables(
-    symbols: &mut Symbols,
-    joints: &[(JointKind, String)],
-) -> Vec<JointVar> {
-    joints
-        .iter()
-        .enumerate()
-        .map(|(i, (kind, k))| match kind {
-            JointKind::Revolute => JointVar::Revolute {
-                angle: symbols.add_angle(
-                    (&format!("c{k}"), &format!("c_{{{k}}}")),
-                    (&format!("s{k}"), &format!("s_{{{k}}}")),
-                    Role::JointAngle(i),
-                ),
-            },
-            JointKind::Prismatic => JointVar::Prismatic {
-                d: symbols.add_plain(&format!("d{k}"), &format!("d_{{{k}}}"), Role::JointDisp(i)),
-            },
-        })
-        .collect()
+/// The symbols of a robot being read, created in the one order both readers follow (so that
+/// the same chain gets the same symbols from YAML and URDF): π ([`SymbolOrder::new`]), the
+/// parameters, the joint variables ([`SymbolOrder::joint_variables`]), per link q̇, q̈ and
+/// sgn q̇ as the links are read, and the contact wrench last ([`SymbolOrder::finish`]).
+pub(crate) struct SymbolOrder {
+    /// The table so far.
+    pub symbols: Symbols,
+    /// The symbol π.
+    pub pi: Var,
+}
+
+impl SymbolOrder {
+    /// A table holding π.
+    pub fn new() -> SymbolOrder {
+        let mut symbols = Symbols::new();
+        let pi = symbols.add_plain("pi", "\\pi", Role::Param);
+        SymbolOrder { symbols, pi }
+    }
+
+    /// The joint variables of a chain, in chain order: for joint i labelled k, the angle
+    /// `c{k}`, `s{k}` of a revolute joint or the displacement `d{k}` of a prismatic one.
+    pub fn joint_variables(&mut self, joints: &[(JointKind, String)]) -> Vec<JointVar> {
+        let symbols = &mut self.symbols;
+        joints
+            .iter()
+            .enumerate()
+            .map(|(i, (kind, k))| match kind {
+                JointKind::Revolute => JointVar::Revolute {
+                    angle: symbols.add_angle(
+                        (&format!("c{k}"), &format!("c_{{{k}}}")),
+                        (&format!("s{k}"), &format!("s_{{{k}}}")),
+                        Role::JointAngle(i),
+                    ),
+                },
+                JointKind::Prismatic => JointVar::Prismatic {
+                    d: symbols.add_plain(
+                        &format!("d{k}"),
+                        &format!("d_{{{k}}}"),
+                        Role::JointDisp(i),
+                    ),
+                },
+            })
+            .collect()
+    }
+
+    /// The finished table, with the contact wrench h = (f, μ) added last.
+    pub fn finish(mut self) -> (Symbols, [Var; 6]) {
+        let wrench = self.symbols.add_wrench();
+        (self.symbols, wrench)
+    }
 }
 
 /// The principal moments (eigenvalues) of a symmetric 3×3 tensor.

@@ -570,10 +570,8 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
     let (links, joints) = (&tree.links, &tree.joints);
     let (root, path, tip) = chain(&rd, &tree, opts)?;
 
-    // Symbols, in the order the YAML reader creates them: π, parameters, joint variables,
-    // per link q̇, q̈, sgn q̇, then the wrench.
-    let mut symbols = Symbols::new();
-    let pi = symbols.add_plain("pi", "\\pi", Role::Param);
+    let mut order = super::SymbolOrder::new();
+    let pi = order.pi;
     let locks = parse_locks(&rd, &tree, opts, pi)?;
     let mut on_path = vec![false; joints.len()];
     for &j in &path {
@@ -593,7 +591,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             ))
             .with_hint(format!("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain (and not locked); choose the chain with {} and {}", rd.face.spell(Setting::Root("LINK")), rd.face.spell(Setting::Tip("LINK")))));
     }
-    let params = gravity_param(file, opts, pi, &mut symbols)?;
+    let params = gravity_param(file, opts, pi, &mut order.symbols)?;
     let g = if params[0].substituted {
         params[0].value.clone().expect("substituted")
     } else {
@@ -613,7 +611,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
             (kind, k.clone())
         })
         .collect();
-    let qvars = super::joint_variables(&mut symbols, &kinds);
+    let qvars = order.joint_variables(&kinds);
     let motors = transmissions(&rd, robot_el)?;
     let mut warnings = Vec::new();
     let walk = Walk {
@@ -625,10 +623,11 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         motors: &motors,
         pi,
     };
-    let order = tree.preorder(root);
-    let (place, coordinate_links) = walk.place(root, &order, &mut symbols, &mut warnings)?;
+    let preorder = tree.preorder(root);
+    let (place, coordinate_links) =
+        walk.place(root, &preorder, &mut order.symbols, &mut warnings)?;
     let out_links =
-        walk.carry_inertials(&order, &place, coordinate_links, &coords, &mut warnings)?;
+        walk.carry_inertials(&preorder, &place, coordinate_links, &coords, &mut warnings)?;
     let (_, t_tip) = place[tip].clone().expect("placed");
     let tool = (t_tip != Frame::identity()).then(|| t_tip.to_mat4());
     let gravity = match &opts.gravity {
@@ -636,7 +635,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
         None => [Poly::zero(), Poly::zero(), -&g],
     };
 
-    let wrench = symbols.add_wrench();
+    let (symbols, wrench) = order.finish();
     Ok(Robot {
         name,
         file: file.to_string(),

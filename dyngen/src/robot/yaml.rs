@@ -5,7 +5,7 @@
 
 use super::raw::{RawLimits, RawLink, RawMotor, RawParam, RawRobot, RawScalar};
 use super::{
-    classify_angle, inertia, is_reserved, joint_variables, latex_name, mat4, normalise_angle_key,
+    classify_angle, inertia, is_reserved, latex_name, mat4, normalise_angle_key,
     parse_gravity_override, parse_with, snap_angle, urdf, vec3, AngleTrig, ConstAngle, Ctx,
     JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot,
 };
@@ -21,17 +21,16 @@ type R<T> = std::result::Result<T, Diagnostic>;
 
 pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> R<Robot> {
     refuse_urdf_settings(ctx, opts)?;
-    let mut symbols = Symbols::new();
-    let pi = symbols.add_plain("pi", "\\pi", Role::Param);
-    let params = read_params(ctx, &raw.params, opts, &mut symbols, pi)?;
-    // Joint variables first so that their indices are stable.
+    let mut order = super::SymbolOrder::new();
+    let pi = order.pi;
+    let params = read_params(ctx, &raw.params, opts, &mut order.symbols, pi)?;
     let joints = joint_labels(ctx, &raw)?;
-    let qvars = joint_variables(&mut symbols, &joints);
+    let qvars = order.joint_variables(&joints);
     let mut reader = LinkReader {
         ctx,
         params: &params,
         pi,
-        symbols,
+        order,
         angle_keys: HashMap::new(),
         const_angles: Vec::new(),
         warnings: Vec::new(),
@@ -44,7 +43,7 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> R<Robot> {
         .map(|(i, rl)| reader.link(i, rl, qvars[i]))
         .collect::<R<Vec<Link>>>()?;
     let LinkReader {
-        mut symbols,
+        order,
         const_angles,
         warnings,
         ..
@@ -61,15 +60,15 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> R<Robot> {
                 Some(Poly::var(p.var))
             }
         })?,
-        None => vec3(ctx, &raw.gravity, "`gravity`", &symbols, &params)?,
+        None => vec3(ctx, &raw.gravity, "`gravity`", &order.symbols, &params)?,
     };
     let frame = |m: &Option<_>, what| {
         m.as_ref()
-            .map(|m| mat4(ctx, m, what, &symbols, &params))
+            .map(|m| mat4(ctx, m, what, &order.symbols, &params))
             .transpose()
     };
     let (base, tool) = (frame(&raw.base, "`base`")?, frame(&raw.tool, "`tool`")?);
-    let wrench = symbols.add_wrench();
+    let (symbols, wrench) = order.finish();
     Ok(Robot {
         name: raw.name,
         file: ctx.file.to_string(),
@@ -235,7 +234,7 @@ struct LinkReader<'a> {
     ctx: &'a Ctx<'a>,
     params: &'a [Param],
     pi: Var,
-    symbols: Symbols,
+    order: super::SymbolOrder,
     angle_keys: HashMap<Poly, u32>,
     const_angles: Vec<ConstAngle>,
     warnings: Vec<String>,
@@ -249,7 +248,7 @@ impl LinkReader<'_> {
             self.ctx,
             s,
             &format!("{what} of link {k}"),
-            &self.symbols,
+            &self.order.symbols,
             self.params,
         )
     }
@@ -265,7 +264,7 @@ impl LinkReader<'_> {
                 let idx = match self.angle_keys.get(&key) {
                     Some(&i) => i,
                     None => {
-                        let idx = self.symbols.add_angle(
+                        let idx = self.order.symbols.add_angle(
                             (&format!("c{label}{k}"), &format!("\\cos\\{label}_{{{k}}}")),
                             (&format!("s{label}{k}"), &format!("\\sin\\{label}_{{{k}}}")),
                             Role::ConstAngle,
@@ -289,6 +288,7 @@ impl LinkReader<'_> {
         let (ctx, k) = (self.ctx, i + 1);
         let lname = format!("link {k}");
         let (qd, qdd, sgn) = self
+            .order
             .symbols
             .add_joint_rates(i, rl.joint == JointKind::Prismatic);
         let a = self.value(&rl.a, "`a`", k)?;
@@ -326,7 +326,7 @@ impl LinkReader<'_> {
             ctx,
             &rl.com,
             &format!("`com` of {lname}"),
-            &self.symbols,
+            &self.order.symbols,
             self.params,
         )?;
         let inertia = inertia(
@@ -335,7 +335,7 @@ impl LinkReader<'_> {
             &lname,
             rl.inertia_check,
             mass.as_constant().map(|m| m.to_f64()),
-            &self.symbols,
+            &self.order.symbols,
             self.params,
             &mut self.warnings,
         )?;
@@ -393,7 +393,7 @@ impl LinkReader<'_> {
                 ctx,
                 v,
                 &format!("`origin.xyz` of {lname}"),
-                &self.symbols,
+                &self.order.symbols,
                 self.params,
             )?,
             None => Default::default(),
@@ -413,7 +413,7 @@ impl LinkReader<'_> {
                     ctx,
                     v,
                     &format!("`axis` of {lname}"),
-                    &self.symbols,
+                    &self.order.symbols,
                     self.params,
                 )?;
                 let exact = u
