@@ -69,7 +69,9 @@ pub struct Sample {
 }
 
 /// The result of an identification.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+///
+/// It writes (serde) as an object with these field names.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Identification {
     /// Names of the base parameters (`ZZR1`, `MX2`, …), as in [`Regressor::base_params`].
     pub names: Vec<String>,
@@ -84,6 +86,20 @@ pub struct Identification {
     pub residual: f64,
     /// Problems with the data (poor excitation, rank deficiency); empty when all is well.
     pub warnings: Vec<String>,
+}
+
+impl serde::Serialize for Identification {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Identification", 6)?;
+        st.serialize_field("names", &self.names)?;
+        st.serialize_field("pib", &self.pib)?;
+        st.serialize_field("std_err", &self.std_err)?;
+        st.serialize_field("cond", &self.cond)?;
+        st.serialize_field("residual", &self.residual)?;
+        st.serialize_field("warnings", &self.warnings)?;
+        st.end()
+    }
 }
 
 /// Parameters of an exciting trajectory: per joint a finite Fourier series

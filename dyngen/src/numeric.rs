@@ -10,18 +10,56 @@ use crate::symbols::Role;
 use std::collections::HashMap;
 
 /// A joint state: positions, velocities, accelerations.
+///
+/// With the feature `serialize` it reads from `{"q": […], "qd": […], "qdd": […]}` (`qd` and
+/// `qdd` may be left out; any other key is an error).
 #[derive(Clone, Debug, PartialEq, Default)]
-#[cfg_attr(feature = "serialize", derive(serde::Deserialize))]
-#[cfg_attr(feature = "serialize", serde(deny_unknown_fields))]
 pub struct State {
     /// Joint positions q.
     pub q: Vec<f64>,
     /// Joint velocities q̇ (zero if absent).
-    #[cfg_attr(feature = "serialize", serde(default))]
     pub qd: Vec<f64>,
     /// Joint accelerations q̈ (zero if absent).
-    #[cfg_attr(feature = "serialize", serde(default))]
     pub qdd: Vec<f64>,
+}
+
+// Written out rather than derived, so that no build needs serde's derive macro (and syn for
+// the host) for three small types.
+#[cfg(feature = "serialize")]
+impl<'de> serde::Deserialize<'de> for State {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<State, D::Error> {
+        use serde::de::{Error as _, MapAccess, Visitor};
+        const FIELDS: &[&str] = &["q", "qd", "qdd"];
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = State;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("struct State")
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<State, A::Error> {
+                let mut v: [Option<Vec<f64>>; 3] = [None, None, None];
+                while let Some(key) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+                    let Some(k) = FIELDS.iter().position(|f| *f == key) else {
+                        return Err(A::Error::unknown_field(&key, FIELDS));
+                    };
+                    if v[k].is_some() {
+                        return Err(A::Error::duplicate_field(FIELDS[k]));
+                    }
+                    v[k] = Some(map.next_value()?);
+                }
+                let [q, qd, qdd] = v;
+                Ok(State {
+                    q: q.ok_or_else(|| A::Error::missing_field("q"))?,
+                    qd: qd.unwrap_or_default(),
+                    qdd: qdd.unwrap_or_default(),
+                })
+            }
+        }
+        d.deserialize_struct("State", FIELDS, V)
+    }
 }
 
 impl State {
@@ -204,34 +242,50 @@ fn unbound(robot: &Robot, v: Var) -> Error {
 }
 
 /// The numeric model at one state, as printed by `dyngen eval`.
+///
+/// With the feature `serialize` it writes as a JSON object whose keys are the field names, but
+/// `B`, `C`, `J`, `Y` and `Yb` for the matrices.
 #[derive(Clone, Debug)]
-#[cfg_attr(feature = "serialize", derive(serde::Serialize))]
 pub struct Evaluation {
     /// B(q).
-    #[cfg_attr(feature = "serialize", serde(rename = "B"))]
     pub b: Vec<Vec<f64>>,
     /// C(q, q̇).
-    #[cfg_attr(feature = "serialize", serde(rename = "C"))]
     pub c: Vec<Vec<f64>>,
     /// g(q).
     pub g: Vec<f64>,
     /// τ = B q̈ + C q̇ + g (+ friction when asked).
     pub tau: Vec<f64>,
     /// Geometric Jacobian of the end effector, 6×n (rows v then ω).
-    #[cfg_attr(feature = "serialize", serde(rename = "J"))]
     pub j: Vec<Vec<f64>>,
     /// End-effector pose, 4×4.
     pub pose: Vec<Vec<f64>>,
     /// Regressor Y(q, q̇, q̈), n×p (friction columns included when the robot declares friction).
-    #[cfg_attr(feature = "serialize", serde(rename = "Y"))]
     pub y: Vec<Vec<f64>>,
     /// Standard parameters π from the description.
     pub pi: Vec<f64>,
     /// Base regressor Y_b, n×p_b.
-    #[cfg_attr(feature = "serialize", serde(rename = "Yb"))]
     pub yb: Vec<Vec<f64>>,
     /// Base parameters π_b = K π.
     pub pib: Vec<f64>,
+}
+
+#[cfg(feature = "serialize")]
+impl serde::Serialize for Evaluation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Evaluation", 10)?;
+        st.serialize_field("B", &self.b)?;
+        st.serialize_field("C", &self.c)?;
+        st.serialize_field("g", &self.g)?;
+        st.serialize_field("tau", &self.tau)?;
+        st.serialize_field("J", &self.j)?;
+        st.serialize_field("pose", &self.pose)?;
+        st.serialize_field("Y", &self.y)?;
+        st.serialize_field("pi", &self.pi)?;
+        st.serialize_field("Yb", &self.yb)?;
+        st.serialize_field("pib", &self.pib)?;
+        st.end()
+    }
 }
 
 /// Everything `evaluate` needs, derived once.
