@@ -13,7 +13,7 @@ out=$(mktemp -d)
 bash "$shared/casadi-bench/run.sh" "$model" > "$out/casadi.txt"
 bash "$shared/pinocchio-bench/run.sh" "$model" > "$out/pinocchio.txt"
 (cd "$root" && RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR="$root/target/native" \
-  cargo bench -q -p generated-examples --bench peers -- --warm-up-time 1 --measurement-time 3 \
+  cargo bench -q -p generated-examples --features bench --bench peers -- --warm-up-time 1 --measurement-time 3 \
   --output-format bencher) > "$out/dyngen.txt"
 (cd "$root" && cargo run -q --release -p dyngen --example deriv_ops -- \
   generated-examples/benches/puma560_rigid.yaml) > "$out/ops.txt"

@@ -5,7 +5,7 @@
 //! placements, `Vec` results), and `reference_rnea`/`reference_crba`, a tuned link-frame,
 //! allocation-free, const-generic RNEA and CRBA (`reference/mod.rs`).
 //!
-//! `cargo bench -p generated-examples --bench dynamics -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p generated-examples --features bench --bench dynamics -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::{LoadOptions, Robot};

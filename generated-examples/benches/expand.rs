@@ -7,7 +7,7 @@
 //!
 //! ```sh
 //! CARGO_PROFILE_BENCH_DEBUG_ASSERTIONS=true CARGO_PROFILE_BENCH_OVERFLOW_CHECKS=true \
-//!   cargo bench -p generated-examples --bench expand
+//!   cargo bench -p generated-examples --features bench --bench expand
 //! ```
 
 use criterion::{criterion_group, criterion_main, Criterion};

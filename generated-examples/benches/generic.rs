@@ -2,7 +2,7 @@
 //! (four states) against four calls on `f64`, and on `wide::f32x8` (eight states) against
 //! eight calls on `f32`. Each iteration takes the next of 1024 random states.
 //!
-//! `cargo bench -p generated-examples --bench generic -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p generated-examples --features bench --bench generic -- --warm-up-time 1 --measurement-time 3`
 //! (add `RUSTFLAGS="-C target-cpu=native"` for AVX: without it, x86-64 has 2-lane SSE2 and
 //! `wide` runs each 4-lane operation as two).
 

@@ -2,7 +2,7 @@
 //! (`dyngen_tests::chain_yaml`), the time of the whole module (`codegen::lower` and its source)
 //! and the operation counts (`+ − × ÷`) of the dynamics functions, printed as a table first.
 //!
-//! `cargo bench -p generated-examples --bench growth`
+//! `cargo bench -p generated-examples --features bench --bench growth`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::codegen::{self, Func, Options};

@@ -5,7 +5,7 @@
 //! for free. Run it beside `../shared/pinocchio-bench/run.sh` and `../shared/casadi-bench/run.sh`
 //! in the same sitting.
 //!
-//! `cargo bench -p generated-examples --bench peers -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p generated-examples --features bench --bench peers -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::{Rng, SeedableRng};

@@ -2,7 +2,7 @@
 //! derive, render / evaluate / emit) for the chains of the published URDF files in
 //! ../shared/urdf/ that a user would pick (release).
 //!
-//! `cargo bench -p dyngen --bench urdf_files`
+//! `cargo bench -p generated-examples --features bench --bench urdf_files`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::numeric::{Evaluator, State};
