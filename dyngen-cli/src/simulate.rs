@@ -1,5 +1,5 @@
 //! Simulation of a robot known only at run time (`dyngen simulate`): the lowered expression
-//! graphs of [`dyngen::codegen::lower`] are interpreted behind the [`dyngen_rt::Model`] trait and
+//! graphs of [`dyngen::codegen::lower`](fn@dyngen::codegen::lower) are interpreted behind the [`dyngen_rt::Model`] trait and
 //! integrated by [`dyngen_rt::sim`], with the trajectory written as CSV and plotted as SVG.
 //!
 //! The interpreter evaluates the same graphs the code generator emits, so a simulation here
@@ -41,7 +41,7 @@ impl Interpreter {
     ///
     /// # Errors
     /// [`Error::Invalid`] when a symbol has no value (name it with `--set NAME=VALUE`), or
-    /// any error of [`codegen::lower`].
+    /// any error of [`codegen::lower`](fn@codegen::lower).
     pub fn new(robot: &Robot) -> Result<Interpreter> {
         let lowered = codegen::lower(robot)?;
         if !lowered.params.is_empty() {
