@@ -342,9 +342,11 @@ impl Poly {
         }
     }
 
-    /// The exact quotient `self / d`: `Some(q)` with `q · d == self`, `None` where `d` is zero
-    /// or does not divide `self`. Constant and one-term divisors divide term by term; others
-    /// (free of angles) by long division, and the quotient is checked by multiplying back.
+    /// The exact quotient `self / d`: `Some(q)` with `q · d == self`, or `None`. Constant and
+    /// one-term divisors divide term by term; others (free of angles) by long division on the
+    /// graded leading term, bounded in steps, and the quotient is checked by multiplying back.
+    /// So `Some` is always right; `None` means that `d` is zero, has an angle, does not divide
+    /// `self`, or needs more steps than the bound (4 per term of `self`, plus 16).
     pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
         if d.is_zero() {
             return None;
@@ -770,6 +772,22 @@ mod tests {
     }
     fn x(k: u32) -> Poly {
         Poly::var(Var::plain(k))
+    }
+
+    #[test]
+    fn exact_division_is_checked_and_refuses_what_does_not_divide() {
+        let (m1, m2, a, b) = (x(1), x(2), x(3), x(4));
+        let h = &(&m1 * &a) + &(&m1 * &b);
+        assert_eq!(h.div_exact(&m1), Some(&a + &b));
+        let m = &m1 + &m2;
+        let mr = &(&m * &a) + &(&m * &(&b * &b));
+        assert_eq!(mr.div_exact(&m), Some(&a + &(&b * &b)));
+        assert_eq!(mr.div_exact(&Poly::int(2)), Some(mr.scale(&Q::frac(1, 2))));
+        assert_eq!(a.div_exact(&m1), None);
+        assert_eq!((&a + &Poly::one()).div_exact(&m), None);
+        assert_eq!(a.div_exact(&Poly::zero()), None);
+        assert_eq!(a.div_exact(&c(1)), None, "no division by angles");
+        assert_eq!(Poly::zero().div_exact(&m), Some(Poly::zero()));
     }
 
     /// One simultaneous pass equals the two substitutions in turn (the values do not contain
