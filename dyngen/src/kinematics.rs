@@ -94,18 +94,6 @@ impl Kinematics {
         Kinematics { frames, axes, ee }
     }
 
-    /// p_{l_i}: the centre of mass of link `i` (0-based), world frame; `None` where the
-    /// link's centre of mass is not a polynomial ([`crate::robot::Link::com`]).
-    pub fn com(&self, robot: &Robot, i: usize) -> Option<V3> {
-        Some(self.frames[i + 1].apply(&robot.links[i].com()?))
-    }
-
-    /// The columns of J_P^{(l_i)} and J_O^{(l_i)} (position and orientation Jacobians of the
-    /// centre of mass of link `i`, 0-based), world frame; columns j > i are zero.
-    pub fn link_jacobians(&self, robot: &Robot, i: usize) -> Option<(Vec<V3>, Vec<V3>)> {
-        Some(self.point_jacobian(robot, &self.com(robot, i)?, i + 1))
-    }
-
     /// Linear and angular Jacobian columns of a point moved by the first `upto` joints.
     fn point_jacobian(&self, robot: &Robot, point: &V3, upto: usize) -> (Vec<V3>, Vec<V3>) {
         let n = robot.n();

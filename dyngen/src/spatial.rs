@@ -309,15 +309,4 @@ impl Inertial {
             .chain(self.first_moment.iter())
             .chain(self.inertia_origin.iter().flatten())
     }
-
-    /// The data with each polynomial mapped by `f`.
-    pub fn map(&self, mut f: impl FnMut(&Poly) -> Poly) -> Inertial {
-        Inertial {
-            mass: f(&self.mass),
-            first_moment: std::array::from_fn(|k| f(&self.first_moment[k])),
-            inertia_origin: std::array::from_fn(|a| {
-                std::array::from_fn(|b| f(&self.inertia_origin[a][b]))
-            }),
-        }
-    }
 }

@@ -46,6 +46,47 @@ impl Walker<'_> {
         }
     }
 
+    /// An optional mapping `name` of link `number` (`origin`, `limits`, `friction`, `motor`):
+    /// `None` when it is null, its fields checked against `valid` otherwise, an error naming
+    /// `hint` when it is not a mapping.
+    fn section<'n>(
+        &self,
+        node: &'n Node,
+        name: &str,
+        number: usize,
+        (valid, synonyms): (&[&str], &[(&str, &str)]),
+        hint: &str,
+    ) -> Result<Option<Fields<'n>>, Diagnostic> {
+        let map = match &node.kind {
+            Kind::Null => return Ok(None),
+            Kind::Map(m) => m,
+            _ => {
+                return Err(self.wrong_type(
+                    node,
+                    "a mapping",
+                    &format!("`{name}` in link {number}"),
+                    hint,
+                ))
+            }
+        };
+        let ctx = format!("in `{name}` of link {number}");
+        self.fields(map, valid, synonyms, &ctx).map(Some)
+    }
+
+    /// The expression at `key` of a section of link `number` ([`Walker::section`]), if given.
+    fn section_expr(
+        &self,
+        fields: &Fields,
+        key: &str,
+        name: &str,
+        number: usize,
+    ) -> Result<Option<RawScalar>, Diagnostic> {
+        fields
+            .get(key)
+            .map(|v| self.expr(v, &format!("`{key}` in `{name}` of link {number}")))
+            .transpose()
+    }
+
     /// Reads a mapping's keys: rejects unknown and duplicate keys (in document order).
     fn fields<'n>(
         &self,
@@ -539,25 +580,16 @@ impl Walker<'_> {
     fn origin(&self, node: &Node, number: usize) -> Result<Option<RawOrigin>, Diagnostic> {
         let hint =
             "write it as `origin: {xyz: [x, y, z], rpy: [roll, pitch, yaw]}` (each key optional)";
-        let map = match &node.kind {
-            Kind::Null => return Ok(None),
-            Kind::Map(m) => m,
-            _ => {
-                return Err(self.wrong_type(
-                    node,
-                    "a mapping",
-                    &format!("`origin` in link {number}"),
-                    hint,
-                ))
-            }
+        let Some(fields) = self.section(
+            node,
+            "origin",
+            number,
+            (ORIGIN_KEYS, &[("translation", "xyz"), ("rotation", "rpy")]),
+            hint,
+        )?
+        else {
+            return Ok(None);
         };
-        let ctx = format!("in `origin` of link {number}");
-        let fields = self.fields(
-            map,
-            ORIGIN_KEYS,
-            &[("translation", "xyz"), ("rotation", "rpy")],
-            &ctx,
-        )?;
         let get = |key: &str, example: &str| {
             fields
                 .get(key)
@@ -580,26 +612,17 @@ impl Walker<'_> {
 
     fn limits(&self, node: &Node, number: usize) -> Result<Option<RawLimits>, Diagnostic> {
         let hint = "write it as `limits: {lower: -2.9, upper: 2.9, velocity: 2.1, effort: 87}` (each key optional)";
-        let map = match &node.kind {
-            Kind::Null => return Ok(None),
-            Kind::Map(m) => m,
-            _ => {
-                return Err(self.wrong_type(
-                    node,
-                    "a mapping",
-                    &format!("`limits` in link {number}"),
-                    hint,
-                ))
-            }
+        let Some(fields) = self.section(
+            node,
+            "limits",
+            number,
+            (LIMIT_KEYS, &[("min", "lower"), ("max", "upper")]),
+            hint,
+        )?
+        else {
+            return Ok(None);
         };
-        let ctx = format!("in `limits` of link {number}");
-        let fields = self.fields(map, LIMIT_KEYS, &[("min", "lower"), ("max", "upper")], &ctx)?;
-        let get = |key: &str| {
-            fields
-                .get(key)
-                .map(|v| self.expr(v, &format!("`{key}` in `limits` of link {number}")))
-                .transpose()
-        };
+        let get = |key: &str| self.section_expr(&fields, key, "limits", number);
         Ok(Some(RawLimits {
             lower: get("lower")?,
             upper: get("upper")?,
@@ -674,26 +697,17 @@ impl Walker<'_> {
 
     fn friction(&self, node: &Node, number: usize) -> Result<Option<RawFriction>, Diagnostic> {
         let hint = "write it as `friction: {viscous: Fv1, coulomb: Fs1}` (each key optional)";
-        let map = match &node.kind {
-            Kind::Null => return Ok(None),
-            Kind::Map(m) => m,
-            _ => {
-                return Err(self.wrong_type(
-                    node,
-                    "a mapping",
-                    &format!("`friction` in link {number}"),
-                    hint,
-                ))
-            }
+        let Some(fields) = self.section(
+            node,
+            "friction",
+            number,
+            (FRICTION_KEYS, FRICTION_SYNONYMS),
+            hint,
+        )?
+        else {
+            return Ok(None);
         };
-        let ctx = format!("in `friction` of link {number}");
-        let fields = self.fields(map, FRICTION_KEYS, FRICTION_SYNONYMS, &ctx)?;
-        let get = |key: &str| {
-            fields
-                .get(key)
-                .map(|v| self.expr(v, &format!("`{key}` in `friction` of link {number}")))
-                .transpose()
-        };
+        let get = |key: &str| self.section_expr(&fields, key, "friction", number);
         Ok(Some(RawFriction {
             viscous: get("viscous")?,
             coulomb: get("coulomb")?,
@@ -703,30 +717,16 @@ impl Walker<'_> {
 
     fn motor(&self, node: &Node, number: usize) -> Result<Option<RawMotor>, Diagnostic> {
         let hint = "write it as `motor: {inertia: Im1, gear_ratio: kr1}` (gear_ratio optional)";
-        let map = match &node.kind {
-            Kind::Null => return Ok(None),
-            Kind::Map(m) => m,
-            _ => {
-                return Err(self.wrong_type(
-                    node,
-                    "a mapping",
-                    &format!("`motor` in link {number}"),
-                    hint,
-                ))
-            }
+        let Some(fields) =
+            self.section(node, "motor", number, (MOTOR_KEYS, MOTOR_SYNONYMS), hint)?
+        else {
+            return Ok(None);
         };
-        let ctx = format!("in `motor` of link {number}");
-        let fields = self.fields(map, MOTOR_KEYS, MOTOR_SYNONYMS, &ctx)?;
-        let get = |key: &str| {
-            fields
-                .get(key)
-                .map(|v| self.expr(v, &format!("`{key}` in `motor` of link {number}")))
-                .transpose()
-        };
+        let get = |key: &str| self.section_expr(&fields, key, "motor", number);
         let inertia = get("inertia")?;
         let gear_ratio = get("gear_ratio")?;
         let inertia = inertia.ok_or_else(|| {
-            self.err(node.pos, format!("missing key `inertia` {ctx}"))
+            self.err(node.pos, format!("missing key `inertia` in `motor` of link {number}"))
                 .with_hint(format!("add the rotor inertia, e.g. `motor: {{inertia: Im{number}, gear_ratio: kr{number}}}`"))
         })?;
         Ok(Some(RawMotor {
