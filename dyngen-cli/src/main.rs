@@ -1,7 +1,6 @@
 //! The `dyngen` command-line tool: print the symbolic model of a robot, evaluate it,
 //! generate exciting trajectories and identify its base parameters.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
 use dyngen::outfile::{check_outputs, write_atomic};
@@ -9,37 +8,13 @@ use dyngen::print::{render, Format, Part, Printout};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
 use std::io::Write as _;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-#[derive(Parser)]
-#[command(
-    name = "dyngen",
-    version,
-    about = "Exact symbolic dynamics of serial manipulators"
-)]
-struct Cli {
-    #[command(subcommand)]
-    cmd: Cmd,
-    /// URDF only: end the chain at this link (for a URDF whose joints branch).
-    #[arg(long, global = true, value_name = "LINK")]
-    tip: Option<String>,
-    /// URDF only: start the chain at this link, held fixed as the base (default: the root link).
-    #[arg(long, global = true, value_name = "LINK")]
-    root: Option<String>,
-    /// URDF only: lock a joint at a position (rad or m; repeatable). Every moving joint off
-    /// the chain is locked, at 0 unless given here; a chain joint named here leaves the chain.
-    #[arg(long, global = true, value_name = "JOINT=VALUE")]
-    lock: Vec<String>,
-    /// Gravity g0 in the world frame, replacing the description's (URDF default 0,0,-9.81).
-    #[arg(
-        long,
-        global = true,
-        value_name = "GX,GY,GZ",
-        allow_hyphen_values = true
-    )]
-    gravity: Option<String>,
-}
+mod args;
+use args::{
+    Cli, Cmd, ControllerArg, EvalArgs, ExciteArgs, FormatArg, GenerateArgs, IdentifyArgs,
+    IntegratorArg, PrintArgs, ScalarArg, SimulateArgs,
+};
 
 /// The load options of the global chain flags (`chain`), with `keep` and `set` added.
 fn load_options(chain: &LoadOptions, keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
@@ -70,223 +45,6 @@ fn chain_options(cli: &Cli) -> Result<LoadOptions, Error> {
         face: dyngen::Face::Cli,
         ..LoadOptions::default()
     })
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum FormatArg {
-    Text,
-    Latex,
-}
-
-#[derive(Subcommand)]
-enum Cmd {
-    /// Print the symbolic model: B, Christoffel symbols, C, g, friction, equations of motion.
-    Print(PrintArgs),
-    /// Evaluate the model numerically and print JSON with B, C, g, tau, J, pose, Y, pi, Yb and pib.
-    Eval(EvalArgs),
-    /// Identify the base dynamic parameters from samples by least squares (SVD) and print JSON
-    /// with names, pib, std_err, cond, residual and warnings; warnings also go to stderr.
-    Identify(IdentifyArgs),
-    /// Write samples of an exciting trajectory (a finite Fourier series per joint) with
-    /// torques from the exact model (friction included) as CSV for `dyngen identify`.
-    Excite(ExciteArgs),
-    /// Generate a self-contained, allocation-free Rust module with the robot's dynamics.
-    Generate(GenerateArgs),
-    /// Simulate the direct dynamics (RK4 or semi-implicit Euler) under a controller and write
-    /// the trajectory as CSV (t,q1..qn,qd1..qdn,tau1..taun,T,U,E; one row per step, t = 0
-    /// included) and optionally an SVG plot of q and the energies.
-    Simulate(SimulateArgs),
-}
-
-/// The arguments of `dyngen print`.
-#[derive(Args)]
-struct PrintArgs {
-    /// Robot description (YAML or URDF).
-    robot: PathBuf,
-    /// Output format.
-    #[arg(long, value_enum, default_value = "text")]
-    format: FormatArg,
-    /// Comma-separated parts to print (B, c, C, g, friction, tau, energy, J, contact, Y, pi, base).
-    #[arg(long, value_delimiter = ',')]
-    only: Option<Vec<String>>,
-    /// Keep every parameter symbolic, even those with a value in the file.
-    #[arg(long)]
-    symbolic: bool,
-    /// Expand the closed forms even for a chain that is printed as its computation (7
-    /// joints or more with numeric data, or numeric angles that are not multiples of
-    /// pi/2): long, and slow.
-    #[arg(long)]
-    expand: bool,
-}
-
-/// The arguments of `dyngen eval`.
-#[derive(Args)]
-struct EvalArgs {
-    /// Robot description (YAML or URDF).
-    robot: PathBuf,
-    /// Joint positions, comma-separated.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    q: Option<Vec<f64>>,
-    /// Joint velocities (default zero).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    qd: Option<Vec<f64>>,
-    /// Joint accelerations (default zero).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    qdd: Option<Vec<f64>>,
-    /// A JSON file with an array of {"q": [...], "qd": [...], "qdd": [...]}.
-    #[arg(long, conflicts_with_all = ["q", "qd", "qdd"])]
-    states: Option<PathBuf>,
-    /// Include friction F_v q̇ + F_s sgn(q̇) in tau.
-    #[arg(long)]
-    friction: bool,
-    /// Give a free symbol a value or override one: name=value (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
-}
-
-/// The arguments of `dyngen identify`.
-#[derive(Args)]
-struct IdentifyArgs {
-    /// Robot description (YAML or URDF).
-    robot: PathBuf,
-    /// Samples: CSV with the header q1..qn,qd1..qdn,qdd1..qddn,tau1..taun.
-    #[arg(long, value_name = "SAMPLES.csv")]
-    data: PathBuf,
-    /// Give a free symbol a value or override one: name=value (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
-}
-
-/// The arguments of `dyngen excite`.
-#[derive(Args)]
-struct ExciteArgs {
-    /// Robot description (YAML or URDF); every dynamic parameter needs a value.
-    robot: PathBuf,
-    /// Duration in seconds.
-    #[arg(long, default_value_t = 20.0)]
-    duration: f64,
-    /// Sampling rate in Hz.
-    #[arg(long, default_value_t = 100.0)]
-    rate: f64,
-    /// Number of harmonics.
-    #[arg(long, default_value_t = 5)]
-    harmonics: usize,
-    /// Fundamental frequency in Hz.
-    #[arg(long, default_value_t = 0.1)]
-    freq: f64,
-    /// Bound on |q_i − q0_i| (rad; m for prismatic joints).
-    #[arg(long, default_value_t = 0.8)]
-    amplitude: f64,
-    /// Seed of the random Fourier coefficients and of the noise.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Torque noise as a relative standard deviation (0.01 = 1 % of each joint's τ RMS).
-    #[arg(long, default_value_t = 0.0)]
-    noise: f64,
-    /// Give a free symbol a value or override one: name=value (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
-    /// Output file (stdout if absent).
-    #[arg(short = 'o', long = "output", value_name = "SAMPLES.csv")]
-    output: Option<PathBuf>,
-}
-
-/// The arguments of `dyngen generate`.
-#[derive(Args)]
-struct GenerateArgs {
-    /// Robot description (YAML or URDF).
-    robot: PathBuf,
-    /// Output file (stdout if absent).
-    #[arg(short = 'o', long = "output", value_name = "FILE.rs")]
-    output: Option<PathBuf>,
-    /// Scalar type of the generated code.
-    #[arg(long, value_enum, default_value = "f64")]
-    scalar: ScalarArg,
-    /// Compute sin/cos with `::libm` instead of std (for no_std targets).
-    #[arg(long)]
-    libm: bool,
-    /// Module name (default: the robot's name).
-    #[arg(long)]
-    module: Option<String>,
-    /// Also implement `dyngen_rt::Model<N>` (f64 or generic; the crate then depends on
-    /// dyngen-rt).
-    #[arg(long)]
-    runtime: bool,
-    /// Fuse each product that feeds one sum into a multiply-add (`mul_add`) where the
-    /// target has FMA (e.g. built with `-C target-cpu=native`); needs std math.
-    #[arg(long, conflicts_with = "libm")]
-    fma: bool,
-}
-
-/// The arguments of `dyngen simulate`.
-#[derive(Args)]
-struct SimulateArgs {
-    /// Robot description (YAML); every parameter needs a value (`--set`).
-    robot: PathBuf,
-    /// Initial joint positions, comma-separated (default zero).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    q0: Option<Vec<f64>>,
-    /// Initial joint velocities (default zero).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    qd0: Option<Vec<f64>>,
-    /// Simulated time in seconds.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    duration: f64,
-    /// Time step in seconds.
-    #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
-    dt: f64,
-    /// Integration scheme.
-    #[arg(long, value_enum, default_value = "rk4")]
-    integrator: IntegratorArg,
-    /// Controller: passive (tau = 0), gravity-comp (tau = g(q)) or computed-torque
-    /// (tracks q0 + A (1 - cos 2 pi f t) on every joint).
-    #[arg(long, value_enum, default_value = "passive")]
-    controller: ControllerArg,
-    /// Amplitude A of the computed-torque reference (rad or m).
-    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
-    ref_amplitude: f64,
-    /// Frequency f of the computed-torque reference (Hz).
-    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
-    ref_freq: f64,
-    /// Natural frequency of the computed-torque error dynamics (rad/s): Kp = w^2, Kd = 2w.
-    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
-    omega_n: f64,
-    /// Leave out the description's friction.
-    #[arg(long)]
-    no_friction: bool,
-    /// CSV output file.
-    #[arg(long, value_name = "OUT.csv")]
-    csv: PathBuf,
-    /// SVG plot of q and T, U, E against t.
-    #[arg(long, value_name = "OUT.svg")]
-    plot: Option<PathBuf>,
-    /// Give a free symbol a value or override one: name=value (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
-    /// Most steps (CSV rows) a run may take; checked before the simulation starts.
-    #[arg(long, value_name = "N", default_value_t = dyngen_cli::simulate::MAX_STEPS)]
-    max_steps: u64,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum IntegratorArg {
-    Rk4,
-    Euler,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ControllerArg {
-    Passive,
-    GravityComp,
-    ComputedTorque,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ScalarArg {
-    F64,
-    F32,
-    /// Every function generic over `T: dyngen_rt::Real` (the crate depends on dyngen-rt).
-    Generic,
 }
 
 /// The exit status after a write to a closed pipe: 128 + SIGPIPE, what a shell reports for
