@@ -8,7 +8,8 @@ use crate::error::{Error, Result};
 use crate::linsolve::Frac;
 use crate::poly::{Poly, Var, Q};
 use crate::robot::{JointVar, Robot};
-use std::collections::{BTreeMap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::HashMap;
 
 /// What a polynomial variable becomes in generated code.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -77,8 +78,8 @@ fn scientific(c: &Q) -> String {
 /// The mapping of a robot's variables to graph leaves.
 #[derive(Clone, Debug)]
 pub struct Leaves {
-    map: HashMap<Var, Leaf>,
-    names: HashMap<Var, String>,
+    map: FxHashMap<Var, Leaf>,
+    names: FxHashMap<Var, String>,
 }
 
 impl Leaves {
@@ -89,7 +90,7 @@ impl Leaves {
     /// # Errors
     /// [`Error::Invalid`] when a joint offset is not a number.
     pub fn new(robot: &Robot, values: &HashMap<Var, f64>, params: &[Var]) -> Result<Leaves> {
-        let mut map: HashMap<Var, Leaf> =
+        let mut map: FxHashMap<Var, Leaf> =
             values.iter().map(|(v, x)| (*v, Leaf::Const(*x))).collect();
         for (k, v) in params.iter().enumerate() {
             map.insert(*v, Leaf::Input(Input::Param(k as u32)));
@@ -153,12 +154,9 @@ impl Leaves {
     /// # Errors
     /// As [`Leaves::new`], for a variable with no leaf.
     pub fn lower(&self, g: &mut Graph, p: &Poly) -> Result<Id> {
-        let terms: Vec<Term> = p
-            .terms()
-            .iter()
-            .map(|(m, c)| Ok((m.factors().collect(), coefficient(c)?)))
-            .collect::<Result<_>>()?;
-        self.horner(g, terms, None)
+        let mut h = Horner::new(self, &[p], None);
+        let terms = h.terms(p)?;
+        h.horner(g, terms)
     }
 
     /// Lowers several polynomials into one graph, choosing the Horner variables by their
@@ -168,23 +166,12 @@ impl Leaves {
     /// # Errors
     /// As [`Leaves::lower`].
     pub fn lower_all(&self, g: &mut Graph, polys: &[&Poly], strategy: Strategy) -> Result<Vec<Id>> {
-        let mut prio: HashMap<Var, usize> = HashMap::new();
-        for p in polys {
-            for (m, _) in p.terms() {
-                for (v, _) in m.factors() {
-                    *prio.entry(v).or_default() += 1;
-                }
-            }
-        }
+        let mut h = Horner::new(self, polys, Some(strategy));
         polys
             .iter()
             .map(|p| {
-                let terms: Vec<Term> = p
-                    .terms()
-                    .iter()
-                    .map(|(m, c)| Ok((m.factors().collect(), coefficient(c)?)))
-                    .collect::<Result<_>>()?;
-                self.horner(g, terms, Some(&(prio.clone(), strategy)))
+                let terms = h.terms(p)?;
+                h.horner(g, terms)
             })
             .collect()
     }
@@ -201,25 +188,91 @@ impl Leaves {
         let d = self.lower(g, &f.den)?;
         Ok(g.div(n, d))
     }
+}
 
-    fn product(&self, g: &mut Graph, t: &Term) -> Result<Id> {
-        let mut acc = g.constant(1.0);
-        for &(v, e) in &t.0 {
-            let x = self.leaf(g, v)?;
-            for _ in 0..e {
-                acc = g.mul(acc, x);
+/// A term of the Horner scheme: its factors (slot of [`Horner::vars`], exponent) and its
+/// coefficient.
+type Term = (Vec<(u32, u32)>, f64);
+
+/// The multivariate Horner scheme over the variables of some polynomials, each numbered by
+/// its slot: the variables in ascending order, so that a scan of the slots visits them in
+/// [`Var`] order (the order ties are broken in).
+struct Horner<'a> {
+    leaves: &'a Leaves,
+    /// `vars[slot]`, ascending.
+    vars: Vec<Var>,
+    /// Whether the slot is a rate (q̇, q̈ or sgn q̇), for [`Strategy::RatesFirst`].
+    rate: Vec<bool>,
+    /// The number of terms of all the polynomials the slot is in (for the tie-breaking
+    /// strategies).
+    global: Vec<usize>,
+    strategy: Option<Strategy>,
+    /// Scratch: the terms each slot is in, zero between calls.
+    count: Vec<usize>,
+}
+
+impl<'a> Horner<'a> {
+    fn new(leaves: &'a Leaves, polys: &[&Poly], strategy: Option<Strategy>) -> Horner<'a> {
+        let mut vars: Vec<Var> = polys
+            .iter()
+            .flat_map(|p| p.terms().iter().flat_map(|(m, _)| m.factors().map(|f| f.0)))
+            .collect();
+        vars.sort_unstable();
+        vars.dedup();
+        let rate = vars
+            .iter()
+            .map(|v| {
+                matches!(
+                    leaves.map.get(v),
+                    Some(Leaf::Input(Input::Qd(_) | Input::Qdd(_) | Input::Sgn(_)))
+                )
+            })
+            .collect();
+        let mut global = vec![0; vars.len()];
+        if strategy.is_some() {
+            for p in polys {
+                for (m, _) in p.terms() {
+                    for (v, _) in m.factors() {
+                        global[Self::slot_in(&vars, v)] += 1;
+                    }
+                }
             }
         }
-        let c = g.constant(t.1);
-        Ok(g.mul(c, acc))
+        let count = vec![0; vars.len()];
+        Horner {
+            leaves,
+            vars,
+            rate,
+            global,
+            strategy,
+            count,
+        }
     }
 
-    fn horner(
-        &self,
-        g: &mut Graph,
-        terms: Vec<Term>,
-        prio: Option<&(HashMap<Var, usize>, Strategy)>,
-    ) -> Result<Id> {
+    fn slot_in(vars: &[Var], v: Var) -> usize {
+        vars.binary_search(&v)
+            .expect("a variable of the polynomials")
+    }
+
+    /// The terms of `p` (one of the polynomials).
+    fn terms(&self, p: &Poly) -> Result<Vec<Term>> {
+        p.terms()
+            .iter()
+            .map(|(m, c)| {
+                let f = m
+                    .factors()
+                    .map(|(v, e)| (Self::slot_in(&self.vars, v) as u32, e))
+                    .collect();
+                Ok((f, coefficient(c)?))
+            })
+            .collect()
+    }
+
+    fn leaf(&self, g: &mut Graph, slot: u32) -> Result<Id> {
+        self.leaves.leaf(g, self.vars[slot as usize])
+    }
+
+    fn horner(&mut self, g: &mut Graph, terms: Vec<Term>) -> Result<Id> {
         if terms.is_empty() {
             return Ok(g.constant(0.0));
         }
@@ -227,32 +280,34 @@ impl Leaves {
         let c0 = terms[0].1.abs();
         if terms.len() > 1 && c0 != 1.0 && terms.iter().all(|t| t.1.abs() == c0) {
             let scaled = terms.into_iter().map(|(f, c)| (f, c / c0)).collect();
-            let inner = self.horner(g, scaled, prio)?;
+            let inner = self.horner(g, scaled)?;
             let c = g.constant(c0);
             return Ok(g.mul(c, inner));
         }
-        let mut count: BTreeMap<Var, usize> = BTreeMap::new();
+        let mut touched: Vec<u32> = Vec::new();
         for t in &terms {
-            for (v, _) in &t.0 {
-                *count.entry(*v).or_default() += 1;
+            for &(s, _) in &t.0 {
+                let c = &mut self.count[s as usize];
+                if *c == 0 {
+                    touched.push(s);
+                }
+                *c += 1;
             }
         }
-        let mut best: Option<(Var, usize)> = None;
+        touched.sort_unstable();
+        let mut best: Option<(u32, usize)> = None;
         let mut best_key = (0usize, 0usize, 0usize);
-        for (v, c) in count {
-            let rate = usize::from(matches!(
-                self.map.get(&v),
-                Some(Leaf::Input(Input::Qd(_) | Input::Qdd(_) | Input::Sgn(_)))
-            ));
-            let global = prio.and_then(|p| p.0.get(&v).copied()).unwrap_or(0);
-            let key = match prio.map(|p| p.1) {
+        for s in touched {
+            let c = std::mem::take(&mut self.count[s as usize]);
+            let (rate, global) = (usize::from(self.rate[s as usize]), self.global[s as usize]);
+            let key = match self.strategy {
                 _ if c < 2 => (0, c, 0),
                 None | Some(Strategy::Greedy) => (0, c, 0),
                 Some(Strategy::GlobalTie) => (0, c, global),
                 Some(Strategy::RatesFirst) => (rate, c, global),
             };
             if best.is_none() || key > best_key {
-                best = Some((v, c));
+                best = Some((s, c));
                 best_key = key;
             }
         }
@@ -273,10 +328,10 @@ impl Leaves {
                         without.push(t);
                     }
                 }
-                let inner = self.horner(g, with, prio)?;
+                let inner = self.horner(g, with)?;
                 let x = self.leaf(g, v)?;
                 let f = g.mul(inner, x);
-                let rest = self.horner(g, without, prio)?;
+                let rest = self.horner(g, without)?;
                 Ok(g.add(rest, f))
             }
             _ => {
@@ -305,9 +360,19 @@ impl Leaves {
             }
         }
     }
-}
 
-type Term = (Vec<(Var, u32)>, f64);
+    fn product(&self, g: &mut Graph, t: &Term) -> Result<Id> {
+        let mut acc = g.constant(1.0);
+        for &(v, e) in &t.0 {
+            let x = self.leaf(g, v)?;
+            for _ in 0..e {
+                acc = g.mul(acc, x);
+            }
+        }
+        let c = g.constant(t.1);
+        Ok(g.mul(c, acc))
+    }
+}
 
 /// How the Horner scheme picks the variable to factor out.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]

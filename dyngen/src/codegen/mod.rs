@@ -455,18 +455,32 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         .iter()
         .map(|&i| lower::offset_value(robot, i, &ing.values))
         .collect::<Result<Vec<_>>>()?;
-    let mut fs = model_functions(&ing, &forms)?;
-    fs.push(forward_dynamics(
-        &ing.leaves,
-        robot,
-        ing.closed_forms.as_ref().map(|c| &c.model),
-    )?);
-    fs.extend(regressor_functions(&ing)?);
-    choose_signs(&mut fs);
+    // The regressors, the longest step, are lowered beside the model, its forward dynamics and
+    // their derivatives (which read only the model's functions).
+    let (dynamics, regressors) = std::thread::scope(|s| {
+        let regressors = s.spawn(|| {
+            let mut fs = regressor_functions(&ing)?;
+            choose_signs(&mut fs);
+            Ok::<_, Error>(fs)
+        });
+        let dynamics = (|| {
+            let mut fs = model_functions(&ing, &forms)?;
+            fs.push(forward_dynamics(
+                &ing.leaves,
+                robot,
+                ing.closed_forms.as_ref().map(|c| &c.model),
+            )?);
+            choose_signs(&mut fs);
+            let mut ds = derivative_functions(&fs, robot.dof());
+            choose_signs(&mut ds);
+            Ok::<_, Error>((fs, ds))
+        })();
+        (dynamics, crate::par::join(regressors))
+    });
+    let (mut fs, ds) = dynamics?;
+    fs.extend(regressors?);
     fs.push(base_parameters_function(&ing)?);
     fs.extend(kinematic_functions(&ing)?);
-    let mut ds = derivative_functions(&fs, robot.dof());
-    choose_signs(&mut ds);
     fs.extend(ds);
     let (pi, pib) = parameter_value_functions(&ing)?;
     Ok(Lowered {
@@ -948,16 +962,17 @@ fn regressor_searches<'f>(
             [Combine::SlotsFirst, Combine::ProjectionsAfter].map(|combine| (r, label, combine))
         })
         .collect();
-    let jobs: Vec<(usize, Option<usize>)> = (0..families.len())
-        .flat_map(|f| {
-            let polys = &families[f].polys;
-            let closed = !polys.is_empty() && too_long_for_horner(polys, 0).is_none();
-            (0..settings.len())
-                .map(move |k| (f, Some(k)))
-                .chain(closed.then_some((f, None)))
-        })
+    // The Horner forms first: they are the longest jobs, and the searches fill in around them.
+    let closed: Vec<bool> = families
+        .iter()
+        .map(|f| !f.polys.is_empty() && too_long_for_horner(&f.polys, 0).is_none())
         .collect();
-    let mut done = crate::par::map(&jobs, |&(f, setting)| {
+    let jobs: Vec<(usize, Option<usize>)> = (0..families.len())
+        .filter(|&f| closed[f])
+        .map(|f| (f, None))
+        .chain((0..families.len()).flat_map(|f| (0..settings.len()).map(move |k| (f, Some(k)))))
+        .collect();
+    let mut done: Vec<Option<Result<Job<'f>>>> = crate::par::map(&jobs, |&(f, setting)| {
         let family = &families[f];
         match setting {
             Some(k) => {
@@ -979,17 +994,31 @@ fn regressor_searches<'f>(
             None => build(&ing.leaves, family.func, "", &family.polys).map(Job::Closed),
         }
     })
-    .into_iter();
+    .into_iter()
+    .map(Some)
+    .collect();
+    let mut take = |job: (usize, Option<usize>)| {
+        let k = jobs.iter().position(|&j| j == job).expect("a job");
+        done[k].take().expect("each job's result taken once")
+    };
+    // Each family's settings in order, then its Horner form: the first error as in a
+    // sequential run.
     let mut out = Vec::new();
     for f in 0..families.len() {
         let mut projections = Vec::new();
-        let mut closed = None;
-        for _ in jobs.iter().filter(|j| j.0 == f) {
-            match done.next().expect("one result per job")? {
+        for k in 0..settings.len() {
+            match take((f, Some(k)))? {
                 Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
-                Job::Closed(c) => closed = Some(c),
+                Job::Closed(_) => unreachable!("a setting's job is a projection"),
             }
         }
+        let closed = match closed[f] {
+            true => match take((f, None))? {
+                Job::Closed(c) => Some(c),
+                Job::Projected(..) => unreachable!("a family's Horner job is closed"),
+            },
+            false => None,
+        };
         out.push((projections, closed));
     }
     Ok(out)
