@@ -1644,18 +1644,31 @@ fn ident(name: &str) -> Ident {
     }
 }
 
+/// Rust source text of the emitter's own making as tokens.
+fn text_tokens(text: &str) -> TokenStream {
+    text.parse().expect("the emitter writes tokens that lex")
+}
+
 impl Emitter<'_> {
     fn lit(&self, x: f64) -> TokenStream {
-        let a = x.abs();
-        let l = match self.scalar {
-            Scalar::F64 | Scalar::Generic => Literal::f64_unsuffixed(a),
-            Scalar::F32 => Literal::f32_unsuffixed(a as f32),
+        text_tokens(&self.lit_text(x))
+    }
+
+    /// [`Emitter::lit`] as text: the literal as proc-macro2 writes an unsuffixed one (the
+    /// shortest digits that round-trip, with `.0` where there is no point), negated by a
+    /// separate `-`.
+    fn lit_text(&self, x: f64) -> String {
+        let mut l = match self.scalar {
+            Scalar::F64 | Scalar::Generic => x.abs().to_string(),
+            Scalar::F32 => (x.abs() as f32).to_string(),
         };
-        match (self.generic(), x < 0.0) {
-            (true, true) => quote!(T::from_f64(-#l)),
-            (true, false) => quote!(T::from_f64(#l)),
-            (false, true) => quote!(-#l),
-            (false, false) => quote!(#l),
+        if !l.contains('.') {
+            l.push_str(".0");
+        }
+        let sign = if x < 0.0 { "- " } else { "" };
+        match self.generic() {
+            true => format!("T::from_f64({sign}{l})"),
+            false => format!("{sign}{l}"),
         }
     }
 
@@ -1750,45 +1763,18 @@ impl Emitter<'_> {
         self.lowered.len(d)
     }
 
-    fn input(&self, i: Input) -> TokenStream {
-        let idx = |k: u32| Literal::usize_unsuffixed(k as usize);
+    /// An input as text, for [`Emitter::render`].
+    fn input(&self, i: Input) -> String {
         match i {
-            Input::Cos(k) => {
-                let k = idx(k);
-                quote!(t.c[#k])
-            }
-            Input::Sin(k) => {
-                let k = idx(k);
-                quote!(t.s[#k])
-            }
-            Input::Q(k) => {
-                let k = idx(k);
-                quote!(t.q[#k])
-            }
-            Input::Qd(k) => {
-                let k = idx(k);
-                quote!(qd[#k])
-            }
-            Input::Qdd(k) => {
-                let k = idx(k);
-                quote!(qdd[#k])
-            }
-            Input::Tau(k) => {
-                let k = idx(k);
-                quote!(tau[#k])
-            }
-            Input::Pi(k) => {
-                let k = idx(k);
-                quote!(pi[#k])
-            }
-            Input::Sgn(k) => {
-                let id = format_ident!("sgn{}", k as usize);
-                quote!(#id)
-            }
-            Input::Param(k) => {
-                let f = ident(&self.lowered.params[k as usize]);
-                quote!(p.#f)
-            }
+            Input::Cos(k) => format!("t.c[{k}]"),
+            Input::Sin(k) => format!("t.s[{k}]"),
+            Input::Q(k) => format!("t.q[{k}]"),
+            Input::Qd(k) => format!("qd[{k}]"),
+            Input::Qdd(k) => format!("qdd[{k}]"),
+            Input::Tau(k) => format!("tau[{k}]"),
+            Input::Pi(k) => format!("pi[{k}]"),
+            Input::Sgn(k) => format!("sgn{k}"),
+            Input::Param(k) => format!("p.{}", ident(&self.lowered.params[k as usize])),
         }
     }
 
@@ -1809,12 +1795,11 @@ impl Emitter<'_> {
         let mut stmts = Vec::new();
         let slots = s.count;
         let size = Literal::usize_unsuffixed(slots);
-        let assigns: Vec<TokenStream> = (0..s.slot.len())
+        let assigns: Vec<String> = (0..s.slot.len())
             .filter(|&i| s.slot[i] != usize::MAX)
             .map(|i| {
-                let k = Literal::usize_unsuffixed(s.slot[i]);
                 let (e, _) = self.render(&f.graph, &s, Id::from_index(i), true);
-                quote!(v[#k] = #e;)
+                format!("v[{}] = {e};", s.slot[i])
             })
             .collect();
         if slots > PART_SLOTS {
@@ -1822,12 +1807,13 @@ impl Emitter<'_> {
             let tp = self.tparam();
             for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
                 let name = format_ident!("part{}", k);
+                let part = text_tokens(&part.concat());
                 stmts.push(quote! {
                     #allow
                     #[inline(never)]
                     fn #name #tp(v: &mut [#ty; #size], #decl) {
                         #(#sgns)*
-                        #(#part)*
+                        #part
                     }
                 });
             }
@@ -1842,7 +1828,7 @@ impl Emitter<'_> {
                 stmts.push(quote!(#name(&mut v, #pass);));
             }
         } else {
-            stmts.extend(assigns);
+            stmts.push(text_tokens(&assigns.concat()));
         }
         let result = self.result(f, &s);
         quote! { #(#stmts)* #result }
@@ -1850,24 +1836,28 @@ impl Emitter<'_> {
 
     /// The expression of node `id` (of a stored node: its slot `v[k]`, unless `top`), with
     /// its precedence: 1 = + −, 2 = × ÷, 3 = unary −, 4 = atom.
-    fn render(&self, g: &Graph, s: &Slots, id: Id, top: bool) -> (TokenStream, u8) {
+    ///
+    /// As text, lexed once per statement ([`text_tokens`]): inside the proc macro every token
+    /// built one by one is a call into the compiler, and the bodies are most of the module's
+    /// tokens. Each operator stands apart from its neighbours, so the tokens are those
+    /// `quote!` would make.
+    fn render(&self, g: &Graph, s: &Slots, id: Id, top: bool) -> (String, u8) {
         let n = g.node(id);
         match n {
             Node::Const(b) => {
                 let x = f64::from_bits(b);
-                return (self.lit(x), if x < 0.0 { 3 } else { 4 });
+                return (self.lit_text(x), if x < 0.0 { 3 } else { 4 });
             }
             Node::Input(x) => return (self.input(x), 4),
             _ => {}
         }
         if !top && !s.inline[id.index()] {
-            let k = Literal::usize_unsuffixed(s.slot[id.index()]);
-            return (quote!(v[#k]), 4);
+            return (format!("v[{}]", s.slot[id.index()]), 4);
         }
-        let child = |c: Id, min: u8| -> TokenStream {
+        let child = |c: Id, min: u8| -> String {
             let (t, p) = self.render(g, s, c, false);
             if p < min {
-                quote!((#t))
+                format!("({t})")
             } else {
                 t
             }
@@ -1884,26 +1874,26 @@ impl Emitter<'_> {
                     None => (product(a).expect("checked"), b),
                 };
                 let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
-                (quote!(fma(#x, #y, #c)), 4)
+                (format!("fma({x}, {y}, {c})"), 4)
             }
             Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
                 // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
                 if let Some((x, y)) = product(b) {
                     let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
-                    (quote!(fma(-#x, #y, #c)), 4)
+                    (format!("fma(- {x}, {y}, {c})"), 4)
                 } else {
                     let (x, y) = product(a).expect("checked");
                     let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
-                    (quote!(fma(#x, #y, -#c)), 4)
+                    (format!("fma({x}, {y}, - {c})"), 4)
                 }
             }
             Node::Add(a, b) => {
                 let (a, b) = (child(a, 1), child(b, 2));
-                (quote!(#a + #b), 1)
+                (format!("{a} + {b}"), 1)
             }
             Node::Sub(a, b) => {
                 let (a, b) = (child(a, 1), child(b, 2));
-                (quote!(#a - #b), 1)
+                (format!("{a} - {b}"), 1)
             }
             Node::Mul(a, b) => {
                 let (a, b) = if g.as_const(b).is_some() {
@@ -1912,30 +1902,21 @@ impl Emitter<'_> {
                     (a, b)
                 };
                 let (a, b) = (child(a, 2), child(b, 3));
-                (quote!(#a * #b), 2)
+                (format!("{a} * {b}"), 2)
             }
             Node::Div(a, b) => {
                 let (a, b) = (child(a, 2), child(b, 3));
-                (quote!(#a / #b), 2)
+                (format!("{a} / {b}"), 2)
             }
             Node::Neg(a) => {
                 let a = child(a, 3);
-                (quote!(-#a), 3)
+                (format!("- {a}"), 3)
             }
             Node::Sqrt(a) => {
                 let t = match (self.math, self.scalar) {
-                    (Math::Std, _) | (_, Scalar::Generic) => {
-                        let a = child(a, 4);
-                        quote!(#a.sqrt())
-                    }
-                    (Math::Libm, Scalar::F64) => {
-                        let a = child(a, 0);
-                        quote!(::libm::sqrt(#a))
-                    }
-                    (Math::Libm, Scalar::F32) => {
-                        let a = child(a, 0);
-                        quote!(::libm::sqrtf(#a))
-                    }
+                    (Math::Std, _) | (_, Scalar::Generic) => format!("{}.sqrt()", child(a, 4)),
+                    (Math::Libm, Scalar::F64) => format!("::libm::sqrt({})", child(a, 0)),
+                    (Math::Libm, Scalar::F32) => format!("::libm::sqrtf({})", child(a, 0)),
                 };
                 (t, 4)
             }
@@ -1969,7 +1950,7 @@ impl Emitter<'_> {
     /// The result expression: the outputs as a value of the function's shape.
     fn result(&self, f: &Function, s: &Slots) -> TokenStream {
         let g = &f.graph;
-        let out = |id: Id| -> TokenStream { self.render(g, s, id, false).0 };
+        let out = |id: Id| -> TokenStream { text_tokens(&self.render(g, s, id, false).0) };
         // Row-major outputs as `[[…], …]` with `cols` per row.
         let matrix = |outs: &[Id], cols: usize| -> TokenStream {
             let rows = outs.chunks(cols.max(1)).map(|row| {
