@@ -23,6 +23,8 @@ dyngen-macros = { path = "$root/dyngen-macros" }
 
 [profile.dev.package.dyngen]
 opt-level = 3
+debug-assertions = false
+overflow-checks = false
 
 [profile.release.package.dyngen]
 opt-level = 3
