@@ -5,6 +5,10 @@
 
 use clap::builder::{PossibleValue, PossibleValuesParser};
 use clap::{value_parser, Arg, ArgAction, ArgMatches, Command};
+use dyngen::codegen::Scalar;
+use dyngen::print::Format;
+use dyngen_cli::simulate::ControllerKind;
+use dyngen_rt::sim::Integrator;
 use std::path::PathBuf;
 
 /// The parsed command line.
@@ -27,17 +31,10 @@ pub enum Cmd {
     Simulate(SimulateArgs),
 }
 
-/// `--format`.
-#[derive(Clone, Copy)]
-pub enum FormatArg {
-    Text,
-    Latex,
-}
-
 /// The arguments of `dyngen print`.
 pub struct PrintArgs {
     pub robot: PathBuf,
-    pub format: FormatArg,
+    pub format: Format,
     pub only: Option<Vec<String>>,
     pub symbolic: bool,
     pub expand: bool,
@@ -79,7 +76,7 @@ pub struct ExciteArgs {
 pub struct GenerateArgs {
     pub robot: PathBuf,
     pub output: Option<PathBuf>,
-    pub scalar: ScalarArg,
+    pub scalar: Scalar,
     pub libm: bool,
     pub module: Option<String>,
     pub runtime: bool,
@@ -93,8 +90,8 @@ pub struct SimulateArgs {
     pub qd0: Option<Vec<f64>>,
     pub duration: f64,
     pub dt: f64,
-    pub integrator: IntegratorArg,
-    pub controller: ControllerArg,
+    pub integrator: Integrator,
+    pub controller: ControllerKind,
     pub ref_amplitude: f64,
     pub ref_freq: f64,
     pub omega_n: f64,
@@ -103,29 +100,6 @@ pub struct SimulateArgs {
     pub plot: Option<PathBuf>,
     pub set: Vec<String>,
     pub max_steps: u64,
-}
-
-/// `--integrator`.
-#[derive(Clone, Copy)]
-pub enum IntegratorArg {
-    Rk4,
-    Euler,
-}
-
-/// `--controller`.
-#[derive(Clone, Copy)]
-pub enum ControllerArg {
-    Passive,
-    GravityComp,
-    ComputedTorque,
-}
-
-/// `--scalar`.
-#[derive(Clone, Copy)]
-pub enum ScalarArg {
-    F64,
-    F32,
-    Generic,
 }
 
 impl Cli {
@@ -141,8 +115,8 @@ impl Cli {
             "print" => Cmd::Print(PrintArgs {
                 robot: path(sub, "robot"),
                 format: match text(sub, "format").as_str() {
-                    "latex" => FormatArg::Latex,
-                    _ => FormatArg::Text,
+                    "latex" => Format::Latex,
+                    _ => Format::Text,
                 },
                 only: sub.get_many::<String>("only").map(|v| v.cloned().collect()),
                 symbolic: sub.get_flag("symbolic"),
@@ -177,11 +151,8 @@ impl Cli {
             "generate" => Cmd::Generate(GenerateArgs {
                 robot: path(sub, "robot"),
                 output: sub.get_one::<PathBuf>("output").cloned(),
-                scalar: match text(sub, "scalar").as_str() {
-                    "f32" => ScalarArg::F32,
-                    "generic" => ScalarArg::Generic,
-                    _ => ScalarArg::F64,
-                },
+                // One of the possible values, which are the library's spellings.
+                scalar: text(sub, "scalar").parse().expect("a possible value"),
                 libm: sub.get_flag("libm"),
                 module: sub.get_one::<String>("module").cloned(),
                 runtime: sub.get_flag("runtime"),
@@ -194,13 +165,13 @@ impl Cli {
                 duration: value(sub, "duration"),
                 dt: value(sub, "dt"),
                 integrator: match text(sub, "integrator").as_str() {
-                    "euler" => IntegratorArg::Euler,
-                    _ => IntegratorArg::Rk4,
+                    "euler" => Integrator::SemiImplicitEuler,
+                    _ => Integrator::Rk4,
                 },
                 controller: match text(sub, "controller").as_str() {
-                    "gravity-comp" => ControllerArg::GravityComp,
-                    "computed-torque" => ControllerArg::ComputedTorque,
-                    _ => ControllerArg::Passive,
+                    "gravity-comp" => ControllerKind::GravityComp,
+                    "computed-torque" => ControllerKind::ComputedTorque,
+                    _ => ControllerKind::Passive,
                 },
                 ref_amplitude: value(sub, "ref_amplitude"),
                 ref_freq: value(sub, "ref_freq"),

@@ -4,17 +4,14 @@
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
 use dyngen::outfile::{check_outputs, write_atomic};
-use dyngen::print::{render, Format, Part, Printout};
+use dyngen::print::{render, Part, Printout};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
 use std::io::Write as _;
 use std::process::ExitCode;
 
 mod args;
-use args::{
-    Cli, Cmd, ControllerArg, EvalArgs, ExciteArgs, FormatArg, GenerateArgs, IdentifyArgs,
-    IntegratorArg, PrintArgs, ScalarArg, SimulateArgs,
-};
+use args::{Cli, Cmd, EvalArgs, ExciteArgs, GenerateArgs, IdentifyArgs, PrintArgs, SimulateArgs};
 
 /// The load options of the global chain flags (`chain`), with `keep` and `set` added.
 fn load_options(chain: &LoadOptions, keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
@@ -156,10 +153,6 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
         Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
         None => Part::MODEL.to_vec(),
     };
-    let fmt = match format {
-        FormatArg::Text => Format::Text,
-        FormatArg::Latex => Format::Latex,
-    };
     let b = match expand {
         true => dyngen::lagrange::inertia_matrix(&r),
         false => match Printout::of(&r, &parts) {
@@ -170,7 +163,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
                      expanded closed forms; `--expand` expands them (long)",
                     r.name()
                 ));
-                return dyngen::print::render_steps(&r, &parts, fmt);
+                return dyngen::print::render_steps(&r, &parts, format);
             }
         },
     };
@@ -181,7 +174,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
         );
     }
     let model = SymbolicModel::with_inertia(&r, b);
-    Ok(render(&r, &model, &parts, fmt))
+    Ok(render(&r, &model, &parts, format))
 }
 
 /// `dyngen eval`.
@@ -352,11 +345,7 @@ fn generate(chain: &LoadOptions, a: GenerateArgs) -> Result<String, Error> {
     opts.load = load_options(chain, Keep::None, Vec::new());
     let g = &mut opts.generate;
     g.module = module;
-    g.scalar = match scalar {
-        ScalarArg::F64 => dyngen::codegen::Scalar::F64,
-        ScalarArg::F32 => dyngen::codegen::Scalar::F32,
-        ScalarArg::Generic => dyngen::codegen::Scalar::Generic,
-    };
+    g.scalar = scalar;
     if libm {
         g.math = dyngen::codegen::Math::Libm;
     }
@@ -394,7 +383,7 @@ fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
         set,
         max_steps,
     } = a;
-    use dyngen_cli::simulate::{self, ControllerKind, Interpreter};
+    use dyngen_cli::simulate::{self, Interpreter};
     // Before any work: the step cap and outputs that would clobber an input.
     simulate::check_steps(duration, dt, max_steps)?;
     let mut outputs = vec![("--csv", csv.as_path())];
@@ -409,15 +398,8 @@ fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
         qd0: qd0.unwrap_or_default(),
         duration,
         dt,
-        integrator: match integrator {
-            IntegratorArg::Rk4 => dyngen_rt::sim::Integrator::Rk4,
-            IntegratorArg::Euler => dyngen_rt::sim::Integrator::SemiImplicitEuler,
-        },
-        controller: match controller {
-            ControllerArg::Passive => ControllerKind::Passive,
-            ControllerArg::GravityComp => ControllerKind::GravityComp,
-            ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
-        },
+        integrator,
+        controller,
         no_friction,
         ref_amplitude,
         ref_freq,
