@@ -614,6 +614,8 @@ pub(crate) struct LiveOps {
     refs: Vec<u32>,
     roots: Vec<Id>,
     ops: usize,
+    /// The walk's stack, kept between walks.
+    stack: Vec<Id>,
 }
 
 impl LiveOps {
@@ -641,41 +643,43 @@ impl LiveOps {
     }
 
     fn acquire(&mut self, g: &Graph, id: Id) {
-        let mut stack = vec![id];
-        while let Some(id) = stack.pop() {
-            let r = &mut self.refs[id.index()];
-            *r += 1;
-            if *r == 1 {
-                self.follow(g, id, &mut stack, true);
-            }
-        }
+        self.walk(g, id, true);
     }
 
     fn release(&mut self, g: &Graph, id: Id) {
-        let mut stack = vec![id];
-        while let Some(id) = stack.pop() {
-            let r = &mut self.refs[id.index()];
-            *r -= 1;
-            if *r == 0 {
-                self.follow(g, id, &mut stack, false);
-            }
-        }
+        self.walk(g, id, false);
     }
 
-    /// A node that became live (or dead): its operation counted (or not), its children next.
-    fn follow(&mut self, g: &Graph, id: Id, stack: &mut Vec<Id>, live: bool) {
-        let n = g.node(id);
-        if matches!(
-            n,
-            Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Div(..)
-        ) {
-            if live {
-                self.ops += 1;
+    /// One more (`live`) or one fewer reference to `id`: the nodes that become live (or dead)
+    /// have their operation counted (or not) and their children followed.
+    fn walk(&mut self, g: &Graph, id: Id, live: bool) {
+        let mut stack = std::mem::take(&mut self.stack);
+        stack.push(id);
+        while let Some(id) = stack.pop() {
+            let r = &mut self.refs[id.index()];
+            let changed = if live {
+                *r += 1;
+                *r == 1
             } else {
-                self.ops -= 1;
+                *r -= 1;
+                *r == 0
+            };
+            if changed {
+                let n = g.node(id);
+                if matches!(
+                    n,
+                    Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Div(..)
+                ) {
+                    if live {
+                        self.ops += 1;
+                    } else {
+                        self.ops -= 1;
+                    }
+                }
+                stack.extend(n.children());
             }
         }
-        stack.extend(n.children());
+        self.stack = stack;
     }
 }
 

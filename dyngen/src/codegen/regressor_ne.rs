@@ -118,25 +118,35 @@ type Choice = Vec<Vec<usize>>;
 struct Partial {
     cols: Vec<Vec<Id>>,
     /// `undo[it]`: (k, i, the value of `cols[k][i]` before item `it` added to it), in order.
-    undo: Vec<Vec<(usize, usize, Id)>>,
+    undo: Vec<Log>,
+    /// Emptied logs, reused by the next trial.
+    spare: Vec<Log>,
 }
+
+/// One item's changes to the columns: (k, i, the value of `cols[k][i]` before).
+type Log = Vec<(usize, usize, Id)>;
 
 /// What [`Partial::rewind`] took off: the logs of the items from its point on and the values
 /// it overwrote (in the order it overwrote them).
-type Kept = (Vec<Vec<(usize, usize, Id)>>, Vec<(usize, usize, Id)>);
+type Kept = (Vec<Log>, Log);
 
 impl Partial {
     /// Takes items `from..` off the columns; returns what [`Partial::restore`] needs to put
-    /// them back.
+    /// them back. Their logs are left empty for the trial.
     fn rewind(&mut self, from: usize) -> Kept {
-        let mut overwritten = Vec::new();
+        let mut overwritten = self.spare.pop().unwrap_or_default();
+        let mut logs = Vec::with_capacity(self.undo.len() - from);
         for it in (from..self.undo.len()).rev() {
             for &(k, i, before) in self.undo[it].iter().rev() {
                 overwritten.push((k, i, self.cols[k][i]));
                 self.cols[k][i] = before;
             }
         }
-        (self.undo[from..].to_vec(), overwritten)
+        for log in &mut self.undo[from..] {
+            let empty = self.spare.pop().unwrap_or_default();
+            logs.push(std::mem::replace(log, empty));
+        }
+        (logs, overwritten)
     }
 
     /// Undoes a trial applied after [`Partial::rewind`]`(from)` and puts back what it took off.
@@ -149,9 +159,24 @@ impl Partial {
         for &(k, i, after) in overwritten.iter().rev() {
             self.cols[k][i] = after;
         }
-        for (slot, log) in self.undo[from..].iter_mut().zip(logs) {
-            *slot = log;
+        for (it, log) in (from..).zip(logs) {
+            let trial = std::mem::replace(&mut self.undo[it], log);
+            self.recycle(trial);
         }
+        self.recycle(overwritten);
+    }
+
+    /// Keeps a trial: what [`Partial::rewind`] took off is dropped (its logs reused).
+    fn accept(&mut self, (logs, overwritten): Kept) {
+        for log in logs {
+            self.recycle(log);
+        }
+        self.recycle(overwritten);
+    }
+
+    fn recycle(&mut self, mut log: Log) {
+        log.clear();
+        self.spare.push(log);
     }
 }
 
@@ -295,11 +320,10 @@ impl Columns {
         // `Graph::count` scans every node, and the trials leave many dead ones: count the live
         // `+ − × ÷` of the wanted columns instead, updated by what each trial changes.
         let mut live = LiveOps::default();
+        let mut roots: Vec<Id> = Vec::new();
         let mut cost = |g: &mut Graph, cols: &[Vec<Id>]| -> usize {
-            let roots: Vec<Id> = wanted
-                .iter()
-                .flat_map(|&k| cols[k].iter().copied())
-                .collect();
+            roots.clear();
+            roots.extend(wanted.iter().flat_map(|&k| cols[k].iter().copied()));
             live.set_roots(g, &roots)
         };
         let groups = self.groups(wanted);
@@ -310,6 +334,7 @@ impl Columns {
             let mut acc = Partial {
                 cols: self.fixed.clone(),
                 undo: vec![Vec::new(); self.items.len()],
+                spare: Vec::new(),
             };
             self.apply(g, proj, &choice, &mut acc, 0);
             let mut best = cost(g, &acc.cols);
@@ -335,6 +360,7 @@ impl Columns {
                         if c < best {
                             best = c;
                             improved = true;
+                            acc.accept(kept);
                         } else {
                             acc.restore(from, kept);
                             for (&it, o) in group.iter().zip(old) {

@@ -152,17 +152,6 @@ impl Problem {
         usize::from(self.out_signs[b] & other != 0)
     }
 
-    /// The negations that the sign of `v` affects: its own, its users' and as an output.
-    fn local(&self, p: &[i8], v: usize) -> usize {
-        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
-        self.need(p, v)
-            + users
-                .iter()
-                .map(|&u| self.need(p, u as usize))
-                .sum::<usize>()
-            + self.out_cost(p, v)
-    }
-
     fn total(&self, p: &[i8]) -> usize {
         (0..p.len())
             .filter(|&i| self.live[i])
@@ -172,21 +161,50 @@ impl Problem {
 
     /// Single flips that lower the count, in passes, until none does (at most 50 passes).
     fn descend(&self, p: &mut [i8]) {
+        let mut needs = self.needs(p);
         for _pass in 0..50 {
             let mut improved = false;
             for &v in &self.flippable {
-                let before = self.local(p, v);
+                let before = self.cached_local(&needs, p, v);
                 p[v] = -p[v];
-                if self.local(p, v) < before {
+                if self.update(&mut needs, p, v) < before {
                     improved = true;
                 } else {
                     p[v] = -p[v];
+                    self.update(&mut needs, p, v);
                 }
             }
             if !improved {
                 break;
             }
         }
+    }
+
+    /// [`Problem::need`] of every node.
+    fn needs(&self, p: &[i8]) -> Vec<u8> {
+        (0..p.len()).map(|u| self.need(p, u) as u8).collect()
+    }
+
+    /// The negations that the sign of `v` affects (its own, its users' and as an output), from
+    /// the cached needs.
+    fn cached_local(&self, needs: &[u8], p: &[i8], v: usize) -> usize {
+        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
+        usize::from(needs[v])
+            + users
+                .iter()
+                .map(|&u| usize::from(needs[u as usize]))
+                .sum::<usize>()
+            + self.out_cost(p, v)
+    }
+
+    /// Recomputes the needs that the sign of `v` affects (its own and its users') after a
+    /// flip; returns [`Problem::cached_local`] of `v`.
+    fn update(&self, needs: &mut [u8], p: &[i8], v: usize) -> usize {
+        needs[v] = self.need(p, v) as u8;
+        for &u in &self.user_list[self.user_start[v]..self.user_start[v + 1]] {
+            needs[u as usize] = self.need(p, u as usize) as u8;
+        }
+        self.cached_local(needs, p, v)
     }
 
     /// The signs: `p_i = ±1` for each node (the stored value is p_i times the node's value).
@@ -202,6 +220,7 @@ impl Problem {
         let mut state = 0x2545_f491_4f6c_dd1du64;
         // Nothing to anneal once the descent has left no negation.
         let passes = if cost == 0 { 0 } else { 200 };
+        let mut needs = self.needs(&p);
         for pass in 0..passes {
             if best.0 == 0 {
                 break;
@@ -211,9 +230,9 @@ impl Problem {
             // expression, so the same bits).
             let odds: [f64; 8] = std::array::from_fn(|d| (-(d as f64) / temp).exp());
             for &v in &self.flippable {
-                let before = self.local(&p, v);
+                let before = self.cached_local(&needs, &p, v);
                 p[v] = -p[v];
-                let after = self.local(&p, v);
+                let after = self.update(&mut needs, &p, v);
                 state ^= state << 13;
                 state ^= state >> 7;
                 state ^= state << 17;
@@ -228,10 +247,12 @@ impl Problem {
                 if accept {
                     cost = cost + after - before;
                     if cost < best.0 {
-                        best = (cost, p.clone());
+                        best.0 = cost;
+                        best.1.copy_from_slice(&p);
                     }
                 } else {
                     p[v] = -p[v];
+                    self.update(&mut needs, &p, v);
                 }
             }
         }
