@@ -1,7 +1,7 @@
 //! Exact linear algebra over rational functions of the model's symbols: the column
 //! dependencies of a sparse matrix, found by Gaussian elimination with exact arithmetic.
 
-use crate::poly::{Poly, Var, VarKind};
+use crate::poly::{Poly, Var, VarKind, Q};
 use std::collections::BTreeMap;
 
 /// A rational function num/den of polynomials (den ≠ 0), kept with den = 1 whenever the
@@ -204,6 +204,28 @@ pub type Dependency = Option<Vec<(usize, Frac)>>;
 /// or `Some(list)` with column_p = Σ coefficient · column_j over earlier independent columns j
 /// (an empty list for a zero column). Exact Gaussian elimination.
 pub fn column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<Dependency> {
+    let one = Poly::one();
+    let constant = |x: &Frac| (x.den == one).then(|| x.num.as_constant()).flatten();
+    if cols
+        .iter()
+        .flat_map(|c| c.values())
+        .all(|x| constant(x).is_some())
+    {
+        let numbers: Vec<BTreeMap<K, Q>> = cols
+            .iter()
+            .map(|c| {
+                c.iter()
+                    .map(|(k, x)| (k.clone(), constant(x).expect("a constant")))
+                    .collect()
+            })
+            .collect();
+        return constant_column_dependencies(&numbers);
+    }
+    fraction_dependencies(cols)
+}
+
+/// [`column_dependencies`] by elimination over the fractions.
+fn fraction_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<Dependency> {
     struct Basis<K> {
         pivot: K,
         vec: BTreeMap<K, Frac>,
@@ -275,10 +297,177 @@ pub fn column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<De
     out
 }
 
+/// [`column_dependencies`] of columns whose entries are all rational constants (a numeric
+/// geometry, or symbols evaluated at a point): the same elimination on the numbers, each
+/// operation as [`Frac`] computes it on constant polynomials (numerator and denominator as
+/// `Frac::norm` meets them, every denominator one), so the same results without the polynomial
+/// arithmetic.
+pub fn constant_column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Q>]) -> Vec<Dependency> {
+    let unit = Q::ONE.recip().expect("one");
+    let norm = |num: Q, den: &Q| -> Q {
+        if num.is_zero() {
+            return Q::ZERO;
+        }
+        &num * &den.recip().expect("non-zero denominator")
+    };
+    let div = |x: &Q, p: &Q| norm(x * &Q::ONE, &(&Q::ONE * p));
+    let mul = |x: &Q, y: &Q| norm(x * y, &(&Q::ONE * &Q::ONE));
+    // `a − b`, `a` absent as zero.
+    let sub = |a: Option<&Q>, b: &Q| -> Q {
+        let nb = -b.clone();
+        let sum = match a {
+            Some(a) => a + &nb,
+            None => nb,
+        };
+        if sum.is_zero() {
+            Q::ZERO
+        } else {
+            &sum * &unit
+        }
+    };
+    let magnitude = |x: &Q| x.is_residue().then(|| (x / &Q::ONE).to_f64().abs());
+    struct Basis<K> {
+        pivot: K,
+        vec: BTreeMap<K, Q>,
+        combo: BTreeMap<usize, Q>,
+    }
+    let mut basis: Vec<Basis<K>> = Vec::new();
+    let mut out = Vec::with_capacity(cols.len());
+    for (p, col) in cols.iter().enumerate() {
+        let mut v: BTreeMap<K, Q> = col
+            .iter()
+            .filter(|(_, x)| !x.is_zero())
+            .map(|(k, x)| (k.clone(), x.clone()))
+            .collect();
+        let mut combo: BTreeMap<usize, Q> = BTreeMap::from([(p, Q::ONE)]);
+        for b in &basis {
+            let Some(x) = v.get(&b.pivot) else { continue };
+            let f = div(x, &b.vec[&b.pivot]);
+            for (k, y) in &b.vec {
+                let nv = sub(v.get(k), &mul(&f, y));
+                if nv.is_zero() {
+                    v.remove(k);
+                } else {
+                    v.insert(k.clone(), nv);
+                }
+            }
+            for (j, c) in &b.combo {
+                let nc = sub(combo.get(j), &mul(&f, c));
+                if nc.is_zero() {
+                    combo.remove(j);
+                } else {
+                    combo.insert(*j, nc);
+                }
+            }
+        }
+        if v.is_empty() {
+            let list = combo
+                .into_iter()
+                .filter(|(j, _)| *j != p)
+                .map(|(j, c)| (j, Frac::from(Poly::constant(-c))))
+                .collect();
+            out.push(Some(list));
+        } else {
+            // As `column_dependencies`: every constant weighs the same, so the largest constant
+            // known by its residue (the first on ties).
+            let pivot = v
+                .iter()
+                .min_by(|(_, x), (_, y)| match (magnitude(x), magnitude(y)) {
+                    (Some(a), Some(b)) => b.total_cmp(&a),
+                    _ => std::cmp::Ordering::Equal,
+                })
+                .map(|(k, _)| k.clone())
+                .expect("non-empty");
+            basis.push(Basis {
+                pivot,
+                vec: v,
+                combo,
+            });
+            out.push(None);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::poly::Var;
+
+    /// The elimination on numbers gives what the elimination on constant fractions gives
+    /// (the same pivots, the same coefficients to the bit), on columns with dependent ones,
+    /// zero ones and constants known by their residues.
+    #[test]
+    fn numbers_eliminate_as_constant_fractions() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |k: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % k
+        };
+        let mut combinations = 0;
+        for trial in 0..40 {
+            let rows = 2 + next(5) as usize;
+            let mut cols: Vec<BTreeMap<usize, Q>> = Vec::new();
+            for _ in 0..2 + next(7) {
+                let col: BTreeMap<usize, Q> = match next(4) {
+                    // A combination of two earlier columns.
+                    0 if cols.len() >= 2 => {
+                        let (a, b) = (next(cols.len() as u64), next(cols.len() as u64));
+                        let (ka, kb) = (
+                            Q::frac(next(9) as i64 - 4, 3),
+                            Q::frac(5, 1 + next(4) as i64),
+                        );
+                        (0..rows)
+                            .filter_map(|r| {
+                                let x = cols[a as usize].get(&r).map_or(Q::ZERO, |x| x * &ka);
+                                let y = cols[b as usize].get(&r).map_or(Q::ZERO, |y| y * &kb);
+                                let s = &x + &y;
+                                (!s.is_zero()).then_some((r, s))
+                            })
+                            .collect()
+                    }
+                    1 => BTreeMap::new(),
+                    _ => {
+                        let mut col = BTreeMap::new();
+                        for r in 0..rows {
+                            if next(3) == 0 {
+                                continue;
+                            }
+                            let x = if trial % 3 == 0 && next(4) == 0 {
+                                Q::from_f64(0.1 * (1 + next(50)) as f64).residue()
+                            } else {
+                                Q::frac(next(21) as i64 - 10, 1 + next(6) as i64)
+                            };
+                            if !x.is_zero() {
+                                col.insert(r, x);
+                            }
+                        }
+                        col
+                    }
+                };
+                cols.push(col);
+            }
+            let fracs: Vec<BTreeMap<usize, Frac>> = cols
+                .iter()
+                .map(|c| {
+                    c.iter()
+                        .map(|(k, x)| (*k, Frac::from(Poly::constant(x.clone()))))
+                        .collect()
+                })
+                .collect();
+            let want = fraction_dependencies(&fracs);
+            assert_eq!(constant_column_dependencies(&cols), want, "trial {trial}");
+            assert_eq!(column_dependencies(&fracs), want, "trial {trial}");
+            combinations += want
+                .iter()
+                .filter(|d| d.as_ref().is_some_and(|l| !l.is_empty()))
+                .count();
+        }
+        // The trials did meet columns that are combinations of others.
+        assert!(combinations >= 10, "{combinations}");
+    }
 
     #[test]
     fn dependencies_with_symbolic_coefficients() {

@@ -274,8 +274,10 @@ pub fn dependencies(robot: &Robot, columns: &[Vec<Poly>]) -> Vec<crate::linsolve
         .collect();
     kinematic.sort_unstable();
     kinematic.dedup();
-    if !kinematic.is_empty()
-        && kinematic.iter().all(|v| v.kind() != VarKind::Plain)
+    if kinematic.is_empty() {
+        return numeric_dependencies(columns);
+    }
+    if kinematic.iter().all(|v| v.kind() != VarKind::Plain)
         && kinematic.iter().any(|v| v.kind() == VarKind::Sin)
     {
         if let Some(dep) = angle_dependencies(robot, columns, &kinematic) {
@@ -464,6 +466,24 @@ fn polynomial_combination(
         level = next;
     }
     None
+}
+
+/// [`dependencies`] when the entries hold no symbol but the state's (a numeric geometry): every
+/// coefficient of a state monomial is a number.
+fn numeric_dependencies(columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependency> {
+    let cols: Vec<BTreeMap<(usize, Monomial), Q>> = columns
+        .iter()
+        .map(|col| {
+            let terms = col.iter().enumerate().flat_map(|(i, entry)| {
+                entry
+                    .terms()
+                    .iter()
+                    .map(move |(m, c)| ((i, m.clone()), c.clone()))
+            });
+            terms.collect()
+        })
+        .collect();
+    linsolve::constant_column_dependencies(&cols)
 }
 
 /// [`dependencies`] by elimination over the field of rational functions of the non-state
