@@ -665,18 +665,19 @@ impl LiveOps {
                 *r == 0
             };
             if changed {
-                let n = g.node(id);
-                if matches!(
-                    n,
-                    Node::Add(..) | Node::Sub(..) | Node::Mul(..) | Node::Div(..)
-                ) {
-                    if live {
-                        self.ops += 1;
-                    } else {
-                        self.ops -= 1;
+                match g.node(id) {
+                    Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                        if live {
+                            self.ops += 1;
+                        } else {
+                            self.ops -= 1;
+                        }
+                        stack.push(a);
+                        stack.push(b);
                     }
+                    Node::Neg(a) | Node::Sqrt(a) => stack.push(a),
+                    Node::Const(_) | Node::Input(_) => {}
                 }
-                stack.extend(n.children());
             }
         }
         self.stack = stack;

@@ -323,7 +323,9 @@ impl Columns {
         let mut roots: Vec<Id> = Vec::new();
         let mut cost = |g: &mut Graph, cols: &[Vec<Id>]| -> usize {
             roots.clear();
-            roots.extend(wanted.iter().flat_map(|&k| cols[k].iter().copied()));
+            for &k in wanted {
+                roots.extend_from_slice(&cols[k]);
+            }
             live.set_roots(g, &roots)
         };
         let groups = self.groups(wanted);

@@ -162,16 +162,17 @@ impl Problem {
     /// Single flips that lower the count, in passes, until none does (at most 50 passes).
     fn descend(&self, p: &mut [i8]) {
         let mut needs = self.needs(p);
+        let mut fresh = Vec::new();
         for _pass in 0..50 {
             let mut improved = false;
             for &v in &self.flippable {
                 let before = self.cached_local(&needs, p, v);
                 p[v] = -p[v];
-                if self.update(&mut needs, p, v) < before {
+                if self.flipped_local(p, v, &mut fresh) < before {
                     improved = true;
+                    self.commit(&mut needs, v, &fresh);
                 } else {
                     p[v] = -p[v];
-                    self.update(&mut needs, p, v);
                 }
             }
             if !improved {
@@ -197,14 +198,23 @@ impl Problem {
             + self.out_cost(p, v)
     }
 
-    /// Recomputes the needs that the sign of `v` affects (its own and its users') after a
-    /// flip; returns [`Problem::cached_local`] of `v`.
-    fn update(&self, needs: &mut [u8], p: &[i8], v: usize) -> usize {
-        needs[v] = self.need(p, v) as u8;
-        for &u in &self.user_list[self.user_start[v]..self.user_start[v + 1]] {
-            needs[u as usize] = self.need(p, u as usize) as u8;
+    /// The negations that the sign of `v` affects after a flip of `v` (`p` holds the flip): its
+    /// own need and its users', computed into `fresh`.
+    fn flipped_local(&self, p: &[i8], v: usize, fresh: &mut Vec<u8>) -> usize {
+        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
+        fresh.clear();
+        fresh.push(self.need(p, v) as u8);
+        fresh.extend(users.iter().map(|&u| self.need(p, u as usize) as u8));
+        fresh.iter().map(|&x| usize::from(x)).sum::<usize>() + self.out_cost(p, v)
+    }
+
+    /// Keeps a flip of `v`: the needs [`Problem::flipped_local`] computed go into the cache.
+    fn commit(&self, needs: &mut [u8], v: usize, fresh: &[u8]) {
+        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
+        needs[v] = fresh[0];
+        for (&u, &x) in users.iter().zip(&fresh[1..]) {
+            needs[u as usize] = x;
         }
-        self.cached_local(needs, p, v)
     }
 
     /// The signs: `p_i = ±1` for each node (the stored value is p_i times the node's value).
@@ -221,6 +231,7 @@ impl Problem {
         // Nothing to anneal once the descent has left no negation.
         let passes = if cost == 0 { 0 } else { 200 };
         let mut needs = self.needs(&p);
+        let mut fresh = Vec::new();
         for pass in 0..passes {
             if best.0 == 0 {
                 break;
@@ -232,7 +243,7 @@ impl Problem {
             for &v in &self.flippable {
                 let before = self.cached_local(&needs, &p, v);
                 p[v] = -p[v];
-                let after = self.update(&mut needs, &p, v);
+                let after = self.flipped_local(&p, v, &mut fresh);
                 state ^= state << 13;
                 state ^= state >> 7;
                 state ^= state << 17;
@@ -245,6 +256,7 @@ impl Problem {
                     }
                 };
                 if accept {
+                    self.commit(&mut needs, v, &fresh);
                     cost = cost + after - before;
                     if cost < best.0 {
                         best.0 = cost;
@@ -252,7 +264,6 @@ impl Problem {
                     }
                 } else {
                     p[v] = -p[v];
-                    self.update(&mut needs, &p, v);
                 }
             }
         }
