@@ -19,6 +19,9 @@
 //! ```
 #![warn(missing_docs)]
 
+// The compiler's token API, for the emitter inside the proc macro (see `codegen`).
+extern crate proc_macro;
+
 pub mod codegen;
 pub mod coupling;
 pub mod error;

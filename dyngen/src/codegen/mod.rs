@@ -1645,7 +1645,17 @@ fn ident(name: &str) -> Ident {
 }
 
 /// Rust source text of the emitter's own making as tokens.
+///
+/// Inside the proc macro the compiler lexes it directly: proc-macro2's own `parse` first lexes
+/// every text a second time with its own lexer, to reject what the compiler cannot recover
+/// from, and that check was a sixth of the expansion. The emitter's text always lexes (the
+/// CLI, with proc-macro2's lexer, writes every generated file from the same text).
 fn text_tokens(text: &str) -> TokenStream {
+    if proc_macro::is_available() {
+        if let Ok(tokens) = text.parse::<proc_macro::TokenStream>() {
+            return tokens.into();
+        }
+    }
     text.parse().expect("the emitter writes tokens that lex")
 }
 
@@ -1947,32 +1957,32 @@ impl Emitter<'_> {
         sgns
     }
 
-    /// The result expression: the outputs as a value of the function's shape.
+    /// The result expression: the outputs as a value of the function's shape, as text lexed
+    /// once (see [`Emitter::render`]).
     fn result(&self, f: &Function, s: &Slots) -> TokenStream {
         let g = &f.graph;
-        let out = |id: Id| -> TokenStream { text_tokens(&self.render(g, s, id, false).0) };
+        let out = |id: Id| -> String { self.render(g, s, id, false).0 };
+        let list = |items: Vec<String>, open: char, close: char| -> String {
+            format!("{open}{}{close}", items.join(", "))
+        };
         // Row-major outputs as `[[…], …]` with `cols` per row.
-        let matrix = |outs: &[Id], cols: usize| -> TokenStream {
-            let rows = outs.chunks(cols.max(1)).map(|row| {
-                let items = row.iter().map(|&o| out(o));
-                quote!([#(#items),*])
-            });
-            quote!([#(#rows),*])
+        let matrix = |outs: &[Id], cols: usize| -> String {
+            let rows = outs
+                .chunks(cols.max(1))
+                .map(|row| list(row.iter().map(|&o| out(o)).collect(), '[', ']'));
+            list(rows.collect(), '[', ']')
         };
         let result = match f.shape() {
             Shape::Scalar => out(f.outputs[0]),
-            Shape::Vector(_) => {
-                let items = f.outputs.iter().map(|&o| out(o));
-                quote!([#(#items),*])
-            }
+            Shape::Vector(_) => list(f.outputs.iter().map(|&o| out(o)).collect(), '[', ']'),
             Shape::Matrix(_, c) => matrix(&f.outputs, self.len(c)),
             Shape::Matrices(_, r, c) => {
                 let size = (self.len(r) * self.len(c)).max(1);
                 let mats = f.outputs.chunks(size).map(|m| matrix(m, self.len(c)));
-                quote!((#(#mats),*))
+                list(mats.collect(), '(', ')')
             }
         };
-        result
+        text_tokens(&result)
     }
 
     fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
