@@ -16,8 +16,11 @@ pub use crate::error::truncate_text;
 pub use crate::poly::decimal::{parse_number, NumberError, MAX_DECIMAL_EXPONENT, MAX_DIGITS};
 use crate::poly::{Poly, Q};
 
-/// Deepest nesting of parentheses and powers (`^`) in an expression.
-pub const MAX_DEPTH: usize = 256;
+/// Deepest nesting of parentheses and powers (`^`) in an expression. Each level is a few
+/// recursive calls: an unoptimised build of the parser takes about 8 KiB of stack per level,
+/// so 64 levels fit four times over in the 2 MiB of a spawned thread (256 overflowed a 1 MiB
+/// stack at opt-level 0, an abort instead of this limit's error).
+pub const MAX_DEPTH: usize = 64;
 /// Most terms an expression (or any sum, product or power inside it) may expand to.
 pub const MAX_TERMS: usize = 100_000;
 /// Most term-by-term products one product or power may take (the work of expanding it).
@@ -674,7 +677,7 @@ mod tests {
         let deep = format!("{}x{}", "(".repeat(7000), ")".repeat(7000));
         let e = p_small_stack(deep).unwrap_err();
         assert!(e.message.contains("nested too deeply"), "{e:?}");
-        assert!(e.message.contains("256"), "{e:?}");
+        assert!(e.message.contains(&MAX_DEPTH.to_string()), "{e:?}");
         assert_eq!(e.offset, MAX_DEPTH);
         // Exactly the limit is fine.
         let ok = format!("{}x{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));

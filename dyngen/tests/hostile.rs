@@ -269,7 +269,7 @@ fn deep_expressions_in_values_are_errors() {
                 let e = e.to_string();
                 if k != 1 {
                     assert!(e.contains("nested too deeply"), "{e}");
-                    assert!(e.contains("256"), "{e}");
+                    assert!(e.contains("more than 64 levels"), "{e}");
                     assert!(e.contains("arm.yaml:5:"), "{e}");
                 }
             }
