@@ -997,29 +997,22 @@ fn regressor_searches<'f>(
     .into_iter()
     .map(Some)
     .collect();
-    let mut take = |job: (usize, Option<usize>)| {
-        let k = jobs.iter().position(|&j| j == job).expect("a job");
-        done[k].take().expect("each job's result taken once")
-    };
     // Each family's settings in order, then its Horner form: the first error as in a
-    // sequential run.
-    let mut out = Vec::new();
-    for f in 0..families.len() {
-        let mut projections = Vec::new();
-        for k in 0..settings.len() {
-            match take((f, Some(k)))? {
-                Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
-                Job::Closed(_) => unreachable!("a setting's job is a projection"),
-            }
+    // sequential run. Each result goes where its kind says.
+    let mut out: Vec<(Vec<Projection<'f>>, Option<Function>)> =
+        families.iter().map(|_| (Vec::new(), None)).collect();
+    let sequential = (0..families.len()).flat_map(|f| {
+        (0..settings.len())
+            .map(move |k| (f, Some(k)))
+            .chain(closed[f].then_some((f, None)))
+    });
+    for job in sequential {
+        let k = jobs.iter().position(|&j| j == job).expect("a job");
+        let (projections, horner) = &mut out[job.0];
+        match done[k].take().expect("each job's result taken once")? {
+            Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
+            Job::Closed(c) => *horner = Some(c),
         }
-        let closed = match closed[f] {
-            true => match take((f, None))? {
-                Job::Closed(c) => Some(c),
-                Job::Projected(..) => unreachable!("a family's Horner job is closed"),
-            },
-            false => None,
-        };
-        out.push((projections, closed));
     }
     Ok(out)
 }
