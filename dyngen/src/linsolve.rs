@@ -221,30 +221,149 @@ pub fn column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<De
             .collect();
         return constant_column_dependencies(&numbers);
     }
-    fraction_dependencies(cols)
+    eliminate(cols)
 }
 
-/// [`column_dependencies`] by elimination over the fractions.
-fn fraction_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<Dependency> {
-    struct Basis<K> {
-        pivot: K,
-        vec: BTreeMap<K, Frac>,
-        combo: BTreeMap<usize, Frac>,
+/// [`column_dependencies`] of columns whose entries are all rational constants (a numeric
+/// geometry, or symbols evaluated at a point): the same elimination on the numbers, each
+/// operation as [`Frac`] computes it on constant polynomials, so the same results without the
+/// polynomial arithmetic.
+pub fn constant_column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Q>]) -> Vec<Dependency> {
+    let cols: Vec<BTreeMap<K, Constant>> = cols
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|(k, x)| (k.clone(), Constant(x.clone())))
+                .collect()
+        })
+        .collect();
+    eliminate(&cols)
+        .into_iter()
+        .map(|d| {
+            d.map(|list| {
+                list.into_iter()
+                    .map(|(j, c)| (j, Frac::from(Poly::constant(c.0))))
+                    .collect()
+            })
+        })
+        .collect()
+}
+
+/// What the elimination computes with: [`Frac`], or [`Constant`] for a constant one.
+trait Entry: Clone {
+    fn one() -> Self;
+    fn is_zero(&self) -> bool;
+    fn neg(&self) -> Self;
+    fn mul(&self, o: &Self) -> Self;
+    fn div(&self, o: &Self) -> Self;
+    /// `a − b`, an absent `a` as zero.
+    fn sub_from(a: Option<&Self>, b: &Self) -> Self;
+    /// The order of pivots: the simplest first; among constants known by their residues
+    /// (whose f64 values carry the round-off of their derivation) the largest, as partial
+    /// pivoting.
+    fn pivot_order(&self, o: &Self) -> std::cmp::Ordering;
+}
+
+impl Entry for Frac {
+    fn one() -> Self {
+        Frac::one()
     }
-    let mut basis: Vec<Basis<K>> = Vec::new();
+    fn is_zero(&self) -> bool {
+        Frac::is_zero(self)
+    }
+    fn neg(&self) -> Self {
+        Frac::neg(self)
+    }
+    fn mul(&self, o: &Self) -> Self {
+        Frac::mul(self, o)
+    }
+    fn div(&self, o: &Self) -> Self {
+        Frac::div(self, o)
+    }
+    fn sub_from(a: Option<&Self>, b: &Self) -> Self {
+        a.cloned().unwrap_or_else(Frac::zero).sub(b)
+    }
+    fn pivot_order(&self, o: &Self) -> std::cmp::Ordering {
+        self.weight().cmp(&o.weight()).then_with(|| {
+            match (self.residue_magnitude(), o.residue_magnitude()) {
+                (Some(a), Some(b)) => b.total_cmp(&a),
+                _ => std::cmp::Ordering::Equal,
+            }
+        })
+    }
+}
+
+/// A rational standing for the constant fraction c/1: each operation is the one [`Frac`]
+/// makes on constant polynomials (numerator and denominator as `Frac::norm` meets them, every
+/// denominator one), so the elimination gives the same numbers to the bit, residues included.
+#[derive(Clone)]
+struct Constant(Q);
+
+impl Constant {
+    /// `Frac::norm(num, den)` of constants.
+    fn norm(num: Q, den: &Q) -> Constant {
+        if num.is_zero() {
+            return Constant(Q::ZERO);
+        }
+        Constant(&num * &den.recip().expect("non-zero denominator"))
+    }
+}
+
+impl Entry for Constant {
+    fn one() -> Self {
+        Constant(Q::ONE)
+    }
+    fn is_zero(&self) -> bool {
+        self.0.is_zero()
+    }
+    fn neg(&self) -> Self {
+        Constant(-self.0.clone())
+    }
+    fn mul(&self, o: &Self) -> Self {
+        Constant::norm(&self.0 * &o.0, &(&Q::ONE * &Q::ONE))
+    }
+    fn div(&self, o: &Self) -> Self {
+        Constant::norm(&self.0 * &Q::ONE, &(&Q::ONE * &o.0))
+    }
+    fn sub_from(a: Option<&Self>, b: &Self) -> Self {
+        let nb = -b.0.clone();
+        let sum = match a {
+            Some(a) => &a.0 + &nb,
+            None => nb,
+        };
+        Constant::norm(sum, &Q::ONE)
+    }
+    fn pivot_order(&self, o: &Self) -> std::cmp::Ordering {
+        // Every constant weighs the same.
+        let magnitude = |x: &Q| x.is_residue().then(|| (x / &Q::ONE).to_f64().abs());
+        match (magnitude(&self.0), magnitude(&o.0)) {
+            (Some(a), Some(b)) => b.total_cmp(&a),
+            _ => std::cmp::Ordering::Equal,
+        }
+    }
+}
+
+/// The elimination of [`column_dependencies`] in `F`.
+fn eliminate<K: Ord + Clone, F: Entry>(cols: &[BTreeMap<K, F>]) -> Vec<Option<Vec<(usize, F)>>> {
+    struct Basis<K, F> {
+        pivot: K,
+        vec: BTreeMap<K, F>,
+        combo: BTreeMap<usize, F>,
+    }
+    let mut basis: Vec<Basis<K, F>> = Vec::new();
     let mut out = Vec::with_capacity(cols.len());
     for (p, col) in cols.iter().enumerate() {
-        let mut v: BTreeMap<K, Frac> = col
+        let mut v: BTreeMap<K, F> = col
             .iter()
             .filter(|(_, x)| !x.is_zero())
             .map(|(k, x)| (k.clone(), x.clone()))
             .collect();
-        let mut combo: BTreeMap<usize, Frac> = BTreeMap::from([(p, Frac::one())]);
+        let mut combo: BTreeMap<usize, F> = BTreeMap::from([(p, F::one())]);
         for b in &basis {
             let Some(x) = v.get(&b.pivot) else { continue };
             let f = x.div(&b.vec[&b.pivot]);
             for (k, y) in &b.vec {
-                let nv = v.get(k).cloned().unwrap_or_else(Frac::zero).sub(&f.mul(y));
+                let nv = F::sub_from(v.get(k), &f.mul(y));
                 if nv.is_zero() {
                     v.remove(k);
                 } else {
@@ -252,11 +371,7 @@ fn fraction_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<Depe
                 }
             }
             for (j, c) in &b.combo {
-                let nc = combo
-                    .get(j)
-                    .cloned()
-                    .unwrap_or_else(Frac::zero)
-                    .sub(&f.mul(c));
+                let nc = F::sub_from(combo.get(j), &f.mul(c));
                 if nc.is_zero() {
                     combo.remove(j);
                 } else {
@@ -272,110 +387,9 @@ fn fraction_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<Depe
                 .collect();
             out.push(Some(list));
         } else {
-            // The simplest entry; among constants known by their residues (whose f64 values
-            // carry the round-off of their derivation) the largest, as partial pivoting.
             let pivot = v
                 .iter()
-                .min_by(|(_, x), (_, y)| {
-                    x.weight().cmp(&y.weight()).then_with(|| {
-                        match (x.residue_magnitude(), y.residue_magnitude()) {
-                            (Some(a), Some(b)) => b.total_cmp(&a),
-                            _ => std::cmp::Ordering::Equal,
-                        }
-                    })
-                })
-                .map(|(k, _)| k.clone())
-                .expect("non-empty");
-            basis.push(Basis {
-                pivot,
-                vec: v,
-                combo,
-            });
-            out.push(None);
-        }
-    }
-    out
-}
-
-/// [`column_dependencies`] of columns whose entries are all rational constants (a numeric
-/// geometry, or symbols evaluated at a point): the same elimination on the numbers, each
-/// operation as [`Frac`] computes it on constant polynomials (numerator and denominator as
-/// `Frac::norm` meets them, every denominator one), so the same results without the polynomial
-/// arithmetic.
-pub fn constant_column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Q>]) -> Vec<Dependency> {
-    let unit = Q::ONE.recip().expect("one");
-    let norm = |num: Q, den: &Q| -> Q {
-        if num.is_zero() {
-            return Q::ZERO;
-        }
-        &num * &den.recip().expect("non-zero denominator")
-    };
-    let div = |x: &Q, p: &Q| norm(x * &Q::ONE, &(&Q::ONE * p));
-    let mul = |x: &Q, y: &Q| norm(x * y, &(&Q::ONE * &Q::ONE));
-    // `a − b`, `a` absent as zero.
-    let sub = |a: Option<&Q>, b: &Q| -> Q {
-        let nb = -b.clone();
-        let sum = match a {
-            Some(a) => a + &nb,
-            None => nb,
-        };
-        if sum.is_zero() {
-            Q::ZERO
-        } else {
-            &sum * &unit
-        }
-    };
-    let magnitude = |x: &Q| x.is_residue().then(|| (x / &Q::ONE).to_f64().abs());
-    struct Basis<K> {
-        pivot: K,
-        vec: BTreeMap<K, Q>,
-        combo: BTreeMap<usize, Q>,
-    }
-    let mut basis: Vec<Basis<K>> = Vec::new();
-    let mut out = Vec::with_capacity(cols.len());
-    for (p, col) in cols.iter().enumerate() {
-        let mut v: BTreeMap<K, Q> = col
-            .iter()
-            .filter(|(_, x)| !x.is_zero())
-            .map(|(k, x)| (k.clone(), x.clone()))
-            .collect();
-        let mut combo: BTreeMap<usize, Q> = BTreeMap::from([(p, Q::ONE)]);
-        for b in &basis {
-            let Some(x) = v.get(&b.pivot) else { continue };
-            let f = div(x, &b.vec[&b.pivot]);
-            for (k, y) in &b.vec {
-                let nv = sub(v.get(k), &mul(&f, y));
-                if nv.is_zero() {
-                    v.remove(k);
-                } else {
-                    v.insert(k.clone(), nv);
-                }
-            }
-            for (j, c) in &b.combo {
-                let nc = sub(combo.get(j), &mul(&f, c));
-                if nc.is_zero() {
-                    combo.remove(j);
-                } else {
-                    combo.insert(*j, nc);
-                }
-            }
-        }
-        if v.is_empty() {
-            let list = combo
-                .into_iter()
-                .filter(|(j, _)| *j != p)
-                .map(|(j, c)| (j, Frac::from(Poly::constant(-c))))
-                .collect();
-            out.push(Some(list));
-        } else {
-            // As `column_dependencies`: every constant weighs the same, so the largest constant
-            // known by its residue (the first on ties).
-            let pivot = v
-                .iter()
-                .min_by(|(_, x), (_, y)| match (magnitude(x), magnitude(y)) {
-                    (Some(a), Some(b)) => b.total_cmp(&a),
-                    _ => std::cmp::Ordering::Equal,
-                })
+                .min_by(|(_, x), (_, y)| x.pivot_order(y))
                 .map(|(k, _)| k.clone())
                 .expect("non-empty");
             basis.push(Basis {
@@ -457,7 +471,7 @@ mod tests {
                         .collect()
                 })
                 .collect();
-            let want = fraction_dependencies(&fracs);
+            let want = eliminate(&fracs);
             assert_eq!(constant_column_dependencies(&cols), want, "trial {trial}");
             assert_eq!(column_dependencies(&fracs), want, "trial {trial}");
             combinations += want
