@@ -211,15 +211,7 @@ pub fn column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<De
         .flat_map(|c| c.values())
         .all(|x| constant(x).is_some())
     {
-        let numbers: Vec<BTreeMap<K, Q>> = cols
-            .iter()
-            .map(|c| {
-                c.iter()
-                    .map(|(k, x)| (k.clone(), constant(x).expect("a constant")))
-                    .collect()
-            })
-            .collect();
-        return constant_column_dependencies(&numbers);
+        return constant_elimination(cols, |x| constant(x).expect("a constant"));
     }
     eliminate(cols)
 }
@@ -229,11 +221,20 @@ pub fn column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Frac>]) -> Vec<De
 /// operation as [`Frac`] computes it on constant polynomials, so the same results without the
 /// polynomial arithmetic.
 pub fn constant_column_dependencies<K: Ord + Clone>(cols: &[BTreeMap<K, Q>]) -> Vec<Dependency> {
+    constant_elimination(cols, Q::clone)
+}
+
+/// The elimination on [`Constant`]s of the entries' values (`value` of each entry), with the
+/// coefficients back as fractions.
+fn constant_elimination<K: Ord + Clone, E>(
+    cols: &[BTreeMap<K, E>],
+    value: impl Fn(&E) -> Q,
+) -> Vec<Dependency> {
     let cols: Vec<BTreeMap<K, Constant>> = cols
         .iter()
         .map(|c| {
             c.iter()
-                .map(|(k, x)| (k.clone(), Constant(x.clone())))
+                .map(|(k, x)| (k.clone(), Constant(value(x))))
                 .collect()
         })
         .collect();

@@ -1644,12 +1644,11 @@ fn ident(name: &str) -> Ident {
 /// from, and that check was a sixth of the expansion. The emitter's text always lexes (the
 /// CLI, with proc-macro2's lexer, writes every generated file from the same text).
 fn text_tokens(text: &str) -> TokenStream {
+    const LEXES: &str = "the emitter writes tokens that lex";
     if proc_macro::is_available() {
-        if let Ok(tokens) = text.parse::<proc_macro::TokenStream>() {
-            return tokens.into();
-        }
+        return text.parse::<proc_macro::TokenStream>().expect(LEXES).into();
     }
-    text.parse().expect("the emitter writes tokens that lex")
+    text.parse().expect(LEXES)
 }
 
 impl Emitter<'_> {

@@ -181,6 +181,11 @@ impl Problem {
         }
     }
 
+    /// The users of node `v`.
+    fn users(&self, v: usize) -> &[u32] {
+        &self.user_list[self.user_start[v]..self.user_start[v + 1]]
+    }
+
     /// [`Problem::need`] of every node.
     fn needs(&self, p: &[i8]) -> Vec<u8> {
         (0..p.len()).map(|u| self.need(p, u) as u8).collect()
@@ -189,7 +194,7 @@ impl Problem {
     /// The negations that the sign of `v` affects (its own, its users' and as an output), from
     /// the cached needs.
     fn cached_local(&self, needs: &[u8], p: &[i8], v: usize) -> usize {
-        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
+        let users = self.users(v);
         usize::from(needs[v])
             + users
                 .iter()
@@ -201,7 +206,7 @@ impl Problem {
     /// The negations that the sign of `v` affects after a flip of `v` (`p` holds the flip): its
     /// own need and its users', computed into `fresh`.
     fn flipped_local(&self, p: &[i8], v: usize, fresh: &mut Vec<u8>) -> usize {
-        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
+        let users = self.users(v);
         fresh.clear();
         fresh.push(self.need(p, v) as u8);
         fresh.extend(users.iter().map(|&u| self.need(p, u as usize) as u8));
@@ -210,7 +215,7 @@ impl Problem {
 
     /// Keeps a flip of `v`: the needs [`Problem::flipped_local`] computed go into the cache.
     fn commit(&self, needs: &mut [u8], v: usize, fresh: &[u8]) {
-        let users = &self.user_list[self.user_start[v]..self.user_start[v + 1]];
+        let users = self.users(v);
         needs[v] = fresh[0];
         for (&u, &x) in users.iter().zip(&fresh[1..]) {
             needs[u as usize] = x;
