@@ -21,4 +21,5 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod outfile;
 pub mod simulate;

@@ -3,7 +3,7 @@
 
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
-use dyngen::outfile::{check_outputs, write_atomic};
+use dyngen_cli::outfile::{check_outputs, write_atomic};
 use dyngen::print::{render, Part, Printout};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Robot, SymbolicModel};

@@ -12,7 +12,7 @@
 
 use dyngen::codegen::{self, EvalInput, Func, Function, Lowered};
 use dyngen::error::{Error, Result};
-use dyngen::outfile::AtomicFile;
+use crate::outfile::AtomicFile;
 use dyngen::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
@@ -527,7 +527,7 @@ fn record<M: Model<N>, const N: usize>(
 ) -> Result<Summary> {
     let steps = check_steps(cfg.duration, cfg.dt, cfg.max_steps)?;
     let mut sim = Simulator::new(m, opts, q0, qd0).map_err(sim_error)?;
-    let io = |e: std::io::Error| dyngen::outfile::write_error(&cfg.csv, &e);
+    let io = |e: std::io::Error| crate::outfile::write_error(&cfg.csv, &e);
     // Written to a temporary file renamed over the target at the end, so that a failed run
     // leaves an existing file untouched.
     let mut csv_file = AtomicFile::create(&cfg.csv)?;

@@ -32,7 +32,6 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod linsolve;
 pub mod numeric;
-pub mod outfile;
 mod par;
 pub mod poly;
 pub mod print;

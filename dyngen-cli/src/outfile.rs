@@ -8,7 +8,7 @@
 //! so an existing target is left untouched by a failed run. A target that exists and is not a
 //! regular file (`/dev/null`, `/dev/stdout`, a FIFO) is written directly instead.
 
-use crate::error::{Error, Result};
+use dyngen::{Error, Result};
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
