@@ -2,11 +2,11 @@
 //! generate exciting trajectories and identify its base parameters.
 
 use dyngen::identify::{self, Excitation};
-use dyngen::numeric::{Evaluator, State};
-use dyngen_cli::outfile::{check_outputs, write_atomic};
+use dyngen::model::numeric::{Evaluator, State};
 use dyngen::print::{render, Part, Printout};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
+use dyngen_cli::outfile::{check_outputs, write_atomic};
 use std::io::Write as _;
 use std::process::ExitCode;
 
@@ -154,7 +154,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
         None => Part::MODEL.to_vec(),
     };
     let b = match expand {
-        true => dyngen::lagrange::inertia_matrix(&r),
+        true => dyngen::model::lagrange::inertia_matrix(&r),
         false => match Printout::of(&r, &parts) {
             Printout::Closed(b) => b,
             Printout::Steps => {

@@ -10,9 +10,9 @@
 //! q_d,i(t) = q0_i + A (1 − cos 2π f t) (rest at q0 at t = 0, a swing of 2A with period 1/f),
 //! with critically damped gains K_p = ω_n², K_d = 2 ω_n.
 
+use crate::outfile::AtomicFile;
 use dyngen::codegen::{self, EvalInput, Func, Function, Lowered};
 use dyngen::error::{Error, Result};
-use crate::outfile::AtomicFile;
 use dyngen::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{

@@ -1,5 +1,5 @@
 //! Prints the base-parameter count of robots and the time to derive Y and π_b.
-use dyngen::regressor::Regressor;
+use dyngen::model::regressor::Regressor;
 use dyngen::{LoadOptions, Robot};
 use std::time::Instant;
 fn main() {

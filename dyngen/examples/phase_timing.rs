@@ -1,5 +1,5 @@
 //! Phase timings of the derivation, for profiling.
-use dyngen::{lagrange, LoadOptions, Robot};
+use dyngen::{model::lagrange, LoadOptions, Robot};
 use std::time::Instant;
 fn main() {
     for arg in std::env::args().skip(1) {

@@ -1,5 +1,5 @@
 //! Phase timings on a URDF chain: `urdf_timing FILE TIP [ROOT]`.
-use dyngen::{print, regressor::Regressor, LoadOptions, Robot, SymbolicModel};
+use dyngen::{model::regressor::Regressor, print, LoadOptions, Robot, SymbolicModel};
 use std::time::Instant;
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
@@ -12,7 +12,7 @@ fn main() {
     let r = Robot::from_file(&a[0], &o).unwrap();
     println!("load {:?} n={}", t.elapsed(), r.n());
     let t = Instant::now();
-    let b = dyngen::lagrange::inertia_matrix(&r);
+    let b = dyngen::model::lagrange::inertia_matrix(&r);
     let bs: usize = b.iter().flatten().map(|p| p.len()).sum();
     let bits = b
         .iter()

@@ -36,10 +36,10 @@
 use crate::codegen::graph::{Graph, Id, Input, Node};
 use crate::codegen::{lower, regressor_ne};
 use crate::error::{Diagnostic, Error, Pos, Result};
-use crate::lagrange::SymbolicModel;
-use crate::numeric::{Binding, State};
+use crate::model::lagrange::SymbolicModel;
+use crate::model::numeric::{Binding, State};
+use crate::model::regressor::{BaseParams, Regressor};
 use crate::poly::Var;
-use crate::regressor::{BaseParams, Regressor};
 use crate::robot::Robot;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};

@@ -23,20 +23,14 @@
 extern crate proc_macro;
 
 pub mod codegen;
-pub mod coupling;
 pub mod error;
 pub mod expr;
 #[cfg(feature = "identify")]
 pub mod identify;
-pub mod kinematics;
-pub mod lagrange;
-pub mod linsolve;
-pub mod numeric;
+pub mod model;
 mod par;
 pub mod poly;
 pub mod print;
-pub mod recursive;
-pub mod regressor;
 pub mod robot;
 pub mod settings;
 pub mod spatial;
@@ -44,8 +38,8 @@ pub mod symbols;
 
 pub use codegen::run::{Options, SettingError};
 pub use error::{Diagnostic, Error, Pos, Result};
-pub use kinematics::Kinematics;
-pub use lagrange::SymbolicModel;
+pub use model::kinematics::Kinematics;
+pub use model::lagrange::SymbolicModel;
 pub use poly::{Monomial, Poly, Var, Q};
 pub use robot::{LoadOptions, Robot};
 pub use settings::Face;

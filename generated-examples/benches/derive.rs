@@ -102,7 +102,7 @@ fn regressor(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::from_parameter(name), &text, |b, text| {
             b.iter(|| {
                 let r = Robot::from_yaml(name, text, &LoadOptions::default()).expect("loads");
-                let reg = dyngen::regressor::Regressor::new(&r);
+                let reg = dyngen::model::regressor::Regressor::new(&r);
                 black_box(reg.base_params())
             })
         });

@@ -5,7 +5,7 @@
 //! `cargo bench -p generated-examples --features bench --bench urdf_files`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dyngen::numeric::{Evaluator, State};
+use dyngen::model::numeric::{Evaluator, State};
 use dyngen::print::{render, render_steps, Format, Part, Printout};
 use dyngen::{LoadOptions, Robot, SymbolicModel};
 use std::hint::black_box;

@@ -3,7 +3,7 @@
 //! what to change; and mutated versions of every robot in `robots/` never make the loader or
 //! the model derivation panic.
 
-use dyngen::numeric::{evaluate, State};
+use dyngen::model::numeric::{evaluate, State};
 use dyngen::robot::Keep;
 use dyngen::{Diagnostic, Error, LoadOptions, Pos, Robot, SymbolicModel};
 use rand::rngs::StdRng;

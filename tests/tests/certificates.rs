@@ -1,7 +1,7 @@
 //! Symbolic certificates for every robot in robots/: B = Bᵀ, N = Ḃ − 2C skew-symmetric,
 //! h_iii ≡ 0, C q̇ ≡ Σ_jk h_ijk q̇_k q̇_j, g = ∂U/∂q, T = ½ q̇ᵀBq̇; and numerically B ≻ 0.
 
-use dyngen::numeric::{Binding, State};
+use dyngen::model::numeric::{Binding, State};
 use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use rand::{Rng, SeedableRng};
 

@@ -3,7 +3,7 @@
 //! are evaluated directly, without compiling the emitted code).
 
 use dyngen::codegen::{self, EvalInput, Function, Lowered, Options};
-use dyngen::numeric::{Binding, State};
+use dyngen::model::numeric::{Binding, State};
 use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, scale_of, RefRobot};
 use rand::{Rng, SeedableRng};
@@ -165,7 +165,7 @@ fn graph_only_chains_agree_with_the_reference() {
         };
         let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
         assert!(
-            dyngen::numeric::evaluates_recursively(&r),
+            dyngen::model::numeric::evaluates_recursively(&r),
             "{file}: not graph-only"
         );
         check_against_reference(&r, &mut rng, 5);

@@ -82,7 +82,7 @@ fn op_counts_with_symbolic_standard_parameters() {
     for name in ["puma560", "rx90"] {
         let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
         let r0 = Robot::from_file(path, &LoadOptions::default()).expect("loads");
-        let reg = dyngen::regressor::Regressor::new(&r0);
+        let reg = dyngen::model::regressor::Regressor::new(&r0);
         let r = &reg.robot;
         let vals = r.param_values(&[]).expect("values");
         let free: Vec<_> = reg.params.iter().map(|p| p.var).collect();

@@ -3,7 +3,7 @@
 
 use crate::common;
 use common::{assert_base_form_exact, numeric_rank};
-use dyngen::regressor::Regressor;
+use dyngen::model::regressor::Regressor;
 use dyngen::{LoadOptions, Robot, SymbolicModel};
 use rand::SeedableRng;
 

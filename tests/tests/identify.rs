@@ -7,8 +7,8 @@ use dyngen::identify::{
     excitation_samples, identify, read_samples_csv, write_samples_csv, Excitation, Identification,
     Identifier, Sample,
 };
-use dyngen::numeric::{Binding, State};
-use dyngen::regressor::Regressor;
+use dyngen::model::numeric::{Binding, State};
+use dyngen::model::regressor::Regressor;
 use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
 
 fn load(name: &str) -> Robot {

@@ -155,7 +155,7 @@ fn round_trip(r: &Robot, parts: &[Part]) -> String {
     let reg_robot = parts
         .iter()
         .any(|p| p.needs_regressor())
-        .then(|| dyngen::regressor::Regressor::new(r).robot);
+        .then(|| dyngen::model::regressor::Regressor::new(r).robot);
     let pr = reg_robot.as_ref().unwrap_or(r);
     let text = render(r, &m, parts, Format::Text);
     let printed = entries(&text);

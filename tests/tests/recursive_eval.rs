@@ -2,7 +2,7 @@
 //! random rational states) against the closed forms, on every numeric robot of robots/ and on
 //! published URDF chains.
 
-use dyngen::numeric::{evaluate, Evaluation, Evaluator, State};
+use dyngen::model::numeric::{evaluate, Evaluation, Evaluator, State};
 use dyngen::{LoadOptions, Robot, SymbolicModel};
 use rand::{Rng, SeedableRng};
 
@@ -78,7 +78,7 @@ fn the_recursion_agrees_with_the_closed_forms_on_every_robot() {
     files.sort();
     for path in files {
         let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
-        if !dyngen::recursive::is_numeric(&r) {
+        if !dyngen::model::recursive::is_numeric(&r) {
             continue;
         }
         let worst = compare(&path.display().to_string(), &r, &mut rng);

@@ -2,7 +2,7 @@
 //! recursive Newton–Euler implementation (and the Jacobian form of B, the pose and the
 //! geometric Jacobian) for every robot in robots/, at random states.
 
-use dyngen::numeric::{Binding, State};
+use dyngen::model::numeric::{Binding, State};
 use dyngen::{LoadOptions, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, RefRobot};
 use rand::{Rng, SeedableRng};

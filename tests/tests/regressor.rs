@@ -4,8 +4,8 @@
 
 use crate::common;
 use common::{assert_base_form_exact, numeric_rank};
-use dyngen::linsolve::Frac;
-use dyngen::regressor::{by_inspection, ParamKind, Regressor};
+use dyngen::model::linsolve::Frac;
+use dyngen::model::regressor::{by_inspection, ParamKind, Regressor};
 use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use rand::SeedableRng;
 
@@ -151,7 +151,7 @@ fn planar2_by_inspection_is_the_courses_pi_and_y() {
     // The five columns are dependent: column 3 = a1^2 column 2 + a1 column 1, so the minimal
     // set has 4 elements.
     let columns: Vec<Vec<Poly>> = groups.iter().map(|g| g.column.clone()).collect();
-    let dep = dyngen::regressor::dependencies(&r, &columns);
+    let dep = dyngen::model::regressor::dependencies(&r, &columns);
     assert_eq!(dep.iter().filter(|d| d.is_none()).count(), 4);
     assert_eq!(
         dep[2],

@@ -2,8 +2,8 @@
 //! descriptions, agree with the independent f64 reference, and bad files are reported with
 //! file:line:col.
 
-use dyngen::numeric::{Binding, State};
-use dyngen::regressor::Regressor;
+use dyngen::model::numeric::{Binding, State};
+use dyngen::model::regressor::Regressor;
 use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, urdf_paths, RefRobot};
 use rand::{Rng, SeedableRng};

@@ -4,8 +4,8 @@
 //! its own (`dyngen_tests::urdf_ref`: a tree Newton–Euler over every link, locked joints at
 //! rest), at random states, to 1e-9 relative.
 
-use dyngen::kinematics::Kinematics;
-use dyngen::numeric::{Binding, Evaluator, State};
+use dyngen::model::kinematics::Kinematics;
+use dyngen::model::numeric::{Binding, Evaluator, State};
 use dyngen::poly::Var;
 use dyngen::{LoadOptions, Robot, SymbolicModel};
 use dyngen_tests::urdf_ref::UrdfRef;
@@ -282,7 +282,7 @@ fn every_chain_evaluates_recursively_as_the_reference() {
         let r = load(&dir, c);
         let rf = reference(&dir, c);
         assert!(
-            dyngen::numeric::evaluates_recursively(&r) || r.n() < 7,
+            dyngen::model::numeric::evaluates_recursively(&r) || r.n() < 7,
             "{what}: long numeric chains evaluate recursively"
         );
         let ev = Evaluator::recursive(&r).expect("numeric");
@@ -780,7 +780,7 @@ fn print_size_estimate_bounds_the_output() {
             ..Default::default()
         };
         let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
-        let b = dyngen::lagrange::inertia_matrix(&r);
+        let b = dyngen::model::lagrange::inertia_matrix(&r);
         let parts = dyngen::print::Part::MODEL;
         let estimate = dyngen::print::size_estimate(&r, &b, parts);
         // The same from B's formatted entries.

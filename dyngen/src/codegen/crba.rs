@@ -11,7 +11,7 @@ use super::graph::{Graph, Id};
 use super::lower::Leaves;
 use super::rnea::{add, cross, dot, lower_v, mv, scale, M, V};
 use crate::error::Result;
-use crate::kinematics::{dh_transform, dot as pdot};
+use crate::model::kinematics::{dh_transform, dot as pdot};
 use crate::poly::Poly;
 use crate::robot::{JointAxis, JointKind, Robot};
 

@@ -7,7 +7,7 @@ use super::graph::{Graph, Id};
 use super::lower::Leaves;
 use super::rnea::{add, cross, forward, link_inertials, lower_v, mv, scale, u_times, M, V};
 use crate::error::Result;
-use crate::kinematics::{dh_transform, Frame};
+use crate::model::kinematics::{dh_transform, Frame};
 use crate::robot::{JointAxis, JointKind, Robot};
 
 /// A frame on the graph: rotation and origin (of the frame in the one it is expressed in).
@@ -89,7 +89,7 @@ pub(super) fn pose(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<Vec<
 
 /// The geometric Jacobian of the end effector (rows v then ω, world frame), row by row: column
 /// j is (z_j × (p_e − o_j), z_j) for a revolute joint and (z_j, 0) for a prismatic one, with
-/// the axis z_j through o_j as [`crate::kinematics::Kinematics`] places it.
+/// the axis z_j through o_j as [`crate::model::kinematics::Kinematics`] places it.
 pub(super) fn jacobian(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<Vec<Id>> {
     let n = robot.n();
     let w = world(g, leaves, robot)?;

@@ -5,7 +5,7 @@
 
 use super::graph::{Graph, Id, Input};
 use crate::error::{Error, Result};
-use crate::linsolve::Frac;
+use crate::model::linsolve::Frac;
 use crate::poly::{Poly, Var, Q};
 use crate::robot::{JointVar, Robot};
 use rustc_hash::FxHashMap;

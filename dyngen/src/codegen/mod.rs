@@ -38,9 +38,9 @@ pub mod rnea;
 pub mod run;
 
 use crate::error::{Error, Result};
-use crate::lagrange::SymbolicModel;
+use crate::model::lagrange::SymbolicModel;
+use crate::model::regressor::{BaseParams, Regressor};
 use crate::poly::{Poly, Var};
-use crate::regressor::{BaseParams, Regressor};
 use crate::robot::{JointKind, Robot};
 use crate::settings::{Face, Setting};
 use graph::{Graph, Id, Input, Node, OpCount};
@@ -390,11 +390,11 @@ fn choose_inverse_dynamics(
 /// The regressor and the base parameters of `robot`. For a robot lowered from its graphs only
 /// ([`graph_only`]) the regressor's closed forms are not derived (its `y` is empty) and the
 /// base parameters come from exact elimination at random rational states
-/// ([`crate::recursive::Recursion::dependencies`]): the same set and coefficients.
+/// ([`crate::model::recursive::Recursion::dependencies`]): the same set and coefficients.
 pub(crate) fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
     if graph_only(robot) {
-        let (r, params) = crate::regressor::standard_params(robot);
-        let bp = crate::recursive::Recursion::new(robot, &params).base_params();
+        let (r, params) = crate::model::regressor::standard_params(robot);
+        let bp = crate::model::recursive::Recursion::new(robot, &params).base_params();
         let reg = Regressor {
             robot: r,
             params,
@@ -410,7 +410,7 @@ pub(crate) fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
 /// Whether `robot` is lowered from the expression graphs alone, without deriving its closed
 /// forms (B, C, g, T, τ and the regressor's columns): a robot with numeric kinematics and
 /// gravity (its inertial data and friction may be free symbols) of 7 joints or more, or with
-/// numeric angles kept by their residues (as [`crate::numeric::evaluates_recursively`] for
+/// numeric angles kept by their residues (as [`crate::model::numeric::evaluates_recursively`] for
 /// numeric robots). Their closed forms grow with every joint while
 /// the graphs grow as n² at most: on the PR2, TIAGo, iCub and Bravo chains the generator had
 /// already chosen the graphs for B, g, C, T, τ and the regressors (same operation counts), and
@@ -419,9 +419,9 @@ pub(crate) fn regressor_and_base(robot: &Robot) -> (Regressor, BaseParams) {
 pub fn graph_only(robot: &Robot) -> bool {
     // Free inertial symbols (a payload mass, an unknown tensor) do not change the base
     // parameters, which the numeric geometry fixes: the graphs take them as `Params` fields.
-    crate::recursive::geometry_is_numeric(robot)
+    crate::model::recursive::geometry_is_numeric(robot)
         && robot.coupled.is_empty()
-        && (robot.n() >= 7 || crate::recursive::has_residues(robot))
+        && (robot.n() >= 7 || crate::model::recursive::has_residues(robot))
 }
 
 /// What the documentation of a graph-only function says of its closed forms.
@@ -765,7 +765,7 @@ fn friction_function(ing: &Ingredients<'_>) -> Result<Function> {
         Func::Friction.about(),
         &match &closed_forms {
             Some(c) => c.model.friction.clone(),
-            None => crate::lagrange::friction(robot),
+            None => crate::model::lagrange::friction(robot),
         }
         .iter()
         .collect::<Vec<_>>(),
@@ -1176,17 +1176,17 @@ fn kinematic_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
             // 88 on the graph): derive them and keep whichever is cheaper, function by
             // function. Residue angles make them long: the graphs only. Past a dozen joints
             // they grow about 2× per joint even so: the graphs only.
-            if crate::recursive::has_residues(robot) || robot.dof() > SEARCH_MAX_JOINTS {
+            if crate::model::recursive::has_residues(robot) || robot.dof() > SEARCH_MAX_JOINTS {
                 fs.extend(graphs);
             } else {
-                let kin = crate::kinematics::Kinematics::new(robot);
+                let kin = crate::model::kinematics::Kinematics::new(robot);
                 let closed = kinematic_closed_forms(
                     leaves,
                     robot,
                     &kin.ee,
                     &kin.jacobian(robot),
                     &robot.coordinates(),
-                    &crate::lagrange::potential_energy(robot, &kin),
+                    &crate::model::lagrange::potential_energy(robot, &kin),
                 )?;
                 for (g, mut c) in graphs.into_iter().zip(closed) {
                     let (go, co) = (g.ops().arith(), c.ops().arith());
@@ -1350,7 +1350,7 @@ fn form_candidates(leaves: &Leaves, r: &Robot, label: &str) -> Result<[Vec<Candi
 fn kinematic_closed_forms(
     leaves: &Leaves,
     robot: &Robot,
-    ee: &crate::kinematics::Frame,
+    ee: &crate::model::kinematics::Frame,
     jacobian: &[Vec<Poly>],
     coords: &[usize],
     potential: &Poly,

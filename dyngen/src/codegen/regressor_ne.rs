@@ -19,7 +19,7 @@ use super::rnea::{
     add, cross, dot, euler, forward, lower_v, mtv, mv, scale, u_times, zero, Forward, V,
 };
 use crate::error::Result;
-use crate::regressor::{ParamKind, StdParam};
+use crate::model::regressor::{ParamKind, StdParam};
 use crate::robot::{JointAxis, JointKind, Robot};
 
 /// `n = E ω̇ + ω × (E ω)`, the moment of the inertia slot (a, b) (E = e_a e_bᵀ + e_b e_aᵀ, or
@@ -61,7 +61,7 @@ struct Item {
 }
 
 /// The regressor entries `cols[k][i]` = ∂τ_i/∂π_k for the standard parameters `params`
-/// (of [`crate::regressor::Regressor`]), friction and rotor-inertia columns included.
+/// (of [`crate::model::regressor::Regressor`]), friction and rotor-inertia columns included.
 /// `robot`'s inertial data must be linear in the parameters' symbols: the regressor's own
 /// robot (each slot one symbol), or the same robot in other frames (each slot a constant
 /// combination of one link's symbols). `combine` says whether a parameter's slot wrenches are
@@ -212,7 +212,7 @@ impl Columns {
         // rotating p.
         let mut rel = Vec::with_capacity(n);
         for f in 0..n {
-            let a = crate::kinematics::dh_transform(robot, f);
+            let a = crate::model::kinematics::dh_transform(robot, f);
             let back = a.inverse().p.map(|x| -&x);
             rel.push(lower_v(g, leaves, &back)?);
         }
@@ -633,7 +633,7 @@ fn items(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::regressor::Regressor;
+    use crate::model::regressor::Regressor;
     use crate::LoadOptions;
 
     /// Every projection variant (description frames or the equivalent modified-DH frames;

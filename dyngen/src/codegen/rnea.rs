@@ -198,7 +198,7 @@ pub(super) fn forward(
     // exactly (cos² + sin² = 1) before it reaches the graph.
     let mut rao: Vec<V> = Vec::with_capacity(n);
     for i in 0..n {
-        let a = crate::kinematics::dh_transform(robot, i);
+        let a = crate::model::kinematics::dh_transform(robot, i);
         let back = a.inverse().p.map(|x| -&x);
         rao.push(lower_v(g, leaves, &back)?);
         let mut r = [[Id::UNSET; 3]; 3];

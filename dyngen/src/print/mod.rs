@@ -293,13 +293,13 @@ impl Printout {
             if robot.n() >= 7 {
                 return Printout::Steps;
             }
-            let b = crate::lagrange::inertia_matrix(robot);
+            let b = crate::model::lagrange::inertia_matrix(robot);
             if size_bound(&b, parts).0 > STEPS_ABOVE_BYTES {
                 return Printout::Steps;
             }
             return Printout::Closed(b);
         }
-        Printout::Closed(crate::lagrange::inertia_matrix(robot))
+        Printout::Closed(crate::model::lagrange::inertia_matrix(robot))
     }
 }
 

@@ -3,11 +3,11 @@
 //! unidentifiable parameters; and the minimal set of the course's π).
 
 use super::{index_names, Entry, Label, Part, Section};
-use crate::linsolve::{Dependency, Frac};
-use crate::poly::Poly;
-use crate::regressor::{
+use crate::model::linsolve::{Dependency, Frac};
+use crate::model::regressor::{
     by_inspection, dependencies, dynamic_symbols, BaseParams, InspectionParam, Regressor,
 };
+use crate::poly::Poly;
 use crate::robot::Robot;
 use crate::SymbolicModel;
 
@@ -332,7 +332,7 @@ fn entry(text: String, latex: String, value: Poly) -> Entry {
 fn combination(robot: &Robot, name: &str, terms: &[(Frac, Poly)]) -> (String, String, Poly) {
     let mut d = Poly::one();
     for (k, _) in terms {
-        if k.to_poly().is_none() && crate::linsolve::div_exact(&d, &k.den).is_none() {
+        if k.to_poly().is_none() && crate::model::linsolve::div_exact(&d, &k.den).is_none() {
             d = &d * &k.den;
         }
     }

@@ -20,7 +20,7 @@ use expr_pieces::Writer;
 
 /// Why the closed forms of `robot` are not expanded, for the printout's header.
 fn reason(robot: &Robot) -> &'static str {
-    if crate::recursive::has_residues(robot) {
+    if crate::model::recursive::has_residues(robot) {
         "its numeric angles are not multiples of pi/2"
     } else {
         "it has 7 joints or more with numeric geometry"

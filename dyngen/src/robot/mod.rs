@@ -447,7 +447,7 @@ pub struct Robot {
     pub(crate) wrench: [Var; 6],
     /// Joints of the chain that follow another (URDF `<mimic>`), in chain order: each of their
     /// links is derived as a free joint, and the model then keeps only the leaders'
-    /// coordinates (see [`crate::coupling`]). Empty for every other robot.
+    /// coordinates (see [`crate::model::coupling`]). Empty for every other robot.
     pub(crate) coupled: Vec<Coupled>,
 }
 
@@ -616,7 +616,7 @@ pub(crate) enum AngleTrig {
 impl Robot {
     /// Joints of the chain that follow another (URDF `<mimic>`), in chain order: each is
     /// derived as a free joint, and the model keeps only the leaders' coordinates (see
-    /// [`crate::coupling`]). Empty for every other robot.
+    /// [`crate::model::coupling`]). Empty for every other robot.
     pub fn coupled(&self) -> &[Coupled] {
         &self.coupled
     }

@@ -19,7 +19,7 @@
 //!   enter the model; nor does anything above the root.
 //! - A mimic joint on the chain whose leader is a coordinate of the chain (directly or through
 //!   other followers) is a coupled joint ([`super::Coupled`]): a link of the chain whose
-//!   coordinate is the leader's (see [`crate::coupling`]). Its symbols are named `cf1`,
+//!   coordinate is the leader's (see [`crate::model::coupling`]). Its symbols are named `cf1`,
 //!   `qdf1`, …; the coordinates are numbered 1, 2, … in chain order. A coupling that would not
 //!   stay polynomial in the leader's cos and sin (revolute with prismatic, a revolute
 //!   multiplier other than ±1) is an error at its `<mimic>`.

@@ -1,8 +1,8 @@
 //! Helpers shared by integration-test files (`mod common;`).
 
-use dyngen::linsolve::Frac;
-use dyngen::numeric::{Binding, State};
-use dyngen::regressor::{BaseParams, Regressor};
+use dyngen::model::linsolve::Frac;
+use dyngen::model::numeric::{Binding, State};
+use dyngen::model::regressor::{BaseParams, Regressor};
 use dyngen::{Poly, Robot};
 use rand::Rng;
 

@@ -1,7 +1,7 @@
 //! The closed-form Lagrange model: B(q), Christoffel symbols, C(q, q̇), g(q), friction,
 //! energies and the contact term Jᵀh.
 
-use crate::kinematics::{cross, dot, mat_vec, zero3, Frame, Kinematics, M3, V3};
+use crate::model::kinematics::{cross, dot, mat_vec, zero3, Frame, Kinematics, M3, V3};
 use crate::poly::{Poly, Q};
 use crate::robot::{JointAxis, JointKind, Robot};
 
@@ -42,17 +42,17 @@ impl SymbolicModel {
 
     /// Derives the model of `robot` from its inertia matrix `b` (as [`inertia_matrix`] gives
     /// it), for a caller that looked at B first. A robot with coupled joints gets the model of
-    /// its coordinates (see [`crate::coupling`]).
+    /// its coordinates (see [`crate::model::coupling`]).
     pub fn with_inertia(robot: &Robot, b: Vec<Vec<Poly>>) -> SymbolicModel {
         let free = SymbolicModel::free_with_inertia(robot, b);
-        match crate::coupling::Reduction::of(robot) {
+        match crate::model::coupling::Reduction::of(robot) {
             None => free,
             Some(red) => free.reduced(robot, &red),
         }
     }
 
     /// The model restricted to the coordinates by `red`.
-    fn reduced(self, robot: &Robot, red: &crate::coupling::Reduction) -> SymbolicModel {
+    fn reduced(self, robot: &Robot, red: &crate::model::coupling::Reduction) -> SymbolicModel {
         let v3 = |v: &V3| -> V3 { std::array::from_fn(|k| red.poly(&v[k])) };
         let frame = |f: &Frame| Frame {
             r: std::array::from_fn(|i| v3(&f.r[i])),
@@ -268,7 +268,7 @@ fn quad_form(a: &[Vec<Poly>], x: &[Poly]) -> Poly {
 pub fn inertia_matrix(robot: &Robot) -> Vec<Vec<Poly>> {
     let n = robot.n();
     let inv: Vec<Frame> = (0..n)
-        .map(|k| crate::kinematics::dh_transform(robot, k).inverse())
+        .map(|k| crate::model::kinematics::dh_transform(robot, k).inverse())
         .collect();
     let mut b = vec![vec![Poly::zero(); n]; n];
     for i in 0..n {

@@ -20,9 +20,9 @@
 //! The numbers are [`Q`]: the state enters as residues of its `f64` values, so one
 //! implementation gives the `f64` results and the exact structure.
 
-use crate::kinematics::dh_transform;
+use crate::model::kinematics::dh_transform;
+use crate::model::regressor::{ParamKind, StdParam};
 use crate::poly::{Poly, Var, Q};
-use crate::regressor::{ParamKind, StdParam};
 use crate::robot::{JointAxis, JointKind, JointVar, Robot};
 
 type V = [Q; 3];
@@ -143,7 +143,7 @@ fn numeric_in(robot: &Robot) -> impl Fn(&Poly) -> bool + '_ {
     move |p: &Poly| {
         p.vars()
             .into_iter()
-            .all(|v| crate::regressor::is_state(robot, v) || v == robot.pi)
+            .all(|v| crate::model::regressor::is_state(robot, v) || v == robot.pi)
     }
 }
 
@@ -514,19 +514,19 @@ impl<'a> Recursion<'a> {
 impl Recursion<'_> {
     /// The base parameters from [`Recursion::dependencies`] (without the base regressor's
     /// closed forms: `yb` is empty).
-    pub fn base_params(&self) -> crate::regressor::BaseParams {
-        let dep: Vec<crate::linsolve::Dependency> = self
+    pub fn base_params(&self) -> crate::model::regressor::BaseParams {
+        let dep: Vec<crate::model::linsolve::Dependency> = self
             .dependencies()
             .into_iter()
             .map(|d| {
                 d.map(|list| {
                     list.into_iter()
-                        .map(|(j, k)| (j, crate::linsolve::Frac::from(Poly::constant(k))))
+                        .map(|(j, k)| (j, crate::model::linsolve::Frac::from(Poly::constant(k))))
                         .collect()
                 })
             })
             .collect();
-        crate::regressor::BaseParams::from_dependencies(self.params, &dep, Vec::new())
+        crate::model::regressor::BaseParams::from_dependencies(self.params, &dep, Vec::new())
     }
 }
 

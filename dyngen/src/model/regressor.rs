@@ -2,8 +2,8 @@
 //! τ ≡ Y π, exact base (minimal) parameters π_b = K π with τ ≡ Y_b π_b, and the course's
 //! grouping "by inspection" for descriptions whose dynamic parameters are symbols.
 
-use crate::lagrange::SymbolicModel;
-use crate::linsolve::{self, Frac};
+use crate::model::lagrange::SymbolicModel;
+use crate::model::linsolve::{self, Frac};
 use crate::poly::{Monomial, Poly, Var, VarKind, Q};
 use crate::robot::{Robot, PARAM_KINDS};
 use crate::symbols::Role;
@@ -160,7 +160,7 @@ impl BaseParams {
     /// `params`), with the base regressor `yb`.
     pub fn from_dependencies(
         params: &[StdParam],
-        dep: &[crate::linsolve::Dependency],
+        dep: &[crate::model::linsolve::Dependency],
         yb: Vec<Vec<Poly>>,
     ) -> BaseParams {
         let mut regrouped = Vec::new();
@@ -265,7 +265,10 @@ pub fn is_state(robot: &Robot, v: Var) -> bool {
 /// The linear dependencies of regressor columns (each a vector over the joints) over the
 /// field of rational functions of the non-state symbols, exactly: see
 /// [`linsolve::column_dependencies`].
-pub fn dependencies(robot: &Robot, columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependency> {
+pub fn dependencies(
+    robot: &Robot,
+    columns: &[Vec<Poly>],
+) -> Vec<crate::model::linsolve::Dependency> {
     let mut kinematic: Vec<Var> = columns
         .iter()
         .flatten()
@@ -307,7 +310,7 @@ fn angle_dependencies(
     robot: &Robot,
     columns: &[Vec<Poly>],
     kinematic: &[Var],
-) -> Option<Vec<crate::linsolve::Dependency>> {
+) -> Option<Vec<crate::model::linsolve::Dependency>> {
     const T: [(i64, i64); 12] = [
         (3, 7),
         (5, 11),
@@ -470,7 +473,7 @@ fn polynomial_combination(
 
 /// [`dependencies`] when the entries hold no symbol but the state's (a numeric geometry): every
 /// coefficient of a state monomial is a number.
-fn numeric_dependencies(columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependency> {
+fn numeric_dependencies(columns: &[Vec<Poly>]) -> Vec<crate::model::linsolve::Dependency> {
     let cols: Vec<BTreeMap<(usize, Monomial), Q>> = columns
         .iter()
         .map(|col| {
@@ -488,7 +491,10 @@ fn numeric_dependencies(columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependenc
 
 /// [`dependencies`] by elimination over the field of rational functions of the non-state
 /// symbols.
-fn field_dependencies(robot: &Robot, columns: &[Vec<Poly>]) -> Vec<crate::linsolve::Dependency> {
+fn field_dependencies(
+    robot: &Robot,
+    columns: &[Vec<Poly>],
+) -> Vec<crate::model::linsolve::Dependency> {
     let cols: Vec<BTreeMap<(usize, Monomial), Frac>> = columns
         .iter()
         .map(|col| {

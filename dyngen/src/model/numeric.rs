@@ -1,10 +1,10 @@
 //! Numeric evaluation of the exact model at a joint state.
 
 use crate::error::{Error, Result};
-use crate::lagrange::SymbolicModel;
+use crate::model::lagrange::SymbolicModel;
+use crate::model::recursive;
+use crate::model::regressor::{BaseParams, Regressor, StdParam};
 use crate::poly::{Poly, Var, VarKind};
-use crate::recursive;
-use crate::regressor::{BaseParams, Regressor, StdParam};
 use crate::robot::{JointVar, Robot};
 use crate::symbols::Role;
 use std::collections::HashMap;
@@ -118,7 +118,7 @@ impl<'a> Binding<'a> {
         let mut values = params.clone();
         // The state is over the coordinates; a follower of a coupled joint moves with its
         // leader (q = A q_r + c).
-        let (q, qd, qdd) = match crate::coupling::Reduction::of(robot) {
+        let (q, qd, qdd) = match crate::model::coupling::Reduction::of(robot) {
             Some(red) if state.q.len() == red.dof() => (
                 red.positions(&state.q),
                 red.rates(&state.qd),
@@ -302,7 +302,7 @@ enum Route {
         reg: Box<Regressor>,
         base: BaseParams,
     },
-    /// The Newton–Euler recursion in numbers (see [`crate::recursive`]) with exact base
+    /// The Newton–Euler recursion in numbers (see [`crate::model::recursive`]) with exact base
     /// parameters: for entirely numeric robots whose closed forms are long.
     Recursive {
         params: Vec<StdParam>,
@@ -350,7 +350,7 @@ impl<'a> Evaluator<'a> {
             return None;
         }
         let route = {
-            let (_, params) = crate::regressor::standard_params(robot);
+            let (_, params) = crate::model::regressor::standard_params(robot);
             let base = recursive::Recursion::new(robot, &params).base_params();
             Route::Recursive { params, base }
         };
