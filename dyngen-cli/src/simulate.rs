@@ -1,5 +1,5 @@
 //! Simulation of a robot known only at run time (`dyngen simulate`): the lowered expression
-//! graphs of [`dyngen::codegen::lower`](fn@dyngen::codegen::lower) are interpreted behind the [`dyngen_rt::Model`] trait and
+//! graphs of [`dyngen::lower::lower`](fn@dyngen::lower::lower) are interpreted behind the [`dyngen_rt::Model`] trait and
 //! integrated by [`dyngen_rt::sim`], with the trajectory written as CSV and plotted as SVG.
 //!
 //! The interpreter evaluates the same graphs the code generator emits, so a simulation here
@@ -11,8 +11,8 @@
 //! with critically damped gains K_p = ω_n², K_d = 2 ω_n.
 
 use crate::outfile::AtomicFile;
-use dyngen::codegen::{self, EvalInput, Func, Function, Lowered};
 use dyngen::error::{Error, Result};
+use dyngen::ir::{EvalInput, Func, Function, Lowered};
 use dyngen::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
@@ -43,7 +43,7 @@ impl Interpreter {
     /// [`Error::Invalid`] when a symbol has no value (name it with `--set NAME=VALUE`), or
     /// any error of [`codegen::lower`](fn@codegen::lower).
     pub fn new(robot: &Robot) -> Result<Interpreter> {
-        let lowered = codegen::lower(robot)?;
+        let lowered = dyngen::lower::lower(robot)?;
         if !lowered.params.is_empty() {
             return Err(Error::Invalid(format!(
                 "{}: simulation needs a value for every symbol; without one: {} (give each \

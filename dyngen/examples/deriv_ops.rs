@@ -1,12 +1,12 @@
 //! Operation counts of the derivative functions, split by output block: `deriv_ops ROBOT.yaml`.
-use dyngen::codegen::{self, Func};
+use dyngen::ir::Func;
 use dyngen::{LoadOptions, Robot};
 fn main() {
     let path = std::env::args()
         .nth(1)
         .expect("usage: deriv_ops ROBOT.yaml");
     let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
-    let lw = codegen::lower(&r).expect("lowers");
+    let lw = dyngen::lower::lower(&r).expect("lowers");
     let n = lw.n;
     for f in &lw.functions {
         let o = f.ops();

@@ -17,9 +17,9 @@ fn main() {
     }
     let r = r.with_symbolic_inertials();
     let t = std::time::Instant::now();
-    let lw = codegen::lower(&r).expect("lowers");
+    let lw = dyngen::lower::lower(&r).expect("lowers");
     eprintln!("lowered in {:?}", t.elapsed());
-    for (name, o) in codegen::op_counts(&lw) {
+    for (name, o) in dyngen::ir::op_counts(&lw) {
         println!(
             "{name:>22}: {:5} (mul {}, add {}, div {}; and {} negations)",
             o.arith(),

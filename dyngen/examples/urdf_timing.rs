@@ -33,6 +33,6 @@ fn main() {
     let s = print::render(&r, &m, print::Part::MODEL, print::Format::Text);
     println!("render {:?} ({} bytes)", t.elapsed(), s.len());
     let t = Instant::now();
-    let _l = dyngen::codegen::lower(&r).unwrap();
+    let _l = dyngen::lower::lower(&r).unwrap();
     println!("lower {:?}", t.elapsed());
 }

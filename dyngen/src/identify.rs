@@ -33,9 +33,9 @@
 //! assert!(id.warnings.is_empty());
 //! ```
 
-use crate::codegen::graph::{Graph, Id, Input, Node};
-use crate::codegen::{lower, regressor_ne};
 use crate::error::{Diagnostic, Error, Pos, Result};
+use crate::ir::graph::{Graph, Id, Input, Node};
+use crate::lower::{self, regressor_ne};
 use crate::model::lagrange::SymbolicModel;
 use crate::model::numeric::{Binding, State};
 use crate::model::regressor::{BaseParams, Regressor};

@@ -23,10 +23,13 @@
 extern crate proc_macro;
 
 pub mod codegen;
+mod emit;
 pub mod error;
 pub mod expr;
 #[cfg(feature = "identify")]
 pub mod identify;
+pub mod ir;
+pub mod lower;
 pub mod model;
 mod par;
 pub mod poly;

@@ -5,7 +5,8 @@
 //! `cargo bench -p generated-examples --features bench --bench growth`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dyngen::codegen::{self, Func, Options};
+use dyngen::codegen::{self, Options};
+use dyngen::ir::Func;
 use dyngen::{LoadOptions, Robot};
 use std::time::Instant;
 
@@ -26,7 +27,7 @@ fn chain(n: usize) -> Robot {
 }
 
 fn module(r: &Robot) -> String {
-    let lw = codegen::lower(r).expect("lowers");
+    let lw = dyngen::lower::lower(r).expect("lowers");
     codegen::source_of(&lw, r, &Options::default()).expect("emits")
 }
 
@@ -41,7 +42,7 @@ fn growth(c: &mut Criterion) {
         let t = Instant::now();
         let src = module(&r);
         let secs = t.elapsed().as_secs_f64();
-        let lw = codegen::lower(&r).expect("lowers");
+        let lw = dyngen::lower::lower(&r).expect("lowers");
         print!("| {n} | {secs:.2} s ({} kB) |", src.len() / 1000);
         for f in FUNCS {
             print!(" {} |", lw.get(f).expect("lowered").ops().arith());

@@ -2,7 +2,8 @@
 //! contract, and expression graphs that agree with the independent f64 reference (the graphs
 //! are evaluated directly, without compiling the emitted code).
 
-use dyngen::codegen::{self, EvalInput, Function, Lowered, Options};
+use dyngen::codegen::{self, Options};
+use dyngen::ir::{EvalInput, Function, Lowered};
 use dyngen::model::numeric::{Binding, State};
 use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, scale_of, RefRobot};
@@ -97,14 +98,14 @@ fn assert_close(robot: &str, what: &str, got: &[f64], want: &[f64], tol: f64) {
     dyngen_tests::assert_close(&format!("{robot}: {what}"), got, want, tol);
 }
 
-/// Every module has each function of the one list (`codegen::Func`) once, π and π_b as
+/// Every module has each function of the one list (`dyngen::ir::Func`) once, π and π_b as
 /// `PI`/`PIB`, and emits each under the list's name, the `_with` variant beside it.
 #[test]
 fn every_module_has_each_listed_function_once() {
-    use codegen::Func;
+    use dyngen::ir::Func;
     for name in ["planar2", "puma560", "panda"] {
         let r = load(name);
-        let lw = codegen::lower(&r).expect("lowers");
+        let lw = dyngen::lower::lower(&r).expect("lowers");
         let mut got: Vec<Func> = lw.functions.iter().map(|f| f.func).collect();
         got.sort_unstable();
         let mut want: Vec<Func> = Func::ALL
@@ -124,7 +125,7 @@ fn every_module_has_each_listed_function_once() {
                 "{name}: {}",
                 f.name()
             );
-            if f.args().contains(&codegen::Arg::Q) {
+            if f.args().contains(&dyngen::ir::Arg::Q) {
                 assert!(
                     code.contains(&format!("pub fn {}_with(", f.name())),
                     "{name}"
@@ -331,7 +332,7 @@ fn random_params(r: &Robot, lw: &Lowered, rng: &mut impl Rng) -> (Vec<f64>, RefR
 /// `states` random states against the reference.
 fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
     {
-        let lw = codegen::lower(r).expect("lowers");
+        let lw = dyngen::lower::lower(r).expect("lowers");
         let (params, reference) = random_params(r, &lw, rng);
         let n = r.n();
         let name = r.name().to_string();
@@ -483,8 +484,8 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
 
 #[test]
 fn puma560_op_counts_are_reported() {
-    let lw = codegen::lower(&load("puma560")).expect("lowers");
-    for (name, ops) in codegen::op_counts(&lw) {
+    let lw = dyngen::lower::lower(&load("puma560")).expect("lowers");
+    for (name, ops) in dyngen::ir::op_counts(&lw) {
         assert!(
             ops.arith() > 0 || name == "friction",
             "{name}: no operations"
@@ -593,7 +594,7 @@ fn solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
 /// differences of the independent reference (τ by its Newton–Euler, q̈ by solving its B), on
 /// `states` random states, to 1e-7 relative; and B⁻¹ B = I to 1e-12.
 fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
-    let lw = codegen::lower(r).expect("lowers");
+    let lw = dyngen::lower::lower(r).expect("lowers");
     let (params, reference) = random_params(r, &lw, rng);
     let (n, name) = (r.n(), r.name().to_string());
     let fd_ref = |q: &[f64], qd: &[f64], tau: &[f64]| -> Vec<f64> {
@@ -702,7 +703,7 @@ fn derivatives_are_the_closed_forms_derivatives() {
                 );
             }
         }
-        let lw = codegen::lower(&r).expect("lowers");
+        let lw = dyngen::lower::lower(&r).expect("lowers");
         let vals = r.param_values(&[]).expect("values");
         if !lw.params.is_empty() {
             continue;
@@ -779,10 +780,10 @@ fn a_long_chain_with_free_inertial_symbols_is_lowered_from_the_graphs() {
     let text = lines.join("\n");
     let r = Robot::from_text("chain12p.yaml", &text, &LoadOptions::default()).expect("loads");
     let start = std::time::Instant::now();
-    let lw = codegen::lower(&r).expect("lowers");
+    let lw = dyngen::lower::lower(&r).expect("lowers");
     let secs = start.elapsed().as_secs_f64();
     assert_eq!(lw.params, ["m5", "mp", "cx"]);
-    let f = lw.get(codegen::Func::Inertia).expect("inertia");
+    let f = lw.get(dyngen::ir::Func::Inertia).expect("inertia");
     assert!(f.doc.contains("closed forms were not derived"), "{}", f.doc);
     eprintln!("12-joint chain with 3 free inertial symbols lowered in {secs:.1} s");
     let mut rng = rand::rngs::StdRng::seed_from_u64(12);

@@ -1,9 +1,9 @@
 //! The customised Newton–Euler on the expression graph agrees with the independent f64
 //! reference for every robot in robots/, and its operation counts are measured.
 
-use dyngen::codegen::graph::{Graph, Input};
-use dyngen::codegen::lower::Leaves;
-use dyngen::codegen::rnea::{newton_euler, Terms};
+use dyngen::ir::graph::{Graph, Input};
+use dyngen::lower::rnea::{newton_euler, Terms};
+use dyngen::lower::Leaves;
 use dyngen::{LoadOptions, Robot};
 use dyngen_tests::{rel_err, robot_paths, RefRobot};
 use rand::{Rng, SeedableRng};
@@ -128,8 +128,8 @@ fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
     let path = format!("{}/../robots/puma560.yaml", env!("CARGO_MANIFEST_DIR"));
     let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
     let r = r.rigid().with_symbolic_inertials();
-    let lw = dyngen::codegen::lower(&r).expect("lowers");
-    let ops: std::collections::HashMap<&str, usize> = dyngen::codegen::op_counts(&lw)
+    let lw = dyngen::lower::lower(&r).expect("lowers");
+    let ops: std::collections::HashMap<&str, usize> = dyngen::ir::op_counts(&lw)
         .into_iter()
         .map(|(n, o)| (n, o.arith() + o.neg))
         .collect();

@@ -2,7 +2,7 @@
 //! (whose parameter-only linear forms are shared, `codegen::linear`) still agree with the
 //! independent f64 reference when the fields hold the description's own values.
 
-use dyngen::codegen::{self, EvalInput, Function, Lowered};
+use dyngen::ir::{EvalInput, Function, Lowered};
 use dyngen::{LoadOptions, Robot};
 use dyngen_tests::{assert_close, RefRobot};
 use rand::{Rng, SeedableRng};
@@ -25,9 +25,9 @@ fn symbolic_inertial_functions_match_the_reference() {
         let vals = r0.param_values(&[]).expect("values");
         let reference = RefRobot::new(&r0, &vals);
         // The description's standard parameters: the values of the symbolic robot's fields.
-        let lw0 = codegen::lower(&r0).expect("lowers");
+        let lw0 = dyngen::lower::lower(&r0).expect("lowers");
         let pi0 = lw0.pi.eval(&lw0, &EvalInput::default());
-        let lw = codegen::lower(&r0.with_symbolic_inertials()).expect("lowers");
+        let lw = dyngen::lower::lower(&r0.with_symbolic_inertials()).expect("lowers");
         let params: Vec<f64> = lw
             .params
             .iter()

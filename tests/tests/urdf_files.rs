@@ -959,7 +959,7 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
     };
     let ev = Evaluator::new(&r);
     let params = r.param_values(&[]).expect("values");
-    let lw = dyngen::codegen::lower(&r).expect("lowers");
+    let lw = dyngen::lower::lower(&r).expect("lowers");
     assert_eq!(lw.n, 3);
     let pi = lw.pi.eval(&lw, &Default::default());
     let pib = lw.pib.eval(&lw, &Default::default());
@@ -1045,7 +1045,7 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
             worst = worst.max(agree(&format!("coupled arm: {name}"), &got, &want));
         }
 
-        let x = dyngen::codegen::EvalInput {
+        let x = dyngen::ir::EvalInput {
             q: &s.q,
             qd: &s.qd,
             qdd: &s.qdd,

@@ -284,12 +284,12 @@ pub enum Printout {
 
 impl Printout {
     /// The printout of `parts` of `robot`: its computations where its closed forms are not
-    /// derived ([`crate::codegen::graph_only`]) and, on chains of fewer than 7 joints, their
+    /// derived ([`crate::model::graph_only`]) and, on chains of fewer than 7 joints, their
     /// printout would pass [`STEPS_ABOVE_BYTES`]; the closed forms otherwise. (With
     /// computations, `pi` and `base` are the closed-form sections of the base parameters of
     /// the numeric recursion, and `Y` is the base regressor's computation.)
     pub fn of(robot: &Robot, parts: &[Part]) -> Printout {
-        if crate::codegen::graph_only(robot) {
+        if crate::model::graph_only(robot) {
             if robot.n() >= 7 {
                 return Printout::Steps;
             }

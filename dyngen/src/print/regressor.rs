@@ -38,12 +38,12 @@ impl Linear {
     }
 
     /// The standard and base parameters of a chain whose closed forms are not derived
-    /// ([`crate::codegen::graph_only`]): the base parameters from the exact numeric recursion
+    /// ([`crate::model::graph_only`]): the base parameters from the exact numeric recursion
     /// (the same set and coefficients), without the regressor's closed forms or the course's
     /// grouping by inspection. Its `Pi` and `Base` sections are the closed-form ones; `Y` is
     /// printed as a computation.
     pub fn for_graphs(robot: &Robot) -> Linear {
-        let (reg, base) = crate::codegen::regressor_and_base(robot);
+        let (reg, base) = crate::model::regressor_and_base(robot);
         Linear {
             reg,
             base,

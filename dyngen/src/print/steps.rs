@@ -1,5 +1,5 @@
 //! The printout of a chain whose closed forms are not derived
-//! ([`crate::codegen::graph_only`]: numeric chains of 7 joints or more, and numeric angles kept
+//! ([`crate::model::graph_only`]: numeric chains of 7 joints or more, and numeric angles kept
 //! by their residues) and are long ([`super::Printout::of`]). Their expanded closed forms run
 //! to megabytes, so each part is printed as
 //! the computation that evaluates it, the expression graph the generated code runs: the values
@@ -12,9 +12,9 @@ use super::{
     entry_name, grid, has_friction, heading, latex_document, latex_entry, latex_rows,
     text_document, text_entry, text_lines, upper, Format, Label, Part, Rendered,
 };
-use crate::codegen::graph::{Graph, Id, Input, Node};
-use crate::codegen::{Func, Function};
 use crate::error::Result;
+use crate::ir::graph::{Graph, Id, Input, Node};
+use crate::ir::{Func, Function};
 use crate::robot::{JointVar, Robot};
 use expr_pieces::Writer;
 
@@ -57,14 +57,14 @@ enum Value {
 /// deterministic.
 ///
 /// # Errors
-/// As [`crate::codegen::lower_model`].
+/// As [`crate::lower::lower_model`].
 pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<String> {
     // The base regressor needs the whole lowering; the model's parts need less.
     let (functions, params, base_names) = if parts.contains(&Part::Y) {
-        let l = crate::codegen::lower(robot)?;
+        let l = crate::lower::lower(robot)?;
         (l.functions, l.params, l.base_names)
     } else {
-        let (functions, params) = crate::codegen::lower_model(robot)?;
+        let (functions, params) = crate::lower::lower_model(robot)?;
         (functions, params, Vec::new())
     };
     let get = |func: Func| {
@@ -265,7 +265,7 @@ fn steps<'a>(robot: &Robot, part: Part, n: usize, get: &impl Fn(Func) -> &'a Fun
 fn christoffel(graph: &mut Graph, inertia: &Function, n: usize) -> Vec<(Label, Value)> {
     let (mut d, db) = inertia
         .graph
-        .directional(&inertia.outputs, n, crate::codegen::d_dq);
+        .directional(&inertia.outputs, n, crate::lower::d_dq);
     let half = d.constant(0.5);
     let mut found = Vec::new();
     for (i, j) in grid(n, n) {
@@ -467,7 +467,7 @@ fn line(name: &(String, String), pieces: &[super::Piece], format: Format) -> Str
 mod expr_pieces {
     use super::super::Piece;
     use super::{Format, Label, Names};
-    use crate::codegen::graph::{Graph, Id, Node};
+    use crate::ir::graph::{Graph, Id, Node};
 
     pub(super) fn text(s: &str) -> Piece {
         Piece::Text(s.to_string())

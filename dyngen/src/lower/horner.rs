@@ -3,8 +3,8 @@
 //! `a·x·y + b·x·z + c` becomes `x·(a·y + b·z) + c`. Shared pieces across the entries of one
 //! function are merged by the graph's hash-consing.
 
-use super::graph::{Graph, Id, Input};
 use crate::error::{Error, Result};
+use crate::ir::graph::{Graph, Id, Input};
 use crate::model::linsolve::Frac;
 use crate::poly::{Poly, Var, Q};
 use crate::robot::{JointVar, Robot};

@@ -7,9 +7,9 @@
 //! carries the joint axis through a point A on it, so both DH conventions are covered:
 //! standard DH has A = O_{i−1} (axis z_{i−1}), modified DH has A = O_i (axis z_i).
 
-use super::graph::{Graph, Id, Input};
-use super::lower::Leaves;
+use super::horner::Leaves;
 use crate::error::Result;
+use crate::ir::graph::{Graph, Id, Input};
 use crate::poly::Poly;
 use crate::robot::{JointAxis, JointKind, Robot};
 

@@ -3,8 +3,9 @@
 //! the generator chose for τ or g (the chain rule enters at the trig-table leaves), an unrolled
 //! LDLᵀ factorisation of the chosen B, and ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ).
 
-use super::graph::{Graph, Id, Input};
-use super::{linear, Func, Function};
+use super::linear;
+use crate::ir::graph::{Graph, Id, Input};
+use crate::ir::{Func, Function};
 
 /// The derivative of leaf `x` with respect to joint coordinate `j` (θ_j = q_j + offset):
 /// ∂cos θ_j/∂q_j = −sin θ_j, ∂sin θ_j/∂q_j = cos θ_j, ∂q_j/∂q_j = 1; `None` for zero.

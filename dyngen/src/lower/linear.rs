@@ -14,7 +14,7 @@
 //! is rounded to f64 once, where it is emitted. Three pair orders are tried; the rebuilt graph
 //! is kept only if it evaluates fewer `+ − × ÷` than the input.
 
-use super::graph::{Graph, Id, Input, Node};
+use crate::ir::graph::{Graph, Id, Input, Node};
 use dashu_int::ops::{Gcd, UnsignedAbs};
 use dashu_int::IBig;
 use dashu_ratio::RBig;

@@ -3,10 +3,10 @@
 //! from them the pose, the geometric Jacobian, J̇ q̇ and the potential energy. Used for the
 //! robots lowered from their graphs only.
 
-use super::graph::{Graph, Id};
-use super::lower::Leaves;
+use super::horner::Leaves;
 use super::rnea::{add, cross, forward, link_inertials, lower_v, mv, scale, u_times, M, V};
 use crate::error::Result;
+use crate::ir::graph::{Graph, Id};
 use crate::model::kinematics::{dh_transform, Frame};
 use crate::robot::{JointAxis, JointKind, Robot};
 

@@ -7,10 +7,10 @@
 //! and projected on each joint axis. Kinematic constants (Rᵀp, p pᵀ, …) are simplified
 //! exactly as polynomials before they reach the graph.
 
-use super::graph::{Graph, Id};
-use super::lower::Leaves;
+use super::horner::Leaves;
 use super::rnea::{add, cross, dot, lower_v, mv, scale, M, V};
 use crate::error::Result;
+use crate::ir::graph::{Graph, Id};
 use crate::model::kinematics::{dh_transform, dot as pdot};
 use crate::poly::Poly;
 use crate::robot::{JointAxis, JointKind, Robot};

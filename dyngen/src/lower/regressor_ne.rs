@@ -13,12 +13,12 @@
 //! (e_z, 0) and the projection is free. Which frame each (parameter, link, joint) meets in is
 //! chosen greedily by the operation count of the columns asked for.
 
-use super::graph::{Graph, Id, Input, LiveOps};
-use super::lower::Leaves;
+use super::horner::Leaves;
 use super::rnea::{
     add, cross, dot, euler, forward, lower_v, mtv, mv, scale, u_times, zero, Forward, V,
 };
 use crate::error::Result;
+use crate::ir::graph::{Graph, Id, Input, LiveOps};
 use crate::model::regressor::{ParamKind, StdParam};
 use crate::robot::{JointAxis, JointKind, Robot};
 

@@ -1,0 +1,667 @@
+//! The Rust emitter: a [`Lowered`] model as a self-contained, allocation-free,
+//! `#![no_std]`-compatible Rust module (constants, `Trig`, every function with its `*_with`
+//! variant, limits, optionally `impl dyngen_rt::Model<N>`), rendered as text and lexed once
+//! per part, laid out by prettyplease for files.
+//!
+//! The function bodies are here ([`Emitter`]); the module's assembly and its checks are
+//! `module.rs`, the `Model` implementation `runtime.rs`, the limits `limits.rs`. A second
+//! emitter is a folder beside this one reading the same IR.
+
+mod limits;
+mod module;
+mod runtime;
+
+pub use module::{check_constants, generate, generate_tokens, is_identifier, source_of, tokens_of};
+
+use crate::codegen::{Math, Scalar};
+use crate::ir::graph::{Graph, Id, Input, Node};
+use crate::ir::{Arg, Dim, Function, Lowered, Shape};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+
+// ---------------------------------------------------------------------------------------------
+// Emission.
+
+/// The largest number of shared values a generated function computes in one piece (see
+/// `Emitter::body`).
+const PART_SLOTS: usize = 2048;
+
+/// The lints the generated functions allow.
+fn allow_attribute() -> TokenStream {
+    quote! {
+        #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma, clippy::similar_names)]
+    }
+}
+
+/// Where each node of a function's graph goes in the emitted body: inlined into its only user
+/// (up to a small depth), or stored in slot `k` of the scratch array `v`.
+struct Slots {
+    /// The nodes the outputs need.
+    live: Vec<bool>,
+    inline: Vec<bool>,
+    /// The slot of each stored node (`usize::MAX` for the others).
+    slot: Vec<usize>,
+    /// The number of slots.
+    count: usize,
+}
+
+impl Slots {
+    fn of(f: &Function) -> Slots {
+        const MAX_DEPTH: usize = 6;
+        let g = &f.graph;
+        let live = g.live(&f.outputs);
+        let nodes = g.nodes();
+        let mut uses = vec![0usize; nodes.len()];
+        for &o in &f.outputs {
+            uses[o.index()] += 1;
+        }
+        for (i, n) in nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            for c in n.children() {
+                uses[c.index()] += 1;
+            }
+        }
+        // Which compound nodes are inlined, and the depth of the inlined expression.
+        let mut inline = vec![false; nodes.len()];
+        let mut depth = vec![0usize; nodes.len()];
+        let mut slot = vec![usize::MAX; nodes.len()];
+        let mut slots = 0usize;
+        for (i, n) in nodes.iter().enumerate() {
+            if !live[i] || matches!(n, Node::Const(_) | Node::Input(_)) {
+                continue;
+            }
+            let d = |k: Id| {
+                if inline[k.index()] {
+                    depth[k.index()]
+                } else {
+                    0
+                }
+            };
+            let dd = 1 + n.children().map(d).max().unwrap_or(0);
+            depth[i] = dd;
+            if uses[i] == 1 && dd <= MAX_DEPTH {
+                inline[i] = true;
+            } else {
+                slot[i] = slots;
+                slots += 1;
+            }
+        }
+        Slots {
+            live,
+            inline,
+            slot,
+            count: slots,
+        }
+    }
+}
+
+struct Emitter<'a> {
+    lowered: &'a Lowered,
+    ty: TokenStream,
+    scalar: Scalar,
+    math: Math,
+    fma: bool,
+}
+
+fn ident(name: &str) -> Ident {
+    if syn::parse_str::<Ident>(name).is_ok() {
+        Ident::new(name, Span::call_site())
+    } else {
+        Ident::new_raw(name, Span::call_site())
+    }
+}
+
+/// Rust source text of the emitter's own making as tokens.
+///
+/// Inside the proc macro the compiler lexes it directly: proc-macro2's own `parse` first lexes
+/// every text a second time with its own lexer, to reject what the compiler cannot recover
+/// from, and that check was a sixth of the expansion. The emitter's text always lexes (the
+/// CLI, with proc-macro2's lexer, writes every generated file from the same text).
+fn text_tokens(text: &str) -> TokenStream {
+    const LEXES: &str = "the emitter writes tokens that lex";
+    if proc_macro::is_available() {
+        return text.parse::<proc_macro::TokenStream>().expect(LEXES).into();
+    }
+    text.parse().expect(LEXES)
+}
+
+impl Emitter<'_> {
+    fn lit(&self, x: f64) -> TokenStream {
+        text_tokens(&self.lit_text(x))
+    }
+
+    /// [`Emitter::lit`] as text: the literal as proc-macro2 writes an unsuffixed one (the
+    /// shortest digits that round-trip, with `.0` where there is no point), negated by a
+    /// separate `-`.
+    fn lit_text(&self, x: f64) -> String {
+        let mut l = match self.scalar {
+            Scalar::F64 | Scalar::Generic => x.abs().to_string(),
+            Scalar::F32 => (x.abs() as f32).to_string(),
+        };
+        if !l.contains('.') {
+            l.push_str(".0");
+        }
+        let sign = if x < 0.0 { "- " } else { "" };
+        match self.generic() {
+            true => format!("T::from_f64({sign}{l})"),
+            false => format!("{sign}{l}"),
+        }
+    }
+
+    /// Whether every function is generic over `T: dyngen_rt::Real`.
+    fn generic(&self) -> bool {
+        self.scalar == Scalar::Generic
+    }
+
+    /// The generic parameter list of every function (empty for f64 and f32).
+    fn tparam(&self) -> TokenStream {
+        if self.generic() {
+            quote!(<T: ::dyngen_rt::Real>)
+        } else {
+            quote!()
+        }
+    }
+
+    /// The trig table's type in signatures.
+    fn trig_ty(&self) -> TokenStream {
+        if self.generic() {
+            quote!(Trig<T>)
+        } else {
+            quote!(Trig)
+        }
+    }
+
+    /// The run-time parameters' type in signatures.
+    fn params_ty(&self) -> TokenStream {
+        if self.generic() {
+            quote!(Params<T>)
+        } else {
+            quote!(Params)
+        }
+    }
+
+    /// The type of the module's constants (`PI`, `PIB`, limits): `f64` in a generic module.
+    fn data_ty(&self) -> TokenStream {
+        if self.generic() {
+            quote!(f64)
+        } else {
+            self.ty.clone()
+        }
+    }
+
+    /// A literal of [`Emitter::data_ty`].
+    fn data_lit(&self, x: f64) -> TokenStream {
+        if self.generic() {
+            let l = Literal::f64_unsuffixed(x.abs());
+            if x < 0.0 {
+                quote!(-#l)
+            } else {
+                quote!(#l)
+            }
+        } else {
+            self.lit(x)
+        }
+    }
+
+    fn dim(&self, d: Dim) -> TokenStream {
+        match d {
+            Dim::N => quote!(N),
+            Dim::P => quote!(P),
+            Dim::Pb => quote!(PB),
+            Dim::Lit(k) => {
+                let l = Literal::usize_unsuffixed(k);
+                quote!(#l)
+            }
+        }
+    }
+
+    fn ret_type(&self, s: Shape) -> TokenStream {
+        let ty = &self.ty;
+        match s {
+            Shape::Scalar => quote!(#ty),
+            Shape::Vector(d) => {
+                let d = self.dim(d);
+                quote!([#ty; #d])
+            }
+            Shape::Matrix(r, c) => {
+                let (r, c) = (self.dim(r), self.dim(c));
+                quote!([[#ty; #c]; #r])
+            }
+            Shape::Matrices(k, r, c) => {
+                let m = self.ret_type(Shape::Matrix(r, c));
+                let ms = (0..k).map(|_| &m);
+                quote!((#(#ms),*))
+            }
+        }
+    }
+
+    fn len(&self, d: Dim) -> usize {
+        self.lowered.len(d)
+    }
+
+    /// An input as text, for [`Emitter::render`].
+    fn input(&self, i: Input) -> String {
+        match i {
+            Input::Cos(k) => format!("t.c[{k}]"),
+            Input::Sin(k) => format!("t.s[{k}]"),
+            Input::Q(k) => format!("t.q[{k}]"),
+            Input::Qd(k) => format!("qd[{k}]"),
+            Input::Qdd(k) => format!("qdd[{k}]"),
+            Input::Tau(k) => format!("tau[{k}]"),
+            Input::Pi(k) => format!("pi[{k}]"),
+            Input::Sgn(k) => format!("sgn{k}"),
+            Input::Param(k) => format!("p.{}", ident(&self.lowered.params[k as usize])),
+        }
+    }
+
+    /// The body of a function: shared intermediate results go to a scratch array `v` (flat,
+    /// so that even functions with thousands of them compile in debug builds: one `let` per
+    /// value would nest thousands of debug-info scopes), nodes used once are inlined into
+    /// their user up to a small depth, then the result expression.
+    ///
+    /// A function with more than [`PART_SLOTS`] shared values is split into parts of that many
+    /// assignments, each an `#[inline(never)]` inner function of the same arguments (`decl`,
+    /// called with `pass`) writing into `v`: the optimiser's cost grows faster than the length
+    /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
+    fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {
+        let s = Slots::of(f);
+        let sgns = self.sign_lets(f, &s);
+        let ty = &self.ty;
+        let zero = self.lit(0.0);
+        let mut stmts = Vec::new();
+        let slots = s.count;
+        let size = Literal::usize_unsuffixed(slots);
+        let assigns: Vec<String> = (0..s.slot.len())
+            .filter(|&i| s.slot[i] != usize::MAX)
+            .map(|i| {
+                let (e, _) = self.render(&f.graph, &s, Id::from_index(i), true);
+                format!("v[{}] = {e};", s.slot[i])
+            })
+            .collect();
+        if slots > PART_SLOTS {
+            let allow = allow_attribute();
+            let tp = self.tparam();
+            for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
+                let name = format_ident!("part{}", k);
+                let part = text_tokens(&part.concat());
+                stmts.push(quote! {
+                    #allow
+                    #[inline(never)]
+                    fn #name #tp(v: &mut [#ty; #size], #decl) {
+                        #(#sgns)*
+                        #part
+                    }
+                });
+            }
+        }
+        stmts.extend(sgns);
+        if slots > 0 {
+            stmts.push(quote!(let mut v: [#ty; #size] = [#zero; #size];));
+        }
+        if slots > PART_SLOTS {
+            for k in 0..assigns.len().div_ceil(PART_SLOTS) {
+                let name = format_ident!("part{}", k);
+                stmts.push(quote!(#name(&mut v, #pass);));
+            }
+        } else {
+            stmts.push(text_tokens(&assigns.concat()));
+        }
+        let result = self.result(f, &s);
+        quote! { #(#stmts)* #result }
+    }
+
+    /// The expression of node `id` (of a stored node: its slot `v[k]`, unless `top`), with
+    /// its precedence: 1 = + −, 2 = × ÷, 3 = unary −, 4 = atom.
+    ///
+    /// As text, lexed once per statement ([`text_tokens`]): inside the proc macro every token
+    /// built one by one is a call into the compiler, and the bodies are most of the module's
+    /// tokens. Each operator stands apart from its neighbours, so the tokens are those
+    /// `quote!` would make.
+    fn render(&self, g: &Graph, s: &Slots, id: Id, top: bool) -> (String, u8) {
+        let n = g.node(id);
+        match n {
+            Node::Const(b) => {
+                let x = f64::from_bits(b);
+                return (self.lit_text(x), if x < 0.0 { 3 } else { 4 });
+            }
+            Node::Input(x) => return (self.input(x), 4),
+            _ => {}
+        }
+        if !top && !s.inline[id.index()] {
+            return (format!("v[{}]", s.slot[id.index()]), 4);
+        }
+        let child = |c: Id, min: u8| -> String {
+            let (t, p) = self.render(g, s, c, false);
+            if p < min {
+                format!("({t})")
+            } else {
+                t
+            }
+        };
+        // A product used only here, as fma's factors.
+        let product = |k: Id| match g.node(k) {
+            Node::Mul(x, y) if self.fma && s.inline[k.index()] => Some((x, y)),
+            _ => None,
+        };
+        match n {
+            Node::Add(a, b) if product(b).or(product(a)).is_some() => {
+                let ((x, y), c) = match product(b) {
+                    Some(xy) => (xy, a),
+                    None => (product(a).expect("checked"), b),
+                };
+                let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
+                (format!("fma({x}, {y}, {c})"), 4)
+            }
+            Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
+                // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
+                if let Some((x, y)) = product(b) {
+                    let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
+                    (format!("fma(- {x}, {y}, {c})"), 4)
+                } else {
+                    let (x, y) = product(a).expect("checked");
+                    let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
+                    (format!("fma({x}, {y}, - {c})"), 4)
+                }
+            }
+            Node::Add(a, b) => {
+                let (a, b) = (child(a, 1), child(b, 2));
+                (format!("{a} + {b}"), 1)
+            }
+            Node::Sub(a, b) => {
+                let (a, b) = (child(a, 1), child(b, 2));
+                (format!("{a} - {b}"), 1)
+            }
+            Node::Mul(a, b) => {
+                let (a, b) = if g.as_const(b).is_some() {
+                    (b, a)
+                } else {
+                    (a, b)
+                };
+                let (a, b) = (child(a, 2), child(b, 3));
+                (format!("{a} * {b}"), 2)
+            }
+            Node::Div(a, b) => {
+                let (a, b) = (child(a, 2), child(b, 3));
+                (format!("{a} / {b}"), 2)
+            }
+            Node::Neg(a) => {
+                let a = child(a, 3);
+                (format!("- {a}"), 3)
+            }
+            Node::Sqrt(a) => {
+                let t = match (self.math, self.scalar) {
+                    (Math::Std, _) | (_, Scalar::Generic) => format!("{}.sqrt()", child(a, 4)),
+                    (Math::Libm, Scalar::F64) => format!("::libm::sqrt({})", child(a, 0)),
+                    (Math::Libm, Scalar::F32) => format!("::libm::sqrtf({})", child(a, 0)),
+                };
+                (t, 4)
+            }
+            Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
+        }
+    }
+
+    /// `let sgnK = sgn(q̇_K);` for each sign the function reads.
+    fn sign_lets(&self, f: &Function, s: &Slots) -> Vec<TokenStream> {
+        let mut sgns = Vec::new();
+        let ty = &self.ty;
+        let (one, zero) = (self.lit(1.0), self.lit(0.0));
+        for (i, n) in f.graph.nodes().iter().enumerate() {
+            if s.live[i] {
+                if let Node::Input(Input::Sgn(k)) = n {
+                    let v = format_ident!("sgn{}", *k as usize);
+                    let kk = Literal::usize_unsuffixed(*k as usize);
+                    sgns.push(if self.generic() {
+                        quote!(let #v: #ty = qd[#kk].sgn();)
+                    } else {
+                        quote! {
+                            let #v: #ty = if qd[#kk] > #zero { #one } else if qd[#kk] < #zero { -#one } else { #zero };
+                        }
+                    });
+                }
+            }
+        }
+        sgns
+    }
+
+    /// The result expression: the outputs as a value of the function's shape, as text lexed
+    /// once (see [`Emitter::render`]).
+    fn result(&self, f: &Function, s: &Slots) -> TokenStream {
+        let g = &f.graph;
+        let out = |id: Id| -> String { self.render(g, s, id, false).0 };
+        let list = |items: Vec<String>, open: char, close: char| -> String {
+            format!("{open}{}{close}", items.join(", "))
+        };
+        // Row-major outputs as `[[…], …]` with `cols` per row.
+        let matrix = |outs: &[Id], cols: usize| -> String {
+            let rows = outs
+                .chunks(cols.max(1))
+                .map(|row| list(row.iter().map(|&o| out(o)).collect(), '[', ']'));
+            list(rows.collect(), '[', ']')
+        };
+        let result = match f.shape() {
+            Shape::Scalar => out(f.outputs[0]),
+            Shape::Vector(_) => list(f.outputs.iter().map(|&o| out(o)).collect(), '[', ']'),
+            Shape::Matrix(_, c) => matrix(&f.outputs, self.len(c)),
+            Shape::Matrices(_, r, c) => {
+                let size = (self.len(r) * self.len(c)).max(1);
+                let mats = f.outputs.chunks(size).map(|m| matrix(m, self.len(c)));
+                list(mats.collect(), '(', ')')
+            }
+        };
+        text_tokens(&result)
+    }
+
+    fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
+        let o = f.ops();
+        let mut s = format!(
+            " Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt",
+            o.mul, o.add, o.neg, o.div, o.sqrt
+        );
+        if with_trig {
+            s.push_str(&format!(
+                "; plus {} sin_cos in `Trig::new`",
+                self.lowered.sincos()
+            ));
+        } else {
+            s.push_str("; no sin/cos");
+        }
+        s.push('.');
+        s
+    }
+
+    fn function(&self, f: &Function) -> TokenStream {
+        let ty = &self.ty;
+        let (tp, trig, params) = (self.tparam(), self.trig_ty(), self.params_ty());
+        let name = format_ident!("{}", f.name());
+        let ret = self.ret_type(f.shape());
+        let p_arg = if f.uses_params() {
+            quote!(p: &#params,)
+        } else {
+            quote!()
+        };
+        let p_pass = if f.uses_params() {
+            quote!(p,)
+        } else {
+            quote!()
+        };
+        let arg = |a: Arg| -> (TokenStream, TokenStream) {
+            let (n, d) = match a {
+                Arg::Q => ("q", Dim::N),
+                Arg::Qd => ("qd", Dim::N),
+                Arg::Qdd => ("qdd", Dim::N),
+                Arg::Tau => ("tau", Dim::N),
+                Arg::Pi => ("pi", Dim::P),
+            };
+            let id = format_ident!("{}", n);
+            let d = self.dim(d);
+            (quote!(#id: &[#ty; #d]), quote!(#id))
+        };
+        let mut allow = allow_attribute();
+        // A tuple of three N×N matrices is clippy::type_complexity.
+        let tuple = matches!(f.shape(), Shape::Matrices(..))
+            .then(|| quote!(#[allow(clippy::type_complexity)]));
+        allow.extend(tuple.clone());
+        let doc1 = format!(" {}", f.doc);
+        if f.args().contains(&Arg::Q) {
+            let rest: Vec<Arg> = f.args().iter().copied().filter(|a| *a != Arg::Q).collect();
+            let (decl, pass): (Vec<_>, Vec<_>) = rest.iter().map(|a| arg(*a)).unzip();
+            let body = self.body(
+                f,
+                &quote!(#p_arg t: &#trig, #(#decl),*),
+                &quote!(#p_pass t, #(#pass),*),
+            );
+            let all: Vec<_> = f.args().iter().map(|a| arg(*a).0).collect();
+            let with = format_ident!("{}_with", f.name());
+            let doc_with =
+                format!("{doc1} With the joint trig table `t` computed once by `Trig::new`.");
+            let ops_with = self.ops_doc(f, false);
+            let ops_plain = self.ops_doc(f, true);
+            quote! {
+                #[doc = #doc_with]
+                #[doc = ""]
+                #[doc = #ops_with]
+                #allow
+                #[must_use]
+                pub fn #with #tp(#p_arg t: &#trig, #(#decl),*) -> #ret {
+                    #body
+                }
+                #[doc = #doc1]
+                #[doc = ""]
+                #[doc = #ops_plain]
+                #tuple
+                #[must_use]
+                pub fn #name #tp(#p_arg #(#all),*) -> #ret {
+                    #with(#p_pass &Trig::new(q), #(#pass),*)
+                }
+            }
+        } else {
+            let (decl, pass): (Vec<_>, Vec<_>) = f.args().iter().map(|a| arg(*a)).unzip();
+            let body = self.body(f, &quote!(#p_arg #(#decl),*), &quote!(#p_pass #(#pass),*));
+            let ops = self.ops_doc(f, false);
+            quote! {
+                #[doc = #doc1]
+                #[doc = ""]
+                #[doc = #ops]
+                #allow
+                #[must_use]
+                pub fn #name #tp(#p_arg #(#decl),*) -> #ret {
+                    #body
+                }
+            }
+        }
+    }
+
+    fn trig(&self) -> TokenStream {
+        let ty = &self.ty;
+        let lw = self.lowered;
+        // One sin_cos per revolute joint (f64::sin_cos, or libm's sincos/sincosf).
+        let mut lets = Vec::new();
+        let (mut c, mut s) = (Vec::new(), Vec::new());
+        for (i, r) in lw.revolute.iter().enumerate() {
+            if !*r {
+                c.push(self.lit(1.0));
+                s.push(self.lit(0.0));
+                continue;
+            }
+            let k = Literal::usize_unsuffixed(i);
+            let off = lw.offsets[i];
+            // θ_i = q_i + offset_i, parenthesised only as a method receiver (a function
+            // argument in parentheses is clippy::double_parens in build.rs/CLI output).
+            let arg = if off == 0.0 {
+                quote!(q[#k])
+            } else if off < 0.0 {
+                let o = self.lit(-off);
+                quote!(q[#k] - #o)
+            } else {
+                let o = self.lit(off);
+                quote!(q[#k] + #o)
+            };
+            let method = self.math == Math::Std || self.generic();
+            let call = match self.scalar {
+                _ if method && off == 0.0 => quote!(#arg.sin_cos()),
+                _ if method => quote!((#arg).sin_cos()),
+                Scalar::F32 => quote!(::libm::sincosf(#arg)),
+                Scalar::F64 | Scalar::Generic => quote!(::libm::sincos(#arg)),
+            };
+            let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
+            lets.push(quote!(let (#si, #ci) = #call;));
+            c.push(quote!(#ci));
+            s.push(quote!(#si));
+        }
+        let doc = format!(
+            " Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i \
+             ({} sin_cos; entries of prismatic joints are 1 and 0), computed once and shared \
+             by the `*_with` functions.",
+            lw.sincos()
+        );
+        let (def, imp, trig) = if self.generic() {
+            (
+                quote!(Trig<T = f64>),
+                quote!(impl<T: ::dyngen_rt::Real> Trig<T>),
+                quote!(Trig<T>),
+            )
+        } else {
+            (quote!(Trig), quote!(impl Trig), quote!(Trig))
+        };
+        quote! {
+            #[doc = #doc]
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct #def {
+                /// Joint positions q.
+                pub q: [#ty; N],
+                /// cos θ_i.
+                pub c: [#ty; N],
+                /// sin θ_i.
+                pub s: [#ty; N],
+            }
+            #imp {
+                /// Computes the table for joint positions `q`.
+                #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
+                #[must_use]
+                pub fn new(q: &[#ty; N]) -> #trig {
+                    #(#lets)*
+                    Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
+                }
+            }
+        }
+    }
+
+    fn values(&self, f: &Function, cname: &str, doc: &str, names: &[String]) -> TokenStream {
+        let ty = &self.ty;
+        let d = self.dim(match f.shape() {
+            Shape::Vector(d) => d,
+            _ => Dim::Lit(0),
+        });
+        let names_doc = format!(" {doc} Order: {}.", names.join(", "));
+        if f.uses_params() {
+            let name = format_ident!("{}", f.name());
+            let (tp, params) = (self.tparam(), self.params_ty());
+            let body = self.body(f, &quote!(p: &#params), &quote!(p));
+            let ops = self.ops_doc(f, false);
+            quote! {
+                #[doc = #names_doc]
+                #[doc = ""]
+                #[doc = #ops]
+                #[allow(unused_variables, clippy::too_many_lines, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
+                #[must_use]
+                pub fn #name #tp(p: &#params) -> [#ty; #d] {
+                    #body
+                }
+            }
+        } else {
+            let c = format_ident!("{}", cname);
+            let items = f
+                .outputs
+                .iter()
+                .map(|&o| self.data_lit(f.graph.as_const(o).unwrap_or(f64::NAN)));
+            let data = self.data_ty();
+            quote! {
+                #[doc = #names_doc]
+                #[allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
+                pub const #c: [#data; #d] = [#(#items),*];
+            }
+        }
+    }
+}

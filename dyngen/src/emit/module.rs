@@ -1,0 +1,367 @@
+//! The generated module assembled: its name, constants, `Params`, `Trig`, functions, limits
+//! and `Model` implementation, after the checks of the settings and of every constant.
+
+use super::limits;
+use super::runtime::runtime_impl;
+use super::{ident, Emitter};
+use crate::codegen::{Math, Options, Scalar};
+use crate::error::{Error, Result};
+use crate::ir::graph::Node;
+use crate::ir::{Dim, Lowered, Shape};
+use crate::lower::lower;
+use crate::robot::Robot;
+use crate::settings::{Face, Setting};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::quote;
+
+/// The generated module as tokens (`pub mod NAME { … }`), for the macro.
+///
+/// # Errors
+/// As [`lower`](fn@lower), and [`Error::Invalid`] for a module name that is not an identifier.
+pub fn generate_tokens(robot: &Robot, opts: &Options) -> Result<TokenStream> {
+    module_ident(robot, opts)?;
+    let lowered = lower(robot)?;
+    tokens_of(&lowered, robot, opts)
+}
+
+/// Checks that every constant the emitter writes is a literal of the scalar type.
+///
+/// The graphs fold constants in `f64`, so a product of large values (a mass of `1e308` and a
+/// length of `2`) may become infinite, and a value that `f64` holds may overflow `f32`, or
+/// underflow it to zero. Such a constant is an error naming the function, the entry and the
+/// value, instead of an invalid literal (or a silently wrong one). Subnormal constants are
+/// accepted: they are what the same arithmetic in floating point gives. (Exact constants of
+/// the model that round to zero or to a subnormal are caught earlier, where the exact value
+/// is converted: see `lower::Leaves::lower`.)
+///
+/// # Errors
+/// [`Error::Invalid`] naming the function, the output entry and the value.
+pub fn check_constants(lowered: &Lowered, scalar: Scalar, face: Face) -> Result<()> {
+    let bad = |x: f64| match scalar {
+        Scalar::F64 | Scalar::Generic => !x.is_finite(),
+        Scalar::F32 => {
+            let y = x as f32;
+            !y.is_finite() || (x != 0.0 && y == 0.0)
+        }
+    };
+    let ty = match scalar {
+        Scalar::F64 | Scalar::Generic => "f64",
+        Scalar::F32 => "f32",
+    };
+    let help = format!(
+        "help: give the description's values in SI units, with magnitudes well inside the \
+         range of the scalar type (f64: about 1e-308 to 1e308; f32: 1e-38 to 1e38); {} holds \
+         far larger values than f32",
+        face.spell(Setting::Scalar("f64"))
+    );
+    for (i, &off) in lowered.offsets.iter().enumerate() {
+        if bad(off) {
+            return Err(Error::Invalid(format!(
+                "code generation: the offset of joint {} ({off:e}) is not a finite {ty}; {help}",
+                i + 1
+            )));
+        }
+    }
+    for f in lowered.functions.iter().chain([&lowered.pi, &lowered.pib]) {
+        let g = &f.graph;
+        let live = g.live(&f.outputs);
+        let Some((_, x)) = g.nodes().iter().enumerate().find_map(|(k, n)| match *n {
+            Node::Const(b) if live[k] && bad(f64::from_bits(b)) => Some((k, f64::from_bits(b))),
+            _ => None,
+        }) else {
+            // π and π_b without run-time parameters are emitted as arrays of literals.
+            let values = std::ptr::eq(f, &lowered.pi) || std::ptr::eq(f, &lowered.pib);
+            if values && !f.uses_params() {
+                for (k, &o) in f.outputs.iter().enumerate() {
+                    if g.as_const(o).is_none() {
+                        return Err(Error::Invalid(format!(
+                            "code generation: internal error: entry {} of `{}` is not a constant",
+                            entry_name(lowered, f.shape(), k),
+                            f.name()
+                        )));
+                    }
+                }
+            }
+            continue;
+        };
+        // The first entry whose expression uses such a constant.
+        let entry =
+            f.outputs
+                .iter()
+                .position(|&o| {
+                    let l = g.live(&[o]);
+                    g.nodes().iter().enumerate().any(|(k, n)| {
+                        l[k] && matches!(*n, Node::Const(b) if bad(f64::from_bits(b)))
+                    })
+                })
+                .unwrap_or(0);
+        let what = if x.is_finite() {
+            format!("{x:e}, which {ty} cannot hold (it overflows or underflows to zero)")
+        } else {
+            format!("{x} (a folded constant overflowed the range of f64)")
+        };
+        return Err(Error::Invalid(format!(
+            "code generation: entry {} of `{}` has the constant {what}; {help}",
+            entry_name(lowered, f.shape(), entry),
+            f.name()
+        )));
+    }
+    Ok(())
+}
+
+/// `(i, j)` (1-based) of the `k`-th output of a matrix-valued function, or `i` of a vector.
+pub(super) fn entry_name(lowered: &Lowered, shape: Shape, k: usize) -> String {
+    let len = |d: Dim| lowered.len(d);
+    match shape {
+        Shape::Scalar => "1".to_string(),
+        Shape::Vector(_) => format!("{}", k + 1),
+        Shape::Matrix(_, c) => {
+            let c = len(c).max(1);
+            format!("({}, {})", k / c + 1, k % c + 1)
+        }
+        Shape::Matrices(_, r, c) => {
+            let (size, c) = ((len(r) * len(c)).max(1), len(c).max(1));
+            let e = k % size;
+            format!(
+                "{} of the result, ({}, {})",
+                k / size + 1,
+                e / c + 1,
+                e % c + 1
+            )
+        }
+    }
+}
+
+/// The generated module's name (the setting, else the robot's `name`), checked before any
+/// work is done.
+pub(super) fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
+    let (module, from) = match &opts.module {
+        Some(m) => (m.clone(), "the module name"),
+        None => (
+            robot.name.clone(),
+            "the robot's `name`, the default module name,",
+        ),
+    };
+    syn::parse_str(&module).map_err(|_| {
+        Error::Invalid(format!(
+            "code generation: {from} `{module}` is not a Rust identifier (or is a keyword); \
+             help: name the module with {}, using letters, digits and `_`",
+            opts.face.spell(Setting::Module("NAME"))
+        ))
+    })
+}
+
+/// Whether `name` is a Rust identifier (not a keyword): a valid module name.
+pub fn is_identifier(name: &str) -> bool {
+    syn::parse_str::<Ident>(name).is_ok()
+}
+
+/// The combinations of settings that cannot be generated: a generic scalar with `fma` or
+/// `math = libm`, `fma` with `libm`, and the runtime trait in `f32`.
+pub(super) fn check_settings(opts: &Options) -> Result<()> {
+    if opts.scalar == Scalar::Generic {
+        for (on, setting, what) in [
+            (
+                opts.fma,
+                Setting::Fma,
+                "a product and a sum are `T`'s operators",
+            ),
+            (
+                opts.math == Math::Libm,
+                Setting::Libm,
+                "sin/cos and sqrt are `T`'s `dyngen_rt::Real` methods",
+            ),
+        ] {
+            if on {
+                let spell = |s| opts.face.spell(s);
+                return Err(Error::Invalid(format!(
+                    "code generation: {} applies to {} and `f32`; with {}, {what}: drop one of \
+                     the two settings",
+                    spell(setting),
+                    spell(Setting::Scalar("f64")),
+                    spell(Setting::Scalar("generic")),
+                )));
+            }
+        }
+    }
+    if opts.fma && opts.math == Math::Libm {
+        return Err(Error::Invalid(format!(
+            "code generation: {} needs the std sin/cos (not {}): core has no fused multiply-add \
+             on stable Rust; drop one of the two settings",
+            opts.face.spell(Setting::Fma),
+            opts.face.spell(Setting::Libm),
+        )));
+    }
+    if opts.runtime && opts.scalar == Scalar::F32 {
+        return Err(Error::Invalid(format!(
+            "code generation: {} implements dyngen_rt::Model, which is f64 (or generic) \
+             only; drop {} or the runtime setting",
+            opts.face.spell(Setting::Runtime),
+            opts.face.spell(Setting::Scalar("f32")),
+        )));
+    }
+    Ok(())
+}
+
+/// Emits the module for an already lowered model.
+///
+/// # Errors
+/// [`Error::Invalid`] for a module name that is not an identifier, and for a constant that
+/// the scalar type cannot hold (see [`check_constants`]).
+pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
+    let module = module_ident(robot, opts)?;
+    check_constants(lowered, opts.scalar, opts.face)?;
+    let e = Emitter {
+        lowered,
+        ty: match opts.scalar {
+            Scalar::F64 => quote!(f64),
+            Scalar::F32 => quote!(f32),
+            Scalar::Generic => quote!(T),
+        },
+        scalar: opts.scalar,
+        math: opts.math,
+        fma: opts.fma,
+    };
+    check_settings(opts)?;
+    let ty = &e.ty;
+    let (n, p, pb) = (
+        Literal::usize_unsuffixed(lowered.n),
+        Literal::usize_unsuffixed(lowered.p),
+        Literal::usize_unsuffixed(lowered.pb),
+    );
+    let params = if lowered.params.is_empty() {
+        quote!()
+    } else {
+        let fields = lowered.params.iter().map(|name| {
+            let f = ident(name);
+            let doc = format!(" The symbol `{name}` of the description.");
+            quote!(#[doc = #doc] pub #f: #ty)
+        });
+        let def = if e.generic() {
+            quote!(Params<T = f64>)
+        } else {
+            quote!(Params)
+        };
+        quote! {
+            /// Symbols of the description without a value, supplied at run time.
+            #[derive(Clone, Copy, Debug, Default, PartialEq)]
+            #[allow(non_snake_case)]
+            pub struct #def { #(#fields),* }
+        }
+    };
+    let source = if opts.source.is_empty() {
+        robot.file.clone()
+    } else {
+        opts.source.clone()
+    };
+    let mut mdoc = format!(
+        " Dynamics of `{}` generated by dyngen from `{source}`: {} joints, {} standard and {} base \
+         parameters.",
+        robot.name, lowered.n, lowered.p, lowered.pb
+    );
+    if e.generic() {
+        mdoc.push_str(
+            " Every function is generic over its number type `T: dyngen_rt::Real` (f64, f32, \
+             dual numbers, SIMD lanes, …); the constants are f64.",
+        );
+    }
+    let trig = e.trig();
+    let fma = if opts.fma {
+        quote! {
+            /// a·b + c with one rounding where the target has fused multiply-add instructions,
+            /// else a·b + c.
+            #[inline(always)]
+            fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
+                #[cfg(target_feature = "fma")]
+                {
+                    a.mul_add(b, c)
+                }
+                #[cfg(not(target_feature = "fma"))]
+                {
+                    a * b + c
+                }
+            }
+        }
+    } else {
+        quote!()
+    };
+    let pi = e.values(
+        &lowered.pi,
+        "PI",
+        "The standard parameters π from the description.",
+        &lowered.std_names,
+    );
+    let pib = e.values(
+        &lowered.pib,
+        "PIB",
+        "The base parameters π_b from the description.",
+        &lowered.base_names,
+    );
+    let funcs = lowered.functions.iter().map(|f| e.function(f));
+    let limits = limits::limit_consts(robot, &e.data_ty(), &|x| e.data_lit(x))?;
+    let runtime = if opts.runtime {
+        runtime_impl(lowered)
+    } else {
+        quote!()
+    };
+    Ok(quote! {
+        #[doc = #mdoc]
+                pub mod #module {
+            /// Number of joints.
+            pub const N: usize = #n;
+            /// Number of standard parameters.
+            pub const P: usize = #p;
+            /// Number of base parameters.
+            pub const PB: usize = #pb;
+            #params
+            #trig
+            #fma
+            #pi
+            #pib
+            #limits
+            #(#funcs)*
+            #runtime
+        }
+    })
+}
+
+/// The generated module as source text (formatted with the `pretty` feature), headed
+/// `// @generated by dyngen from SOURCE — do not edit`.
+///
+/// # Errors
+/// As [`generate_tokens`].
+pub fn generate(robot: &Robot, opts: &Options) -> Result<String> {
+    module_ident(robot, opts)?;
+    let lowered = lower(robot)?;
+    source_of(&lowered, robot, opts)
+}
+
+/// Formats the module for an already lowered model.
+///
+/// # Errors
+/// As [`tokens_of`].
+pub fn source_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<String> {
+    let tokens = tokens_of(lowered, robot, opts)?;
+    let source = if opts.source.is_empty() {
+        robot.file.clone()
+    } else {
+        opts.source.clone()
+    };
+    Ok(format!(
+        "// @generated by dyngen from {source} — do not edit\n{}",
+        layout(tokens)?
+    ))
+}
+
+/// The source text of a module's tokens: parsed and laid out by prettyplease with the `pretty`
+/// feature (the default), else on one line as the token stream prints.
+pub(super) fn layout(tokens: TokenStream) -> Result<String> {
+    #[cfg(feature = "pretty")]
+    {
+        let file: syn::File = syn::parse2(tokens)
+            .map_err(|e| Error::Invalid(format!("code generation produced invalid Rust: {e}")))?;
+        Ok(prettyplease::unparse(&file))
+    }
+    #[cfg(not(feature = "pretty"))]
+    Ok(tokens.to_string())
+}
