@@ -4,6 +4,10 @@
 use crate::poly::{Poly, Var, VarKind};
 use std::collections::HashMap;
 
+/// Names that cannot be Rust identifiers, not even raw ones (`r#self` is refused): a symbol of
+/// the description that reaches generated code (a `Params` field) may not be one of them.
+pub(crate) const NOT_IDENTIFIERS: [&str; 5] = ["self", "Self", "super", "crate", "_"];
+
 /// What a symbol stands for in the model.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Role {

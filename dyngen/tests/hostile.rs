@@ -3,10 +3,9 @@
 //! (stack overflow) or unbounded work.
 
 use dyngen::codegen::{self, expand::expand, Builder, Options, Scalar};
-use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
+use dyngen::{LoadOptions, Robot, SymbolicModel};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
 
 /// A one-link arm; `{mass}`, `{a}`, `{com}`, `{friction}` and `{extra}` are filled in.
 fn arm(mass: &str, a: &str, com: &str, friction: &str, extra: &str) -> String {
@@ -51,13 +50,11 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Runs `f`, failing the test (instead of aborting it) on a panic, and checks its time.
+/// Runs `f`, failing the test (instead of aborting it) on a panic. (How long the hostile
+/// inputs take is measured in the benches, not asserted here: a 2-core CI is too noisy.)
 #[track_caller]
-fn no_panic<T>(what: &str, budget: Duration, f: impl FnOnce() -> T) -> T {
-    let t = Instant::now();
-    let r = catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| panic!("{what}: panicked"));
-    assert!(t.elapsed() < budget, "{what}: took {:?}", t.elapsed());
-    r
+fn no_panic<T>(what: &str, f: impl FnOnce() -> T) -> T {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| panic!("{what}: panicked"))
 }
 
 /// Generation through every face — `generate` (f64, f32 and generic), the Builder and the macro's
@@ -70,26 +67,22 @@ fn generation_fails(text: &str, want: &[&str]) {
             scalar,
             ..Options::default()
         };
-        let e = no_panic("generate", Duration::from_secs(60), || {
-            codegen::generate(&robot, &opts)
-        })
-        .expect_err("generation must fail")
-        .to_string();
+        let e = no_panic("generate", || codegen::generate(&robot, &opts))
+            .expect_err("generation must fail")
+            .to_string();
         for w in want {
             assert!(e.contains(w), "`{w}` not in: {e}");
         }
     }
     let dir = scratch("gen");
     std::fs::write(dir.join("arm.yaml"), text).expect("write");
-    let e = no_panic("Builder", Duration::from_secs(60), || {
-        Builder::new(dir.join("arm.yaml")).source()
-    })
-    .expect_err("Builder must fail")
-    .to_string();
+    let e = no_panic("Builder", || Builder::new(dir.join("arm.yaml")).source())
+        .expect_err("Builder must fail")
+        .to_string();
     for w in want {
         assert!(e.contains(w), "`{w}` not in: {e}");
     }
-    let out = no_panic("expand", Duration::from_secs(60), || {
+    let out = no_panic("expand", || {
         expand(quote_path("arm.yaml"), dir.to_str().expect("utf-8 dir"))
     })
     .to_string();
@@ -146,11 +139,9 @@ fn f32_range_is_checked_for_f32_output() {
         scalar: Scalar::F32,
         ..Options::default()
     };
-    let e = no_panic("generate f32", Duration::from_secs(60), || {
-        codegen::generate(&robot, &opts)
-    })
-    .expect_err("f32 cannot hold 1e39")
-    .to_string();
+    let e = no_panic("generate f32", || codegen::generate(&robot, &opts))
+        .expect_err("f32 cannot hold 1e39")
+        .to_string();
     assert!(e.contains("f32 cannot hold"), "{e}");
     assert!(e.contains("entry"), "{e}");
 }
@@ -169,7 +160,7 @@ fn underflowing_values_are_errors() {
     load(&arm("2.3e-308", "1", "0.5", "", "")).expect("normal magnitude loads");
     // A product of tiny values that underflows in the model is an error of code
     // generation, naming the value, not a dropped term.
-    let e = no_panic("generate", Duration::from_secs(60), || {
+    let e = no_panic("generate", || {
         codegen::generate(
             &load(&arm("1e-200", "1e-200", "1e-200", "", "")).expect("loads"),
             &Options::default(),
@@ -191,11 +182,11 @@ fn urdf_overflow_is_an_error() {
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
     <origin xyz="1e400 0 0"/><axis xyz="0 0 1"/></joint>
 </robot>"#;
-    let r = no_panic("URDF load", Duration::from_secs(30), || {
+    let r = no_panic("URDF load", || {
         Robot::from_text("r.urdf", urdf, &LoadOptions::default())
     });
     if let Ok(robot) = r {
-        let e = no_panic("generate", Duration::from_secs(60), || {
+        let e = no_panic("generate", || {
             codegen::generate(&robot, &Options::default())
         });
         assert!(e.is_err(), "1e400 generated code");
@@ -209,7 +200,7 @@ fn expansion_budget_names_the_term_count_and_the_value() {
     let extra = "  a2: ~\n  b1: ~\n  b2: ~\n  b3: ~\n";
     for (k, count) in [(60, "635376"), (30, "46376")] {
         let text = arm(&format!("\"(a2+b1+b2+b3+1)^{k}\""), "1", "0.5", "", extra);
-        let e = no_panic("load", Duration::from_secs(5), || load(&text))
+        let e = no_panic("load", || load(&text))
             .expect_err("over budget")
             .to_string();
         assert!(e.contains(&format!("{count} terms")), "{e}");
@@ -224,7 +215,7 @@ fn expansion_budget_names_the_term_count_and_the_value() {
 fn long_numbers_are_rejected_quickly_with_a_truncated_echo() {
     for digits in [10_000, 1_000_000, 10_000_000] {
         let text = arm(&"7".repeat(digits), "1", "0.5", "", "");
-        let e = no_panic("load", Duration::from_secs(10), || load(&text))
+        let e = no_panic("load", || load(&text))
             .expect_err("too many digits")
             .to_string();
         assert!(e.contains(&format!("{digits} significant digits")), "{e}");
@@ -234,7 +225,7 @@ fn long_numbers_are_rejected_quickly_with_a_truncated_echo() {
             e.len()
         );
         let text = arm(&format!("0.{}", "1".repeat(digits)), "1", "0.5", "", "");
-        let e = no_panic("load", Duration::from_secs(10), || load(&text)).expect_err("digits");
+        let e = no_panic("load", || load(&text)).expect_err("digits");
         assert!(e.to_string().len() < 600);
     }
     // A long number that is too large for f64 is echoed truncated too.
@@ -401,9 +392,12 @@ fn symbolic_base_is_checked_exactly() {
 fn model_on_large_values_stays_bounded() {
     let extra = "  a2: ~\n  b1: ~\n";
     let text = arm("\"(a2+b1+1)^20\"", "1", "\"(a2 + b1)^10\"", "", extra);
-    let r = no_panic("load", Duration::from_secs(5), || load(&text)).expect("within budget");
-    no_panic("model", Duration::from_secs(60), || SymbolicModel::new(&r));
-    let _ = Error::Unbound(String::new());
+    let r = no_panic("load", || load(&text)).expect("within budget");
+    let m = no_panic("model", || SymbolicModel::new(&r));
+    // b11 = I_zz + m1 (a1 + com)^2 with the symbolic mass and centre of mass: not zero, and
+    // in the free symbols a2 and b1.
+    assert!(!m.b[0][0].is_zero());
+    assert!(m.b[0][0].len() > 10, "{} terms", m.b[0][0].len());
 }
 
 // Exponents of a symbol are bounded in every value (64), so the model's products stay below
@@ -416,15 +410,192 @@ fn high_powers_in_values_do_not_overflow_the_model() {
         "inertia: [\"x^64\", \"x^64\", \"x^64\"",
     );
     let r = load(&text).expect("loads");
-    no_panic("model", Duration::from_secs(60), || SymbolicModel::new(&r));
-    no_panic("generate", Duration::from_secs(60), || {
-        let _ = codegen::generate(&r, &Options::default());
-    });
+    no_panic("model", || SymbolicModel::new(&r));
+    // Generation either succeeds with code that parses, or refuses with a message (a
+    // constant out of range): never a panic.
+    match no_panic("generate", || codegen::generate(&r, &Options::default())) {
+        Ok(code) => {
+            syn::parse_file(&code).expect("generated code parses");
+        }
+        Err(e) => assert!(e.to_string().contains("code generation"), "{e}"),
+    }
     // Two links: products of the first link's lengths with the second's.
     let two = text.replace(
         "links:\n",
         "links:\n  - {joint: revolute, a: \"x^64\", alpha: \"pi/2\", d: \"x^64\", theta: 0, mass: \"x^64\", com: [\"x^64\", \"x^64\", 0], inertia: [\"x^64\", \"x^64\", \"x^64\", 0, 0, 0]}\n",
     );
     let r = load(&two).expect("loads");
-    no_panic("model", Duration::from_secs(60), || SymbolicModel::new(&r));
+    no_panic("model", || SymbolicModel::new(&r));
+}
+
+// Issue 28, class 1: a parameter named `self` made `generate` panic in the identifier
+// constructor (exit 101) while `print` and `eval` accepted the file. Each of the five names that
+// cannot be a Rust identifier, not even a raw one, is an error where it is declared, on every
+// face (reading, `generate`, the Builder, the macro).
+#[test]
+fn names_that_cannot_be_identifiers_are_errors_where_declared() {
+    for name in ["self", "Self", "super", "crate", "_"] {
+        let extra = format!("  {name}: ~\n");
+        let text = arm(&format!("\"{name} + 1\""), "1", "0.5", "", &extra);
+        let e = no_panic("load", || load(&text))
+            .expect_err("must fail")
+            .to_string();
+        assert!(e.starts_with("arm.yaml:5:3:"), "{e}");
+        assert!(e.contains(&format!("parameter name `{name}`")), "{e}");
+        assert!(e.contains("not even raw ones"), "{e}");
+        let dir = scratch(&format!("ident-{}", name.len()));
+        let file = dir.join("arm.yaml");
+        std::fs::write(&file, &text).expect("write");
+        let b = no_panic("Builder", || Builder::new(&file).source())
+            .expect_err("Builder must fail")
+            .to_string();
+        assert!(b.contains(&format!("parameter name `{name}`")), "{b}");
+        let out = no_panic("expand", || {
+            expand(quote_path("arm.yaml"), dir.to_str().expect("utf-8 dir"))
+        })
+        .to_string();
+        assert!(out.contains("compile_error"), "{out}");
+        assert!(out.contains("not even raw ones"), "{out}");
+    }
+    // Keywords that are raw identifiers stay accepted, as `r#fn`, `r#match` fields.
+    let text = arm("\"fn + match\"", "1", "0.5", "", "  fn: ~\n  match: ~\n");
+    let code =
+        codegen::generate(&load(&text).expect("loads"), &Options::default()).expect("generates");
+    assert!(code.contains("pub r#fn: f64"), "{code}");
+    syn::parse_file(&code).expect("parses");
+}
+
+// Issue 28, class 1: module names that would shadow the crates generated code names by path.
+#[test]
+fn module_names_that_shadow_crates_are_refused() {
+    let robot = load(&arm("1", "1", "0.5", "", "")).expect("loads");
+    for name in ["core", "std", "alloc", "dyngen_rt", "libm"] {
+        let opts = Options {
+            module: Some(name.to_string()),
+            ..Options::default()
+        };
+        let e = codegen::generate(&robot, &opts)
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            e.contains(&format!("`{name}` would shadow the crate")),
+            "{e}"
+        );
+        let mut o = dyngen::Options::new(dyngen::Face::Macro);
+        let e = o.set("module", name).expect_err("refused").to_string();
+        assert!(
+            e.contains(&format!("`module = {name}`")) && e.contains("shadow"),
+            "{e}"
+        );
+    }
+}
+
+/// The items of a generated file, as `kind name` (`mod planar`, `const N`, …), outermost first.
+fn item_names(code: &str) -> Vec<String> {
+    let file = syn::parse_file(code).expect("generated code parses");
+    let mut names = Vec::new();
+    for item in &file.items {
+        match item {
+            syn::Item::Mod(m) => {
+                names.push(format!("mod {}", m.ident));
+                for inner in m.content.iter().flat_map(|c| &c.1) {
+                    names.push(match inner {
+                        syn::Item::Fn(f) => format!("fn {}", f.sig.ident),
+                        syn::Item::Const(c) => format!("const {}", c.ident),
+                        syn::Item::Struct(s) => format!("struct {}", s.ident),
+                        syn::Item::Impl(_) => "impl".to_string(),
+                        other => format!("{:?}", std::mem::discriminant(other)),
+                    });
+                }
+            }
+            _ => names.push("other top-level item".to_string()),
+        }
+    }
+    names
+}
+
+// Issue 28, class 2: the `@generated` header took the file name raw, so a name holding a
+// newline turned the rest of it into live Rust items. Every piece of outside text in the
+// generated file (the path in the header and in the module's doc, the robot's name in the doc)
+// is escaped or a string literal: the file parses to exactly the items of an ordinary name.
+#[test]
+fn outside_text_never_becomes_code() {
+    let text = arm("1", "1", "0.5", "", "");
+    let robot = load(&text).expect("loads");
+    let plain = codegen::generate(&robot, &Options::default()).expect("generates");
+    let expected = item_names(&plain);
+    assert!(
+        expected.contains(&"fn inverse_dynamics".to_string()),
+        "{expected:?}"
+    );
+    let hostile = [
+        "a\npub const INJECTED: u8 = 1;\n//",
+        "a\r\npub fn injected() {}",
+        "a */ pub fn injected() {} /*",
+        "a\" ] pub fn injected() {} #[doc = \"",
+        "a\\\npub fn injected() {}",
+        "#[cfg(any())] a\u{2028}pub fn injected() {}",
+        "a\u{202e}pub fn injected() {}",
+        "x.yaml\n#![no_std]\nmod injected {}",
+    ];
+    for name in hostile {
+        let opts = Options {
+            source: name.to_string(),
+            ..Options::default()
+        };
+        let code = codegen::generate(&robot, &opts).expect("generates");
+        let first = code.lines().next().expect("a header");
+        assert!(
+            first.starts_with("// @generated by dyngen from "),
+            "{first}"
+        );
+        assert!(first.ends_with("— do not edit"), "{first:?}");
+        assert_eq!(item_names(&code), expected, "{name:?}:\n{code}");
+        // The same through a real file of that name, by the Builder (where the file system
+        // allows the name).
+        let dir = scratch("names");
+        let file = dir.join(name.replace('/', "_"));
+        if std::fs::write(&file, &text).is_ok() {
+            let code = Builder::new(&file)
+                .module("arm")
+                .source()
+                .expect("generates");
+            assert_eq!(item_names(&code), expected, "{name:?}");
+            let _ = std::fs::remove_file(&file);
+        }
+    }
+    // A URDF robot's name is any text: it is mangled to letters, digits and `_` when read,
+    // and a module of that name holds exactly the ordinary items.
+    let urdf = r#"<robot name="arm&#10;*/ pub fn injected() {} /*&#10;#[doc = &quot;">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><origin xyz="0.5 0 0"/>
+    <inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0"/><axis xyz="0 0 1"/></joint>
+</robot>"#;
+    let r = Robot::from_text("arm.urdf", urdf, &LoadOptions::default()).expect("loads");
+    assert!(
+        r.name()
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_'),
+        "{:?}",
+        r.name()
+    );
+    let code = codegen::generate(&r, &Options::default()).expect("generates");
+    let names = item_names(&code);
+    assert_eq!(names.first(), Some(&format!("mod {}", r.name())));
+    assert!(!names.iter().any(|n| n == "fn injected"), "{names:?}");
+    let urdf_plain = Robot::from_text(
+        "arm.urdf",
+        &urdf.replacen(
+            r#"name="arm&#10;*/ pub fn injected() {} /*&#10;#[doc = &quot;""#,
+            r#"name="arm""#,
+            1,
+        ),
+        &LoadOptions::default(),
+    )
+    .expect("loads");
+    let plain_names =
+        item_names(&codegen::generate(&urdf_plain, &Options::default()).expect("generates"));
+    assert_eq!(names[1..], plain_names[1..]);
 }

@@ -24,9 +24,7 @@ mod builder;
 pub mod expand;
 pub mod run;
 
-pub use crate::emit::{
-    check_constants, generate, generate_tokens, is_identifier, source_of, tokens_of,
-};
+pub use crate::emit::{check_constants, generate, generate_tokens, source_of, tokens_of};
 use crate::settings::Face;
 pub use builder::Builder;
 

@@ -72,13 +72,10 @@ impl Options {
         };
         let g = &mut self.generate;
         match key {
-            "module" => {
-                if crate::codegen::is_identifier(value) {
-                    g.module = Some(value.to_string());
-                } else {
-                    return Err(bad("not a Rust identifier".to_string()));
-                }
-            }
+            "module" => match crate::emit::module_name_problem(value) {
+                None => g.module = Some(value.to_string()),
+                Some(why) => return Err(bad(format!("the name {why}"))),
+            },
             "scalar" => g.scalar = value.parse().map_err(bad)?,
             "math" => g.math = value.parse().map_err(bad)?,
             "runtime" => g.runtime = flag("also implement dyngen_rt::Model")?,

@@ -11,7 +11,8 @@ mod limits;
 mod module;
 mod runtime;
 
-pub use module::{check_constants, generate, generate_tokens, is_identifier, source_of, tokens_of};
+pub(crate) use module::module_name_problem;
+pub use module::{check_constants, generate, generate_tokens, source_of, tokens_of};
 
 use crate::codegen::{Math, Scalar};
 use crate::ir::graph::{Graph, Id, Input, Node};

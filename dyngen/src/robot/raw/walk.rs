@@ -412,6 +412,20 @@ impl Walker<'_> {
                     )
                     .with_hint("use letters, digits and `_`, not starting with a digit"));
             }
+            if crate::symbols::NOT_IDENTIFIERS.contains(&name.as_str()) {
+                return Err(self
+                    .err(
+                        k.pos,
+                        format!(
+                            "parameter name `{name}` cannot name a field of the generated \
+                             `Params`: `self`, `Self`, `super`, `crate` and `_` are not Rust \
+                             identifiers, not even raw ones"
+                        ),
+                    )
+                    .with_hint(
+                        "rename the parameter (any other name of letters, digits and `_`)",
+                    ));
+            }
             if let Some(first) = out.iter().find(|p| p.name == name) {
                 return Err(self
                     .err(k.pos, format!("duplicate parameter `{name}`"))
