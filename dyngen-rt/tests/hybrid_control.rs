@@ -271,8 +271,6 @@ fn bad_input_is_a_typed_error() {
     }
     assert!(last.is_err(), "an infinite blow-up must be reported");
     assert!(sim.q().iter().all(|x| x.is_finite()));
-    let _ = wall.rows();
-    let _ = plant.kinetic_energy(&q0, &[0.0; 2]);
 }
 
 dyngen_macros::dynamics!("../robots/planar2.yaml", runtime = true);
