@@ -77,7 +77,7 @@ impl Builder {
         self
     }
 
-    /// Fused multiply-adds where the target has FMA (see [`Options::fma`]).
+    /// Fused multiply-adds where the target has FMA (see [`super::Options::fma`]).
     pub fn fma(mut self, on: bool) -> Builder {
         self.opts.generate.fma = on;
         self

@@ -11,8 +11,8 @@ mod limits;
 mod module;
 mod runtime;
 
-pub(crate) use module::module_name_problem;
-pub use module::{check_constants, generate, generate_tokens, source_of, tokens_of};
+pub use module::{check_constants, source_of, tokens_of};
+pub(crate) use module::{module_ident, module_name_problem};
 
 use crate::codegen::{Math, Scalar};
 use crate::ir::graph::{Graph, Id, Input, Node};

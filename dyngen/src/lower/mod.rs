@@ -3,12 +3,13 @@
 //!
 //! The orchestration is here ([`lower`](fn@lower), [`lower_model`]: what the lowering reads,
 //! which functions it builds, their signs); each job has its file: the candidates of B, g, C,
-//! τ and T ([`dynamics`]), the regressors and parameter vectors ([`regressors`]), the
-//! kinematic functions ([`kinematics`]) and the forward dynamics ([`forward`]). The graph
-//! builders they choose from are Horner on the closed forms ([`horner`]), the customised
-//! Newton–Euler ([`rnea`]), the composite rigid bodies ([`crba`]), the Newton–Euler regressor
-//! projections ([`regressor_ne`]), world frames on the graph ([`frames`]), derivatives
-//! ([`derivatives`]) and the sharing of parameter-only linear forms ([`linear`]).
+//! τ and T (`dynamics.rs`), the regressors and parameter vectors (`regressors.rs`), the
+//! kinematic functions (`kinematics.rs`) and the forward dynamics (`forward.rs`). The graph
+//! builders they choose from are Horner on the closed forms (`horner.rs`, with the graph's
+//! [`Leaves`]), the customised Newton–Euler ([`rnea`]), the composite rigid bodies
+//! (`crba.rs`), the Newton–Euler regressor projections (`regressor_ne.rs`), world frames on
+//! the graph (`frames.rs`), derivatives (`derivatives.rs`) and the sharing of parameter-only
+//! linear forms ([`linear`]).
 //!
 //! This stage reads the description, the model (closed forms where they are derived) and the
 //! IR; it knows nothing of how a function is spelled in Rust.
@@ -174,7 +175,7 @@ fn model_functions(ing: &Ingredients<'_>, forms: &Forms) -> Result<Vec<Function>
 /// ([`graph_only`]), lowered as for [`lower`](fn@lower) (the same graphs) but without the forward
 /// dynamics, the regressors and the derivatives: B, g, C, T, friction, τ, and the kinematic
 /// functions (the pose, J, J̇ q̇ and U). Returns them with the names of the inputs
-/// [`Input::Param`] (the free symbols, as [`Lowered::params`]).
+/// [`Input::Param`](crate::ir::graph::Input::Param) (the free symbols, as [`Lowered::params`]).
 ///
 /// # Errors
 /// As [`lower`](fn@lower).
