@@ -17,7 +17,7 @@ use crate::common;
 use common::{planar_ik, Planar2, Rng};
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::hybrid::{
-    ConstrainedSimulator, Gains, HybridController, HybridError, Reference, Task, TaskGeometry,
+    ConstrainedSimulator, Gains, HybridController, HybridError, Reference, TaskGeometry,
     TaskSpaceDynamics, Wall,
 };
 use dyngen_rt::Model;
