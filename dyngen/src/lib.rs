@@ -25,7 +25,6 @@ extern crate proc_macro;
 pub mod codegen;
 mod emit;
 pub mod error;
-pub mod expr;
 #[cfg(feature = "identify")]
 pub mod identify;
 pub mod ir;
@@ -34,6 +33,7 @@ pub mod model;
 mod par;
 pub mod poly;
 pub mod print;
+pub mod read;
 pub mod robot;
 pub mod settings;
 pub mod spatial;

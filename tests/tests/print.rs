@@ -58,7 +58,7 @@ fn parse_back(r: &Robot, text: &str) -> Poly {
         }
         r.formula(name).ok()
     };
-    dyngen::expr::parse(&t, &mut resolve)
+    dyngen::read::expr::parse(&t, &mut resolve)
         .unwrap_or_else(|e| panic!("printed `{text}` does not parse back: {e:?}"))
 }
 

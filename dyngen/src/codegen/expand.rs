@@ -129,7 +129,7 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
             ),
         )
     })?;
-    let text = crate::robot::utf8_text(&rel, bytes)
+    let text = crate::read::utf8_text(&rel, bytes)
         .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;
     let robot = Robot::from_text(&rel, &text, &load)
         .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;

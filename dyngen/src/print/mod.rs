@@ -935,14 +935,14 @@ pub fn unchecked_conditions(robot: &Robot) -> Vec<String> {
     let mut out = Vec::new();
     for (name, m) in [("base", &robot.base), ("tool", &robot.tool)] {
         let Some(m) = m else { continue };
-        for c in crate::robot::rotation_conditions(m) {
+        for c in crate::read::rotation_conditions(m) {
             let v = &c.value + &Poly::constant(c.want.clone());
             let shown = if c.what.contains("not checked") {
                 String::new()
             } else {
                 format!(
                     ": {} = {}",
-                    crate::expr::truncate_text(&format_poly(robot, &v, Format::Text)),
+                    crate::read::expr::truncate_text(&format_poly(robot, &v, Format::Text)),
                     c.want
                 )
             };

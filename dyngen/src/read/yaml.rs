@@ -10,8 +10,8 @@ use super::{
     JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot,
 };
 use crate::error::Diagnostic;
-use crate::expr;
 use crate::poly::{Poly, Var, Q};
+use crate::read::expr;
 use crate::settings::Setting;
 use crate::spatial::Inertial;
 use crate::symbols::{Role, Symbols};
