@@ -136,7 +136,9 @@ fn every_module_has_each_listed_function_once() {
 }
 
 fn f<'a>(l: &'a Lowered, name: &str) -> &'a Function {
-    l.function(name)
+    l.functions
+        .iter()
+        .find(|f| f.name() == name)
         .unwrap_or_else(|| panic!("no function {name}"))
 }
 

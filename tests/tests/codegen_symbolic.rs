@@ -12,7 +12,9 @@ fn close(what: &str, got: &[f64], want: &[f64]) {
 }
 
 fn f<'a>(lw: &'a Lowered, name: &str) -> &'a Function {
-    lw.function(name)
+    lw.functions
+        .iter()
+        .find(|f| f.name() == name)
         .unwrap_or_else(|| panic!("no function {name}"))
 }
 

@@ -1054,7 +1054,9 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
             params: &[],
         };
         let f = |name: &str| {
-            lw.function(name)
+            lw.functions
+                .iter()
+                .find(|f| f.name() == name)
                 .unwrap_or_else(|| panic!("no {name}"))
                 .eval(&lw, &x)
         };

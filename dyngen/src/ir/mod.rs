@@ -167,11 +167,6 @@ pub struct Lowered {
 }
 
 impl Lowered {
-    /// The function called `name`.
-    pub fn function(&self, name: &str) -> Option<&Function> {
-        self.functions.iter().find(|f| f.name() == name)
-    }
-
     /// The function `func`, if emitted.
     pub fn get(&self, func: Func) -> Option<&Function> {
         self.functions.iter().find(|f| f.func == func)

@@ -50,7 +50,7 @@ pub(super) fn choose_inverse_dynamics(
 pub(super) fn graph_candidates(
     ing: &Ingredients<'_>,
     forms: &Forms,
-) -> Result<[Option<Candidate>; 5]> {
+) -> Result<Families<Option<Candidate>>> {
     let (robot, leaves) = (ing.robot, &ing.leaves);
     let forms: Vec<(&Robot, &'static str)> = std::iter::once((robot, ""))
         .filter(|_| !ing.coupled)
@@ -64,18 +64,16 @@ pub(super) fn graph_candidates(
         )
         .collect();
     // Each form's candidates, the forms in parallel (in order: ties keep the first).
-    let mut candidates: [Vec<Candidate>; 5] = Default::default();
+    let mut candidates: Families<Vec<Candidate>> = Families::default();
     for form in crate::par::map(&forms, |&(r, label)| form_candidates(leaves, r, label)) {
-        for (list, c) in candidates.iter_mut().zip(form?) {
-            list.extend(c);
-        }
+        candidates.append(form?);
     }
     Ok(candidates.map(|mut list| pick_cheapest(&mut list)))
 }
 
 /// The candidate with the fewest `+ − × ÷` (the first on ties), taken out of `list`.
 pub(super) fn pick_cheapest(list: &mut Vec<Candidate>) -> Option<Candidate> {
-    let k = (0..list.len()).min_by_key(|&k| list[k].0.count(&list[k].1).arith())?;
+    let k = (0..list.len()).min_by_key(|&k| list[k].arith())?;
     Some(list.swap_remove(k))
 }
 
@@ -83,7 +81,13 @@ pub(super) fn pick_cheapest(list: &mut Vec<Candidate>) -> Option<Candidate> {
 /// operations.
 pub(super) fn dynamics_functions(
     ing: &Ingredients<'_>,
-    [inertia_ne, gravity_ne, coriolis_ne, kinetic_ne]: [Option<Candidate>; 4],
+    Families {
+        inertia: inertia_ne,
+        gravity: gravity_ne,
+        coriolis: coriolis_ne,
+        kinetic: kinetic_ne,
+        ..
+    }: Families<Option<Candidate>>,
 ) -> Result<Vec<Function>> {
     let Ingredients {
         leaves,
@@ -114,7 +118,12 @@ pub(super) fn dynamics_functions(
         ),
     ] {
         let doc = func.about();
-        let Some((g, outs, label)) = ne else {
+        let Some(Candidate {
+            graph: g,
+            outputs: outs,
+            how: label,
+        }) = ne
+        else {
             let polys = polys.expect("closed forms where there is no graph");
             let mut c = build(leaves, func, "", &polys)?;
             c.doc = format!(
@@ -194,7 +203,11 @@ pub(super) fn inverse_dynamics_function(
             );
             c
         }
-        Some((id_graph, id_out, id_label)) => {
+        Some(Candidate {
+            graph: id_graph,
+            outputs: id_out,
+            how: id_label,
+        }) => {
             let mut ne = Function {
                 func: Func::InverseDynamics,
                 doc: String::new(),
@@ -231,8 +244,70 @@ pub(super) fn inverse_dynamics_function(
     Ok(chosen)
 }
 
-/// A candidate graph for an output family: the graph, its outputs and how it was built.
-pub(super) type Candidate = (Graph, Vec<Id>, String);
+/// A candidate graph for an output family.
+pub(super) struct Candidate {
+    /// The graph.
+    pub(super) graph: Graph,
+    /// Its outputs, row-major.
+    pub(super) outputs: Vec<Id>,
+    /// How it was built, as the function's doc says it ("by the composite-rigid-body
+    /// algorithm on the expression graph").
+    pub(super) how: String,
+}
+
+impl Candidate {
+    fn new(graph: Graph, outputs: Vec<Id>, how: String) -> Candidate {
+        Candidate {
+            graph,
+            outputs,
+            how,
+        }
+    }
+
+    /// Its `+ − × ÷`.
+    fn arith(&self) -> usize {
+        self.graph.count(&self.outputs).arith()
+    }
+}
+
+/// One value for each output family of the model's graphs: B, g, C, τ and T.
+#[derive(Default)]
+pub(super) struct Families<T> {
+    /// B, `inertia`.
+    pub(super) inertia: T,
+    /// g, `gravity`.
+    pub(super) gravity: T,
+    /// C, `coriolis`.
+    pub(super) coriolis: T,
+    /// τ, `inverse_dynamics`.
+    pub(super) inverse: T,
+    /// T, `kinetic_energy`.
+    pub(super) kinetic: T,
+}
+
+impl<T> Families<T> {
+    /// `f` of each family's value.
+    fn map<U>(self, mut f: impl FnMut(T) -> U) -> Families<U> {
+        Families {
+            inertia: f(self.inertia),
+            gravity: f(self.gravity),
+            coriolis: f(self.coriolis),
+            inverse: f(self.inverse),
+            kinetic: f(self.kinetic),
+        }
+    }
+}
+
+impl<T> Families<Vec<T>> {
+    /// Each family's list followed by `other`'s.
+    fn append(&mut self, other: Families<Vec<T>>) {
+        self.inertia.extend(other.inertia);
+        self.gravity.extend(other.gravity);
+        self.coriolis.extend(other.coriolis);
+        self.inverse.extend(other.inverse);
+        self.kinetic.extend(other.kinetic);
+    }
+}
 
 /// The Newton–Euler and composite-rigid-body candidates of one robot form (`label` says which)
 /// for [B, g, C, τ, T]: B, g and C read off the Newton–Euler graph, B also by the composite
@@ -241,10 +316,10 @@ pub(super) fn form_candidates(
     leaves: &Leaves,
     r: &Robot,
     label: &str,
-) -> Result<[Vec<Candidate>; 5]> {
+) -> Result<Families<Vec<Candidate>>> {
     let nn = r.dof() as u32;
     let n = r.dof();
-    let mut out: [Vec<Candidate>; 5] = Default::default();
+    let mut out: Families<Vec<Candidate>> = Families::default();
     let mut ne_g = Graph::sharing_negated_differences();
     let ne_tau = rnea::newton_euler(&mut ne_g, leaves, r, rnea::Terms::RIGID)
         .map_err(in_function("gravity"))?;
@@ -283,7 +358,7 @@ pub(super) fn form_candidates(
     let ke = rnea::kinetic_energy(&mut ke_g, leaves, r).map_err(in_function("kinetic_energy"))?;
     let (ke_g, ke) = ke_g.substitute(&[ke], |_| None);
     let (ke_g, ke) = linear::share_linear_forms(&ke_g, &ke);
-    out[4].push((
+    out.kinetic.push(Candidate::new(
         ke_g,
         ke,
         format!("from the link velocities of the Newton–Euler forward recursion{label}"),
@@ -296,25 +371,27 @@ pub(super) fn form_candidates(
         crba::composite_rigid_body(&mut crba_g, leaves, r).map_err(in_function("inertia"))?;
     let crba_out = crba_g.substitute(&crba_out, |_| None);
     let crba_out = linear::share_linear_forms(&crba_out.0, &crba_out.1);
-    out[0].push((
+    out.inertia.push(Candidate::new(
         crba_out.0,
         crba_out.1,
         format!("by the composite-rigid-body algorithm on the expression graph{label}"),
     ));
-    for (slot, (g, outs)) in [inertia_ne, gravity_ne, coriolis_ne, (id_g, id_out)]
-        .into_iter()
-        .enumerate()
-    {
-        let method = if slot == 3 {
+    let read_off = format!("read off the customised Newton–Euler graph{label}");
+    for (list, (g, outs), method) in [
+        (&mut out.inertia, inertia_ne, read_off.clone()),
+        (&mut out.gravity, gravity_ne, read_off.clone()),
+        (&mut out.coriolis, coriolis_ne, read_off),
+        (
+            &mut out.inverse,
+            (id_g, id_out),
             format!(
                 "by the customised recursive Newton–Euler algorithm on the expression \
                  graph{label}"
-            )
-        } else {
-            format!("read off the customised Newton–Euler graph{label}")
-        };
+            ),
+        ),
+    ] {
         let (g, outs) = linear::share_linear_forms(&g, &outs);
-        out[slot].push((g, outs, method));
+        list.push(Candidate::new(g, outs, method));
     }
     Ok(out)
 }

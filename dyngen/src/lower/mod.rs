@@ -164,8 +164,9 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
 
 /// B, g, C, T, friction and τ, each from its cheapest candidate.
 fn model_functions(ing: &Ingredients<'_>, forms: &Forms) -> Result<Vec<Function>> {
-    let [inertia, gravity, coriolis, inverse, kinetic] = graph_candidates(ing, forms)?;
-    let mut fs = dynamics_functions(ing, [inertia, gravity, coriolis, kinetic])?;
+    let mut families = graph_candidates(ing, forms)?;
+    let inverse = families.inverse.take();
+    let mut fs = dynamics_functions(ing, families)?;
     fs.push(friction_function(ing)?);
     fs.push(inverse_dynamics_function(ing, inverse)?);
     Ok(fs)
@@ -348,7 +349,7 @@ mod tests {
         let (reg, _) = regressor_and_base(&r);
         let leaves = Leaves::new(&reg.robot, &values, &[]).expect("leaves");
         let crba = forward_dynamics_with(&leaves, &r, None, true).expect("graph");
-        let chosen = lowered.function("forward_dynamics").expect("emitted");
+        let chosen = lowered.get(Func::ForwardDynamics).expect("emitted");
         let mut seed = 1u64;
         let mut next = move || {
             seed = seed

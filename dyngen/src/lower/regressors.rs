@@ -38,9 +38,9 @@ pub(super) fn regressor_functions(ing: &Ingredients<'_>) -> Result<Vec<Function>
     families
         .iter()
         .zip(searched)
-        .map(|(family, (projections, closed))| {
+        .map(|(family, found)| {
             let ne = derivative_candidate(ing, &derivatives, family);
-            pick_regressor(ing, family, ne, projections, closed)
+            pick_regressor(ing, family, ne, found)
         })
         .collect()
 }
@@ -53,8 +53,25 @@ pub(super) struct RegressorFamily<'a> {
     columns: Vec<usize>,
 }
 
-/// A projection candidate: its graph, its columns `cols[k][i]` and how its frames were chosen.
-pub(super) type Projection<'a> = (Graph, Vec<Vec<Id>>, &'a str);
+/// A projection candidate of a regressor family.
+pub(super) struct Projection<'a> {
+    /// The graph.
+    graph: Graph,
+    /// Its columns: `cols[k][i]` = ∂τ_i/∂π_k.
+    cols: Vec<Vec<Id>>,
+    /// How its meeting frames were chosen, as the doc says it ("" or " in the equivalent
+    /// modified-DH frames").
+    frames: &'a str,
+}
+
+/// What the parallel step found for one regressor family: its projections (one per search
+/// setting, in order) and its Horner form where that was built.
+pub(super) struct Searched<'a> {
+    /// The projection candidates.
+    pub(super) projections: Vec<Projection<'a>>,
+    /// Horner on the expanded columns.
+    pub(super) horner: Option<Function>,
+}
 
 /// A robot with coupled joints: the reduced regressor's closed forms, by Horner.
 pub(super) fn coupled_regressors(ing: &Ingredients<'_>) -> Result<Vec<Function>> {
@@ -124,7 +141,7 @@ pub(super) fn entries(n: usize, columns: &[usize], cols: &[Vec<Id>]) -> Vec<Id> 
 pub(super) fn regressor_searches<'f>(
     ing: &Ingredients<'_>,
     families: &[RegressorFamily<'_>],
-) -> Result<Vec<(Vec<Projection<'f>>, Option<Function>)>> {
+) -> Result<Vec<Searched<'f>>> {
     let reg = &ing.reg;
     let n = ing.robot.dof();
     let reg_equiv = reg.robot.modified_equivalent();
@@ -176,8 +193,13 @@ pub(super) fn regressor_searches<'f>(
     .collect();
     // Each family's settings in order, then its Horner form: the first error as in a
     // sequential run. Each result goes where its kind says.
-    let mut out: Vec<(Vec<Projection<'f>>, Option<Function>)> =
-        families.iter().map(|_| (Vec::new(), None)).collect();
+    let mut out: Vec<Searched<'f>> = families
+        .iter()
+        .map(|_| Searched {
+            projections: Vec::new(),
+            horner: None,
+        })
+        .collect();
     let sequential = (0..families.len()).flat_map(|f| {
         (0..settings.len())
             .map(move |k| (f, Some(k)))
@@ -185,13 +207,23 @@ pub(super) fn regressor_searches<'f>(
     });
     for job in sequential {
         let k = jobs.iter().position(|&j| j == job).expect("a job");
-        let (projections, horner) = &mut out[job.0];
+        let searched = &mut out[job.0];
         match done[k].take().expect("each job's result taken once")? {
-            Job::Projected(pg, pc, label) => projections.push((pg, pc, label)),
-            Job::Closed(c) => *horner = Some(c),
+            Job::Projected(graph, cols, frames) => searched.projections.push(Projection {
+                graph,
+                cols,
+                frames,
+            }),
+            Job::Closed(c) => searched.horner = Some(c),
         }
     }
     Ok(out)
+}
+
+/// The cheaper of a family's graph candidates, and its `+ − × ÷`.
+struct Chosen {
+    f: Function,
+    ops: usize,
 }
 
 /// The cheapest regressor of a family: the derivatives ∂τ/∂π, the cheapest projection, or
@@ -201,24 +233,27 @@ pub(super) fn pick_regressor(
     ing: &Ingredients<'_>,
     family: &RegressorFamily<'_>,
     mut ne: Function,
-    projections: Vec<Projection<'_>>,
-    closed: Option<Function>,
+    found: Searched<'_>,
 ) -> Result<Function> {
+    let Searched {
+        projections,
+        horner: closed,
+    } = found;
     let (func, polys) = (family.func, &family.polys);
     let doc = func.about();
     let n = ing.robot.dof();
     let (projected, plabel) = projections
         .iter()
-        .map(|(pgraph, pcols, label)| {
-            let pouts = entries(n, &family.columns, pcols);
-            let (pg, pouts) = pgraph.substitute(&pouts, |_| None);
+        .map(|p| {
+            let pouts = entries(n, &family.columns, &p.cols);
+            let (pg, pouts) = p.graph.substitute(&pouts, |_| None);
             let f = Function {
                 func,
                 doc: String::new(),
                 graph: pg,
                 outputs: pouts,
             };
-            (f, *label)
+            (f, p.frames)
         })
         .min_by_key(|(f, _)| f.ops().arith())
         .expect("one projection at least");
@@ -239,7 +274,7 @@ pub(super) fn pick_regressor(
              ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
              would need {proj_ops})"
         );
-        (ne, ne_ops)
+        Chosen { f: ne, ops: ne_ops }
     } else {
         let mut p = projected;
         p.doc = format!(
@@ -247,41 +282,44 @@ pub(super) fn pick_regressor(
              Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
              + − × ÷; {derivs})"
         );
-        (p, proj_ops)
+        Chosen {
+            f: p,
+            ops: proj_ops,
+        }
     };
     if polys.is_empty() {
-        best.0.doc = format!(
+        best.f.doc = format!(
             "{}; the expanded columns were not derived (numeric angles make them long).",
-            best.0.doc
+            best.f.doc
         );
-        return Ok(best.0);
+        return Ok(best.f);
     }
-    if let Some(terms) = too_long_for_horner(polys, best.1) {
-        best.0.doc = format!(
+    if let Some(terms) = too_long_for_horner(polys, best.ops) {
+        best.f.doc = format!(
             "{}; the expanded columns have {terms} terms, too many for Horner to compete.",
-            best.0.doc
+            best.f.doc
         );
-        return Ok(best.0);
+        return Ok(best.f);
     }
     let closed = match closed {
         Some(c) => c,
         None => build(&ing.leaves, func, "", polys)?,
     };
     let closed_ops = closed.ops().arith();
-    if closed_ops < best.1 {
+    if closed_ops < best.ops {
         let mut c = closed;
         c.doc = format!(
             "{doc}, by Horner on the expanded columns ({closed_ops} + − × ÷; the \
              Newton–Euler forms would need {})",
-            best.1
+            best.ops
         );
         return Ok(c);
     }
-    best.0.doc = format!(
+    best.f.doc = format!(
         "{}; Horner on the expanded columns would need {closed_ops}.",
-        best.0.doc
+        best.f.doc
     );
-    Ok(best.0)
+    Ok(best.f)
 }
 
 /// π_b = K π, from an argument π.
