@@ -1292,16 +1292,63 @@ fn normal(rng: &mut impl Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// A setting of an exciting trajectory ([`excitation_samples`]), as its errors name it: the
+/// library says "the base frequency", the command line says `` `--freq` ``
+/// ([`excitation_samples_named`]).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum ExciteSetting {
+    /// The duration (s).
+    Duration,
+    /// The sampling rate (Hz).
+    Rate,
+    /// The number of harmonics ([`Excitation::harmonics`]).
+    Harmonics,
+    /// The base frequency (Hz, [`Excitation::base_freq_hz`]).
+    Freq,
+    /// The amplitude ([`Excitation::amplitude`]).
+    Amplitude,
+    /// The relative torque noise.
+    Noise,
+}
+
+impl ExciteSetting {
+    /// The library's name of the setting: `the duration`, `the sampling rate`, `the number of
+    /// harmonics`, `the base frequency`, `the amplitude`, `the noise level`.
+    pub fn describe(self) -> &'static str {
+        match self {
+            ExciteSetting::Duration => "the duration",
+            ExciteSetting::Rate => "the sampling rate",
+            ExciteSetting::Harmonics => "the number of harmonics",
+            ExciteSetting::Freq => "the base frequency",
+            ExciteSetting::Amplitude => "the amplitude",
+            ExciteSetting::Noise => "the noise level",
+        }
+    }
+}
+
+/// A number for a message: the shortest text that reads back to `x`, in exponent form when
+/// small or large (`1e300`, `1.2e12`, never 300 digits).
+fn short(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || (1e-4..1e7).contains(&a) || !x.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Samples of an exciting trajectory ([`Excitation`]) at `rate_hz` for `duration` seconds
 /// (t_k = k / `rate_hz`, k = 0 … round(`duration`·`rate_hz`) − 1), with analytic q̇, q̈ and
 /// τ from the exact model ([`SymbolicModel::new`], friction included) plus Gaussian noise of
 /// standard deviation `noise` × (RMS of that joint's noiseless τ), e.g. 0.01 for 1 %.
 /// The trajectory depends only on `ex`; the noise is drawn after the coefficients from the
-/// same seed.
+/// same seed. Every value returned is finite: each is checked after its last operation.
 ///
 /// # Errors
 /// [`Error::Invalid`] for non-positive or non-finite settings, no samples or more than
-/// [`MAX_SAMPLES`]; [`Error::Unbound`] naming a symbol without a value.
+/// [`MAX_SAMPLES`], settings whose trajectory overflows f64 (amplitude × (2π × frequency ×
+/// harmonics)², the bound on |q̈|, must be finite), or a torque that is not finite (naming the
+/// column, the sample and its time); [`Error::Unbound`] naming a symbol without a value.
 pub fn excitation_samples(
     robot: &Robot,
     ex: &Excitation,
@@ -1324,43 +1371,126 @@ pub fn excitation_samples_with(
     rate_hz: f64,
     noise: f64,
 ) -> Result<Vec<Sample>, Error> {
-    let positive = |name: &str, x: f64| -> Result<()> {
+    let names = |s: ExciteSetting| s.describe().to_string();
+    excitation_samples_named(robot, overrides, ex, duration, rate_hz, noise, &names)
+}
+
+/// Checks the settings of [`excitation_samples`] before any work, and returns the number of
+/// samples. `name` names each setting in the messages (see [`excitation_samples_named`]).
+///
+/// # Errors
+/// [`Error::Invalid`] as [`excitation_samples`] for the settings alone.
+pub fn check_excitation(
+    ex: &Excitation,
+    duration: f64,
+    rate_hz: f64,
+    noise: f64,
+    name: &dyn Fn(ExciteSetting) -> String,
+) -> Result<usize, Error> {
+    use ExciteSetting as S;
+    let positive = |s: ExciteSetting, x: f64| -> Result<()> {
         if x.is_finite() && x > 0.0 {
             Ok(())
         } else {
             Err(Error::Invalid(format!(
-                "{name} must be a positive finite number, not {x}"
+                "{} must be a positive finite number, not {}",
+                name(s),
+                short(x)
             )))
         }
     };
-    positive("the duration", duration)?;
-    positive("the sampling rate", rate_hz)?;
-    positive("the base frequency", ex.base_freq_hz)?;
-    for (name, x) in [("the amplitude", ex.amplitude), ("the noise level", noise)] {
+    positive(S::Duration, duration)?;
+    positive(S::Rate, rate_hz)?;
+    positive(S::Freq, ex.base_freq_hz)?;
+    for (s, x) in [(S::Amplitude, ex.amplitude), (S::Noise, noise)] {
         if !(x.is_finite() && x >= 0.0) {
             return Err(Error::Invalid(format!(
-                "{name} must be a finite number ≥ 0, not {x}"
+                "{} must be a finite number ≥ 0, not {}",
+                name(s),
+                short(x)
             )));
         }
     }
     if ex.harmonics == 0 || ex.harmonics > 1000 {
         return Err(Error::Invalid(format!(
-            "the number of harmonics must be between 1 and 1000, not {}",
+            "{} must be between 1 and 1000, not {}",
+            name(S::Harmonics),
             ex.harmonics
         )));
     }
     let count = (duration * rate_hz).round();
     if count < 1.0 {
         return Err(Error::Invalid(format!(
-            "{duration} s at {rate_hz} Hz gives no samples"
+            "{} {} s at {} {} Hz gives no samples",
+            name(S::Duration),
+            short(duration),
+            name(S::Rate),
+            short(rate_hz)
         )));
     }
     if count > MAX_SAMPLES as f64 {
         return Err(Error::Invalid(format!(
-            "{duration} s at {rate_hz} Hz gives {count} samples; at most {MAX_SAMPLES} are supported"
+            "{} {} s at {} {} Hz gives {} samples; at most {MAX_SAMPLES} are supported",
+            name(S::Duration),
+            short(duration),
+            name(S::Rate),
+            short(rate_hz),
+            short(count)
         )));
     }
-    let count = count as usize;
+    // |q_i| ≤ A, |q̇_i| ≤ A ω_f L and |q̈_i| ≤ A (ω_f L)² (the coefficients' scaling), and
+    // ω_f L t stays below ω_f L × duration: all must be finite for the trajectory to be.
+    let w_top = std::f64::consts::TAU * ex.base_freq_hz * ex.harmonics as f64;
+    let qdd_top = ex.amplitude * w_top * w_top;
+    let settings = format!(
+        "{} {} Hz with {} {} and {} {}",
+        name(S::Freq),
+        short(ex.base_freq_hz),
+        name(S::Harmonics),
+        ex.harmonics,
+        name(S::Amplitude),
+        short(ex.amplitude)
+    );
+    if !(qdd_top.is_finite() && (w_top * w_top).is_finite()) {
+        return Err(Error::Invalid(format!(
+            "{settings} makes accelerations beyond the range of f64 (amplitude × (2π × \
+             frequency × harmonics)² is {}; f64 ends at about 1.8e308): lower {}, {} or {}",
+            short(ex.amplitude * w_top * w_top),
+            name(S::Freq),
+            name(S::Amplitude),
+            name(S::Harmonics)
+        )));
+    }
+    if !(w_top * duration).is_finite() {
+        return Err(Error::Invalid(format!(
+            "{settings} over {} {} s makes phases beyond the range of f64 (2π × frequency × \
+             harmonics × duration is {}): lower {} or {}",
+            name(S::Duration),
+            short(duration),
+            short(w_top * duration),
+            name(S::Freq),
+            name(S::Duration)
+        )));
+    }
+    Ok(count as usize)
+}
+
+/// [`excitation_samples_with`], its messages naming each setting as `name` says (the
+/// command line's `` `--freq` ``, the library's "the base frequency").
+///
+/// # Errors
+/// As [`excitation_samples_with`].
+pub fn excitation_samples_named(
+    robot: &Robot,
+    overrides: &[(String, f64)],
+    ex: &Excitation,
+    duration: f64,
+    rate_hz: f64,
+    noise: f64,
+    name: &dyn Fn(ExciteSetting) -> String,
+) -> Result<Vec<Sample>, Error> {
+    use ExciteSetting as S;
+    let count = check_excitation(ex, duration, rate_hz, noise, name)?;
     let n = robot.dof();
     let params = robot.param_values(overrides)?;
     let model = SymbolicModel::new(robot);
@@ -1389,6 +1519,21 @@ pub fn excitation_samples_with(
         })
         .collect();
 
+    // The sample, its time and the column of a value that is not finite.
+    let at = |step: usize, column: String, x: f64| {
+        format!(
+            "`{column}` is {} at sample {} (t = {} s)",
+            short(x),
+            step + 1,
+            short(step as f64 / rate_hz)
+        )
+    };
+    let lower_trajectory = format!(
+        "lower {}, {} or {}",
+        name(S::Freq),
+        name(S::Amplitude),
+        name(S::Harmonics)
+    );
     let mut samples = Vec::with_capacity(count);
     for step in 0..count {
         let t = step as f64 / rate_hz;
@@ -1402,12 +1547,24 @@ pub fn excitation_samples_with(
                 qdd[i] += w * (b * c - a * s);
             }
         }
+        // The state's last operation is above: checked before the model sees it (a NaN
+        // would read as a variable without a value).
+        for (kind, v) in [("q", &q), ("qd", &qd), ("qdd", &qdd)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(Error::Invalid(format!(
+                    "{}: the trajectory does not fit in f64; {lower_trajectory}",
+                    at(step, format!("{kind}{}", i + 1), v[i])
+                )));
+            }
+        }
         let state = State { q, qd, qdd };
         let tau = Binding::new(robot, &params, &state)?.eval_vec(&tau_polys)?;
-        if tau.iter().any(|x| !x.is_finite()) {
-            return Err(Error::Invalid(
-                "the torques overflow along the trajectory (values too large for f64)".to_string(),
-            ));
+        if let Some(i) = tau.iter().position(|x| !x.is_finite()) {
+            return Err(Error::Invalid(format!(
+                "{}: the torques overflow along the trajectory (values too large for f64); \
+                 {lower_trajectory}, or give the description's values in SI units",
+                at(step, format!("tau{}", i + 1), tau[i])
+            )));
         }
         let State { q, qd, qdd } = state;
         samples.push(Sample { q, qd, qdd, tau });
@@ -1416,12 +1573,34 @@ pub fn excitation_samples_with(
         let rms: Vec<f64> = (0..n)
             .map(|i| {
                 let ss: f64 = samples.iter().map(|s| s.tau[i] * s.tau[i]).sum();
-                (ss / count as f64).sqrt()
+                let rms = (ss / count as f64).sqrt();
+                if rms.is_finite() {
+                    return rms;
+                }
+                // The squares overflow: the same RMS, scaled by the largest |τ_i|.
+                let top = samples.iter().map(|s| s.tau[i].abs()).fold(0.0, f64::max);
+                let ss: f64 = samples.iter().map(|s| (s.tau[i] / top).powi(2)).sum();
+                top * (ss / count as f64).sqrt()
             })
             .collect();
         for s in &mut samples {
             for (i, t) in s.tau.iter_mut().enumerate() {
                 *t += noise * rms[i] * normal(&mut rng);
+            }
+        }
+        // The torques' last operation is the noise: checked after it.
+        for (step, s) in samples.iter().enumerate() {
+            if let Some(i) = s.tau.iter().position(|x| !x.is_finite()) {
+                return Err(Error::Invalid(format!(
+                    "{} once the noise is added ({} {} × the RMS {} of joint {}'s torques): \
+                     the value does not fit in f64 (about 1.8e308); lower {}",
+                    at(step, format!("tau{}", i + 1), s.tau[i]),
+                    name(S::Noise),
+                    short(noise),
+                    short(rms[i]),
+                    i + 1,
+                    name(S::Noise)
+                )));
             }
         }
     }
