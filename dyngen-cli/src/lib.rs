@@ -23,3 +23,4 @@
 
 pub mod outfile;
 pub mod simulate;
+pub mod text;

@@ -1,13 +1,17 @@
 //! Output files that never clobber an input and never leave a half-written file behind.
 //!
 //! [`check_outputs`] refuses an output path that names an input file or another output
-//! (compared as canonical paths, and on Unix also as the same device and inode, so a hard link
-//! or a symbolic link to the input is caught too). [`AtomicFile`] writes to a fresh temporary
+//! (compared as canonical paths, symbolic links resolved even when they dangle, and on Unix
+//! also as the same device and inode, so a hard link or a symbolic link to the input is caught
+//! too). [`AtomicFile`] writes to a fresh temporary
 //! file in the target's directory and renames it over the target only when everything has
 //! been written ([`AtomicFile::commit`]); dropped before that, it removes the temporary file,
 //! so an existing target is left untouched by a failed run. A target that exists and is not a
-//! regular file (`/dev/null`, `/dev/stdout`, a FIFO) is written directly instead.
+//! regular file (`/dev/null`, `/dev/stdout`, a FIFO) is written directly instead. A target
+//! that is a symbolic link is written through: its target (followed along a chain of links,
+//! dangling or not) is replaced, atomically in its own directory, and the link stays.
 
+use crate::text::clip_path;
 use dyngen::{Error, Result};
 use std::fs::File;
 use std::io::Write;
@@ -16,23 +20,50 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The error for a file that cannot be written: `PATH: cannot write file: REASON`.
 pub fn write_error(path: &Path, e: &dyn std::fmt::Display) -> Error {
-    Error::Invalid(format!("{}: cannot write file: {e}", path.display()))
+    Error::Invalid(format!("{}: cannot write file: {e}", clip_path(path)))
 }
 
-/// `path` made absolute with symbolic links resolved: the file itself when it exists, else
-/// its (existing) directory joined with the file name.
-fn resolved(path: &Path) -> PathBuf {
+/// The most symbolic links followed from one path (Linux's own bound on a path's links).
+pub const MAX_LINKS: usize = 40;
+
+/// `path` with its symbolic links followed, dangling ones included: while the path names a
+/// link, its target (relative to the link's directory). A chain longer than [`MAX_LINKS`]
+/// (a loop) is an error.
+fn follow_links(path: &Path) -> std::io::Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let to = std::fs::read_link(&p)?;
+                p = match p.parent() {
+                    Some(dir) if to.is_relative() => dir.join(to),
+                    _ => to,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other(format!(
+        "more than {MAX_LINKS} symbolic links in a chain (a loop?)"
+    )))
+}
+
+/// `path` made absolute with symbolic links resolved, dangling ones included: the file
+/// itself when it exists, else its (existing) directory joined with the file name, after
+/// following the links the path names ([`follow_links`]).
+fn resolved(path: &Path) -> std::io::Result<PathBuf> {
+    let path = follow_links(path)?;
     if let Ok(p) = path.canonicalize() {
-        return p;
+        return Ok(p);
     }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    match (dir.canonicalize(), path.file_name()) {
+    Ok(match (dir.canonicalize(), path.file_name()) {
         (Ok(d), Some(name)) => d.join(name),
-        _ => path.to_path_buf(),
-    }
+        _ => path,
+    })
 }
 
 #[cfg(unix)]
@@ -54,41 +85,52 @@ fn is_special(path: &Path) -> bool {
     std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
+/// Are `a` and `b` (resolved already, or as given where they could not be) one file?
+fn same_file(a: (&Path, &Path), b: (&Path, &Path)) -> bool {
     // Special files (/dev/null, /dev/stdout) may be named twice: nothing is overwritten.
-    if is_special(a) || is_special(b) {
+    if is_special(a.0) || is_special(b.0) {
         return false;
     }
-    resolved(a) == resolved(b) || same_inode(a, b)
+    a.1 == b.1 || same_inode(a.0, b.0)
 }
 
 /// Refuses output paths that are an input or another output.
 ///
 /// `inputs` are the files read (their paths as given); `outputs` pairs each output path
-/// with the option that names it (`-o`, `--csv`, …).
+/// with the option that names it (`-o`, `--csv`, …). Paths are compared with their symbolic
+/// links resolved, dangling ones and chains of links included, and as device and inode.
 ///
 /// # Errors
-/// [`Error::Invalid`] naming the path and what it clashes with.
+/// [`Error::Invalid`] naming the path and what it clashes with, or an output whose chain of
+/// links does not end ([`MAX_LINKS`]).
 pub fn check_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<()> {
-    for (k, (opt, out)) in outputs.iter().enumerate() {
-        for input in inputs {
-            if same_file(out, input) {
+    // An input that cannot be resolved is compared as given (reading it will say why).
+    let inputs: Vec<(&Path, PathBuf)> = inputs
+        .iter()
+        .map(|p| (*p, resolved(p).unwrap_or_else(|_| p.to_path_buf())))
+        .collect();
+    let mut seen: Vec<(&str, &Path, PathBuf)> = Vec::new();
+    for (opt, out) in outputs {
+        let real = resolved(out).map_err(|e| write_error(out, &e))?;
+        for (input, input_real) in &inputs {
+            if same_file((out, &real), (input, input_real)) {
                 return Err(Error::Invalid(format!(
                     "{}: the output of `{opt}` is the input file {}; refusing to overwrite \
                      it (choose another output path)",
-                    out.display(),
-                    input.display()
+                    clip_path(out),
+                    clip_path(input)
                 )));
             }
         }
-        for (opt2, out2) in &outputs[..k] {
-            if same_file(out, out2) {
+        for (opt2, out2, real2) in &seen {
+            if same_file((out, &real), (out2, real2)) {
                 return Err(Error::Invalid(format!(
                     "{}: `{opt2}` and `{opt}` name the same file; give each output its own path",
-                    out.display()
+                    clip_path(out)
                 )));
             }
         }
+        seen.push((opt, out, real));
     }
     Ok(())
 }
@@ -129,9 +171,10 @@ impl AtomicFile {
                 file: Some(file),
             });
         }
-        // Write through a symbolic link to the file it points to.
+        // Write through a symbolic link (or a chain of them, dangling or not) to the file
+        // it points to, as the shell's redirection does: the link itself stays.
         let real = match std::fs::symlink_metadata(target) {
-            Ok(m) if m.file_type().is_symlink() => resolved(target),
+            Ok(m) if m.file_type().is_symlink() => resolved(target).map_err(|e| fail(&e))?,
             _ => target.to_path_buf(),
         };
         let dir = match real.parent() {
