@@ -8,7 +8,9 @@ use clap::{value_parser, Arg, ArgAction, ArgMatches, Command};
 use dyngen::codegen::Scalar;
 use dyngen::print::Format;
 use dyngen_cli::simulate::ControllerKind;
+use dyngen_cli::text::bounded;
 use dyngen_rt::sim::Integrator;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 /// The parsed command line.
@@ -106,7 +108,10 @@ impl Cli {
     /// Parses the process's arguments; prints help, the version or the error and exits where
     /// clap says so.
     pub fn parse() -> Cli {
-        Cli::from(command().get_matches())
+        match command().try_get_matches() {
+            Ok(m) => Cli::from(m),
+            Err(e) => exit(e),
+        }
     }
 
     fn from(m: ArgMatches) -> Cli {
@@ -191,6 +196,28 @@ impl Cli {
             gravity: m.get_one::<String>("gravity").cloned(),
         }
     }
+}
+
+/// Prints clap's error (or help, or version) and exits with its status, as clap does; an
+/// error that echoes a long value is printed short ([`bounded`]: its quoted values cut).
+fn exit(e: clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    let text = e.render().to_string();
+    let short = bounded(&text, true);
+    if short == text
+        || matches!(
+            e.kind(),
+            ErrorKind::DisplayHelp
+                | ErrorKind::DisplayVersion
+                | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+        )
+    {
+        e.exit()
+    }
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_all(short.as_bytes());
+    let _ = err.flush();
+    std::process::exit(e.exit_code())
 }
 
 /// A required path.
@@ -519,15 +546,24 @@ fn simulate() -> Command {
              step, t = 0 included) and optionally an SVG plot of q and the energies",
         )
         .arg(robot(
-            "Robot description (YAML); every parameter needs a value (`--set`)",
+            "Robot description (YAML or URDF); every parameter needs a value (`--set`)",
         ))
         .arg(numbers(
             "q0",
             "Initial joint positions, comma-separated (default zero)",
         ))
         .arg(numbers("qd0", "Initial joint velocities (default zero)"))
-        .arg(number("duration", "Simulated time in seconds", "1"))
-        .arg(number("dt", "Time step in seconds", "0.001"))
+        .arg(number(
+            "duration",
+            "Simulated time in seconds; the run ends at t = duration, never past it",
+            "1",
+        ))
+        .arg(number(
+            "dt",
+            "Time step in seconds: floor(duration/dt) steps of dt, then one shorter step to end \
+             at the duration when dt does not divide it",
+            "0.001",
+        ))
         .arg(choice(
             "integrator",
             "Integration scheme",

@@ -3,10 +3,11 @@
 
 use dyngen::identify::{self, Excitation};
 use dyngen::numeric::{Evaluator, State};
-use dyngen_cli::outfile::{check_outputs, write_atomic};
 use dyngen::print::{render, Part, Printout};
 use dyngen::robot::Keep;
 use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
+use dyngen_cli::outfile::{check_outputs, write_atomic};
+use dyngen_cli::text::{bounded, clip, clip_path, num};
 use std::io::Write as _;
 use std::process::ExitCode;
 
@@ -48,9 +49,11 @@ fn chain_options(cli: &Cli) -> Result<LoadOptions, Error> {
 /// `cat` or `grep` killed by the signal (Rust ignores SIGPIPE, so the write fails instead).
 const EXIT_BROKEN_PIPE: u8 = 141;
 
-/// A line on stderr; a failure to write it (a closed or full stderr) is ignored rather
-/// than a panic, as `eprintln!` would.
+/// A line on stderr, made short whoever wrote it ([`bounded`]: long numbers in short form,
+/// long echoed values and lines cut); a failure to write it (a closed or full stderr) is
+/// ignored rather than a panic, as `eprintln!` would.
 fn note(line: &str) {
+    let line = bounded(line, false);
     let mut err = std::io::stderr().lock();
     let _ = writeln!(err, "{line}");
     let _ = err.flush();
@@ -79,6 +82,7 @@ fn main() -> ExitCode {
         Ok(out) => emit(&out),
         Err(Error::Unbound(s)) => {
             // The library names the description; here the command line can give the value.
+            let s = clip(&s);
             note(&format!(
                 "error: symbol `{s}` has no value; give it one in the description's `params:` \
                  or with `--set {s}=VALUE`"
@@ -98,7 +102,8 @@ fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, Error> {
         .map(|s| {
             let (name, value) = s.split_once('=').ok_or_else(|| {
                 Error::Invalid(format!(
-                    "`--set {s}`: expected NAME=VALUE, e.g. `--set g=9.81`"
+                    "`--set {}`: expected NAME=VALUE, e.g. `--set g=9.81`",
+                    clip(s)
                 ))
             })?;
             Ok((name.trim().to_string(), value.trim().to_string()))
@@ -132,8 +137,8 @@ fn run(cli: Cli) -> Result<String, Error> {
         Cmd::Eval(a) => eval(&chain, a),
         Cmd::Identify(a) => identify(&chain, a),
         Cmd::Excite(a) => excite(&chain, a),
-        Cmd::Generate(a) => generate(&chain, a),
-        Cmd::Simulate(a) => simulate(&chain, a),
+        Cmd::Generate(a) => generate(&chain, cli.gravity, a),
+        Cmd::Simulate(a) => simulate(&chain, cli.gravity, a),
     }
 }
 
@@ -161,17 +166,17 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
                 note(&format!(
                     "note: `{}` is printed as the computation of each part, not as \
                      expanded closed forms; `--expand` expands them (long)",
-                    r.name()
+                    clip(r.name())
                 ));
                 return dyngen::print::render_steps(&r, &parts, format);
             }
         },
     };
     if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
-        eprintln!(
+        note(&format!(
             "warning: {w}; print fewer with `--only` (e.g. `--only B,g`), or use `eval` \
              or `generate`, which do not expand them"
-        );
+        ));
     }
     let model = SymbolicModel::with_inertia(&r, b);
     Ok(render(&r, &model, &parts, format))
@@ -210,23 +215,12 @@ fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
     let ev = Evaluator::new(&r);
     match states {
         Some(path) => {
-            let label = path.display().to_string();
+            let label = clip_path(&path);
             let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
                 path: label.clone(),
                 source: e,
             })?;
-            let list: Vec<State> = serde_json::from_str(&text).map_err(|e| {
-                Error::Input(Box::new(
-                    dyngen::Diagnostic::at(
-                        &label,
-                        dyngen::Pos::new(e.line() as u32, e.column() as u32),
-                        e.to_string(),
-                    )
-                    .with_hint(
-                        "expected a JSON array of {\"q\": [...], \"qd\": [...], \"qdd\": [...]}",
-                    ),
-                ))
-            })?;
+            let list = read_states(&label, &text, r.dof())?;
             let mut out = Vec::with_capacity(list.len());
             for (k, s) in list.iter().enumerate() {
                 let e = ev.evaluate(&params, s, friction).map_err(|e| match e {
@@ -255,11 +249,97 @@ fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
     }
 }
 
+/// The states of an `eval --states` file: a JSON array of `{"q": [...], "qd": [...], "qdd":
+/// [...]}` (a UTF-8 byte-order mark first is skipped, as in YAML), each of `n` values (`qd`,
+/// `qdd` may be left out for zeros). Errors are at their line:column, in characters.
+fn read_states(label: &str, text: &str, n: usize) -> Result<Vec<State>, Error> {
+    const HINT: &str = "expected a JSON array of {\"q\": [...], \"qd\": [...], \"qdd\": [...]}";
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let list: Vec<State> = serde_json::from_str(text).map_err(|e| {
+        // serde_json's message ends with its position, in bytes; the diagnostic has its own.
+        let m = e.to_string();
+        let suffix = format!(" at line {} column {}", e.line(), e.column());
+        let m = m.strip_suffix(&suffix).unwrap_or(&m);
+        // (It quotes a string of the file whole: `invalid type: string "…"`.)
+        let m = dyngen_cli::text::short_spans(m, '"');
+        Error::Input(Box::new(
+            dyngen::Diagnostic::at(label, json_pos(text, e.line(), e.column()), m).with_hint(HINT),
+        ))
+    })?;
+    for (k, s) in list.iter().enumerate() {
+        for (name, v) in [("q", &s.q), ("qd", &s.qd), ("qdd", &s.qdd)] {
+            if v.len() != n && (name == "q" || !v.is_empty()) {
+                let zeros = if name == "q" {
+                    ""
+                } else {
+                    ", or leave it out for zeros"
+                };
+                return Err(Error::Invalid(format!(
+                    "{label}: state {}: `{name}` has {} values but the robot has {n} joints; \
+                     give `\"{name}\"` as a JSON array of {n} numbers{zeros}",
+                    k + 1,
+                    v.len()
+                )));
+            }
+        }
+    }
+    Ok(list)
+}
+
+/// serde_json's position (1-based line; column = the bytes read on that line, 0 before its
+/// first) as a 1-based line and column in characters, as every other diagnostic has it.
+fn json_pos(text: &str, line: usize, column: usize) -> dyngen::Pos {
+    let line = line.max(1);
+    let l = text.split('\n').nth(line - 1).unwrap_or("");
+    let mut at = column.min(l.len());
+    while !l.is_char_boundary(at) {
+        at += 1;
+    }
+    let col = l[..at].chars().count().max(1);
+    dyngen::Pos::new(
+        u32::try_from(line).unwrap_or(u32::MAX),
+        u32::try_from(col).unwrap_or(u32::MAX),
+    )
+}
+
+/// Every number `identify` prints is finite, but where the data do not determine it: a
+/// standard error or the condition number may be +∞, written `null` (docs/cli.md).
+fn check_identification(id: &identify::Identification) -> Result<(), Error> {
+    let bad = |entry: String, x: f64| {
+        Err(Error::Invalid(format!(
+            "{entry} is {}: the result does not fit in f64 (the samples' values are too \
+             large); nothing was written",
+            num(x)
+        )))
+    };
+    let named = |key: &str, j: usize| match id.names.get(j) {
+        Some(n) => format!("`{key}[{j}]` (`{}`)", clip(n)),
+        None => format!("`{key}[{j}]`"),
+    };
+    if let Some(j) = id.pib.iter().position(|x| !x.is_finite()) {
+        return bad(named("pib", j), id.pib[j]);
+    }
+    if let Some(j) = id
+        .std_err
+        .iter()
+        .position(|&x| !(x.is_finite() || x == f64::INFINITY))
+    {
+        return bad(named("std_err", j), id.std_err[j]);
+    }
+    if !(id.cond.is_finite() || id.cond == f64::INFINITY) {
+        return bad("`cond`".into(), id.cond);
+    }
+    if !id.residual.is_finite() {
+        return bad("`residual`".into(), id.residual);
+    }
+    Ok(())
+}
+
 /// `dyngen identify`.
 fn identify(chain: &LoadOptions, a: IdentifyArgs) -> Result<String, Error> {
     let IdentifyArgs { robot, data, set } = a;
     let r = load(chain, &robot, &set)?;
-    let label = data.display().to_string();
+    let label = clip_path(&data);
     let file = std::fs::File::open(&data).map_err(|e| Error::Io {
         path: label.clone(),
         source: e,
@@ -281,6 +361,7 @@ fn identify(chain: &LoadOptions, a: IdentifyArgs) -> Result<String, Error> {
         acc.push(&s?).map_err(in_file)?;
     }
     let id = acc.finish().map_err(in_file)?;
+    check_identification(&id).map_err(in_file)?;
     for w in &id.warnings {
         note(&format!("warning: {w}"));
     }
@@ -311,7 +392,8 @@ fn excite(chain: &LoadOptions, a: ExciteArgs) -> Result<String, Error> {
         amplitude,
         seed,
     };
-    let samples = identify::excitation_samples(&r, &ex, duration, rate, noise)?;
+    let samples =
+        identify::excitation_samples_named(&r, &[], &ex, duration, rate, noise, &excite_option)?;
     let csv = identify::write_samples_csv(&samples, r.dof());
     match output {
         None => Ok(csv),
@@ -320,15 +402,60 @@ fn excite(chain: &LoadOptions, a: ExciteArgs) -> Result<String, Error> {
             note(&format!(
                 "wrote {} samples to {}",
                 samples.len(),
-                path.display()
+                clip_path(&path)
             ));
             Ok(String::new())
         }
     }
 }
 
+/// The option of `excite` that sets each setting of the trajectory, for its messages.
+fn excite_option(s: identify::ExciteSetting) -> String {
+    use identify::ExciteSetting as S;
+    let option = match s {
+        S::Duration => "--duration",
+        S::Rate => "--rate",
+        S::Harmonics => "--harmonics",
+        S::Freq => "--freq",
+        S::Amplitude => "--amplitude",
+        S::Noise => "--noise",
+    };
+    format!("`{option}`")
+}
+
+/// A code-generation overflow in the gravity terms (`gravity`, `potential_energy`,
+/// `gravity_jacobian`) while `--gravity` replaces the description's gravity, said in terms of
+/// the option; any other error as it is.
+fn gravity_overflow(gravity: Option<&str>) -> impl Fn(Error) -> Error + '_ {
+    move |e| match (e, gravity) {
+        (Error::Invalid(m), Some(g))
+            if m.contains("too large for f64")
+                && ["gravity", "potential_energy", "gravity_jacobian"]
+                    .iter()
+                    .any(|f| m.starts_with(&format!("code generation of `{f}`:"))) =>
+        {
+            let constant = m
+                .split_once("the constant ")
+                .and_then(|(_, rest)| rest.split_once(" of the model"))
+                .map_or(String::new(), |(c, _)| format!(" (a constant {c} of g(q))"));
+            Error::Invalid(format!(
+                "`--gravity {}` is too large for this robot: the gravity terms of the model \
+                 overflow f64{constant}, whose range ends at about 1.8e308; give the gravity \
+                 vector in m/s², e.g. `--gravity 0,0,-9.81`, and the description's values in SI \
+                 units",
+                clip(g)
+            ))
+        }
+        (e, _) => e,
+    }
+}
+
 /// `dyngen generate`.
-fn generate(chain: &LoadOptions, a: GenerateArgs) -> Result<String, Error> {
+fn generate(
+    chain: &LoadOptions,
+    gravity: Option<String>,
+    a: GenerateArgs,
+) -> Result<String, Error> {
     let GenerateArgs {
         robot,
         output,
@@ -354,7 +481,8 @@ fn generate(chain: &LoadOptions, a: GenerateArgs) -> Result<String, Error> {
     g.fma = fma;
     let r = Robot::from_file(&robot, &opts.load)?;
     warn(&r);
-    let code = dyngen::codegen::generate(&r, &opts.generate)?;
+    let code = dyngen::codegen::generate(&r, &opts.generate)
+        .map_err(gravity_overflow(gravity.as_deref()))?;
     match output {
         None => Ok(code),
         Some(path) => {
@@ -365,7 +493,11 @@ fn generate(chain: &LoadOptions, a: GenerateArgs) -> Result<String, Error> {
 }
 
 /// `dyngen simulate`.
-fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
+fn simulate(
+    chain: &LoadOptions,
+    gravity: Option<String>,
+    a: SimulateArgs,
+) -> Result<String, Error> {
     let SimulateArgs {
         robot,
         q0,
@@ -392,7 +524,7 @@ fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
     }
     check_outputs(&[&robot], &outputs)?;
     let r = load(chain, &robot, &set)?;
-    let interp = Interpreter::new(&r)?;
+    let interp = Interpreter::new(&r).map_err(gravity_overflow(gravity.as_deref()))?;
     let cfg = simulate::Config {
         q0: q0.unwrap_or_else(|| vec![0.0; r.dof()]),
         qd0: qd0.unwrap_or_default(),
@@ -410,22 +542,27 @@ fn simulate(chain: &LoadOptions, a: SimulateArgs) -> Result<String, Error> {
         max_steps,
     };
     let s = simulate::run(&interp, &cfg)?;
+    let last = match s.last_step {
+        Some(h) => format!(", the last step {} s", num(h)),
+        None => String::new(),
+    };
     let mut out = format!(
-        "{}: {} rows (t = 0 to {} s, dt = {dt}) in {:.2} s; E(0) = {}, E(end) = {}, max |E - E(0)| relative = {:.3e}\n",
-        r.name(),
+        "{}: {} rows (t = 0 to {} s, dt = {}{last}) in {:.2} s; E(0) = {}, E(end) = {}, max |E - E(0)| relative = {:.3e}\n",
+        clip(r.name()),
         s.rows,
-        (s.rows.saturating_sub(1)) as f64 * dt,
+        num(s.t_end),
+        num(dt),
         s.seconds,
-        s.e0,
-        s.e_end,
+        num(s.e0),
+        num(s.e_end),
         s.energy_drift
     );
     if let Some(e) = s.tracking_error {
         out += &format!("computed torque: max |q_d - q| = {e:.3e}\n");
     }
-    out += &format!("wrote {}\n", csv.display());
+    out += &format!("wrote {}\n", clip_path(&csv));
     if let Some(p) = plot {
-        out += &format!("wrote {}\n", p.display());
+        out += &format!("wrote {}\n", clip_path(&p));
     }
     Ok(out)
 }

@@ -10,14 +10,15 @@
 //! q_d,i(t) = q0_i + A (1 − cos 2π f t) (rest at q0 at t = 0, a swing of 2A with period 1/f),
 //! with critically damped gains K_p = ω_n², K_d = 2 ω_n.
 
+use crate::outfile::AtomicFile;
+use crate::text::{clip, num};
 use dyngen::codegen::{self, EvalInput, Func, Function, Lowered};
 use dyngen::error::{Error, Result};
-use crate::outfile::AtomicFile;
 use dyngen::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
     ComputedTorque, Controller, CosineSwing, GravityCompensation, Integrator, Passive, Reference,
-    SimError, SimOptions, Simulator,
+    SimError, SimOptions, Simulator, State,
 };
 use dyngen_rt::Model;
 use std::fmt::Write as _;
@@ -48,8 +49,13 @@ impl Interpreter {
             return Err(Error::Invalid(format!(
                 "{}: simulation needs a value for every symbol; without one: {} (give each \
                  with `--set NAME=VALUE`)",
-                robot.name(),
-                lowered.params.join(", ")
+                clip(robot.name()),
+                lowered
+                    .params
+                    .iter()
+                    .map(|p| clip(p))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )));
         }
         let mut fns = [0; Func::MODEL.len()];
@@ -110,7 +116,7 @@ impl Interpreter {
         if self.n() != N {
             return Err(Error::Invalid(format!(
                 "{} has {} joints, not {N}",
-                self.name(),
+                clip(self.name()),
                 self.n()
             )));
         }
@@ -248,31 +254,63 @@ pub struct Config {
 /// The default cap on the steps of one `dyngen simulate` run (each step is a CSV row).
 pub const MAX_STEPS: u64 = 10_000_000;
 
-/// The number of steps round(`duration` / `dt`) of a run, checked against `max_steps`
+/// How a run of `duration` is cut into steps of `dt`: `full` steps of `dt`, then, when `dt`
+/// does not divide the duration, one shorter step of `last` seconds that ends at t =
+/// `duration`. No row is past the duration. A duration within 1e-9 steps of a multiple of
+/// `dt` is that multiple (round-off leaves no sliver of a step: 1 s at 0.001 s is 1000
+/// steps).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Steps {
+    /// The number of whole steps of `dt`.
+    pub full: u64,
+    /// The length of the last, shorter step (s), if `dt` does not divide the duration.
+    pub last: Option<f64>,
+}
+
+impl Steps {
+    /// The number of steps of the run (one CSV row each, after the row at t = 0).
+    pub fn count(&self) -> u64 {
+        self.full + u64::from(self.last.is_some())
+    }
+}
+
+/// The steps of a run of `duration` at `dt` ([`Steps`]: floor(`duration` / `dt`) whole
+/// steps, then the last one shortened to end at `duration`), checked against `max_steps`
 /// before any work is done.
 ///
 /// # Errors
 /// [`Error::Invalid`] for a time step that is not finite and > 0, a duration that is not
 /// finite and ≥ 0, or more than `max_steps` steps (the message names the count and
 /// `--max-steps`).
-pub fn check_steps(duration: f64, dt: f64, max_steps: u64) -> Result<u64> {
+pub fn check_steps(duration: f64, dt: f64, max_steps: u64) -> Result<Steps> {
     if !(dt.is_finite() && dt > 0.0) {
-        return Err(sim_error(SimError::InvalidStep { dt }));
+        return Err(sim_error(SimError::InvalidStep { dt }, 0.0));
     }
     if !(duration.is_finite() && duration >= 0.0) {
-        return Err(sim_error(SimError::InvalidDuration { duration }));
+        return Err(sim_error(SimError::InvalidDuration { duration }, 0.0));
     }
-    let k = (duration / dt).round();
+    let x = duration / dt;
+    let near = x.round();
+    let (full, last) = if (x - near).abs() <= 1e-9 * near.max(1.0) {
+        (near, None)
+    } else {
+        let full = x.floor();
+        (full, Some(duration - full * dt))
+    };
+    let k = full + f64::from(u8::from(last.is_some()));
     if k > max_steps as f64 {
         return Err(Error::Invalid(format!(
             "--duration {} s at --dt {} s is {k:e} steps (one CSV row each); at most \
              {max_steps} are allowed: use a larger `--dt`, a shorter `--duration`, or raise the \
              cap with `--max-steps N`",
-            csv_float(duration),
-            csv_float(dt)
+            num(duration),
+            num(dt)
         )));
     }
-    Ok(k as u64)
+    Ok(Steps {
+        full: full as u64,
+        last,
+    })
 }
 
 /// What a run measured.
@@ -280,6 +318,10 @@ pub fn check_steps(duration: f64, dt: f64, max_steps: u64) -> Result<u64> {
 pub struct Summary {
     /// Number of CSV rows (steps + 1).
     pub rows: u64,
+    /// The time of the last row (s): the duration, up to round-off of the whole steps.
+    pub t_end: f64,
+    /// The length of the last step when it was shortened to end at the duration.
+    pub last_step: Option<f64>,
     /// E at t = 0.
     pub e0: f64,
     /// E at the end.
@@ -323,7 +365,10 @@ pub struct Panel {
 pub fn plot_svg(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<()> {
     use plotters::prelude::*;
     let fail = |e: &dyn std::fmt::Display| {
-        Error::Invalid(format!("{}: cannot write the plot: {e}", path.display()))
+        Error::Invalid(format!(
+            "{}: cannot write the plot: {e}",
+            crate::text::clip_path(path)
+        ))
     };
     let stride = t.len().div_ceil(1000).max(1);
     let idx: Vec<usize> = (0..t.len())
@@ -360,7 +405,19 @@ pub fn plot_svg(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result
         let pad = ((hi - lo) * 0.05)
             .max(1e-9 * lo.abs().max(hi.abs()))
             .max(1e-12);
+        let (vlo, vhi) = (lo, hi);
         let (lo, hi) = (lo - pad, hi + pad);
+        // A span beyond f64's range has no scale (plotters' ticks would never end).
+        if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite()) {
+            return Err(Error::Invalid(format!(
+                "{}: cannot plot `{}`: its values span {} to {}, beyond the range of f64 \
+                 (about 1.8e308); leave out `--plot` or make the values smaller",
+                crate::text::clip_path(path),
+                clip(&panel.title),
+                num(vlo),
+                num(vhi)
+            )));
+        }
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 16))
             .margin(10)
@@ -425,8 +482,45 @@ pub fn csv_float(x: f64) -> String {
     }
 }
 
-fn sim_error(e: SimError) -> Error {
-    Error::Invalid(format!("simulation stopped: {e}"))
+/// A simulation error as a message, its times shifted by `t0` (the start of a shortened
+/// last step) and every number in short form ([`num`]); the words are those of
+/// [`SimError`]'s `Display`.
+fn sim_error(e: SimError, t0: f64) -> Error {
+    let at = |t: f64| num(t0 + t);
+    let m = match e {
+        SimError::InvalidStep { dt } => {
+            format!(
+                "the time step must be finite and > 0 (got dt = {})",
+                num(dt)
+            )
+        }
+        SimError::InvalidDuration { duration } => {
+            format!(
+                "the duration must be finite and ≥ 0 (got {})",
+                num(duration)
+            )
+        }
+        SimError::NonFiniteState { t, joint } => format!(
+            "non-finite state at t = {} s: q{1} or qd{1} is NaN or infinite",
+            at(t),
+            joint + 1
+        ),
+        SimError::NonFiniteTorque { t, joint } => format!(
+            "the controller returned a non-finite torque tau{} at t = {} s",
+            joint + 1,
+            at(t)
+        ),
+        SimError::SingularInertia { t } => format!(
+            "the inertia matrix B(q) is singular (not positive definite) at t = {} s",
+            at(t)
+        ),
+        SimError::NonFiniteAcceleration { t, joint } => format!(
+            "the forward dynamics returned a non-finite qdd{} at t = {} s",
+            joint + 1,
+            at(t)
+        ),
+    };
+    Error::Invalid(format!("simulation stopped: {m}"))
 }
 
 /// Runs `dyngen simulate` for a robot with `interp.n()` joints.
@@ -441,7 +535,7 @@ pub fn run(interp: &Interpreter, cfg: &Config) -> Result<Summary> {
                 $($n => run_n::<$n>(interp, cfg),)*
                 n => Err(Error::Invalid(format!(
                     "{}: simulation supports 1 to {MAX_JOINTS} joints, not {n}",
-                    interp.name()
+                    clip(interp.name())
                 ))),
             }
         };
@@ -455,8 +549,9 @@ fn array_of<const N: usize>(what: &str, v: &[f64], name: &str) -> Result<[f64; N
     }
     if v.len() != N {
         return Err(Error::Invalid(format!(
-            "`{what}` has {} values but {name} has {N} joints",
-            v.len()
+            "`{what}` has {} values but {} has {N} joints",
+            v.len(),
+            clip(name)
         )));
     }
     Ok(vec_n(v))
@@ -514,6 +609,29 @@ fn simulate_with<M: Model<N>, const N: usize>(
     }
 }
 
+/// The CSV columns after `t` and the joints' columns, with what each is.
+const ENERGY_COLUMNS: [(&str, &str); 3] = [
+    ("T", "the kinetic energy"),
+    ("U", "the potential energy"),
+    ("E", "the total energy T + U"),
+];
+
+/// The error for a value of row `t` that is not finite: the column, the time and, at t = 0,
+/// the options that set the initial state.
+fn non_finite_cell(column: &str, what: &str, x: f64, t: f64) -> Error {
+    let origin = if t == 0.0 {
+        " (the initial state of `--q0` and `--qd0`)"
+    } else {
+        ""
+    };
+    Error::Invalid(format!(
+        "simulation stopped: `{column}` ({what}) is {} at t = {} s{origin}: the value does not \
+         fit in f64; the state or the description's values are too large (nothing was written)",
+        num(x),
+        num(t)
+    ))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn record<M: Model<N>, const N: usize>(
     m: &M,
@@ -526,7 +644,7 @@ fn record<M: Model<N>, const N: usize>(
     reference: Option<&CosineSwing<N>>,
 ) -> Result<Summary> {
     let steps = check_steps(cfg.duration, cfg.dt, cfg.max_steps)?;
-    let mut sim = Simulator::new(m, opts, q0, qd0).map_err(sim_error)?;
+    let mut sim = Simulator::new(m, opts, q0, qd0).map_err(|e| sim_error(e, 0.0))?;
     let io = |e: std::io::Error| crate::outfile::write_error(&cfg.csv, &e);
     // Written to a temporary file renamed over the target at the end, so that a failed run
     // leaves an existing file untouched.
@@ -539,15 +657,32 @@ fn record<M: Model<N>, const N: usize>(
     let mut es: [Vec<f64>; 3] = Default::default();
     let (mut e0, mut e_end, mut worst, mut tmax) = (f64::NAN, 0.0, 0.0f64, 0.0f64);
     let mut track = reference.map(|_| 0.0f64);
-    let mut write_err = None;
     let start = std::time::Instant::now();
     let mut next_report = 1.0;
     let mut line = String::new();
     let mut rows = 0u64;
-    let res = sim.run(cfg.duration, ctrl, |s, tau| {
+    // One CSV row: the state at time `t` and the torque applied from there. Every value is
+    // checked after its last operation: a value that is not finite stops the run.
+    let mut row = |s: &State<N>, t: f64, tau: &[f64; N]| -> Result<()> {
         let t_kin = m.kinetic_energy(&s.q, &s.qd);
         let u = m.potential_energy(&s.q);
         let e = t_kin + u;
+        for ((column, what), x) in ENERGY_COLUMNS.iter().zip([t_kin, u, e]) {
+            if !x.is_finite() {
+                return Err(non_finite_cell(column, what, x, t));
+            }
+        }
+        // (The simulator has checked q, qd and tau already; checked again as written.)
+        let cells = s.q.iter().chain(&s.qd).chain(tau);
+        if let Some(k) = cells.clone().position(|x| !x.is_finite()) {
+            let (kind, what) = [
+                ("q", "a position"),
+                ("qd", "a velocity"),
+                ("tau", "a torque"),
+            ][k / N];
+            let x = cells.clone().nth(k).copied().unwrap_or(f64::NAN);
+            return Err(non_finite_cell(&format!("{kind}{}", k % N + 1), what, x, t));
+        }
         if rows == 0 {
             e0 = e;
         }
@@ -555,24 +690,20 @@ fn record<M: Model<N>, const N: usize>(
         worst = worst.max((e - e0).abs());
         tmax = tmax.max(t_kin);
         if let (Some(r), Some(tr)) = (reference, track.as_mut()) {
-            let (qr, _, _) = r.at(s.t);
+            let (qr, _, _) = r.at(t);
             for i in 0..N {
                 *tr = tr.max((qr[i] - s.q[i]).abs());
             }
         }
         line.clear();
-        line.push_str(&csv_float(s.t));
-        for &v in s.q.iter().chain(&s.qd).chain(tau).chain(&[t_kin, u, e]) {
+        line.push_str(&csv_float(t));
+        for &v in cells.chain(&[t_kin, u, e]) {
             line.push(',');
             line.push_str(&csv_float(v));
         }
-        if write_err.is_none() {
-            if let Err(err) = writeln!(out, "{line}") {
-                write_err = Some(err);
-            }
-        }
+        writeln!(out, "{line}").map_err(io)?;
         if keep_plot {
-            ts.push(s.t);
+            ts.push(t);
             for i in 0..N {
                 qs[i].push(s.q[i]);
             }
@@ -588,20 +719,46 @@ fn record<M: Model<N>, const N: usize>(
                 let _ = writeln!(
                     std::io::stderr(),
                     "simulate: t = {:.3} of {} s ({:.0} %), {el:.0} s elapsed",
-                    s.t,
-                    cfg.duration,
-                    100.0 * rows as f64 / (steps + 1) as f64
+                    t,
+                    num(cfg.duration),
+                    100.0 * rows as f64 / (steps.count() + 1) as f64
                 );
                 next_report = el + 1.0;
             }
         }
-    });
-    if let Some(e) = write_err {
-        return Err(io(e));
+        Ok(())
+    };
+    // The whole steps of dt; no row is past the duration (round-off of k·dt included).
+    for _ in 0..steps.full {
+        let before = *sim.state();
+        let tau = sim.step(ctrl).map_err(|e| sim_error(e, 0.0))?;
+        row(&before, before.t.min(cfg.duration), &tau)?;
     }
+    let mut last = *sim.state();
+    let mut t_end = last.t.min(cfg.duration);
+    if let Some(h) = steps.last {
+        // The last step, shortened to end at the duration: a simulator of step h from the
+        // state reached, its controller's clock shifted to the time of that state.
+        let t0 = t_end;
+        let short_opts = SimOptions { dt: h, ..opts };
+        let mut short =
+            Simulator::new(m, short_opts, last.q, last.qd).map_err(|e| sim_error(e, t0))?;
+        let mut shifted = |t: f64, q: &[f64; N], qd: &[f64; N]| ctrl.torque(t0 + t, q, qd);
+        let tau = short.step(&mut shifted).map_err(|e| sim_error(e, t0))?;
+        row(&last, t0, &tau)?;
+        last = *short.state();
+        t_end = cfg.duration;
+    }
+    let tau = ctrl.torque(t_end, &last.q, &last.qd);
+    if let Some(joint) = tau.iter().position(|x| !x.is_finite()) {
+        return Err(sim_error(
+            SimError::NonFiniteTorque { t: t_end, joint },
+            0.0,
+        ));
+    }
+    row(&last, t_end, &tau)?;
     out.flush().map_err(io)?;
     drop(out);
-    res.map_err(sim_error)?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(path) = &cfg.plot {
         let mut panels = vec![Panel {
@@ -635,9 +792,16 @@ fn record<M: Model<N>, const N: usize>(
     }
     Ok(Summary {
         rows,
+        t_end,
+        last_step: steps.last,
         e0,
         e_end,
-        energy_drift: worst / e0.abs().max(tmax),
+        // (A run that never moves has no drift: 0, not 0/0.)
+        energy_drift: if worst == 0.0 {
+            0.0
+        } else {
+            worst / e0.abs().max(tmax)
+        },
         tracking_error: track,
         seconds,
     })
