@@ -5,6 +5,7 @@
 pub mod cli;
 pub mod common;
 pub mod fuzz;
+pub mod hostile;
 pub mod opspace;
 pub mod sim_physics;
 pub mod simulate;
