@@ -80,7 +80,8 @@ impl fmt::Display for Diagnostic {
 
 impl std::error::Error for Diagnostic {}
 
-/// Errors of the dyngen library.
+/// Errors of the dyngen library, by what went wrong. Every variant's `Display` is the whole
+/// message a user reads (with its hint where one helps).
 #[derive(Debug)]
 pub enum Error {
     /// A problem in a robot description or other user input, with its location.
@@ -92,10 +93,50 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// A file could not be written.
+    Write {
+        /// The path as given.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
     /// A free symbol has no value where a number is needed.
     Unbound(String),
-    /// A request that does not fit the model (e.g. a state vector of the wrong length).
+    /// Settings of a run that cannot be used: each names its setting, as the face that gave
+    /// them spells it (see [`crate::Config::validate`]).
+    Settings(Vec<crate::SettingError>),
+    /// A request that does not fit the model or the tool: an option out of its range, a
+    /// state or sample of the wrong length or not finite, outputs that clash with inputs.
+    Request(String),
+    /// A number that does not fit in `f64` (or the generated scalar type): the model's values
+    /// overflow at a state, along a trajectory, or in the least-squares sums.
+    Overflow(String),
+    /// The model cannot be generated as code (a constant the scalar type cannot hold, an
+    /// input without a value); `function` names the generated function where one is known.
+    Generation {
+        /// The generated function, when the problem is in one.
+        function: Option<String>,
+        /// What is wrong and what to change.
+        message: String,
+    },
+    /// The data cannot identify the parameters (too few samples, nothing identifiable, a
+    /// decomposition that does not converge).
+    Identification(String),
+    /// A bug in dyngen: an internal invariant does not hold. Please report it with the
+    /// description.
+    Internal(String),
+    /// Being replaced by the variants above (issue 27); not for new code.
     Invalid(String),
+}
+
+impl Error {
+    /// A [`Error::Generation`] not yet tied to a function.
+    pub fn generation(message: impl Into<String>) -> Error {
+        Error::Generation {
+            function: None,
+            message: message.into(),
+        }
+    }
 }
 
 impl fmt::Display for Error {
@@ -103,11 +144,37 @@ impl fmt::Display for Error {
         match self {
             Error::Input(d) => d.fmt(f),
             Error::Io { path, source } => write!(f, "{path}: cannot read file: {source}"),
+            Error::Write { path, source } => write!(f, "{path}: cannot write file: {source}"),
             Error::Unbound(s) => write!(
                 f,
                 "symbol `{s}` has no value; give it one in the description's `params:`"
             ),
-            Error::Invalid(s) => f.write_str(s),
+            Error::Settings(list) => {
+                for (k, e) in list.iter().enumerate() {
+                    if k > 0 {
+                        f.write_str("\n")?;
+                    }
+                    e.fmt(f)?;
+                }
+                Ok(())
+            }
+            Error::Generation {
+                function: Some(name),
+                message,
+            } => write!(f, "code generation of `{name}`: {message}"),
+            Error::Generation {
+                function: None,
+                message,
+            } => write!(f, "code generation: {message}"),
+            Error::Internal(m) => write!(
+                f,
+                "internal error: {m}; this is a bug in dyngen: please report it with the \
+                 description"
+            ),
+            Error::Request(m)
+            | Error::Overflow(m)
+            | Error::Identification(m)
+            | Error::Invalid(m) => f.write_str(m),
         }
     }
 }
@@ -115,7 +182,7 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            Error::Io { source, .. } => Some(source),
+            Error::Io { source, .. } | Error::Write { source, .. } => Some(source),
             _ => None,
         }
     }
