@@ -7,11 +7,11 @@
 //! plotters and the runtime on top of it.
 //!
 //! ```
-//! use dyngen::{LoadOptions, Robot};
+//! use dyngen::{Config, Robot};
 //! use dyngen_cli::simulate::Interpreter;
 //! use dyngen_rt::Model;
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
-//! let robot = Robot::from_file(path, &LoadOptions::default()).unwrap();
+//! let robot = Robot::from_file(path, &Config::new()).unwrap();
 //! let interpreter = Interpreter::new(&robot).unwrap();
 //! let arm = interpreter.model::<6>().unwrap();
 //! // At rest, τ is the gravity torque.

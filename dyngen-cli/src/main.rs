@@ -5,7 +5,7 @@ use dyngen::identify::{self, Excitation};
 use dyngen::model::numeric::{Evaluator, State};
 use dyngen::print::{render, Part, Printout};
 use dyngen::robot::Keep;
-use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Error, Robot, SymbolicModel};
 use dyngen_cli::outfile::{check_outputs, write_atomic};
 use dyngen_cli::text::{bounded, clip, clip_path, num};
 use std::io::Write as _;
@@ -14,35 +14,38 @@ use std::process::ExitCode;
 mod args;
 use args::{Cli, Cmd, EvalArgs, ExciteArgs, GenerateArgs, IdentifyArgs, PrintArgs, SimulateArgs};
 
-/// The load options of the global chain flags (`chain`), with `keep` and `set` added.
-fn load_options(chain: &LoadOptions, keep: Keep, set: Vec<(String, String)>) -> LoadOptions {
-    LoadOptions {
-        keep,
-        set,
-        ..chain.clone()
+/// The configuration of the global chain flags (`chain`), with `keep` and the parameter
+/// values `set` added.
+fn load_options(chain: &Config, keep: Keep, set: Vec<(String, String)>) -> Config {
+    let mut c = chain.clone();
+    c.keep(keep);
+    for (name, value) in set {
+        c.value(name, value);
     }
+    c
 }
 
-/// Reads the global chain flags into load options.
-fn chain_options(cli: &Cli) -> Result<LoadOptions, Error> {
-    let mut lock = Vec::new();
+/// Reads the global chain flags into a configuration.
+fn chain_options(cli: &Cli) -> Result<Config, Error> {
+    let mut c = Config::new();
+    c.face(dyngen::Face::Cli);
     for l in &cli.lock {
-        lock.extend(LoadOptions::parse_locks(l).map_err(Error::Invalid)?);
+        for (joint, value) in Config::parse_locks(l).map_err(Error::Request)? {
+            c.lock(joint, value);
+        }
     }
-    let gravity = cli
-        .gravity
-        .as_deref()
-        .map(LoadOptions::parse_gravity)
-        .transpose()
-        .map_err(|e| Error::Invalid(format!("`--gravity`: {e}")))?;
-    Ok(LoadOptions {
-        tip: cli.tip.clone(),
-        root: cli.root.clone(),
-        lock,
-        gravity,
-        face: dyngen::Face::Cli,
-        ..LoadOptions::default()
-    })
+    if let Some(g) = cli.gravity.as_deref() {
+        c.gravity(
+            Config::parse_gravity(g).map_err(|e| Error::Request(format!("`--gravity`: {e}")))?,
+        );
+    }
+    if let Some(tip) = &cli.tip {
+        c.tip(tip);
+    }
+    if let Some(root) = &cli.root {
+        c.root(root);
+    }
+    Ok(c)
 }
 
 /// The exit status after a write to a closed pipe: 128 + SIGPIPE, what a shell reports for
@@ -89,6 +92,12 @@ fn main() -> ExitCode {
             ));
             ExitCode::FAILURE
         }
+        Err(Error::Settings(list)) => {
+            for e in list {
+                note(&format!("error: {e}"));
+            }
+            ExitCode::FAILURE
+        }
         Err(e) => {
             note(&format!("error: {e}"));
             ExitCode::FAILURE
@@ -101,7 +110,7 @@ fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, Error> {
     sets.iter()
         .map(|s| {
             let (name, value) = s.split_once('=').ok_or_else(|| {
-                Error::Invalid(format!(
+                Error::Request(format!(
                     "`--set {}`: expected NAME=VALUE, e.g. `--set g=9.81`",
                     clip(s)
                 ))
@@ -112,7 +121,7 @@ fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, Error> {
 }
 
 /// Loads a description with the chain flags and `--set NAME=VALUE` overrides.
-fn load(chain: &LoadOptions, robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
+fn load(chain: &Config, robot: &std::path::Path, set: &[String]) -> Result<Robot, Error> {
     let set = parse_sets(set)?;
     let r = Robot::from_file(robot, &load_options(chain, Keep::None, set))?;
     warn(&r);
@@ -143,7 +152,7 @@ fn run(cli: Cli) -> Result<String, Error> {
 }
 
 /// `dyngen print`.
-fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
+fn print(chain: &Config, a: PrintArgs) -> Result<String, Error> {
     let PrintArgs {
         robot,
         format,
@@ -155,7 +164,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
     let r = Robot::from_file(&robot, &load_options(chain, keep, Vec::new()))?;
     warn(&r);
     let parts = match only {
-        Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Invalid)?,
+        Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Request)?,
         None => Part::MODEL.to_vec(),
     };
     let b = match expand {
@@ -183,7 +192,7 @@ fn print(chain: &LoadOptions, a: PrintArgs) -> Result<String, Error> {
 }
 
 /// `dyngen eval`.
-fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
+fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
     let EvalArgs {
         robot,
         q,
@@ -207,7 +216,7 @@ fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
                 r.coupled().len()
             )
         };
-        return Err(Error::Invalid(format!(
+        return Err(Error::Request(format!(
             "`q` has {} values but the robot has {n} {what}: give {n}",
             q.len()
         )));
@@ -224,7 +233,8 @@ fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
             let mut out = Vec::with_capacity(list.len());
             for (k, s) in list.iter().enumerate() {
                 let e = ev.evaluate(&params, s, friction).map_err(|e| match e {
-                    Error::Invalid(m) => Error::Invalid(format!("{label}: state {}: {m}", k + 1)),
+                    Error::Request(m) => Error::Request(format!("{label}: state {}: {m}", k + 1)),
+                    Error::Overflow(m) => Error::Overflow(format!("{label}: state {}: {m}", k + 1)),
                     other => other,
                 })?;
                 out.push(e);
@@ -233,7 +243,7 @@ fn eval(chain: &LoadOptions, a: EvalArgs) -> Result<String, Error> {
         }
         None => {
             let q = q.ok_or_else(|| {
-                Error::Invalid(
+                Error::Request(
                     "give the joint positions with `--q 0.1,0.2,…` or a file with `--states FILE`"
                         .into(),
                 )
@@ -274,7 +284,7 @@ fn read_states(label: &str, text: &str, n: usize) -> Result<Vec<State>, Error> {
                 } else {
                     ", or leave it out for zeros"
                 };
-                return Err(Error::Invalid(format!(
+                return Err(Error::Request(format!(
                     "{label}: state {}: `{name}` has {} values but the robot has {n} joints; \
                      give `\"{name}\"` as a JSON array of {n} numbers{zeros}",
                     k + 1,
@@ -306,7 +316,7 @@ fn json_pos(text: &str, line: usize, column: usize) -> dyngen::Pos {
 /// standard error or the condition number may be +∞, written `null` (docs/cli.md).
 fn check_identification(id: &identify::Identification) -> Result<(), Error> {
     let bad = |entry: String, x: f64| {
-        Err(Error::Invalid(format!(
+        Err(Error::Overflow(format!(
             "{entry} is {}: the result does not fit in f64 (the samples' values are too \
              large); nothing was written",
             num(x)
@@ -336,7 +346,7 @@ fn check_identification(id: &identify::Identification) -> Result<(), Error> {
 }
 
 /// `dyngen identify`.
-fn identify(chain: &LoadOptions, a: IdentifyArgs) -> Result<String, Error> {
+fn identify(chain: &Config, a: IdentifyArgs) -> Result<String, Error> {
     let IdentifyArgs { robot, data, set } = a;
     let r = load(chain, &robot, &set)?;
     let label = clip_path(&data);
@@ -369,7 +379,7 @@ fn identify(chain: &LoadOptions, a: IdentifyArgs) -> Result<String, Error> {
 }
 
 /// `dyngen excite`.
-fn excite(chain: &LoadOptions, a: ExciteArgs) -> Result<String, Error> {
+fn excite(chain: &Config, a: ExciteArgs) -> Result<String, Error> {
     let ExciteArgs {
         robot,
         duration,
@@ -428,17 +438,20 @@ fn excite_option(s: identify::ExciteSetting) -> String {
 /// the option; any other error as it is.
 fn gravity_overflow(gravity: Option<&str>) -> impl Fn(Error) -> Error + '_ {
     move |e| match (e, gravity) {
-        (Error::Invalid(m), Some(g))
-            if m.contains("too large for f64")
-                && ["gravity", "potential_energy", "gravity_jacobian"]
-                    .iter()
-                    .any(|f| m.starts_with(&format!("code generation of `{f}`:"))) =>
+        (
+            Error::Generation {
+                function: Some(f),
+                message: m,
+            },
+            Some(g),
+        ) if m.contains("too large for f64")
+            && ["gravity", "potential_energy", "gravity_jacobian"].contains(&f.as_str()) =>
         {
             let constant = m
                 .split_once("the constant ")
                 .and_then(|(_, rest)| rest.split_once(" of the model"))
                 .map_or(String::new(), |(c, _)| format!(" (a constant {c} of g(q))"));
-            Error::Invalid(format!(
+            Error::Request(format!(
                 "`--gravity {}` is too large for this robot: the gravity terms of the model \
                  overflow f64{constant}, whose range ends at about 1.8e308; give the gravity \
                  vector in m/s², e.g. `--gravity 0,0,-9.81`, and the description's values in SI \
@@ -451,11 +464,7 @@ fn gravity_overflow(gravity: Option<&str>) -> impl Fn(Error) -> Error + '_ {
 }
 
 /// `dyngen generate`.
-fn generate(
-    chain: &LoadOptions,
-    gravity: Option<String>,
-    a: GenerateArgs,
-) -> Result<String, Error> {
+fn generate(chain: &Config, gravity: Option<String>, a: GenerateArgs) -> Result<String, Error> {
     let GenerateArgs {
         robot,
         output,
@@ -468,20 +477,21 @@ fn generate(
     if let Some(path) = &output {
         check_outputs(&[&robot], &[("-o", path)])?;
     }
-    let mut opts = dyngen::Options::new(dyngen::Face::Cli);
-    opts.load = load_options(chain, Keep::None, Vec::new());
-    let g = &mut opts.generate;
-    g.module = module;
-    g.scalar = scalar;
-    if libm {
-        g.math = dyngen::codegen::Math::Libm;
+    let mut config = load_options(chain, Keep::None, Vec::new());
+    if let Some(m) = module {
+        config.module(m);
     }
-    g.source = robot.display().to_string();
-    g.runtime = runtime;
-    g.fma = fma;
-    let r = Robot::from_file(&robot, &opts.load)?;
-    warn(&r);
-    let code = dyngen::codegen::generate(&r, &opts.generate)
+    if libm {
+        config.math(dyngen::codegen::Math::Libm);
+    }
+    config
+        .scalar(scalar)
+        .source(robot.display().to_string())
+        .runtime(runtime)
+        .fma(fma);
+    let warn = &mut |w: &str| note(&format!("warning: {w}"));
+    let code = dyngen::generate(dyngen::codegen::Source::File(&robot), &config, warn)
+        .and_then(|g| g.text())
         .map_err(gravity_overflow(gravity.as_deref()))?;
     match output {
         None => Ok(code),
@@ -493,11 +503,7 @@ fn generate(
 }
 
 /// `dyngen simulate`.
-fn simulate(
-    chain: &LoadOptions,
-    gravity: Option<String>,
-    a: SimulateArgs,
-) -> Result<String, Error> {
+fn simulate(chain: &Config, gravity: Option<String>, a: SimulateArgs) -> Result<String, Error> {
     let SimulateArgs {
         robot,
         q0,

@@ -20,7 +20,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The error for a file that cannot be written: `PATH: cannot write file: REASON`.
 pub fn write_error(path: &Path, e: &dyn std::fmt::Display) -> Error {
-    Error::Invalid(format!("{}: cannot write file: {e}", clip_path(path)))
+    Error::Write {
+        path: clip_path(path),
+        source: std::io::Error::other(e.to_string()),
+    }
 }
 
 /// The most symbolic links followed from one path (Linux's own bound on a path's links).
@@ -101,7 +104,7 @@ fn same_file(a: (&Path, &Path), b: (&Path, &Path)) -> bool {
 /// links resolved, dangling ones and chains of links included, and as device and inode.
 ///
 /// # Errors
-/// [`Error::Invalid`] naming the path and what it clashes with, or an output whose chain of
+/// [`Error::Request`] naming the path and what it clashes with, or an output whose chain of
 /// links does not end ([`MAX_LINKS`]).
 pub fn check_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<()> {
     // An input that cannot be resolved is compared as given (reading it will say why).
@@ -114,7 +117,7 @@ pub fn check_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<()> 
         let real = resolved(out).map_err(|e| write_error(out, &e))?;
         for (input, input_real) in &inputs {
             if same_file((out, &real), (input, input_real)) {
-                return Err(Error::Invalid(format!(
+                return Err(Error::Request(format!(
                     "{}: the output of `{opt}` is the input file {}; refusing to overwrite \
                      it (choose another output path)",
                     clip_path(out),
@@ -124,7 +127,7 @@ pub fn check_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<()> 
         }
         for (opt2, out2, real2) in &seen {
             if same_file((out, &real), (out2, real2)) {
-                return Err(Error::Invalid(format!(
+                return Err(Error::Request(format!(
                     "{}: `{opt2}` and `{opt}` name the same file; give each output its own path",
                     clip_path(out)
                 )));
@@ -152,7 +155,7 @@ impl AtomicFile {
     /// rename stays on one file system).
     ///
     /// # Errors
-    /// [`Error::Invalid`] (`PATH: cannot write file: …`) when the directory does not exist or
+    /// [`Error::Write`] (`PATH: cannot write file: …`) when the directory does not exist or
     /// is not writable, or the target is a directory.
     pub fn create(target: &Path) -> Result<AtomicFile> {
         let fail = |e: &dyn std::fmt::Display| write_error(target, e);
@@ -223,7 +226,7 @@ impl AtomicFile {
     /// Flushes the file to disk and renames it over the target.
     ///
     /// # Errors
-    /// [`Error::Invalid`] (`PATH: cannot write file: …`) naming the target.
+    /// [`Error::Write`] (`PATH: cannot write file: …`) naming the target.
     pub fn commit(mut self) -> Result<()> {
         let fail = |e: &dyn std::fmt::Display| write_error(&self.target, e);
         if let Some(mut f) = self.file.take() {

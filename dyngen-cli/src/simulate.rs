@@ -41,12 +41,12 @@ impl Interpreter {
     /// Lowers `robot`, whose parameters must all have values.
     ///
     /// # Errors
-    /// [`Error::Invalid`] when a symbol has no value (name it with `--set NAME=VALUE`), or
+    /// [`Error::Request`] when a symbol has no value (name it with `--set NAME=VALUE`), or
     /// any error of [`dyngen::lower::lower`](fn@dyngen::lower::lower).
     pub fn new(robot: &Robot) -> Result<Interpreter> {
         let lowered = dyngen::lower::lower(robot)?;
         if !lowered.params.is_empty() {
-            return Err(Error::Invalid(format!(
+            return Err(Error::Request(format!(
                 "{}: simulation needs a value for every symbol; without one: {} (give each \
                  with `--set NAME=VALUE`)",
                 clip(robot.name()),
@@ -64,7 +64,9 @@ impl Interpreter {
                 .functions
                 .iter()
                 .position(|f| f.func == *func)
-                .ok_or_else(|| Error::Invalid(format!("lowered model has no `{}`", func.name())))?;
+                .ok_or_else(|| {
+                    Error::Internal(format!("lowered model has no `{}`", func.name()))
+                })?;
         }
         Ok(Interpreter {
             lowered,
@@ -111,10 +113,10 @@ impl Interpreter {
     /// The model with `N` joints.
     ///
     /// # Errors
-    /// [`Error::Invalid`] when the robot does not have `N` joints.
+    /// [`Error::Request`] when the robot does not have `N` joints.
     pub fn model<const N: usize>(&self) -> Result<Interpreted<'_, N>> {
         if self.n() != N {
-            return Err(Error::Invalid(format!(
+            return Err(Error::Request(format!(
                 "{} has {} joints, not {N}",
                 clip(self.name()),
                 self.n()
@@ -279,7 +281,7 @@ impl Steps {
 /// before any work is done.
 ///
 /// # Errors
-/// [`Error::Invalid`] for a time step that is not finite and > 0, a duration that is not
+/// [`Error::Request`] for a time step that is not finite and > 0, a duration that is not
 /// finite and ≥ 0, or more than `max_steps` steps (the message names the count and
 /// `--max-steps`).
 pub fn check_steps(duration: f64, dt: f64, max_steps: u64) -> Result<Steps> {
@@ -299,7 +301,7 @@ pub fn check_steps(duration: f64, dt: f64, max_steps: u64) -> Result<Steps> {
     };
     let k = full + f64::from(u8::from(last.is_some()));
     if k > max_steps as f64 {
-        return Err(Error::Invalid(format!(
+        return Err(Error::Request(format!(
             "--duration {} s at --dt {} s is {k:e} steps (one CSV row each); at most \
              {max_steps} are allowed: use a larger `--dt`, a shorter `--duration`, or raise the \
              cap with `--max-steps N`",
@@ -361,14 +363,12 @@ pub struct Panel {
 /// text as SVG `<text>`, no fonts needed). Long series are decimated to ≤ 1000 points.
 ///
 /// # Errors
-/// [`Error::Invalid`] when the file cannot be written.
+/// [`Error::Write`] when the file cannot be written.
 pub fn plot_svg(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result<()> {
     use plotters::prelude::*;
-    let fail = |e: &dyn std::fmt::Display| {
-        Error::Invalid(format!(
-            "{}: cannot write the plot: {e}",
-            crate::text::clip_path(path)
-        ))
+    let fail = |e: &dyn std::fmt::Display| Error::Write {
+        path: crate::text::clip_path(path),
+        source: std::io::Error::other(format!("the plot: {e}")),
     };
     let stride = t.len().div_ceil(1000).max(1);
     let idx: Vec<usize> = (0..t.len())
@@ -409,7 +409,7 @@ pub fn plot_svg(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result
         let (lo, hi) = (lo - pad, hi + pad);
         // A span beyond f64's range has no scale (plotters' ticks would never end).
         if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite()) {
-            return Err(Error::Invalid(format!(
+            return Err(Error::Overflow(format!(
                 "{}: cannot plot `{}`: its values span {} to {}, beyond the range of f64 \
                  (about 1.8e308); leave out `--plot` or make the values smaller",
                 crate::text::clip_path(path),
@@ -486,6 +486,10 @@ pub fn csv_float(x: f64) -> String {
 /// last step) and every number in short form ([`num`]); the words are those of
 /// [`SimError`]'s `Display`.
 fn sim_error(e: SimError, t0: f64) -> Error {
+    let request = matches!(
+        e,
+        SimError::InvalidStep { .. } | SimError::InvalidDuration { .. }
+    );
     let at = |t: f64| num(t0 + t);
     let m = match e {
         SimError::InvalidStep { dt } => {
@@ -520,20 +524,25 @@ fn sim_error(e: SimError, t0: f64) -> Error {
             at(t)
         ),
     };
-    Error::Invalid(format!("simulation stopped: {m}"))
+    let m = format!("simulation stopped: {m}");
+    if request {
+        Error::Request(m)
+    } else {
+        Error::Overflow(m)
+    }
 }
 
 /// Runs `dyngen simulate` for a robot with `interp.n()` joints.
 ///
 /// # Errors
-/// [`Error::Invalid`] for bad settings (lengths of q0/qd0, dt ≤ 0, …), a simulation error
+/// [`Error::Request`] for bad settings (lengths of q0/qd0, dt ≤ 0, …), a simulation error
 /// (non-finite state, singular B), or a file that cannot be written.
 pub fn run(interp: &Interpreter, cfg: &Config) -> Result<Summary> {
     macro_rules! dispatch {
         ($($n:literal)*) => {
             match interp.n() {
                 $($n => run_n::<$n>(interp, cfg),)*
-                n => Err(Error::Invalid(format!(
+                n => Err(Error::Request(format!(
                     "{}: simulation supports 1 to {MAX_JOINTS} joints, not {n}",
                     clip(interp.name())
                 ))),
@@ -548,7 +557,7 @@ fn array_of<const N: usize>(what: &str, v: &[f64], name: &str) -> Result<[f64; N
         return Ok([0.0; N]);
     }
     if v.len() != N {
-        return Err(Error::Invalid(format!(
+        return Err(Error::Request(format!(
             "`{what}` has {} values but {} has {N} joints",
             v.len(),
             clip(name)
@@ -564,7 +573,7 @@ fn run_n<const N: usize>(interp: &Interpreter, cfg: &Config) -> Result<Summary> 
     if cfg.controller == ControllerKind::ComputedTorque
         && !(cfg.ref_amplitude.is_finite() && cfg.ref_freq.is_finite() && cfg.omega_n > 0.0)
     {
-        return Err(Error::Invalid(
+        return Err(Error::Request(
             "the computed-torque reference needs a finite amplitude and frequency and a gain > 0"
                 .into(),
         ));
@@ -624,7 +633,7 @@ fn non_finite_cell(column: &str, what: &str, x: f64, t: f64) -> Error {
     } else {
         ""
     };
-    Error::Invalid(format!(
+    Error::Overflow(format!(
         "simulation stopped: `{column}` ({what}) is {} at t = {} s{origin}: the value does not \
          fit in f64; the state or the description's values are too large (nothing was written)",
         num(x),
@@ -779,10 +788,17 @@ fn record<M: Model<N>, const N: usize>(
         });
         let plot_file = AtomicFile::create(path)?;
         plot_svg(plot_file.path(), name, &ts, &panels).map_err(|e| match e {
-            Error::Invalid(m) => Error::Invalid(m.replace(
+            Error::Overflow(m) => Error::Overflow(m.replace(
                 &plot_file.path().display().to_string(),
                 &path.display().to_string(),
             )),
+            Error::Write { path: p, source } => Error::Write {
+                path: p.replace(
+                    &plot_file.path().display().to_string(),
+                    &path.display().to_string(),
+                ),
+                source,
+            },
             other => other,
         })?;
         csv_file.commit()?;

@@ -7,8 +7,8 @@
 //! The case counts are kept small so that the suite runs in seconds in a debug build;
 //! `PROPTEST_CASES=1000 cargo test -p dyngen-cli --test all fuzz::` fuzzes longer.
 
-use dyngen::codegen::{self, expand::expand, Options};
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::codegen::{self, expand::expand};
+use dyngen::{Robot, SymbolicModel};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -317,7 +317,7 @@ fn urdf() -> impl Strategy<Value = String> {
 /// Loads `text` as `file`; for what loads, derives the model and generates code when the
 /// robot is small, and expands the macro on it from a scratch directory.
 fn drive(file: &str, text: &str, deep: bool) {
-    let opts = LoadOptions::default();
+    let opts = dyngen::Config::new();
     let r = guarded("Robot::from_text", text, Duration::from_secs(10), || {
         Robot::from_text(file, text, &opts)
     });
@@ -358,7 +358,7 @@ fn drive(file: &str, text: &str, deep: bool) {
         SymbolicModel::new(&robot);
     });
     let _ = guarded("codegen::generate", text, Duration::from_secs(60), || {
-        codegen::generate(&robot, &Options::default())
+        codegen::generate(&robot, &dyngen::Config::new())
     });
 }
 

@@ -2,7 +2,7 @@
 //! geometric and the ZYZ analytical Jacobian: finite differences, B_A computed both ways, the
 //! operational-space equation along the joint dynamics, and singular configurations.
 
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_cli::simulate::Interpreter;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::linalg::{mat_mul, mat_vec, transpose, Lu};
@@ -13,7 +13,7 @@ use dyngen_rt::Model;
 
 fn puma() -> Interpreter {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
-    let r = Robot::from_file(path, &LoadOptions::default()).unwrap();
+    let r = Robot::from_file(path, &Config::new()).unwrap();
     Interpreter::new(&r).unwrap()
 }
 

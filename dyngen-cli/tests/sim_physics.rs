@@ -2,7 +2,7 @@
 //! conservation without torque and friction, dissipation with viscous friction, the energy
 //! balance, and computed-torque tracking on the nominal model.
 
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_cli::simulate::Interpreter;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{ComputedTorque, CosineSwing, Passive, Reference, SimOptions, Simulator};
@@ -10,12 +10,12 @@ use dyngen_rt::Model;
 
 fn robot(name: &str, set: &[(&str, &str)]) -> Interpreter {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    let opts = LoadOptions {
-        set: set
-            .iter()
-            .map(|(a, b)| (a.to_string(), b.to_string()))
-            .collect(),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        for (n, v) in set {
+            conf.value(*n, *v);
+        }
+        conf
     };
     Interpreter::new(&Robot::from_file(&path, &opts).unwrap()).unwrap()
 }

@@ -10,7 +10,7 @@
 mod out;
 
 use dyngen::identify::{identify, Sample};
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_cli::simulate::{plot_svg, Panel};
 use dyngen_rt::sim::{ComputedTorque, SimOptions, Simulator};
 use generated_examples::puma560;
@@ -93,7 +93,7 @@ fn main() {
         .collect();
     let robot = Robot::from_file(
         concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml"),
-        &LoadOptions::default(),
+        &Config::new(),
     )
     .expect("robot");
     let truth = puma560::PIB;

@@ -1,11 +1,11 @@
 //! Prints the base-parameter count of robots and the time to derive Y and π_b.
 use dyngen::model::regressor::Regressor;
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use std::time::Instant;
 fn main() {
     for arg in std::env::args().skip(1) {
         let t = Instant::now();
-        let r = Robot::from_file(&arg, &LoadOptions::default()).unwrap();
+        let r = Robot::from_file(&arg, &Config::new()).unwrap();
         let reg = Regressor::new(&r);
         let t1 = t.elapsed();
         let base = reg.base_params();

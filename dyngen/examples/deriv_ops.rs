@@ -1,11 +1,11 @@
 //! Operation counts of the derivative functions, split by output block: `deriv_ops ROBOT.yaml`.
 use dyngen::ir::Func;
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 fn main() {
     let path = std::env::args()
         .nth(1)
         .expect("usage: deriv_ops ROBOT.yaml");
-    let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_file(&path, &Config::new()).expect("loads");
     let lw = dyngen::lower::lower(&r).expect("lowers");
     let n = lw.n;
     for f in &lw.functions {

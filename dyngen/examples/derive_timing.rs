@@ -1,9 +1,9 @@
 //! Quick timing of the derivation (benchmarks proper live in benches/).
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use std::time::Instant;
 fn main() {
     for arg in std::env::args().skip(1) {
-        let r0 = Robot::from_file(&arg, &LoadOptions::default()).unwrap();
+        let r0 = Robot::from_file(&arg, &Config::new()).unwrap();
         for sym in [false, true] {
             let t = Instant::now();
             let r = if sym {

@@ -1,9 +1,9 @@
 //! Phase timings of the derivation, for profiling.
-use dyngen::{model::lagrange, LoadOptions, Robot};
+use dyngen::{model::lagrange, Config, Robot};
 use std::time::Instant;
 fn main() {
     for arg in std::env::args().skip(1) {
-        let r = Robot::from_file(&arg, &LoadOptions::default()).unwrap();
+        let r = Robot::from_file(&arg, &Config::new()).unwrap();
         let t = Instant::now();
         let b = lagrange::inertia_matrix(&r);
         let n = r.n();

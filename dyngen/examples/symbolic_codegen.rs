@@ -3,15 +3,15 @@
 //! also writes the generated source.
 //!
 //! `cargo run --release -p dyngen --example symbolic_codegen -- robots/puma560.yaml [--rigid] [-o out.rs]`
-use dyngen::codegen::{self, Options};
-use dyngen::{LoadOptions, Robot};
+use dyngen::codegen;
+use dyngen::{Config, Robot};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let path = args
         .first()
         .expect("usage: symbolic_codegen ROBOT [--rigid] [-o FILE]");
-    let mut r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    let mut r = Robot::from_file(path, &Config::new()).expect("loads");
     if args.iter().any(|a| a == "--rigid") {
         r = r.rigid();
     }
@@ -30,7 +30,7 @@ fn main() {
         );
     }
     if let Some(k) = args.iter().position(|a| a == "-o") {
-        let src = codegen::source_of(&lw, &r, &Options::default()).expect("emits");
+        let src = codegen::source_of(&lw, &r, &dyngen::Config::new()).expect("emits");
         std::fs::write(&args[k + 1], src).expect("writes");
     }
 }

@@ -1,12 +1,15 @@
 //! Phase timings on a URDF chain: `urdf_timing FILE TIP [ROOT]`.
-use dyngen::{model::regressor::Regressor, print, LoadOptions, Robot, SymbolicModel};
+use dyngen::{model::regressor::Regressor, print, Config, Robot, SymbolicModel};
 use std::time::Instant;
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let o = LoadOptions {
-        tip: Some(a[1].clone()),
-        root: a.get(2).cloned(),
-        ..Default::default()
+    let o = {
+        let mut conf = Config::new();
+        conf.tip(a[1].clone());
+        if let Some(x) = a.get(2).cloned() {
+            conf.root(x);
+        }
+        conf
     };
     let t = Instant::now();
     let r = Robot::from_file(&a[0], &o).unwrap();

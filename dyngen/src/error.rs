@@ -104,7 +104,7 @@ pub enum Error {
     Unbound(String),
     /// Settings of a run that cannot be used: each names its setting, as the face that gave
     /// them spells it (see [`crate::Config::validate`]).
-    Settings(Vec<crate::SettingError>),
+    Settings(Vec<crate::config::SettingError>),
     /// A request that does not fit the model or the tool: an option out of its range, a
     /// state or sample of the wrong length or not finite, outputs that clash with inputs.
     Request(String),

@@ -12,7 +12,7 @@
 //!
 //! ```
 //! use dyngen::identify::{excitation_samples, identify, Excitation};
-//! use dyngen::{LoadOptions, Robot};
+//! use dyngen::{Config, Robot};
 //! let yaml = r#"
 //! name: pendulum
 //! dh: standard
@@ -21,7 +21,7 @@
 //! links:
 //!   - { joint: revolute, a: 1, alpha: 0, d: 0, theta: 0, mass: 2, com: [-0.5, 0, 0], inertia: [0, 0.1, 0.1, 0, 0, 0] }
 //! "#;
-//! let robot = Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).unwrap();
+//! let robot = Robot::from_yaml("pendulum.yaml", yaml, &Config::default()).unwrap();
 //! let samples = excitation_samples(&robot, &Excitation::default(), 10.0, 10.0, 0.0).unwrap();
 //! let id = identify(&robot, &samples).unwrap();
 //! // Frame 1 is at the tip (a = 1), so M1 is regrouped: ZZR1 = ZZ1 − a²·M1 = 0.6 − 2 = −1.4,

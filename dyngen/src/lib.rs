@@ -3,7 +3,7 @@
 //! Exact symbolic dynamics of serial manipulators from a Denavit–Hartenberg description.
 //!
 //! ```
-//! use dyngen::{LoadOptions, SymbolicModel, Robot};
+//! use dyngen::{Config, SymbolicModel, Robot};
 //! let yaml = r#"
 //! name: pendulum
 //! dh: standard
@@ -12,7 +12,7 @@
 //! links:
 //!   - { joint: revolute, a: l, alpha: 0, d: 0, theta: 0, mass: m, com: [0, 0, 0], inertia: [0, 0, I, 0, 0, 0] }
 //! "#;
-//! let robot = Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).unwrap();
+//! let robot = Robot::from_yaml("pendulum.yaml", yaml, &Config::new()).unwrap();
 //! let model = SymbolicModel::new(&robot);
 //! assert_eq!(model.b[0][0], robot.formula("m*l^2 + I").unwrap());
 //! assert_eq!(model.g[0], robot.formula("m*g*l*c1").unwrap());
@@ -23,6 +23,7 @@
 extern crate proc_macro;
 
 pub mod codegen;
+mod config;
 mod emit;
 pub mod error;
 #[cfg(feature = "identify")]
@@ -35,15 +36,14 @@ pub mod poly;
 pub mod print;
 pub mod read;
 pub mod robot;
-pub mod settings;
 pub mod spatial;
 pub mod symbols;
 
-pub use codegen::run::{Options, SettingError};
+pub use codegen::driver::generate;
+pub use config::{Config, Face, Setting, SettingError};
 pub use error::{Diagnostic, Error, Pos, Result};
 pub use model::kinematics::Kinematics;
 pub use model::lagrange::SymbolicModel;
 pub use poly::{Monomial, Poly, Var, Q};
-pub use robot::{LoadOptions, Robot};
-pub use settings::Face;
+pub use robot::Robot;
 pub use symbols::{Role, Symbols};

@@ -2,8 +2,8 @@
 //! unlucky descriptions end in an error with a position and a hint, never a panic, an abort
 //! (stack overflow) or unbounded work.
 
-use dyngen::codegen::{self, expand::expand, Builder, Options, Scalar};
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::codegen::{self, expand::expand, Scalar};
+use dyngen::{Config, Robot, SymbolicModel};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
@@ -40,7 +40,7 @@ fn at_line(text: &str, needle: &str) -> String {
 }
 
 fn load(text: &str) -> dyngen::Result<Robot> {
-    Robot::from_yaml("arm.yaml", text, &LoadOptions::default())
+    Robot::from_yaml("arm.yaml", text, &Config::new())
 }
 
 /// A fresh scratch directory under the system's temporary directory.
@@ -57,15 +57,16 @@ fn no_panic<T>(what: &str, f: impl FnOnce() -> T) -> T {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| panic!("{what}: panicked"))
 }
 
-/// Generation through every face — `generate` (f64, f32 and generic), the Builder and the macro's
+/// Generation through every face — `generate` (f64, f32 and generic), `Config::source_text` and the macro's
 /// `expand` — ends in an error containing all of `want`, without a panic.
 #[track_caller]
 fn generation_fails(text: &str, want: &[&str]) {
     let robot = load(text).expect("loads");
     for scalar in [Scalar::F64, Scalar::F32, Scalar::Generic] {
-        let opts = Options {
-            scalar,
-            ..Options::default()
+        let opts = {
+            let mut conf = Config::new().clone();
+            conf.scalar(scalar);
+            conf
         };
         let e = no_panic("generate", || codegen::generate(&robot, &opts))
             .expect_err("generation must fail")
@@ -76,9 +77,11 @@ fn generation_fails(text: &str, want: &[&str]) {
     }
     let dir = scratch("gen");
     std::fs::write(dir.join("arm.yaml"), text).expect("write");
-    let e = no_panic("Builder", || Builder::new(dir.join("arm.yaml")).source())
-        .expect_err("Builder must fail")
-        .to_string();
+    let e = no_panic("Config::source_text", || {
+        Config::new().source_text(dir.join("arm.yaml"))
+    })
+    .expect_err("Config::source_text must fail")
+    .to_string();
     for w in want {
         assert!(e.contains(w), "`{w}` not in: {e}");
     }
@@ -113,7 +116,7 @@ fn overflowing_constants_are_errors_not_panics() {
     // The constant is shown in scientific notation, with the function it is in.
     let e = codegen::generate(
         &load(&arm("1e308", "2", "0.5", "", "")).unwrap(),
-        &Options::default(),
+        &Config::new(),
     )
     .unwrap_err()
     .to_string();
@@ -122,7 +125,7 @@ fn overflowing_constants_are_errors_not_panics() {
     assert!(e.len() < 600, "{e}");
     let e = codegen::generate(
         &load(&arm("1", "1e-200", "1e-200", "", "")).unwrap(),
-        &Options::default(),
+        &Config::new(),
     )
     .unwrap_err()
     .to_string();
@@ -133,11 +136,12 @@ fn overflowing_constants_are_errors_not_panics() {
 fn f32_range_is_checked_for_f32_output() {
     let robot = load(&arm("1e39", "1", "0.5", "", "")).expect("loads");
     // f64 is fine ...
-    codegen::generate(&robot, &Options::default()).expect("f64 holds 1e39");
+    codegen::generate(&robot, &Config::new()).expect("f64 holds 1e39");
     // ... f32 is not: an error naming the function and the entry, not a panic.
-    let opts = Options {
-        scalar: Scalar::F32,
-        ..Options::default()
+    let opts = {
+        let mut conf = Config::new().clone();
+        conf.scalar(Scalar::F32);
+        conf
     };
     let e = no_panic("generate f32", || codegen::generate(&robot, &opts))
         .expect_err("f32 cannot hold 1e39")
@@ -163,7 +167,7 @@ fn underflowing_values_are_errors() {
     let e = no_panic("generate", || {
         codegen::generate(
             &load(&arm("1e-200", "1e-200", "1e-200", "", "")).expect("loads"),
-            &Options::default(),
+            &Config::new(),
         )
     })
     .expect_err("underflow")
@@ -183,12 +187,10 @@ fn urdf_overflow_is_an_error() {
     <origin xyz="1e400 0 0"/><axis xyz="0 0 1"/></joint>
 </robot>"#;
     let r = no_panic("URDF load", || {
-        Robot::from_text("r.urdf", urdf, &LoadOptions::default())
+        Robot::from_text("r.urdf", urdf, &Config::new())
     });
     if let Ok(robot) = r {
-        let e = no_panic("generate", || {
-            codegen::generate(&robot, &Options::default())
-        });
+        let e = no_panic("generate", || codegen::generate(&robot, &Config::new()));
         assert!(e.is_err(), "1e400 generated code");
     }
 }
@@ -278,7 +280,7 @@ fn non_utf8_files_are_errors_at_the_first_invalid_byte() {
     let at = yaml.iter().position(|&b| b == b'\n').unwrap() + 1 + 4;
     yaml[at] = 0xe9;
     std::fs::write(dir.join("arm.yaml"), &yaml).expect("write");
-    let e = Robot::from_file(dir.join("arm.yaml"), &LoadOptions::default())
+    let e = Robot::from_file(dir.join("arm.yaml"), &Config::new())
         .expect_err("not UTF-8")
         .to_string();
     assert!(e.contains("arm.yaml:2:5"), "{e}");
@@ -286,7 +288,7 @@ fn non_utf8_files_are_errors_at_the_first_invalid_byte() {
     assert!(e.contains("0xe9"), "{e}");
     let urdf = b"<robot name=\"r\">\n  <link name=\"b\xc3\xa9\xff\"/>\n</robot>\n";
     std::fs::write(dir.join("r.urdf"), urdf).expect("write");
-    let e = Robot::from_file(dir.join("r.urdf"), &LoadOptions::default())
+    let e = Robot::from_file(dir.join("r.urdf"), &Config::new())
         .expect_err("not UTF-8")
         .to_string();
     // Columns count characters: `  <link name="bé` is 16 characters.
@@ -413,7 +415,7 @@ fn high_powers_in_values_do_not_overflow_the_model() {
     no_panic("model", || SymbolicModel::new(&r));
     // Generation either succeeds with code that parses, or refuses with a message (a
     // constant out of range): never a panic.
-    match no_panic("generate", || codegen::generate(&r, &Options::default())) {
+    match no_panic("generate", || codegen::generate(&r, &Config::new())) {
         Ok(code) => {
             syn::parse_file(&code).expect("generated code parses");
         }
@@ -431,7 +433,7 @@ fn high_powers_in_values_do_not_overflow_the_model() {
 // Issue 28, class 1: a parameter named `self` made `generate` panic in the identifier
 // constructor (exit 101) while `print` and `eval` accepted the file. Each of the five names that
 // cannot be a Rust identifier, not even a raw one, is an error where it is declared, on every
-// face (reading, `generate`, the Builder, the macro).
+// face (reading, `generate`, `Config::source_text`, the macro).
 #[test]
 fn names_that_cannot_be_identifiers_are_errors_where_declared() {
     for name in ["self", "Self", "super", "crate", "_"] {
@@ -446,8 +448,8 @@ fn names_that_cannot_be_identifiers_are_errors_where_declared() {
         let dir = scratch(&format!("ident-{}", name.len()));
         let file = dir.join("arm.yaml");
         std::fs::write(&file, &text).expect("write");
-        let b = no_panic("Builder", || Builder::new(&file).source())
-            .expect_err("Builder must fail")
+        let b = no_panic("Config::source_text", || Config::new().source_text(&file))
+            .expect_err("Config::source_text must fail")
             .to_string();
         assert!(b.contains(&format!("parameter name `{name}`")), "{b}");
         let out = no_panic("expand", || {
@@ -459,8 +461,7 @@ fn names_that_cannot_be_identifiers_are_errors_where_declared() {
     }
     // Keywords that are raw identifiers stay accepted, as `r#fn`, `r#match` fields.
     let text = arm("\"fn + match\"", "1", "0.5", "", "  fn: ~\n  match: ~\n");
-    let code =
-        codegen::generate(&load(&text).expect("loads"), &Options::default()).expect("generates");
+    let code = codegen::generate(&load(&text).expect("loads"), &Config::new()).expect("generates");
     assert!(code.contains("pub r#fn: f64"), "{code}");
     syn::parse_file(&code).expect("parses");
 }
@@ -470,9 +471,10 @@ fn names_that_cannot_be_identifiers_are_errors_where_declared() {
 fn module_names_that_shadow_crates_are_refused() {
     let robot = load(&arm("1", "1", "0.5", "", "")).expect("loads");
     for name in ["core", "std", "alloc", "dyngen_rt", "libm"] {
-        let opts = Options {
-            module: Some(name.to_string()),
-            ..Options::default()
+        let opts = {
+            let mut conf = Config::new().clone();
+            conf.module(name);
+            conf
         };
         let e = codegen::generate(&robot, &opts)
             .expect_err("refused")
@@ -481,8 +483,9 @@ fn module_names_that_shadow_crates_are_refused() {
             e.contains(&format!("`{name}` would shadow the crate")),
             "{e}"
         );
-        let mut o = dyngen::Options::new(dyngen::Face::Macro);
-        let e = o.set("module", name).expect_err("refused").to_string();
+        let mut o = Config::new();
+        o.face(dyngen::Face::Macro);
+        let e = o.setting("module", name).expect_err("refused").to_string();
         assert!(
             e.contains(&format!("`module = {name}`")) && e.contains("shadow"),
             "{e}"
@@ -522,7 +525,7 @@ fn item_names(code: &str) -> Vec<String> {
 fn outside_text_never_becomes_code() {
     let text = arm("1", "1", "0.5", "", "");
     let robot = load(&text).expect("loads");
-    let plain = codegen::generate(&robot, &Options::default()).expect("generates");
+    let plain = codegen::generate(&robot, &Config::new()).expect("generates");
     let expected = item_names(&plain);
     assert!(
         expected.contains(&"fn inverse_dynamics".to_string()),
@@ -539,9 +542,10 @@ fn outside_text_never_becomes_code() {
         "x.yaml\n#![no_std]\nmod injected {}",
     ];
     for name in hostile {
-        let opts = Options {
-            source: name.to_string(),
-            ..Options::default()
+        let opts = {
+            let mut conf = Config::new().clone();
+            conf.source(name.to_string());
+            conf
         };
         let code = codegen::generate(&robot, &opts).expect("generates");
         let first = code.lines().next().expect("a header");
@@ -551,14 +555,14 @@ fn outside_text_never_becomes_code() {
         );
         assert!(first.ends_with("— do not edit"), "{first:?}");
         assert_eq!(item_names(&code), expected, "{name:?}:\n{code}");
-        // The same through a real file of that name, by the Builder (where the file system
+        // The same through a real file of that name, by `Config::source_text` (where the file system
         // allows the name).
         let dir = scratch("names");
         let file = dir.join(name.replace('/', "_"));
         if std::fs::write(&file, &text).is_ok() {
-            let code = Builder::new(&file)
+            let code = Config::new()
                 .module("arm")
-                .source()
+                .source_text(&file)
                 .expect("generates");
             assert_eq!(item_names(&code), expected, "{name:?}");
             let _ = std::fs::remove_file(&file);
@@ -573,7 +577,7 @@ fn outside_text_never_becomes_code() {
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
     <origin xyz="0 0 0"/><axis xyz="0 0 1"/></joint>
 </robot>"#;
-    let r = Robot::from_text("arm.urdf", urdf, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_text("arm.urdf", urdf, &Config::new()).expect("loads");
     assert!(
         r.name()
             .chars()
@@ -581,7 +585,7 @@ fn outside_text_never_becomes_code() {
         "{:?}",
         r.name()
     );
-    let code = codegen::generate(&r, &Options::default()).expect("generates");
+    let code = codegen::generate(&r, &Config::new()).expect("generates");
     let names = item_names(&code);
     assert_eq!(names.first(), Some(&format!("mod {}", r.name())));
     assert!(!names.iter().any(|n| n == "fn injected"), "{names:?}");
@@ -592,10 +596,10 @@ fn outside_text_never_becomes_code() {
             r#"name="arm""#,
             1,
         ),
-        &LoadOptions::default(),
+        &Config::new(),
     )
     .expect("loads");
     let plain_names =
-        item_names(&codegen::generate(&urdf_plain, &Options::default()).expect("generates"));
+        item_names(&codegen::generate(&urdf_plain, &Config::new()).expect("generates"));
     assert_eq!(names[1..], plain_names[1..]);
 }

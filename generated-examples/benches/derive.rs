@@ -2,7 +2,7 @@
 //! and a synthetic chain, with numeric and with fully symbolic inertial parameters.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -56,7 +56,7 @@ fn derive(c: &mut Criterion) {
         let text = std::fs::read_to_string(robot_file(name)).expect("robot file");
         g.bench_with_input(BenchmarkId::new("numeric", name), &text, |b, text| {
             b.iter(|| {
-                let r = Robot::from_yaml(name, text, &LoadOptions::default()).expect("loads");
+                let r = Robot::from_yaml(name, text, &Config::new()).expect("loads");
                 black_box(SymbolicModel::new(&r))
             })
         });
@@ -65,7 +65,7 @@ fn derive(c: &mut Criterion) {
             &text,
             |b, text| {
                 b.iter(|| {
-                    let r = Robot::from_yaml(name, text, &LoadOptions::default())
+                    let r = Robot::from_yaml(name, text, &Config::new())
                         .expect("loads")
                         .with_symbolic_inertials();
                     black_box(SymbolicModel::new(&r))
@@ -86,7 +86,7 @@ fn derive(c: &mut Criterion) {
     for (label, n, text) in chains.into_iter().chain(sparse) {
         g.bench_with_input(BenchmarkId::new(label, n), &text, |b, text| {
             b.iter(|| {
-                let r = Robot::from_yaml("chain", text, &LoadOptions::default()).expect("loads");
+                let r = Robot::from_yaml("chain", text, &Config::new()).expect("loads");
                 black_box(SymbolicModel::new(&r))
             })
         });
@@ -101,7 +101,7 @@ fn regressor(c: &mut Criterion) {
         let text = std::fs::read_to_string(robot_file(name)).expect("robot file");
         g.bench_with_input(BenchmarkId::from_parameter(name), &text, |b, text| {
             b.iter(|| {
-                let r = Robot::from_yaml(name, text, &LoadOptions::default()).expect("loads");
+                let r = Robot::from_yaml(name, text, &Config::new()).expect("loads");
                 let reg = dyngen::model::regressor::Regressor::new(&r);
                 black_box(reg.base_params())
             })

@@ -8,7 +8,7 @@
 //! `cargo bench -p generated-examples --features bench --bench dynamics -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_tests::RefRobot;
 use generated_examples::{panda, puma560};
 use rand::{Rng, SeedableRng};
@@ -18,7 +18,7 @@ use reference::Reference;
 
 fn oracle_of(name: &str) -> RefRobot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    let robot = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    let robot = Robot::from_file(path, &Config::new()).expect("loads");
     let vals = robot.param_values(&[]).expect("numeric robot");
     RefRobot::new(&robot, &vals)
 }

@@ -5,9 +5,9 @@
 //! `cargo bench -p generated-examples --features bench --bench growth`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dyngen::codegen::{self, Options};
+use dyngen::codegen;
 use dyngen::ir::Func;
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use std::time::Instant;
 
 const NS: [usize; 4] = [6, 12, 20, 30];
@@ -23,12 +23,12 @@ const FUNCS: [Func; 7] = [
 
 fn chain(n: usize) -> Robot {
     let yaml = dyngen_tests::chain_yaml(n);
-    Robot::from_text(&format!("chain{n}.yaml"), &yaml, &LoadOptions::default()).expect("loads")
+    Robot::from_text(&format!("chain{n}.yaml"), &yaml, &Config::new()).expect("loads")
 }
 
 fn module(r: &Robot) -> String {
     let lw = dyngen::lower::lower(r).expect("lowers");
-    codegen::source_of(&lw, r, &Options::default()).expect("emits")
+    codegen::source_of(&lw, r, &dyngen::Config::new()).expect("emits")
 }
 
 fn growth(c: &mut Criterion) {

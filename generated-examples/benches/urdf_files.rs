@@ -7,7 +7,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::model::numeric::{Evaluator, State};
 use dyngen::print::{render, render_steps, Format, Part, Printout};
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -61,10 +61,13 @@ const CHAINS: &[(&str, &str, Option<&str>, &str)] = &[
 
 fn load(file: &str, tip: &str, root: Option<&str>) -> Robot {
     let path = format!("{}/../../shared/urdf/{file}", env!("CARGO_MANIFEST_DIR"));
-    let opts = LoadOptions {
-        tip: Some(tip.to_string()),
-        root: root.map(str::to_string),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        conf.tip(tip);
+        if let Some(x) = root.map(str::to_string) {
+            conf.root(x);
+        }
+        conf
     };
     Robot::from_file(path, &opts).expect("loads")
 }

@@ -6,7 +6,7 @@
 //! forward_dynamics(inverse_dynamics(q̈)) = q̈), J, J̇q̇ (Richardson-extrapolated central
 //! differences of the reference J along q̇), pose, kinetic and potential energy.
 
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_rt::Model;
 use dyngen_tests::{rel_err, RefRobot};
 use generated_examples as ge;
@@ -23,7 +23,7 @@ fn load(name: &str) -> Robot {
         None => format!("{name}.yaml"),
     };
     let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
-    Robot::from_file(path, &LoadOptions::default()).expect("loads")
+    Robot::from_file(path, &Config::new()).expect("loads")
 }
 
 #[track_caller]

@@ -5,7 +5,7 @@
 
 use dyngen::model::numeric::{evaluate, State};
 use dyngen::robot::Keep;
-use dyngen::{Diagnostic, Error, LoadOptions, Pos, Robot, SymbolicModel};
+use dyngen::{Config, Diagnostic, Error, Pos, Robot, SymbolicModel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::HashSet;
@@ -50,7 +50,7 @@ fn edit(from: &str, to: &str) -> String {
 }
 
 fn load(text: &str) -> dyngen::Result<Robot> {
-    Robot::from_yaml(FILE, text, &LoadOptions::default())
+    Robot::from_yaml(FILE, text, &Config::new())
 }
 
 /// The diagnostic of a description that must be rejected.
@@ -666,8 +666,8 @@ fn numeric_robot() -> Robot {
 #[track_caller]
 fn invalid(e: dyngen::Result<impl std::fmt::Debug>) -> String {
     match e {
-        Err(Error::Invalid(m)) => m,
-        other => panic!("expected Error::Invalid, got {other:?}"),
+        Err(Error::Request(m)) => m,
+        other => panic!("expected Error::Request, got {other:?}"),
     }
 }
 
@@ -773,7 +773,7 @@ fn set_of_an_unknown_parameter() {
 
 fn planar2() -> (Robot, SymbolicModel) {
     let path = format!("{}/../robots/planar2.yaml", env!("CARGO_MANIFEST_DIR"));
-    let r = Robot::from_file(path, &LoadOptions::default()).expect("planar2 loads");
+    let r = Robot::from_file(path, &Config::new()).expect("planar2 loads");
     let m = SymbolicModel::new(&r);
     (r, m)
 }
@@ -808,14 +808,14 @@ fn free_symbol_left_unset_in_eval() {
             .map(|n| (n.clone(), "0.5".to_string()))
             .collect();
         let path = format!("{}/../robots/planar2.yaml", env!("CARGO_MANIFEST_DIR"));
-        let r = Robot::from_file(
-            path,
-            &LoadOptions {
-                keep: Keep::None,
-                set,
-                ..LoadOptions::default()
-            },
-        )
+        let r = Robot::from_file(path, &{
+            let mut conf = Config::new();
+            conf.keep(Keep::None);
+            for (n, v) in set {
+                conf.value(n, v);
+            }
+            conf
+        })
         .unwrap();
         let m = SymbolicModel::new(&r);
         let p = r.param_values(&[]).unwrap();
@@ -1168,7 +1168,7 @@ fn fuzz_file(name: &str, original: &str, cases: usize, seed: u64) -> (usize, usi
         }
         let label = format!("fuzz/{name}");
         let loaded = catch_unwind(AssertUnwindSafe(|| {
-            Robot::from_yaml(&label, &text, &LoadOptions::default())
+            Robot::from_yaml(&label, &text, &Config::new())
         }))
         .unwrap_or_else(|_| {
             panic!("{name} case {case}: Robot::from_yaml panicked on this input:\n{text}")
@@ -1374,28 +1374,32 @@ fn urdf_options_on_yaml_are_errors() {
     use dyngen::Face;
     for (opts, spelled) in [
         (
-            LoadOptions {
-                tip: Some("l2".into()),
-                ..LoadOptions::default()
+            {
+                let mut conf = Config::new();
+                conf.tip("l2");
+                conf
             },
-            ["--tip LINK", "tip = \"LINK\"", "Builder::tip(\"LINK\")"],
+            ["--tip LINK", "tip = \"LINK\"", "Config::tip(\"LINK\")"],
         ),
         (
-            LoadOptions {
-                root: Some("l1".into()),
-                ..LoadOptions::default()
+            {
+                let mut conf = Config::new();
+                conf.root("l1");
+                conf
             },
-            ["--root LINK", "root = \"LINK\"", "Builder::root(\"LINK\")"],
+            ["--root LINK", "root = \"LINK\"", "Config::root(\"LINK\")"],
         ),
         (
-            LoadOptions {
-                lock: vec![("j1".into(), "0".into())],
-                ..LoadOptions::default()
+            {
+                let mut conf = Config::new();
+                conf.lock("j1", "0");
+
+                conf
             },
             [
                 "--lock JOINT=VALUE",
                 "lock = \"JOINT=VALUE\"",
-                "Builder::lock(\"JOINT\", \"VALUE\")",
+                "Config::lock(\"JOINT\", \"VALUE\")",
             ],
         ),
     ] {
@@ -1403,9 +1407,10 @@ fn urdf_options_on_yaml_are_errors() {
             .into_iter()
             .zip(spelled)
         {
-            let opts = LoadOptions {
-                face,
-                ..opts.clone()
+            let opts = {
+                let mut conf = opts.clone();
+                conf.face(face);
+                conf
             };
             let e = Robot::from_yaml(FILE, VALID, &opts)
                 .err()

@@ -2,7 +2,7 @@
 //! h_iii ≡ 0, C q̇ ≡ Σ_jk h_ijk q̇_k q̇_j, g = ∂U/∂q, T = ½ q̇ᵀBq̇; and numerically B ≻ 0.
 
 use dyngen::model::numeric::{Binding, State};
-use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
+use dyngen::{Config, Poly, Robot, SymbolicModel};
 use rand::{Rng, SeedableRng};
 
 fn robots() -> Vec<Robot> {
@@ -13,7 +13,7 @@ fn robots() -> Vec<Robot> {
     );
     paths
         .iter()
-        .map(|p| Robot::from_file(p, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}")))
+        .map(|p| Robot::from_file(p, &Config::new()).unwrap_or_else(|e| panic!("{e}")))
         .collect()
 }
 

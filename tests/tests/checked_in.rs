@@ -1,20 +1,20 @@
 //! The checked-in generated modules (`generated-examples/generated/`, what `dyngen generate
 //! robots/NAME.yaml` prints) compiled as a user's crate compiles them: included in this std
 //! target, where CI's `cargo clippy --all-targets -- -D warnings` lints them as it lints a
-//! crate that includes a module written by `dyngen generate` or `Builder` (the macro's output
+//! crate that includes a module written by `dyngen generate` or `Config::write_to_out_dir` (the macro's output
 //! is not linted). Their τ agrees with the independent Newton–Euler reference.
 
 include!("../../generated-examples/generated/planar2.rs");
 include!("../../generated-examples/generated/puma560.rs");
 
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_tests::{assert_close, RefRobot};
 use rand::{Rng, SeedableRng};
 
 #[test]
 fn checked_in_puma560_is_the_reference() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
-    let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_file(path, &Config::new()).expect("loads");
     let reference = RefRobot::new(&r, &r.param_values(&[]).expect("values"));
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     for _ in 0..100 {

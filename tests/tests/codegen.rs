@@ -2,22 +2,23 @@
 //! contract, and expression graphs that agree with the independent f64 reference (the graphs
 //! are evaluated directly, without compiling the emitted code).
 
-use dyngen::codegen::{self, Options};
+use dyngen::codegen;
 use dyngen::ir::{EvalInput, Function, Lowered};
 use dyngen::model::numeric::{Binding, State};
-use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
+use dyngen::{Config, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, scale_of, RefRobot};
 use rand::{Rng, SeedableRng};
 
 fn load(name: &str) -> Robot {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/").to_string() + name + ".yaml";
-    Robot::from_file(path, &LoadOptions::default()).expect("loads")
+    Robot::from_file(path, &Config::new()).expect("loads")
 }
 
-fn opts(source: &str) -> Options {
-    Options {
-        source: source.to_string(),
-        ..Options::default()
+fn opts(source: &str) -> Config {
+    {
+        let mut conf = Config::new().clone();
+        conf.source(source.to_string());
+        conf
     }
 }
 
@@ -118,7 +119,7 @@ fn every_module_has_each_listed_function_once() {
             (lw.pi.func, lw.pib.func),
             (Func::StandardParameters, Func::BaseParameterValues)
         );
-        let code = codegen::source_of(&lw, &r, &Options::default()).expect("emits");
+        let code = codegen::source_of(&lw, &r, &Config::new()).expect("emits");
         for f in &lw.functions {
             assert!(
                 code.contains(&format!("pub fn {}(", f.name())),
@@ -161,10 +162,13 @@ fn graph_only_chains_agree_with_the_reference() {
         ),
         ("tiago.urdf", "arm_tool_link", Some("torso_lift_link")),
     ] {
-        let o = LoadOptions {
-            tip: Some(tip.to_string()),
-            root: root.map(str::to_string),
-            ..Default::default()
+        let o = {
+            let mut conf = Config::new();
+            conf.tip(tip);
+            if let Some(x) = root.map(str::to_string) {
+                conf.root(x);
+            }
+            conf
         };
         let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
         assert!(
@@ -179,7 +183,7 @@ fn graph_only_chains_agree_with_the_reference() {
 fn graphs_agree_with_the_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     for path in robot_paths() {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         check_against_reference(&r, &mut rng, 20);
     }
 }
@@ -306,7 +310,7 @@ fn random_robots_agree_with_the_reference() {
     for k in 0..8 {
         let n = 2 + k % 6;
         let yaml = random_robot_yaml(&mut rng, n);
-        let r = Robot::from_text(&format!("random{k}.yaml"), &yaml, &LoadOptions::default())
+        let r = Robot::from_text(&format!("random{k}.yaml"), &yaml, &Config::new())
             .unwrap_or_else(|e| panic!("random robot {k} does not load: {e}\n{yaml}"));
         check_against_reference(&r, &mut rng, 5);
     }
@@ -530,13 +534,27 @@ fn planar2_generated_code_snapshot() {
 #[test]
 fn builder_writes_the_same_module() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/planar2.yaml");
-    let b = codegen::Builder::new(path).module("two");
+    let mut b = Config::new();
+    b.module("two");
     let out = std::env::temp_dir().join(format!("dyngen-builder-{}.rs", std::process::id()));
-    b.write_to(&out).expect("writes");
+    b.write_to(path, &out).expect("writes");
     let text = std::fs::read_to_string(&out).expect("reads");
     let _ = std::fs::remove_file(&out);
     assert!(text.contains("pub mod two {"));
-    assert_eq!(text, b.source().expect("source"));
+    assert_eq!(text, b.source_text(path).expect("source"));
+    // The driver from text gives the same bytes as from the file.
+    let yaml = std::fs::read_to_string(path).expect("reads");
+    let g = dyngen::generate(
+        codegen::Source::Text {
+            label: path,
+            text: &yaml,
+        },
+        &b,
+        &mut |w| panic!("planar2 has no warnings: {w}"),
+    )
+    .expect("generates");
+    assert_eq!(g.text().expect("text"), text);
+    assert_eq!(g.robot.name(), "planar2");
 }
 
 /// Richardson-extrapolated central difference of `f` along `e` at `x`: (4 D(h/2) − D(h)) / 3
@@ -668,13 +686,12 @@ fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
 fn derivatives_agree_with_differences_of_the_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(15);
     for path in robot_paths() {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         check_derivatives(&r, &mut rng, 1000);
     }
     for k in 0..8 {
         let yaml = random_robot_yaml(&mut rng, 2 + k % 6);
-        let r = Robot::from_text(&format!("random{k}.yaml"), &yaml, &LoadOptions::default())
-            .expect("loads");
+        let r = Robot::from_text(&format!("random{k}.yaml"), &yaml, &Config::new()).expect("loads");
         check_derivatives(&r, &mut rng, 1000);
     }
 }
@@ -687,7 +704,7 @@ fn derivatives_agree_with_differences_of_the_reference() {
 fn derivatives_are_the_closed_forms_derivatives() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(16);
     for path in robot_paths() {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         let m = SymbolicModel::new(&r);
         let tau = m.tau(&r, true);
         let (n, name) = (m.n, r.name().to_string());
@@ -749,7 +766,7 @@ fn a_twenty_joint_chain_agrees_with_the_reference() {
     let r = Robot::from_text(
         "chain20.yaml",
         &dyngen_tests::chain_yaml(20),
-        &LoadOptions::default(),
+        &Config::new(),
     )
     .expect("loads");
     let mut rng = rand::rngs::StdRng::seed_from_u64(20);
@@ -780,7 +797,7 @@ fn a_long_chain_with_free_inertial_symbols_is_lowered_from_the_graphs() {
     lines[last].replace_range(c..ce, "cx");
     lines.insert(3, "params: {m5: ~, mp: ~, cx: ~}".to_string());
     let text = lines.join("\n");
-    let r = Robot::from_text("chain12p.yaml", &text, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_text("chain12p.yaml", &text, &Config::new()).expect("loads");
     let start = std::time::Instant::now();
     let lw = dyngen::lower::lower(&r).expect("lowers");
     let secs = start.elapsed().as_secs_f64();

@@ -4,7 +4,7 @@
 use dyngen::ir::graph::{Graph, Input};
 use dyngen::lower::rnea::{newton_euler, Terms};
 use dyngen::lower::Leaves;
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_tests::{rel_err, robot_paths, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -12,7 +12,7 @@ use rand::{Rng, SeedableRng};
 fn graph_newton_euler_matches_the_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     for path in robot_paths() {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         let mut vals = r.param_values(&[]).expect("values");
         // Free symbols become run-time `Params` inputs, in declaration order.
         let free: Vec<_> = r
@@ -81,7 +81,7 @@ fn graph_newton_euler_matches_the_reference() {
 fn op_counts_with_symbolic_standard_parameters() {
     for name in ["puma560", "rx90"] {
         let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-        let r0 = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+        let r0 = Robot::from_file(path, &Config::new()).expect("loads");
         let reg = dyngen::model::regressor::Regressor::new(&r0);
         let r = &reg.robot;
         let vals = r.param_values(&[]).expect("values");
@@ -126,7 +126,7 @@ fn op_counts_with_symbolic_standard_parameters() {
 #[test]
 fn generated_op_counts_with_symbolic_standard_parameters_vs_sympybotics() {
     let path = format!("{}/../robots/puma560.yaml", env!("CARGO_MANIFEST_DIR"));
-    let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_file(path, &Config::new()).expect("loads");
     let r = r.rigid().with_symbolic_inertials();
     let lw = dyngen::lower::lower(&r).expect("lowers");
     let ops: std::collections::HashMap<&str, usize> = dyngen::ir::op_counts(&lw)

@@ -3,7 +3,7 @@
 //! independent f64 reference when the fields hold the description's own values.
 
 use dyngen::ir::{EvalInput, Function, Lowered};
-use dyngen::{LoadOptions, Robot};
+use dyngen::{Config, Robot};
 use dyngen_tests::{assert_close, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -23,7 +23,7 @@ fn symbolic_inertial_functions_match_the_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     for name in ["puma560", "stanford", "scara"] {
         let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-        let r0 = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+        let r0 = Robot::from_file(path, &Config::new()).expect("loads");
         let vals = r0.param_values(&[]).expect("values");
         let reference = RefRobot::new(&r0, &vals);
         // The description's standard parameters: the values of the symbolic robot's fields.

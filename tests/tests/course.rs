@@ -1,11 +1,11 @@
 //! The course's published formulas (../shared/course/dynamics.md) are the ground truth:
 //! each is stated as text, parsed into the canonical normal form and compared exactly.
 
-use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
+use dyngen::{Config, Poly, Robot, SymbolicModel};
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    Robot::from_file(path, &LoadOptions::default()).expect("robot loads")
+    Robot::from_file(path, &Config::new()).expect("robot loads")
 }
 
 fn f(r: &Robot, s: &str) -> Poly {

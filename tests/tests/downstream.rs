@@ -4,7 +4,7 @@
 use crate::common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::model::regressor::Regressor;
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use rand::SeedableRng;
 
 /// A general joint placement with a generic constant angle (an exact (cos, sin) pair) and
@@ -42,7 +42,7 @@ links:
 
 #[test]
 fn base_parameters_of_a_generic_angle_with_an_oblique_axis() {
-    let r = Robot::from_yaml("oblique.yaml", OBLIQUE, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_yaml("oblique.yaml", OBLIQUE, &Config::new()).expect("loads");
     let reg = Regressor::new(&r);
     let base = reg.base_params();
     assert_eq!(
@@ -74,8 +74,8 @@ links:
     inertia: [0.001, 0.01, 0.01, 0, 0, 0]
     limits: {lower: -180deg, upper: 180deg, velocity: 180deg, effort: 3.14159}
 ";
-    let r = Robot::from_yaml("half_turn.yaml", text, &LoadOptions::default()).expect("loads");
-    let src = dyngen::codegen::generate(&r, &dyngen::codegen::Options::default()).expect("source");
+    let r = Robot::from_yaml("half_turn.yaml", text, &Config::new()).expect("loads");
+    let src = dyngen::codegen::generate(&r, &dyngen::Config::new()).expect("source");
     for name in ["Q_MIN", "Q_MAX", "QD_MAX", "TAU_MAX"] {
         let at = src
             .find(&format!("pub const {name}"))
@@ -99,11 +99,11 @@ gravity: [0, 0, -9.81]
 links:
   - {joint: revolute, a: 0.3, alpha: 0, d: 0, theta: 0, mass: 1, com: [-0.15, 0, 0], inertia: [0.001, 0.01, 0.01, 0, 0, 0]}
 ";
-    let r = Robot::from_yaml("fn.yaml", text, &LoadOptions::default()).expect("loads");
-    let e = dyngen::codegen::generate(&r, &dyngen::codegen::Options::default())
+    let r = Robot::from_yaml("fn.yaml", text, &Config::new()).expect("loads");
+    let e = dyngen::codegen::generate(&r, &dyngen::Config::new())
         .expect_err("`fn` cannot name a module")
         .to_string();
-    for want in ["`fn`", "keyword", "`Builder::module(\"NAME\")`"] {
+    for want in ["`fn`", "keyword", "`Config::module(\"NAME\")`"] {
         assert!(e.contains(want), "lacks `{want}`: {e}");
     }
     // The command line and the macro get their own spelling of the setting.
@@ -111,18 +111,20 @@ links:
         (dyngen::Face::Cli, "`--module NAME`"),
         (dyngen::Face::Macro, "`module = NAME`"),
     ] {
-        let opts = dyngen::codegen::Options {
-            face,
-            ..Default::default()
+        let opts = {
+            let mut conf = Config::new();
+            conf.face(face);
+            conf
         };
         let e = dyngen::codegen::generate(&r, &opts)
             .expect_err("fails")
             .to_string();
         assert!(e.contains(want), "lacks `{want}`: {e}");
     }
-    let opts = dyngen::codegen::Options {
-        module: Some("fn_arm".into()),
-        ..Default::default()
+    let opts = {
+        let mut conf = Config::new();
+        conf.module("fn_arm");
+        conf
     };
     let src = dyngen::codegen::generate(&r, &opts).expect("generates under another name");
     assert!(src.contains("pub mod fn_arm"));
@@ -130,7 +132,7 @@ links:
 
 /// A revolute joint with a θ offset: `Trig::new` called `::libm::sincos((q[0] + 0.25))`,
 /// which `cargo clippy -- -D warnings` rejects (clippy::double_parens) in a crate that
-/// includes the module written by `Builder` or `dyngen generate` (the macro's output is
+/// includes the module written by `Config::write_to_out_dir` or `dyngen generate` (the macro's output is
 /// not linted).
 #[test]
 fn trig_of_an_offset_joint_has_no_double_parentheses() {
@@ -142,17 +144,19 @@ links:
   - {joint: revolute, a: 0.3, alpha: 0, d: 0, theta: 0.25, mass: 1, com: [-0.15, 0, 0], inertia: [0.001, 0.01, 0.01, 0, 0, 0]}
   - {joint: revolute, a: 0.2, alpha: 0, d: 0, theta: -0.5, mass: 1, com: [-0.1, 0, 0], inertia: [0.001, 0.01, 0.01, 0, 0, 0]}
 ";
-    let r = Robot::from_yaml("offset.yaml", text, &LoadOptions::default()).expect("loads");
-    use dyngen::codegen::{Math, Options, Scalar};
+    let r = Robot::from_yaml("offset.yaml", text, &Config::new()).expect("loads");
+    use dyngen::codegen::{Math, Scalar};
+    use dyngen::Config;
     for (math, scalar) in [
         (Math::Libm, Scalar::F64),
         (Math::Libm, Scalar::F32),
         (Math::Std, Scalar::F64),
     ] {
-        let opts = Options {
-            math,
-            scalar,
-            ..Default::default()
+        let opts = {
+            let mut conf = Config::new();
+            conf.math(math);
+            conf.scalar(scalar);
+            conf
         };
         let src = dyngen::codegen::generate(&r, &opts).expect("source");
         let new = &src[src.find("pub fn new").expect("Trig::new")..];
@@ -201,7 +205,7 @@ fn base_parameters_of_an_oblique_urdf_axis() {
   </link>
 </robot>
 "#;
-    let r = Robot::from_urdf("arm3.urdf", urdf, &LoadOptions::default()).expect("loads");
+    let r = Robot::from_urdf("arm3.urdf", urdf, &Config::new()).expect("loads");
     let reg = Regressor::new(&r);
     let base = reg.base_params();
     assert_eq!(base.len(), 12, "base parameters");

@@ -9,11 +9,11 @@ use dyngen::identify::{
 };
 use dyngen::model::numeric::{Binding, State};
 use dyngen::model::regressor::Regressor;
-use dyngen::{Error, LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Error, Robot, SymbolicModel};
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    Robot::from_file(path, &LoadOptions::default()).expect("robot loads")
+    Robot::from_file(path, &Config::new()).expect("robot loads")
 }
 
 /// robots/planar2.yaml with its free symbols (`name: ~`) given numbers; `keep_free` stay `~`.
@@ -56,7 +56,7 @@ fn planar2_numeric(keep_free: &[&str]) -> Robot {
         values.len() - keep_free.len(),
         "planar2.yaml: `name: ~` lines"
     );
-    Robot::from_yaml("planar2-numeric.yaml", &out, &LoadOptions::default()).expect("loads")
+    Robot::from_yaml("planar2-numeric.yaml", &out, &Config::new()).expect("loads")
 }
 
 /// The true base parameters π_b = K π, exact from the description, then as numbers.
@@ -517,7 +517,7 @@ proptest::proptest! {
 
 fn pendulum() -> Robot {
     let yaml = "name: pendulum\ndh: standard\ngravity: [0, -9.81, 0]\nlinks:\n  - { joint: revolute, a: 1, alpha: 0, d: 0, theta: 0, mass: 2, com: [-0.5, 0, 0], inertia: [0, 0.1, 0.1, 0, 0, 0] }\n";
-    Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).expect("loads")
+    Robot::from_yaml("pendulum.yaml", yaml, &Config::new()).expect("loads")
 }
 
 /// The streaming solver (rows folded block by block into a QR factorisation, then an SVD of
@@ -613,7 +613,7 @@ fn every_robot_identifies_through_the_compiled_regressor() {
         ) {
             continue;
         }
-        let Ok(robot) = Robot::from_file(&path, &LoadOptions::default()) else {
+        let Ok(robot) = Robot::from_file(&path, &Config::new()) else {
             continue;
         };
         let Ok(ident) = Identifier::new(&robot, &[]) else {

@@ -5,17 +5,17 @@
 //! `c12`/`s123` shorthands) and compared with the model's polynomial in normal form.
 
 use dyngen::print::{self, render, Atom, Format, Part, SumTrig};
-use dyngen::{LoadOptions, Poly, Robot, Role, SymbolicModel};
+use dyngen::{Config, Poly, Robot, Role, SymbolicModel};
 use std::collections::HashMap;
 use std::process::Command;
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    Robot::from_file(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{name} loads: {e}"))
+    Robot::from_file(path, &Config::new()).unwrap_or_else(|e| panic!("{name} loads: {e}"))
 }
 
 fn yaml_robot(yaml: &str) -> Robot {
-    Robot::from_yaml("test.yaml", yaml, &LoadOptions::default()).expect("test robot loads")
+    Robot::from_yaml("test.yaml", yaml, &Config::new()).expect("test robot loads")
 }
 
 /// A planar arm with `n` revolute joints and numeric data (symbolic g).

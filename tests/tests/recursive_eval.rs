@@ -3,7 +3,7 @@
 //! published URDF chains.
 
 use dyngen::model::numeric::{evaluate, Evaluation, Evaluator, State};
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use rand::{Rng, SeedableRng};
 
 fn close(what: &str, a: &[f64], b: &[f64]) -> f64 {
@@ -77,7 +77,7 @@ fn the_recursion_agrees_with_the_closed_forms_on_every_robot() {
         .collect();
     files.sort();
     for path in files {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         if !dyngen::model::recursive::is_numeric(&r) {
             continue;
         }
@@ -101,9 +101,10 @@ fn the_recursion_agrees_on_published_chains() {
         ("solo12.urdf", "FL_FOOT"),
         ("allegro_right_hand.urdf", "link_15.0_tip"),
     ] {
-        let opts = LoadOptions {
-            tip: Some(tip.into()),
-            ..LoadOptions::default()
+        let opts = {
+            let mut conf = Config::new();
+            conf.tip(tip);
+            conf
         };
         let r = Robot::from_file(format!("{dir}/{file}"), &opts).expect("loads");
         let worst = compare(file, &r, &mut rng);

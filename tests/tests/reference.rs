@@ -3,7 +3,7 @@
 //! geometric Jacobian) for every robot in robots/, at random states.
 
 use dyngen::model::numeric::{Binding, State};
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, robot_paths, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -11,7 +11,7 @@ use rand::{Rng, SeedableRng};
 fn lagrange_equals_newton_euler_reference() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     for path in robot_paths() {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         let mut vals = r.param_values(&[]).expect("values");
         for p in r.params() {
             vals.entry(p.var).or_insert_with(|| rng.gen_range(0.5..2.0));

@@ -6,18 +6,18 @@ use crate::common;
 use common::{assert_base_form_exact, numeric_rank};
 use dyngen::model::linsolve::Frac;
 use dyngen::model::regressor::{by_inspection, ParamKind, Regressor};
-use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
+use dyngen::{Config, Poly, Robot, SymbolicModel};
 use rand::SeedableRng;
 
 fn load(name: &str) -> Robot {
     let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-    Robot::from_file(path, &LoadOptions::default()).expect("robot loads")
+    Robot::from_file(path, &Config::new()).expect("robot loads")
 }
 
 fn all_robots() -> Vec<Robot> {
     dyngen_tests::robot_paths()
         .iter()
-        .map(|p| Robot::from_file(p, &LoadOptions::default()).expect("loads"))
+        .map(|p| Robot::from_file(p, &Config::new()).expect("loads"))
         .collect()
 }
 
@@ -115,7 +115,7 @@ fn known_base_parameter_counts() {
         .replace("a1: ~", "a1: 1")
         .replace("a2: ~", "a2: 0.8")
         .replace("g: ~", "g: 9.81"),
-        &LoadOptions::default(),
+        &Config::new(),
     )
     .expect("loads");
     assert_eq!(count(&planar), (6, 20), "planar 2R with numeric lengths");

@@ -4,7 +4,7 @@
 
 use dyngen::model::numeric::{Binding, State};
 use dyngen::model::regressor::Regressor;
-use dyngen::{LoadOptions, Poly, Robot, SymbolicModel};
+use dyngen::{Config, Poly, Robot, SymbolicModel};
 use dyngen_tests::{rel_err, urdf_paths, RefRobot};
 use rand::{Rng, SeedableRng};
 
@@ -13,7 +13,7 @@ fn robots_dir() -> std::path::PathBuf {
 }
 
 fn load(name: &str) -> Robot {
-    Robot::from_file(robots_dir().join(name), &LoadOptions::default())
+    Robot::from_file(robots_dir().join(name), &Config::new())
         .unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
@@ -98,7 +98,7 @@ fn urdf_models_agree_with_the_reference() {
     let paths = urdf_paths();
     assert!(paths.len() >= 2, "{paths:?}");
     for path in paths {
-        let r = Robot::from_file(&path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(&path, &Config::new()).expect("loads");
         let vals = r.param_values(&[]).expect("values");
         let reference = RefRobot::new(&r, &vals);
         let m = SymbolicModel::new(&r);
@@ -164,9 +164,12 @@ fn urdf_models_agree_with_the_reference() {
 const FILE: &str = "arm.urdf";
 
 fn err(text: &str, tip: Option<&str>) -> String {
-    let opts = LoadOptions {
-        tip: tip.map(str::to_string),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        if let Some(x) = tip.map(str::to_string) {
+            conf.tip(x);
+        }
+        conf
     };
     match Robot::from_urdf(FILE, text, &opts) {
         Ok(_) => panic!("expected an error for:\n{text}"),
@@ -200,7 +203,7 @@ const J2: &str = r#"  <joint name="j2" type="revolute">
 
 #[test]
 fn a_small_urdf_loads() {
-    let r = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("loads");
+    let r = Robot::from_urdf(FILE, &arm(J2), &Config::new()).expect("loads");
     assert_eq!(r.n(), 2);
     assert_eq!(r.name(), "arm");
     // rpy 0.3 is not a multiple of π/2: an exact rational point of the unit circle, no
@@ -269,9 +272,10 @@ fn malformed_urdf_is_reported_with_line_and_column() {
 fn tip_selects_a_branch() {
     let text = arm(&format!("{J2}\n  <link name=\"l3\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n  <joint name=\"j3\" type=\"prismatic\"><parent link=\"l1\"/><child link=\"l3\"/></joint>"));
     for (tip, kinds) in [("l2", "RR"), ("l3", "RP")] {
-        let opts = LoadOptions {
-            tip: Some(tip.into()),
-            ..LoadOptions::default()
+        let opts = {
+            let mut conf = Config::new();
+            conf.tip(tip);
+            conf
         };
         let r = Robot::from_urdf(FILE, &text, &opts).expect("loads with a tip");
         let k: String = r
@@ -312,8 +316,8 @@ links:
 
 #[test]
 fn yaml_general_placements_match_the_urdf() {
-    let ry = Robot::from_yaml("arm.yaml", ARM_YAML, &LoadOptions::default()).expect("yaml loads");
-    let ru = Robot::from_urdf(FILE, &arm(J2), &LoadOptions::default()).expect("urdf loads");
+    let ry = Robot::from_yaml("arm.yaml", ARM_YAML, &Config::new()).expect("yaml loads");
+    let ru = Robot::from_urdf(FILE, &arm(J2), &Config::new()).expect("urdf loads");
     assert_eq!(ry.links()[1].limits().effort, Some(Poly::int(10)));
     let (my, mu) = (SymbolicModel::new(&ry), SymbolicModel::new(&ru));
     let vy = ry.param_values(&[]).expect("values");
@@ -347,8 +351,8 @@ fn yaml_general_placements_match_the_urdf() {
     // With quarter-turn angles only the two are canonically equal (same symbols).
     let y2 = ARM_YAML.replace("rpy: [0.3, 0, 0]", "rpy: [1.5707963267948966, 0, 0]");
     let u2 = arm(&J2.replace("rpy=\"0.3 0 0\"", "rpy=\"1.5707963267948966 0 0\""));
-    let ry = Robot::from_yaml("arm.yaml", &y2, &LoadOptions::default()).expect("yaml loads");
-    let ru = Robot::from_urdf(FILE, &u2, &LoadOptions::default()).expect("urdf loads");
+    let ry = Robot::from_yaml("arm.yaml", &y2, &Config::new()).expect("yaml loads");
+    let ru = Robot::from_urdf(FILE, &u2, &Config::new()).expect("urdf loads");
     let (my, mu) = (SymbolicModel::new(&ry), SymbolicModel::new(&ru));
     assert_eq!(my.b, mu.b);
     assert_eq!(my.g, mu.g);
@@ -383,7 +387,7 @@ fn yaml_placement_errors() {
     ];
     let mut bad = Vec::new();
     for (text, want) in cases {
-        match Robot::from_yaml("arm.yaml", &text, &LoadOptions::default()) {
+        match Robot::from_yaml("arm.yaml", &text, &Config::new()) {
             Ok(_) => bad.push(format!("no error, expected `{want}`")),
             Err(e) => {
                 let e = e.to_string();
@@ -402,7 +406,7 @@ fn yaml_placement_errors() {
 fn oblique_axes_are_normalised_exactly() {
     for xyz in ["0 0.7071 0.7071", "0.3 -0.5 0.7", "-2 1 0.5"] {
         let text = arm(&J2.replace("axis xyz=\"0 1 0\"", &format!("axis xyz=\"{xyz}\"")));
-        let r = Robot::from_urdf(FILE, &text, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_urdf(FILE, &text, &Config::new()).expect("loads");
         let dyngen::robot::Placement::General { axis, .. } = &r.links()[1].placement() else {
             panic!("general placement expected");
         };

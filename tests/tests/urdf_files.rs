@@ -7,7 +7,7 @@
 use dyngen::model::kinematics::Kinematics;
 use dyngen::model::numeric::{Binding, Evaluator, State};
 use dyngen::poly::Var;
-use dyngen::{LoadOptions, Robot, SymbolicModel};
+use dyngen::{Config, Robot, SymbolicModel};
 use dyngen_tests::urdf_ref::UrdfRef;
 use dyngen_tests::{assert_close, rel_err, scale_of};
 use rand::{Rng, SeedableRng};
@@ -130,15 +130,16 @@ const SLOW_CHAINS: &[Chain] = &[
 ];
 
 fn load(dir: &std::path::Path, c: &Chain) -> Robot {
-    let opts = LoadOptions {
-        tip: Some(c.tip.to_string()),
-        root: c.root.map(str::to_string),
-        lock: c
-            .lock
-            .iter()
-            .map(|(j, v)| (j.to_string(), v.to_string()))
-            .collect(),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        conf.tip(c.tip);
+        if let Some(x) = c.root {
+            conf.root(x);
+        }
+        for (j, v) in c.lock {
+            conf.lock(*j, *v);
+        }
+        conf
     };
     let r = Robot::from_file(dir.join(c.file), &opts)
         .unwrap_or_else(|e| panic!("{} --tip {}: {e}", c.file, c.tip));
@@ -560,7 +561,7 @@ fn arm(j3_type: &str, j3_rpy: &str) -> String {
     )
 }
 
-fn from_text(text: &str, opts: &LoadOptions) -> Robot {
+fn from_text(text: &str, opts: &Config) -> Robot {
     Robot::from_urdf("arm.urdf", text, opts).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -568,10 +569,13 @@ fn from_text(text: &str, opts: &LoadOptions) -> Robot {
 fn locking_a_joint_equals_fixing_it_at_that_value() {
     // j3 turns about z with origin rpy 0: locked at 0.3 it is the fixed joint with yaw 0.3,
     // the same exact rational point, so the models are canonically equal.
-    let to_l3 = |lock: Vec<(String, String)>| LoadOptions {
-        tip: Some("l3".into()),
-        lock,
-        ..LoadOptions::default()
+    let to_l3 = |lock: Vec<(String, String)>| {
+        let mut conf = Config::new();
+        conf.tip("l3");
+        for (j, v) in lock {
+            conf.lock(j, v);
+        }
+        conf
     };
     let locked = from_text(
         &arm("revolute", "0 0 0"),
@@ -586,21 +590,18 @@ fn locking_a_joint_equals_fixing_it_at_that_value() {
     assert!(ml.c == mf.c, "C of the locked arm equals the fixed one");
     // And the finger beyond the tip: locked at 0 by default, at 0.04 when asked, its mass
     // carried by l3 either way (the first moment moves by m·0.04 along x of l3's frame).
-    let open = from_text(
-        &arm("revolute", "0 0 0"),
-        &LoadOptions {
-            tip: Some("l3".into()),
-            lock: vec![("f".into(), "0.04".into())],
-            ..LoadOptions::default()
-        },
-    );
-    let shut = from_text(
-        &arm("revolute", "0 0 0"),
-        &LoadOptions {
-            tip: Some("l3".into()),
-            ..LoadOptions::default()
-        },
-    );
+    let open = from_text(&arm("revolute", "0 0 0"), &{
+        let mut conf = Config::new();
+        conf.tip("l3");
+        conf.lock("f", "0.04");
+
+        conf
+    });
+    let shut = from_text(&arm("revolute", "0 0 0"), &{
+        let mut conf = Config::new();
+        conf.tip("l3");
+        conf
+    });
     let l3 = |r: &Robot| {
         (
             r.links()[2].mass().clone(),
@@ -620,14 +621,12 @@ fn locking_a_joint_equals_fixing_it_at_that_value() {
 #[test]
 fn gravity_can_be_replaced() {
     let text = arm("revolute", "0 0 0");
-    let earth = from_text(&text, &LoadOptions::default());
-    let moon = from_text(
-        &text,
-        &LoadOptions {
-            gravity: Some(LoadOptions::parse_gravity("[0, 0, -1.62]").unwrap()),
-            ..LoadOptions::default()
-        },
-    );
+    let earth = from_text(&text, &Config::new());
+    let moon = from_text(&text, &{
+        let mut conf = Config::new();
+        conf.gravity(Config::parse_gravity("[0, 0, -1.62]").unwrap());
+        conf
+    });
     let (me, mm) = (SymbolicModel::new(&earth), SymbolicModel::new(&moon));
     let ratio = earth.formula("1.62/9.81").unwrap();
     for (ge, gm) in me.g.iter().zip(&mm.g) {
@@ -653,14 +652,14 @@ fn round_off_inertias_and_massless_links_are_warnings() {
         "<link name=\"l2\"/>\n  ",
         1,
     );
-    let r = from_text(&text, &LoadOptions::default());
+    let r = from_text(&text, &Config::new());
     assert_eq!(r.warnings().len(), 2, "{:#?}", r.warnings());
     assert!(r.warnings()[0].contains("arm.urdf:3:") && r.warnings()[0].contains("clamped"));
     assert!(r.warnings()[1].contains("link `l2`") && r.warnings()[1].contains("massless"));
     assert!(r.links()[1].mass().is_zero());
     // A tensor negative beyond round-off stays an error.
     let bad = arm("revolute", "0 0 0").replacen("ixy=\"0.001\"", "ixy=\"0.5\"", 1);
-    let e = Robot::from_urdf("arm.urdf", &bad, &LoadOptions::default())
+    let e = Robot::from_urdf("arm.urdf", &bad, &Config::new())
         .expect_err("an indefinite tensor is an error")
         .to_string();
     assert!(e.contains("not positive semi-definite"), "{e}");
@@ -669,28 +668,33 @@ fn round_off_inertias_and_massless_links_are_warnings() {
 #[test]
 fn locks_and_roots_that_cannot_be_are_errors() {
     let text = arm("revolute", "0 0 0");
-    let err = |opts: LoadOptions| {
+    let err = |opts: Config| {
         Robot::from_urdf("arm.urdf", &text, &opts)
             .expect_err("an error")
             .to_string()
     };
-    let e = err(LoadOptions {
-        lock: vec![("j9".into(), "0".into())],
-        ..LoadOptions::default()
+    let e = err({
+        let mut conf = Config::new();
+        conf.lock("j9", "0");
+
+        conf
     });
     assert!(
         e.contains("has no joint `j9`") && e.contains("j1, j2, j3"),
         "{e}"
     );
-    let e = err(LoadOptions {
-        lock: vec![("j1".into(), "up".into())],
-        ..LoadOptions::default()
+    let e = err({
+        let mut conf = Config::new();
+        conf.lock("j1", "up");
+
+        conf
     });
     assert!(e.contains("`up` is not a number"), "{e}");
-    let e = err(LoadOptions {
-        root: Some("l2".into()),
-        tip: Some("l1".into()),
-        ..LoadOptions::default()
+    let e = err({
+        let mut conf = Config::new();
+        conf.root("l2");
+        conf.tip("l1");
+        conf
     });
     assert!(
         e.contains("tip link `l1` is not below the root link `l2`"),
@@ -703,17 +707,16 @@ fn locks_and_roots_that_cannot_be_are_errors() {
         "<axis xyz=\"0 0 1\"/></joint>\n  <joint name=\"f\"",
         "<axis xyz=\"0 0 1\"/><mimic joint=\"j2\" multiplier=\"-1\"/></joint>\n  <joint name=\"f\"",
     );
-    let r = from_text(&mimic, &LoadOptions::default());
+    let r = from_text(&mimic, &Config::new());
     assert_eq!((r.n(), r.dof(), r.coupled().len()), (4, 3, 1));
     assert_eq!((r.coupled()[0].follower, r.coupled()[0].leader), (2, 1));
     // The same follower locked: loads, with j1, j2 and the finger f as coordinates.
-    let r = from_text(
-        &mimic,
-        &LoadOptions {
-            lock: vec![("j3".into(), "0".into())],
-            ..LoadOptions::default()
-        },
-    );
+    let r = from_text(&mimic, &{
+        let mut conf = Config::new();
+        conf.lock("j3", "0");
+
+        conf
+    });
     assert_eq!(r.n(), 3);
 }
 
@@ -721,7 +724,7 @@ fn locks_and_roots_that_cannot_be_are_errors() {
 #[test]
 fn hostile_urdf_is_an_error_at_the_element() {
     let err = |text: &str| {
-        Robot::from_urdf("r.urdf", text, &LoadOptions::default())
+        Robot::from_urdf("r.urdf", text, &Config::new())
             .err()
             .unwrap_or_else(|| panic!("must fail:\n{text}"))
             .to_string()
@@ -775,9 +778,10 @@ fn print_size_estimate_bounds_the_output() {
         ("ur5_gripper.urdf", "tool0"),
         ("romeo_small.urdf", "r_sole"),
     ] {
-        let o = LoadOptions {
-            tip: Some(tip.to_string()),
-            ..Default::default()
+        let o = {
+            let mut conf = Config::new();
+            conf.tip(tip);
+            conf
         };
         let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
         let b = dyngen::model::lagrange::inertia_matrix(&r);
@@ -872,9 +876,10 @@ fn coupled_coordinates_have_the_intersection_of_the_joint_limits() {
             "<mimic joint=\"j4\"",
             &format!("{}<mimic joint=\"j4\"", limit(0.0, 0.05, 0.2, 5.0)),
         );
-    let opts = LoadOptions {
-        tip: Some("l5".into()),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        conf.tip("l5");
+        conf
     };
     let r = from_text(&text, &opts);
     assert_eq!(r.dof(), 3);
@@ -916,9 +921,10 @@ fn coupled_coordinates_have_the_intersection_of_the_joint_limits() {
 /// through `eval` (the closed forms) and through every generated function.
 #[test]
 fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
-    let opts = LoadOptions {
-        tip: Some("l5".into()),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        conf.tip("l5");
+        conf
     };
     let r = from_text(&coupled_arm(true, "-1", "prismatic"), &opts);
     assert_eq!((r.n(), r.dof()), (5, 3), "j3 and j5 follow j2 and j4");
@@ -1099,9 +1105,10 @@ fn mimic_coupling_on_the_chain_is_the_free_model_coupled() {
 /// `<mimic>` element, with the hint to lock the follower.
 #[test]
 fn unsupported_mimic_couplings_on_the_chain_are_errors() {
-    let opts = LoadOptions {
-        tip: Some("l5".into()),
-        ..LoadOptions::default()
+    let opts = {
+        let mut conf = Config::new();
+        conf.tip("l5");
+        conf
     };
     for (text, want) in [
         (coupled_arm(true, "2", "prismatic"), "multiplier 2"),
@@ -1116,13 +1123,14 @@ fn unsupported_mimic_couplings_on_the_chain_are_errors() {
         assert!(e.contains(want), "{e}");
         assert!(e.contains("arm.urdf:"), "{e}");
         assert!(
-            e.contains("`Builder::lock(\"j") && e.contains("\", \"VALUE\")`"),
+            e.contains("`Config::lock(\"j") && e.contains("\", \"VALUE\")`"),
             "{e}"
         );
         // The command line's reader is told its flag.
-        let cli = LoadOptions {
-            face: dyngen::Face::Cli,
-            ..opts.clone()
+        let cli = {
+            let mut conf = opts.clone();
+            conf.face(dyngen::Face::Cli);
+            conf
         };
         let e = Robot::from_urdf("arm.urdf", &text, &cli)
             .expect_err("unsupported coupling")

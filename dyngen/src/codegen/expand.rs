@@ -3,10 +3,9 @@
 //! becomes a `compile_error!` on the string literal (or on the offending setting), never a
 //! panic.
 
-use super::generate_tokens;
-use super::run::SettingError;
-use crate::robot::Robot;
-use crate::settings::Face;
+use super::driver::{generate, Source};
+use crate::config::{Config, Face};
+use crate::error::Error;
 use proc_macro2::TokenStream;
 use quote::quote;
 use syn::parse::{Parse, ParseStream};
@@ -92,8 +91,8 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
     let input: Input = syn::parse2(input)?;
     let lit = &input.path;
     let rel = lit.value();
-    let mut opts = crate::Options::new(Face::Macro);
-    opts.generate.source = rel.clone();
+    let mut config = Config::new();
+    config.face(Face::Macro).source(rel.clone());
     for (n, (key, value)) in input.settings.iter().enumerate() {
         if input.settings[..n].iter().any(|(k, _)| k == key) {
             return Err(syn::Error::new(
@@ -109,15 +108,31 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
         if key_text == TEST_PANIC_SETTING {
             panic!("{v}");
         }
-        opts.set(&key_text, &v).map_err(|e| match e {
-            SettingError::Unknown(m) => syn::Error::new(key.span(), m),
-            SettingError::Value(m) => syn::Error::new(value.span(), m),
+        config.setting(&key_text, &v).map_err(|e| match e.setting {
+            None => syn::Error::new(key.span(), e.message),
+            Some(_) => syn::Error::new(value.span(), e.message),
         })?;
     }
-    let crate::Options {
-        load,
-        generate: opts,
-    } = opts;
+    // Every problem of the settings together, each on its own setting.
+    if let Err(Error::Settings(list)) = config.validate() {
+        let span_of = |key: &str| {
+            input
+                .settings
+                .iter()
+                .find(|(k, _)| k == key)
+                .map_or(lit.span(), |(_, v)| v.span())
+        };
+        let all = list
+            .into_iter()
+            .map(|e| syn::Error::new(span_of(e.setting.map_or("", |s| s.key())), e.message))
+            .reduce(|mut all, e| {
+                all.combine(e);
+                all
+            });
+        if let Some(all) = all {
+            return Err(all);
+        }
+    }
     let full = std::path::Path::new(manifest_dir).join(&rel);
     let bytes = std::fs::read(&full).map_err(|e| {
         syn::Error::new(
@@ -131,10 +146,17 @@ fn expand_inner(input: TokenStream, manifest_dir: &str) -> syn::Result<TokenStre
     })?;
     let text = crate::read::utf8_text(&rel, bytes)
         .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;
-    let robot = Robot::from_text(&rel, &text, &load)
-        .map_err(|e| syn::Error::new(lit.span(), e.to_string()))?;
-    let module = generate_tokens(&robot, &opts)
-        .map_err(|e| syn::Error::new(lit.span(), format!("{rel}: {e}")))?;
+    let source = Source::Text {
+        label: &rel,
+        text: &text,
+    };
+    // (A proc macro cannot warn on stable Rust: the description's warnings are dropped.)
+    let module = generate(source, &config, &mut |_| {})
+        .map_err(|e| match e {
+            Error::Input(_) | Error::Io { .. } => syn::Error::new(lit.span(), e.to_string()),
+            e => syn::Error::new(lit.span(), format!("{rel}: {e}")),
+        })?
+        .module;
     let abs = full.to_string_lossy().into_owned();
     Ok(quote! {
         #module

@@ -10,7 +10,7 @@ use quote::quote;
 /// The four constant arrays, or nothing when no joint declares a limit.
 ///
 /// # Errors
-/// [`Error::Invalid`] when a limit depends on a symbol without a value.
+/// [`Error::Generation`] when a limit depends on a symbol without a value.
 pub(super) fn limit_consts(
     robot: &Robot,
     ty: &TokenStream,
@@ -32,9 +32,9 @@ pub(super) fn limit_consts(
             })
         });
         if missing {
-            return Err(Error::Invalid(format!(
-                "code generation: a limit of joint {} depends on a symbol without a value \
-                 (give it a value in {})",
+            return Err(Error::generation(format!(
+                "a limit of joint {} depends on a symbol without a value (give it a value in \
+                 {})",
                 i + 1,
                 robot.file
             )));

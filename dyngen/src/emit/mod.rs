@@ -12,7 +12,7 @@ mod module;
 mod runtime;
 
 pub use module::{check_constants, source_of, tokens_of};
-pub(crate) use module::{module_ident, module_name_problem};
+pub(crate) use module::{comment_text, layout, module_ident, module_name_problem};
 
 use crate::codegen::{Math, Scalar};
 use crate::ir::graph::{Graph, Id, Input, Node};

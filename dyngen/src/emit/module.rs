@@ -4,12 +4,12 @@
 use super::limits;
 use super::runtime::runtime_impl;
 use super::{ident, Emitter};
-use crate::codegen::{Math, Options, Scalar};
+use crate::codegen::Scalar;
+use crate::config::{Config, Face, Spell};
 use crate::error::{Error, Result};
 use crate::ir::graph::Node;
 use crate::ir::{Dim, Lowered, Shape};
 use crate::robot::Robot;
-use crate::settings::{Face, Setting};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
@@ -24,7 +24,7 @@ use quote::quote;
 /// is converted: see `lower::Leaves::lower`.)
 ///
 /// # Errors
-/// [`Error::Invalid`] naming the function, the output entry and the value.
+/// [`Error::Generation`] naming the function, the output entry and the value.
 pub fn check_constants(lowered: &Lowered, scalar: Scalar, face: Face) -> Result<()> {
     let bad = |x: f64| match scalar {
         Scalar::F64 | Scalar::Generic => !x.is_finite(),
@@ -41,12 +41,12 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar, face: Face) -> Result<
         "help: give the description's values in SI units, with magnitudes well inside the \
          range of the scalar type (f64: about 1e-308 to 1e308; f32: 1e-38 to 1e38); {} holds \
          far larger values than f32",
-        face.spell(Setting::Scalar("f64"))
+        face.spell(Spell::Scalar("f64"))
     );
     for (i, &off) in lowered.offsets.iter().enumerate() {
         if bad(off) {
-            return Err(Error::Invalid(format!(
-                "code generation: the offset of joint {} ({off:e}) is not a finite {ty}; {help}",
+            return Err(Error::generation(format!(
+                "the offset of joint {} ({off:e}) is not a finite {ty}; {help}",
                 i + 1
             )));
         }
@@ -63,8 +63,8 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar, face: Face) -> Result<
             if values && !f.uses_params() {
                 for (k, &o) in f.outputs.iter().enumerate() {
                     if g.as_const(o).is_none() {
-                        return Err(Error::Invalid(format!(
-                            "code generation: internal error: entry {} of `{}` is not a constant",
+                        return Err(Error::Internal(format!(
+                            "code generation: entry {} of `{}` is not a constant",
                             entry_name(lowered, f.shape(), k),
                             f.name()
                         )));
@@ -89,8 +89,8 @@ pub fn check_constants(lowered: &Lowered, scalar: Scalar, face: Face) -> Result<
         } else {
             format!("{x} (a folded constant overflowed the range of f64)")
         };
-        return Err(Error::Invalid(format!(
-            "code generation: entry {} of `{}` has the constant {what}; {help}",
+        return Err(Error::generation(format!(
+            "entry {} of `{}` has the constant {what}; {help}",
             entry_name(lowered, f.shape(), entry),
             f.name()
         )));
@@ -123,7 +123,7 @@ pub(super) fn entry_name(lowered: &Lowered, shape: Shape, k: usize) -> String {
 
 /// The generated module's name (the setting, else the robot's `name`), checked before any
 /// work is done.
-pub(crate) fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
+pub(crate) fn module_ident(robot: &Robot, opts: &Config) -> Result<Ident> {
     let (module, from) = match &opts.module {
         Some(m) => (m.as_str(), "the module name"),
         None => (
@@ -133,11 +133,10 @@ pub(crate) fn module_ident(robot: &Robot, opts: &Options) -> Result<Ident> {
     };
     match module_name_problem(module) {
         None => Ok(Ident::new(module, Span::call_site())),
-        Some(why) => Err(Error::Invalid(format!(
-            "code generation: {from} `{}` {why}; help: name the module with {}, using letters, \
-             digits and `_`",
+        Some(why) => Err(Error::generation(format!(
+            "{from} `{}` {why}; help: name the module with {}, using letters, digits and `_`",
             comment_text(&crate::error::truncate_text(module)),
-            opts.face.spell(Setting::Module("NAME"))
+            opts.face.spell(Spell::Module("NAME"))
         ))),
     }
 }
@@ -162,59 +161,13 @@ pub(crate) fn module_name_problem(name: &str) -> Option<&'static str> {
     }
 }
 
-/// The combinations of settings that cannot be generated: a generic scalar with `fma` or
-/// `math = libm`, `fma` with `libm`, and the runtime trait in `f32`.
-pub(super) fn check_settings(opts: &Options) -> Result<()> {
-    if opts.scalar == Scalar::Generic {
-        for (on, setting, what) in [
-            (
-                opts.fma,
-                Setting::Fma,
-                "a product and a sum are `T`'s operators",
-            ),
-            (
-                opts.math == Math::Libm,
-                Setting::Libm,
-                "sin/cos and sqrt are `T`'s `dyngen_rt::Real` methods",
-            ),
-        ] {
-            if on {
-                let spell = |s| opts.face.spell(s);
-                return Err(Error::Invalid(format!(
-                    "code generation: {} applies to {} and `f32`; with {}, {what}: drop one of \
-                     the two settings",
-                    spell(setting),
-                    spell(Setting::Scalar("f64")),
-                    spell(Setting::Scalar("generic")),
-                )));
-            }
-        }
-    }
-    if opts.fma && opts.math == Math::Libm {
-        return Err(Error::Invalid(format!(
-            "code generation: {} needs the std sin/cos (not {}): core has no fused multiply-add \
-             on stable Rust; drop one of the two settings",
-            opts.face.spell(Setting::Fma),
-            opts.face.spell(Setting::Libm),
-        )));
-    }
-    if opts.runtime && opts.scalar == Scalar::F32 {
-        return Err(Error::Invalid(format!(
-            "code generation: {} implements dyngen_rt::Model, which is f64 (or generic) \
-             only; drop {} or the runtime setting",
-            opts.face.spell(Setting::Runtime),
-            opts.face.spell(Setting::Scalar("f32")),
-        )));
-    }
-    Ok(())
-}
-
 /// Emits the module for an already lowered model.
 ///
 /// # Errors
-/// [`Error::Invalid`] for a module name that is not an identifier, and for a constant that
-/// the scalar type cannot hold (see [`check_constants`]).
-pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<TokenStream> {
+/// [`Config::validate`]'s, and [`Error::Generation`] for a module name that is not an
+/// identifier and for a constant that the scalar type cannot hold (see [`check_constants`]).
+pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<TokenStream> {
+    opts.validate()?;
     let module = module_ident(robot, opts)?;
     check_constants(lowered, opts.scalar, opts.face)?;
     let e = Emitter {
@@ -228,7 +181,6 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
         math: opts.math,
         fma: opts.fma,
     };
-    check_settings(opts)?;
     let ty = &e.ty;
     let (n, p, pb) = (
         Literal::usize_unsuffixed(lowered.n),
@@ -339,7 +291,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<Tok
 ///
 /// # Errors
 /// As [`tokens_of`].
-pub fn source_of(lowered: &Lowered, robot: &Robot, opts: &Options) -> Result<String> {
+pub fn source_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<String> {
     let tokens = tokens_of(lowered, robot, opts)?;
     let source = if opts.source.is_empty() {
         robot.file.clone()
@@ -377,11 +329,11 @@ pub(crate) fn comment_text(text: &str) -> String {
 
 /// The source text of a module's tokens: parsed and laid out by prettyplease with the `pretty`
 /// feature (the default), else on one line as the token stream prints.
-pub(super) fn layout(tokens: TokenStream) -> Result<String> {
+pub(crate) fn layout(tokens: TokenStream) -> Result<String> {
     #[cfg(feature = "pretty")]
     {
         let file: syn::File = syn::parse2(tokens)
-            .map_err(|e| Error::Invalid(format!("code generation produced invalid Rust: {e}")))?;
+            .map_err(|e| Error::Internal(format!("code generation produced invalid Rust: {e}")))?;
         Ok(prettyplease::unparse(&file))
     }
     #[cfg(not(feature = "pretty"))]

@@ -51,7 +51,7 @@ pub(super) fn forward_dynamics(
             best = Some(f);
         }
     }
-    best.ok_or_else(|| Error::Invalid("no lowering strategy".to_string()))
+    best.ok_or_else(|| Error::Internal("no lowering strategy".to_string()))
 }
 
 pub(super) fn forward_dynamics_with(

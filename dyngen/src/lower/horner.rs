@@ -30,7 +30,7 @@ pub enum Leaf {
 /// magnitudes.
 ///
 /// # Errors
-/// [`Error::Invalid`] for such a coefficient.
+/// [`Error::Generation`] for such a coefficient.
 pub fn coefficient(c: &Q) -> Result<f64> {
     let x = c.to_f64();
     let problem = if !x.is_finite() {
@@ -42,9 +42,9 @@ pub fn coefficient(c: &Q) -> Result<f64> {
     } else {
         return Ok(x);
     };
-    Err(Error::Invalid(format!(
-        "code generation: the constant {} of the model {problem}; help: give the \
-         description's values in SI units, with magnitudes well inside the range of f64",
+    Err(Error::generation(format!(
+        "the constant {} of the model {problem}; help: give the description's values in SI \
+         units, with magnitudes well inside the range of f64",
         scientific(c)
     )))
 }
@@ -88,7 +88,7 @@ impl Leaves {
     /// `Params` fields.
     ///
     /// # Errors
-    /// [`Error::Invalid`] when a joint offset is not a number.
+    /// [`Error::Generation`] when a joint offset is not a number.
     pub fn new(robot: &Robot, values: &HashMap<Var, f64>, params: &[Var]) -> Result<Leaves> {
         let mut map: FxHashMap<Var, Leaf> =
             values.iter().map(|(v, x)| (*v, Leaf::Const(*x))).collect();
@@ -141,9 +141,8 @@ impl Leaves {
                 let c = g.constant(*off);
                 Ok(g.add(q, c))
             }
-            None => Err(Error::Invalid(format!(
-                "code generation: the symbol `{}` has no value and cannot be an input of the \
-                 generated code",
+            None => Err(Error::generation(format!(
+                "the symbol `{}` has no value and cannot be an input of the generated code",
                 self.names.get(&v).map(String::as_str).unwrap_or("?")
             ))),
         }
@@ -393,7 +392,7 @@ impl Strategy {
 /// The numeric offset of joint `i`.
 ///
 /// # Errors
-/// [`Error::Invalid`] when it depends on a symbol without a value.
+/// [`Error::Generation`] when it depends on a symbol without a value.
 pub fn offset_value(robot: &Robot, i: usize, values: &HashMap<Var, f64>) -> Result<f64> {
     let mut missing = false;
     let x = robot.links[i].offset.eval(&mut |v| match values.get(&v) {
@@ -404,9 +403,8 @@ pub fn offset_value(robot: &Robot, i: usize, values: &HashMap<Var, f64>) -> Resu
         }
     });
     if missing {
-        return Err(Error::Invalid(format!(
-            "code generation: the offset of joint {} depends on a symbol without a value \
-             (give it a value in {})",
+        return Err(Error::generation(format!(
+            "the offset of joint {} depends on a symbol without a value (give it a value in {})",
             i + 1,
             robot.file
         )));

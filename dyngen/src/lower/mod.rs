@@ -51,11 +51,13 @@ fn mat_of(rows: &[Vec<Poly>]) -> Vec<&Poly> {
 /// Names the generated function in a code-generation error.
 fn in_function(name: &str) -> impl Fn(Error) -> Error + '_ {
     move |e| match e {
-        Error::Invalid(m) => Error::Invalid(m.replacen(
-            "code generation:",
-            &format!("code generation of `{name}`:"),
-            1,
-        )),
+        Error::Generation {
+            function: None,
+            message,
+        } => Error::Generation {
+            function: Some(name.to_string()),
+            message,
+        },
         e => e,
     }
 }
@@ -105,7 +107,7 @@ const HORNER_MAX_TERMS: usize = 20_000;
 /// Lowers every function of the generated module for `robot`.
 ///
 /// # Errors
-/// [`Error::Invalid`] when a joint offset or a constant angle depends on a symbol without a
+/// [`Error::Generation`] when a joint offset or a constant angle depends on a symbol without a
 /// value, or the model contains a symbol the generated code cannot take as input.
 #[allow(clippy::vec_init_then_push)] // one push per function, in emission order
 pub fn lower(robot: &Robot) -> Result<Lowered> {
@@ -335,7 +337,7 @@ fn choose_signs(fs: &mut [Function]) {
 mod tests {
     use super::*;
     use crate::ir::EvalInput;
-    use crate::LoadOptions;
+    use crate::Config;
     use forward::forward_dynamics_with;
 
     /// The forward dynamics of a long chain take B from the composite-rigid-body graph: on
@@ -343,7 +345,7 @@ mod tests {
     #[test]
     fn forward_dynamics_from_the_crba_graph_equals_the_chosen_one() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
-        let r = Robot::from_file(path, &LoadOptions::default()).expect("loads");
+        let r = Robot::from_file(path, &Config::new()).expect("loads");
         let lowered = lower(&r).expect("lowers");
         let values = r.param_values(&[]).expect("values");
         let (reg, _) = regressor_and_base(&r);

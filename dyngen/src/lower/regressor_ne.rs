@@ -634,7 +634,7 @@ fn items(
 mod tests {
     use super::*;
     use crate::model::regressor::Regressor;
-    use crate::LoadOptions;
+    use crate::Config;
 
     /// Every projection variant (description frames or the equivalent modified-DH frames;
     /// wrenches combined first or not) gives the derivatives ∂τ/∂π of the Newton–Euler graph.
@@ -650,7 +650,7 @@ mod tests {
             "panda",
         ] {
             let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
-            let robot = Robot::from_file(&path, &LoadOptions::default()).unwrap();
+            let robot = Robot::from_file(&path, &Config::new()).unwrap();
             let values = robot.param_values(&[]).unwrap();
             let free: Vec<_> = robot
                 .params

@@ -67,7 +67,7 @@ impl State {
     /// and fills missing vectors with zeros.
     ///
     /// # Errors
-    /// [`Error::Invalid`] naming the offending vector.
+    /// [`Error::Request`] naming the offending vector.
     pub fn validated(&self, n: usize) -> Result<State> {
         let mut s = self.clone();
         for (name, v) in [("q", &mut s.q), ("qd", &mut s.qd), ("qdd", &mut s.qdd)] {
@@ -75,13 +75,13 @@ impl State {
                 *v = vec![0.0; n];
             }
             if v.len() != n {
-                return Err(Error::Invalid(format!(
+                return Err(Error::Request(format!(
                     "`{name}` has {} values but the robot has {n} joints; give {n} comma-separated numbers",
                     v.len()
                 )));
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(Error::Invalid(format!(
+                return Err(Error::Request(format!(
                     "`{name}[{}]` is {}; every value must be a finite number",
                     i + 1,
                     v[i]
@@ -360,7 +360,8 @@ impl<'a> Evaluator<'a> {
     /// Evaluates everything at one state.
     ///
     /// # Errors
-    /// [`Error::Invalid`] for a malformed state or a result that is not finite (naming the
+    /// [`Error::Request`] for a malformed state, [`Error::Overflow`] for a result that is not
+    /// finite (naming the
     /// entry and the state), [`Error::Unbound`] for a free symbol.
     pub fn evaluate(
         &self,
@@ -520,11 +521,11 @@ impl Evaluation {
     /// Fails when any entry is not finite (an overflow of f64), naming the entry and `state`.
     ///
     /// # Errors
-    /// [`Error::Invalid`]: `` `tau[1]` is inf at q = [..], qd = [..], qdd = [..] ``.
+    /// [`Error::Overflow`]: `` `tau[1]` is inf at q = [..], qd = [..], qdd = [..] ``.
     pub fn check_finite(&self, state: &State) -> Result<()> {
         match self.first_non_finite() {
             None => Ok(()),
-            Some((entry, x)) => Err(Error::Invalid(format!(
+            Some((entry, x)) => Err(Error::Overflow(format!(
                 "`{entry}` is {x} at q = {:?}, qd = {:?}, qdd = {:?} (indices from 0, as in the \
                  JSON output): the value does not fit in f64; the state or the parameters are \
                  too large",
@@ -538,7 +539,7 @@ impl Evaluation {
 /// closed forms; for many states build an [`Evaluator`] once instead.
 ///
 /// # Errors
-/// [`Error::Invalid`] for a malformed state, [`Error::Unbound`] for a free symbol.
+/// [`Error::Request`] for a malformed state, [`Error::Unbound`] for a free symbol.
 pub fn evaluate(
     robot: &Robot,
     model: &SymbolicModel,

@@ -9,7 +9,7 @@
 //!
 //! ```
 //! use dyngen::print::{render, Format, Part};
-//! use dyngen::{LoadOptions, SymbolicModel, Robot};
+//! use dyngen::{Config, SymbolicModel, Robot};
 //! let yaml = r#"
 //! name: pendulum
 //! dh: standard
@@ -18,7 +18,7 @@
 //! links:
 //!   - { joint: revolute, a: l, alpha: 0, d: 0, theta: 0, mass: m, com: [0, 0, 0], inertia: [0, 0, I, 0, 0, 0] }
 //! "#;
-//! let robot = Robot::from_yaml("pendulum.yaml", yaml, &LoadOptions::default()).unwrap();
+//! let robot = Robot::from_yaml("pendulum.yaml", yaml, &Config::new()).unwrap();
 //! let model = SymbolicModel::new(&robot);
 //! let parts = Part::parse_list("B,tau").unwrap();
 //! let text = render(&robot, &model, &parts, Format::Text);

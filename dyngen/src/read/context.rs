@@ -3,12 +3,12 @@
 //! reader creates, reserved names and LaTeX names.
 
 use super::{rotation_conditions, TensorCheck};
+use crate::config::{Face, Spell};
 use crate::error::{Diagnostic, Pos};
 use crate::poly::{Poly, Var, Q};
 use crate::read::expr::{self, ParseError};
 use crate::read::raw::{RawInertia, RawMatrix, RawScalar, RawVec};
 use crate::robot::{JointKind, JointVar, Param};
-use crate::settings::{Face, Setting};
 use crate::spatial::Mat4;
 use crate::symbols::{Role, Symbols};
 use std::collections::BTreeSet;
@@ -199,7 +199,7 @@ impl SymbolOrder {
     }
 }
 
-/// The gravity vector of `LoadOptions::gravity`, each component parsed over `resolve`.
+/// The gravity vector of `Config::gravity`, each component parsed over `resolve`.
 pub(crate) fn parse_gravity_override(
     gv: &[String; 3],
     face: Face,
@@ -209,14 +209,14 @@ pub(crate) fn parse_gravity_override(
     for (k, text) in gv.iter().enumerate() {
         out[k] = expr::parse(text, resolve).map_err(|e| {
             Diagnostic::file(
-                face.origin(Setting::Gravity("")),
+                face.origin(Spell::Gravity("")),
                 format!(
                     "gravity component {} `{text}`: {}",
                     ["x", "y", "z"][k],
                     e.message
                 ),
             )
-            .with_hint(format!("give g0 in the world frame as three numbers or expressions over the description's parameters, e.g. {}", face.spell(Setting::Gravity("0, 0, -9.81"))))
+            .with_hint(format!("give g0 in the world frame as three numbers or expressions over the description's parameters, e.g. {}", face.spell(Spell::Gravity("0, 0, -9.81"))))
         })?;
     }
     Ok(out)

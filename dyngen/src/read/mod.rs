@@ -18,10 +18,11 @@ pub(crate) use angles::*;
 pub(crate) use checks::*;
 pub(crate) use context::*;
 
+use crate::config::Config;
 use crate::error::{Diagnostic, Error, Pos, Result};
 use crate::robot::{
-    ConstAngle, Convention, Coupled, JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param,
-    Placement, Robot,
+    ConstAngle, Convention, Coupled, JointKind, JointVar, Keep, Limits, Link, Param, Placement,
+    Robot,
 };
 
 /// The text of a file's bytes, which must be UTF-8; `file` names it in messages.
@@ -74,7 +75,7 @@ impl Robot {
     /// # Errors
     /// An [`Error::Io`] if the file cannot be read, an [`Error::Input`] with file:line:col for
     /// any problem in it.
-    pub fn from_file(path: impl AsRef<std::path::Path>, opts: &LoadOptions) -> Result<Robot> {
+    pub fn from_file(path: impl AsRef<std::path::Path>, opts: &Config) -> Result<Robot> {
         let path = path.as_ref();
         let label = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|e| Error::Io {
@@ -90,7 +91,7 @@ impl Robot {
     ///
     /// # Errors
     /// An [`Error::Input`] with file:line:col for any problem in the description.
-    pub fn from_text(file: &str, text: &str, opts: &LoadOptions) -> Result<Robot> {
+    pub fn from_text(file: &str, text: &str, opts: &Config) -> Result<Robot> {
         if is_urdf_path(file) {
             Self::from_urdf(file, text, opts)
         } else {
@@ -102,7 +103,7 @@ impl Robot {
     ///
     /// # Errors
     /// An [`Error::Input`] with file:line:col for any problem in the file.
-    pub fn from_urdf(file: &str, text: &str, opts: &LoadOptions) -> Result<Robot> {
+    pub fn from_urdf(file: &str, text: &str, opts: &Config) -> Result<Robot> {
         Ok(urdf::build(file, text, opts)?)
     }
 
@@ -110,7 +111,7 @@ impl Robot {
     ///
     /// # Errors
     /// An [`Error::Input`] with file:line:col for any problem in the description.
-    pub fn from_yaml(file: &str, text: &str, opts: &LoadOptions) -> Result<Robot> {
+    pub fn from_yaml(file: &str, text: &str, opts: &Config) -> Result<Robot> {
         let raw = raw::parse_raw(file, text)?;
         let text = &*raw::line_breaks(text);
         let ctx = Ctx {

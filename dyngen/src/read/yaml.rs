@@ -7,19 +7,20 @@ use super::raw::{RawLimits, RawLink, RawMotor, RawParam, RawRobot, RawScalar};
 use super::{
     classify_angle, inertia, is_reserved, latex_name, mat4, normalise_angle_key,
     parse_gravity_override, parse_with, snap_angle, urdf, vec3, AngleTrig, ConstAngle, Ctx,
-    JointKind, JointVar, Keep, Limits, Link, LoadOptions, Param, Placement, Robot,
+    JointKind, JointVar, Keep, Limits, Link, Param, Placement, Robot,
 };
+use crate::config::Config;
+use crate::config::Spell;
 use crate::error::Diagnostic;
 use crate::poly::{Poly, Var, Q};
 use crate::read::expr;
-use crate::settings::Setting;
 use crate::spatial::Inertial;
 use crate::symbols::{Role, Symbols};
 use std::collections::HashMap;
 
 type R<T> = std::result::Result<T, Diagnostic>;
 
-pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> R<Robot> {
+pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &Config) -> R<Robot> {
     refuse_urdf_settings(ctx, opts)?;
     let mut order = super::SymbolOrder::new();
     let pi = order.pi;
@@ -90,11 +91,11 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &LoadOptions) -> R<Robot> {
 }
 
 /// `--tip`, `--root` and `--lock` select a URDF chain: an error for a YAML description.
-fn refuse_urdf_settings(ctx: &Ctx, opts: &LoadOptions) -> R<()> {
+fn refuse_urdf_settings(ctx: &Ctx, opts: &Config) -> R<()> {
     for (setting, given) in [
-        (Setting::Tip("LINK"), opts.tip.is_some()),
-        (Setting::Root("LINK"), opts.root.is_some()),
-        (Setting::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
+        (Spell::Tip("LINK"), opts.tip.is_some()),
+        (Spell::Root("LINK"), opts.root.is_some()),
+        (Spell::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
     ] {
         if given {
             return Err(Diagnostic::file(
@@ -112,7 +113,7 @@ fn refuse_urdf_settings(ctx: &Ctx, opts: &LoadOptions) -> R<()> {
 fn read_params(
     ctx: &Ctx,
     raw: &[RawParam],
-    opts: &LoadOptions,
+    opts: &Config,
     symbols: &mut Symbols,
     pi: Var,
 ) -> R<Vec<Param>> {
@@ -164,7 +165,7 @@ fn read_params(
             ctx.file,
             format!(
                 "{}: {} has no parameter `{name}`",
-                opts.face.spell(Setting::Set(name, "…")),
+                opts.face.spell(Spell::Set(name, "…")),
                 ctx.file
             ),
         )
@@ -179,7 +180,7 @@ fn read_params(
 
 /// The last `--set` value of parameter `name`, over π and the parameters before it (every
 /// `--set` of it must parse).
-fn set_value(opts: &LoadOptions, name: &str, params: &[Param], pi: Var) -> R<Option<Poly>> {
+fn set_value(opts: &Config, name: &str, params: &[Param], pi: Var) -> R<Option<Poly>> {
     let mut set: Option<Poly> = None;
     for (n, text) in opts.set.iter().filter(|(n, _)| n == name) {
         let mut resolve = |id: &str| -> Option<Poly> {

@@ -12,7 +12,6 @@ use crate::error::{Error, Result};
 use crate::poly::{Poly, Var, Q};
 use crate::read::expr::{self, ParseError};
 use crate::read::latex_name;
-use crate::settings::Face;
 use crate::spatial::Inertial;
 pub use crate::spatial::Mat4;
 use crate::symbols::{Role, Symbols};
@@ -82,73 +81,6 @@ pub enum JointAxis {
     Previous,
     /// This unit vector (in frame i) through O_i (modified DH: z_i; general placements).
     Own([Poly; 3]),
-}
-
-/// Options for loading a description.
-#[derive(Clone, Debug, Default)]
-pub struct LoadOptions {
-    /// Which valued parameters stay symbolic.
-    pub keep: Keep,
-    /// Values that replace (or give) parameters' values, as exact expression text
-    /// (`("g", "9.81")`): the command line's `--set NAME=VALUE`.
-    pub set: Vec<(String, String)>,
-    /// URDF only: the link the chain ends at (`--tip LINK`), for a tree that branches.
-    pub tip: Option<String>,
-    /// URDF only: the link the chain starts at, held fixed as the base (`--root LINK`;
-    /// default: the tree's root link).
-    pub root: Option<String>,
-    /// URDF only: joints locked at a position, `(joint, value)` as exact expression text
-    /// (`--lock JOINT=VALUE`). Every moving joint off the chain is locked, at 0 unless given
-    /// here; a chain joint named here leaves the chain.
-    pub lock: Vec<(String, String)>,
-    /// The gravity vector g0 in the world frame, replacing the description's (`--gravity
-    /// gx,gy,gz`; each component exact expression text over the description's parameters).
-    pub gravity: Option<[String; 3]>,
-    /// Where these settings come from: diagnostics spell the settings that way (`--lock`
-    /// for the command line, `lock = "…"` for the macro).
-    pub face: Face,
-}
-
-impl LoadOptions {
-    /// Parses a gravity vector written `gx,gy,gz` or `[gx, gy, gz]` into its three
-    /// components (exact expression text, checked when the description is loaded).
-    ///
-    /// # Errors
-    /// A message when there are not three comma-separated components.
-    pub fn parse_gravity(text: &str) -> std::result::Result<[String; 3], String> {
-        let t = text.trim();
-        let t = t
-            .strip_prefix('[')
-            .and_then(|t| t.strip_suffix(']'))
-            .unwrap_or(t);
-        let parts: Vec<String> = t.split(',').map(|p| p.trim().to_string()).collect();
-        match <[String; 3]>::try_from(parts) {
-            Ok(g) if g.iter().all(|p| !p.is_empty()) => Ok(g),
-            _ => Err(format!(
-                "gravity `{text}`: expected three components `gx,gy,gz`, e.g. `0,0,-9.81`"
-            )),
-        }
-    }
-
-    /// Parses `JOINT=VALUE` pairs separated by commas (`"j1=0.04, j2=0"`, the macro's `lock`
-    /// setting) or a single one (`--lock JOINT=VALUE`).
-    ///
-    /// # Errors
-    /// A message naming the item that is not `JOINT=VALUE`.
-    pub fn parse_locks(text: &str) -> std::result::Result<Vec<(String, String)>, String> {
-        text.split(',')
-            .filter(|s| !s.trim().is_empty())
-            .map(|item| match item.split_once('=') {
-                Some((j, v)) if !j.trim().is_empty() && !v.trim().is_empty() => {
-                    Ok((j.trim().to_string(), v.trim().to_string()))
-                }
-                _ => Err(format!(
-                    "lock `{}`: expected JOINT=VALUE, e.g. `panda_finger_joint1=0.04`",
-                    item.trim()
-                )),
-            })
-            .collect()
-    }
 }
 
 /// A named parameter of the description.
@@ -577,13 +509,13 @@ impl Robot {
     /// `name → value`. Free symbols without a value are absent.
     ///
     /// # Errors
-    /// An [`Error::Invalid`] when an override names no parameter.
+    /// An [`Error::Request`] when an override names no parameter.
     pub fn param_values(&self, overrides: &[(String, f64)]) -> Result<HashMap<Var, f64>> {
         let mut vals: HashMap<Var, f64> = HashMap::new();
         vals.insert(self.pi, std::f64::consts::PI);
         for (name, _) in overrides {
             if !self.params.iter().any(|p| &p.name == name) {
-                return Err(Error::Invalid(format!(
+                return Err(Error::Request(format!(
                     "a value for `{name}`: {} has no parameter `{name}` (parameters: {})",
                     self.file,
                     self.params

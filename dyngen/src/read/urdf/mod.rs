@@ -1,15 +1,15 @@
 //! URDF input: a serial chain read from a URDF file into the same exact [`Robot`] as the YAML
 //! description gives.
 //!
-//! - The chain runs from the root link (the tree's root, or [`LoadOptions::root`]: any
-//!   ancestor of the tip, held fixed as the base) to the tip link ([`LoadOptions::tip`];
+//! - The chain runs from the root link (the tree's root, or [`Config::root`]: any
+//!   ancestor of the tip, held fixed as the base) to the tip link ([`Config::tip`];
 //!   without one the tree must not branch into two moving subtrees). Its `revolute`,
 //!   `continuous` (both revolute here) and `prismatic` joints are the coordinates, each a link
 //!   with a general placement ([`Placement::General`]): frame i−1 ← frame i =
 //!   `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll) · Motion(axis, q)`, the child link's frame being
 //!   frame i, as URDF defines it.
 //! - Every other moving joint below the root is **locked**: beyond the tip, on side branches,
-//!   mimic joints off the chain, and chain joints named in [`LoadOptions::lock`]. It is held
+//!   mimic joints off the chain, and chain joints named in [`Config::lock`]. It is held
 //!   at its `lock` value (default 0; a mimic joint at multiplier · leader + offset when its
 //!   leader is held too). Fixed and locked joints are merged exactly: the child subtree is a
 //!   rigid body added to the moving link it hangs from (masses added, first moments and
@@ -24,7 +24,7 @@
 //!   stay polynomial in the leader's cos and sin (revolute with prismatic, a revolute
 //!   multiplier other than ±1) is an error at its `<mimic>`.
 //! - Gravity is `[0, 0, -g]` with the parameter `g = 9.81` (`--set g=…`), or
-//!   [`LoadOptions::gravity`].
+//!   [`Config::gravity`].
 //! - Numbers are exact: a decimal is its rational; an rpy angle within 1e-12 of a multiple of
 //!   π/2 is that multiple (exact 0/±1), any other angle an exact rational point of the unit
 //!   circle (`rational_point`), so constant angles add no symbols. An axis of
@@ -43,14 +43,15 @@
 //!   `<sensor>`, `<safety_controller>`, `<calibration>`, meshes, namespaced tags) is ignored.
 
 use super::{
-    classify_angle, latex_name, rational_point, AngleTrig, JointVar, Keep, Limits, Link,
-    LoadOptions, Param, Placement, Robot,
+    classify_angle, latex_name, rational_point, AngleTrig, JointVar, Keep, Limits, Link, Param,
+    Placement, Robot,
 };
 
 mod links;
 mod roles;
 mod tree;
 
+use crate::config::Config;
 use crate::error::{Diagnostic, Pos};
 pub(crate) use links::unit_axis;
 use links::{add_inertial, coordinate_link, motion, origin_frame, transmissions, Body};
@@ -63,7 +64,7 @@ use crate::poly::{Poly, Var, Q};
 
 use crate::robot::JointKind;
 
-use crate::settings::{Face, Setting};
+use crate::config::{Face, Spell};
 
 use crate::spatial::Inertial;
 
@@ -244,7 +245,7 @@ fn angle_trig(v: &Poly, pi: Var) -> (Poly, Poly) {
 }
 
 /// Reads a URDF file into a [`Robot`]; see the module docs.
-pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
+pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
     let doc = parse_document(file, text)?;
     let rd = Reader {
         file,
@@ -289,7 +290,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &LoadOptions) -> R<Robot> {
                 "the chain from `{}` to `{}` has no moving joint",
                 links[root].name, links[tip].name
             ))
-            .with_hint(format!("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain (and not locked); choose the chain with {} and {}", rd.face.spell(Setting::Root("LINK")), rd.face.spell(Setting::Tip("LINK")))));
+            .with_hint(format!("a robot needs at least one `revolute`, `continuous` or `prismatic` joint on the chain (and not locked); choose the chain with {} and {}", rd.face.spell(Spell::Root("LINK")), rd.face.spell(Spell::Tip("LINK")))));
     }
     let params = gravity_param(file, opts, pi, &mut order.symbols)?;
     let g = if params[0].substituted {
@@ -371,7 +372,7 @@ fn parse_document<'i>(file: &str, text: &'i str) -> R<Document<'i>> {
 /// The chain: its root link (the tree's, or `root`), its joints from the root to the tip
 /// (`tip`, needed where the tree branches) and the tip link; a floating or planar joint on it
 /// is an error naming `root`.
-fn chain(rd: &Reader, tree: &Tree, opts: &LoadOptions) -> R<(usize, Vec<usize>, usize)> {
+fn chain(rd: &Reader, tree: &Tree, opts: &Config) -> R<(usize, Vec<usize>, usize)> {
     let (file, links, joints) = (rd.file, &tree.links, &tree.joints);
     let root = match &opts.root {
         Some(r) => tree.link(file, r, "root")?,
@@ -399,7 +400,7 @@ fn chain(rd: &Reader, tree: &Tree, opts: &LoadOptions) -> R<(usize, Vec<usize>, 
             )
             .with_hint(format!(
                 "dyngen models fixed-base chains: start the chain after it with {}",
-                rd.face.spell(Setting::Root(&links[jt.child].name))
+                rd.face.spell(Spell::Root(&links[jt.child].name))
             )));
     }
     Ok((root, path, tip))
@@ -455,15 +456,15 @@ fn couplings(
         .collect()
 }
 
-/// The parameter `g` (9.81, or given in `LoadOptions::set`), the only parameter of a URDF
+/// The parameter `g` (9.81, or given in `Config::set`), the only parameter of a URDF
 /// robot.
-fn gravity_param(file: &str, opts: &LoadOptions, pi: Var, symbols: &mut Symbols) -> R<Vec<Param>> {
+fn gravity_param(file: &str, opts: &Config, pi: Var, symbols: &mut Symbols) -> R<Vec<Param>> {
     if let Some((name, _)) = opts.set.iter().find(|(n, _)| n != "g") {
         return Err(Diagnostic::file(
             file,
             format!(
                 "{}: {file} has no parameter `{name}`",
-                opts.face.spell(Setting::Set(name, "…"))
+                opts.face.spell(Spell::Set(name, "…"))
             ),
         )
         .with_hint("a URDF robot has one parameter, `g` (gravity, 9.81 by default)"));

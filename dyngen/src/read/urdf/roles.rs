@@ -112,19 +112,19 @@ impl Walk<'_, '_, '_> {
     }
 }
 
-/// The locked joints (`LoadOptions::lock`): joint index → exact value (a polynomial in π).
+/// The locked joints (`Config::lock`): joint index → exact value (a polynomial in π).
 pub(super) fn parse_locks(
     rd: &Reader,
     tree: &Tree,
-    opts: &LoadOptions,
+    opts: &Config,
     pi: Var,
 ) -> R<HashMap<usize, Poly>> {
     let mut out = HashMap::new();
     let face = opts.face;
     for (name, text) in &opts.lock {
         let (origin, lock) = (
-            face.origin(Setting::Lock(name, text)),
-            face.spell(Setting::Lock(name, text)),
+            face.origin(Spell::Lock(name, text)),
+            face.spell(Spell::Lock(name, text)),
         );
         let Some(&j) = tree.joint_by_name.get(name) else {
             let mut names: Vec<&str> = tree
@@ -163,8 +163,8 @@ pub(super) fn parse_locks(
                 Diagnostic::file(&origin, format!("{lock}: `{text}` is not a number")).with_hint(
                     format!(
                         "give the joint position in rad or m, e.g. {} or {}",
-                        face.spell(Setting::Lock("finger_joint", "0.04")),
-                        face.spell(Setting::Lock("wrist", "pi/2"))
+                        face.spell(Spell::Lock("finger_joint", "0.04")),
+                        face.spell(Spell::Lock("wrist", "pi/2"))
                     ),
                 )
             })?;
@@ -284,8 +284,8 @@ pub(super) fn chain_leader(
                 let node = jt.mimic.as_ref().expect("a mimic joint").node;
                 return Err(rd.attr_at(node, attr, 0, msg).with_hint(format!(
                     "lock the follower with {}, or end the chain before it with {}",
-                    rd.face.spell(Setting::Lock(&jt.name, "VALUE")),
-                    rd.face.spell(Setting::Tip("LINK"))
+                    rd.face.spell(Spell::Lock(&jt.name, "VALUE")),
+                    rd.face.spell(Spell::Tip("LINK"))
                 )));
             }
             return Ok(Some(Follow {
@@ -372,7 +372,7 @@ pub(super) fn held_role(
                 if lk.revolute() != jt.kind.revolute() && !v.is_zero() {
                     return Err(rd
                         .at(m.node, format!("joint `{}` ({}) mimics `{}` ({}), which is held at a non-zero position", jt.name, kind_name(jt.kind), m.leader, kind_name(lk)))
-                        .with_hint(format!("lock `{}` explicitly with {}", jt.name, rd.face.spell(Setting::Lock(&jt.name, "VALUE")))));
+                        .with_hint(format!("lock `{}` explicitly with {}", jt.name, rd.face.spell(Spell::Lock(&jt.name, "VALUE")))));
                 }
                 JointUse::Held(&v.scale(&m.multiplier) + &Poly::constant(m.offset.clone()))
             }
@@ -385,8 +385,8 @@ pub(super) fn held_role(
                     ))
                     .with_hint(format!(
                         "coupled joints on the chain are not supported yet: lock the follower with {}, or end the chain before it with {}",
-                        rd.face.spell(Setting::Lock(&jt.name, "VALUE")),
-                        rd.face.spell(Setting::Tip("LINK"))
+                        rd.face.spell(Spell::Lock(&jt.name, "VALUE")),
+                        rd.face.spell(Spell::Tip("LINK"))
                     )));
             }
             // Off the chain, following a coordinate: the branch cannot move with it in a serial

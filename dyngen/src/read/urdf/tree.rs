@@ -266,7 +266,7 @@ impl<'a, 'i> Tree<'a, 'i> {
                         self.links[tip].name, self.links[root].name
                     ),
                 )
-                .with_hint(format!("the chain runs from {} down to {}: choose a root that is an ancestor of the tip", face.spell(Setting::Root("…")), face.spell(Setting::Tip("…")))));
+                .with_hint(format!("the chain runs from {} down to {}: choose a root that is an ancestor of the tip", face.spell(Spell::Root("…")), face.spell(Spell::Tip("…")))));
             };
             p.push(j);
             x = self.joints[j].parent;
@@ -309,7 +309,7 @@ impl<'a, 'i> Tree<'a, 'i> {
                         ))
                         .with_hint(format!(
                             "dyngen models one serial chain: choose its last link with {}, e.g. one of {}; the joints off the chain are locked",
-                            rd.face.spell(Setting::Tip("LINK")),
+                            rd.face.spell(Spell::Tip("LINK")),
                             leaves.join(", ")
                         )));
                 }

@@ -1,14 +1,13 @@
 //! How a setting is written on each face of dyngen, so that a diagnostic names the setting
 //! the way its reader gives it: `--lock j=0` on the command line, `lock = "j=0"` in
-//! `dynamics!`, `.lock("j", "0")` on the build.rs `Builder`. The library's messages never
-//! spell a command-line flag unless the settings came from the command line.
+//! `dynamics!`, `.lock("j", "0")` on a [`crate::Config`]. The library's messages never spell
+//! a command-line flag unless the settings came from the command line.
 
-/// Where the settings of a run come from (see [`crate::LoadOptions::face`] and
-/// [`crate::codegen::Options::face`]).
+/// Where the settings of a run come from (see [`crate::Config::face`]).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum Face {
-    /// The Rust API: `LoadOptions`, `codegen::Options` and `codegen::Builder` (messages spell
-    /// the `Builder` method, whose name is the option's).
+    /// The Rust API: [`crate::Config`] (messages spell its setter, whose name is the
+    /// setting's).
     #[default]
     Library,
     /// The `dyngen` command line.
@@ -17,10 +16,10 @@ pub enum Face {
     Macro,
 }
 
-/// A setting with its value (placeholders such as `LINK` or `JOINT=VALUE` where a message
-/// shows the form).
+/// A setting with its value, as a message spells it (placeholders such as `LINK` or
+/// `JOINT=VALUE` where a message shows the form).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum Setting<'a> {
+pub(crate) enum Spell<'a> {
     /// The URDF link the chain ends at.
     Tip(&'a str),
     /// The URDF link the chain starts at.
@@ -45,8 +44,8 @@ pub enum Setting<'a> {
 
 impl Face {
     /// `s` as this face writes it, in backquotes.
-    pub fn spell(self, s: Setting<'_>) -> String {
-        use Setting as S;
+    pub(crate) fn spell(self, s: Spell<'_>) -> String {
+        use Spell as S;
         let text = match (self, s) {
             (Face::Cli, S::Tip(l)) => format!("--tip {l}"),
             (Face::Cli, S::Root(l)) => format!("--root {l}"),
@@ -68,56 +67,56 @@ impl Face {
             (Face::Macro, S::Fma) => "fma = true".to_string(),
             (Face::Macro, S::Libm) => "math = libm".to_string(),
             (Face::Macro, S::Runtime) => "runtime = true".to_string(),
-            (Face::Library, S::Tip(l)) => format!("Builder::tip(\"{l}\")"),
-            (Face::Library, S::Root(l)) => format!("Builder::root(\"{l}\")"),
-            (Face::Library, S::Lock(j, v)) => format!("Builder::lock(\"{j}\", \"{v}\")"),
-            (Face::Library, S::Set(n, v)) => format!("LoadOptions::set` entry `(\"{n}\", \"{v}\")"),
-            (Face::Library, S::Gravity(g)) => format!("Builder::gravity([{g}])"),
-            (Face::Library, S::Module(m)) => format!("Builder::module(\"{m}\")"),
+            (Face::Library, S::Tip(l)) => format!("Config::tip(\"{l}\")"),
+            (Face::Library, S::Root(l)) => format!("Config::root(\"{l}\")"),
+            (Face::Library, S::Lock(j, v)) => format!("Config::lock(\"{j}\", \"{v}\")"),
+            (Face::Library, S::Set(n, v)) => format!("Config::value(\"{n}\", \"{v}\")"),
+            (Face::Library, S::Gravity(g)) => format!("Config::gravity([{g}])"),
+            (Face::Library, S::Module(m)) => format!("Config::module(\"{m}\")"),
             (Face::Library, S::Scalar(t)) => {
-                format!("Builder::scalar(Scalar::{})", scalar_variant(t))
+                format!("Config::scalar(Scalar::{})", scalar_variant(t))
             }
-            (Face::Library, S::Fma) => "Builder::fma(true)".to_string(),
-            (Face::Library, S::Libm) => "Builder::math(Math::Libm)".to_string(),
-            (Face::Library, S::Runtime) => "Builder::runtime(true)".to_string(),
+            (Face::Library, S::Fma) => "Config::fma(true)".to_string(),
+            (Face::Library, S::Libm) => "Config::math(Math::Libm)".to_string(),
+            (Face::Library, S::Runtime) => "Config::runtime(true)".to_string(),
         };
         format!("`{text}`")
     }
 
     /// The diagnostic for a value given to a parameter (`name = text`) that does not parse
     /// (`why`), located at the setting; `hint` is followed by an example setting of `g`.
-    pub fn unparsed_value(
+    pub(crate) fn unparsed_value(
         self,
         name: &str,
         text: &str,
         why: &str,
         hint: &str,
     ) -> crate::Diagnostic {
-        let s = Setting::Set(name, text);
+        let s = Spell::Set(name, text);
         crate::Diagnostic::file(
             self.origin(s),
             format!("{}: `{text}` is not a number ({why})", self.spell(s)),
         )
         .with_hint(format!(
             "{hint}, e.g. {}",
-            self.spell(Setting::Set("g", "9.81"))
+            self.spell(Spell::Set("g", "9.81"))
         ))
     }
 
     /// Where a setting's value comes from, as the location of a diagnostic about it
     /// (`--lock` on the command line, the setting `lock` of the macro).
-    pub fn origin(self, s: Setting<'_>) -> String {
+    pub(crate) fn origin(self, s: Spell<'_>) -> String {
         let key = match s {
-            Setting::Tip(_) => "tip",
-            Setting::Root(_) => "root",
-            Setting::Lock(..) => "lock",
-            Setting::Set(..) => "set",
-            Setting::Gravity(_) => "gravity",
-            Setting::Module(_) => "module",
-            Setting::Scalar(_) => "scalar",
-            Setting::Fma => "fma",
-            Setting::Libm => "math",
-            Setting::Runtime => "runtime",
+            Spell::Tip(_) => "tip",
+            Spell::Root(_) => "root",
+            Spell::Lock(..) => "lock",
+            Spell::Set(..) => "set",
+            Spell::Gravity(_) => "gravity",
+            Spell::Module(_) => "module",
+            Spell::Scalar(_) => "scalar",
+            Spell::Fma => "fma",
+            Spell::Libm => "math",
+            Spell::Runtime => "runtime",
         };
         match self {
             Face::Cli => format!("--{key}"),
@@ -137,23 +136,23 @@ fn scalar_variant(t: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{Face, Setting};
+    use super::{Face, Spell};
 
     #[test]
     fn each_face_spells_the_setting_its_way() {
-        let lock = Setting::Lock("finger", "0.04");
+        let lock = Spell::Lock("finger", "0.04");
         assert_eq!(Face::Cli.spell(lock), "`--lock finger=0.04`");
         assert_eq!(Face::Macro.spell(lock), "`lock = \"finger=0.04\"`");
         assert_eq!(
             Face::Library.spell(lock),
-            "`Builder::lock(\"finger\", \"0.04\")`"
+            "`Config::lock(\"finger\", \"0.04\")`"
         );
         assert_eq!(
-            Face::Library.spell(Setting::Scalar("generic")),
-            "`Builder::scalar(Scalar::Generic)`"
+            Face::Library.spell(Spell::Scalar("generic")),
+            "`Config::scalar(Scalar::Generic)`"
         );
         assert_eq!(
-            Face::Cli.spell(Setting::Gravity("0, 0, -9.81")),
+            Face::Cli.spell(Spell::Gravity("0, 0, -9.81")),
             "`--gravity 0,0,-9.81`"
         );
         assert_eq!(Face::Cli.origin(lock), "--lock");

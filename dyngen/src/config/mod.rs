@@ -1,0 +1,457 @@
+//! [`Config`]: every setting of a run, typed, in one place: how the description is read (the
+//! URDF chain, locks, gravity, parameter values) and how its module is generated (name, scalar
+//! type, math, runtime trait, FMA). The `dynamics!` macro fills one from its `key = value`
+//! settings ([`Config::setting`]), a build script from its setters, the command line from its
+//! flags; [`Config::validate`] checks the whole before any work and reports every problem,
+//! each naming its [`Setting`].
+//!
+//! ```
+//! use dyngen::codegen::Scalar;
+//! use dyngen::{Config, Face, Setting};
+//! let mut c = Config::new();
+//! c.face(Face::Macro).setting("tip", "link6").unwrap();
+//! c.scalar(Scalar::Generic).fma(true).runtime(true);
+//! let e = c.setting("scalar", "f16").unwrap_err();
+//! assert!(e.message.contains("`scalar = f16`"));
+//! let dyngen::Error::Settings(list) = c.validate().unwrap_err() else { panic!() };
+//! assert_eq!(list.len(), 1);
+//! assert_eq!(list[0].setting, Some(Setting::Fma));
+//! ```
+
+mod face;
+
+use crate::codegen::{Math, Scalar};
+use crate::error::{Error, Result};
+use crate::robot::Keep;
+pub use face::Face;
+pub(crate) use face::Spell;
+
+/// Every setting of a run, typed (see the [module docs](self)). Private fields, `&mut self`
+/// setters that chain, defaults that read any description as it is and generate `f64` code
+/// with the std sin/cos.
+#[derive(Clone, Debug, Default)]
+pub struct Config {
+    pub(crate) face: Face,
+    pub(crate) keep: Keep,
+    pub(crate) set: Vec<(String, String)>,
+    pub(crate) tip: Option<String>,
+    pub(crate) root: Option<String>,
+    pub(crate) lock: Vec<(String, String)>,
+    pub(crate) gravity: Option<[String; 3]>,
+    pub(crate) module: Option<String>,
+    pub(crate) scalar: Scalar,
+    pub(crate) math: Math,
+    pub(crate) runtime: bool,
+    pub(crate) fma: bool,
+    pub(crate) source: String,
+}
+
+/// A setting of [`Config`], named (without its value), as errors report it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Setting {
+    /// [`Config::module`].
+    Module,
+    /// [`Config::scalar`].
+    Scalar,
+    /// [`Config::math`].
+    Math,
+    /// [`Config::runtime`].
+    Runtime,
+    /// [`Config::fma`].
+    Fma,
+    /// [`Config::tip`].
+    Tip,
+    /// [`Config::root`].
+    Root,
+    /// [`Config::lock`].
+    Lock,
+    /// [`Config::gravity`].
+    Gravity,
+    /// [`Config::value`].
+    Value,
+}
+
+impl Setting {
+    /// The setting's key as the macro writes it (`fma`, `lock`, …; `set` for a value).
+    pub fn key(self) -> &'static str {
+        match self {
+            Setting::Module => "module",
+            Setting::Scalar => "scalar",
+            Setting::Math => "math",
+            Setting::Runtime => "runtime",
+            Setting::Fma => "fma",
+            Setting::Tip => "tip",
+            Setting::Root => "root",
+            Setting::Lock => "lock",
+            Setting::Gravity => "gravity",
+            Setting::Value => "set",
+        }
+    }
+}
+
+/// A setting that cannot be used, and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SettingError {
+    /// The setting at fault; `None` for a key that names no setting.
+    pub setting: Option<Setting>,
+    /// What is wrong and what to change, the settings spelled as their face writes them.
+    pub message: String,
+}
+
+impl std::fmt::Display for SettingError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl Config {
+    /// The settings the macro takes, as it writes them.
+    pub const KEYS: &'static str = "`module = NAME`, `scalar = f64|f32|generic`, `math = \
+        std|libm`, `runtime = true|false`, `fma = true|false`, `gravity = \"[gx, gy, gz]\"` \
+        and, for URDF, `tip = \"LINK\"`, `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`";
+
+    /// The defaults (see [`Config`]).
+    pub fn new() -> Config {
+        Config::default()
+    }
+
+    /// Where these settings come from: messages spell the settings that way (`--lock` for
+    /// the command line, `lock = "…"` for the macro, `Config::lock(…)` for the library).
+    pub fn face(&mut self, face: Face) -> &mut Config {
+        self.face = face;
+        self
+    }
+
+    /// Which valued parameters stay symbolic (default: none).
+    pub fn keep(&mut self, keep: Keep) -> &mut Config {
+        self.keep = keep;
+        self
+    }
+
+    /// Gives (or replaces) the value of the parameter `name`, as exact expression text
+    /// (`("g", "9.81")`; the command line's `--set NAME=VALUE`).
+    pub fn value(&mut self, name: impl Into<String>, text: impl Into<String>) -> &mut Config {
+        self.set.push((name.into(), text.into()));
+        self
+    }
+
+    /// URDF only: the link the chain ends at, for a tree that branches.
+    pub fn tip(&mut self, link: impl Into<String>) -> &mut Config {
+        self.tip = Some(link.into());
+        self
+    }
+
+    /// URDF only: the link the chain starts at, held fixed as the base (default: the tree's
+    /// root link).
+    pub fn root(&mut self, link: impl Into<String>) -> &mut Config {
+        self.root = Some(link.into());
+        self
+    }
+
+    /// URDF only: locks a joint at a position (rad or m, exact expression text such as
+    /// `"0.04"` or `"pi/2"`). Every moving joint off the chain is locked, at 0 unless given
+    /// here; a chain joint named here leaves the chain.
+    pub fn lock(&mut self, joint: impl Into<String>, value: impl Into<String>) -> &mut Config {
+        self.lock.push((joint.into(), value.into()));
+        self
+    }
+
+    /// The gravity vector g0 in the world frame (three exact expression texts over the
+    /// description's parameters, e.g. `["0", "0", "-9.81"]`), replacing the description's.
+    pub fn gravity<S: Into<String>>(&mut self, g: [S; 3]) -> &mut Config {
+        self.gravity = Some(g.map(Into::into));
+        self
+    }
+
+    /// The generated module's name (default: the robot's `name`).
+    pub fn module(&mut self, name: impl Into<String>) -> &mut Config {
+        self.module = Some(name.into());
+        self
+    }
+
+    /// The scalar type of the generated code.
+    pub fn scalar(&mut self, scalar: Scalar) -> &mut Config {
+        self.scalar = scalar;
+        self
+    }
+
+    /// Where the generated `Trig::new` takes sin/cos from.
+    pub fn math(&mut self, math: Math) -> &mut Config {
+        self.math = math;
+        self
+    }
+
+    /// Also implement `dyngen_rt::Model<N>` (f64 or generic): on a unit struct `Robot` when
+    /// every parameter has a value, on `Params` otherwise; the downstream crate depends on
+    /// `dyngen-rt`.
+    pub fn runtime(&mut self, on: bool) -> &mut Config {
+        self.runtime = on;
+        self
+    }
+
+    /// Write each product that feeds one sum as a fused multiply-add (`mul_add`, one
+    /// rounding), on targets compiled with the `fma` feature (e.g. `-C target-cpu=native` on
+    /// x86-64 since Haswell, aarch64); elsewhere the same code computes `a * b + c`. Needs
+    /// the std sin/cos (core has no fused multiply-add on stable Rust).
+    pub fn fma(&mut self, on: bool) -> &mut Config {
+        self.fma = on;
+        self
+    }
+
+    /// The path shown in the generated file's `@generated` header and module doc (default:
+    /// the description's file as it was named).
+    pub fn source(&mut self, label: impl Into<String>) -> &mut Config {
+        self.source = label.into();
+        self
+    }
+
+    /// Applies `key = value` as the macro writes it (see [`Config::KEYS`]): `module`,
+    /// `scalar`, `math`, `runtime`, `fma`, `gravity`, `tip`, `root`, `lock`.
+    ///
+    /// # Errors
+    /// A [`SettingError`] without a setting for another key; one naming the setting for a
+    /// value it does not take (a module name that is not a Rust identifier, an unknown
+    /// scalar, a flag other than `true`/`false`, a lock or gravity that does not parse).
+    pub fn setting(
+        &mut self,
+        key: &str,
+        value: &str,
+    ) -> std::result::Result<&mut Config, SettingError> {
+        let at = |s: Setting, message: String| SettingError {
+            setting: Some(s),
+            message,
+        };
+        let bad = |s: Setting, why: String| at(s, format!("`{key} = {value}`: {why}"));
+        let flag = |s: Setting, meaning: &str| match value {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            _ => Err(bad(s, format!("expected `true` ({meaning}) or `false`"))),
+        };
+        match key {
+            "module" => match crate::emit::module_name_problem(value) {
+                None => self.module = Some(value.to_string()),
+                Some(why) => return Err(bad(Setting::Module, format!("the name {why}"))),
+            },
+            "scalar" => self.scalar = value.parse().map_err(|e| bad(Setting::Scalar, e))?,
+            "math" => self.math = value.parse().map_err(|e| bad(Setting::Math, e))?,
+            "runtime" => self.runtime = flag(Setting::Runtime, "also implement dyngen_rt::Model")?,
+            "fma" => self.fma = flag(Setting::Fma, "fused multiply-adds where the target has FMA")?,
+            "tip" => self.tip = Some(value.to_string()),
+            "root" => self.root = Some(value.to_string()),
+            "lock" => self.lock.extend(
+                Config::parse_locks(value)
+                    .map_err(|e| at(Setting::Lock, format!("`lock = \"{value}\"`: {e}")))?,
+            ),
+            "gravity" => {
+                self.gravity =
+                    Some(Config::parse_gravity(value).map_err(|e| {
+                        at(Setting::Gravity, format!("`gravity = \"{value}\"`: {e}"))
+                    })?)
+            }
+            other => {
+                return Err(SettingError {
+                    setting: None,
+                    message: format!(
+                        "unknown setting `{other}`; the settings are {}",
+                        Config::KEYS
+                    ),
+                })
+            }
+        }
+        Ok(self)
+    }
+
+    /// Checks the settings together, before any work: a module name that cannot name a
+    /// module, and the combinations that cannot be generated (a generic scalar with `fma` or
+    /// libm, `fma` with libm, the runtime trait in `f32`).
+    ///
+    /// # Errors
+    /// [`Error::Settings`] with every problem found, each naming its setting.
+    pub fn validate(&self) -> Result<()> {
+        let spell = |s| self.face.spell(s);
+        let mut errors = Vec::new();
+        let mut push = |setting, message| {
+            errors.push(SettingError {
+                setting: Some(setting),
+                message,
+            })
+        };
+        if let Some(m) = &self.module {
+            if let Some(why) = crate::emit::module_name_problem(m) {
+                push(
+                    Setting::Module,
+                    format!(
+                        "the module name `{}` {why}; help: name the module with {}, using \
+                         letters, digits and `_`",
+                        crate::emit::comment_text(&crate::error::truncate_text(m)),
+                        spell(Spell::Module("NAME"))
+                    ),
+                );
+            }
+        }
+        if self.scalar == Scalar::Generic {
+            for (on, setting, spelled, what) in [
+                (
+                    self.fma,
+                    Setting::Fma,
+                    Spell::Fma,
+                    "a product and a sum are `T`'s operators",
+                ),
+                (
+                    self.math == Math::Libm,
+                    Setting::Math,
+                    Spell::Libm,
+                    "sin/cos and sqrt are `T`'s `dyngen_rt::Real` methods",
+                ),
+            ] {
+                if on {
+                    push(
+                        setting,
+                        format!(
+                            "{} applies to {} and `f32`; with {}, {what}: drop one of the two \
+                             settings",
+                            spell(spelled),
+                            spell(Spell::Scalar("f64")),
+                            spell(Spell::Scalar("generic")),
+                        ),
+                    );
+                }
+            }
+        }
+        if self.fma && self.math == Math::Libm {
+            push(
+                Setting::Fma,
+                format!(
+                    "{} needs the std sin/cos (not {}): core has no fused multiply-add on \
+                     stable Rust; drop one of the two settings",
+                    spell(Spell::Fma),
+                    spell(Spell::Libm),
+                ),
+            );
+        }
+        if self.runtime && self.scalar == Scalar::F32 {
+            push(
+                Setting::Runtime,
+                format!(
+                    "{} implements dyngen_rt::Model, which is f64 (or generic) only; drop {} \
+                     or the runtime setting",
+                    spell(Spell::Runtime),
+                    spell(Spell::Scalar("f32")),
+                ),
+            );
+        }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Settings(errors))
+        }
+    }
+
+    /// Parses a gravity vector written `gx,gy,gz` or `[gx, gy, gz]` into its three
+    /// components (exact expression text, checked when the description is loaded).
+    ///
+    /// # Errors
+    /// A message when there are not three comma-separated components.
+    pub fn parse_gravity(text: &str) -> std::result::Result<[String; 3], String> {
+        let t = text.trim();
+        let t = t
+            .strip_prefix('[')
+            .and_then(|t| t.strip_suffix(']'))
+            .unwrap_or(t);
+        let parts: Vec<String> = t.split(',').map(|p| p.trim().to_string()).collect();
+        match <[String; 3]>::try_from(parts) {
+            Ok(g) if g.iter().all(|p| !p.is_empty()) => Ok(g),
+            _ => Err(format!(
+                "gravity `{text}`: expected three components `gx,gy,gz`, e.g. `0,0,-9.81`"
+            )),
+        }
+    }
+
+    /// Parses `JOINT=VALUE` pairs separated by commas (`"j1=0.04, j2=0"`, the macro's `lock`
+    /// setting) or a single one (`--lock JOINT=VALUE`).
+    ///
+    /// # Errors
+    /// A message naming the item that is not `JOINT=VALUE`.
+    pub fn parse_locks(text: &str) -> std::result::Result<Vec<(String, String)>, String> {
+        text.split(',')
+            .filter(|s| !s.trim().is_empty())
+            .map(|item| match item.split_once('=') {
+                Some((j, v)) if !j.trim().is_empty() && !v.trim().is_empty() => {
+                    Ok((j.trim().to_string(), v.trim().to_string()))
+                }
+                _ => Err(format!(
+                    "lock `{}`: expected JOINT=VALUE, e.g. `panda_finger_joint1=0.04`",
+                    item.trim()
+                )),
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_reports_every_problem_with_its_setting() {
+        let mut c = Config::new();
+        c.face(Face::Cli)
+            .module("self")
+            .scalar(Scalar::Generic)
+            .fma(true)
+            .math(Math::Libm);
+        let Err(Error::Settings(list)) = c.validate() else {
+            panic!("expected setting errors")
+        };
+        let named: Vec<_> = list.iter().map(|e| e.setting).collect();
+        assert_eq!(
+            named,
+            [
+                Some(Setting::Module),
+                Some(Setting::Fma),
+                Some(Setting::Math),
+                Some(Setting::Fma)
+            ]
+        );
+        assert!(list[0].message.contains("`--module NAME`"), "{}", list[0]);
+        assert!(list[3]
+            .message
+            .contains("`--fma` needs the std sin/cos (not `--libm`)"));
+        let mut ok = Config::new();
+        ok.scalar(Scalar::F32).fma(true);
+        assert!(ok.validate().is_ok());
+        ok.runtime(true);
+        let Err(Error::Settings(list)) = ok.validate() else {
+            panic!("runtime in f32")
+        };
+        assert_eq!(list[0].setting, Some(Setting::Runtime));
+        assert!(
+            list[0].message.contains("`Config::runtime(true)`"),
+            "{}",
+            list[0]
+        );
+    }
+
+    #[test]
+    fn text_settings_name_their_setting() {
+        let mut c = Config::new();
+        c.face(Face::Macro);
+        let e = c.setting("colour", "red").unwrap_err();
+        assert_eq!(e.setting, None);
+        assert!(e.message.starts_with("unknown setting `colour`"));
+        let e = c.setting("lock", "j1").unwrap_err();
+        assert_eq!(e.setting, Some(Setting::Lock));
+        assert!(e.message.contains("JOINT=VALUE"));
+        c.setting("lock", "a=1, b=pi/2").unwrap();
+        assert_eq!(
+            c.lock,
+            [("a".into(), "1".into()), ("b".into(), "pi/2".into())]
+        );
+        c.setting("gravity", "[0, 0, -1.62]").unwrap();
+        assert_eq!(c.gravity.as_ref().unwrap()[2], "-1.62");
+        assert_eq!(
+            c.setting("module", "std").unwrap_err().setting,
+            Some(Setting::Module)
+        );
+    }
+}
