@@ -4,7 +4,7 @@
 use dyngen::identify::{self, Excitation};
 use dyngen::model::numeric::{Evaluator, State};
 use dyngen::print::{render, Part, Printout};
-use dyngen::robot::Keep;
+use dyngen::Keep;
 use dyngen::{Config, Error, Robot, SymbolicModel};
 use dyngen_cli::outfile::{check_outputs, write_atomic};
 use dyngen_cli::text::{bounded, clip, clip_path, num};
@@ -168,7 +168,7 @@ fn print(chain: &Config, a: PrintArgs) -> Result<String, Error> {
         None => Part::MODEL.to_vec(),
     };
     let b = match expand {
-        true => dyngen::model::lagrange::inertia_matrix(&r),
+        true => dyngen::model::inertia_matrix(&r),
         false => match Printout::of(&r, &parts) {
             Printout::Closed(b) => b,
             Printout::Steps => {

@@ -12,9 +12,9 @@
 
 use crate::outfile::AtomicFile;
 use crate::text::{clip, num};
-use dyngen::error::{Error, Result};
 use dyngen::ir::{EvalInput, Func, Function, Lowered};
-use dyngen::robot::Robot;
+use dyngen::Robot;
+use dyngen::{Error, Result};
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
     ComputedTorque, Controller, CosineSwing, GravityCompensation, Integrator, Passive, Reference,

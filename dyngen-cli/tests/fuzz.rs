@@ -7,7 +7,7 @@
 //! The case counts are kept small so that the suite runs in seconds in a debug build;
 //! `PROPTEST_CASES=1000 cargo test -p dyngen-cli --test all fuzz::` fuzzes longer.
 
-use dyngen::codegen::{self, expand::expand};
+use dyngen::codegen::{self, expand};
 use dyngen::{Robot, SymbolicModel};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};

@@ -43,7 +43,7 @@ pub fn dynamics(input: TokenStream) -> TokenStream {
         .next()
         .map_or_else(|| "?".to_string(), |t| t.to_string());
     let expanded = catch_unwind(AssertUnwindSafe(|| {
-        TokenStream::from(dyngen::codegen::expand::expand(input.into(), &dir))
+        TokenStream::from(dyngen::codegen::expand(input.into(), &dir))
     }));
     match expanded {
         Ok(tokens) => tokens,

@@ -1,11 +1,11 @@
 //! Phase timings of the derivation, for profiling.
-use dyngen::{model::lagrange, Config, Robot};
+use dyngen::{model, Config, Robot};
 use std::time::Instant;
 fn main() {
     for arg in std::env::args().skip(1) {
         let r = Robot::from_file(&arg, &Config::new()).unwrap();
         let t = Instant::now();
-        let b = lagrange::inertia_matrix(&r);
+        let b = model::inertia_matrix(&r);
         let n = r.n();
         let bs: usize = (0..n)
             .flat_map(|i| (i..n).map(move |j| (i, j)))

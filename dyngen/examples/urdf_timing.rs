@@ -15,7 +15,7 @@ fn main() {
     let r = Robot::from_file(&a[0], &o).unwrap();
     println!("load {:?} n={}", t.elapsed(), r.n());
     let t = Instant::now();
-    let b = dyngen::model::lagrange::inertia_matrix(&r);
+    let b = dyngen::model::inertia_matrix(&r);
     let bs: usize = b.iter().flatten().map(|p| p.len()).sum();
     let bits = b
         .iter()

@@ -18,6 +18,7 @@
 //! assert_eq!(model.g[0], robot.formula("m*g*l*c1").unwrap());
 //! ```
 #![warn(missing_docs)]
+#![warn(unnameable_types)]
 
 // The compiler's token API, for the emitter inside the proc macro (see `codegen`).
 extern crate proc_macro;
@@ -25,25 +26,29 @@ extern crate proc_macro;
 pub mod codegen;
 mod config;
 mod emit;
-pub mod error;
+mod error;
 #[cfg(feature = "identify")]
 pub mod identify;
 pub mod ir;
 pub mod lower;
 pub mod model;
 mod par;
-pub mod poly;
+mod poly;
 pub mod print;
 pub mod read;
-pub mod robot;
-pub mod spatial;
-pub mod symbols;
+mod robot;
+mod spatial;
+mod symbols;
 
 pub use codegen::driver::generate;
 pub use config::{Config, Face, Setting, SettingError};
 pub use error::{Diagnostic, Error, Pos, Result};
 pub use model::kinematics::Kinematics;
 pub use model::lagrange::SymbolicModel;
-pub use poly::{Monomial, Poly, Var, Q};
-pub use robot::Robot;
+pub use poly::{Monomial, Poly, Residue, Small, Var, VarKind, Q};
+pub use robot::{
+    ConstAngle, Convention, Coupled, JointAxis, JointKind, JointVar, Keep, Limits, Link, Param,
+    ParamKind, Placement, Robot, PARAM_KINDS,
+};
+pub use spatial::{Frame, Inertial, Mat4, M3, V3};
 pub use symbols::{Role, Symbols};

@@ -43,15 +43,6 @@ pub fn mat_vec(m: &M3, v: &V3) -> V3 {
     std::array::from_fn(|i| dot(&m[i], v))
 }
 
-/// `Mᵀ v`.
-pub fn mat_t_vec(m: &M3, v: &V3) -> V3 {
-    std::array::from_fn(|i| {
-        [&m[0][i] * &v[0], &m[1][i] * &v[1], &m[2][i] * &v[2]]
-            .into_iter()
-            .sum()
-    })
-}
-
 /// `A B`.
 pub fn mat_mul(a: &M3, b: &M3) -> M3 {
     std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| &a[i][k] * &b[k][j]).sum()))
@@ -65,11 +56,6 @@ pub fn transpose(a: &M3) -> M3 {
 /// The zero vector.
 pub fn zero3() -> V3 {
     Default::default()
-}
-
-/// The unit vector along z.
-pub fn ez() -> V3 {
-    [Poly::zero(), Poly::zero(), Poly::one()]
 }
 
 /// A rigid transform: rotation `r` and translation `p` (frame a ← frame b).

@@ -2,7 +2,7 @@
 //! unlucky descriptions end in an error with a position and a hint, never a panic, an abort
 //! (stack overflow) or unbounded work.
 
-use dyngen::codegen::{self, expand::expand, Scalar};
+use dyngen::codegen::{self, expand, Scalar};
 use dyngen::{Config, Robot, SymbolicModel};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;

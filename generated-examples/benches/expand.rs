@@ -1,4 +1,4 @@
-//! Time of the `dynamics!` expansion itself (`dyngen::codegen::expand::expand`, which the
+//! Time of the `dynamics!` expansion itself (`dyngen::codegen::expand`, which the
 //! proc macro calls): read and validate the YAML, derive the model, lower, emit tokens.
 //!
 //! The proc macro runs with `[profile.dev.build-override] opt-level = 3` (debug assertions
@@ -22,10 +22,10 @@ fn expand(c: &mut Criterion) {
             "\"../robots/{robot}.yaml\", math = libm, runtime = true"
         ))
         .expect("tokens");
-        let out = dyngen::codegen::expand::expand(input.clone(), dir).to_string();
+        let out = dyngen::codegen::expand(input.clone(), dir).to_string();
         assert!(!out.contains("compile_error"), "{out}");
         g.bench_function(robot, |b| {
-            b.iter(|| dyngen::codegen::expand::expand(input.clone(), dir))
+            b.iter(|| dyngen::codegen::expand(input.clone(), dir))
         });
     }
     g.finish();

@@ -5,7 +5,7 @@
 //! loaded [`dyngen::Robot`]. [`urdf_ref`] is a second reference that reads URDF files itself
 //! (trees, locked joints, mimic couplings, a chosen root), independent of dyngen's reader.
 
-use dyngen::robot::{Convention, JointKind, Placement};
+use dyngen::{Convention, JointKind, Placement};
 use dyngen::{Poly, Robot};
 use std::collections::HashMap;
 
@@ -191,7 +191,7 @@ impl RefRobot {
                 }
             })
             .collect();
-        let mat = |m: Option<&dyngen::robot::Mat4>| -> (M, V) {
+        let mat = |m: Option<&dyngen::Mat4>| -> (M, V) {
             match m {
                 None => (
                     [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],

@@ -4,7 +4,7 @@
 //! the model derivation panic.
 
 use dyngen::model::numeric::{evaluate, State};
-use dyngen::robot::Keep;
+use dyngen::Keep;
 use dyngen::{Config, Diagnostic, Error, Pos, Robot, SymbolicModel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

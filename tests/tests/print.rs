@@ -261,7 +261,7 @@ fn folding_expands_back_exactly() {
                 .chain(&tau);
         for p in polys {
             let folded = print::fold_angles(&r, p);
-            assert_eq!(&print::fold::expand(&r, &folded), p, "{name}");
+            assert_eq!(&print::expand(&r, &folded), p, "{name}");
         }
     }
 }
@@ -285,7 +285,7 @@ fn shared_folds_are_the_direct_folds() {
         let folds = print::folds(&r, polys.iter().copied());
         let scale = dyngen::Q::frac(-3, 7);
         let motion = |v: dyngen::Var| {
-            v.kind() == dyngen::poly::VarKind::Plain
+            v.kind() == dyngen::VarKind::Plain
                 && matches!(
                     r.symbols().role(v),
                     Role::Qd(_) | Role::Qdd(_) | Role::SgnQd(_) | Role::Wrench(_)

@@ -209,7 +209,7 @@ fn a_small_urdf_loads() {
     // rpy 0.3 is not a multiple of π/2: an exact rational point of the unit circle, no
     // symbol, within 1e-15 of the angle.
     assert!(r.const_angles().is_empty());
-    let dyngen::robot::Placement::General { rot, .. } = &r.links()[1].placement() else {
+    let dyngen::Placement::General { rot, .. } = &r.links()[1].placement() else {
         panic!("a URDF joint has a general placement")
     };
     let (c, s) = (
@@ -282,7 +282,7 @@ fn tip_selects_a_branch() {
             .links()
             .iter()
             .map(|l| {
-                if l.joint() == dyngen::robot::JointKind::Revolute {
+                if l.joint() == dyngen::JointKind::Revolute {
                     'R'
                 } else {
                     'P'
@@ -407,7 +407,7 @@ fn oblique_axes_are_normalised_exactly() {
     for xyz in ["0 0.7071 0.7071", "0.3 -0.5 0.7", "-2 1 0.5"] {
         let text = arm(&J2.replace("axis xyz=\"0 1 0\"", &format!("axis xyz=\"{xyz}\"")));
         let r = Robot::from_urdf(FILE, &text, &Config::new()).expect("loads");
-        let dyngen::robot::Placement::General { axis, .. } = &r.links()[1].placement() else {
+        let dyngen::Placement::General { axis, .. } = &r.links()[1].placement() else {
             panic!("general placement expected");
         };
         let norm2: Poly = axis.iter().map(|a| a * a).sum();

@@ -4,9 +4,9 @@
 //! its own (`dyngen_tests::urdf_ref`: a tree Newton–Euler over every link, locked joints at
 //! rest), at random states, to 1e-9 relative.
 
-use dyngen::model::kinematics::Kinematics;
 use dyngen::model::numeric::{Binding, Evaluator, State};
-use dyngen::poly::Var;
+use dyngen::Kinematics;
+use dyngen::Var;
 use dyngen::{Config, Robot, SymbolicModel};
 use dyngen_tests::urdf_ref::UrdfRef;
 use dyngen_tests::{assert_close, rel_err, scale_of};
@@ -329,7 +329,7 @@ fn printed_inputs(r: &Robot, s: &State, h: &[f64; 6]) -> HashMap<String, f64> {
     let mut v = HashMap::new();
     for (i, &l) in r.coordinates().iter().enumerate() {
         let link = &r.links()[l];
-        if let dyngen::robot::JointVar::Revolute { angle } = link.q() {
+        if let dyngen::JointVar::Revolute { angle } = link.q() {
             v.insert(r.symbols().name(Var::cos(angle)).to_string(), s.q[i].cos());
             v.insert(r.symbols().name(Var::sin(angle)).to_string(), s.q[i].sin());
         }
@@ -784,7 +784,7 @@ fn print_size_estimate_bounds_the_output() {
             conf
         };
         let r = Robot::from_file(dir.join(file).to_str().expect("utf-8"), &o).expect("loads");
-        let b = dyngen::model::lagrange::inertia_matrix(&r);
+        let b = dyngen::model::inertia_matrix(&r);
         let parts = dyngen::print::Part::MODEL;
         let estimate = dyngen::print::size_estimate(&r, &b, parts);
         // The same from B's formatted entries.

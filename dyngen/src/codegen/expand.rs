@@ -72,8 +72,7 @@ impl Parse for Input {
 
 /// The hidden, test-only setting `dynamics!("…", __dyngen_test_panic = "message")`, which
 /// makes the expansion panic with `message` (see the proc-macro crate's compile-fail tests).
-#[doc(hidden)]
-pub const TEST_PANIC_SETTING: &str = "__dyngen_test_panic";
+pub(crate) const TEST_PANIC_SETTING: &str = "__dyngen_test_panic";
 
 /// Expands `dynamics!(…)`: `input` is the macro's argument tokens, `manifest_dir` the
 /// calling crate's `CARGO_MANIFEST_DIR` against which the path is resolved. The expansion is

@@ -20,9 +20,8 @@
 
 mod builder;
 pub(crate) mod driver;
-/// The expansion of `dynamics!` (the `dyngen-macros` shim calls it).
-#[doc(hidden)]
-pub mod expand;
+mod expand;
+pub use expand::expand;
 
 use crate::config::Config;
 use crate::emit::module_ident;

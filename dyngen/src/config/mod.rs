@@ -26,7 +26,8 @@ use crate::robot::Keep;
 pub use face::Face;
 pub(crate) use face::Spell;
 
-/// Every setting of a run, typed (see the [module docs](self)). Private fields, `&mut self`
+/// Every setting of a run, typed: the load and generation settings of the macro, a build
+/// script and the command line. Private fields, `&mut self`
 /// setters that chain, defaults that read any description as it is and generate `f64` code
 /// with the std sin/cos.
 #[derive(Clone, Debug, Default)]

@@ -13,6 +13,9 @@
 //! with the terms of equal |coefficient| summed before one multiplication. Every coefficient
 //! is rounded to f64 once, where it is emitted. Three pair orders are tried; the rebuilt graph
 //! is kept only if it evaluates fewer `+ − × ÷` than the input.
+//!
+//! One file: the sharing is one pass (collect the linear forms, factor them, rewrite the graph)
+//! over private types that no other module needs.
 
 use crate::ir::graph::{Graph, Id, Input, Node};
 use dashu_int::ops::{Gcd, UnsignedAbs};

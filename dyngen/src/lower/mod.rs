@@ -36,7 +36,7 @@ use crate::poly::{Poly, Var};
 use crate::robot::{JointKind, Robot};
 #[cfg(feature = "identify")]
 pub(crate) use horner::offset_value;
-pub use horner::Leaves;
+pub use horner::{Leaves, Strategy};
 
 pub(crate) use derivatives::d_dq;
 use dynamics::{dynamics_functions, graph_candidates, inverse_dynamics_function};

@@ -12,6 +12,8 @@
 //! one per parameter. In the frame where joint i's axis is z through the origin the twist is
 //! (e_z, 0) and the projection is free. Which frame each (parameter, link, joint) meets in is
 //! chosen greedily by the operation count of the columns asked for.
+//!
+//! One file: the projections of unit wrenches are one recursion over private frame types.
 
 use super::horner::Leaves;
 use super::rnea::{

@@ -2,9 +2,8 @@
 
 use crate::poly::Poly;
 use crate::robot::{Convention, JointAxis, JointKind, JointVar, Placement, Robot};
-pub use crate::spatial::{
-    axis_rotation, cross, dot, ez, mat_mul, mat_t_vec, mat_vec, rpy_rotation, transpose, vadd,
-    vsub, zero3, Frame, M3, V3,
+pub(crate) use crate::spatial::{
+    axis_rotation, cross, dot, mat_mul, mat_vec, vadd, vsub, zero3, Frame, M3, V3,
 };
 
 /// The transform of link `i` (0-based): frame i ← frame i+1 in 1-based DH numbering, i.e.

@@ -1,5 +1,5 @@
-//! The symbolic model of a described robot: its kinematics ([`kinematics`]), the closed-form
-//! Lagrange model ([`lagrange`]) restricted to the coordinates of coupled joints
+//! The symbolic model of a described robot: its kinematics ([`crate::Kinematics`]), the closed-form
+//! Lagrange model ([`crate::SymbolicModel`]) restricted to the coordinates of coupled joints
 //! ([`coupling`]), the regressor and exact base parameters ([`regressor`], by the exact
 //! elimination of [`linsolve`]), and the model in numbers at a state ([`numeric`], and
 //! [`recursive`] for chains whose closed forms are not derived).
@@ -8,8 +8,9 @@
 //! `crate::spatial`); it knows nothing of expression graphs or generated code.
 
 pub mod coupling;
-pub mod kinematics;
-pub mod lagrange;
+pub(crate) mod kinematics;
+pub(crate) mod lagrange;
+pub use lagrange::inertia_matrix;
 pub mod linsolve;
 pub mod numeric;
 pub mod recursive;

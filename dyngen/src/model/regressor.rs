@@ -1,6 +1,9 @@
 //! Linearity in the dynamic parameters: the standard parameter vector π, the regressor Y with
 //! τ ≡ Y π, exact base (minimal) parameters π_b = K π with τ ≡ Y_b π_b, and the course's
 //! grouping "by inspection" for descriptions whose dynamic parameters are symbols.
+//!
+//! One file: π, Y, the exact base parameters and their printed names share the one column order
+//! of π; split, each part would re-derive it.
 
 use crate::model::lagrange::SymbolicModel;
 use crate::model::linsolve::{self, Frac};

@@ -5,6 +5,9 @@
 //! every product, `s² → 1 − c²` is applied, so the cosine/sine part of every monomial is
 //! `c^k` or `c^k s`: the normal form of ℚ[c, s]/(c² + s² − 1) per angle. Two polynomials are
 //! equal as functions iff their normal forms are identical, so `==` is a proof of equality.
+//!
+//! One file: the normal form's invariant (sorted monomials, s² → 1 − c² after every product) is
+//! kept by the code that touches the private representation, all of it here.
 
 pub mod decimal;
 mod rational;

@@ -2,6 +2,9 @@
 //! arithmetic, falling back to big rationals only on overflow. The big ones are dashu's
 //! `RBig`, whose Lehmer gcd keeps the long coefficients of numeric constant angles cheap
 //! (15× num-rational's binary gcd on 1,000–2,000-bit sums of products, measured).
+//!
+//! One file: the small, big and residue forms of `Q` and their arithmetic are one number type
+//! whose variants convert into each other at every operation.
 
 use dashu_int::ops::{BitTest, UnsignedAbs};
 use dashu_int::{IBig, UBig};

@@ -1,5 +1,8 @@
 //! The readable expression tree: angle sums folded, terms grouped by their state part with the
 //! parameter coefficients in parentheses, factors in a fixed order.
+//!
+//! One file: the readable expression tree and its ordering rules, which the text and LaTeX
+//! renderers both read.
 
 use super::fold::{Atom, FoldedTerm, Folds, SumTrig};
 use super::Format;

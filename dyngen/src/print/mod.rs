@@ -1,7 +1,7 @@
 //! Human-readable printouts of a model, as text or as a standalone LaTeX document.
 //!
 //! Every polynomial goes through a display pass ([`expr`]): sums of revolute joint angles are
-//! folded (`c1*c2 - s1*s2` → `c12`, iterated to `c123`, …; [`fold`]), terms are grouped by
+//! folded (`c1*c2 - s1*s2` → `c12`, iterated to `c123`, …; [`fold_angles`]), terms are grouped by
 //! their state part (joint cosines/sines, displacements, q̇, q̈, sgn(q̇), h) with the
 //! parameter coefficients in parentheses, and factors are ordered: number, parameters
 //! (alphabetically), trig, d, qd, qdd, sgn, h. The printed text parses back with
@@ -25,15 +25,19 @@
 //! assert!(text.contains("  b11 = I + l^2*m\n"));
 //! assert!(text.contains("  tau1 = (I + l^2*m)*qdd1 + g*l*m*c1\n"));
 //! ```
+//!
+//! One file: the printout's sections (text and LaTeX) share one renderer and its name tables;
+//! the expression tree, the folding, the layout, the steps and the regressor are their own
+//! files.
 
 mod expr;
-pub mod fold;
+mod fold;
 mod layout;
 mod regressor;
 mod steps;
 
 pub use expr::{atom_name, expr, expr_with, folds, number, Expr};
-pub use fold::{fold_angles, Atom, FoldedTerm, Folds, SumTrig};
+pub use fold::{expand, fold_angles, Atom, FoldedTerm, Folds, SumTrig};
 pub use steps::render_steps;
 
 use crate::poly::Poly;

@@ -6,6 +6,9 @@
 //! used more than once are named `x1`, `x2`, … in evaluation order, then each entry is written
 //! over them. The Christoffel symbols are the graph's derivatives of B
 //! (c_ijk = ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i)).
+//!
+//! One file: the computations of a long chain printed step by step, one walk over the lowered
+//! graphs with its naming of intermediate quantities.
 
 use super::regressor::{y_heading, Linear};
 use super::{

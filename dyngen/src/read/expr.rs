@@ -11,6 +11,9 @@
 //! [`MAX_EXPONENT`], coefficients of at most [`MAX_BITS`] bits — and long sums are added
 //! pairwise, so that parsing takes time and memory near-linear in the text, up to those
 //! constants. Numbers have at most [`MAX_DIGITS`] significant digits.
+//!
+//! One file: one recursive-descent parser with its budgets (depth, terms, work, exponent,
+//! bits).
 
 pub use crate::error::truncate_text;
 pub use crate::poly::decimal::{parse_number, NumberError, MAX_DECIMAL_EXPONENT, MAX_DIGITS};

@@ -1,5 +1,5 @@
-//! Reading a description: the YAML file (its walker [`raw`], then the builder steps of
-//! `yaml.rs`) or a URDF file ([`urdf`]: chain selection, locking, mimic couplings), into the
+//! Reading a description: the YAML file (its walker `raw/`, then the builder steps of
+//! `yaml.rs`) or a URDF file (`urdf/`: chain selection, locking, mimic couplings), into the
 //! exact [`Robot`]. Expressions are read by [`expr`]; what both readers share (the parse
 //! context, vector and matrix readers, the order of the symbols they create) is
 //! `context.rs`, constant angles are made exact in `angles.rs`, inertia tensors checked in
@@ -10,8 +10,8 @@ mod angles;
 mod checks;
 mod context;
 pub mod expr;
-pub mod raw;
-pub mod urdf;
+pub(crate) mod raw;
+pub(crate) mod urdf;
 mod yaml;
 
 pub(crate) use angles::*;
@@ -30,7 +30,7 @@ use crate::robot::{
 /// # Errors
 /// An [`Error::Input`] at the line and column (in characters, 1-based) of the first byte
 /// that is not UTF-8, with the byte's value.
-pub fn utf8_text(file: &str, bytes: Vec<u8>) -> Result<String> {
+pub(crate) fn utf8_text(file: &str, bytes: Vec<u8>) -> Result<String> {
     String::from_utf8(bytes).map_err(|e| {
         let bytes = e.as_bytes();
         let at = e.utf8_error().valid_up_to();
@@ -63,7 +63,7 @@ pub fn utf8_text(file: &str, bytes: Vec<u8>) -> Result<String> {
 }
 
 /// Whether a description path names a URDF file (`.urdf`, `.xml`).
-pub fn is_urdf_path(file: &str) -> bool {
+pub(crate) fn is_urdf_path(file: &str) -> bool {
     let lower = file.to_ascii_lowercase();
     lower.ends_with(".urdf") || lower.ends_with(".xml")
 }
@@ -99,7 +99,7 @@ impl Robot {
         }
     }
 
-    /// Reads a robot from URDF text; `file` names it in messages. See [`urdf`].
+    /// Reads a robot from URDF text; `file` names it in messages. See docs/urdf.md.
     ///
     /// # Errors
     /// An [`Error::Input`] with file:line:col for any problem in the file.

@@ -2,6 +2,10 @@
 //! Inserting a node that already exists returns the existing index (structural sharing, so
 //! common subexpressions are computed once), and every insertion folds zeros, ones,
 //! constants and negations locally.
+//!
+//! One file: the hash-consing invariant (children at earlier indices, one node per structure)
+//! is kept by the insertion code, the folding and the evaluation, which share the private node
+//! table.
 
 // The folding rules read best as guards on the constant values.
 #![allow(clippy::redundant_guards)]

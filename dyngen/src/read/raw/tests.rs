@@ -1,3 +1,4 @@
+//! The YAML walker's tests, in one file beside the walker.
 use super::suggest::*;
 use super::*;
 

@@ -1,4 +1,7 @@
 //! The walk over the node tree that builds the raw structs, checking keys, types and sizes.
+//!
+//! One file: the walk over the YAML node tree, one function per key of the description, sharing
+//! the walker's checks of keys, types and sizes.
 
 use super::suggest::*;
 use super::tree::*;
