@@ -352,6 +352,9 @@ fn identify(chain: &LoadOptions, a: IdentifyArgs) -> Result<String, Error> {
         r.dof(),
     )?;
     let in_file = |e: Error| match e {
+        Error::Request(m) => Error::Request(format!("{label}: {m}")),
+        Error::Overflow(m) => Error::Overflow(format!("{label}: {m}")),
+        Error::Identification(m) => Error::Identification(format!("{label}: {m}")),
         Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
         other => other,
     };

@@ -4,7 +4,7 @@
 //!
 //! The interpreter evaluates the same graphs the code generator emits, so a simulation here
 //! and one with the generated code agree to rounding; the generated code is much faster (the
-//! interpreter walks the graph and allocates per call).
+//! interpreter runs each graph compiled once to a [`Program`], and allocates per call).
 //!
 //! The reference of the computed-torque controller: every joint follows
 //! q_d,i(t) = q0_i + A (1 − cos 2π f t) (rest at q0 at t = 0, a swing of 2A with period 1/f),
@@ -13,7 +13,8 @@
 use crate::outfile::AtomicFile;
 use crate::text::{clip, num};
 use dyngen::error::{Error, Result};
-use dyngen::ir::{EvalInput, Func, Function, Lowered};
+use dyngen::ir::graph::Input;
+use dyngen::ir::{Func, Lowered, Program};
 use dyngen::robot::Robot;
 use dyngen_rt::adapters::WithFriction;
 use dyngen_rt::sim::{
@@ -32,9 +33,16 @@ pub const MAX_JOINTS: usize = 12;
 #[derive(Clone, Debug)]
 pub struct Interpreter {
     lowered: Lowered,
-    params: Vec<f64>,
-    /// Index in `lowered.functions` of each of [`Func::MODEL`].
-    fns: [usize; Func::MODEL.len()],
+    /// Each of [`Func::MODEL`], compiled; inputs as [`Interpreter::slot`] lays them out.
+    programs: Vec<Compiled>,
+}
+
+/// A function of the model as a [`Program`].
+#[derive(Clone, Debug)]
+struct Compiled {
+    prog: Program,
+    /// Does it read cos θ or sin θ?
+    trig: bool,
 }
 
 impl Interpreter {
@@ -58,19 +66,41 @@ impl Interpreter {
                     .join(", ")
             )));
         }
-        let mut fns = [0; Func::MODEL.len()];
-        for (k, func) in Func::MODEL.iter().enumerate() {
-            fns[k] = lowered
-                .functions
-                .iter()
-                .position(|f| f.func == *func)
+        let n = lowered.n;
+        let mut programs = Vec::with_capacity(Func::MODEL.len());
+        for func in Func::MODEL {
+            let f = lowered
+                .get(*func)
                 .ok_or_else(|| Error::Invalid(format!("lowered model has no `{}`", func.name())))?;
+            let prog = Program::compile(&f.graph, &f.outputs, |i| Ok(Self::slot(i, n)))?;
+            let trig = prog.slots().any(|s| s < 2 * n);
+            programs.push(Compiled { prog, trig });
         }
-        Ok(Interpreter {
-            lowered,
-            params: Vec::new(),
-            fns,
-        })
+        Ok(Interpreter { lowered, programs })
+    }
+
+    /// Where an input sits in the vector a [`Program`] of the model reads: cos θ, sin θ, q, q̇,
+    /// q̈, sgn q̇, τ (n values each), then one 0 for the standard parameters and the `Params`
+    /// fields (there are none: every symbol has a value, and no function of the model reads
+    /// π).
+    fn slot(i: Input, n: usize) -> usize {
+        let (kind, j) = match i {
+            Input::Cos(j) => (0, j),
+            Input::Sin(j) => (1, j),
+            Input::Q(j) => (2, j),
+            Input::Qd(j) => (3, j),
+            Input::Qdd(j) => (4, j),
+            Input::Sgn(j) => (5, j),
+            Input::Tau(j) => (6, j),
+            Input::Pi(_) | Input::Param(_) => return 7 * n,
+        };
+        // (An index past n, which lowering never makes, reads 0 as the graph's own evaluation
+        // would.)
+        if (j as usize) < n {
+            kind * n + j as usize
+        } else {
+            7 * n
+        }
     }
 
     /// Number of joints.
@@ -88,24 +118,39 @@ impl Interpreter {
         &self.lowered
     }
 
-    fn f(&self, func: Func) -> &Function {
+    /// `func` at a state (missing vectors read as 0): the values of
+    /// [`dyngen::ir::Function::eval`], bit for bit.
+    fn eval(&self, func: Func, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
         let k = Func::MODEL
             .iter()
             .position(|f| *f == func)
             .expect("a method of the Model trait");
-        &self.lowered.functions[self.fns[k]]
-    }
-
-    fn eval(&self, func: Func, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
-        let x = EvalInput {
-            q,
-            qd,
-            qdd,
-            tau,
-            pi: &[],
-            params: &self.params,
-        };
-        self.f(func).eval(&self.lowered, &x)
+        let c = &self.programs[k];
+        let n = self.lowered.n;
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+        let mut x = vec![0.0; 7 * n + 1];
+        for i in 0..n {
+            let qi = at(q, i);
+            if c.trig {
+                let th = qi + self.lowered.offsets[i];
+                (x[i], x[n + i]) = (th.cos(), th.sin());
+            }
+            let v = at(qd, i);
+            x[2 * n + i] = qi;
+            x[3 * n + i] = v;
+            x[4 * n + i] = at(qdd, i);
+            x[5 * n + i] = if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            };
+            x[6 * n + i] = at(tau, i);
+        }
+        let mut out = vec![0.0; c.prog.outputs()];
+        c.prog.run(&x, &mut Vec::new(), &mut out);
+        out
     }
 
     /// The model with `N` joints.

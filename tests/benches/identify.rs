@@ -6,7 +6,8 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dyngen::identify::{excitation_samples, Excitation, Identifier};
-use dyngen::ir::{EvalInput, Func};
+use dyngen::ir::graph::Input;
+use dyngen::ir::{EvalInput, Func, Program};
 use dyngen::{LoadOptions, Robot};
 use std::hint::black_box;
 use std::time::Duration;
@@ -54,6 +55,40 @@ fn interpret(c: &mut Criterion) {
         let f = lowered.get(func).expect("lowered");
         g.bench_function(BenchmarkId::new("graph_eval", func.name()), |b| {
             b.iter(|| black_box(f.eval(&lowered, black_box(&x))))
+        });
+        // The interpreter's way: compiled once, then the inputs laid out and run per call
+        // (cos, sin, q, qd, qdd, sgn, tau; allocations as in dyngen_cli::simulate).
+        let n = q.len();
+        let prog = Program::compile(&f.graph, &f.outputs, |i| {
+            Ok(match i {
+                Input::Cos(j) => j as usize,
+                Input::Sin(j) => n + j as usize,
+                Input::Q(j) => 2 * n + j as usize,
+                Input::Qd(j) => 3 * n + j as usize,
+                Input::Qdd(j) => 4 * n + j as usize,
+                Input::Sgn(j) => 5 * n + j as usize,
+                Input::Tau(j) => 6 * n + j as usize,
+                Input::Pi(_) | Input::Param(_) => 7 * n,
+            })
+        })
+        .expect("compiles");
+        g.bench_function(BenchmarkId::new("program", func.name()), |b| {
+            b.iter(|| {
+                let x = black_box(&x);
+                let mut v = vec![0.0; 7 * n + 1];
+                for i in 0..n {
+                    let th = x.q[i] + lowered.offsets[i];
+                    (v[i], v[n + i]) = (th.cos(), th.sin());
+                    v[2 * n + i] = x.q[i];
+                    v[3 * n + i] = x.qd[i];
+                    v[4 * n + i] = x.qdd[i];
+                    v[5 * n + i] = x.qd[i].signum();
+                    v[6 * n + i] = x.tau[i];
+                }
+                let mut out = vec![0.0; prog.outputs()];
+                prog.run(&v, &mut Vec::new(), &mut out);
+                black_box(out)
+            })
         });
     }
     g.finish();

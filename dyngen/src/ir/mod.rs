@@ -1,15 +1,18 @@
 //! The intermediate representation between the model and the emitters: hash-consed
 //! expression graphs ([`graph`]), the one table of generated functions ([`Func`]), and a
 //! robot's functions lowered to graphs ([`Lowered`], [`Function`]), which every emitter and
-//! the numeric faces (simulation, printing of computations, identification) read.
+//! the numeric faces (simulation, printing of computations, identification) read, and a
+//! graph's outputs compiled for repeated evaluation ([`Program`]).
 //!
 //! This stage knows the description only through the numbers `Lowered` carries.
 
 mod functions;
 pub mod graph;
+mod program;
 
 pub use functions::Func;
 use graph::{Graph, Id, Input, OpCount};
+pub use program::Program;
 
 /// An argument of a generated function (besides `p: &Params`).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
