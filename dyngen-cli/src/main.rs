@@ -234,7 +234,7 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
             for (k, s) in list.iter().enumerate() {
                 let e = ev.evaluate(&params, s, friction).map_err(|e| match e {
                     Error::Request(m) => Error::Request(format!("{label}: state {}: {m}", k + 1)),
-                    Error::Overflow(m) => Error::Overflow(format!("{label}: state {}: {m}", k + 1)),
+                    Error::Numeric(m) => Error::Numeric(format!("{label}: state {}: {m}", k + 1)),
                     other => other,
                 })?;
                 out.push(e);
@@ -316,7 +316,7 @@ fn json_pos(text: &str, line: usize, column: usize) -> dyngen::Pos {
 /// standard error or the condition number may be +∞, written `null` (docs/cli.md).
 fn check_identification(id: &identify::Identification) -> Result<(), Error> {
     let bad = |entry: String, x: f64| {
-        Err(Error::Overflow(format!(
+        Err(Error::Numeric(format!(
             "{entry} is {}: the result does not fit in f64 (the samples' values are too \
              large); nothing was written",
             num(x)
@@ -362,7 +362,9 @@ fn identify(chain: &Config, a: IdentifyArgs) -> Result<String, Error> {
         r.dof(),
     )?;
     let in_file = |e: Error| match e {
-        Error::Invalid(m) => Error::Invalid(format!("{label}: {m}")),
+        Error::Request(m) => Error::Request(format!("{label}: {m}")),
+        Error::Numeric(m) => Error::Numeric(format!("{label}: {m}")),
+        Error::Identification(m) => Error::Identification(format!("{label}: {m}")),
         other => other,
     };
     let ident = identify::Identifier::new(&r, &[]).map_err(in_file)?;

@@ -4,7 +4,7 @@
 //!
 //! The interpreter evaluates the same graphs the code generator emits, so a simulation here
 //! and one with the generated code agree to rounding; the generated code is much faster (the
-//! interpreter walks the graph and allocates per call).
+//! interpreter runs each graph compiled once to a [`Program`], and allocates per call).
 //!
 //! The reference of the computed-torque controller: every joint follows
 //! q_d,i(t) = q0_i + A (1 − cos 2π f t) (rest at q0 at t = 0, a swing of 2A with period 1/f),
@@ -12,7 +12,8 @@
 
 use crate::outfile::AtomicFile;
 use crate::text::{clip, num};
-use dyngen::ir::{EvalInput, Func, Function, Lowered};
+use dyngen::ir::graph::Input;
+use dyngen::ir::{Func, Lowered, Program};
 use dyngen::Robot;
 use dyngen::{Error, Result};
 use dyngen_rt::adapters::WithFriction;
@@ -32,9 +33,16 @@ pub const MAX_JOINTS: usize = 12;
 #[derive(Clone, Debug)]
 pub struct Interpreter {
     lowered: Lowered,
-    params: Vec<f64>,
-    /// Index in `lowered.functions` of each of [`Func::MODEL`].
-    fns: [usize; Func::MODEL.len()],
+    /// Each of [`Func::MODEL`], compiled; inputs as [`Interpreter::slot`] lays them out.
+    programs: Vec<Compiled>,
+}
+
+/// A function of the model as a [`Program`].
+#[derive(Clone, Debug)]
+struct Compiled {
+    prog: Program,
+    /// Does it read cos θ or sin θ?
+    trig: bool,
 }
 
 impl Interpreter {
@@ -58,21 +66,41 @@ impl Interpreter {
                     .join(", ")
             )));
         }
-        let mut fns = [0; Func::MODEL.len()];
-        for (k, func) in Func::MODEL.iter().enumerate() {
-            fns[k] = lowered
-                .functions
-                .iter()
-                .position(|f| f.func == *func)
-                .ok_or_else(|| {
-                    Error::Internal(format!("lowered model has no `{}`", func.name()))
-                })?;
+        let n = lowered.n;
+        let mut programs = Vec::with_capacity(Func::MODEL.len());
+        for func in Func::MODEL {
+            let f = lowered.get(*func).ok_or_else(|| {
+                Error::Internal(format!("lowered model has no `{}`", func.name()))
+            })?;
+            let prog = Program::compile(&f.graph, &f.outputs, |i| Ok(Self::slot(i, n)))?;
+            let trig = prog.slots().any(|s| s < 2 * n);
+            programs.push(Compiled { prog, trig });
         }
-        Ok(Interpreter {
-            lowered,
-            params: Vec::new(),
-            fns,
-        })
+        Ok(Interpreter { lowered, programs })
+    }
+
+    /// Where an input sits in the vector a [`Program`] of the model reads: cos θ, sin θ, q, q̇,
+    /// q̈, sgn q̇, τ (n values each), then one 0 for the standard parameters and the `Params`
+    /// fields (there are none: every symbol has a value, and no function of the model reads
+    /// π).
+    fn slot(i: Input, n: usize) -> usize {
+        let (kind, j) = match i {
+            Input::Cos(j) => (0, j),
+            Input::Sin(j) => (1, j),
+            Input::Q(j) => (2, j),
+            Input::Qd(j) => (3, j),
+            Input::Qdd(j) => (4, j),
+            Input::Sgn(j) => (5, j),
+            Input::Tau(j) => (6, j),
+            Input::Pi(_) | Input::Param(_) => return 7 * n,
+        };
+        // (An index past n, which lowering never makes, reads 0 as the graph's own evaluation
+        // would.)
+        if (j as usize) < n {
+            kind * n + j as usize
+        } else {
+            7 * n
+        }
     }
 
     /// Number of joints.
@@ -90,24 +118,39 @@ impl Interpreter {
         &self.lowered
     }
 
-    fn f(&self, func: Func) -> &Function {
+    /// `func` at a state (missing vectors read as 0): the values of
+    /// [`dyngen::ir::Function::eval`], bit for bit.
+    fn eval(&self, func: Func, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
         let k = Func::MODEL
             .iter()
             .position(|f| *f == func)
             .expect("a method of the Model trait");
-        &self.lowered.functions[self.fns[k]]
-    }
-
-    fn eval(&self, func: Func, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
-        let x = EvalInput {
-            q,
-            qd,
-            qdd,
-            tau,
-            pi: &[],
-            params: &self.params,
-        };
-        self.f(func).eval(&self.lowered, &x)
+        let c = &self.programs[k];
+        let n = self.lowered.n;
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+        let mut x = vec![0.0; 7 * n + 1];
+        for i in 0..n {
+            let qi = at(q, i);
+            if c.trig {
+                let th = qi + self.lowered.offsets[i];
+                (x[i], x[n + i]) = (th.cos(), th.sin());
+            }
+            let v = at(qd, i);
+            x[2 * n + i] = qi;
+            x[3 * n + i] = v;
+            x[4 * n + i] = at(qdd, i);
+            x[5 * n + i] = if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            };
+            x[6 * n + i] = at(tau, i);
+        }
+        let mut out = vec![0.0; c.prog.outputs()];
+        c.prog.run(&x, &mut Vec::new(), &mut out);
+        out
     }
 
     /// The model with `N` joints.
@@ -409,7 +452,7 @@ pub fn plot_svg(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Result
         let (lo, hi) = (lo - pad, hi + pad);
         // A span beyond f64's range has no scale (plotters' ticks would never end).
         if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite()) {
-            return Err(Error::Overflow(format!(
+            return Err(Error::Numeric(format!(
                 "{}: cannot plot `{}`: its values span {} to {}, beyond the range of f64 \
                  (about 1.8e308); leave out `--plot` or make the values smaller",
                 crate::text::clip_path(path),
@@ -528,7 +571,7 @@ fn sim_error(e: SimError, t0: f64) -> Error {
     if request {
         Error::Request(m)
     } else {
-        Error::Overflow(m)
+        Error::Numeric(m)
     }
 }
 
@@ -633,7 +676,7 @@ fn non_finite_cell(column: &str, what: &str, x: f64, t: f64) -> Error {
     } else {
         ""
     };
-    Error::Overflow(format!(
+    Error::Numeric(format!(
         "simulation stopped: `{column}` ({what}) is {} at t = {} s{origin}: the value does not \
          fit in f64; the state or the description's values are too large (nothing was written)",
         num(x),
@@ -788,7 +831,7 @@ fn record<M: Model<N>, const N: usize>(
         });
         let plot_file = AtomicFile::create(path)?;
         plot_svg(plot_file.path(), name, &ts, &panels).map_err(|e| match e {
-            Error::Overflow(m) => Error::Overflow(m.replace(
+            Error::Numeric(m) => Error::Numeric(m.replace(
                 &plot_file.path().display().to_string(),
                 &path.display().to_string(),
             )),

@@ -108,9 +108,10 @@ pub enum Error {
     /// A request that does not fit the model or the tool: an option out of its range, a
     /// state or sample of the wrong length or not finite, outputs that clash with inputs.
     Request(String),
-    /// A number that does not fit in `f64` (or the generated scalar type): the model's values
-    /// overflow at a state, along a trajectory, or in the least-squares sums.
-    Overflow(String),
+    /// A computation left the numbers: a value that does not fit in `f64` (the model's values
+    /// at a state, along a trajectory, in the least-squares sums), or a simulation that meets a
+    /// non-finite state or a singular inertia matrix.
+    Numeric(String),
     /// The model cannot be generated as code (a constant the scalar type cannot hold, an
     /// input without a value); `function` names the generated function where one is known.
     Generation {
@@ -125,8 +126,6 @@ pub enum Error {
     /// A bug in dyngen: an internal invariant does not hold. Please report it with the
     /// description.
     Internal(String),
-    /// Being replaced by the variants above (issue 27); not for new code.
-    Invalid(String),
 }
 
 impl Error {
@@ -171,10 +170,7 @@ impl fmt::Display for Error {
                 "internal error: {m}; this is a bug in dyngen: please report it with the \
                  description"
             ),
-            Error::Request(m)
-            | Error::Overflow(m)
-            | Error::Identification(m)
-            | Error::Invalid(m) => f.write_str(m),
+            Error::Request(m) | Error::Numeric(m) | Error::Identification(m) => f.write_str(m),
         }
     }
 }

@@ -360,7 +360,7 @@ impl<'a> Evaluator<'a> {
     /// Evaluates everything at one state.
     ///
     /// # Errors
-    /// [`Error::Request`] for a malformed state, [`Error::Overflow`] for a result that is not
+    /// [`Error::Request`] for a malformed state, [`Error::Numeric`] for a result that is not
     /// finite (naming the
     /// entry and the state), [`Error::Unbound`] for a free symbol.
     pub fn evaluate(
@@ -521,11 +521,11 @@ impl Evaluation {
     /// Fails when any entry is not finite (an overflow of f64), naming the entry and `state`.
     ///
     /// # Errors
-    /// [`Error::Overflow`]: `` `tau[1]` is inf at q = [..], qd = [..], qdd = [..] ``.
+    /// [`Error::Numeric`]: `` `tau[1]` is inf at q = [..], qd = [..], qdd = [..] ``.
     pub fn check_finite(&self, state: &State) -> Result<()> {
         match self.first_non_finite() {
             None => Ok(()),
-            Some((entry, x)) => Err(Error::Overflow(format!(
+            Some((entry, x)) => Err(Error::Numeric(format!(
                 "`{entry}` is {x} at q = {:?}, qd = {:?}, qdd = {:?} (indices from 0, as in the \
                  JSON output): the value does not fit in f64; the state or the parameters are \
                  too large",
