@@ -603,3 +603,35 @@ fn outside_text_never_becomes_code() {
         item_names(&codegen::generate(&urdf_plain, &Config::new()).expect("generates"));
     assert_eq!(names[1..], plain_names[1..]);
 }
+
+// Issue 28 item 7: `!!binary MSsx` was decoded and read as `1+1` (and `!!binary AAAA` put NUL
+// bytes into the message); every tag but the YAML core ones is refused at the tag, on the
+// library's and the macro's faces alike.
+#[test]
+fn non_core_yaml_tags_are_refused_on_every_face() {
+    let dir = scratch("tags");
+    for (mass, tag) in [
+        ("!!binary MSsx", "!!binary"),
+        ("!!binary AAAA", "!!binary"),
+        ("!!timestamp 2001-12-14", "!!timestamp"),
+    ] {
+        let text = arm(mass, "1", "0.5", "", "");
+        let want = format!(
+            "{}7: unsupported YAML tag `{tag}`",
+            at_line(&text, "m1: !!")
+        );
+        let e = load(&text).expect_err("a tag").to_string();
+        assert!(e.contains(&want), "`{want}` not in: {e}");
+        assert!(!e.contains('\0'), "{e:?}");
+        std::fs::write(dir.join("arm.yaml"), &text).expect("write");
+        let e = Robot::from_file(dir.join("arm.yaml"), &Config::new())
+            .expect_err("a tag")
+            .to_string();
+        assert!(e.contains(&want), "`{want}` not in: {e}");
+        let out = expand(quote_path("arm.yaml"), dir.to_str().unwrap()).to_string();
+        assert!(out.contains("compile_error"), "{out}");
+        assert!(out.contains(&want), "`{want}` not in: {out}");
+    }
+    // A core tag on a value it fits is accepted.
+    load(&arm("!!float 1", "!!str 1", "0.5", "", "")).expect("core tags");
+}

@@ -310,6 +310,200 @@ fn unknown_tags_are_errors() {
     parse_raw("robot.yaml", &edit("    mass: m1", "    mass: !!str m1")).unwrap();
 }
 
+// Issue 28 item 7: `!!binary MSsx` was decoded and read as `1+1`, `!!binary AAAA` put NUL
+// bytes into the message; every tag but the core ones is refused at the tag, in every field,
+// on scalars and collections, keys and values.
+#[test]
+fn non_core_tags_are_refused_at_the_tag() {
+    let cases: [(&str, &str, u32, u32, &str, &str); 14] = [
+        (
+            "  l1: 0.4318",
+            "  l1: !!binary MSsx",
+            8,
+            7,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "  g: 9.81",
+            "  g: !!binary AAAA",
+            6,
+            6,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "    mass: m1",
+            "    mass: !!timestamp 2001-12-14",
+            16,
+            11,
+            "`!!timestamp`",
+            "a date",
+        ),
+        (
+            "    mass: m1",
+            "    mass: ! m1",
+            16,
+            11,
+            "`!`",
+            "non-specific",
+        ),
+        (
+            "gravity: [0, -g, 0]",
+            "gravity: [0, !!binary LWc=, 0]",
+            4,
+            14,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "gravity: [0, -g, 0]",
+            "gravity: !!set [0, -g, 0]",
+            4,
+            10,
+            "`!!set`",
+            "uses no tags",
+        ),
+        (
+            "  a1: ~",
+            "  !!binary YTE=: ~",
+            7,
+            3,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "    name: shoulder",
+            "    !!binary bmFtZQ==: shoulder",
+            11,
+            5,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "    a: a1\n",
+            "    a: &a !!binary YTE=\n",
+            12,
+            11,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "    friction: {viscous: Fv1,",
+            "    friction: {viscous: !!binary RnYx,",
+            19,
+            25,
+            "`!!binary`",
+            "base64",
+        ),
+        (
+            "    motor: {inertia: Im1,",
+            "    motor: !!omap {inertia: Im1,",
+            20,
+            12,
+            "`!!omap`",
+            "uses no tags",
+        ),
+        (
+            "    inertia:\n      - [1, 0, 0]",
+            "    inertia: !!pairs\n      - [1, 0, 0]",
+            28,
+            14,
+            "`!!pairs`",
+            "uses no tags",
+        ),
+        (
+            "base: [[1, 0, 0, 0],",
+            "base: [!<tag:yaml.org,2002:binary> MSwwLDAsMA==,",
+            32,
+            8,
+            "`!<tag:yaml.org,2002:binary>`",
+            "base64",
+        ),
+        (
+            "links:\n",
+            "links: !!binary\n",
+            9,
+            8,
+            "`!!binary`",
+            "only the YAML core tags",
+        ),
+    ];
+    for (from, to, line, col, tag, hint_has) in cases {
+        let d = parse_err(&edit(from, to));
+        check(&d, line, col, &format!("unsupported YAML tag {tag}"));
+        assert!(hint(&d).contains(hint_has), "{to}: {d}");
+        assert!(!d.to_string().contains('\0'), "{d}");
+    }
+    // A limits mapping.
+    let d = parse_err(&edit(
+        "    theta: 0\n",
+        "    theta: 0\n    limits: {lower: !!binary LTE=, upper: 1}\n",
+    ));
+    check(&d, 16, 21, "unsupported YAML tag `!!binary`");
+}
+
+#[test]
+fn core_tags_that_do_not_fit_their_value_are_errors_at_the_tag() {
+    let cases: [(&str, &str, u32, u32, &str); 5] = [
+        (
+            "  l1: 0.4318",
+            "  l1: !!int abc",
+            8,
+            7,
+            "the YAML tag `!!int` does not fit the value `abc`",
+        ),
+        (
+            "  l1: 0.4318",
+            "  l1: !!float x",
+            8,
+            7,
+            "the YAML tag `!!float` does not fit the value `x`",
+        ),
+        (
+            "  l1: 0.4318",
+            "  l1: !!null 5",
+            8,
+            7,
+            "the YAML tag `!!null` does not fit the value `5`",
+        ),
+        (
+            "  l1: 0.4318",
+            "  l1: !!bool 1",
+            8,
+            7,
+            "the YAML tag `!!bool` does not fit the value `1`",
+        ),
+        (
+            "gravity: [0, -g, 0]",
+            "gravity: !!map [0, -g, 0]",
+            4,
+            10,
+            "the YAML tag `!!map` does not fit the value `[0, -g, 0]`",
+        ),
+    ];
+    for (from, to, line, col, msg) in cases {
+        let d = parse_err(&edit(from, to));
+        check(&d, line, col, msg);
+        assert!(hint(&d).contains("remove the tag"), "{to}: {d}");
+    }
+    // Where they fit, the core tags are accepted, on values and on keys.
+    for (from, to) in [
+        ("  l1: 0.4318", "  l1: !!float 0.4318"),
+        ("  l1: 0.4318", "  l1: !!str 0.4318"),
+        ("  a1: ~", "  a1: !!null ~"),
+        ("  a1: ~", "  !!str a1: ~"),
+        (
+            "gravity: [0, -g, 0]",
+            "gravity: !!seq [0, !!int 0, !!str -g]",
+        ),
+        ("    friction: {", "    friction: !!map {"),
+        ("    mass: m1", "    mass: !<tag:yaml.org,2002:str> m1"),
+    ] {
+        parse_raw("robot.yaml", &edit(from, to)).unwrap_or_else(|d| panic!("{to}: {d}"));
+    }
+}
+
 #[test]
 fn unknown_keys() {
     let d = parse_err(&edit("    inertia: [0, 0, I1", "    inertai: [0, 0, I1"));

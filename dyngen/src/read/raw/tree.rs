@@ -4,7 +4,7 @@
 use std::fmt;
 
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
-use serde_saphyr::{Location, Spanned};
+use serde_saphyr::{Location, Spanned, Tagged};
 
 use crate::error::{Diagnostic, Pos};
 
@@ -16,9 +16,13 @@ pub(super) enum Tree {
     /// A number, with a fallback rendering used only when the source span is unavailable.
     Num(String),
     Str(String),
-    Seq(Vec<Spanned<Tree>>),
-    Map(Vec<(Spanned<Tree>, Spanned<Tree>)>),
+    Seq(Vec<Item>),
+    Map(Vec<(Item, Item)>),
 }
+
+/// A node of the tree with its position and its YAML tag as resolved by the parser
+/// (`tag:yaml.org,2002:str` for `!!str`), if it has one.
+pub(super) type Item = Tagged<Spanned<Tree>>;
 
 pub(super) struct TreeVisitor;
 
@@ -144,7 +148,13 @@ pub(super) fn source_text<'a>(src: &'a str, loc: &Location) -> Option<&'a str> {
     (!text.is_empty()).then_some(text)
 }
 
-pub(super) fn resolve(src: &str, node: Spanned<Tree>) -> Node {
+/// The node tree with every number's and boolean's source text, in document order; the first
+/// tag that is not one of the YAML core tags is an error at the tag.
+pub(super) fn resolve(file: &str, src: &str, item: Item) -> Result<Node, Diagnostic> {
+    let Tagged(node, tag) = item;
+    if let Some(tag) = tag {
+        check_tag(file, src, &tag, &node.defined)?;
+    }
     let pos = to_pos(&node.referenced);
     let offset = node
         .referenced
@@ -161,15 +171,131 @@ pub(super) fn resolve(src: &str, node: Spanned<Tree>) -> Node {
             Kind::Num(source_text(src, &defined).map_or(fallback, str::to_owned))
         }
         Tree::Str(s) => Kind::Str(s),
-        Tree::Seq(items) => Kind::Seq(items.into_iter().map(|n| resolve(src, n)).collect()),
+        Tree::Seq(items) => Kind::Seq(
+            items
+                .into_iter()
+                .map(|n| resolve(file, src, n))
+                .collect::<Result<_, _>>()?,
+        ),
         Tree::Map(entries) => Kind::Map(
             entries
                 .into_iter()
-                .map(|(k, v)| (resolve(src, k), resolve(src, v)))
-                .collect(),
+                .map(|(k, v)| Ok((resolve(file, src, k)?, resolve(file, src, v)?)))
+                .collect::<Result<_, Diagnostic>>()?,
         ),
     };
-    Node { kind, pos, offset }
+    Ok(Node { kind, pos, offset })
+}
+
+/// The tags a description may carry: the YAML core schema's, each on a value it fits (the
+/// parser checks that).
+const CORE_TAGS: [&str; 7] = ["str", "int", "float", "bool", "null", "seq", "map"];
+
+const YAML_NAMESPACE: &str = "tag:yaml.org,2002:";
+
+/// Refuses a resolved tag other than the core ones (`!!binary`, `!!timestamp`, `!!set`, the
+/// non-specific `!`, ...) at the tag written before the node defined at `defined`.
+fn check_tag(file: &str, src: &str, tag: &str, defined: &Location) -> Result<(), Diagnostic> {
+    if tag
+        .strip_prefix(YAML_NAMESPACE)
+        .is_some_and(|t| CORE_TAGS.contains(&t))
+    {
+        return Ok(());
+    }
+    let node_at = defined
+        .span()
+        .byte_offset()
+        .and_then(|o| usize::try_from(o).ok())
+        .unwrap_or_else(|| offset_of(src, to_pos(defined)));
+    let (pos, written) = match tag_before(src, node_at) {
+        Some((at, text)) => (pos_at(src, at), text.to_owned()),
+        None => (to_pos(defined), spell_tag(tag)),
+    };
+    Err(refused_tag(file, pos, &written, tag))
+}
+
+/// How a resolved tag is usually written: `!!binary` for `tag:yaml.org,2002:binary`.
+fn spell_tag(tag: &str) -> String {
+    tag.strip_prefix(YAML_NAMESPACE)
+        .map_or_else(|| tag.to_owned(), |t| format!("!!{t}"))
+}
+
+/// The diagnostic for a tag a description may not carry, written `written` at `pos`.
+fn refused_tag(file: &str, pos: Pos, written: &str, tag: &str) -> Diagnostic {
+    let name = shorten(written);
+    let hint = match tag.strip_prefix(YAML_NAMESPACE) {
+        Some("binary") => format!(
+            "`{name}` marks base64-encoded bytes, which are not a number or an expression: \
+             write the value itself, without a tag"
+        ),
+        Some("timestamp") => format!(
+            "`{name}` marks a date, which is not a number or an expression: write the value \
+             itself, without a tag"
+        ),
+        _ if tag == "!" => "the non-specific tag `!` only makes the value a string, which a \
+             description reads as an expression anyway: remove it"
+            .to_owned(),
+        _ => "a robot description uses no tags: remove it and write the plain value (a number, \
+              an expression, a list or a mapping)"
+            .to_owned(),
+    };
+    Diagnostic::at(file, pos, format!("unsupported YAML tag `{name}`")).with_hint(format!(
+        "{hint}; only the YAML core tags `!!str`, `!!int`, `!!float`, `!!bool`, `!!null`, \
+         `!!seq` and `!!map` are accepted, on values they fit"
+    ))
+}
+
+/// The tag written before the node at byte `offset` (its properties may hold an anchor too, in
+/// either order, and may be on an earlier line, comments and blank lines between): its byte
+/// offset and text.
+pub(super) fn tag_before(src: &str, offset: usize) -> Option<(usize, &str)> {
+    let mut end = offset.min(src.len());
+    for _ in 0..2 {
+        let (start, token) = token_before(src, end)?;
+        if token.starts_with('!') {
+            return Some((start, token));
+        }
+        if !token.starts_with('&') {
+            return None;
+        }
+        end = start;
+    }
+    None
+}
+
+/// The whitespace-separated token that ends before byte `end` (skipping blank lines and the
+/// comments of earlier lines), with its byte offset; a flow indicator `[`, `{` or `,` ends it
+/// except inside a verbatim tag `!<…>`.
+fn token_before(src: &str, mut end: usize) -> Option<(usize, &str)> {
+    let before = src.get(..end)?;
+    let mut first = true;
+    loop {
+        let line_start = before[..end].rfind('\n').map_or(0, |i| i + 1);
+        let mut line = &before[line_start..end];
+        if !first {
+            if let Some(c) = comment_start(line) {
+                line = &line[..c];
+            }
+        }
+        first = false;
+        let trimmed = line.trim_end_matches([' ', '\t', '\r']);
+        if trimmed.is_empty() {
+            if line_start == 0 {
+                return None;
+            }
+            end = line_start - 1;
+            continue;
+        }
+        let cut = if trimmed.ends_with('>') {
+            trimmed.rfind("!<")
+        } else {
+            trimmed
+                .rfind([' ', '\t', '[', '{', ','])
+                .map(|i| i + 1)
+                .or(Some(0))
+        }?;
+        return Some((line_start + cut, &trimmed[cut..]));
+    }
 }
 
 /// Deepest nesting of YAML collections accepted.
@@ -191,15 +317,18 @@ pub(super) fn yaml_options() -> serde_saphyr::Options {
     o.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::PassThrough;
     o.with_snippet = false;
     // `!python/object 1.5` and other application tags were ignored silently: reject them
-    // (the YAML core tags `!!float`, `!!int`, `!!str`, … stay accepted).
+    // (the YAML core tags `!!float`, `!!int`, `!!str`, … stay accepted; `resolve` refuses
+    // the other tags the parser knows, such as `!!binary` and `!!timestamp`).
     o.reject_unsupported_tags = true;
+    // A `!!binary` value reaches `resolve` as its text, to be refused there, never decoded.
+    o.ignore_binary_tag_for_string = true;
     o
 }
 
 /// Parses the YAML text into a node tree, turning YAML errors into diagnostics.
 pub(super) fn load(file: &str, text: &str) -> Result<Node, Diagnostic> {
-    match serde_saphyr::from_str_with_options::<Spanned<Tree>>(text, yaml_options()) {
-        Ok(tree) => Ok(resolve(text, tree)),
+    match serde_saphyr::from_str_with_options::<Item>(text, yaml_options()) {
+        Ok(tree) => resolve(file, text, tree),
         Err(e) => {
             let mut d = yaml_error(file, &e);
             // A tab error is reported at the start of the token being scanned, which may be
@@ -212,24 +341,101 @@ pub(super) fn load(file: &str, text: &str) -> Result<Node, Diagnostic> {
                     }
                 }
             }
-            // An unsupported tag is reported at the node it is on: point at the tag.
-            if let (serde_saphyr::Error::UnsupportedTag { tag, .. }, Some(p)) =
-                (e.without_snippet(), d.pos)
-            {
-                let from = offset_of(text, p);
-                let shown = tag
-                    .strip_prefix("tag:yaml.org,2002:")
-                    .map_or(tag.clone(), |t| format!("!!{t}"));
-                if let Some(i) = text
-                    .get(..from)
-                    .and_then(|before| before.rfind(shown.as_str()))
-                {
-                    d.pos = Some(pos_at(text, i));
-                }
+            if let Some(t) = tag_error(file, text, &e, d.pos) {
+                return Err(t);
             }
             Err(d)
         }
     }
+}
+
+/// A YAML error about a tagged node: the tag refused, or a core tag that does not fit its
+/// value (`!!int abc`, `!!seq {a: 1}`), at the tag.
+fn tag_error(
+    file: &str,
+    text: &str,
+    e: &serde_saphyr::Error,
+    pos: Option<Pos>,
+) -> Option<Diagnostic> {
+    use serde_saphyr::Error;
+    let inner = e.without_snippet();
+    if matches!(
+        inner,
+        Error::ExternalMessage { .. }
+            | Error::MultipleDocuments { .. }
+            | Error::Budget { .. }
+            | Error::Eof { .. }
+    ) {
+        return None;
+    }
+    let from = offset_of(text, pos?);
+    let (at, written) = match inner {
+        // An unsupported tag is reported at the node it is on: point at the tag.
+        Error::UnsupportedTag { tag, .. } => {
+            let shown = spell_tag(tag);
+            match text
+                .get(..from)
+                .and_then(|before| before.rfind(shown.as_str()))
+            {
+                Some(i) => (i, shown),
+                None => tag_before(text, from).map(|(i, t)| (i, t.to_owned()))?,
+            }
+        }
+        _ => tag_before(text, from).map(|(i, t)| (i, t.to_owned()))?,
+    };
+    let tag_pos = pos_at(text, at);
+    let core = written
+        .strip_prefix("!!")
+        .or_else(|| {
+            written
+                .strip_prefix("!<tag:yaml.org,2002:")?
+                .strip_suffix('>')
+        })
+        .filter(|t| CORE_TAGS.contains(t));
+    let Some(core) = core else {
+        let resolved = written
+            .strip_prefix("!!")
+            .map_or_else(|| written.clone(), |t| format!("{YAML_NAMESPACE}{t}"));
+        return Some(refused_tag(file, tag_pos, &written, &resolved));
+    };
+    let value_at = from.max(at + written.len());
+    let line = text
+        .get(value_at..)
+        .and_then(|rest| rest.lines().next())
+        .unwrap_or("");
+    let line = &line[..comment_start(line).unwrap_or(line.len())];
+    // A scalar in a flow collection ends at the next indicator.
+    let value = if line.trim_start().starts_with(['[', '{']) {
+        line.trim()
+    } else {
+        line.split([',', ']', '}']).next().unwrap_or("").trim()
+    };
+    let fits = match core {
+        "str" => "any text",
+        "int" => "a whole number",
+        "float" => "a number",
+        "bool" => "`true` or `false`",
+        "null" => "no value (`~`)",
+        "seq" => "a list",
+        _ => "a mapping",
+    };
+    let found = if value.is_empty() {
+        "its value".to_owned()
+    } else {
+        format!("the value `{}`", shorten(value))
+    };
+    Some(
+        Diagnostic::at(
+            file,
+            tag_pos,
+            format!("the YAML tag `{}` does not fit {found}", shorten(&written)),
+        )
+        .with_hint(format!(
+            "`{}` marks {fits}: remove the tag (a robot description needs none) or correct \
+             the value",
+            shorten(&written)
+        )),
+    )
 }
 
 /// Byte offset of a 1-based position (columns in characters), clamped to the text.
@@ -282,8 +488,8 @@ pub(super) fn yaml_error(file: &str, e: &serde_saphyr::Error) -> Diagnostic {
         )
         .with_hint(
             "a robot description uses no tags: remove it and write the plain value (a \
-             number, an expression, a list or a mapping); only the YAML core tags such as \
-             `!!float` and `!!str` are accepted",
+             number, an expression, a list or a mapping); only the YAML core tags `!!str`, \
+             `!!int`, `!!float`, `!!bool`, `!!null`, `!!seq` and `!!map` are accepted",
         ),
         Error::Eof { .. } => Diagnostic::at(file, pos, "YAML syntax error: unexpected end of file")
             .with_hint("the document is cut short; check that every bracket and quote is closed"),
