@@ -686,3 +686,89 @@ fn json_state_files_are_located_in_characters() {
     );
     lacks(&err, &["comma-separated"]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 7, 8. YAML tags refused; nothing in a URDF silently ignored
+// ---------------------------------------------------------------------------------------------
+
+/// A two-joint URDF arm, one element a line: line 14 is j1's `<axis>`, line 20 j2's `<limit>`.
+const TWO_JOINTS: &str = r#"<robot name="two">
+  <link name="base"/>
+  <link name="l1">
+    <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <link name="l2">
+    <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="l1"/>
+    <origin xyz="0 0 0.3"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <axis xyz="0 0 1" foo="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="l1"/>
+    <child link="l2"/>
+    <origin xyz="0.4 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <axis xyz="0 1 0"/>
+  </joint>
+</robot>
+"#;
+
+/// What the CLI says of the new findings: the warnings (an unknown attribute, a lock outside
+/// the joint's limits) on stderr with status 0, the errors (a second `<axis>`, a `!!binary`
+/// tag) with status 1, each at its file:line:col.
+#[test]
+fn urdf_warnings_print_with_status_0_and_refusals_fail() {
+    let dir = scratch("urdf_findings");
+    let urdf = dir.join("two.urdf");
+    std::fs::write(&urdf, TWO_JOINTS).expect("write");
+    let path = s(&urdf);
+    let (_, err) = succeeds(&run(&["print", path, "--lock", "j2=5"], &[]));
+    has(
+        &err,
+        &[
+            &format!(
+                "warning: {path}:14:23: unknown attribute `foo` of the <axis> of joint `j1` is \
+                 ignored (URDF's <axis> takes `xyz`)"
+            ),
+            &format!(
+                "warning: `--lock j2=5` holds joint `j2` at 5, outside the limits [-1, 1] of its \
+                 <limit> ({path}:20); it is held there all the same"
+            ),
+        ],
+    );
+    let twice = TWO_JOINTS.replacen(
+        "    <axis xyz=\"0 1 0\"/>",
+        "    <axis xyz=\"0 1 0\"/>\n    <axis xyz=\"1 0 0\"/>",
+        1,
+    );
+    std::fs::write(&urdf, twice).expect("write");
+    let err = fails(&run(&["print", path], &[]));
+    has(
+        &err,
+        &[&format!(
+            "{path}:22:5: joint `j2` has a second <axis>; the first is at line 21"
+        )],
+    );
+    let yaml = dir.join("tagged.yaml");
+    let text = std::fs::read_to_string(crate::common::root().join("robots/planar2.yaml"))
+        .expect("planar2")
+        .replacen("gravity: [", "gravity: [!!binary MSsx, ", 1);
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("gravity:"))
+        .expect("gravity")
+        + 1;
+    std::fs::write(&yaml, &text).expect("write");
+    let err = fails(&run(&["print", s(&yaml)], &[]));
+    has(
+        &err,
+        &[&format!(
+            "{}:{line}:11: unsupported YAML tag `!!binary`",
+            s(&yaml)
+        )],
+    );
+}

@@ -1138,3 +1138,210 @@ fn unsupported_mimic_couplings_on_the_chain_are_errors() {
         assert!(e.contains("`--lock j") && e.contains("=VALUE`"), "{e}");
     }
 }
+
+/// A one-joint arm written one element a line, so that positions are easy to read: line 5
+/// the inertial's `<origin>`, 6 `<mass>`, 7 `<inertia>`, 11 `<parent>`, 12 `<child>`,
+/// 13 the joint's `<origin>`, 14 `<axis>`, 15 `<limit>`, 16 `<dynamics>`.
+const ONE_JOINT: &str = r#"<robot name="one">
+  <link name="base"/>
+  <link name="l1">
+    <inertial>
+      <origin xyz="0 0 0.1"/>
+      <mass value="1"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>
+    </inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="l1"/>
+    <origin xyz="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <dynamics damping="0.1"/>
+  </joint>
+</robot>
+"#;
+
+/// `ONE_JOINT` with `add` inserted as the new line after line `after`.
+fn one_joint_with(after: usize, add: &str) -> String {
+    let mut lines: Vec<&str> = ONE_JOINT.lines().collect();
+    lines.insert(after, add);
+    lines.join("\n")
+}
+
+/// `ONE_JOINT` with line `line` replaced by `with`.
+fn one_joint_replacing(line: usize, with: &str) -> String {
+    let mut lines: Vec<&str> = ONE_JOINT.lines().collect();
+    lines[line - 1] = with;
+    lines.join("\n")
+}
+
+// Issue 28 item 8 (b): a second <parent>, <axis>, <mass>, … was ignored silently (the first
+// kept) while a YAML duplicate is an error: each is an error at the second, naming the element
+// and the first one's line.
+#[test]
+fn elements_urdf_allows_once_are_errors_when_repeated() {
+    Robot::from_urdf("one.urdf", ONE_JOINT, &Config::new()).expect("the plain file loads");
+    let cases: [(usize, &str, &str); 11] = [
+        (
+            11,
+            r#"    <parent link="l1"/>"#,
+            "12:5: joint `j1` has a second <parent>; the first is at line 11",
+        ),
+        (
+            12,
+            r#"    <child link="base"/>"#,
+            "13:5: joint `j1` has a second <child>; the first is at line 12",
+        ),
+        (
+            13,
+            r#"    <origin xyz="0 0 1"/>"#,
+            "14:5: joint `j1` has a second <origin>; the first is at line 13",
+        ),
+        (
+            14,
+            r#"    <axis xyz="1 0 0"/>"#,
+            "15:5: joint `j1` has a second <axis>; the first is at line 14",
+        ),
+        (
+            15,
+            r#"    <limit lower="-2" upper="2"/>"#,
+            "16:5: joint `j1` has a second <limit>; the first is at line 15",
+        ),
+        (
+            16,
+            r#"    <dynamics damping="0.2"/>"#,
+            "17:5: joint `j1` has a second <dynamics>; the first is at line 16",
+        ),
+        (
+            16,
+            r#"    <mimic joint="j1"/><mimic joint="j1" multiplier="2"/>"#,
+            "17:24: joint `j1` has a second <mimic>; the first is at line 17",
+        ),
+        (
+            8,
+            r#"    <inertial><mass value="2"/></inertial>"#,
+            "9:5: link `l1` has a second <inertial>; the first is at line 4",
+        ),
+        (
+            5,
+            r#"      <origin xyz="0 0 0.2"/>"#,
+            "6:7: the <inertial> of link `l1` has a second <origin>; the first is at line 5",
+        ),
+        (
+            6,
+            r#"      <mass value="2"/>"#,
+            "7:7: the <inertial> of link `l1` has a second <mass>; the first is at line 6",
+        ),
+        (
+            7,
+            r#"      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#,
+            "8:7: the <inertial> of link `l1` has a second <inertia>; the first is at line 7",
+        ),
+    ];
+    for (after, add, want) in cases {
+        let e = Robot::from_urdf("one.urdf", &one_joint_with(after, add), &Config::new())
+            .expect_err("a repeated element")
+            .to_string();
+        assert!(
+            e.contains(&format!("one.urdf:{want}")),
+            "`{want}` not in: {e}"
+        );
+        assert!(e.contains("which one is meant is ambiguous"), "{e}");
+    }
+}
+
+// Issue 28 item 8 (c): an attribute URDF does not define (`<origin quat=…>`, a typo such as
+// `rpi`) was ignored silently: a warning naming the element, the attribute and its place, and
+// `quat` on an origin an error (it would change the rotation).
+#[test]
+fn attributes_urdf_does_not_define_are_warnings_and_quat_an_error() {
+    let warned: [(usize, &str, &str); 9] = [
+        (14, r#"    <axis xyz="0 0 1" foo="1"/>"#, "one.urdf:14:23: unknown attribute `foo` of the <axis> of joint `j1` is ignored (URDF's <axis> takes `xyz`)"),
+        (13, r#"    <origin xyz="0 0 0" rpi="0 0 1"/>"#, "one.urdf:13:25: unknown attribute `rpi` of the <origin> of joint `j1` is ignored (URDF's <origin> takes `xyz`, `rpy`)"),
+        (6, r#"      <mass value="1" unit="kg"/>"#, "one.urdf:6:23: unknown attribute `unit` of the <mass> of the <inertial> of link `l1` is ignored (URDF's <mass> takes `value`)"),
+        (7, r#"      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1" frame="com"/>"#, "one.urdf:7:70: unknown attribute `frame` of the <inertia> of the <inertial> of link `l1` is ignored (URDF's <inertia> takes `ixx`, `ixy`, `ixz`, `iyy`, `iyz`, `izz`)"),
+        (15, r#"    <limit lower="-1" upper="1" effort="1" velocity="1" acceleration="3"/>"#, "one.urdf:15:57: unknown attribute `acceleration` of the <limit> of joint `j1` is ignored (URDF's <limit> takes `lower`, `upper`, `velocity`, `effort`)"),
+        (16, r#"    <dynamics damping="0.1" stiction="0.2"/>"#, "one.urdf:16:29: unknown attribute `stiction` of the <dynamics> of joint `j1` is ignored (URDF's <dynamics> takes `damping`, `friction`)"),
+        (11, r#"    <parent link="base" joint="j0"/>"#, "one.urdf:11:25: unknown attribute `joint` of the <parent> of joint `j1` is ignored (URDF's <parent> takes `link`)"),
+        (12, r#"    <child link="l1" name="x"/>"#, "one.urdf:12:22: unknown attribute `name` of the <child> of joint `j1` is ignored (URDF's <child> takes `link`)"),
+        (5, r#"      <origin xyz="0 0 0.1" rpy="0 0 0" scale="2"/>"#, "one.urdf:5:41: unknown attribute `scale` of the <origin> of the <inertial> of link `l1` is ignored (URDF's <origin> takes `xyz`, `rpy`)"),
+    ];
+    for (line, with, want) in warned {
+        let r = Robot::from_urdf("one.urdf", &one_joint_replacing(line, with), &Config::new())
+            .unwrap_or_else(|e| panic!("{with}: {e}"));
+        assert_eq!(r.warnings(), [want.to_owned()], "{with}");
+    }
+    // Namespaced attributes are extensions by construction; elements the reader ignores
+    // (<visual>, <gazebo>) are not looked into.
+    let text = one_joint_replacing(
+        14,
+        r#"    <axis xmlns:x="urn:x" xyz="0 0 1" x:spring="2"/>"#,
+    )
+    .replacen(
+        "</link>",
+        r#"<visual><origin quat="1 0 0 0" foo="1"/></visual></link>
+  <gazebo reference="l1"><origin quat="1 0 0 0"/></gazebo>"#,
+        1,
+    );
+    let r = Robot::from_urdf("one.urdf", &text, &Config::new()).expect("loads");
+    assert!(r.warnings().is_empty(), "{:?}", r.warnings());
+    // `quat` changes the rotation: an error, on a joint's origin or an inertial's.
+    for (line, with, want) in [
+        (13, r#"    <origin xyz="0 0 0" quat="0 0 0.7071068 0.7071068"/>"#, "one.urdf:13:25: the <origin> of joint `j1` has a `quat` attribute: URDF origins take `rpy`"),
+        (5, r#"      <origin xyz="0 0 0.1" quat="1 0 0 0"/>"#, "one.urdf:5:29: the <origin> of the <inertial> of link `l1` has a `quat` attribute: URDF origins take `rpy`"),
+    ] {
+        let e = Robot::from_urdf("one.urdf", &one_joint_replacing(line, with), &Config::new())
+            .expect_err("quat")
+            .to_string();
+        assert!(e.contains(want), "`{want}` not in: {e}");
+        assert!(e.contains("rpy=\"roll pitch yaw\""), "{e}");
+    }
+}
+
+// Issue 28 item 8 (a): `lock j1=5` on a joint with limits [-1, 1] was accepted without a word:
+// a lock outside the joint's limits is a warning naming the joint, the value and the limits.
+#[test]
+fn locks_outside_the_limits_are_warnings() {
+    let text = arm("revolute", "0 0 0");
+    let with_lock = |text: &str, j: &str, v: &str| {
+        let mut conf = Config::new();
+        conf.tip("l3");
+        conf.lock(j, v);
+        from_text(text, &conf)
+    };
+    let r = with_lock(&text, "f", "0.1");
+    assert_eq!(
+        r.warnings(),
+        ["`Config::lock(\"f\", \"0.1\")` holds joint `f` at 0.1, outside the limits [0, 0.05] of its <limit> (arm.urdf:10); it is held there all the same".to_owned()]
+    );
+    let r = with_lock(&text, "f", "-1e-3");
+    assert!(
+        r.warnings()[0].contains("at -1e-3, outside the limits [0, 0.05]"),
+        "{:?}",
+        r.warnings()
+    );
+    // Within the limits, at a bound, or on a joint without limits: nothing to say.
+    for (j, v) in [("f", "0.04"), ("f", "0"), ("f", "0.05"), ("j3", "5")] {
+        assert!(with_lock(&text, j, v).warnings().is_empty(), "{j}={v}");
+    }
+    // A bound alone, and a value written with π, compared as a number.
+    let limited = text.replacen(
+        r#"<axis xyz="0 1 0"/>"#,
+        r#"<axis xyz="0 1 0"/><limit upper="1.5" effort="1" velocity="1"/>"#,
+        1,
+    );
+    let r = with_lock(&limited, "j2", "pi/2");
+    assert_eq!(
+        r.warnings(),
+        ["`Config::lock(\"j2\", \"pi/2\")` holds joint `j2` at pi/2, outside the upper limit 1.5 of its <limit> (arm.urdf:8); it is held there all the same".to_owned()]
+    );
+    assert!(with_lock(&limited, "j2", "pi/4").warnings().is_empty());
+    // A continuous joint's limits are not read.
+    let continuous = limited.replacen(
+        r#"name="j2" type="revolute""#,
+        r#"name="j2" type="continuous""#,
+        1,
+    );
+    assert!(with_lock(&continuous, "j2", "pi").warnings().is_empty());
+}

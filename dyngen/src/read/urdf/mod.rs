@@ -41,18 +41,23 @@
 //!   `<drake:rotor_inertia value>` (and `<drake:gear_ratio value>` or
 //!   `<mechanicalReduction>`) → the joint's motor. Every other element (`<gazebo>`,
 //!   `<sensor>`, `<safety_controller>`, `<calibration>`, meshes, namespaced tags) is ignored.
+//! - Nothing read is dropped silently (`elements.rs`): an element URDF allows once given twice
+//!   is an error, an attribute URDF does not define on an element read a warning (`quat` on an
+//!   `<origin>` an error); a lock outside the joint's limits is a warning (`roles.rs`).
 
 use super::{
     classify_angle, latex_name, rational_point, AngleTrig, JointVar, Keep, Limits, Link, Param,
     Placement, Robot,
 };
 
+mod elements;
 mod links;
 mod roles;
 mod tree;
 
 use crate::config::Config;
 use crate::error::{Diagnostic, Pos};
+use elements::{check_joint, check_link};
 pub(crate) use links::unit_axis;
 use links::{add_inertial, coordinate_link, motion, origin_frame, transmissions, Body};
 use roles::{joint_roles, parse_locks, Follow, Walk};
@@ -267,13 +272,14 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
             ));
     }
     let name = sanitize(robot_el.attribute("name").unwrap_or("robot"));
-    let tree = Tree::read(&rd, robot_el)?;
+    let mut warnings = Vec::new();
+    let tree = Tree::read(&rd, robot_el, &mut warnings)?;
     let (links, joints) = (&tree.links, &tree.joints);
     let (root, path, tip) = chain(&rd, &tree, opts)?;
 
     let mut order = super::SymbolOrder::new();
     let pi = order.pi;
-    let locks = parse_locks(&rd, &tree, opts, pi)?;
+    let locks = parse_locks(&rd, &tree, opts, pi, &mut warnings)?;
     let mut on_path = vec![false; joints.len()];
     for &j in &path {
         on_path[j] = true;
@@ -314,7 +320,6 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
         .collect();
     let qvars = order.joint_variables(&kinds);
     let motors = transmissions(&rd, robot_el)?;
-    let mut warnings = Vec::new();
     let walk = Walk {
         rd: &rd,
         tree: &tree,

@@ -112,12 +112,14 @@ impl Walk<'_, '_, '_> {
     }
 }
 
-/// The locked joints (`Config::lock`): joint index → exact value (a polynomial in π).
+/// The locked joints (`Config::lock`): joint index → exact value (a polynomial in π). A lock
+/// outside the joint's `<limit>` is a warning (the joint is held there all the same).
 pub(super) fn parse_locks(
     rd: &Reader,
     tree: &Tree,
     opts: &Config,
     pi: Var,
+    warnings: &mut Vec<String>,
 ) -> R<HashMap<usize, Poly>> {
     let mut out = HashMap::new();
     let face = opts.face;
@@ -168,6 +170,9 @@ pub(super) fn parse_locks(
                     ),
                 )
             })?;
+        if let Some(w) = outside_limits(rd, &tree.joints[j], &v, text, &lock) {
+            warnings.push(w);
+        }
         if out.insert(j, v).is_some() {
             return Err(
                 Diagnostic::file(&origin, format!("joint `{name}` is locked twice"))
@@ -176,6 +181,44 @@ pub(super) fn parse_locks(
         }
     }
     Ok(out)
+}
+
+/// The warning for a lock at `v` outside the `<limit lower upper>` of a revolute or prismatic
+/// joint (a continuous joint's limits are not read), if it is; a limit that is not a number
+/// is left to the reader of the limits.
+fn outside_limits(rd: &Reader, jt: &UJoint, v: &Poly, text: &str, lock: &str) -> Option<String> {
+    if jt.kind == Kind::Continuous {
+        return None;
+    }
+    let l = rd.child(jt.node, "limit")?;
+    let bound = |a: &str| {
+        let q = rd.number(l, a, "").ok().flatten()?;
+        Some((q, l.attribute(a).unwrap_or("").trim().to_owned()))
+    };
+    let (lower, upper) = (bound("lower"), bound("upper"));
+    let x = v.as_constant();
+    let value = v.eval(&mut |_| std::f64::consts::PI);
+    let below = |b: &Q| x.as_ref().map_or(value < b.to_f64(), |x| x < b);
+    let above = |b: &Q| x.as_ref().map_or(value > b.to_f64(), |x| x > b);
+    let out = lower.as_ref().is_some_and(|(b, _)| below(b))
+        || upper.as_ref().is_some_and(|(b, _)| above(b));
+    if !out {
+        return None;
+    }
+    let limits = match (&lower, &upper) {
+        (Some((_, lo)), Some((_, up))) => format!("the limits [{lo}, {up}]"),
+        (Some((_, lo)), None) => format!("the lower limit {lo}"),
+        (None, Some((_, up))) => format!("the upper limit {up}"),
+        (None, None) => return None,
+    };
+    let line = rd.pos_of(l.range().start).line;
+    Some(format!(
+        "{lock} holds joint `{}` at {}, outside {limits} of its <limit> ({}:{line}); it is \
+         held there all the same",
+        jt.name,
+        text.trim(),
+        rd.file
+    ))
 }
 
 /// How each joint enters the model: coordinates (chain joints that move and are not locked),

@@ -18,7 +18,11 @@ pub(super) struct Tree<'a, 'i> {
 }
 
 impl<'a, 'i> Tree<'a, 'i> {
-    pub(super) fn read(rd: &Reader<'i>, robot: Node<'a, 'i>) -> R<Tree<'a, 'i>> {
+    pub(super) fn read(
+        rd: &Reader<'i>,
+        robot: Node<'a, 'i>,
+        warnings: &mut Vec<String>,
+    ) -> R<Tree<'a, 'i>> {
         let mut links: Vec<ULink> = Vec::new();
         let mut link_by_name: HashMap<String, usize> = HashMap::new();
         for n in elements(robot, "link") {
@@ -29,6 +33,7 @@ impl<'a, 'i> Tree<'a, 'i> {
                     .attr_at(n, "name", 0, format!("duplicate link `{lname}`"))
                     .with_hint(format!("a link of this name is already declared at line {line}; link names must be unique")));
             }
+            check_link(rd, n, lname, warnings)?;
             link_by_name.insert(lname.to_string(), links.len());
             links.push(ULink {
                 name: lname.to_string(),
@@ -51,6 +56,7 @@ impl<'a, 'i> Tree<'a, 'i> {
                     .attr_at(n, "name", 0, format!("duplicate joint `{jname}`"))
                     .with_hint(format!("a joint of this name is already declared at line {line}; joint names must be unique")));
             }
+            check_joint(rd, n, &jname, warnings)?;
             let what = format!("joint `{jname}`");
             let ty = rd.required(n, "type", &what)?;
             let kind = match ty {
