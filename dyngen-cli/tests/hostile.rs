@@ -772,3 +772,42 @@ fn urdf_warnings_print_with_status_0_and_refusals_fail() {
         )],
     );
 }
+
+/// Class 3: a description whose every expression is within its bound but whose model would
+/// be too large to derive (`P = (a+…+h+1)^3` in every length, mass, centre of mass and
+/// inertia: `generate` took 24 s and 329 MB, `print` of `^4` did not end in 150 s) fails on
+/// every command before any of the model is derived, naming the parameter and `--set`; the
+/// same description with `^1` is derived as before.
+#[test]
+fn models_too_large_to_derive_fail_fast_naming_the_parameter() {
+    let dir = scratch("budget");
+    let blowup = |k: u32| {
+        let link = "  - { joint: revolute, a: P, alpha: 0, d: P, theta: 0, mass: P, com: [P, P, \
+                    P], inertia: [P, P, P, P, P, P] }\n";
+        format!(
+            "name: blow\ndh: standard\ngravity: [0, 0, -9.81]\nparams:\n  a: ~\n  b: ~\n  \
+             c: ~\n  d: ~\n  e: ~\n  f: ~\n  g: ~\n  h: ~\n  P: (a+b+c+d+e+f+g+h+1)^{k}\n\
+             links:\n{link}{link}"
+        )
+    };
+    for k in [3, 4] {
+        let file = dir.join(format!("blow{k}.yaml"));
+        std::fs::write(&file, blowup(k)).expect("writes");
+        for cmd in ["print", "generate", "eval"] {
+            let mut args = vec![cmd, s(&file)];
+            if cmd == "eval" {
+                args.extend(["--q", "0,0"]);
+            }
+            let e = fails(&run(&args, &[]));
+            has(
+                &e,
+                &["would be too large to derive", "`P` (", "`--set P=VALUE`"],
+            );
+            short(&e);
+        }
+    }
+    let file = dir.join("blow1.yaml");
+    std::fs::write(&file, blowup(1)).expect("writes");
+    let (out, _) = succeeds(&run(&["print", s(&file), "--only", "g"], &[]));
+    assert!(out.contains("g1 ="), "{out}");
+}

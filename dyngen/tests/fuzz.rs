@@ -14,7 +14,9 @@ mod inputs;
 
 use dyngen::codegen::{self, expand};
 use dyngen::{Config, Robot, SymbolicModel};
-use inputs::{description, garbage, numeric_edit, runner, urdf};
+use inputs::{
+    description, file_name, garbage, named_description, named_urdf, numeric_edit, runner, urdf,
+};
 use proptest::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
@@ -150,6 +152,140 @@ fn macro_expansion_never_panics() {
                 out.contains("pub mod") || out.contains("compile_error"),
                 "{out}"
             );
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// The longest message a library error may have: its own words and the truncated echoes of
+/// the input (a 5,000-character name is echoed in its first and last few characters).
+const MESSAGE_BYTES: usize = 2000;
+
+/// Every float literal of `tokens` (outside strings) is finite.
+fn literals_are_finite(tokens: proc_macro2::TokenStream) -> Result<(), String> {
+    for t in tokens {
+        match t {
+            proc_macro2::TokenTree::Group(g) => literals_are_finite(g.stream())?,
+            proc_macro2::TokenTree::Literal(l) => {
+                let text = l.to_string();
+                if text.starts_with('"') || text.starts_with('\'') || text.starts_with('r') {
+                    continue;
+                }
+                let digits = text.trim_end_matches("f64").trim_end_matches("f32");
+                if let Ok(x) = digits.replace('_', "").parse::<f64>() {
+                    if !x.is_finite() {
+                        return Err(text);
+                    }
+                }
+            }
+            proc_macro2::TokenTree::Ident(i) => {
+                let i = i.to_string();
+                if i == "INFINITY" || i == "NEG_INFINITY" || i == "NAN" {
+                    return Err(i);
+                }
+            }
+            proc_macro2::TokenTree::Punct(_) => {}
+        }
+    }
+    Ok(())
+}
+
+/// Generated source: it parses as Rust, holds exactly one item (the module: nothing of the
+/// outside text became an item) and no literal that is not finite.
+fn check_code(code: &str) -> Result<(), String> {
+    let file = syn::parse_file(code).map_err(|e| format!("does not parse: {e}"))?;
+    if file.items.len() != 1 || !matches!(file.items[0], syn::Item::Mod(_)) {
+        return Err(format!("{} items, not one module", file.items.len()));
+    }
+    let tokens: proc_macro2::TokenStream = code.parse().map_err(|e| format!("{e:?}"))?;
+    literals_are_finite(tokens).map_err(|l| format!("a literal that is not finite: {l}"))
+}
+
+/// Issue 28, class 12: descriptions whose robot, link, joint and parameter names are hostile
+/// (keywords, the generated code's own words, the model's symbols, comment closers, newlines,
+/// quotes, other scripts, very long names), YAML and URDF, through loading, `generate` and
+/// the macro's expansion: every error message is bounded, and every generated module parses
+/// as exactly one module with finite literals.
+#[test]
+fn hostile_names_are_bounded_errors_or_code_that_parses() {
+    let dir = std::env::temp_dir().join(format!("dyngen-fuzz-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let d = dir.to_str().expect("utf-8 path").to_string();
+    let strategy = prop_oneof![
+        named_description().prop_map(|t| ("n.yaml", t)),
+        named_urdf().prop_map(|t| ("n.urdf", t)),
+    ];
+    runner(48)
+        .run(&strategy, |(file, text)| {
+            let loaded = guarded("Robot::from_text", &text, Duration::from_secs(10), || {
+                Robot::from_text(file, &text, &Config::new())
+            });
+            let code = loaded.and_then(|robot| {
+                guarded("codegen::generate", &text, Duration::from_secs(60), || {
+                    codegen::generate(&robot, &Config::new())
+                })
+            });
+            match code {
+                Err(e) => {
+                    let m = e.to_string();
+                    prop_assert!(m.len() <= MESSAGE_BYTES, "{} bytes: {m}", m.len());
+                }
+                Ok(code) => {
+                    if let Err(why) = check_code(&code) {
+                        prop_assert!(false, "generated code {why}:\n{code}\non:\n{text}");
+                    }
+                }
+            }
+            // The macro on the same description: a module that parses, or a bounded error.
+            std::fs::write(dir.join(file), &text).expect("write");
+            let lit = proc_macro2::TokenTree::Literal(proc_macro2::Literal::string(file));
+            let out = guarded("expand", &text, Duration::from_secs(60), || {
+                expand(lit.into(), &d)
+            });
+            let shown = out.to_string();
+            if shown.contains("compile_error") {
+                prop_assert!(shown.len() <= MESSAGE_BYTES + 100, "{shown}");
+            } else {
+                let parsed = syn::parse2::<syn::File>(out);
+                prop_assert!(parsed.is_ok(), "expansion does not parse: {shown}");
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// Class 12: hostile file names (newlines, comment closers, quotes, `#[`, other scripts,
+/// 200 characters) through `Robot::from_file` and `generate`: the name reaches the generated
+/// file's header and module doc, and the code still parses as exactly one module.
+#[test]
+fn hostile_file_names_never_become_code() {
+    let dir = std::env::temp_dir().join(format!("dyngen-fuzz-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let text = "name: arm\ndh: standard\ngravity: [0, 0, -9.81]\nlinks:\n  - {joint: revolute, \
+                a: 1, alpha: 0, d: 0, theta: 0, mass: 1, com: [0.5, 0, 0], inertia: [0.1, 0.1, \
+                0.1, 0, 0, 0]}\n";
+    runner(32)
+        .run(&file_name(), |name| {
+            let path = dir.join(&name);
+            if std::fs::write(&path, text).is_err() {
+                return Ok(()); // a name this file system refuses
+            }
+            let r = guarded("from_file", &name, Duration::from_secs(10), || {
+                Robot::from_file(&path, &Config::new())
+            });
+            let _ = std::fs::remove_file(&path);
+            match r {
+                Err(e) => {
+                    let m = e.to_string();
+                    prop_assert!(m.len() <= MESSAGE_BYTES, "{} bytes: {m}", m.len());
+                }
+                Ok(robot) => {
+                    let code = codegen::generate(&robot, &Config::new()).expect("generates");
+                    if let Err(why) = check_code(&code) {
+                        prop_assert!(false, "generated code {why} for {name:?}:\n{code}");
+                    }
+                }
+            }
             Ok(())
         })
         .unwrap();

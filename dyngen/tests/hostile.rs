@@ -635,3 +635,32 @@ fn non_core_yaml_tags_are_refused_on_every_face() {
     // A core tag on a value it fits is accepted.
     load(&arm("!!float 1", "!!str 1", "0.5", "", "")).expect("core tags");
 }
+
+/// Found by the structured fuzzer (issue 28, class 12): a mass of 1e308 on a link with a
+/// numeric twist (4.17 rad: its cosine and sine are residues) made `generate` loop forever
+/// (the scientific form of a constant beyond f64 divided +∞ by 10 until it was below 10)
+/// and `print` panic formatting such a coefficient. Both now end: `generate` with an error
+/// naming the function, `print` with every number in scientific form.
+#[test]
+fn a_huge_mass_on_a_numeric_twist_neither_hangs_nor_panics() {
+    let text = "name: two\ndh: standard\ngravity: [0, -9.81, 0]\nparams:\n  m1: 1e308\nlinks:\n  \
+                - {joint: revolute, a: 2.51, alpha: 4.17, d: 0, theta: 0, mass: m1, com: [0.5, \
+                0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0]}\n  - {joint: revolute, a: 1, alpha: \
+                0, d: 0, theta: 0, mass: 2, com: [0.5, 0, 0], inertia: [0.1, 0.2, 0.25, 0, 0, \
+                0]}\n";
+    let robot = Robot::from_yaml("two.yaml", text, &Config::new()).expect("loads");
+    let e = no_panic("generate", || codegen::generate(&robot, &Config::new()))
+        .expect_err("a constant beyond f64")
+        .to_string();
+    assert!(e.starts_with("code generation of `"), "{e}");
+    assert!(e.contains("too large for f64"), "{e}");
+    let model = SymbolicModel::new(&robot);
+    let parts = dyngen::print::Part::MODEL;
+    let out = no_panic("render", || {
+        dyngen::print::render(&robot, &model, parts, dyngen::print::Format::Text)
+    });
+    assert!(
+        out.contains("e309"),
+        "exact values beyond f64 in scientific form"
+    );
+}

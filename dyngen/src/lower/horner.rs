@@ -52,27 +52,13 @@ pub fn coefficient(c: &Q) -> Result<f64> {
 /// `≈2.5e308`: a rational in scientific notation with four significant digits, also beyond
 /// the range of f64.
 fn scientific(c: &Q) -> String {
-    let (n, d) = c.parts();
-    let (neg, n) = match n.strip_prefix('-') {
-        Some(m) => (true, m.to_string()),
-        None => (false, n),
-    };
-    // value = (n₀.n₁… × 10^(len n − 1)) / (d₀.d₁… × 10^(len d − 1)), leading digits as f64.
-    let lead = |s: &str| {
-        let k = s.len().min(15);
-        s[..k].parse::<f64>().unwrap_or(1.0) / 10f64.powi(k as i32 - 1)
-    };
-    let mut m = lead(&n) / lead(&d);
-    let mut e = n.len() as i64 - d.len() as i64;
-    while m < 1.0 && m > 0.0 {
-        m *= 10.0;
-        e -= 1;
+    let (neg, m, e) = c.decimal_parts();
+    let sign = if neg { "-" } else { "" };
+    if m.is_finite() {
+        format!("≈{sign}{m:.3}e{e}")
+    } else {
+        format!("{sign}beyond f64's range")
     }
-    while m >= 10.0 {
-        m /= 10.0;
-        e += 1;
-    }
-    format!("≈{}{m:.3}e{e}", if neg { "-" } else { "" })
 }
 
 /// The mapping of a robot's variables to graph leaves.

@@ -531,6 +531,41 @@ impl Q {
         }
     }
 
+    /// The value in decimal scientific form from the exact digits, for values that f64
+    /// cannot hold: (negative, mantissa in [1, 10) to about 15 digits, exponent). A residue
+    /// is known by its f64 alone: one beyond f64's range has the mantissa +∞.
+    pub(crate) fn decimal_parts(&self) -> (bool, f64, i64) {
+        if let Q::Residue(r) = self {
+            if !r.val.is_finite() {
+                return (r.val < 0.0, f64::INFINITY, 0);
+            }
+        }
+        let (n, d) = self.parts();
+        let (neg, n) = match n.strip_prefix('-') {
+            Some(m) => (true, m.to_string()),
+            None => (false, n),
+        };
+        // value = (n₀.n₁… × 10^(len n − 1)) / (d₀.d₁… × 10^(len d − 1)), leading digits as f64.
+        let lead = |s: &str| {
+            let k = s.len().min(15);
+            s[..k].parse::<f64>().unwrap_or(1.0) / 10f64.powi(k as i32 - 1)
+        };
+        let mut m = lead(&n) / lead(&d);
+        let mut e = n.len() as i64 - d.len() as i64;
+        if !m.is_finite() {
+            return (neg, f64::INFINITY, 0);
+        }
+        while m < 1.0 && m > 0.0 {
+            m *= 10.0;
+            e -= 1;
+        }
+        while m >= 10.0 {
+            m /= 10.0;
+            e += 1;
+        }
+        (neg, m, e)
+    }
+
     /// Exact decimal text if the denominator is of the form 2^a 5^b, e.g. `0.18645124`.
     pub fn to_decimal_string(&self) -> Option<String> {
         match self {

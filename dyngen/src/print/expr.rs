@@ -560,12 +560,31 @@ impl Piece {
     }
 }
 
+/// `q` to [`ROUNDED_DIGITS`] significant digits ([`rounded`]), from its exact digits when f64
+/// cannot hold it (a product of huge values: `1.5e400`).
+fn rounded_q(q: &Q) -> String {
+    let x = q.to_f64();
+    if x.is_finite() && (x != 0.0 || q.is_zero()) {
+        return rounded(x);
+    }
+    let (neg, m, e) = q.decimal_parts();
+    if !m.is_finite() {
+        return if neg { "-inf" } else { "inf" }.to_string();
+    }
+    let mant = rounded(m);
+    let mant = mant.split_once('e').map_or(mant.as_str(), |(m, _)| m);
+    format!("{}{mant}e{e}", if neg { "-" } else { "" })
+}
+
 /// `x` to [`ROUNDED_DIGITS`] significant digits, without trailing zeros (`0.785398163397`,
 /// `1.23456789012e-7`).
 fn rounded(x: f64) -> String {
     let e = format!("{:.*e}", ROUNDED_DIGITS - 1, x);
-    let (mant, exp) = e.split_once('e').expect("exponent");
-    let exp: i32 = exp.parse().expect("integer exponent");
+    // (Finite x only, from `rounded_q`: its form always has an exponent.)
+    let Some((mant, exp)) = e.split_once('e') else {
+        return e;
+    };
+    let exp: i32 = exp.parse().unwrap_or(0);
     if (-4..12).contains(&exp) {
         let decimals = (ROUNDED_DIGITS as i32 - 1 - exp).max(0) as usize;
         let s = format!("{x:.decimals$}");
@@ -606,14 +625,14 @@ pub const ROUNDED_DIGITS: usize = 12;
 /// `p/q`, and long ones rounded to `ROUNDED_DIGITS` significant digits.
 pub fn number(q: &Q, format: Format) -> String {
     if q.is_residue() {
-        return rounded(q.to_f64());
+        return rounded_q(q);
     }
     let (n, d) = match small_fraction(q) {
         Some((n, d)) => (n.to_string(), d.to_string()),
         None => {
             let s = q.to_string();
             match s.split_once('/') {
-                Some(_) if s.len() > LONGEST_FRACTION => return rounded(q.to_f64()),
+                Some(_) if s.len() > LONGEST_FRACTION => return rounded_q(q),
                 Some((n, d)) => (n.to_string(), d.to_string()),
                 None => return s,
             }

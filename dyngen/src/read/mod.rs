@@ -7,6 +7,7 @@
 //! a hint; names that reach generated code are checked here.
 
 mod angles;
+pub(crate) mod budget;
 mod checks;
 mod context;
 pub mod expr;
@@ -102,15 +103,21 @@ impl Robot {
     /// Reads a robot from URDF text; `file` names it in messages. See docs/urdf.md.
     ///
     /// # Errors
-    /// An [`Error::Input`] with file:line:col for any problem in the file.
+    /// An [`Error::Input`] with file:line:col for any problem in the file, or about the whole
+    /// file when its model would be too large to derive (a budget on the products of its
+    /// expressions, checked before any of the model is derived).
     pub fn from_urdf(file: &str, text: &str, opts: &Config) -> Result<Robot> {
-        Ok(urdf::build(file, text, opts)?)
+        let robot = urdf::build(file, text, opts)?;
+        budget::check(file, &robot, opts.face)?;
+        Ok(robot)
     }
 
     /// Reads a robot description from YAML text; `file` names it in messages.
     ///
     /// # Errors
-    /// An [`Error::Input`] with file:line:col for any problem in the description.
+    /// An [`Error::Input`] with file:line:col for any problem in the description, or about
+    /// the whole file when its model would be too large to derive (a budget on the products
+    /// of its expressions, checked before any of the model is derived).
     pub fn from_yaml(file: &str, text: &str, opts: &Config) -> Result<Robot> {
         let raw = raw::parse_raw(file, text)?;
         let text = &*raw::line_breaks(text);
@@ -122,7 +129,9 @@ impl Robot {
                 .lines()
                 .collect(),
         };
-        Ok(yaml::build(&ctx, raw, opts)?)
+        let robot = yaml::build(&ctx, raw, opts)?;
+        budget::check(file, &robot, opts.face)?;
+        Ok(robot)
     }
 }
 

@@ -29,6 +29,8 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &Config) -> R<Robot> {
     let qvars = order.joint_variables(&joints);
     let mut reader = LinkReader {
         ctx,
+        robot: &raw.name,
+        face: opts.face,
         params: &params,
         pi,
         order,
@@ -233,6 +235,8 @@ fn joint_labels(ctx: &Ctx, raw: &RawRobot) -> R<Vec<(JointKind, String)>> {
 /// symbols becomes its own (cos, sin) pair, shared by equal angles) and their warnings.
 struct LinkReader<'a> {
     ctx: &'a Ctx<'a>,
+    robot: &'a str,
+    face: crate::config::Face,
     params: &'a [Param],
     pi: Var,
     order: super::SymbolOrder,
@@ -354,6 +358,15 @@ impl LinkReader<'_> {
             ),
         };
         let motor = rl.motor.as_ref().map(|m| self.motor(m, k)).transpose()?;
+        super::budget::check_inertial(
+            ctx.file,
+            self.robot,
+            self.params,
+            self.face,
+            k,
+            &mass,
+            &com,
+        )?;
         Ok(Link {
             name: rl.name.clone(),
             joint: rl.joint,

@@ -3,6 +3,9 @@
 //! 1–4 joints whose values are random expressions with deep nesting and huge or tiny numbers,
 //! numeric edits of a valid description, random garbage, random URDF — and the runner.
 
+// Each of the two test crates that include this file uses some of its inputs.
+#![allow(dead_code)]
+
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
@@ -297,4 +300,135 @@ pub fn runner(cases: u32) -> TestRunner {
     } else {
         TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
     }
+}
+
+/// A name as hostile as names get: plain ones mostly, then keywords and the words generated
+/// code uses (`self`, `crate`, `core`, `Params`, `N`), the model's own symbols (`c1`, `qd1`,
+/// `pi`), text that would end a comment or open an attribute, quotes, backslashes, control
+/// and bidirectional characters, other scripts, the empty name and very long ones.
+pub fn name() -> impl Strategy<Value = String> {
+    prop_oneof![
+        8 => "[a-z][a-z0-9_]{0,8}",
+        3 => prop::sample::select(vec![
+            "self", "Self", "super", "crate", "_", "fn", "mod", "type", "r#fn", "pi", "c1",
+            "s1", "qd1", "q1", "qdd2", "sgn", "core", "std", "alloc", "dyngen_rt", "libm", "T",
+            "Params", "Trig", "N", "P", "PB", "PI", "PIB", "Robot", "inertia", "main",
+        ])
+        .prop_map(str::to_string),
+        2 => prop::sample::select(vec![
+            "a\nb", "a\rb", "*/", "/*", "#[x]", "#![no_std]", "\"q\"", "back\\slash", "é",
+            "名前", "\u{202e}x", "a b", "1x", "", "a\u{0}b", "x*/ pub fn evil() {} /*",
+            "\n#[cfg(any())]\n", "}", "{",
+        ])
+        .prop_map(str::to_string),
+        1 => (1usize..5000).prop_map(|n| "x".repeat(n)),
+    ]
+}
+
+/// `s` as a YAML double-quoted scalar.
+pub fn yaml_quoted(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\0' => out.push_str("\\0"),
+            c => out.push(c),
+        }
+    }
+    out + "\""
+}
+
+/// `s` as XML attribute text.
+pub fn xml_text(s: &str) -> String {
+    s.chars()
+        .map(|c| match c {
+            '&' => "&amp;".to_string(),
+            '<' => "&lt;".to_string(),
+            '>' => "&gt;".to_string(),
+            '"' => "&quot;".to_string(),
+            c if (c as u32) < 0x20 => format!("&#{};", c as u32),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
+/// A valid two-link description whose robot, link and parameter names are hostile
+/// ([`name`]); the parameter is the first link's mass.
+pub fn named_description() -> impl Strategy<Value = String> {
+    (name(), name(), name(), name()).prop_map(|(robot, l1, l2, p)| {
+        format!(
+            "name: {robot}\ndh: standard\ngravity: [0, 0, -9.81]\nparams:\n  {pk}: 1.5\nlinks:\n  \
+             - {{name: {l1}, joint: revolute, a: 1, alpha: 0, d: 0, theta: 0, mass: {pv}, com: \
+             [0.5, 0, 0], inertia: [0.1, 0.1, 0.1, 0, 0, 0]}}\n  - {{name: {l2}, joint: \
+             revolute, a: 1, alpha: 0, d: 0, theta: 0, mass: 2, com: [0.5, 0, 0], inertia: \
+             [0.1, 0.2, 0.25, 0, 0, 0]}}\n",
+            robot = yaml_quoted(&robot),
+            l1 = yaml_quoted(&l1),
+            l2 = yaml_quoted(&l2),
+            pk = yaml_quoted(&p),
+            pv = yaml_quoted(&p),
+        )
+    })
+}
+
+/// A valid two-joint URDF whose robot, link and joint names are hostile ([`name`]).
+pub fn named_urdf() -> impl Strategy<Value = String> {
+    (name(), [name(), name(), name()], [name(), name()]).prop_map(|(robot, links, joints)| {
+        let link = |n: &str| {
+            format!(
+                "<link name=\"{}\"><inertial><mass value=\"1\"/><origin xyz=\"0.1 0 0\"/>\
+                 <inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>\
+                 </inertial></link>",
+                xml_text(n)
+            )
+        };
+        let joint = |n: &str, p: &str, c: &str| {
+            format!(
+                "<joint name=\"{}\" type=\"revolute\"><parent link=\"{}\"/><child link=\"{}\"/>\
+                 <origin xyz=\"0.5 0 0\" rpy=\"0 0 0\"/><axis xyz=\"0 0 1\"/></joint>",
+                xml_text(n),
+                xml_text(p),
+                xml_text(c)
+            )
+        };
+        format!(
+            "<robot name=\"{}\">{}{}{}{}{}</robot>",
+            xml_text(&robot),
+            link(&links[0]),
+            link(&links[1]),
+            link(&links[2]),
+            joint(&joints[0], &links[0], &links[1]),
+            joint(&joints[1], &links[1], &links[2]),
+        )
+    })
+}
+
+/// A value for a numeric command-line option: ordinary, zero, negative, huge, tiny, not a
+/// number, not finite, or not a number at all.
+pub fn option_number() -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => (1i32..200).prop_map(|n| format!("{}", n as f64 / 100.0)),
+        1 => prop::sample::select(vec![
+            "0", "-1", "-0", "1e300", "1e-300", "1e308", "1e400", "nan", "inf", "-inf", "abc",
+            "", "1,2", "0x10", "1e", "4294967296", "18446744073709551616",
+        ])
+        .prop_map(str::to_string),
+    ]
+}
+
+/// A file name as hostile as a file system allows: a [`name`] without `/` and NUL, never
+/// empty, never `.` or `..`.
+pub fn file_name() -> impl Strategy<Value = String> {
+    (name(), prop::sample::select(vec![".yaml", ".urdf", ""])).prop_map(|(n, ext)| {
+        let n: String = n.replace(['/', '\0'], "_").chars().take(200).collect();
+        let n = if n.is_empty() || n == "." || n == ".." {
+            format!("f{n}")
+        } else {
+            n
+        };
+        format!("{n}{ext}")
+    })
 }
