@@ -84,15 +84,8 @@ impl Interpreter {
     /// fields (there are none: every symbol has a value, and no function of the model reads
     /// π).
     fn slot(i: Input, n: usize) -> usize {
-        let (kind, j) = match i {
-            Input::Cos(j) => (0, j),
-            Input::Sin(j) => (1, j),
-            Input::Q(j) => (2, j),
-            Input::Qd(j) => (3, j),
-            Input::Qdd(j) => (4, j),
-            Input::Sgn(j) => (5, j),
-            Input::Tau(j) => (6, j),
-            Input::Pi(_) | Input::Param(_) => return 7 * n,
+        let Some((kind, j)) = i.joint_slot() else {
+            return 7 * n;
         };
         // (An index past n, which lowering never makes, reads 0 as the graph's own evaluation
         // would.)

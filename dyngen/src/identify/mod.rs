@@ -45,7 +45,7 @@ pub use samples::{csv_header, read_samples_csv, write_samples_csv, SampleReader}
 pub use solve::{Accumulator, COND_WARN, RANK_TOL};
 
 use crate::error::{Error, Result};
-use crate::ir::graph::{Graph, Id, Input};
+use crate::ir::graph::{Graph, Id};
 use crate::ir::Program;
 use crate::lower::{self, regressor_ne};
 use crate::model::numeric::{Binding, State};
@@ -165,15 +165,11 @@ impl CompiledYb {
         }
         let (_, g, outs) = best.ok_or_else(|| Error::Internal("no graph".into()))?;
         let prog = Program::compile(&g, &outs, |inp| {
-            let (kind, j) = match inp {
-                Input::Cos(j) => (0, j),
-                Input::Sin(j) => (1, j),
-                Input::Q(j) => (2, j),
-                Input::Qd(j) => (3, j),
-                Input::Qdd(j) => (4, j),
-                Input::Sgn(j) => (5, j),
-                other => return Err(Error::Internal(format!("unexpected input {other:?}"))),
-            };
+            // The regressor reads the state, never τ, π or `Params`.
+            let (kind, j) = inp
+                .joint_slot()
+                .filter(|&(kind, _)| kind < 6)
+                .ok_or_else(|| Error::Internal(format!("unexpected input {inp:?}")))?;
             if j as usize >= n {
                 return Err(Error::Internal("input out of range".into()));
             }

@@ -58,6 +58,24 @@ pub enum Input {
     Param(u32),
 }
 
+impl Input {
+    /// A per-joint state input as (its kind in the order cos θ, sin θ, q, q̇, q̈, sgn q̇, τ =
+    /// 0..7, the joint): the layout of a flat input vector of n values per kind. `None` for π
+    /// and the `Params` fields.
+    pub fn joint_slot(self) -> Option<(usize, u32)> {
+        match self {
+            Input::Cos(j) => Some((0, j)),
+            Input::Sin(j) => Some((1, j)),
+            Input::Q(j) => Some((2, j)),
+            Input::Qd(j) => Some((3, j)),
+            Input::Qdd(j) => Some((4, j)),
+            Input::Sgn(j) => Some((5, j)),
+            Input::Tau(j) => Some((6, j)),
+            Input::Pi(_) | Input::Param(_) => None,
+        }
+    }
+}
+
 /// A node of the graph.
 #[derive(Copy, Clone, PartialEq, Eq, Hash, Debug)]
 pub enum Node {

@@ -266,7 +266,23 @@ pub(super) fn tag_before(src: &str, offset: usize) -> Option<(usize, &str)> {
 /// The whitespace-separated token that ends before byte `end` (skipping blank lines and the
 /// comments of earlier lines), with its byte offset; a flow indicator `[`, `{` or `,` ends it
 /// except inside a verbatim tag `!<…>`.
-fn token_before(src: &str, mut end: usize) -> Option<(usize, &str)> {
+fn token_before(src: &str, end: usize) -> Option<(usize, &str)> {
+    let (line_start, trimmed) = text_before(src, end)?;
+    let cut = if trimmed.ends_with('>') {
+        trimmed.rfind("!<")
+    } else {
+        trimmed
+            .rfind([' ', '\t', '[', '{', ','])
+            .map(|i| i + 1)
+            .or(Some(0))
+    }?;
+    Some((line_start + cut, &trimmed[cut..]))
+}
+
+/// The text that ends before byte `end` on its line, trailing blanks cut, with the byte
+/// offset of that line's start; blank lines, and the comments of lines before `end`'s own,
+/// are skipped.
+fn text_before(src: &str, mut end: usize) -> Option<(usize, &str)> {
     let before = src.get(..end)?;
     let mut first = true;
     loop {
@@ -279,22 +295,13 @@ fn token_before(src: &str, mut end: usize) -> Option<(usize, &str)> {
         }
         first = false;
         let trimmed = line.trim_end_matches([' ', '\t', '\r']);
-        if trimmed.is_empty() {
-            if line_start == 0 {
-                return None;
-            }
-            end = line_start - 1;
-            continue;
+        if !trimmed.is_empty() {
+            return Some((line_start, trimmed));
         }
-        let cut = if trimmed.ends_with('>') {
-            trimmed.rfind("!<")
-        } else {
-            trimmed
-                .rfind([' ', '\t', '[', '{', ','])
-                .map(|i| i + 1)
-                .or(Some(0))
-        }?;
-        return Some((line_start + cut, &trimmed[cut..]));
+        if line_start == 0 {
+            return None;
+        }
+        end = line_start - 1;
     }
 }
 
@@ -566,29 +573,9 @@ pub(super) fn comment_start(line: &str) -> Option<usize> {
 /// The position of the `-` that introduces the node at byte `offset`, if there is one (the
 /// node is a block sequence entry). Blank and comment-only lines in between are skipped.
 pub(super) fn dash_before(src: &str, offset: usize) -> Option<Pos> {
-    let before = src.get(..offset)?;
-    let mut end = before.len();
-    let mut first = true;
-    loop {
-        let line_start = before[..end].rfind('\n').map_or(0, |i| i + 1);
-        let mut line = &before[line_start..end];
-        if !first {
-            if let Some(c) = comment_start(line) {
-                line = &line[..c];
-            }
-        }
-        first = false;
-        let trimmed = line.trim_end_matches([' ', '\t', '\r']);
-        if trimmed.is_empty() {
-            if line_start == 0 {
-                return None;
-            }
-            end = line_start - 1;
-            continue;
-        }
-        let dash = line_start + trimmed.len() - 1;
-        let lone = trimmed.len() == 1
-            || matches!(trimmed.as_bytes()[trimmed.len() - 2], b' ' | b'\t' | b'\r');
-        return (trimmed.ends_with('-') && lone).then(|| pos_at(src, dash));
-    }
+    let (line_start, trimmed) = text_before(src, offset)?;
+    let dash = line_start + trimmed.len() - 1;
+    let lone =
+        trimmed.len() == 1 || matches!(trimmed.as_bytes()[trimmed.len() - 2], b' ' | b'\t' | b'\r');
+    (trimmed.ends_with('-') && lone).then(|| pos_at(src, dash))
 }
