@@ -188,7 +188,7 @@ fn print(chain: &Config, a: PrintArgs) -> Result<String, Error> {
         ));
     }
     let model = SymbolicModel::with_inertia(&r, b);
-    Ok(render(&r, &model, &parts, format))
+    render(&r, &model, &parts, format)
 }
 
 /// `dyngen eval`.

@@ -33,7 +33,7 @@ fn main() {
     let _bp = reg.base_params();
     println!("base_params {:?}", t.elapsed());
     let t = Instant::now();
-    let s = print::render(&r, &m, print::Part::MODEL, print::Format::Text);
+    let s = print::render(&r, &m, print::Part::MODEL, print::Format::Text).unwrap();
     println!("render {:?} ({} bytes)", t.elapsed(), s.len());
     let t = Instant::now();
     let _l = dyngen::lower::lower(&r).unwrap();

@@ -7,7 +7,9 @@
 //! are fuzzed in `dyngen-cli/tests/fuzz.rs`.
 //!
 //! The case counts are kept small so that the suite runs in seconds in a debug build;
-//! `PROPTEST_CASES=1000 cargo test -p dyngen --test fuzz` fuzzes longer.
+//! `PROPTEST_CASES=1000 cargo test -p dyngen --test fuzz` fuzzes longer, and
+//! `DYNGEN_FUZZ_RANDOM=1` draws new cases each run instead of the fixed seed. The long run of
+//! issue 28 (docs/cli.md, "Fuzzing") is `scripts/fuzz_long.sh`.
 
 #[path = "support/fuzz_inputs.rs"]
 mod inputs;
@@ -28,6 +30,9 @@ fn guarded<T>(what: &str, input: &str, budget: Duration, f: impl FnOnce() -> T) 
     let r = catch_unwind(AssertUnwindSafe(f));
     let elapsed = t.elapsed();
     let shown: String = input.chars().take(2000).collect();
+    if std::env::var_os("DYNGEN_FUZZ_STATS").is_some() && elapsed > Duration::from_secs(2) {
+        eprintln!("slow: {what} took {elapsed:?} on:\n{shown}");
+    }
     match r {
         Ok(v) => {
             assert!(
@@ -86,9 +91,19 @@ fn drive(file: &str, text: &str, deep: bool) {
     if !small {
         return;
     }
-    guarded("SymbolicModel::new", text, Duration::from_secs(30), || {
-        SymbolicModel::new(&robot);
+    let model = guarded("SymbolicModel::new", text, Duration::from_secs(30), || {
+        SymbolicModel::new(&robot)
     });
+    // What `print` writes: an error, or text without a non-finite number.
+    let printed = guarded("print::render", text, Duration::from_secs(30), || {
+        let parts = dyngen::print::Part::MODEL;
+        dyngen::print::render(&robot, &model, parts, dyngen::print::Format::Text)
+    });
+    if let Ok(out) = printed {
+        let mut words = out.split(|c: char| !c.is_ascii_alphanumeric());
+        let bad = words.any(|w| w == "inf" || w == "NaN");
+        assert!(!bad, "print wrote a non-finite number:\n{out}\non:\n{text}");
+    }
     let _ = guarded("codegen::generate", text, Duration::from_secs(60), || {
         codegen::generate(&robot, &Config::new())
     });

@@ -656,11 +656,57 @@ fn a_huge_mass_on_a_numeric_twist_neither_hangs_nor_panics() {
     assert!(e.contains("too large for f64"), "{e}");
     let model = SymbolicModel::new(&robot);
     let parts = dyngen::print::Part::MODEL;
-    let out = no_panic("render", || {
+    let e = no_panic("render", || {
         dyngen::print::render(&robot, &model, parts, dyngen::print::Format::Text)
-    });
+    })
+    .expect_err("coefficients beyond f64 known by their f64 value only")
+    .to_string();
+    assert!(e.contains("beyond f64's range"), "{e}");
+}
+
+/// Products of a numeric angle's cosine and sine are carried by their residue and `f64`
+/// value: one that overflows has lost its digits, and `print` refuses it, naming the entry,
+/// instead of writing `inf` as a coefficient.
+#[test]
+fn a_coefficient_overflowed_in_f64_is_refused_not_printed_as_inf() {
+    let link = |m: &str| {
+        format!(
+            "  - {{joint: revolute, a: 1, alpha: 4.17, d: 0, theta: 0, mass: {m}, com: [0.5, \
+             0.2, 0.1], inertia: [1, 1, 1, 0, 0, 0]}}\n"
+        )
+    };
+    let text = |m: &str| {
+        format!(
+            "name: two\ndh: standard\ngravity: [0, -9.81, 0]\nlinks:\n{}{}",
+            link(m),
+            link(m)
+        )
+    };
+    let print = |m: &str| {
+        let robot = Robot::from_yaml("two.yaml", &text(m), &Config::new()).expect("loads");
+        let model = SymbolicModel::new(&robot);
+        let parts = dyngen::print::Part::MODEL;
+        dyngen::print::render(&robot, &model, parts, dyngen::print::Format::Text)
+    };
+    let e = print("1e308")
+        .expect_err("overflowed coefficients")
+        .to_string();
     assert!(
-        out.contains("e309"),
-        "exact values beyond f64 in scientific form"
+        e.starts_with("`b11`: a coefficient is beyond f64's range"),
+        "{e}"
     );
+    assert!(e.len() < 400, "{e}");
+    // The same arm at a mass f64 holds prints, and no coefficient is infinite.
+    let out = print("1e3").expect("prints");
+    assert!(!out.contains("inf"), "{out}");
+    assert!(out.contains("b11 = "), "{out}");
+    // Exact values beyond f64 (no numeric angle) keep their digits: scientific form.
+    let exact = text("1e308").replace("alpha: 4.17", "alpha: 0");
+    let robot = Robot::from_yaml("two.yaml", &exact, &Config::new()).expect("loads");
+    let model = SymbolicModel::new(&robot);
+    let parts = dyngen::print::Part::MODEL;
+    let out = dyngen::print::render(&robot, &model, parts, dyngen::print::Format::Text)
+        .expect("exact coefficients print");
+    assert!(!out.contains("inf"), "{out}");
+    assert!(out.contains("e308*"), "{out}");
 }

@@ -92,7 +92,7 @@ fn bench(c: &mut Criterion) {
                     Printout::Steps => render_steps(&r, Part::MODEL, Format::Text).expect("prints"),
                     Printout::Closed(b) => {
                         let m = SymbolicModel::with_inertia(&r, b);
-                        render(&r, &m, Part::MODEL, Format::Text)
+                        render(&r, &m, Part::MODEL, Format::Text).unwrap()
                     }
                 })
             })

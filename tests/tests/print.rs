@@ -383,7 +383,7 @@ fn grouping_factor_order_and_signs() {
 fn planar2_reads_like_the_course() {
     let r = load("planar2");
     let m = SymbolicModel::new(&r);
-    let text = render(&r, &m, Part::ALL, Format::Text);
+    let text = render(&r, &m, Part::ALL, Format::Text).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let has = |l: &str| assert!(lines.contains(&l), "missing `{l}` in\n{text}");
     has("# planar2: 2 joints (RR), standard DH");
@@ -477,9 +477,12 @@ fn parts_parse_case_sensitively_with_helpful_errors() {
 fn sections_follow_the_requested_order_and_output_is_deterministic() {
     let r = load("ur5");
     let m = SymbolicModel::new(&r);
-    let a = render(&r, &m, &[Part::G, Part::B], Format::Text);
+    let a = render(&r, &m, &[Part::G, Part::B], Format::Text).unwrap();
     assert!(a.find("g(q):").unwrap() < a.find("B(q) (").unwrap());
-    assert_eq!(a, render(&r, &m, &[Part::G, Part::B], Format::Text));
+    assert_eq!(
+        a,
+        render(&r, &m, &[Part::G, Part::B], Format::Text).unwrap()
+    );
     let r2 = load("ur5");
     assert_eq!(
         a,
@@ -489,10 +492,11 @@ fn sections_follow_the_requested_order_and_output_is_deterministic() {
             &[Part::G, Part::B],
             Format::Text
         )
+        .unwrap()
     );
     // No friction declared: the section says so.
     let p = load("planar2");
-    let t = render(&p, &SymbolicModel::new(&p), &[Part::Friction], Format::Text);
+    let t = render(&p, &SymbolicModel::new(&p), &[Part::Friction], Format::Text).unwrap();
     assert!(
         t.contains("friction (f = Fv*qd + Fs*sgn(qd)):\n  (no friction declared)\n"),
         "{t}"
@@ -504,7 +508,7 @@ fn snapshot_planar2_text() {
     let r = load("planar2");
     insta::assert_snapshot!(
         "planar2_text",
-        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text).unwrap()
     );
 }
 
@@ -513,7 +517,7 @@ fn snapshot_cartesian2_text() {
     let r = load("cartesian2");
     insta::assert_snapshot!(
         "cartesian2_text",
-        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text).unwrap()
     );
 }
 
@@ -522,7 +526,7 @@ fn snapshot_puma560_text() {
     let r = load("puma560");
     insta::assert_snapshot!(
         "puma560_text",
-        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Text).unwrap()
     );
 }
 
@@ -531,7 +535,7 @@ fn snapshot_planar2_latex() {
     let r = load("planar2");
     insta::assert_snapshot!(
         "planar2_latex",
-        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex)
+        render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex).unwrap()
     );
 }
 
@@ -557,7 +561,7 @@ fn snapshot_planar2_regressor_text() {
 #[test]
 fn snapshot_puma560_base_parameters() {
     let r = load("puma560");
-    let text = render(&r, &SymbolicModel::new(&r), &[Part::Base], Format::Text);
+    let text = render(&r, &SymbolicModel::new(&r), &[Part::Base], Format::Text).unwrap();
     assert!(text.contains("minimal: 52 of 78"), "{text}");
     insta::assert_snapshot!("puma560_base_text", text);
 }
@@ -565,7 +569,7 @@ fn snapshot_puma560_base_parameters() {
 #[test]
 fn latex_document_structure() {
     let r = load("puma560");
-    let tex = render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex);
+    let tex = render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex).unwrap();
     assert!(tex.starts_with("\\documentclass"));
     assert!(tex.contains("\\usepackage{amsmath}") && tex.contains("\\allowdisplaybreaks"));
     assert!(tex.trim_end().ends_with("\\end{document}"));
@@ -611,7 +615,7 @@ fn latex_compiles_with_pdflatex() {
             let r = load(name);
             (
                 name,
-                render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex),
+                render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex).unwrap(),
             )
         })
         .chain([("panda_steps", panda_steps)])
@@ -646,7 +650,7 @@ fn latex_compiles_with_pdflatex() {
     }
     // The regressor parts compile too.
     let r = load("planar2");
-    let tex = render(&r, &SymbolicModel::new(&r), Part::ALL, Format::Latex);
+    let tex = render(&r, &SymbolicModel::new(&r), Part::ALL, Format::Latex).unwrap();
     let file = dir.join("planar2_all.tex");
     std::fs::write(&file, tex).expect("write .tex");
     let out = Command::new("pdflatex")

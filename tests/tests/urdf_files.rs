@@ -796,7 +796,9 @@ fn print_size_estimate_bounds_the_output() {
             * (20 + (13 + 21 + 15) * b.len() + 3)
             / 10;
         let model = SymbolicModel::with_inertia(&r, b);
-        let printed = dyngen::print::render(&r, &model, parts, dyngen::print::Format::Text).len();
+        let printed = dyngen::print::render(&r, &model, parts, dyngen::print::Format::Text)
+            .unwrap()
+            .len();
         for e in [estimate, formatted] {
             assert!(
                 e >= printed && e <= 4 * printed,

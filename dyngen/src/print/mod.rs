@@ -21,7 +21,7 @@
 //! let robot = Robot::from_yaml("pendulum.yaml", yaml, &Config::new()).unwrap();
 //! let model = SymbolicModel::new(&robot);
 //! let parts = Part::parse_list("B,tau").unwrap();
-//! let text = render(&robot, &model, &parts, Format::Text);
+//! let text = render(&robot, &model, &parts, Format::Text).unwrap();
 //! assert!(text.contains("  b11 = I + l^2*m\n"));
 //! assert!(text.contains("  tau1 = (I + l^2*m)*qdd1 + g*l*m*c1\n"));
 //! ```
@@ -664,15 +664,36 @@ const LATEX_WIDTH: f64 = 76.0;
 /// one section per part (`B(q):`, `  b11 = …`). LaTeX: a standalone document with one
 /// `align*` per section. Zero entries of B, C, g, J, … are printed (`= 0`); zero Christoffel
 /// symbols are omitted. The output is deterministic.
-pub fn render(robot: &Robot, model: &SymbolicModel, parts: &[Part], format: Format) -> String {
+///
+/// A coefficient known only by its `f64` value (the products of a numeric angle's cosine
+/// and sine, see [`crate::Residue`]) that has overflowed is an [`Numeric`](crate::Error::Numeric) error naming the
+/// entry: its digits are lost, and `inf` is not a coefficient.
+pub fn render(
+    robot: &Robot,
+    model: &SymbolicModel,
+    parts: &[Part],
+    format: Format,
+) -> crate::Result<String> {
     // Regressor sections name the standard parameters, which live in the regressor's copy of
     // the symbol table (a superset of the robot's).
     let (secs, reg_robot) = sections_with(robot, model, parts);
     let names = reg_robot.as_ref().unwrap_or(robot);
-    match format {
+    for e in secs.iter().flat_map(|s| &s.entries) {
+        let lost = |q: &crate::Q| q.is_residue() && !q.to_f64().is_finite();
+        if e.value.terms().iter().any(|(_, q)| lost(q)) {
+            return Err(crate::Error::Numeric(format!(
+                "`{}`: a coefficient is beyond f64's range (about 1.8e308): with a numeric \
+                 angle, whose cosine and sine are carried in f64, the model's products of \
+                 the description's values overflow; give the values in SI units, with \
+                 magnitudes well inside the range of f64",
+                e.name.text
+            )));
+        }
+    }
+    Ok(match format {
         Format::Text => render_text(names, &secs),
         Format::Latex => render_latex(names, &secs),
-    }
+    })
 }
 
 /// One entry as text lines `  name = …` (continuations indented, starting with `+ `/`- `).
