@@ -710,3 +710,27 @@ fn a_coefficient_overflowed_in_f64_is_refused_not_printed_as_inf() {
     assert!(!out.contains("inf"), "{out}");
     assert!(out.contains("e308*"), "{out}");
 }
+
+/// Found by the long fuzz run: exact arithmetic on numbers of thousands of digits (here the
+/// base rotation's orthogonality check squares (10¹⁷³⁵ − 1)/10²⁰³⁴) made the big-integer
+/// crate panic in its recursive division. Numbers that long are carried by their residue
+/// and f64 value instead: the description loads, or is refused with an error.
+#[test]
+fn numbers_of_thousands_of_digits_do_not_reach_the_big_integer_division() {
+    let tiny = |zeros: usize| format!("0.{}1", "0".repeat(zeros));
+    let entry = format!("(0.01)*(a1 + {}) + -1e-300 + {}", tiny(1226), tiny(2033));
+    let text = format!(
+        "name: fuzz\ndh: standard\ngravity: [0, 0, -9.81]\nparams:\n  a1: ~\nlinks:\n  - \
+         {{joint: prismatic, a: 0, alpha: 0, d: 0, theta: 0, mass: 0, com: [0, 0, 0], \
+         inertia: [0, 0, 0, 0, 0, 0]}}\nbase: [[\"0\", \"{entry}\", 0, \"0\"], [\"-({entry})\", \
+         \"0\", 0, \"0\"], [0, 0, 1, 0], [0, 0, 0, 1]]\n"
+    );
+    let r = no_panic("from_yaml", || {
+        Robot::from_yaml("fuzz.yaml", &text, &Config::new())
+    });
+    if let Err(e) = r {
+        let m = e.to_string();
+        assert!(m.len() < 2000, "{m}");
+        assert!(m.starts_with("fuzz.yaml:"), "{m}");
+    }
+}

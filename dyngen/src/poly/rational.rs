@@ -150,6 +150,10 @@ impl Small {
     }
 }
 
+/// The longest numerator or denominator exact arithmetic takes (31 words of 64 bits: below
+/// the length where dashu-int divides recursively); see [`Q::beyond_exact`].
+pub const EXACT_BITS: usize = 31 * 64;
+
 /// The prime 2⁶¹ − 1 that residues are taken modulo.
 const P: u64 = (1 << 61) - 1;
 
@@ -316,6 +320,21 @@ impl Q {
         match Residue::of(self) {
             Some(r) => r.into_q(),
             None => self.clone(),
+        }
+    }
+
+    /// Whether this exact number is too long to be computed with exactly: a numerator or
+    /// denominator over [`EXACT_BITS`]. Arithmetic on it goes through its [`Residue`]
+    /// instead, which keeps the value's f64 and its exact zero tests: no description's data
+    /// come near (their numbers have tens of digits), and the big-integer crate's division
+    /// of such numbers can fail (dashu-int 0.4.3 panics "not enough memory allocated" in the
+    /// recursive division of a gcd, for example squaring (10¹⁷³⁵ − 1)/10²⁰³⁴).
+    fn beyond_exact(&self) -> bool {
+        match self {
+            Q::Big(b) => {
+                b.numerator().bit_len() > EXACT_BITS || b.denominator().bit_len() > EXACT_BITS
+            }
+            _ => false,
         }
     }
 
@@ -732,6 +751,9 @@ macro_rules! binop {
                         return Residue::binop(self, rhs, $op);
                     }
                     _ => {}
+                }
+                if self.beyond_exact() || rhs.beyond_exact() {
+                    return Residue::binop(&self.residue(), &rhs.residue(), $op);
                 }
                 Q::from_rbig((&*self.rb()).$m(&*rhs.rb()))
             }
