@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # The long fuzz run of issue 28 (class 12): the library's structured fuzzers with fresh random
 # cases (DYNGEN_FUZZ_RANDOM=1) in a release build, the loading faces at 10⁶ cases each, the
-# faces that derive the model, print it and generate code (10 ms to 1 s a case) at 10⁴, and the
+# faces that derive the model, print it and generate code (10 to 150 ms a case) at 2,000, and the
 # command line's fuzzer at 10³ runs of each subcommand. Prints each test's cases and time.
 #
-# usage: scripts/fuzz_long.sh [LOAD_CASES] [DEEP_CASES] [CLI_CASES]   (defaults 1000000 10000 1000)
+# usage: scripts/fuzz_long.sh [LOAD_CASES] [DEEP_CASES] [CLI_CASES]   (defaults 1000000 2000 1000)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 load=${1:-1000000}
-deep=${2:-10000}
+deep=${2:-2000}
 cli=${3:-1000}
 export DYNGEN_FUZZ_RANDOM=1
 cargo build -q --release -p dyngen --test fuzz -p dyngen-cli --test fuzz

@@ -7,6 +7,8 @@ pub mod planar2 {
     pub const P: usize = 20;
     /// Number of base parameters.
     pub const PB: usize = 6;
+    /// The joints' names, in the order of `q` (a tree's depth first from its root).
+    pub const JOINTS: [&str; N] = ["joint1", "joint2"];
     /// Symbols of the description without a value, supplied at run time.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]
     #[allow(non_snake_case)]

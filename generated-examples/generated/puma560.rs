@@ -7,6 +7,15 @@ pub mod puma560 {
     pub const P: usize = 78;
     /// Number of base parameters.
     pub const PB: usize = 52;
+    /// The joints' names, in the order of `q` (a tree's depth first from its root).
+    pub const JOINTS: [&str; N] = [
+        "joint1",
+        "joint2",
+        "joint3",
+        "joint4",
+        "joint5",
+        "joint6",
+    ];
     /// Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i (6 sin_cos; entries of prismatic joints are 1 and 0), computed once and shared by the `*_with` functions.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Trig {

@@ -390,6 +390,28 @@ impl UrdfRef {
         locks: &[(&str, f64)],
         gravity: [f64; 3],
     ) -> Result<UrdfRef, String> {
+        Self::build(text, root, Some(tip), locks, gravity)
+    }
+
+    /// As [`UrdfRef::new`] for the whole tree below `root`: its coordinates are every movable
+    /// joint (not locked, not a mimic follower), depth first from the root, a link's child
+    /// joints in the order of their names (Pinocchio's order for the same file).
+    pub fn whole_tree(
+        text: &str,
+        root: Option<&str>,
+        locks: &[(&str, f64)],
+        gravity: [f64; 3],
+    ) -> Result<UrdfRef, String> {
+        Self::build(text, root, None, locks, gravity)
+    }
+
+    fn build(
+        text: &str,
+        root: Option<&str>,
+        tip: Option<&str>,
+        locks: &[(&str, f64)],
+        gravity: [f64; 3],
+    ) -> Result<UrdfRef, String> {
         let (links, joints) = parse(text)?;
         let link_index: HashMap<&str, usize> = links
             .iter()
@@ -431,9 +453,7 @@ impl UrdfRef {
                 }
             }
         };
-        let tip_link = *link_index
-            .get(tip)
-            .ok_or(format!("unknown tip link {tip}"))?;
+
         let mut locked: HashMap<&str, f64> = HashMap::new();
         for &(name, v) in locks {
             if !joint_index.contains_key(name) {
@@ -448,7 +468,29 @@ impl UrdfRef {
                 }
             }
         }
-        let path_joints = path_to(&links, &joints, &parent_joint, root, tip_link)?;
+        let path_joints = match tip {
+            Some(tip) => {
+                let tip_link = *link_index
+                    .get(tip)
+                    .ok_or(format!("unknown tip link {tip}"))?;
+                path_to(&links, &joints, &parent_joint, root, tip_link)?
+            }
+            None => {
+                // Depth first, children by joint name.
+                let sorted = |l: usize| {
+                    let mut kids = child_joints[l].clone();
+                    kids.sort_by(|&a, &b| joints[a].name.cmp(&joints[b].name));
+                    kids
+                };
+                let mut out = Vec::new();
+                let mut stack: Vec<usize> = sorted(root).into_iter().rev().collect();
+                while let Some(j) = stack.pop() {
+                    out.push(j);
+                    stack.extend(sorted(joints[j].child).into_iter().rev());
+                }
+                out
+            }
+        };
         let on_path: Vec<bool> = {
             let mut v = vec![false; joints.len()];
             for &ji in &path_joints {

@@ -16,5 +16,6 @@ pub mod print;
 pub mod recursive_eval;
 pub mod reference;
 pub mod regressor;
+pub mod trees;
 pub mod urdf;
 pub mod urdf_files;

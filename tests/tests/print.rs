@@ -157,7 +157,7 @@ fn round_trip(r: &Robot, parts: &[Part]) -> String {
         .any(|p| p.needs_regressor())
         .then(|| dyngen::model::regressor::Regressor::new(r).robot);
     let pr = reg_robot.as_ref().unwrap_or(r);
-    let text = render(r, &m, parts, Format::Text);
+    let text = render(r, &m, parts, Format::Text).unwrap();
     let printed = entries(&text);
     let want = expected(r, &m);
     let mut checked = 0;
@@ -549,7 +549,8 @@ fn snapshot_planar2_regressor_text() {
         &SymbolicModel::new(&r),
         &[Part::Pi, Part::Base, Part::Y],
         Format::Text,
-    );
+    )
+    .unwrap();
     assert!(
         text.contains("minimal set of pi by inspection (4 of 5)"),
         "{text}"

@@ -225,35 +225,76 @@ fn a_small_urdf_loads() {
 fn malformed_urdf_is_reported_with_line_and_column() {
     let cases: Vec<(String, Option<&str>, &str)> = vec![
         // XML syntax error: the unclosed <robot>.
-        ("<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n".into(), None, "arm.urdf:3:1: XML error: expected 'link' tag, not 'robot'\n"),
-        (arm(&J2.replace("<parent link=\"l1\"/>", "")), None, "arm.urdf:12:3: joint `j2` has no <parent>"),
-        (arm(&J2.replace("<child link=\"l2\"/>", "")), None, "arm.urdf:12:3: joint `j2` has no <child>"),
-        (arm(&J2.replace("child link=\"l2\"", "child link=\"l9\"")), None, "arm.urdf:13:37: joint `j2` names the child link `l9`, which is not declared"),
-        (arm(&J2.replace("type=\"revolute\"", "type=\"screw\"")), None, "arm.urdf:12:26: unknown joint type `screw`"),
-        (arm(&J2.replace("type=\"revolute\"", "type=\"floating\"")), Some("l2"), "arm.urdf:12:26: joint `j2` on the chain from `base` to `l2` is floating or planar"),
+        (
+            "<robot name=\"x\">\n  <link name=\"a\">\n</robot>\n".into(),
+            None,
+            "arm.urdf:3:1: XML error: expected 'link' tag, not 'robot'\n",
+        ),
+        (
+            arm(&J2.replace("<parent link=\"l1\"/>", "")),
+            None,
+            "arm.urdf:12:3: joint `j2` has no <parent>",
+        ),
+        (
+            arm(&J2.replace("<child link=\"l2\"/>", "")),
+            None,
+            "arm.urdf:12:3: joint `j2` has no <child>",
+        ),
+        (
+            arm(&J2.replace("child link=\"l2\"", "child link=\"l9\"")),
+            None,
+            "arm.urdf:13:37: joint `j2` names the child link `l9`, which is not declared",
+        ),
+        (
+            arm(&J2.replace("type=\"revolute\"", "type=\"screw\"")),
+            None,
+            "arm.urdf:12:26: unknown joint type `screw`",
+        ),
+        (
+            arm(&J2.replace("type=\"revolute\"", "type=\"floating\"")),
+            Some("l2"),
+            "arm.urdf:12:26: joint `j2` on the chain from `base` to `l2` is floating or planar",
+        ),
         // A cycle: l1's parent becomes l2, whose parent is l1.
         (
-            arm(J2).replace("<parent link=\"base\"/><child link=\"l1\"/>", "<parent link=\"l2\"/><child link=\"l1\"/>"),
+            arm(J2).replace(
+                "<parent link=\"base\"/><child link=\"l1\"/>",
+                "<parent link=\"l2\"/><child link=\"l1\"/>",
+            ),
             None,
             "the joints form a cycle",
         ),
-        (arm(&J2.replace("xyz=\"1 0 0\"", "xyz=\"1 0x 0\"")), None, "arm.urdf:13:57: `0x` in `xyz` of the <origin> of joint `j2` is not a number"),
-        (arm(&J2.replace("axis xyz=\"0 1 0\"", "axis xyz=\"0 0 0\"")), None, "the axis of joint `j2` is the zero vector"),
-        (arm(J2).replacen("<mass value=\"1\"/>", "<mass value=\"-1\"/>", 1), None, "arm.urdf:4:28: negative mass -1 in the <inertial> of link `l1`"),
         (
-            arm(&format!("{J2}\n  <link name=\"l3\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n  <joint name=\"j3\" type=\"prismatic\"><parent link=\"l1\"/><child link=\"l3\"/></joint>")),
+            arm(&J2.replace("xyz=\"1 0 0\"", "xyz=\"1 0x 0\"")),
             None,
-            "arm.urdf:3:3: the robot branches at link `l1` (joints `j2`, `j3`)",
+            "arm.urdf:13:57: `0x` in `xyz` of the <origin> of joint `j2` is not a number",
         ),
+        (
+            arm(&J2.replace("axis xyz=\"0 1 0\"", "axis xyz=\"0 0 0\"")),
+            None,
+            "the axis of joint `j2` is the zero vector",
+        ),
+        (
+            arm(J2).replacen("<mass value=\"1\"/>", "<mass value=\"-1\"/>", 1),
+            None,
+            "arm.urdf:4:28: negative mass -1 in the <inertial> of link `l1`",
+        ),
+        // (A tree that branches is no longer an error: it is modelled whole, tests/trees.rs.)
         (arm(J2), Some("nope"), "tip link `nope` is not a link"),
         // Inverted and signed limits loaded silently (Q_MIN above Q_MAX in the generated code).
         (
-            arm(&J2.replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\"/>")),
+            arm(&J2.replace(
+                "<axis xyz=\"0 1 0\"/>",
+                "<axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\"/>",
+            )),
             None,
             "arm.urdf:13:120: upper -1 is below lower 1 in the <limit> of joint `j2`",
         ),
         (
-            arm(&J2.replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 0\"/><limit velocity=\"2\" effort=\"-10\"/>")),
+            arm(&J2.replace(
+                "<axis xyz=\"0 1 0\"/>",
+                "<axis xyz=\"0 1 0\"/><limit velocity=\"2\" effort=\"-10\"/>",
+            )),
             None,
             "arm.urdf:13:124: negative `effort` -10 in the <limit> of joint `j2`",
         ),

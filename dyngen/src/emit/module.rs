@@ -260,6 +260,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
         &lowered.base_names,
     );
     let funcs = lowered.functions.iter().map(|f| e.function(f));
+    let joints = robot.joint_names();
     let limits = limits::limit_consts(robot, &e.data_ty(), &|x| e.data_lit(x))?;
     let runtime = if opts.runtime {
         runtime_impl(lowered)
@@ -275,6 +276,8 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
             pub const P: usize = #p;
             /// Number of base parameters.
             pub const PB: usize = #pb;
+            /// The joints' names, in the order of `q` (a tree's depth first from its root).
+            pub const JOINTS: [&str; N] = [#(#joints),*];
             #params
             #trig
             #fma

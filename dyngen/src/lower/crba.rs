@@ -97,9 +97,10 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
         let l = &robot.links[i];
         let (m, h, io) = super::rnea::link_inertials(g, leaves, l)?;
         let mut body = Body { m, h, i: io };
-        if let Some(c) = comp.get(i + 1).copied().flatten() {
-            // C_{i+1} moved into frame i: rotate by R, shift the origin by −p.
-            let (r, p, s) = (&rot[i + 1], pos[i + 1], &shift[i + 1]);
+        for ch in (i + 1..n).filter(|&ch| robot.links[ch].parent == Some(i)) {
+            let c = comp[ch].expect("children first");
+            // C_ch moved into frame i: rotate by R, shift the origin by −p.
+            let (r, p, s) = (&rot[ch], pos[ch], &shift[ch]);
             let hr = mv(g, r, c.h);
             let ir = rotate_sym(g, r, &c.i);
             let mp = scale(g, p, c.m);
@@ -173,9 +174,12 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
             bjj = g.add(bjj, ia);
         }
         b[j * n + j] = bjj;
-        for k in (0..j).rev() {
-            // Into frame k: R_{k+1} f, R_{k+1} n + p_{k+1} × R_{k+1} f.
-            let (r, p) = (&rot[k + 1], pos[k + 1]);
+        // Up the links C_j hangs from; the entries of the other joints are zero.
+        let mut x = j;
+        while let Some(k) = robot.links[x].parent {
+            // Into frame k from its child x: R_x f, R_x n + p_x × R_x f.
+            let (r, p) = (&rot[x], pos[x]);
+            x = k;
             let fr = mv(g, r, f);
             let nr = mv(g, r, nm);
             let arm = cross(g, p, fr);

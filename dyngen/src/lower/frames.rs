@@ -60,7 +60,7 @@ fn world(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<World> {
     let mut frames = vec![lower_frame(g, leaves, &base)?];
     for i in 0..robot.n() {
         let a = lower_frame(g, leaves, &dh_transform(robot, i))?;
-        let next = compose(g, &frames[i], &a);
+        let next = compose(g, &frames[robot.parent_frame(i)], &a);
         frames.push(next);
     }
     let last = frames[robot.n()];
@@ -99,7 +99,7 @@ pub(super) fn jacobian(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<
         let l = &robot.links[j];
         let (z, o) = match l.axis() {
             JointAxis::Previous => {
-                let f = &w.frames[j];
+                let f = &w.frames[robot.parent_frame(j)];
                 ([f.r[0][2], f.r[1][2], f.r[2][2]], f.p)
             }
             JointAxis::Own(u) => {
@@ -109,6 +109,8 @@ pub(super) fn jacobian(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<
             }
         };
         cols.push(match l.joint {
+            // A joint the end effector does not hang from does not move it.
+            _ if !robot.supports(j, n - 1) => [zero; 6],
             JointKind::Prismatic => [z[0], z[1], z[2], zero, zero, zero],
             JointKind::Revolute => {
                 let m1 = g.constant(-1.0);

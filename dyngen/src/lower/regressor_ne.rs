@@ -84,6 +84,13 @@ pub fn regressor_columns(
     combine: Combine,
     wanted: Option<&[usize]>,
 ) -> Result<Vec<Vec<Id>>> {
+    if !robot.is_chain() {
+        return Err(crate::Error::Request(format!(
+            "`{}` is a tree: the regressor's projections follow one serial chain (choose one \
+             with a tip), and identification of a whole tree is not supported yet",
+            robot.name()
+        )));
+    }
     let cols = Columns::new(g, leaves, robot, params, combine)?;
     let mut proj = cols.empty_cache();
     let choice = match wanted {

@@ -155,6 +155,8 @@ pub(super) fn regressor_searches<'f>(
         .flat_map(|(r, label)| {
             [Combine::SlotsFirst, Combine::ProjectionsAfter].map(|combine| (r, label, combine))
         })
+        // The projections follow one chain of frames; a tree's regressor is ∂τ/∂π or Horner.
+        .filter(|(r, _, _)| r.is_chain())
         .collect();
     // The Horner forms first: they are the longest jobs, and the searches fill in around them.
     let closed: Vec<bool> = families
@@ -256,35 +258,54 @@ pub(super) fn pick_regressor(
             (f, p.frames)
         })
         .min_by_key(|(f, _)| f.ops().arith())
-        .expect("one projection at least");
+        .map_or((None, ""), |(f, l)| (Some(f), l));
     // Every standard parameter must have gone (τ is linear in them).
     let std_left = ne.graph.uses(
         &ne.outputs,
         |i| matches!(i, Input::Param(k) if k as usize >= ing.free_vars.len()),
     );
-    let (ne_ops, proj_ops) = (ne.ops().arith(), projected.ops().arith());
-    let derivs = if std_left {
-        "the Newton–Euler derivatives would keep standard parameters".to_string()
-    } else {
-        format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
-    };
-    let mut best = if !std_left && ne_ops < proj_ops {
-        ne.doc = format!(
-            "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
-             ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint twists \
-             would need {proj_ops})"
-        );
-        Chosen { f: ne, ops: ne_ops }
-    } else {
-        let mut p = projected;
-        p.doc = format!(
-            "{doc}, by projecting each link's unit wrenches (one per parameter, from the \
-             Newton–Euler forward recursion) onto the joint twists{plabel} ({proj_ops} \
-             + − × ÷; {derivs})"
-        );
-        Chosen {
-            f: p,
-            ops: proj_ops,
+    let ne_ops = ne.ops().arith();
+    let mut best = match projected {
+        // A tree: no chain of frames to project along.
+        None => {
+            if std_left {
+                return Err(crate::Error::generation(format!(
+                    "`{}`: the regressor's Newton–Euler derivatives keep standard parameters",
+                    func.name()
+                )));
+            }
+            ne.doc = format!(
+                "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
+                 ({ne_ops} + − × ÷)"
+            );
+            Chosen { f: ne, ops: ne_ops }
+        }
+        Some(projected) => {
+            let proj_ops = projected.ops().arith();
+            let derivs = if std_left {
+                "the Newton–Euler derivatives would keep standard parameters".to_string()
+            } else {
+                format!("the Newton–Euler derivatives ∂τ/∂π would need {ne_ops}")
+            };
+            if !std_left && ne_ops < proj_ops {
+                ne.doc = format!(
+                    "{doc}, as the derivatives ∂τ/∂π of the customised Newton–Euler graph \
+                     ({ne_ops} + − × ÷; projecting the links' unit wrenches onto the joint \
+                     twists would need {proj_ops})"
+                );
+                Chosen { f: ne, ops: ne_ops }
+            } else {
+                let mut p = projected;
+                p.doc = format!(
+                    "{doc}, by projecting each link's unit wrenches (one per parameter, from \
+                     the Newton–Euler forward recursion) onto the joint twists{plabel} \
+                     ({proj_ops} + − × ÷; {derivs})"
+                );
+                Chosen {
+                    f: p,
+                    ops: proj_ops,
+                }
+            }
         }
     };
     if polys.is_empty() {

@@ -215,9 +215,9 @@ pub(super) fn forward(
         [z, z, o]
     };
     // Base: ω = ω̇ = 0, p̈_0 = −g0 expressed in frame 0 (g0 is given in the world frame).
-    let mut w = zero(g);
-    let mut wd = zero(g);
-    let mut acc = if gravity {
+    let base_w = zero(g);
+    let base_wd = zero(g);
+    let base_acc = if gravity {
         let g0: [Poly; 3] = match &robot.base {
             Some(b) => std::array::from_fn(|k| (0..3).map(|r| &b[r][k] * &robot.gravity[r]).sum()),
             None => robot.gravity.clone(),
@@ -231,6 +231,11 @@ pub(super) fn forward(
     let mut links: Vec<LinkState> = Vec::with_capacity(n);
     for i in 0..n {
         let l = &robot.links[i];
+        // The link it hangs from (frame i−1 of the placement), or the base.
+        let (w, wd, acc) = match l.parent {
+            Some(p) => (links[p].w, links[p].wd, links[p].acc),
+            None => (base_w, base_wd, base_acc),
+        };
         let (r, p) = (&rot[i], pos[i]);
         // The joint axis in frame i, and O_i relative to the axis point A (standard DH only).
         let standard = l.axis() == JointAxis::Previous;
@@ -292,9 +297,6 @@ pub(super) fn forward(
             axis,
             r_ao,
         });
-        w = wi;
-        wd = wdi;
-        acc = acci;
     }
     Ok(Forward { rot, pos, links })
 }
@@ -341,9 +343,10 @@ pub fn newton_euler(
     let Terms { gravity, friction } = terms;
     let n = robot.n();
     let Forward { rot, pos, links } = forward(g, leaves, robot, gravity)?;
-    // Backward recursion: force and moment (about O_i) that link i−1 exerts on link i.
+    // Backward recursion: force and moment (about O_i) that the parent exerts on link i,
+    // each link's children's (R_c f_c, R_c n_c) in its frame added to its own.
     let mut tau = vec![Id::UNSET; n];
-    let mut f_next: Option<(V, V)> = None; // (R_{i+1} f_{i+1}, R_{i+1} n_{i+1}) in frame i
+    let mut sent: Vec<Option<(V, V)>> = vec![None; n];
     for i in (0..n).rev() {
         let l = &robot.links[i];
         let k = &links[i];
@@ -355,16 +358,14 @@ pub fn newton_euler(
         let ha = cross(g, h, k.acc);
         let s = euler(g, k.w, k.wd, &io);
         let moment = add(g, s, ha);
-        let (fi, ni) = match f_next {
-            None => (force, moment),
-            Some((fr, nr)) => {
-                let pnext = pos[i + 1];
-                let arm = cross(g, pnext, fr);
-                let f = add(g, force, fr);
-                let s = add(g, moment, nr);
-                (f, add(g, s, arm))
-            }
-        };
+        let (mut fi, mut ni) = (force, moment);
+        for c in (i + 1..n).filter(|&c| robot.links[c].parent == Some(i)) {
+            let (fr, nr) = sent[c].expect("children first");
+            let arm = cross(g, pos[c], fr);
+            fi = add(g, fi, fr);
+            let s = add(g, ni, nr);
+            ni = add(g, s, arm);
+        }
         let mut t = match l.joint {
             JointKind::Revolute => {
                 // Moment about the axis point A: n_A = n_O + r_AO × f.
@@ -400,11 +401,11 @@ pub fn newton_euler(
             }
         }
         tau[i] = t;
-        // Transmit to link i−1 (frame i−1): R_i f_i and R_i n_i.
+        // Transmit to the parent (frame i−1): R_i f_i and R_i n_i.
         let r = &rot[i];
         let fr = mv(g, r, fi);
         let nr = mv(g, r, ni);
-        f_next = Some((fr, nr));
+        sent[i] = Some((fr, nr));
     }
     Ok(tau)
 }
@@ -419,11 +420,16 @@ pub fn kinetic_energy(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<I
     let n = robot.n();
     let fw = forward(g, leaves, robot, false)?;
     let mut terms = Vec::with_capacity(2 * n);
-    let mut v = zero(g);
-    let mut w_prev = zero(g);
+    let (base_v, base_w) = (zero(g), zero(g));
+    let mut velocity: Vec<V> = Vec::with_capacity(n);
     for i in 0..n {
         let l = &robot.links[i];
         let k = &fw.links[i];
+        // The parent's origin velocity and angular velocity (the base is at rest).
+        let (v, w_prev) = match l.parent {
+            Some(p) => (velocity[p], fw.links[p].w),
+            None => (base_v, base_w),
+        };
         let (r, p) = (&fw.rot[i], fw.pos[i]);
         let qd = g.input(Input::Qd(i as u32));
         // Velocity of O_i: through the axis point A, as the accelerations in `forward`.
@@ -460,8 +466,7 @@ pub fn kinetic_energy(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<I
             let q2 = g.mul(qd, qd);
             terms.push(g.mul(ia, q2));
         }
-        v = vi;
-        w_prev = k.w;
+        velocity.push(vi);
     }
     let total = g.sum(terms);
     let half = g.constant(0.5);

@@ -74,12 +74,15 @@ impl Kinematics {
                 .unwrap_or_else(Frame::identity),
         );
         for i in 0..n {
-            let next = frames[i].compose(&dh_transform(robot, i));
+            let next = frames[robot.parent_frame(i)].compose(&dh_transform(robot, i));
             frames.push(next);
         }
         let axes = (0..n)
             .map(|j| match robot.links[j].axis() {
-                JointAxis::Previous => (frames[j].z(), frames[j].p.clone()),
+                JointAxis::Previous => {
+                    let f = &frames[robot.parent_frame(j)];
+                    (f.z(), f.p.clone())
+                }
                 JointAxis::Own(u) => {
                     let f = &frames[j + 1];
                     (mat_vec(&f.r, &u), f.p.clone())
@@ -93,12 +96,13 @@ impl Kinematics {
         Kinematics { frames, axes, ee }
     }
 
-    /// Linear and angular Jacobian columns of a point moved by the first `upto` joints.
-    fn point_jacobian(&self, robot: &Robot, point: &V3, upto: usize) -> (Vec<V3>, Vec<V3>) {
+    /// Linear and angular Jacobian columns of a point of link `link`: the joints it hangs
+    /// from move it, the others (zero columns) do not.
+    fn point_jacobian(&self, robot: &Robot, point: &V3, link: usize) -> (Vec<V3>, Vec<V3>) {
         let n = robot.n();
         let mut jp = vec![zero3(); n];
         let mut jo = vec![zero3(); n];
-        for j in 0..upto {
+        for j in robot.path_to_base(link) {
             let (z, o) = &self.axes[j];
             match robot.links[j].joint {
                 JointKind::Prismatic => jp[j] = z.clone(),
@@ -114,7 +118,7 @@ impl Kinematics {
     /// The geometric Jacobian of the end effector (6×n, rows v then ω, world frame; v of the
     /// tool origin).
     pub fn jacobian(&self, robot: &Robot) -> Vec<Vec<Poly>> {
-        let (jp, jo) = self.point_jacobian(robot, &self.ee.p, robot.n());
+        let (jp, jo) = self.point_jacobian(robot, &self.ee.p, robot.n() - 1);
         (0..6)
             .map(|r| {
                 (0..robot.n())

@@ -273,10 +273,16 @@ pub fn inertia_matrix(robot: &Robot) -> Vec<Vec<Poly>> {
     let mut b = vec![vec![Poly::zero(); n]; n];
     for i in 0..n {
         let link = &robot.links[i];
-        // Axes of joints 0..=i expressed in frame i+1 (1-based frame of link i).
+        // Axes of the joints that move link i (i and the links it hangs from) expressed in
+        // frame i+1 (1-based frame of link i); the other joints do not move it.
+        let path = robot.path_to_base(i);
+        let mut moves = vec![false; i + 1];
+        for &k in &path {
+            moves[k] = true;
+        }
         let mut axes: Vec<(V3, V3)> = vec![(zero3(), zero3()); i + 1];
         let mut x = Frame::identity(); // frame (i+1) ← frame (k+1)
-        for k in (0..=i).rev() {
+        for &k in &path {
             let axis = robot.links[k].axis();
             if let JointAxis::Own(u) = &axis {
                 axes[k] = (mat_vec(&x.r, u), x.p.clone());
@@ -301,8 +307,8 @@ pub fn inertia_matrix(robot: &Robot) -> Vec<Vec<Poly>> {
             .map(|w| mat_vec(link.inertia_origin() as &M3, w))
             .collect();
         let wxmr: Vec<V3> = jw.iter().map(|w| cross(w, mr)).collect();
-        for j in 0..=i {
-            for k in j..=i {
+        for j in (0..=i).filter(|&j| moves[j]) {
+            for k in (j..=i).filter(|&k| moves[k]) {
                 let mut t = Poly::zero();
                 if !link.mass().is_zero() {
                     t += &(&dot(&jv[j], &jv[k]) * link.mass());

@@ -247,6 +247,8 @@ fn unbound(robot: &Robot, v: Var) -> Error {
 /// `B`, `C`, `J`, `Y` and `Yb` for the matrices.
 #[derive(Clone, Debug)]
 pub struct Evaluation {
+    /// The coordinates' names, in order ([`Robot::joint_names`]).
+    pub joints: Vec<String>,
     /// B(q).
     pub b: Vec<Vec<f64>>,
     /// C(q, q̇).
@@ -273,7 +275,8 @@ pub struct Evaluation {
 impl serde::Serialize for Evaluation {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let mut st = s.serialize_struct("Evaluation", 10)?;
+        let mut st = s.serialize_struct("Evaluation", 11)?;
+        st.serialize_field("joints", &self.joints)?;
         st.serialize_field("B", &self.b)?;
         st.serialize_field("C", &self.c)?;
         st.serialize_field("g", &self.g)?;
@@ -380,7 +383,10 @@ impl<'a> Evaluator<'a> {
             }
         };
         e.check_finite(&state)?;
-        Ok(e)
+        Ok(Evaluation {
+            joints: robot.joint_names(),
+            ..e
+        })
     }
 }
 
@@ -427,6 +433,7 @@ fn closed_evaluation(
     let pi = bind.eval_vec(&reg.pi())?;
     let pib = base.values_f64(&pi, &mut |v| rbind.value(v));
     Ok(Evaluation {
+        joints: Vec::new(),
         b,
         c,
         g,
@@ -478,6 +485,7 @@ fn recursive_evaluation(
         .collect();
     let pib = base.values_f64(&pi, &mut |_| f64::NAN);
     Ok(Evaluation {
+        joints: Vec::new(),
         b: fm(&m.b),
         c: fm(&m.c),
         g: f(&m.g),

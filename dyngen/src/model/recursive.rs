@@ -247,12 +247,15 @@ impl<'a> Recursion<'a> {
                 r: std::array::from_fn(|a| std::array::from_fn(|b| eval(&f.r[a][b], &val))),
                 p: std::array::from_fn(|a| eval(&f.p[a], &val)),
             };
-            let next = frames[i].compose(&local);
+            let next = frames[r.parent_frame(i)].compose(&local);
             frames.push(next);
         }
         let axes = (0..n)
             .map(|j| match r.links[j].axis() {
-                JointAxis::Previous => (column(&frames[j].r, 2), frames[j].p.clone()),
+                JointAxis::Previous => {
+                    let f = &frames[r.parent_frame(j)];
+                    (column(&f.r, 2), f.p.clone())
+                }
                 JointAxis::Own(u) => {
                     let u: V = std::array::from_fn(|a| eval(&u[a], &val));
                     let f = &frames[j + 1];
@@ -274,15 +277,17 @@ impl<'a> Recursion<'a> {
         let k = self.frames(s);
         let val = self.value_of(s);
         let g0: V = std::array::from_fn(|a| eval(&r.gravity[a], &val));
-        // Forward: ω, ω̇ and the acceleration of each link frame's origin O_i (world frame).
-        let (mut w, mut wd, mut acc) = (zero(), zero(), scale(&g0, &-Q::ONE));
-        let mut o_prev = k.frames[0].p.clone();
-        let mut motion = Vec::with_capacity(n);
+        // Forward: ω, ω̇ and the acceleration of each link frame's origin O_i (world frame),
+        // each link from the one it hangs from (the base: at rest, accelerating by −g0).
+        let base = (zero(), zero(), scale(&g0, &-Q::ONE));
+        let mut motion: Vec<(V, V, V)> = Vec::with_capacity(n);
         for i in 0..n {
+            let (w, wd, acc) = r.links[i].parent.map_or(&base, |p| &motion[p]).clone();
+            let o_prev = &k.frames[r.parent_frame(i)].p;
             let (z, o) = &k.axes[i];
             let oi = &k.frames[i + 1].p;
             // The point of link i−1 on the joint axis, then link i about it.
-            let r1 = sub(o, &o_prev);
+            let r1 = sub(o, o_prev);
             let a_axis = add(&add(&acc, &cross(&wd, &r1)), &cross(&w, &cross(&w, &r1)));
             let (qd, qdd) = (&s.qd[i], &s.qdd[i]);
             let (w_i, wd_i, a_p) = match r.links[i].joint {
@@ -306,8 +311,7 @@ impl<'a> Recursion<'a> {
                 &add(&a_p, &cross(&wd_i, &r2)),
                 &cross(&w_i, &cross(&w_i, &r2)),
             );
-            motion.push((w_i.clone(), wd_i.clone(), a_i.clone()));
-            (w, wd, acc, o_prev) = (w_i, wd_i, a_i, oi.clone());
+            motion.push((w_i, wd_i, a_i));
         }
         let mut y = vec![vec![Q::ZERO; self.params.len()]; n];
         for (col, p) in self.params.iter().enumerate() {
@@ -365,7 +369,7 @@ impl<'a> Recursion<'a> {
             };
             let (f, nm) = wrench;
             let oi = &k.frames[i + 1].p;
-            for j in 0..=i {
+            for j in r.path_to_base(i) {
                 let (z, o) = &k.axes[j];
                 y[j][col] = match r.links[j].joint {
                     JointKind::Revolute => dot(z, &add(&nm, &cross(&sub(oi, o), &f))),
@@ -435,6 +439,9 @@ impl<'a> Recursion<'a> {
         let pe = &k.ee.p;
         let mut jac = vec![vec![Q::ZERO; n]; 6];
         for (j, (z, o)) in k.axes.iter().enumerate() {
+            if !self.robot.supports(j, n - 1) {
+                continue; // the end effector does not hang from joint j
+            }
             let (v, w) = match self.robot.links[j].joint {
                 JointKind::Revolute => (cross(z, &sub(pe, o)), z.clone()),
                 JointKind::Prismatic => (z.clone(), zero()),

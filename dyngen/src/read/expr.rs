@@ -751,13 +751,20 @@ mod tests {
         assert_eq!(p("0^1000000000").unwrap(), Poly::zero());
         assert!(p("0^-3").is_err());
         assert_eq!(p("10^-3").unwrap(), Poly::constant(Q::frac(1, 1000)));
-        // A long sum of distinct fractions grows its denominator: bounded too.
-        let primes: Vec<String> = (2..40000u32)
+        // A long sum of distinct fractions grows its denominator: past `EXACT_BITS` it is
+        // carried by its residue and f64 value, in bounded time and size.
+        let primes: Vec<u32> = (2..40000u32)
             .filter(|n| (2..*n).take_while(|d| d * d <= *n).all(|d| n % d != 0))
-            .map(|n| format!("1/{n}"))
             .collect();
-        let e = p(&primes.join("+")).unwrap_err();
-        assert!(e.message.contains("sum"), "{e:?}");
+        let text: Vec<String> = primes.iter().map(|n| format!("1/{n}")).collect();
+        let v = p(&text.join("+")).unwrap().as_constant().expect("a number");
+        assert!(v.is_residue());
+        let want: f64 = primes.iter().map(|&n| 1.0 / f64::from(n)).sum();
+        assert!(
+            (v.to_f64() - want).abs() < 1e-12,
+            "{} vs {want}",
+            v.to_f64()
+        );
     }
 
     // Issue 16: decimals cost time quadratically in their digit count (10k digits: 6 s, a

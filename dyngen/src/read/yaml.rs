@@ -39,12 +39,17 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &Config) -> R<Robot> {
         warnings: Vec::new(),
         convention: raw.dh,
     };
-    let links = raw
+    let mut links = raw
         .links
         .iter()
         .enumerate()
         .map(|(i, rl)| reader.link(i, rl, qvars[i]))
         .collect::<R<Vec<Link>>>()?;
+    for (i, rl) in raw.links.iter().enumerate() {
+        if let Some((name, pos)) = &rl.parent {
+            links[i].parent = Some(parent_index(ctx, &raw, i, name, *pos)?);
+        }
+    }
     let LinkReader {
         order,
         const_angles,
@@ -208,6 +213,49 @@ fn set_value(opts: &Config, name: &str, params: &[Param], pi: Var) -> R<Option<P
         set = Some(v);
     }
     Ok(set)
+}
+
+/// The index of the link named `name` that link `i` (0-based) hangs from: a link written
+/// before it.
+fn parent_index(ctx: &Ctx, raw: &RawRobot, i: usize, name: &str, pos: crate::Pos) -> R<usize> {
+    let shown = crate::error::truncate_text(name);
+    match raw
+        .links
+        .iter()
+        .position(|l| l.name.as_deref() == Some(name))
+    {
+        Some(p) if p < i => Ok(p),
+        Some(_) => Err(ctx
+            .diag(
+                pos,
+                format!(
+                    "link {} hangs from `{shown}`, which is not written before it",
+                    i + 1
+                ),
+            )
+            .with_hint(
+                "write a link after the link it hangs from (`parent:` names an earlier link)",
+            )),
+        None => {
+            let names: Vec<String> = raw.links[..i]
+                .iter()
+                .filter_map(|l| l.name.as_deref().map(crate::error::truncate_text))
+                .collect();
+            let hint = match names.is_empty() {
+                true => "name the links with `name: …` and give `parent:` one of the names written before it".to_string(),
+                false => format!("`parent:` names a link written before it: {}", names.join(", ")),
+            };
+            Err(ctx
+                .diag(
+                    pos,
+                    format!(
+                        "link {} hangs from `{shown}`, which is not a link's name",
+                        i + 1
+                    ),
+                )
+                .with_hint(hint))
+        }
+    }
 }
 
 /// Each joint's kind and label (`1`, `2`, …); a parameter named like a prismatic joint's
@@ -387,6 +435,8 @@ impl LinkReader<'_> {
             motor,
             placement,
             limits,
+            parent: k.checked_sub(2),
+            joint_name: None,
         })
     }
 

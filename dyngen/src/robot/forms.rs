@@ -170,7 +170,8 @@ impl Robot {
     pub fn modified_equivalent(&self) -> Option<Robot> {
         let robot = self;
         let standard = |l: &Link| matches!(l.placement, Placement::Dh(Convention::Standard));
-        if robot.n() == 0 || !robot.links.iter().all(standard) {
+        // A tree's standard-DH rows would need one frame per branch: chains only.
+        if robot.n() == 0 || !robot.links.iter().all(standard) || !robot.is_chain() {
             return None;
         }
         let mut r = robot.clone();

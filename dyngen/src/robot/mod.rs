@@ -152,6 +152,11 @@ pub struct Link {
     pub(crate) placement: Placement,
     /// Declared joint limits.
     pub(crate) limits: Limits,
+    /// The link this one hangs from (an earlier index), `None` for the base: a chain has
+    /// link i − 1, a tree any earlier link. Frame "i − 1" of the placement is this link's.
+    pub(crate) parent: Option<usize>,
+    /// The joint's own name, where the description names joints apart from links (URDF).
+    pub(crate) joint_name: Option<String>,
 }
 
 impl Link {
@@ -243,6 +248,11 @@ impl Link {
     /// Declared joint limits.
     pub fn limits(&self) -> &Limits {
         &self.limits
+    }
+
+    /// The link this one hangs from (an earlier index), `None` for the base.
+    pub fn parent(&self) -> Option<usize> {
+        self.parent
     }
 
     /// The link's inertial data: mass, first moment, inertia about the frame origin.
@@ -460,6 +470,62 @@ impl Robot {
     /// Number of joints (links), followers of [`Robot::coupled`] included.
     pub fn n(&self) -> usize {
         self.links.len()
+    }
+
+    /// The names of the model's coordinates, in order (the followers of
+    /// [`Robot::coupled`] left out): a URDF joint's name, else the link's name, else
+    /// `joint{k}` (k from 1).
+    pub fn joint_names(&self) -> Vec<String> {
+        let followers: BTreeSet<usize> = self.coupled.iter().map(|c| c.follower).collect();
+        self.links
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !followers.contains(i))
+            .map(|(i, l)| {
+                l.joint_name
+                    .clone()
+                    .or_else(|| l.name.clone())
+                    .unwrap_or_else(|| format!("joint{}", i + 1))
+            })
+            .collect()
+    }
+
+    /// Whether the links form one serial chain (each hangs from the one before).
+    pub fn is_chain(&self) -> bool {
+        self.links
+            .iter()
+            .enumerate()
+            .all(|(i, l)| l.parent == i.checked_sub(1))
+    }
+
+    /// Link `i` and the links it hangs from, down to the base: `i`, its parent, … (0-based).
+    pub fn path_to_base(&self, i: usize) -> Vec<usize> {
+        let mut path = vec![i];
+        while let Some(p) = self.links[*path.last().expect("not empty")].parent {
+            path.push(p);
+        }
+        path
+    }
+
+    /// Whether joint `j` moves link `i`: `j` is `i` or a link it hangs from.
+    pub fn supports(&self, j: usize, i: usize) -> bool {
+        let mut x = Some(i);
+        while let Some(k) = x {
+            if k == j {
+                return true;
+            }
+            if k < j {
+                return false;
+            }
+            x = self.links[k].parent;
+        }
+        false
+    }
+
+    /// The frame the placement of link `i` starts from: 0 for the base, p + 1 for parent
+    /// link p (frame k + 1 is link k's, as in [`crate::Kinematics::frames`]).
+    pub fn parent_frame(&self, i: usize) -> usize {
+        self.links[i].parent.map_or(0, |p| p + 1)
     }
 
     /// ∂p/∂q_k (k 0-based).

@@ -164,6 +164,9 @@ pub struct RawLink {
     pub axis: Option<RawVec>,
     /// Joint limits, if given.
     pub limits: Option<RawLimits>,
+    /// The name of the link this one hangs from (`parent: LINK`; default the link before),
+    /// with where it is written.
+    pub parent: Option<(String, Pos)>,
     /// Whether a numeric inertia tensor is checked for physical consistency (positive
     /// semi-definite, triangle inequality); `inertia_check: false` accepts published data that
     /// fail it, knowingly.

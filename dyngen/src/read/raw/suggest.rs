@@ -88,6 +88,7 @@ pub(super) const LINK_KEYS: &[&str] = &[
     "origin",
     "axis",
     "limits",
+    "parent",
 ];
 pub(super) const LINK_SYNONYMS: &[(&str, &str)] = &[
     ("type", "joint"),

@@ -507,6 +507,7 @@ impl Walker<'_> {
         let mut origin = None;
         let mut axis = None;
         let mut limits = None;
+        let mut parent = None;
         for (key, _, value) in &fields.entries {
             let what = format!("`{key}` in link {number}");
             match key.as_str() {
@@ -524,6 +525,7 @@ impl Walker<'_> {
                 "origin" => origin = self.origin(value, number)?,
                 "axis" => axis = Some(self.vector(value, 3, &what, "[0, 0, 1]")?),
                 "limits" => limits = self.limits(value, number)?,
+                "parent" => parent = self.text(value, &what)?.map(|p| (p, value.pos)),
                 "inertia_check" => match &value.kind {
                     Kind::Bool(t) if t == "true" || t == "false" => inertia_check = t == "true",
                     _ => {
@@ -589,6 +591,7 @@ impl Walker<'_> {
             origin,
             axis,
             limits,
+            parent,
             inertia_check,
             pos,
         })

@@ -103,6 +103,8 @@ pub(super) fn coordinate_link(
             axis,
         },
         limits,
+        parent: None,
+        joint_name: Some(jt.name.clone()),
     })
 }
 

@@ -388,9 +388,14 @@ fn chain(rd: &Reader, tree: &Tree, opts: &Config) -> R<(usize, Vec<usize>, usize
             let tip = tree.link(file, t, "tip")?;
             tree.path(file, rd.face, root, tip)?
         }
+        // A tree without a tip is modelled whole; a chain as far as it goes.
+        None if tree.branches(root) => tree.depth_first(root),
         None => tree.unique_path(rd, root)?,
     };
-    let tip = path.last().map_or(root, |&j| joints[j].child);
+    let tip = match opts.tip.is_none() && tree.branches(root) {
+        true => root,
+        false => path.last().map_or(root, |&j| joints[j].child),
+    };
     if let Some(&j) = path.iter().find(|&&j| joints[j].kind == Kind::Free) {
         let jt = &joints[j];
         return Err(rd

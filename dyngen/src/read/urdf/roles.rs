@@ -57,7 +57,7 @@ impl Walk<'_, '_, '_> {
                             &self.labels[i],
                             jt.kind == Kind::Prismatic,
                         );
-                        out[i] = Some(coordinate_link(
+                        let mut link = coordinate_link(
                             rd,
                             jt,
                             &what,
@@ -67,7 +67,10 @@ impl Walk<'_, '_, '_> {
                             self.motors,
                             &links[jt.child].name,
                             pi,
-                        )?);
+                        )?;
+                        // Placed in body b: the base (0) or coordinate b − 1's link.
+                        link.parent = b.checked_sub(1);
+                        out[i] = Some(link);
                         (i + 1, Frame::identity())
                     }
                 });

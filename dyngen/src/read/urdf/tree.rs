@@ -281,6 +281,34 @@ impl<'a, 'i> Tree<'a, 'i> {
         Ok(p)
     }
 
+    /// Whether two moving subtrees hang from one link below `root` (the robot is a tree, not
+    /// one chain).
+    pub(super) fn branches(&self, root: usize) -> bool {
+        let moving_below = self.moving_below();
+        let moves =
+            |j: usize| self.joints[j].kind != Kind::Fixed || moving_below[self.joints[j].child];
+        self.preorder(root)
+            .into_iter()
+            .any(|l| self.children[l].iter().filter(|&&j| moves(j)).count() > 1)
+    }
+
+    /// Every joint below `root`, depth first, a link's children in the order of their
+    /// joints' names (as urdfdom keeps them, so as Pinocchio numbers a tree's joints).
+    pub(super) fn depth_first(&self, root: usize) -> Vec<usize> {
+        let sorted = |l: usize| {
+            let mut kids = self.children[l].clone();
+            kids.sort_by(|&a, &b| self.joints[a].name.cmp(&self.joints[b].name));
+            kids
+        };
+        let mut out = Vec::new();
+        let mut stack: Vec<usize> = sorted(root).into_iter().rev().collect();
+        while let Some(j) = stack.pop() {
+            out.push(j);
+            stack.extend(sorted(self.joints[j].child).into_iter().rev());
+        }
+        out
+    }
+
     /// Without a tip: the unique chain down from `root`, an error where it branches.
     pub(super) fn unique_path(&self, rd: &Reader, root: usize) -> R<Vec<usize>> {
         let moving_below = self.moving_below();
