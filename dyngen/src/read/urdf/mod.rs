@@ -3,7 +3,9 @@
 //!
 //! - The chain runs from the root link (the tree's root, or [`Config::root`]: any
 //!   ancestor of the tip, held fixed as the base) to the tip link ([`Config::tip`];
-//!   without one the tree must not branch into two moving subtrees). Its `revolute`,
+//!   without one, a tree that branches into two moving subtrees is modelled whole, its
+//!   joints depth first from the root with a link's children by joint name, Pinocchio's
+//!   order, each coordinate's link hanging from the nearest moving link above it). Its `revolute`,
 //!   `continuous` (both revolute here) and `prismatic` joints are the coordinates, each a link
 //!   with a general placement ([`Placement::General`]): frame i−1 ← frame i =
 //!   `Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll) · Motion(axis, q)`, the child link's frame being
