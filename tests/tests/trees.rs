@@ -262,3 +262,80 @@ fn yaml_parent_makes_a_tree() {
         assert!(e.contains(says), "{e}");
     }
 }
+
+/// The generated forward dynamics, M⁻¹ and ∂q̈ of a tree (B factored leaves first, LTDL):
+/// q̈ = FD(q, q̇, RNEA(q, q̇, q̈₀)) is q̈₀, and M⁻¹ B = I, against the reference's B and τ.
+#[test]
+fn tree_forward_dynamics_inverts_the_reference() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(37);
+    for file in ["allegro_right_hand.urdf", "solo12.urdf"] {
+        let path = dir.join(file);
+        // (The reference is rigid: the files' joint damping and friction are left out.)
+        let r = Robot::from_file(&path, &Config::new())
+            .expect("loads")
+            .rigid();
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
+        let lw = dyngen::lower::lower(&r).expect("lowers");
+        let n = r.n();
+        let fd = lw.get(dyngen::ir::Func::ForwardDynamics).expect("FD");
+        let minv = lw.get(dyngen::ir::Func::InertiaInverse).expect("M⁻¹");
+        for _ in 0..5 {
+            let mut v = || {
+                (0..n)
+                    .map(|_| rng.gen_range(-1.0..1.0))
+                    .collect::<Vec<f64>>()
+            };
+            let (q, qd, qdd) = (v(), v(), v());
+            let tau = rf.rnea(&q, &qd, &qdd);
+            let mut inputs = |inp: Input| match inp {
+                Input::Cos(i) => q[i as usize].cos(),
+                Input::Sin(i) => q[i as usize].sin(),
+                Input::Q(i) => q[i as usize],
+                Input::Qd(i) => qd[i as usize],
+                Input::Tau(i) => tau[i as usize],
+                Input::Sgn(i) => qd[i as usize].signum(),
+                other => panic!("unexpected input {other:?}"),
+            };
+            let got = fd.graph.eval(&fd.outputs, &mut inputs);
+            assert_close(&format!("{file}: q̈"), &got, &qdd, 1e-8);
+            let mi = minv.graph.eval(&minv.outputs, &mut inputs);
+            let b = rf.inertia(&q);
+            let prod: Vec<f64> = (0..n * n)
+                .map(|ij| (0..n).map(|k| mi[ij / n * n + k] * b[k][ij % n]).sum())
+                .collect();
+            let eye: Vec<f64> = (0..n * n)
+                .map(|ij| f64::from(u8::from(ij / n == ij % n)))
+                .collect();
+            assert_close(&format!("{file}: M⁻¹ B"), &prod, &eye, 1e-9);
+            // ∂q̈/∂q̇ against a central difference of the generated FD.
+            let dfd = lw
+                .get(dyngen::ir::Func::ForwardDynamicsDerivatives)
+                .expect("∂FD");
+            let d = dfd.graph.eval(&dfd.outputs, &mut inputs);
+            let h = 1e-6;
+            let mut fd_at = |qd: &[f64]| {
+                fd.graph.eval(&fd.outputs, &mut |inp| match inp {
+                    Input::Qd(i) => qd[i as usize],
+                    Input::Sgn(i) => qd[i as usize].signum(),
+                    other => inputs(other),
+                })
+            };
+            let mut num = vec![0.0; n * n];
+            for j in 0..n {
+                let (mut p, mut m) = (qd.clone(), qd.clone());
+                p[j] += h;
+                m[j] -= h;
+                let (fp, fm) = (fd_at(&p), fd_at(&m));
+                for i in 0..n {
+                    num[i * n + j] = (fp[i] - fm[i]) / (2.0 * h);
+                }
+            }
+            assert_close(&format!("{file}: ∂q̈/∂q̇"), &d[n * n..2 * n * n], &num, 1e-5);
+            assert_close(&format!("{file}: ∂FD's M⁻¹"), &d[2 * n * n..], &mi, 1e-12);
+        }
+    }
+}

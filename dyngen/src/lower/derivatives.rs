@@ -125,10 +125,10 @@ fn import_inertia(g: &mut Graph, inertia: &Function, n: usize) -> Vec<Vec<Id>> {
 }
 
 /// B⁻¹ from the unrolled LDLᵀ factorisation of the chosen B: B⁻¹ = L⁻ᵀ D⁻¹ L⁻¹.
-pub(super) fn inertia_inverse(inertia: &Function, n: usize) -> Function {
+pub(super) fn inertia_inverse(inertia: &Function, n: usize, tree: bool) -> Function {
     let mut g = Graph::new();
     let b = import_inertia(&mut g, inertia, n);
-    let f = Ldlt::factor(&mut g, &b);
+    let f = Ldlt::factor(&mut g, &b, tree);
     let inv = f.inverse(&mut g);
     let outs: Vec<Id> = inv.into_iter().flatten().collect();
     finish(
@@ -150,6 +150,7 @@ pub(super) fn forward_dynamics_derivatives(
     tau: &Function,
     dtau: &Function,
     n: usize,
+    tree: bool,
 ) -> Function {
     let mut g = Graph::new();
     let b = import_inertia(&mut g, inertia, n);
@@ -165,7 +166,7 @@ pub(super) fn forward_dynamics_derivatives(
             g.sub(t, x)
         })
         .collect();
-    let f = Ldlt::factor(&mut g, &b);
+    let f = Ldlt::factor(&mut g, &b, tree);
     let qdd = f.solve(&mut g, &rhs);
     let d = g.import(&dtau.graph, &dtau.outputs, |g, x| match x {
         Input::Qdd(i) => qdd[i as usize],
@@ -198,15 +199,42 @@ pub(super) fn forward_dynamics_derivatives(
 }
 
 /// An unrolled LDLᵀ factorisation B = L D Lᵀ in a graph (no pivoting: B is positive definite):
-/// `l[i][k]` = L_ik for k < i, `inv[k]` = 1/d_k.
+/// `l[i][k]` = L_ik for k < i, `inv[k]` = 1/d_k. For a tree it factors B with its joints in
+/// reverse order (leaves first), Featherstone's LTDL B = Lᵀ D L: eliminating a joint then
+/// touches only the joints it hangs from, so the zeros between branches stay zero (the graph
+/// folds the products with them) and nothing fills in.
 pub(super) struct Ldlt {
     l: Vec<Vec<Id>>,
     inv: Vec<Id>,
+    reversed: bool,
 }
 
 impl Ldlt {
-    /// Factors B, reading `b[i][j]` for `j ≤ i`.
-    pub(super) fn factor(g: &mut Graph, b: &[Vec<Id>]) -> Ldlt {
+    /// Factors B, reading `b[i][j]` for `j ≤ i`; `tree`: leaves first (see [`Ldlt`]).
+    pub(super) fn factor(g: &mut Graph, b: &[Vec<Id>], tree: bool) -> Ldlt {
+        if tree {
+            let n = b.len();
+            // B' = P B P (P the reversal): its lower triangle is B's upper one, b[j][i].
+            let rb: Vec<Vec<Id>> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| {
+                            if j <= i {
+                                b[n - 1 - j][n - 1 - i]
+                            } else {
+                                Id::UNSET
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let Ldlt { l, inv, .. } = Self::factor(g, &rb, false);
+            return Ldlt {
+                l,
+                inv,
+                reversed: true,
+            };
+        }
         let n = b.len();
         let mut l = vec![vec![Id::UNSET; n]; n];
         // ld[i][k] = L_ik d_k.
@@ -230,11 +258,38 @@ impl Ldlt {
                 l[i][j] = g.mul(x, inv[j]);
             }
         }
-        Ldlt { l, inv }
+        Ldlt {
+            l,
+            inv,
+            reversed: false,
+        }
     }
 
-    /// x = B⁻¹ rhs: forward substitution, scaling, back substitution.
+    /// x = B⁻¹ rhs (B x = r is B' (P x) = P r for the reversed factorisation).
     pub(super) fn solve(&self, g: &mut Graph, rhs: &[Id]) -> Vec<Id> {
+        if self.reversed {
+            let r: Vec<Id> = rhs.iter().rev().copied().collect();
+            let mut x = self.solve_factored(g, &r);
+            x.reverse();
+            return x;
+        }
+        self.solve_factored(g, rhs)
+    }
+
+    /// B⁻¹ (P B'⁻¹ P for the reversed factorisation).
+    pub(super) fn inverse(&self, g: &mut Graph) -> Vec<Vec<Id>> {
+        let m = self.inverse_factored(g);
+        if !self.reversed {
+            return m;
+        }
+        let n = m.len();
+        (0..n)
+            .map(|i| (0..n).map(|j| m[n - 1 - i][n - 1 - j]).collect())
+            .collect()
+    }
+
+    /// x = (L D Lᵀ)⁻¹ rhs: forward substitution, scaling, back substitution.
+    fn solve_factored(&self, g: &mut Graph, rhs: &[Id]) -> Vec<Id> {
         let (l, inv, n) = (&self.l, &self.inv, self.inv.len());
         let mut y = vec![Id::UNSET; n];
         for i in 0..n {
@@ -257,9 +312,9 @@ impl Ldlt {
         out
     }
 
-    /// B⁻¹ = Wᵀ D⁻¹ W with W = L⁻¹ (unit lower triangular), symmetric: the upper triangle is
-    /// the lower one's nodes.
-    pub(super) fn inverse(&self, g: &mut Graph) -> Vec<Vec<Id>> {
+    /// (L D Lᵀ)⁻¹ = Wᵀ D⁻¹ W with W = L⁻¹ (unit lower triangular), symmetric: the upper
+    /// triangle is the lower one's nodes.
+    fn inverse_factored(&self, g: &mut Graph) -> Vec<Vec<Id>> {
         let (l, inv, n) = (&self.l, &self.inv, self.inv.len());
         let (zero, one) = (g.constant(0.0), g.constant(1.0));
         // w[i][j] = W_ij for j ≤ i: W_ii = 1, W_ij = −Σ_{j ≤ k < i} L_ik W_kj.

@@ -103,7 +103,7 @@ pub(super) fn forward_dynamics_with(
         let t = g.input(Input::Tau(i as u32));
         rhs.push(g.sub(t, x));
     }
-    let out = derivatives::Ldlt::factor(&mut g, &b).solve(&mut g, &rhs);
+    let out = derivatives::Ldlt::factor(&mut g, &b, !robot.is_chain()).solve(&mut g, &rhs);
     // q̈ is the unknown: it must not be read (Newton–Euler's bias pass may have q̈ terms that
     // the leaves did not zero, e.g. rotor inertias).
     let (g, out) = g.substitute(&out, |i| matches!(i, Input::Qdd(_)).then_some(0.0));

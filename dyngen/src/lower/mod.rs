@@ -133,7 +133,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
                 ing.closed_forms.as_ref().map(|c| &c.model),
             )?);
             choose_signs(&mut fs);
-            let mut ds = derivative_functions(&fs, robot.dof());
+            let mut ds = derivative_functions(&fs, robot.dof(), !robot.is_chain());
             choose_signs(&mut ds);
             Ok::<_, Error>((fs, ds))
         })();
@@ -281,7 +281,7 @@ fn ingredients(robot: &Robot) -> Result<(Ingredients<'_>, Forms)> {
 
 /// ∂τ/∂q and ∂τ/∂q̇, B⁻¹, the forward dynamics' derivatives and ∂g/∂q, from the chosen
 /// functions `fs`.
-fn derivative_functions(fs: &[Function], n: usize) -> Vec<Function> {
+fn derivative_functions(fs: &[Function], n: usize, tree: bool) -> Vec<Function> {
     let get = |func: Func| {
         fs.iter()
             .find(|f| f.func == func)
@@ -290,8 +290,8 @@ fn derivative_functions(fs: &[Function], n: usize) -> Vec<Function> {
     let (tau, inertia) = (get(Func::InverseDynamics), get(Func::Inertia));
     let dtau =
         derivatives::inverse_dynamics_derivatives(tau, get(Func::Coriolis), get(Func::Friction), n);
-    let minv = derivatives::inertia_inverse(inertia, n);
-    let dfd = derivatives::forward_dynamics_derivatives(inertia, tau, &dtau, n);
+    let minv = derivatives::inertia_inverse(inertia, n, tree);
+    let dfd = derivatives::forward_dynamics_derivatives(inertia, tau, &dtau, n, tree);
     let dg = derivatives::gravity_jacobian(get(Func::Gravity), n);
     vec![dtau, minv, dfd, dg]
 }
