@@ -317,7 +317,7 @@ fn tree_forward_dynamics_inverts_the_reference() {
                 .expect("∂FD");
             let d = dfd.graph.eval(&dfd.outputs, &mut inputs);
             let h = 1e-6;
-            let mut fd_at = |qd: &[f64]| {
+            let fd_at = |qd: &[f64]| {
                 fd.graph.eval(&fd.outputs, &mut |inp| match inp {
                     Input::Qd(i) => qd[i as usize],
                     Input::Sgn(i) => qd[i as usize].signum(),
