@@ -339,3 +339,30 @@ fn tree_forward_dynamics_inverts_the_reference() {
         }
     }
 }
+
+/// Identification of a whole tree (item 2): torques of the exact model (friction included) on
+/// an exciting trajectory of every joint of Solo-12's four legs are identified back to the
+/// description's base parameters.
+#[test]
+fn a_tree_is_identified_back_exactly() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let r = Robot::from_file(dir.join("solo12.urdf"), &Config::new()).expect("loads");
+    let ex = dyngen::identify::Excitation::default();
+    let samples = dyngen::identify::excitation_samples(&r, &ex, 5.0, 50.0, 0.0).expect("samples");
+    let id = dyngen::identify::identify(&r, &samples).expect("identifies");
+    let reg = dyngen::model::regressor::Regressor::new(&r);
+    let truth: Vec<f64> = reg
+        .base_params()
+        .values(&reg.pi())
+        .expect("base values")
+        .iter()
+        .map(|p| p.eval(&mut |_| f64::NAN))
+        .collect();
+    assert_eq!(id.pib.len(), truth.len());
+    let scale = truth.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (k, (e, t)) in id.pib.iter().zip(&truth).enumerate() {
+        assert!((e - t).abs() <= 1e-9 * scale, "{}: {e} vs {t}", id.names[k]);
+    }
+}

@@ -86,8 +86,8 @@ pub fn regressor_columns(
 ) -> Result<Vec<Vec<Id>>> {
     if !robot.is_chain() {
         return Err(crate::Error::Request(format!(
-            "`{}` is a tree: the regressor's projections follow one serial chain (choose one \
-             with a tip), and identification of a whole tree is not supported yet",
+            "`{}` is a tree: the regressor's unit-wrench projections follow one serial chain \
+             (a tree's regressor is ∂τ/∂π of the Newton–Euler graph, or its exact polynomials)",
             robot.name()
         )));
     }
