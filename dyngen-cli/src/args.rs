@@ -21,6 +21,8 @@ pub struct Cli {
     pub root: Option<String>,
     pub lock: Vec<String>,
     pub gravity: Option<String>,
+    /// `--floating`: the URDF's root body is a free-flyer.
+    pub floating: bool,
 }
 
 /// A command and its arguments.
@@ -48,6 +50,7 @@ pub struct EvalArgs {
     pub q: Option<Vec<f64>>,
     pub qd: Option<Vec<f64>>,
     pub qdd: Option<Vec<f64>>,
+    pub tau: Option<Vec<f64>>,
     pub states: Option<PathBuf>,
     pub friction: bool,
     pub set: Vec<String>,
@@ -132,6 +135,7 @@ impl Cli {
                 q: floats(sub, "q"),
                 qd: floats(sub, "qd"),
                 qdd: floats(sub, "qdd"),
+                tau: floats(sub, "tau"),
                 states: sub.get_one::<PathBuf>("states").cloned(),
                 friction: sub.get_flag("friction"),
                 set: texts(sub, "set"),
@@ -194,6 +198,7 @@ impl Cli {
             root: m.get_one::<String>("root").cloned(),
             lock: texts(&m, "lock"),
             gravity: m.get_one::<String>("gravity").cloned(),
+            floating: m.get_flag("floating"),
         }
     }
 }
@@ -267,9 +272,19 @@ fn command() -> Command {
         .arg(
             long(
                 "tip",
-                "URDF only: end the chain at this link (for a URDF whose joints branch)",
+                "URDF only: end the chain at this link (without it, a URDF whose joints branch is \
+                 modelled whole)",
             )
             .value_name("LINK")
+            .global(true),
+        )
+        .arg(
+            flag(
+                "floating",
+                "URDF only: the root link moves freely (a free-flyer, Pinocchio's conventions: \
+                 q = [x, y, z, qx, qy, qz, qw, joints], v and tau with the base's 6 first, in \
+                 the base frame); eval only for now",
+            )
             .global(true),
         )
         .arg(
@@ -415,13 +430,17 @@ fn eval() -> Command {
         .arg(numbers("q", "Joint positions, comma-separated"))
         .arg(numbers("qd", "Joint velocities (default zero)"))
         .arg(numbers("qdd", "Joint accelerations (default zero)"))
+        .arg(numbers(
+            "tau",
+            "Floating base: joint torques (the base wrench first) for the forward dynamics qdd",
+        ))
         .arg(
             long(
                 "states",
                 "A JSON file with an array of {\"q\": [...], \"qd\": [...], \"qdd\": [...]}",
             )
             .value_parser(value_parser!(PathBuf))
-            .conflicts_with_all(["q", "qd", "qdd"]),
+            .conflicts_with_all(["q", "qd", "qdd", "tau"]),
         )
         .arg(flag(
             "friction",

@@ -45,6 +45,7 @@ fn chain_options(cli: &Cli) -> Result<Config, Error> {
     if let Some(root) = &cli.root {
         c.root(root);
     }
+    c.floating(cli.floating);
     Ok(c)
 }
 
@@ -163,6 +164,7 @@ fn print(chain: &Config, a: PrintArgs) -> Result<String, Error> {
     let keep = if symbolic { Keep::All } else { Keep::None };
     let r = Robot::from_file(&robot, &load_options(chain, keep, Vec::new()))?;
     warn(&r);
+    r.fixed_base_only("printing the equations")?;
     let parts = match only {
         Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Request)?,
         None => Part::MODEL.to_vec(),
@@ -198,12 +200,30 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
         q,
         qd,
         qdd,
+        tau,
         states,
         friction,
         set,
     } = a;
     let r = load(chain, &robot, &set)?;
     let params = r.param_values(&[])?;
+    if r.floating().is_some() {
+        if states.is_some() {
+            return Err(Error::Request(
+                "`--states` is not read for a floating base yet: give one state with `--q`, \
+                 `--qd`, `--qdd` and `--tau`"
+                    .into(),
+            ));
+        }
+        return eval_floating(&r, &params, q, qd, qdd, tau, friction);
+    }
+    if tau.is_some() {
+        return Err(Error::Request(
+            "`--tau` is read for a floating base (`--floating`) only; a fixed base's forward \
+             dynamics are `simulate`'s or the generated `forward_dynamics`"
+                .into(),
+        ));
+    }
     // A state of the wrong length fails before the model is derived.
     if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
         let n = r.dof();
@@ -257,6 +277,121 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
             Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n")
         }
     }
+}
+
+/// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
+/// "joints" (the free-flyer first, as `root_joint`), "nq", "nv", "tau", "B", "g", "h" and,
+/// with `--tau`, "qdd".
+fn eval_floating(
+    r: &Robot,
+    params: &std::collections::HashMap<dyngen::Var, f64>,
+    q: Option<Vec<f64>>,
+    qd: Option<Vec<f64>>,
+    qdd: Option<Vec<f64>>,
+    tau: Option<Vec<f64>>,
+    friction: bool,
+) -> Result<String, Error> {
+    use dyngen::ir::graph::{Graph, Id, Input};
+    let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
+    let rigid = r.rigid();
+    let fm =
+        dyngen::lower::floating::FloatingModel::new(&leaves, if friction { r } else { &rigid })?;
+    let (nq, nv) = (fm.nq, fm.nv);
+    let q = q.ok_or_else(|| {
+        Error::Request(format!(
+            "give the configuration with `--q x,y,z,qx,qy,qz,qw,…` ({nq} numbers: the base \
+             position, its unit quaternion, then the joints)"
+        ))
+    })?;
+    let sized = |name: &str, v: Option<Vec<f64>>, len: usize| -> Result<Vec<f64>, Error> {
+        let v = v.unwrap_or_else(|| vec![0.0; len]);
+        if v.len() != len {
+            return Err(Error::Request(format!(
+                "`{name}` has {} values but the floating robot has {len}: give {len}",
+                v.len()
+            )));
+        }
+        Ok(v)
+    };
+    let q = sized("q", Some(q), nq)?;
+    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+    if (norm - 1.0).abs() > 1e-6 {
+        return Err(Error::Request(format!(
+            "the base orientation qx, qy, qz, qw = {} has norm {}, not 1: give a unit \
+             quaternion",
+            q[3..7]
+                .iter()
+                .map(|x| num(*x))
+                .collect::<Vec<_>>()
+                .join(", "),
+            num(norm)
+        )));
+    }
+    let (v, a) = (sized("qd", qd, nv)?, sized("qdd", qdd, nv)?);
+    let t = tau.map(|t| sized("tau", Some(t), nv)).transpose()?;
+    let offsets: Vec<f64> = (0..r.n())
+        .map(|i| dyngen::lower::offset_value(r, i, params))
+        .collect::<dyngen::Result<_>>()?;
+    let eval = |(g, outs): &(Graph, Vec<Id>), tau: &[f64]| {
+        g.eval(outs, &mut |inp| match inp {
+            Input::Cos(i) => (q[7 + i as usize] + offsets[i as usize]).cos(),
+            Input::Sin(i) => (q[7 + i as usize] + offsets[i as usize]).sin(),
+            Input::Q(k) => q[k as usize],
+            Input::Qd(k) => v[k as usize],
+            Input::Qdd(k) => a[k as usize],
+            Input::Sgn(k) => v[k as usize].signum(),
+            Input::Tau(k) => tau.get(k as usize).copied().unwrap_or(0.0),
+            _ => f64::NAN,
+        })
+    };
+    let rows = |x: Vec<f64>| x.chunks(nv).map(<[f64]>::to_vec).collect::<Vec<_>>();
+    let mut joints = vec!["root_joint".to_string()];
+    joints.extend(r.joint_names());
+    let mut out = serde_json::Map::new();
+    out.insert("joints".into(), serde_json::json!(joints));
+    out.insert("nq".into(), serde_json::json!(nq));
+    out.insert("nv".into(), serde_json::json!(nv));
+    let entries = [
+        ("tau", serde_json::json!(eval(&fm.tau, &[]))),
+        ("B", serde_json::json!(rows(eval(&fm.inertia, &[])))),
+        ("g", serde_json::json!(eval(&fm.gravity, &[]))),
+        ("h", serde_json::json!(eval(&fm.nonlinear_effects, &[]))),
+    ];
+    for (k, x) in entries {
+        out.insert(k.into(), x);
+    }
+    if let Some(t) = &t {
+        out.insert(
+            "qdd".into(),
+            serde_json::json!(eval(&fm.forward_dynamics, t)),
+        );
+    }
+    let value = serde_json::Value::Object(out);
+    if let Some(bad) = non_finite(&value) {
+        return Err(Error::Numeric(format!(
+            "`{bad}` is not finite at this state: the state or the parameters are too large"
+        )));
+    }
+    Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
+}
+
+/// The key of the first entry of `v` that is not a finite number (serde_json writes them as
+/// `null`).
+fn non_finite(v: &serde_json::Value) -> Option<String> {
+    let serde_json::Value::Object(m) = v else {
+        return None;
+    };
+    m.iter().find_map(|(k, x)| {
+        let mut stack = vec![x];
+        while let Some(x) = stack.pop() {
+            match x {
+                serde_json::Value::Null => return Some(k.clone()),
+                serde_json::Value::Array(a) => stack.extend(a),
+                _ => {}
+            }
+        }
+        None
+    })
 }
 
 /// The states of an `eval --states` file: a JSON array of `{"q": [...], "qd": [...], "qdd":

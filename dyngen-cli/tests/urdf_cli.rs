@@ -105,3 +105,145 @@ fn bad_urdf_and_bad_tip() {
         "{err}"
     );
 }
+
+/// `eval --floating` (issue 29 items 4 and 6): Solo-12 on a free-flyer in Pinocchio's
+/// conventions. The keys and sizes of the JSON contract; B a + h = τ; the forward dynamics of
+/// that τ is a; with the base turned about the vertical, g's base force is the whole robot's
+/// weight along the base's z (m from B's first entry); unit quaternions and sizes are
+/// checked; the commands not done for a free-flyer say so.
+#[test]
+fn eval_floating_follows_the_free_flyer_contract() {
+    let solo = "../shared/urdf/solo12.urdf";
+    if !common::root().join(solo).exists() {
+        return;
+    }
+    let (n, nq, nv) = (12usize, 19usize, 18usize);
+    let list = |k: usize, f: &dyn Fn(usize) -> f64| {
+        (0..k)
+            .map(|i| format!("{}", f(i)))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let half = std::f64::consts::FRAC_1_SQRT_2;
+    // Base at (0.1, 0.2, 0.3), turned 90° about z: (qx, qy, qz, qw) = (0, 0, sin 45°, cos 45°).
+    let q = list(nq, &|i| match i {
+        0..=2 => 0.1 * (i + 1) as f64,
+        3 | 4 => 0.0,
+        5 | 6 => half,
+        _ => 0.05 * (i as f64 - 10.0),
+    });
+    let v = list(nv, &|i| 0.1 * (i as f64) - 0.7);
+    let a = list(nv, &|i| 0.3 - 0.04 * (i as f64));
+    let out = stdout(&[
+        "eval",
+        solo,
+        "--floating",
+        &format!("--q={q}"),
+        &format!("--qd={v}"),
+        &format!("--qdd={a}"),
+    ]);
+    let j: Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(j["nq"], nq);
+    assert_eq!(j["nv"], nv);
+    let joints = j["joints"].as_array().expect("joints");
+    assert_eq!(joints.len(), n + 1);
+    assert_eq!(joints[1], "FL_HAA");
+    let vec = |k: &str| -> Vec<f64> {
+        j[k].as_array()
+            .unwrap_or_else(|| panic!("{k}"))
+            .iter()
+            .map(|x| x.as_f64().expect("number"))
+            .collect()
+    };
+    let (tau, g, h) = (vec("tau"), vec("g"), vec("h"));
+    assert_eq!((tau.len(), g.len(), h.len()), (nv, nv, nv));
+    let b: Vec<Vec<f64>> = j["B"]
+        .as_array()
+        .expect("B")
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .expect("row")
+                .iter()
+                .map(|x| x.as_f64().expect("number"))
+                .collect()
+        })
+        .collect();
+    assert_eq!(b.len(), nv);
+    let av: Vec<f64> = a.split(',').map(|x| x.parse().expect("number")).collect();
+    for i in 0..nv {
+        let ba: f64 = (0..nv).map(|k| b[i][k] * av[k]).sum();
+        assert!(
+            (ba + h[i] - tau[i]).abs() < 1e-9 * (1.0 + tau[i].abs()),
+            "row {i}"
+        );
+    }
+    // Gravity in the base frame: the base turned about z leaves it along −z, so g's first
+    // three rows are (0, 0, m g) with m the whole robot's mass (B's first entry).
+    let m = b[0][0];
+    assert!(m > 1.0 && m < 5.0, "Solo-12 weighs about 2.5 kg: {m}");
+    assert!(g[0].abs() < 1e-12 && g[1].abs() < 1e-12, "{g:?}");
+    assert!(
+        (g[2] - m * 9.81).abs() < 1e-9 * m,
+        "{} vs {}",
+        g[2],
+        m * 9.81
+    );
+    // FD of that τ is a.
+    let tau_s = tau
+        .iter()
+        .map(|x| format!("{x:e}"))
+        .collect::<Vec<_>>()
+        .join(",");
+    let out = stdout(&[
+        "eval",
+        solo,
+        "--floating",
+        &format!("--q={q}"),
+        &format!("--qd={v}"),
+        &format!("--tau={tau_s}"),
+    ]);
+    let j: Value = serde_json::from_str(&out).expect("JSON");
+    let qdd: Vec<f64> = j["qdd"]
+        .as_array()
+        .expect("qdd")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    for (x, y) in qdd.iter().zip(&av) {
+        assert!((x - y).abs() < 1e-7, "{x} vs {y}");
+    }
+    // Bad states and commands not done yet.
+    for (args, says) in [
+        (
+            vec!["eval", solo, "--floating", "--q=0,0,0"],
+            "has 3 values but the floating robot has 19",
+        ),
+        (
+            vec![
+                "eval",
+                solo,
+                "--floating",
+                &format!("--q={}", list(nq, &|_| 0.6)),
+            ],
+            "not 1: give a unit quaternion",
+        ),
+        (
+            vec!["generate", solo, "--floating"],
+            "code generation is not done for a free-flyer yet",
+        ),
+        (
+            vec!["print", solo, "--floating"],
+            "printing the equations is not done for a free-flyer",
+        ),
+        (
+            vec!["eval", "robots/planar2.yaml", "--floating", "--q=0,0"],
+            "applies to URDF files only",
+        ),
+    ] {
+        let out = dyngen(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

@@ -598,6 +598,42 @@ impl UrdfRef {
 
     /// Tree RNEA in link frames; `grav` switches the base acceleration −g on.
     fn rnea_impl(&self, q: &[f64], qd: &[f64], qdd: &[f64], grav: bool) -> Vec<f64> {
+        let a0 = if grav {
+            scale(self.gravity, -1.0)
+        } else {
+            [0.0; 3]
+        };
+        self.rnea_from(q, qd, qdd, ([0.0; 3], [0.0; 3], a0)).0
+    }
+
+    /// The free-flyer's inverse dynamics in Pinocchio's conventions: q = [x, y, z, qx, qy,
+    /// qz, qw, coordinates], v = [base linear velocity, angular velocity (base frame), rates],
+    /// a likewise; returns [the wrench on the root link (force, moment about its origin, its
+    /// frame), joint torques]. The quaternion is read as an angle and an axis.
+    pub fn rnea_floating(&self, q: &[f64], v: &[f64], a: &[f64]) -> Vec<f64> {
+        // The rotation of angle 2 atan2(|u|, w) about u/|u| (Rodrigues), u = (qx, qy, qz).
+        let u = [q[3], q[4], q[5]];
+        let s = dot(u, u).sqrt();
+        let r = if s == 0.0 {
+            I3
+        } else {
+            axis_angle(scale(u, 1.0 / s), 2.0 * s.atan2(q[6]))
+        };
+        let gb = mv(&tr(&r), self.gravity);
+        let (lin, ang) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+        // The classical acceleration of the base origin, minus gravity, in the base frame.
+        let acc = sub(
+            add([a[0], a[1], a[2]], cross(ang, lin)),
+            [gb[0], gb[1], gb[2]],
+        );
+        let (tau, f0, n0) =
+            self.rnea_from(&q[7..], &v[6..], &a[6..], (ang, [a[3], a[4], a[5]], acc));
+        f0.into_iter().chain(n0).chain(tau).collect()
+    }
+
+    /// The tree's Newton–Euler from the root moving with (ω, ω̇, p̈ − g) in its frame: the
+    /// joint torques and the root's total wrench (force, moment about its origin).
+    fn rnea_from(&self, q: &[f64], qd: &[f64], qdd: &[f64], root: (V, V, V)) -> (Vec<f64>, V, V) {
         self.check_len(q, "q");
         self.check_len(qd, "q̇");
         self.check_len(qdd, "q̈");
@@ -607,11 +643,7 @@ impl UrdfRef {
         let mut w = vec![[0.0; 3]; nn];
         let mut wd = vec![[0.0; 3]; nn];
         let mut a = vec![[0.0; 3]; nn];
-        a[0] = if grav {
-            scale(self.gravity, -1.0)
-        } else {
-            [0.0; 3]
-        };
+        (w[0], wd[0], a[0]) = root;
         // Force and moment (about the link origin) that the parent exerts on the link.
         let mut f = vec![[0.0; 3]; nn];
         let mut n = vec![[0.0; 3]; nn];
@@ -675,7 +707,7 @@ impl UrdfRef {
             f[p] = add(f[p], fp);
             n[p] = add(n[p], add(mv(&r, n[k]), cross(pv, fp)));
         }
-        tau
+        (tau, f[0], n[0])
     }
 
     /// Inverse dynamics τ(q, q̇, q̈) = B q̈ + C q̇ + g of the rigid bodies (no friction, no

@@ -366,3 +366,69 @@ fn a_tree_is_identified_back_exactly() {
         assert!((e - t).abs() <= 1e-9 * scale, "{}: {e} vs {t}", id.names[k]);
     }
 }
+
+/// A free-flying Solo-12 (item 4, Pinocchio's free-flyer conventions): τ(q, v, a) of the
+/// generated graphs agrees with the reference's floating Newton–Euler (which reads the
+/// quaternion as an angle and an axis); B a + h = τ, B = Bᵀ, g = h at v = 0, and the forward
+/// dynamics inverts τ.
+#[test]
+fn a_floating_tree_agrees_with_the_reference() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let path = dir.join("solo12.urdf");
+    let mut conf = Config::new();
+    conf.floating(true);
+    let r = Robot::from_file(&path, &conf).expect("loads").rigid();
+    assert!(r.floating().is_some());
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
+    let vals = r.param_values(&[]).expect("values");
+    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
+    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
+    let (n, nv) = (r.n(), fm.nv);
+    assert_eq!((fm.nq, nv), (7 + n, 6 + n));
+    let mut rng = rand::rngs::StdRng::seed_from_u64(41);
+    for _ in 0..10 {
+        let mut q: Vec<f64> = (0..7 + n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let mut vv = || {
+            (0..nv)
+                .map(|_| rng.gen_range(-1.0..1.0))
+                .collect::<Vec<f64>>()
+        };
+        let (v, a) = (vv(), vv());
+        let want = rf.rnea_floating(&q, &v, &a);
+        let eval = |(g, outs): &(Graph, Vec<dyngen::ir::graph::Id>), tau: &[f64]| {
+            g.eval(outs, &mut |inp| match inp {
+                Input::Cos(i) => q[7 + i as usize].cos(),
+                Input::Sin(i) => q[7 + i as usize].sin(),
+                Input::Q(k) => q[k as usize],
+                Input::Qd(k) => v[k as usize],
+                Input::Qdd(k) => a[k as usize],
+                Input::Sgn(k) => v[k as usize].signum(),
+                Input::Tau(k) => tau[k as usize],
+                other => panic!("unexpected input {other:?}"),
+            })
+        };
+        let tau = eval(&fm.tau, &[]);
+        assert_close("floating τ", &tau, &want, 1e-9);
+        let b = eval(&fm.inertia, &[]);
+        let h = eval(&fm.nonlinear_effects, &[]);
+        let ba: Vec<f64> = (0..nv)
+            .map(|i| (0..nv).map(|j| b[i * nv + j] * a[j]).sum::<f64>() + h[i])
+            .collect();
+        assert_close("B a + h", &ba, &tau, 1e-9);
+        for i in 0..nv {
+            for j in 0..nv {
+                assert_eq!(b[i * nv + j], b[j * nv + i]);
+            }
+        }
+        let fd = eval(&fm.forward_dynamics, &tau);
+        assert_close("FD(τ)", &fd, &a, 1e-8);
+        let zero = vec![0.0; nv];
+        let g = eval(&fm.gravity, &[]);
+        assert_close("g", &g, &rf.rnea_floating(&q, &zero, &zero), 1e-9);
+    }
+}

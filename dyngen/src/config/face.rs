@@ -40,6 +40,8 @@ pub(crate) enum Spell<'a> {
     Libm,
     /// `impl dyngen_rt::Model` in the generated code.
     Runtime,
+    /// A free-flying root body.
+    Floating,
 }
 
 impl Face {
@@ -57,6 +59,7 @@ impl Face {
             (Face::Cli, S::Fma) => "--fma".to_string(),
             (Face::Cli, S::Libm) => "--libm".to_string(),
             (Face::Cli, S::Runtime) => "--runtime".to_string(),
+            (Face::Cli, S::Floating) => "--floating".to_string(),
             (Face::Macro, S::Tip(l)) => format!("tip = \"{l}\""),
             (Face::Macro, S::Root(l)) => format!("root = \"{l}\""),
             (Face::Macro, S::Lock(j, v)) => format!("lock = \"{j}={v}\""),
@@ -67,6 +70,7 @@ impl Face {
             (Face::Macro, S::Fma) => "fma = true".to_string(),
             (Face::Macro, S::Libm) => "math = libm".to_string(),
             (Face::Macro, S::Runtime) => "runtime = true".to_string(),
+            (Face::Macro, S::Floating) => "floating = true".to_string(),
             (Face::Library, S::Tip(l)) => format!("Config::tip(\"{l}\")"),
             (Face::Library, S::Root(l)) => format!("Config::root(\"{l}\")"),
             (Face::Library, S::Lock(j, v)) => format!("Config::lock(\"{j}\", \"{v}\")"),
@@ -79,6 +83,7 @@ impl Face {
             (Face::Library, S::Fma) => "Config::fma(true)".to_string(),
             (Face::Library, S::Libm) => "Config::math(Math::Libm)".to_string(),
             (Face::Library, S::Runtime) => "Config::runtime(true)".to_string(),
+            (Face::Library, S::Floating) => "Config::floating(true)".to_string(),
         };
         format!("`{text}`")
     }
@@ -117,6 +122,7 @@ impl Face {
             Spell::Fma => "fma",
             Spell::Libm => "math",
             Spell::Runtime => "runtime",
+            Spell::Floating => "floating",
         };
         match self {
             Face::Cli => format!("--{key}"),

@@ -37,6 +37,7 @@ pub struct Config {
     pub(crate) set: Vec<(String, String)>,
     pub(crate) tip: Option<String>,
     pub(crate) root: Option<String>,
+    pub(crate) floating: bool,
     pub(crate) lock: Vec<(String, String)>,
     pub(crate) gravity: Option<[String; 3]>,
     pub(crate) module: Option<String>,
@@ -64,6 +65,8 @@ pub enum Setting {
     Tip,
     /// [`Config::root`].
     Root,
+    /// [`Config::floating`].
+    Floating,
     /// [`Config::lock`].
     Lock,
     /// [`Config::gravity`].
@@ -83,6 +86,7 @@ impl Setting {
             Setting::Fma => "fma",
             Setting::Tip => "tip",
             Setting::Root => "root",
+            Setting::Floating => "floating",
             Setting::Lock => "lock",
             Setting::Gravity => "gravity",
             Setting::Value => "set",
@@ -139,6 +143,15 @@ impl Config {
     /// URDF only: the link the chain ends at, for a tree that branches.
     pub fn tip(&mut self, link: impl Into<String>) -> &mut Config {
         self.tip = Some(link.into());
+        self
+    }
+
+    /// URDF only: the root body moves freely (a free-flyer, Pinocchio's conventions: q =
+    /// [x, y, z, qx, qy, qz, qw, joints], v = [base linear and angular velocity in the base
+    /// frame, joint rates], τ = [the base wrench in the base frame, joint torques]). A URDF
+    /// whose root joint is `type="floating"` is floating without it.
+    pub fn floating(&mut self, on: bool) -> &mut Config {
+        self.floating = on;
         self
     }
 
@@ -239,6 +252,9 @@ impl Config {
             "fma" => self.fma = flag(Setting::Fma, "fused multiply-adds where the target has FMA")?,
             "tip" => self.tip = Some(value.to_string()),
             "root" => self.root = Some(value.to_string()),
+            "floating" => {
+                self.floating = flag(Setting::Floating, "a free-flying root body (URDF)")?
+            }
             "lock" => self.lock.extend(
                 Config::parse_locks(value)
                     .map_err(|e| at(Setting::Lock, format!("`lock = \"{value}\"`: {e}")))?,

@@ -246,6 +246,7 @@ pub fn excitation_samples_named(
     name: &dyn Fn(ExciteSetting) -> String,
 ) -> Result<Vec<Sample>, Error> {
     use ExciteSetting as S;
+    robot.fixed_base_only("an exciting trajectory")?;
     let count = check_excitation(ex, duration, rate_hz, noise, name)?;
     let n = robot.dof();
     let params = robot.param_values(overrides)?;

@@ -217,6 +217,7 @@ impl Identifier {
     /// [`Error::Identification`] for a robot without identifiable parameters;
     /// [`Error::Unbound`] naming a kinematic symbol (one that occurs in Y_b) without a value.
     pub fn new(robot: &Robot, overrides: &[(String, f64)]) -> Result<Identifier> {
+        robot.fixed_base_only("identification")?;
         let params = robot.param_values(overrides)?;
         let reg = Regressor::new(robot);
         let base = reg.base_params();

@@ -17,6 +17,7 @@
 mod crba;
 mod derivatives;
 mod dynamics;
+pub mod floating;
 mod forward;
 mod frames;
 mod horner;
@@ -35,7 +36,7 @@ use crate::model::{graph_only, regressor_and_base};
 use crate::poly::{Poly, Var};
 use crate::robot::{JointKind, Robot};
 #[cfg(feature = "identify")]
-pub(crate) use horner::offset_value;
+pub use horner::offset_value;
 pub use horner::{Leaves, Strategy};
 
 pub(crate) use derivatives::d_dq;
@@ -217,6 +218,7 @@ struct Forms {
 
 /// The ingredients and the other forms.
 fn ingredients(robot: &Robot) -> Result<(Ingredients<'_>, Forms)> {
+    robot.fixed_base_only("code generation")?;
     // Coupled joints: the reduced closed forms only (the graphs run over every link's joint).
     let coupled = !robot.coupled.is_empty();
     let values = robot.param_values(&[])?;

@@ -142,12 +142,21 @@ pub(super) fn link_inertials(
     leaves: &Leaves,
     l: &crate::robot::Link,
 ) -> Result<(Id, V, M)> {
-    let m = leaves.lower(g, l.mass())?;
-    let h = lower_v(g, leaves, l.first_moment())?;
+    body_inertials(g, leaves, l.inertial())
+}
+
+/// A body's m, m·r and I_O on the graph.
+pub(super) fn body_inertials(
+    g: &mut Graph,
+    leaves: &Leaves,
+    b: &crate::spatial::Inertial,
+) -> Result<(Id, V, M)> {
+    let m = leaves.lower(g, b.mass())?;
+    let h = lower_v(g, leaves, b.first_moment())?;
     let mut io = [[Id::UNSET; 3]; 3];
     for x in 0..3 {
         for y in x..3 {
-            let id = leaves.lower(g, &l.inertia_origin()[x][y])?;
+            let id = leaves.lower(g, &b.inertia_origin()[x][y])?;
             io[x][y] = id;
             io[y][x] = id;
         }
@@ -190,6 +199,35 @@ pub(super) fn forward(
     robot: &Robot,
     gravity: bool,
 ) -> Result<Forward> {
+    forward_from(g, leaves, robot, |g| {
+        // Base: ω = ω̇ = 0, p̈_0 = −g0 expressed in frame 0 (g0 is given in the world frame).
+        let base_w = zero(g);
+        let base_wd = zero(g);
+        let base_acc = if gravity {
+            let g0: [Poly; 3] = match &robot.base {
+                Some(b) => {
+                    std::array::from_fn(|k| (0..3).map(|r| &b[r][k] * &robot.gravity[r]).sum())
+                }
+                None => robot.gravity.clone(),
+            };
+            let g0 = lower_v(g, leaves, &g0)?;
+            let m1 = g.constant(-1.0);
+            scale(g, g0, m1)
+        } else {
+            zero(g)
+        };
+        Ok((base_w, base_wd, base_acc))
+    })
+}
+
+/// [`forward`] from a base moving as `base` builds it (ω, ω̇ and p̈ of the base frame's
+/// origin, gravity included, in frame 0).
+pub(super) fn forward_from(
+    g: &mut Graph,
+    leaves: &Leaves,
+    robot: &Robot,
+    base: impl FnOnce(&mut Graph) -> Result<(V, V, V)>,
+) -> Result<Forward> {
     let n = robot.n();
     // Per link: R = rotation frame i−1 ← i, p = origin O_i in frame i−1 (DH transform A_i).
     let mut rot: Vec<M> = Vec::with_capacity(n);
@@ -214,20 +252,7 @@ pub(super) fn forward(
         let (z, o) = (g.constant(0.0), g.constant(1.0));
         [z, z, o]
     };
-    // Base: ω = ω̇ = 0, p̈_0 = −g0 expressed in frame 0 (g0 is given in the world frame).
-    let base_w = zero(g);
-    let base_wd = zero(g);
-    let base_acc = if gravity {
-        let g0: [Poly; 3] = match &robot.base {
-            Some(b) => std::array::from_fn(|k| (0..3).map(|r| &b[r][k] * &robot.gravity[r]).sum()),
-            None => robot.gravity.clone(),
-        };
-        let g0 = lower_v(g, leaves, &g0)?;
-        let m1 = g.constant(-1.0);
-        scale(g, g0, m1)
-    } else {
-        zero(g)
-    };
+    let (base_w, base_wd, base_acc) = base(g)?;
     let mut links: Vec<LinkState> = Vec::with_capacity(n);
     for i in 0..n {
         let l = &robot.links[i];
@@ -340,9 +365,34 @@ pub fn newton_euler(
     robot: &Robot,
     terms: Terms,
 ) -> Result<Vec<Id>> {
-    let Terms { gravity, friction } = terms;
+    let fw = forward(g, leaves, robot, terms.gravity)?;
+    Ok(backward(g, leaves, robot, &fw, terms.friction)?.tau)
+}
+
+/// What the backward recursion gives: the joint torques and, per link, the force and moment
+/// it exerts on its parent (R_i f_i, R_i n_i), in the parent's frame (frame 0 for a link
+/// hanging from the base).
+pub(super) struct Backward {
+    /// τ, one node per joint.
+    pub tau: Vec<Id>,
+    /// Per link: R_i f_i and R_i n_i (the moment about O_i), parent-frame axes.
+    pub to_parent: Vec<Option<(V, V)>>,
+}
+
+/// The backward recursion of the Newton–Euler algorithm over the forward one's `fw`
+/// ([`Backward`]).
+///
+/// # Errors
+/// As [`Leaves::lower`], for a constant of the description without a value.
+pub(super) fn backward(
+    g: &mut Graph,
+    leaves: &Leaves,
+    robot: &Robot,
+    fw: &Forward,
+    friction: bool,
+) -> Result<Backward> {
     let n = robot.n();
-    let Forward { rot, pos, links } = forward(g, leaves, robot, gravity)?;
+    let Forward { rot, pos, links } = fw;
     // Backward recursion: force and moment (about O_i) that the parent exerts on link i,
     // each link's children's (R_c f_c, R_c n_c) in its frame added to its own.
     let mut tau = vec![Id::UNSET; n];
@@ -407,7 +457,10 @@ pub fn newton_euler(
         let nr = mv(g, r, ni);
         sent[i] = Some((fr, nr));
     }
-    Ok(tau)
+    Ok(Backward {
+        tau,
+        to_parent: sent,
+    })
 }
 
 /// The kinetic energy T = ½ Σ_i (m_i v_i·v_i + 2 v_i·(ω_i × m_i r_i) + ω_iᵀ I_{O,i} ω_i) plus

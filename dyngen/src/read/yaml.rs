@@ -94,6 +94,7 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &Config) -> R<Robot> {
         coupled: Vec::new(),
         pi,
         wrench,
+        floating: None,
     })
 }
 
@@ -103,6 +104,7 @@ fn refuse_urdf_settings(ctx: &Ctx, opts: &Config) -> R<()> {
         (Spell::Tip("LINK"), opts.tip.is_some()),
         (Spell::Root("LINK"), opts.root.is_some()),
         (Spell::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
+        (Spell::Floating, opts.floating),
     ] {
         if given {
             return Err(Diagnostic::file(

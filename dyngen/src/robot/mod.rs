@@ -348,6 +348,10 @@ pub struct Robot {
     /// links is derived as a free joint, and the model then keeps only the leaders'
     /// coordinates (see [`crate::model::coupling`]). Empty for every other robot.
     pub(crate) coupled: Vec<Coupled>,
+    /// The root body, when it moves freely (a free-flyer: [`crate::Config::floating`]): its
+    /// mass, first moment and inertia about the base frame's origin, base-frame axes (the
+    /// root link and everything fixed to it). `None` for a fixed base.
+    pub(crate) floating: Option<Inertial>,
 }
 
 /// A chain joint that follows another: q_follower = multiplier · q_leader + offset (a URDF
@@ -488,6 +492,29 @@ impl Robot {
                     .unwrap_or_else(|| format!("joint{}", i + 1))
             })
             .collect()
+    }
+
+    /// The free-flying root body's inertial data (see [`crate::Config::floating`]), `None`
+    /// for a fixed base.
+    pub fn floating(&self) -> Option<&Inertial> {
+        self.floating.as_ref()
+    }
+
+    /// `Ok` for a fixed base; for a floating one the error that `what` is not done for a
+    /// free-flyer yet (its free-flyer model is [`crate::lower::floating`], `eval`).
+    ///
+    /// # Errors
+    /// [`Error::Request`] for a floating robot.
+    pub fn fixed_base_only(&self, what: &str) -> Result<()> {
+        match self.floating {
+            None => Ok(()),
+            Some(_) => Err(Error::Request(format!(
+                "`{}` has a floating base: {what} is not done for a free-flyer yet (`eval` \
+                 is); for the joints on a fixed base, leave out `--floating` (or start at a \
+                 link below the floating joint with `--root`)",
+                self.name
+            ))),
+        }
     }
 
     /// Whether the links form one serial chain (each hangs from the one before).

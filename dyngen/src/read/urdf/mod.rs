@@ -277,7 +277,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
     let mut warnings = Vec::new();
     let tree = Tree::read(&rd, robot_el, &mut warnings)?;
     let (links, joints) = (&tree.links, &tree.joints);
-    let (root, path, tip) = chain(&rd, &tree, opts)?;
+    let (root, path, tip, floating) = chain(&rd, &tree, opts)?;
 
     let mut order = super::SymbolOrder::new();
     let pi = order.pi;
@@ -334,8 +334,14 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
     let preorder = tree.preorder(root);
     let (place, coordinate_links) =
         walk.place(root, &preorder, &mut order.symbols, &mut warnings)?;
-    let out_links =
-        walk.carry_inertials(&preorder, &place, coordinate_links, &coords, &mut warnings)?;
+    let (out_links, base_body) = walk.carry_inertials(
+        &preorder,
+        &place,
+        coordinate_links,
+        &coords,
+        floating,
+        &mut warnings,
+    )?;
     let (_, t_tip) = place[tip].clone().expect("placed");
     let tool = (t_tip != Frame::identity()).then(|| t_tip.to_mat4());
     let gravity = match &opts.gravity {
@@ -361,6 +367,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
         pi,
         wrench,
         coupled,
+        floating: base_body,
     })
 }
 
@@ -379,12 +386,23 @@ fn parse_document<'i>(file: &str, text: &'i str) -> R<Document<'i>> {
 /// The chain: its root link (the tree's, or `root`), its joints from the root to the tip
 /// (`tip`, needed where the tree branches) and the tip link; a floating or planar joint on it
 /// is an error naming `root`.
-fn chain(rd: &Reader, tree: &Tree, opts: &Config) -> R<(usize, Vec<usize>, usize)> {
+fn chain(rd: &Reader, tree: &Tree, opts: &Config) -> R<(usize, Vec<usize>, usize, bool)> {
     let (file, links, joints) = (rd.file, &tree.links, &tree.joints);
-    let root = match &opts.root {
+    let mut root = match &opts.root {
         Some(r) => tree.link(file, r, "root")?,
         None => tree.root,
     };
+    // A root joint `type="floating"` (world → base) makes the base free: the chain starts
+    // below it.
+    let mut floating = opts.floating;
+    if opts.root.is_none() {
+        if let [j] = tree.children[root][..] {
+            if joints[j].node.attribute("type") == Some("floating") {
+                root = joints[j].child;
+                floating = true;
+            }
+        }
+    }
     let path = match &opts.tip {
         Some(t) => {
             let tip = tree.link(file, t, "tip")?;
@@ -411,11 +429,12 @@ fn chain(rd: &Reader, tree: &Tree, opts: &Config) -> R<(usize, Vec<usize>, usize
                 ),
             )
             .with_hint(format!(
-                "dyngen models fixed-base chains: start the chain after it with {}",
-                rd.face.spell(Spell::Root(&links[jt.child].name))
+                "start the chain after it with {} ({} makes that link a free-flying base)",
+                rd.face.spell(Spell::Root(&links[jt.child].name)),
+                rd.face.spell(Spell::Floating)
             )));
     }
-    Ok((root, path, tip))
+    Ok((root, path, tip, floating))
 }
 
 /// Symbol labels: the coordinates numbered 1, 2, … in chain order, the followers of coupled

@@ -87,13 +87,15 @@ impl Walk<'_, '_, '_> {
         place: &[Place],
         out: Vec<Option<Link>>,
         coords: &[usize],
+        floating: bool,
         warnings: &mut Vec<String>,
-    ) -> R<Vec<Link>> {
+    ) -> R<(Vec<Link>, Option<Inertial>)> {
         let (links, joints) = (&self.tree.links, &self.tree.joints);
         let mut bodies: Vec<Body> = (0..=out.len()).map(|_| Body::default()).collect();
         for &l in order {
             let (b, t) = place[l].as_ref().expect("placed");
-            if *b > 0 {
+            // The fixed base's links do not enter the model; a free-flying base's do.
+            if *b > 0 || floating {
                 add_inertial(self.rd, &links[l], t, &mut bodies[*b], self.pi, warnings)?;
             }
         }
@@ -111,7 +113,8 @@ impl Walk<'_, '_, '_> {
             }
             l.inertial = body.inertial.clone();
         }
-        Ok(out_links)
+        let base = floating.then(|| bodies[0].inertial.clone());
+        Ok((out_links, base))
     }
 }
 
