@@ -213,6 +213,18 @@ fn eval_floating_follows_the_free_flyer_contract() {
     for (x, y) in qdd.iter().zip(&av) {
         assert!((x - y).abs() < 1e-7, "{x} vs {y}");
     }
+    // The generated module's constants and signatures.
+    let squeeze = |t: &str| t.split_whitespace().collect::<String>().replace(",)", ")");
+    let code = squeeze(&stdout(&["generate", solo, "--floating"]));
+    for item in [
+        "pub const NQ: usize = 7 + N;",
+        "pub const NV: usize = 6 + N;",
+        "pub fn inverse_dynamics(q: &[f64; NQ], qd: &[f64; NV], qdd: &[f64; NV]) -> [f64; NV]",
+        "pub fn inertia(q: &[f64; NQ]) -> [[f64; NV]; NV]",
+        "pub fn nonlinear_effects(q: &[f64; NQ], qd: &[f64; NV]) -> [f64; NV]",
+    ] {
+        assert!(code.contains(&squeeze(item)), "{item}");
+    }
     // Bad states and commands not done yet.
     for (args, says) in [
         (
@@ -229,8 +241,12 @@ fn eval_floating_follows_the_free_flyer_contract() {
             "not 1: give a unit quaternion",
         ),
         (
-            vec!["generate", solo, "--floating"],
-            "code generation is not done for a free-flyer yet",
+            vec!["generate", solo, "--floating", "--fma"],
+            "`fma` is not done for a floating base yet",
+        ),
+        (
+            vec!["simulate", solo, "--floating", "--csv", "/dev/null"],
+            "is not done for a free-flyer yet",
         ),
         (
             vec!["print", solo, "--floating"],

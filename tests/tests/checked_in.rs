@@ -6,6 +6,7 @@
 
 include!("../../generated-examples/generated/planar2.rs");
 include!("../../generated-examples/generated/puma560.rs");
+include!("../../generated-examples/generated/solo12_floating.rs");
 
 use dyngen::{Config, Robot};
 use dyngen_tests::{assert_close, RefRobot};
@@ -57,4 +58,43 @@ fn checked_in_planar2_is_the_course_model() {
         &[b11, b12, b12, b22],
         1e-14,
     );
+}
+
+/// The checked-in free-flying Solo-12 (`dyngen generate ../shared/urdf/solo12.urdf --floating
+/// --module solo12_floating`), compiled as a user's crate would: its τ is the independent
+/// reference's floating Newton–Euler, B v̇ + h = τ, and its forward dynamics inverts τ.
+#[test]
+fn checked_in_floating_solo_is_the_reference() {
+    use solo12_floating::{NQ, NV};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf/solo12.urdf");
+    let Ok(text) = std::fs::read_to_string(path) else {
+        eprintln!("../shared/urdf is not here: skipped");
+        return;
+    };
+    let rf = dyngen_tests::urdf_ref::UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81])
+        .expect("reference");
+    assert_eq!(solo12_floating::JOINTS.to_vec(), rf.coordinate_joints());
+    let mut rng = rand::rngs::StdRng::seed_from_u64(43);
+    for _ in 0..50 {
+        let mut q: [f64; NQ] = core::array::from_fn(|_| rng.gen_range(-1.5..1.5));
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let mut v = || -> [f64; NV] { core::array::from_fn(|_| rng.gen_range(-2.0..2.0)) };
+        let (qd, qdd) = (v(), v());
+        let tau = solo12_floating::inverse_dynamics(&q, &qd, &qdd);
+        // (The file's joint damping and friction are zero: the rigid reference is τ.)
+        assert_close("floating τ", &tau, &rf.rnea_floating(&q, &qd, &qdd), 1e-10);
+        let b = solo12_floating::inertia(&q);
+        let h = solo12_floating::nonlinear_effects(&q, &qd);
+        let bh: Vec<f64> = (0..NV)
+            .map(|i| (0..NV).map(|j| b[i][j] * qdd[j]).sum::<f64>() + h[i])
+            .collect();
+        assert_close("B v̇ + h", &bh, &tau, 1e-10);
+        assert_close(
+            "forward dynamics",
+            &solo12_floating::forward_dynamics(&q, &qd, &tau),
+            &qdd,
+            1e-8,
+        );
+    }
 }

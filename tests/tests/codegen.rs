@@ -523,6 +523,33 @@ fn checked_in_generated_files_are_fresh() {
              or DYNGEN_BLESS=1 cargo test"
         );
     }
+    // The free-flying Solo-12, from ../shared/urdf (when it is here), as the CLI writes it
+    // from the workspace root.
+    let urdf = format!(
+        "{}/../../shared/urdf/solo12.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let file = format!(
+        "{}/../generated-examples/generated/solo12_floating.rs",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    if std::path::Path::new(&urdf).exists() {
+        let mut conf = Config::new();
+        conf.floating(true)
+            .module("solo12_floating")
+            .source("../shared/urdf/solo12.urdf");
+        let r = Robot::from_file(&urdf, &conf).expect("loads");
+        let src = codegen::generate(&r, &conf).expect("generates");
+        if std::env::var_os("DYNGEN_BLESS").is_some() {
+            std::fs::write(&file, &src).expect("writes");
+        }
+        let old = std::fs::read_to_string(&file).expect("checked-in file exists");
+        assert!(
+            old == src,
+            "{file} is stale: regenerate it with `dyngen generate ../shared/urdf/solo12.urdf \
+             --floating --module solo12_floating -o {file}` or DYNGEN_BLESS=1 cargo test"
+        );
+    }
 }
 
 #[test]

@@ -78,8 +78,11 @@ pub fn generate(
         warn(w);
     }
     module_ident(&robot, config)?;
-    let lowered = lower(&robot)?;
-    let module = tokens_of(&lowered, &robot, config)?;
+    let module = if robot.floating().is_some() {
+        crate::emit::floating::tokens(&robot, config)?
+    } else {
+        tokens_of(&lower(&robot)?, &robot, config)?
+    };
     let header = if config.source.is_empty() {
         robot.file.clone()
     } else {

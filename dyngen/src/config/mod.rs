@@ -113,7 +113,8 @@ impl Config {
     /// The settings the macro takes, as it writes them.
     pub const KEYS: &'static str = "`module = NAME`, `scalar = f64|f32|generic`, `math = \
         std|libm`, `runtime = true|false`, `fma = true|false`, `gravity = \"[gx, gy, gz]\"` \
-        and, for URDF, `tip = \"LINK\"`, `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`";
+        and, for URDF, `tip = \"LINK\"`, `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`, \
+        `floating = true|false`";
 
     /// The defaults (see [`Config`]).
     pub fn new() -> Config {

@@ -7,6 +7,7 @@
 //! `module.rs`, the `Model` implementation `runtime.rs`, the limits `limits.rs`. A second
 //! emitter is a folder beside this one reading the same IR.
 
+pub(crate) mod floating;
 mod limits;
 mod module;
 mod runtime;

@@ -35,9 +35,7 @@ use crate::model::regressor::{BaseParams, Regressor};
 use crate::model::{graph_only, regressor_and_base};
 use crate::poly::{Poly, Var};
 use crate::robot::{JointKind, Robot};
-#[cfg(feature = "identify")]
-pub use horner::offset_value;
-pub use horner::{Leaves, Strategy};
+pub use horner::{offset_value, Leaves, Strategy};
 
 pub(crate) use derivatives::d_dq;
 use dynamics::{dynamics_functions, graph_candidates, inverse_dynamics_function};

@@ -1,0 +1,243 @@
+//! The module of a floating-base robot ([`crate::lower::floating`]), in Pinocchio's free-flyer
+//! conventions: constants `N` (joints), `NQ = 7 + N`, `NV = 6 + N` and `JOINTS`; a `Trig`
+//! table of the joint angles q[7 + i]; and `inverse_dynamics(q, qd, qdd)`, `inertia(q)`,
+//! `gravity(q)`, `nonlinear_effects(q, qd)` and `forward_dynamics(q, qd, tau)`, each with
+//! its `*_with(t, …)` form, `q: &[T; NQ]` and the others `&[T; NV]`.
+//!
+//! The bodies are the fixed-base emitter's ([`Emitter::body`]); each function borrows the
+//! [`Func`] of its shape (a vector or an NV × NV matrix) for the result's layout.
+
+use super::{allow_attribute, Emitter};
+use crate::codegen::Scalar;
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::ir::graph::{Graph, Id};
+use crate::ir::{Func, Function, Lowered};
+use crate::lower::floating::FloatingModel;
+use crate::lower::Leaves;
+use crate::robot::{JointKind, Robot};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+/// The module's tokens for the floating robot `robot`.
+///
+/// # Errors
+/// [`Error::Generation`] for a setting not done for a floating base yet (a generic scalar,
+/// `fma`, `runtime`) or a parameter without a value; as [`FloatingModel::new`].
+pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
+    let not_yet = |what: &str| {
+        Err(Error::generation(format!(
+            "{what} is not done for a floating base yet; leave it out"
+        )))
+    };
+    if opts.scalar == Scalar::Generic {
+        return not_yet("`scalar = generic`");
+    }
+    if opts.fma {
+        return not_yet("`fma`");
+    }
+    if opts.runtime {
+        return not_yet("`runtime` (the `dyngen_rt::Model` trait is for a fixed base)");
+    }
+    let module = super::module_ident(robot, opts)?;
+    let values = robot.param_values(&[])?;
+    let leaves = Leaves::new(robot, &values, &[])?;
+    let fm = FloatingModel::new(&leaves, robot)?;
+    let n = robot.n();
+    let offsets = (0..n)
+        .map(|i| crate::lower::offset_value(robot, i, &values))
+        .collect::<Result<Vec<f64>>>()?;
+    let function = |func: Func, (graph, outputs): &(Graph, Vec<Id>)| Function {
+        func,
+        doc: String::new(),
+        graph: graph.clone(),
+        outputs: outputs.clone(),
+    };
+    let empty = |func: Func| Function {
+        func,
+        doc: String::new(),
+        graph: Graph::new(),
+        outputs: Vec::new(),
+    };
+    // The emitter's table: N is NV here (the results' size), the trig table the joints'.
+    let lowered = Lowered {
+        name: robot.name.clone(),
+        n: fm.nv,
+        p: 0,
+        pb: 0,
+        revolute: robot
+            .links
+            .iter()
+            .map(|l| l.joint == JointKind::Revolute)
+            .collect(),
+        offsets: offsets.clone(),
+        params: Vec::new(),
+        std_names: Vec::new(),
+        base_names: Vec::new(),
+        functions: Vec::new(),
+        pi: empty(Func::StandardParameters),
+        pib: empty(Func::BaseParameterValues),
+    };
+    let e = Emitter {
+        lowered: &lowered,
+        ty: match opts.scalar {
+            Scalar::F32 => quote!(f32),
+            _ => quote!(f64),
+        },
+        scalar: opts.scalar,
+        math: opts.math,
+        fma: false,
+    };
+    let fns = [
+        (
+            "inverse_dynamics",
+            " τ = B(q) v̇ + h(q, v): [the base wrench (force, moment about the base origin, \
+             base frame), joint torques] for the configuration q (base position, unit \
+             quaternion qx, qy, qz, qw, joints), the velocity `qd` and the acceleration `qdd` \
+             (base linear and angular in the base frame, then joint rates).",
+            function(Func::InverseDynamics, &fm.tau),
+            &["qd", "qdd"][..],
+        ),
+        (
+            "inertia",
+            " The mass matrix B(q), NV × NV (it depends on the joint coordinates only).",
+            function(Func::Inertia, &fm.inertia),
+            &[][..],
+        ),
+        (
+            "gravity",
+            " The generalized gravity g(q): the base's rows hold the weight in the base frame.",
+            function(Func::Gravity, &fm.gravity),
+            &[][..],
+        ),
+        (
+            "nonlinear_effects",
+            " h(q, v) = C(q, v) v + g(q) (+ the description's joint friction).",
+            function(Func::Gravity, &fm.nonlinear_effects),
+            &["qd"][..],
+        ),
+        (
+            "forward_dynamics",
+            " The acceleration v̇ = B⁻¹ (τ − h) for the generalized force `tau` (B factored \
+             leaves first, the base last).",
+            function(Func::Gravity, &fm.forward_dynamics),
+            &["qd", "tau"][..],
+        ),
+    ];
+    let ty = e.ty.clone();
+    let items = fns.iter().map(|(name, doc, f, args)| {
+        let (decl, pass): (Vec<_>, Vec<_>) = args
+            .iter()
+            .map(|a| {
+                let id = format_ident!("{}", a);
+                (quote!(#id: &[#ty; NV]), quote!(#id))
+            })
+            .unzip();
+        let body = e.body(f, &quote!(t: &Trig, #(#decl),*), &quote!(t, #(#pass),*));
+        let ret = match f.func {
+            Func::Inertia => quote!([[#ty; NV]; NV]),
+            _ => quote!([#ty; NV]),
+        };
+        let (name, with) = (format_ident!("{}", name), format_ident!("{}_with", name));
+        let allow = allow_attribute();
+        let ops = e.ops_doc(f, false);
+        let ops_trig = e.ops_doc(f, true);
+        let doc_with = format!("{doc} With the trig table `t` of `Trig::new`.");
+        quote! {
+            #[doc = #doc_with]
+            #[doc = ""]
+            #[doc = #ops]
+            #allow
+            #[must_use]
+            pub fn #with(t: &Trig, #(#decl),*) -> #ret {
+                #body
+            }
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #ops_trig]
+            #[must_use]
+            pub fn #name(q: &[#ty; NQ], #(#decl),*) -> #ret {
+                #with(&Trig::new(q), #(#pass),*)
+            }
+        }
+    });
+    let items: Vec<TokenStream> = items.collect();
+    // The trig table: the joint angles are q[7 + i].
+    let mut lets = Vec::new();
+    let (mut c, mut s) = (Vec::new(), Vec::new());
+    for (i, r) in lowered.revolute.iter().enumerate() {
+        if !*r {
+            c.push(e.lit(1.0));
+            s.push(e.lit(0.0));
+            continue;
+        }
+        let k = Literal::usize_unsuffixed(7 + i);
+        let off = offsets[i];
+        let arg = if off == 0.0 {
+            quote!(q[#k])
+        } else {
+            let o = e.lit(off);
+            quote!((q[#k] + #o))
+        };
+        let call = match (opts.math, opts.scalar) {
+            (crate::codegen::Math::Std, _) => quote!(#arg.sin_cos()),
+            (_, Scalar::F32) => quote!(::libm::sincosf(#arg)),
+            _ => quote!(::libm::sincos(#arg)),
+        };
+        let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
+        lets.push(quote!(let (#si, #ci) = #call;));
+        c.push(quote!(#ci));
+        s.push(quote!(#si));
+    }
+    let joints = robot.joint_names();
+    let nlit = Literal::usize_unsuffixed(n);
+    let source = if opts.source.is_empty() {
+        robot.file.clone()
+    } else {
+        opts.source.clone()
+    };
+    let mdoc = format!(
+        " Floating-base dynamics of `{}` generated by dyngen from `{}`: a free-flyer and {n} \
+         joints, in Pinocchio's conventions (q = [x, y, z, qx, qy, qz, qw, joints], v = [base \
+         linear, angular velocity in the base frame, joint rates], τ = [base wrench in the \
+         base frame, joint torques]).",
+        robot.name,
+        super::comment_text(&source),
+    );
+    Ok(quote! {
+        #[doc = #mdoc]
+        pub mod #module {
+            /// Number of joints (the free-flyer not counted).
+            pub const N: usize = #nlit;
+            /// Size of q: the base position and unit quaternion, then the joints.
+            pub const NQ: usize = 7 + N;
+            /// Size of v, v̇ and τ: the base's six, then the joints.
+            pub const NV: usize = 6 + N;
+            /// The joints' names, in the order of q and v after the base (depth first from
+            /// the root).
+            pub const JOINTS: [&str; N] = [#(#joints),*];
+            /// The configuration with the cosines and sines of the joint angles q[7 + i]
+            /// (1 and 0 for prismatic joints), computed once and shared by the `*_with`
+            /// functions.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Trig {
+                /// The configuration q.
+                pub q: [#ty; NQ],
+                /// cos of each joint angle.
+                pub c: [#ty; N],
+                /// sin of each joint angle.
+                pub s: [#ty; N],
+            }
+            impl Trig {
+                /// Computes the table for the configuration `q`.
+                #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
+                #[must_use]
+                pub fn new(q: &[#ty; NQ]) -> Trig {
+                    #(#lets)*
+                    Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
+                }
+            }
+            #(#items)*
+        }
+    })
+}
