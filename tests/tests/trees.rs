@@ -432,3 +432,40 @@ fn a_floating_tree_agrees_with_the_reference() {
         assert_close("g", &g, &rf.rnea_floating(&q, &zero, &zero), 1e-9);
     }
 }
+
+/// The macro's face of a floating base: `dynamics!("solo12.urdf", floating = true, module =
+/// solo12_floating)` expands to the module `generate --floating` writes (the checked-in one).
+#[test]
+fn the_macro_expands_a_floating_base() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let input: proc_macro2::TokenStream =
+        "\"solo12.urdf\", floating = true, module = solo12_floating"
+            .parse()
+            .expect("tokens");
+    let out = dyngen::codegen::expand(input, dir.to_str().expect("utf-8"));
+    let text = out.to_string();
+    assert!(!text.contains("compile_error"), "{text}");
+    let file: syn::File = syn::parse2(out).expect("parses");
+    let checked_in = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../generated-examples/generated/solo12_floating.rs"
+    ))
+    .expect("checked in");
+    let want: syn::File = syn::parse_file(&checked_in).expect("parses");
+    // The same items but the module doc, which names the file as each face was given it.
+    let items = |f: &syn::File| {
+        f.items
+            .iter()
+            .find_map(|i| match i {
+                syn::Item::Mod(m) if m.ident == "solo12_floating" => {
+                    Some(m.content.as_ref().expect("inline module").1.len())
+                }
+                _ => None,
+            })
+            .expect("the module")
+    };
+    assert_eq!(items(&file), items(&want));
+    assert!(text.contains("pub const NV : usize = 6 + N"), "{text}");
+}
