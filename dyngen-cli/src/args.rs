@@ -23,6 +23,8 @@ pub struct Cli {
     pub gravity: Option<String>,
     /// `--floating`: the URDF's root body is a free-flyer.
     pub floating: bool,
+    /// `--frames LINK,…` (repeatable): the named frames.
+    pub frames: Vec<String>,
 }
 
 /// A command and its arguments.
@@ -199,6 +201,7 @@ impl Cli {
             lock: texts(&m, "lock"),
             gravity: m.get_one::<String>("gravity").cloned(),
             floating: m.get_flag("floating"),
+            frames: texts(&m, "frames"),
         }
     }
 }
@@ -285,6 +288,17 @@ fn command() -> Command {
                  q = [x, y, z, qx, qy, qz, qw, joints], v and tau with the base's 6 first, in \
                  the base frame); eval only for now",
             )
+            .global(true),
+        )
+        .arg(
+            long(
+                "frames",
+                "URDF only: frames (link names, comma-separated) whose placement, Jacobian and \
+                 drift eval prints; eval only for now",
+            )
+            .value_name("LINK,…")
+            .value_delimiter(',')
+            .action(ArgAction::Append)
             .global(true),
         )
         .arg(

@@ -46,6 +46,9 @@ fn chain_options(cli: &Cli) -> Result<Config, Error> {
         c.root(root);
     }
     c.floating(cli.floating);
+    for f in &cli.frames {
+        c.frame(f);
+    }
     Ok(c)
 }
 
@@ -274,9 +277,50 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                 qdd: qdd.unwrap_or_default(),
             };
             let e = ev.evaluate(&params, &s, friction)?;
-            Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n")
+            if r.frames().is_empty() {
+                return Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n");
+            }
+            let mut value = serde_json::to_value(&e).expect("serialisable");
+            let frames = fixed_frames(&r, &params, &s)?;
+            if let serde_json::Value::Object(m) = &mut value {
+                m.insert("frames".into(), frames);
+            }
+            Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
         }
     }
+}
+
+/// The named frames of a fixed-base robot at the state `s` (see [`frames_json`]).
+fn fixed_frames(
+    r: &Robot,
+    params: &std::collections::HashMap<dyngen::Var, f64>,
+    s: &State,
+) -> Result<serde_json::Value, Error> {
+    use dyngen::ir::graph::Input;
+    let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
+    let (g, outs) = dyngen::lower::named_frames::named_frames(&leaves, r)?;
+    let n = r.n();
+    let offsets: Vec<f64> = (0..n)
+        .map(|i| dyngen::lower::offset_value(r, i, params))
+        .collect::<dyngen::Result<_>>()?;
+    let qd = if s.qd.is_empty() {
+        vec![0.0; n]
+    } else {
+        s.qd.clone()
+    };
+    let x = g.eval(&outs, &mut |inp| match inp {
+        Input::Cos(i) => (s.q[i as usize] + offsets[i as usize]).cos(),
+        Input::Sin(i) => (s.q[i as usize] + offsets[i as usize]).sin(),
+        Input::Q(k) => s.q[k as usize],
+        Input::Qd(k) => qd[k as usize],
+        _ => f64::NAN,
+    });
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Numeric(
+            "a frame's placement, Jacobian or drift is not finite at this state".into(),
+        ));
+    }
+    Ok(frames_json(r, n, &x))
 }
 
 /// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
@@ -366,6 +410,10 @@ fn eval_floating(
             serde_json::json!(eval(&fm.forward_dynamics, t)),
         );
     }
+    if !r.frames().is_empty() {
+        let fr = dyngen::lower::named_frames::named_frames(&leaves, r)?;
+        out.insert("frames".into(), frames_json(r, nv, &eval(&fr, &[])));
+    }
     let value = serde_json::Value::Object(out);
     if let Some(bad) = non_finite(&value) {
         return Err(Error::Numeric(format!(
@@ -373,6 +421,28 @@ fn eval_floating(
         )));
     }
     Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
+}
+
+/// The named frames' JSON, `{NAME: {"pose": 4 × 4, "J": 6 × nv, "Jdot_qd": 6}}`, from the
+/// outputs of `named_frames`.
+fn frames_json(r: &Robot, nv: usize, x: &[f64]) -> serde_json::Value {
+    let per = dyngen::lower::named_frames::per_frame(nv);
+    let mut m = serde_json::Map::new();
+    for (f, o) in r.frames().iter().zip(x.chunks(per)) {
+        let (p, rot, j, d) = (&o[..3], &o[3..12], &o[12..12 + 6 * nv], &o[12 + 6 * nv..]);
+        let pose: Vec<Vec<f64>> = (0..4)
+            .map(|i| match i {
+                3 => vec![0.0, 0.0, 0.0, 1.0],
+                _ => vec![rot[3 * i], rot[3 * i + 1], rot[3 * i + 2], p[i]],
+            })
+            .collect();
+        let jr: Vec<&[f64]> = j.chunks(nv.max(1)).collect();
+        m.insert(
+            f.name.clone(),
+            serde_json::json!({"pose": pose, "J": jr, "Jdot_qd": d}),
+        );
+    }
+    serde_json::Value::Object(m)
 }
 
 /// The key of the first entry of `v` that is not a finite number (serde_json writes them as

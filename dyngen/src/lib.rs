@@ -47,8 +47,8 @@ pub use model::kinematics::Kinematics;
 pub use model::lagrange::SymbolicModel;
 pub use poly::{Monomial, Poly, Residue, Small, Var, VarKind, Q};
 pub use robot::{
-    ConstAngle, Convention, Coupled, JointAxis, JointKind, JointVar, Keep, Limits, Link, Param,
-    ParamKind, Placement, Robot, PARAM_KINDS,
+    ConstAngle, Convention, Coupled, JointAxis, JointKind, JointVar, Keep, Limits, Link,
+    NamedFrame, Param, ParamKind, Placement, Robot, PARAM_KINDS,
 };
 pub use spatial::{Frame, Inertial, Mat4, M3, V3};
 pub use symbols::{Role, Symbols};

@@ -469,3 +469,176 @@ fn the_macro_expands_a_floating_base() {
     assert_eq!(items(&file), items(&want));
     assert!(text.contains("pub const NV : usize = 6 + N"), "{text}");
 }
+
+/// Evaluates the named frames' graph at (q, v) in the layout of `robot` (floating: q of NQ).
+fn frames_at(
+    robot: &Robot,
+    fr: &(Graph, Vec<dyngen::ir::graph::Id>),
+    q: &[f64],
+    v: &[f64],
+) -> Vec<f64> {
+    let j0 = if robot.floating().is_some() { 7 } else { 0 };
+    fr.0.eval(&fr.1, &mut |inp| match inp {
+        Input::Cos(i) => q[j0 + i as usize].cos(),
+        Input::Sin(i) => q[j0 + i as usize].sin(),
+        Input::Q(k) => q[k as usize],
+        Input::Qd(k) => v[k as usize],
+        other => panic!("unexpected input {other:?}"),
+    })
+}
+
+/// Named frames on a fixed tree (item 5): each foot's placement and Jacobian (world-aligned,
+/// linear rows first) are the independent reference's for the chain from the root to that
+/// foot (zero columns for the other legs' joints), and the drift J̇ v is the reference's J
+/// differentiated along v.
+#[test]
+fn named_frames_of_a_fixed_tree_are_the_references_chains() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let path = dir.join("solo12.urdf");
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let feet = ["FL_FOOT", "HR_FOOT"];
+    let mut conf = Config::new();
+    for f in feet {
+        conf.frame(f);
+    }
+    let r = Robot::from_file(&path, &conf).expect("loads");
+    let vals = r.param_values(&[]).expect("values");
+    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
+    let fr = dyngen::lower::named_frames::named_frames(&leaves, &r).expect("frames");
+    let n = r.n();
+    let per = dyngen::lower::named_frames::per_frame(n);
+    let names = r.joint_names();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(47);
+    for _ in 0..5 {
+        let q: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.5..1.5)).collect();
+        let v: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let x = frames_at(&r, &fr, &q, &v);
+        for (k, foot) in feet.iter().enumerate() {
+            let o = &x[k * per..(k + 1) * per];
+            let chain = UrdfRef::new(&text, None, foot, &[], [0.0, 0.0, -9.81]).expect("chain");
+            let idx: Vec<usize> = chain
+                .coordinate_joints()
+                .iter()
+                .map(|j| names.iter().position(|m| m == j).expect("a tree joint"))
+                .collect();
+            let sub = |q: &[f64]| idx.iter().map(|&i| q[i]).collect::<Vec<f64>>();
+            let pose = chain.pose(&sub(&q));
+            let want_p: Vec<f64> = (0..3).map(|i| pose[i][3]).collect();
+            let want_r: Vec<f64> = (0..3)
+                .flat_map(|i| (0..3).map(move |c| pose[i][c]))
+                .collect();
+            assert_close(&format!("{foot}: p"), &o[..3], &want_p, 1e-12);
+            assert_close(&format!("{foot}: R"), &o[3..12], &want_r, 1e-12);
+            let jr = chain.jacobian(&sub(&q));
+            let mut want_j = vec![0.0; 6 * n];
+            for row in 0..6 {
+                for (c, &i) in idx.iter().enumerate() {
+                    want_j[row * n + i] = jr[row][c];
+                }
+            }
+            assert_close(&format!("{foot}: J"), &o[12..12 + 6 * n], &want_j, 1e-12);
+            // J̇ v = d/dt (J v) along q + t v.
+            let h = 1e-6;
+            let jv = |t: f64| -> Vec<f64> {
+                let qt: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + t * b).collect();
+                let jr = chain.jacobian(&sub(&qt));
+                (0..6)
+                    .map(|row| (0..idx.len()).map(|c| jr[row][c] * v[idx[c]]).sum())
+                    .collect()
+            };
+            let (jp, jm) = (jv(h), jv(-h));
+            let want_d: Vec<f64> = (0..6).map(|i| (jp[i] - jm[i]) / (2.0 * h)).collect();
+            assert_close(&format!("{foot}: J̇ v"), &o[12 + 6 * n..], &want_d, 1e-6);
+        }
+    }
+}
+
+/// Named frames on a floating base: the foot's velocity J v is the derivative of its
+/// placement along the free-flyer's motion (the base moving by its body twist, the quaternion
+/// integrated exactly), and J̇ v is the derivative of J v along it.
+#[test]
+fn named_frames_of_a_floating_base_follow_its_motion() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let mut conf = Config::new();
+    conf.floating(true).frame("FL_FOOT").frame("base_link");
+    let r = Robot::from_file(dir.join("solo12.urdf"), &conf).expect("loads");
+    let vals = r.param_values(&[]).expect("values");
+    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
+    let fr = dyngen::lower::named_frames::named_frames(&leaves, &r).expect("frames");
+    let (n, nv) = (r.n(), 6 + r.n());
+    let per = dyngen::lower::named_frames::per_frame(nv);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(53);
+    // q(t): the base moves by R v_lin t and turns by exp(ω t) in its own frame.
+    let integrate = |q: &[f64], v: &[f64], t: f64| -> Vec<f64> {
+        let mut out = q.to_vec();
+        let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
+        let rot = [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - z * w),
+                2.0 * (x * z + y * w),
+            ],
+            [
+                2.0 * (x * y + z * w),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - x * w),
+            ],
+            [
+                2.0 * (x * z - y * w),
+                2.0 * (y * z + x * w),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ];
+        // (For a small t the position's first order suffices: the test differentiates at 0.)
+        for i in 0..3 {
+            out[i] += t * (0..3).map(|k| rot[i][k] * v[k]).sum::<f64>();
+        }
+        let om = [v[3], v[4], v[5]];
+        let a = (om[0] * om[0] + om[1] * om[1] + om[2] * om[2]).sqrt() * t;
+        let (s, c) = ((a / 2.0).sin(), (a / 2.0).cos());
+        let u: Vec<f64> = om
+            .iter()
+            .map(|o| if a == 0.0 { 0.0 } else { o * t / a * s })
+            .collect();
+        // q ⊗ (u, c).
+        let (ux, uy, uz) = (u[0], u[1], u[2]);
+        out[3] = w * ux + x * c + y * uz - z * uy;
+        out[4] = w * uy - x * uz + y * c + z * ux;
+        out[5] = w * uz + x * uy - y * ux + z * c;
+        out[6] = w * c - x * ux - y * uy - z * uz;
+        for i in 0..n {
+            out[7 + i] += t * v[6 + i];
+        }
+        out
+    };
+    for _ in 0..5 {
+        let mut q: Vec<f64> = (0..7 + n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let v: Vec<f64> = (0..nv).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let x = frames_at(&r, &fr, &q, &v);
+        let h = 1e-6;
+        let (xp, xm) = (
+            frames_at(&r, &fr, &integrate(&q, &v, h), &v),
+            frames_at(&r, &fr, &integrate(&q, &v, -h), &v),
+        );
+        for k in 0..2 {
+            let o = |x: &[f64]| x[k * per..(k + 1) * per].to_vec();
+            let (o0, op, om) = (o(&x), o(&xp), o(&xm));
+            let jv = |o: &[f64]| -> Vec<f64> {
+                (0..6)
+                    .map(|row| (0..nv).map(|c| o[12 + row * nv + c] * v[c]).sum())
+                    .collect()
+            };
+            let dp: Vec<f64> = (0..3).map(|i| (op[i] - om[i]) / (2.0 * h)).collect();
+            assert_close("J v (linear) = ṗ", &jv(&o0)[..3], &dp, 1e-6);
+            let (jp, jm) = (jv(&op), jv(&om));
+            let dd: Vec<f64> = (0..6).map(|i| (jp[i] - jm[i]) / (2.0 * h)).collect();
+            assert_close("J̇ v", &o0[12 + 6 * nv..], &dd, 1e-5);
+        }
+    }
+}

@@ -42,6 +42,8 @@ pub(crate) enum Spell<'a> {
     Runtime,
     /// A free-flying root body.
     Floating,
+    /// Named frames.
+    Frames,
 }
 
 impl Face {
@@ -60,6 +62,7 @@ impl Face {
             (Face::Cli, S::Libm) => "--libm".to_string(),
             (Face::Cli, S::Runtime) => "--runtime".to_string(),
             (Face::Cli, S::Floating) => "--floating".to_string(),
+            (Face::Cli, S::Frames) => "--frames LINK,…".to_string(),
             (Face::Macro, S::Tip(l)) => format!("tip = \"{l}\""),
             (Face::Macro, S::Root(l)) => format!("root = \"{l}\""),
             (Face::Macro, S::Lock(j, v)) => format!("lock = \"{j}={v}\""),
@@ -71,6 +74,7 @@ impl Face {
             (Face::Macro, S::Libm) => "math = libm".to_string(),
             (Face::Macro, S::Runtime) => "runtime = true".to_string(),
             (Face::Macro, S::Floating) => "floating = true".to_string(),
+            (Face::Macro, S::Frames) => "frames = \"LINK, …\"".to_string(),
             (Face::Library, S::Tip(l)) => format!("Config::tip(\"{l}\")"),
             (Face::Library, S::Root(l)) => format!("Config::root(\"{l}\")"),
             (Face::Library, S::Lock(j, v)) => format!("Config::lock(\"{j}\", \"{v}\")"),
@@ -84,6 +88,7 @@ impl Face {
             (Face::Library, S::Libm) => "Config::math(Math::Libm)".to_string(),
             (Face::Library, S::Runtime) => "Config::runtime(true)".to_string(),
             (Face::Library, S::Floating) => "Config::floating(true)".to_string(),
+            (Face::Library, S::Frames) => "Config::frame(\"LINK\")".to_string(),
         };
         format!("`{text}`")
     }
@@ -123,6 +128,7 @@ impl Face {
             Spell::Libm => "math",
             Spell::Runtime => "runtime",
             Spell::Floating => "floating",
+            Spell::Frames => "frames",
         };
         match self {
             Face::Cli => format!("--{key}"),

@@ -38,6 +38,7 @@ pub struct Config {
     pub(crate) tip: Option<String>,
     pub(crate) root: Option<String>,
     pub(crate) floating: bool,
+    pub(crate) frames: Vec<String>,
     pub(crate) lock: Vec<(String, String)>,
     pub(crate) gravity: Option<[String; 3]>,
     pub(crate) module: Option<String>,
@@ -67,6 +68,8 @@ pub enum Setting {
     Root,
     /// [`Config::floating`].
     Floating,
+    /// [`Config::frames`].
+    Frames,
     /// [`Config::lock`].
     Lock,
     /// [`Config::gravity`].
@@ -87,6 +90,7 @@ impl Setting {
             Setting::Tip => "tip",
             Setting::Root => "root",
             Setting::Floating => "floating",
+            Setting::Frames => "frames",
             Setting::Lock => "lock",
             Setting::Gravity => "gravity",
             Setting::Value => "set",
@@ -114,7 +118,7 @@ impl Config {
     pub const KEYS: &'static str = "`module = NAME`, `scalar = f64|f32|generic`, `math = \
         std|libm`, `runtime = true|false`, `fma = true|false`, `gravity = \"[gx, gy, gz]\"` \
         and, for URDF, `tip = \"LINK\"`, `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`, \
-        `floating = true|false`";
+        `floating = true|false`, `frames = \"LINK, …\"`";
 
     /// The defaults (see [`Config`]).
     pub fn new() -> Config {
@@ -153,6 +157,13 @@ impl Config {
     /// whose root joint is `type="floating"` is floating without it.
     pub fn floating(&mut self, on: bool) -> &mut Config {
         self.floating = on;
+        self
+    }
+
+    /// URDF only: frames whose placement, Jacobian and drift are computed, by link name (the
+    /// feet of a legged robot, the palm of a hand); repeatable.
+    pub fn frame(&mut self, link: impl Into<String>) -> &mut Config {
+        self.frames.push(link.into());
         self
     }
 
@@ -253,6 +264,13 @@ impl Config {
             "fma" => self.fma = flag(Setting::Fma, "fused multiply-adds where the target has FMA")?,
             "tip" => self.tip = Some(value.to_string()),
             "root" => self.root = Some(value.to_string()),
+            "frames" => self.frames.extend(
+                value
+                    .split(',')
+                    .map(str::trim)
+                    .filter(|f| !f.is_empty())
+                    .map(str::to_string),
+            ),
             "floating" => {
                 self.floating = flag(Setting::Floating, "a free-flying root body (URDF)")?
             }

@@ -126,7 +126,7 @@ impl FloatingModel {
 }
 
 /// R(q) for the unit quaternion (qx, qy, qz, qw): world ← base.
-fn rotation(g: &mut Graph, x: Id, y: Id, z: Id, w: Id) -> [[Id; 3]; 3] {
+pub(super) fn rotation(g: &mut Graph, x: Id, y: Id, z: Id, w: Id) -> [[Id; 3]; 3] {
     let two = g.constant(2.0);
     let one = g.constant(1.0);
     let mut p = |a: Id, b: Id| {
@@ -205,9 +205,14 @@ fn inverse_dynamics(
         moment = add(&mut g, s, arm);
     }
     let outs: Vec<Id> = force.into_iter().chain(moment).chain(tau).collect();
-    // Renumber to q = [base 7, joints], v = [base 6, joints].
+    Ok(remap_floating(&g, &outs, n))
+}
+
+/// `g`'s `outs` renumbered from the building layout (joint i's inputs at i, the base's after
+/// the `n` joints) to q = [base 7, joints], v = [base 6, joints].
+pub(super) fn remap_floating(g: &Graph, outs: &[Id], n: u32) -> (Graph, Vec<Id>) {
     let mut out = Graph::new();
-    let ids = out.import(&g, &outs, |o, x| {
+    let ids = out.import(g, outs, |o, x| {
         o.input(match x {
             Input::Q(i) if i < n => Input::Q(7 + i),
             Input::Q(i) => Input::Q(i - n),
@@ -219,5 +224,5 @@ fn inverse_dynamics(
             other => other,
         })
     });
-    Ok((out, ids))
+    (out, ids)
 }

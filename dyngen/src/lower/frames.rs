@@ -12,12 +12,12 @@ use crate::robot::{JointAxis, JointKind, Robot};
 
 /// A frame on the graph: rotation and origin (of the frame in the one it is expressed in).
 #[derive(Clone, Copy)]
-struct GFrame {
-    r: M,
-    p: V,
+pub(super) struct GFrame {
+    pub(super) r: M,
+    pub(super) p: V,
 }
 
-fn lower_frame(g: &mut Graph, leaves: &Leaves, f: &Frame) -> Result<GFrame> {
+pub(super) fn lower_frame(g: &mut Graph, leaves: &Leaves, f: &Frame) -> Result<GFrame> {
     let mut r = [[Id::UNSET; 3]; 3];
     for (row, prow) in r.iter_mut().zip(&f.r) {
         for (x, p) in row.iter_mut().zip(prow) {
@@ -31,7 +31,7 @@ fn lower_frame(g: &mut Graph, leaves: &Leaves, f: &Frame) -> Result<GFrame> {
 }
 
 /// `a ∘ b`.
-fn compose(g: &mut Graph, a: &GFrame, b: &GFrame) -> GFrame {
+pub(super) fn compose(g: &mut Graph, a: &GFrame, b: &GFrame) -> GFrame {
     let col = |m: &M, k: usize| [m[0][k], m[1][k], m[2][k]];
     let mut r = [[Id::UNSET; 3]; 3];
     for (i, row) in r.iter_mut().enumerate() {
@@ -47,12 +47,12 @@ fn compose(g: &mut Graph, a: &GFrame, b: &GFrame) -> GFrame {
 }
 
 /// World ← frame i for i = 0..=n (frame 0 is the base), and world ← end effector.
-struct World {
-    frames: Vec<GFrame>,
+pub(super) struct World {
+    pub(super) frames: Vec<GFrame>,
     ee: GFrame,
 }
 
-fn world(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<World> {
+pub(super) fn world(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<World> {
     let base = match &robot.base {
         Some(b) => Frame::from_mat4(b),
         None => Frame::identity(),

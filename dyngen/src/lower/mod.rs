@@ -23,6 +23,7 @@ mod frames;
 mod horner;
 mod kinematics;
 pub mod linear;
+pub mod named_frames;
 pub(crate) mod regressor_ne;
 mod regressors;
 pub mod rnea;

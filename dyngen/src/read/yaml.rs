@@ -95,6 +95,7 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &Config) -> R<Robot> {
         pi,
         wrench,
         floating: None,
+        frames: Vec::new(),
     })
 }
 
@@ -105,6 +106,7 @@ fn refuse_urdf_settings(ctx: &Ctx, opts: &Config) -> R<()> {
         (Spell::Root("LINK"), opts.root.is_some()),
         (Spell::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
         (Spell::Floating, opts.floating),
+        (Spell::Frames, !opts.frames.is_empty()),
     ] {
         if given {
             return Err(Diagnostic::file(

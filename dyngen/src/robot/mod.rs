@@ -352,6 +352,20 @@ pub struct Robot {
     /// mass, first moment and inertia about the base frame's origin, base-frame axes (the
     /// root link and everything fixed to it). `None` for a fixed base.
     pub(crate) floating: Option<Inertial>,
+    /// Frames named at loading ([`crate::Config::frame`]), in the order given.
+    pub(crate) frames: Vec<NamedFrame>,
+}
+
+/// A frame fixed to one of the model's bodies: a URDF link, placed in the frame of the
+/// moving link it is carried by (or of the base).
+#[derive(Clone, Debug)]
+pub struct NamedFrame {
+    /// The link's name.
+    pub name: String,
+    /// The link it is fixed to (0-based), `None` for the base (fixed or floating).
+    pub body: Option<usize>,
+    /// Its placement in that body's frame (exact).
+    pub pose: crate::spatial::Frame,
 }
 
 /// A chain joint that follows another: q_follower = multiplier · q_leader + offset (a URDF
@@ -492,6 +506,11 @@ impl Robot {
                     .unwrap_or_else(|| format!("joint{}", i + 1))
             })
             .collect()
+    }
+
+    /// The frames named at loading, in order.
+    pub fn frames(&self) -> &[NamedFrame] {
+        &self.frames
     }
 
     /// The free-flying root body's inertial data (see [`crate::Config::floating`]), `None`

@@ -342,6 +342,26 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
         floating,
         &mut warnings,
     )?;
+    let mut frames = Vec::new();
+    for name in &opts.frames {
+        let l = tree.link(file, name, "frame")?;
+        let Some((b, pose)) = place[l].clone() else {
+            return Err(Diagnostic::file(
+                file,
+                format!(
+                    "frame link `{}` is not below the root link `{}`",
+                    crate::error::truncate_text(name),
+                    links[root].name
+                ),
+            )
+            .with_hint("name links of the modelled tree (below the root)"));
+        };
+        frames.push(crate::robot::NamedFrame {
+            name: name.clone(),
+            body: b.checked_sub(1),
+            pose,
+        });
+    }
     let (_, t_tip) = place[tip].clone().expect("placed");
     let tool = (t_tip != Frame::identity()).then(|| t_tip.to_mat4());
     let gravity = match &opts.gravity {
@@ -368,6 +388,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
         wrench,
         coupled,
         floating: base_body,
+        frames,
     })
 }
 
