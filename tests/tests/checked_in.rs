@@ -74,6 +74,13 @@ fn checked_in_floating_solo_is_the_reference() {
     let rf = dyngen_tests::urdf_ref::UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81])
         .expect("reference");
     assert_eq!(solo12_floating::JOINTS.to_vec(), rf.coordinate_joints());
+    assert_eq!(solo12_floating::FRAMES, ["FL_FOOT", "HR_FOOT"]);
+    let mut conf = Config::new();
+    conf.floating(true).frame("FL_FOOT").frame("HR_FOOT");
+    let robot = Robot::from_file(path, &conf).expect("loads");
+    let leaves = dyngen::lower::Leaves::new(&robot, &robot.param_values(&[]).expect("values"), &[])
+        .expect("leaves");
+    let frames = dyngen::lower::named_frames::named_frames(&leaves, &robot).expect("frames");
     let mut rng = rand::rngs::StdRng::seed_from_u64(43);
     for _ in 0..50 {
         let mut q: [f64; NQ] = core::array::from_fn(|_| rng.gen_range(-1.5..1.5));
@@ -96,5 +103,32 @@ fn checked_in_floating_solo_is_the_reference() {
             &qdd,
             1e-8,
         );
+        // The feet: the emitted frame functions are the named-frame graph's values.
+        let graph = frames.0.eval(&frames.1, &mut |inp| match inp {
+            dyngen::ir::graph::Input::Cos(i) => q[7 + i as usize].cos(),
+            dyngen::ir::graph::Input::Sin(i) => q[7 + i as usize].sin(),
+            dyngen::ir::graph::Input::Q(k) => q[k as usize],
+            dyngen::ir::graph::Input::Qd(k) => qd[k as usize],
+            other => panic!("unexpected input {other:?}"),
+        });
+        let per = dyngen::lower::named_frames::per_frame(NV);
+        let (pl, jac, dr) = (
+            solo12_floating::frame_placements(&q),
+            solo12_floating::frame_jacobians(&q),
+            solo12_floating::frame_drifts(&q, &qd),
+        );
+        for k in 0..solo12_floating::NF {
+            let o = &graph[k * per..(k + 1) * per];
+            let p: Vec<f64> = (0..3).map(|i| pl[k][i][3]).collect();
+            let r: Vec<f64> = (0..3)
+                .flat_map(|i| (0..3).map(move |c| pl[k][i][c]))
+                .collect();
+            assert_close("frame p", &p, &o[..3], 1e-12);
+            assert_close("frame R", &r, &o[3..12], 1e-12);
+            assert_eq!(pl[k][3], [0.0, 0.0, 0.0, 1.0]);
+            let j: Vec<f64> = jac[k].iter().flatten().copied().collect();
+            assert_close("frame J", &j, &o[12..12 + 6 * NV], 1e-12);
+            assert_close("frame drift", &dr[k], &o[12 + 6 * NV..], 1e-12);
+        }
     }
 }

@@ -536,6 +536,8 @@ fn checked_in_generated_files_are_fresh() {
     if std::path::Path::new(&urdf).exists() {
         let mut conf = Config::new();
         conf.floating(true)
+            .frame("FL_FOOT")
+            .frame("HR_FOOT")
             .module("solo12_floating")
             .source("../shared/urdf/solo12.urdf");
         let r = Robot::from_file(&urdf, &conf).expect("loads");
@@ -547,7 +549,8 @@ fn checked_in_generated_files_are_fresh() {
         assert!(
             old == src,
             "{file} is stale: regenerate it with `dyngen generate ../shared/urdf/solo12.urdf \
-             --floating --module solo12_floating -o {file}` or DYNGEN_BLESS=1 cargo test"
+             --floating --frames FL_FOOT,HR_FOOT --module solo12_floating -o {file}` or \
+             DYNGEN_BLESS=1 cargo test"
         );
     }
 }

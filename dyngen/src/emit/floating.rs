@@ -161,7 +161,11 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             }
         }
     });
-    let items: Vec<TokenStream> = items.collect();
+    let mut items: Vec<TokenStream> = items.collect();
+    if !robot.frames.is_empty() {
+        let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
+        items.extend(frame_items(&e, robot, &fr, &quote!(NQ), &quote!(NV), fm.nv));
+    }
     // The trig table: the joint angles are q[7 + i].
     let mut lets = Vec::new();
     let (mut c, mut s) = (Vec::new(), Vec::new());
@@ -240,4 +244,134 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             #(#items)*
         }
     })
+}
+
+/// The named frames' items of a module ([`crate::lower::named_frames`]): `NF`, `FRAMES`,
+/// `frame_placements` (world ← frame, 4 × 4 each), `frame_jacobians` (6 × `v`, linear rows
+/// first, world-aligned at the frame's origin) and `frame_drifts` (J̇ v: the classical
+/// acceleration of the origin and the angular acceleration at v̇ = 0), each with its `*_with`
+/// form. `q` and `v` are the sizes' constant names (`NQ`/`NV`, or `N` for a fixed base).
+pub(super) fn frame_items(
+    e: &Emitter,
+    robot: &Robot,
+    (graph, outs): &(Graph, Vec<Id>),
+    q: &TokenStream,
+    v: &TokenStream,
+    nv: usize,
+) -> Vec<TokenStream> {
+    let nf = robot.frames.len();
+    let per = crate::lower::named_frames::per_frame(nv);
+    let ty = &e.ty;
+    let pick = |range: std::ops::Range<usize>| -> Function {
+        let sel: Vec<Id> = (0..nf)
+            .flat_map(|k| range.clone().map(move |i| outs[k * per + i]))
+            .collect();
+        let (g, o) = graph.substitute(&sel, |_| None);
+        Function {
+            func: Func::Jacobian,
+            doc: String::new(),
+            graph: g,
+            outputs: o,
+        }
+    };
+    let names: Vec<&str> = robot.frames.iter().map(|f| f.name.as_str()).collect();
+    let nfl = Literal::usize_unsuffixed(nf);
+    let list = |items: Vec<String>| format!("[{}]", items.join(", "));
+    let (zero, one) = (e.lit_text(0.0), e.lit_text(1.0));
+    let place = pick(0..12);
+    let place_shape = |x: &[String]| {
+        let row = |i: usize| {
+            list(vec![
+                x[3 + 3 * i].clone(),
+                x[4 + 3 * i].clone(),
+                x[5 + 3 * i].clone(),
+                x[i].clone(),
+            ])
+        };
+        list(vec![
+            row(0),
+            row(1),
+            row(2),
+            list(vec![zero.clone(), zero.clone(), zero.clone(), one.clone()]),
+        ])
+    };
+    let jac = pick(12..12 + 6 * nv);
+    let jac_shape = |x: &[String]| list(x.chunks(nv.max(1)).map(|r| list(r.to_vec())).collect());
+    let drift = pick(12 + 6 * nv..per);
+    let drift_shape = |x: &[String]| list(x.to_vec());
+    let fns: [(&str, &str, &Function, bool, TokenStream); 3] = [
+        (
+            "frame_placements",
+            " World ← each frame of `FRAMES` (4 × 4 homogeneous transforms).",
+            &place,
+            false,
+            quote!([[[#ty; 4]; 4]; NF]),
+        ),
+        (
+            "frame_jacobians",
+            " Each frame's Jacobian: rows v (of its origin) then ω, world-aligned axes at the \
+             frame's origin (Pinocchio's LOCAL_WORLD_ALIGNED), columns those of v.",
+            &jac,
+            false,
+            quote!([[[#ty; #v]; 6]; NF]),
+        ),
+        (
+            "frame_drifts",
+            " Each frame's J̇ v: the classical acceleration of its origin and its angular \
+             acceleration at v̇ = 0, world-aligned axes.",
+            &drift,
+            true,
+            quote!([[#ty; 6]; NF]),
+        ),
+    ];
+    let mut items = vec![quote! {
+        /// Number of named frames.
+        pub const NF: usize = #nfl;
+        /// The named frames (URDF links), in the order of the frame functions' results.
+        pub const FRAMES: [&str; NF] = [#(#names),*];
+    }];
+    for (k, (name, doc, f, takes_v, ret)) in fns.iter().enumerate() {
+        let (decl, pass) = if *takes_v {
+            (quote!(qd: &[#ty; #v]), quote!(qd))
+        } else {
+            (quote!(), quote!())
+        };
+        // Each frame's outputs as text, laid out as its result.
+        let result = |s: &super::Slots| -> TokenStream {
+            let texts: Vec<String> = f
+                .outputs
+                .iter()
+                .map(|&o| e.render(&f.graph, s, o, false).0)
+                .collect();
+            let frames: Vec<String> = match k {
+                0 => texts.chunks(12).map(place_shape).collect(),
+                1 => texts.chunks((6 * nv).max(1)).map(jac_shape).collect(),
+                _ => texts.chunks(6).map(drift_shape).collect(),
+            };
+            super::text_tokens(&list(frames))
+        };
+        let body = e.body_with(f, &quote!(t: &Trig, #decl), &quote!(t, #pass), &result);
+        let (name, with) = (format_ident!("{}", name), format_ident!("{}_with", name));
+        let allow = allow_attribute();
+        let (ops, ops_trig) = (e.ops_doc(f, false), e.ops_doc(f, true));
+        let doc_with = format!("{doc} With the trig table `t` of `Trig::new`.");
+        items.push(quote! {
+            #[doc = #doc_with]
+            #[doc = ""]
+            #[doc = #ops]
+            #allow
+            #[must_use]
+            pub fn #with(t: &Trig, #decl) -> #ret {
+                #body
+            }
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #ops_trig]
+            #[must_use]
+            pub fn #name(q: &[#ty; #q], #decl) -> #ret {
+                #with(&Trig::new(q), #pass)
+            }
+        });
+    }
+    items
 }

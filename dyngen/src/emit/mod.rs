@@ -268,6 +268,17 @@ impl Emitter<'_> {
     /// called with `pass`) writing into `v`: the optimiser's cost grows faster than the length
     /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
     fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {
+        self.body_with(f, decl, pass, &|s| self.result(f, s))
+    }
+
+    /// [`Emitter::body`] with the result expression `result` builds from the slots.
+    fn body_with(
+        &self,
+        f: &Function,
+        decl: &TokenStream,
+        pass: &TokenStream,
+        result: &dyn Fn(&Slots) -> TokenStream,
+    ) -> TokenStream {
         let s = Slots::of(f);
         let sgns = self.sign_lets(f, &s);
         let ty = &self.ty;
@@ -310,7 +321,7 @@ impl Emitter<'_> {
         } else {
             stmts.push(text_tokens(&assigns.concat()));
         }
-        let result = self.result(f, &s);
+        let result = result(&s);
         quote! { #(#stmts)* #result }
     }
 

@@ -267,6 +267,19 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
     } else {
         quote!()
     };
+    let frames = if robot.frames.is_empty() {
+        Vec::new()
+    } else {
+        if !robot.coupled.is_empty() {
+            return Err(Error::generation(
+                "named frames on a robot with coupled (mimic) joints are not done yet",
+            ));
+        }
+        let values = robot.param_values(&[])?;
+        let leaves = crate::lower::Leaves::new(robot, &values, &[])?;
+        let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
+        super::floating::frame_items(&e, robot, &fr, &quote!(N), &quote!(N), robot.n())
+    };
     Ok(quote! {
         #[doc = #mdoc]
                 pub mod #module {
@@ -285,6 +298,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
             #pib
             #limits
             #(#funcs)*
+            #(#frames)*
             #runtime
         }
     })
