@@ -281,16 +281,19 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                 return Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n");
             }
             let mut value = serde_json::to_value(&e).expect("serialisable");
-            let frames = fixed_frames(&r, &params, &s)?;
-            if let serde_json::Value::Object(m) = &mut value {
-                m.insert("frames".into(), frames);
+            let extra = fixed_frames(&r, &params, &s)?;
+            if let (serde_json::Value::Object(m), serde_json::Value::Object(x)) =
+                (&mut value, extra)
+            {
+                m.extend(x);
             }
             Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
         }
     }
 }
 
-/// The named frames of a fixed-base robot at the state `s` (see [`frames_json`]).
+/// The named frames of a fixed-base robot at the state `s` (see [`frames_json`]) and its
+/// centroidal quantities (see [`centroidal_json`]), as one JSON object.
 fn fixed_frames(
     r: &Robot,
     params: &std::collections::HashMap<dyngen::Var, f64>,
@@ -315,12 +318,27 @@ fn fixed_frames(
         Input::Qd(k) => qd[k as usize],
         _ => f64::NAN,
     });
-    if x.iter().any(|v| !v.is_finite()) {
+    let (cg, couts) = dyngen::lower::named_frames::centroidal(&leaves, r)?;
+    let cx = cg.eval(&couts, &mut |inp| match inp {
+        Input::Cos(i) => (s.q[i as usize] + offsets[i as usize]).cos(),
+        Input::Sin(i) => (s.q[i as usize] + offsets[i as usize]).sin(),
+        Input::Q(k) => s.q[k as usize],
+        Input::Qd(k) => qd[k as usize],
+        _ => f64::NAN,
+    });
+    if x.iter().chain(&cx).any(|v| !v.is_finite()) {
         return Err(Error::Numeric(
-            "a frame's placement, Jacobian or drift is not finite at this state".into(),
+            "a frame's placement, Jacobian or drift, or the centre of mass, is not finite at \
+             this state"
+                .into(),
         ));
     }
-    Ok(frames_json(r, n, &x))
+    let mut m = serde_json::Map::new();
+    m.insert("frames".into(), frames_json(r, n, &x));
+    for (k, v) in centroidal_json(n, &cx) {
+        m.insert(k, v);
+    }
+    Ok(serde_json::Value::Object(m))
 }
 
 /// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
@@ -414,6 +432,10 @@ fn eval_floating(
         let fr = dyngen::lower::named_frames::named_frames(&leaves, r)?;
         out.insert("frames".into(), frames_json(r, nv, &eval(&fr, &[])));
     }
+    let cg = dyngen::lower::named_frames::centroidal(&leaves, r)?;
+    for (k, x) in centroidal_json(nv, &eval(&cg, &[])) {
+        out.insert(k, x);
+    }
     let value = serde_json::Value::Object(out);
     if let Some(bad) = non_finite(&value) {
         return Err(Error::Numeric(format!(
@@ -443,6 +465,20 @@ fn frames_json(r: &Robot, nv: usize, x: &[f64]) -> serde_json::Value {
         );
     }
     serde_json::Value::Object(m)
+}
+
+/// "com", "Jcom", "Ag" and "dAg_v" from the outputs of `centroidal`.
+fn centroidal_json(nv: usize, x: &[f64]) -> Vec<(String, serde_json::Value)> {
+    let rows = |x: &[f64]| x.chunks(nv.max(1)).map(<[f64]>::to_vec).collect::<Vec<_>>();
+    let (c, rest) = x.split_at(3);
+    let (jc, rest) = rest.split_at(3 * nv);
+    let (ag, d) = rest.split_at(6 * nv);
+    vec![
+        ("com".into(), serde_json::json!(c)),
+        ("Jcom".into(), serde_json::json!(rows(jc))),
+        ("Ag".into(), serde_json::json!(rows(ag))),
+        ("dAg_v".into(), serde_json::json!(d)),
+    ]
 }
 
 /// The key of the first entry of `v` that is not a finite number (serde_json writes them as

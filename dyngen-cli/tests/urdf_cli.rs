@@ -157,6 +157,10 @@ fn eval_floating_follows_the_free_flyer_contract() {
     };
     let (tau, g, h) = (vec("tau"), vec("g"), vec("h"));
     assert_eq!((tau.len(), g.len(), h.len()), (nv, nv, nv));
+    assert_eq!((vec("com").len(), vec("dAg_v").len()), (3, 6));
+    assert_eq!(j["Jcom"].as_array().map(Vec::len), Some(3));
+    assert_eq!(j["Ag"].as_array().map(Vec::len), Some(6));
+    assert_eq!(j["Ag"][0].as_array().map(Vec::len), Some(nv));
     let b: Vec<Vec<f64>> = j["B"]
         .as_array()
         .expect("B")

@@ -81,6 +81,7 @@ fn checked_in_floating_solo_is_the_reference() {
     let leaves = dyngen::lower::Leaves::new(&robot, &robot.param_values(&[]).expect("values"), &[])
         .expect("leaves");
     let frames = dyngen::lower::named_frames::named_frames(&leaves, &robot).expect("frames");
+    let centroidal = dyngen::lower::named_frames::centroidal(&leaves, &robot).expect("centroidal");
     let mut rng = rand::rngs::StdRng::seed_from_u64(43);
     for _ in 0..50 {
         let mut q: [f64; NQ] = core::array::from_fn(|_| rng.gen_range(-1.5..1.5));
@@ -130,5 +131,33 @@ fn checked_in_floating_solo_is_the_reference() {
             assert_close("frame J", &j, &o[12..12 + 6 * NV], 1e-12);
             assert_close("frame drift", &dr[k], &o[12 + 6 * NV..], 1e-12);
         }
+        // The centroidal functions are the centroidal graph's values.
+        let cx = centroidal.0.eval(&centroidal.1, &mut |inp| match inp {
+            dyngen::ir::graph::Input::Cos(i) => q[7 + i as usize].cos(),
+            dyngen::ir::graph::Input::Sin(i) => q[7 + i as usize].sin(),
+            dyngen::ir::graph::Input::Q(k) => q[k as usize],
+            dyngen::ir::graph::Input::Qd(k) => qd[k as usize],
+            other => panic!("unexpected input {other:?}"),
+        });
+        let flat = |m: &[[f64; NV]]| m.iter().flatten().copied().collect::<Vec<f64>>();
+        assert_close("com", &solo12_floating::center_of_mass(&q), &cx[..3], 1e-12);
+        assert_close(
+            "Jcom",
+            &flat(&solo12_floating::com_jacobian(&q)),
+            &cx[3..3 + 3 * NV],
+            1e-12,
+        );
+        assert_close(
+            "A_G",
+            &flat(&solo12_floating::centroidal_momentum_matrix(&q)),
+            &cx[3 + 3 * NV..3 + 9 * NV],
+            1e-12,
+        );
+        assert_close(
+            "dA_G v",
+            &solo12_floating::centroidal_drift(&q, &qd),
+            &cx[3 + 9 * NV..],
+            1e-12,
+        );
     }
 }

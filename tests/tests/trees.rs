@@ -643,3 +643,97 @@ fn named_frames_of_a_floating_base_follow_its_motion() {
         }
     }
 }
+
+/// Item 7's certificates of the centroidal quantities on a free-flying Solo-12: A_G's linear
+/// rows are the total mass times the CoM Jacobian; the base's six rows of τ, moved to the
+/// world at the CoM, are the rate of the centroidal momentum A_G a + Ȧ_G v minus the weight
+/// (Newton–Euler of the whole body).
+#[test]
+fn centroidal_momentum_certificates() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let mut conf = Config::new();
+    conf.floating(true);
+    let r = Robot::from_file(dir.join("solo12.urdf"), &conf)
+        .expect("loads")
+        .rigid();
+    let vals = r.param_values(&[]).expect("values");
+    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
+    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
+    let cg = dyngen::lower::named_frames::centroidal(&leaves, &r).expect("centroidal");
+    let (n, nv) = (r.n(), 6 + r.n());
+    let mut rng = rand::rngs::StdRng::seed_from_u64(59);
+    for _ in 0..5 {
+        let mut q: Vec<f64> = (0..7 + n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let mut vv = || {
+            (0..nv)
+                .map(|_| rng.gen_range(-1.0..1.0))
+                .collect::<Vec<f64>>()
+        };
+        let (v, a) = (vv(), vv());
+        let at = |(g, outs): &(Graph, Vec<dyngen::ir::graph::Id>), q: &[f64], v: &[f64]| {
+            g.eval(outs, &mut |inp| match inp {
+                Input::Cos(i) => q[7 + i as usize].cos(),
+                Input::Sin(i) => q[7 + i as usize].sin(),
+                Input::Q(k) => q[k as usize],
+                Input::Qd(k) => v[k as usize],
+                Input::Qdd(k) => a[k as usize],
+                Input::Sgn(k) => v[k as usize].signum(),
+                other => panic!("unexpected input {other:?}"),
+            })
+        };
+        let x = at(&cg, &q, &v);
+        let (c, jc, ag, dag) = (
+            &x[..3],
+            &x[3..3 + 3 * nv],
+            &x[3 + 3 * nv..3 + 9 * nv],
+            &x[3 + 9 * nv..],
+        );
+        let b = at(&fm.inertia, &q, &v);
+        let mass = b[0];
+        let mj: Vec<f64> = jc.iter().map(|x| mass * x).collect();
+        assert_close("A_G linear = m J_c", &ag[..3 * nv], &mj, 1e-12);
+        // ḣ_G = A_G a + Ȧ_G v.
+        let hd: Vec<f64> = (0..6)
+            .map(|i| (0..nv).map(|j| ag[i * nv + j] * a[j]).sum::<f64>() + dag[i])
+            .collect();
+        let tau = at(&fm.tau, &q, &v);
+        let (qx, qy, qz, qw) = (q[3], q[4], q[5], q[6]);
+        let rot = [
+            [
+                1.0 - 2.0 * (qy * qy + qz * qz),
+                2.0 * (qx * qy - qz * qw),
+                2.0 * (qx * qz + qy * qw),
+            ],
+            [
+                2.0 * (qx * qy + qz * qw),
+                1.0 - 2.0 * (qx * qx + qz * qz),
+                2.0 * (qy * qz - qx * qw),
+            ],
+            [
+                2.0 * (qx * qz - qy * qw),
+                2.0 * (qy * qz + qx * qw),
+                1.0 - 2.0 * (qx * qx + qy * qy),
+            ],
+        ];
+        let rv = |x: &[f64]| -> [f64; 3] {
+            std::array::from_fn(|i| (0..3).map(|k| rot[i][k] * x[k]).sum())
+        };
+        let (f, nb) = (rv(&tau[..3]), rv(&tau[3..6]));
+        let d = [q[0] - c[0], q[1] - c[1], q[2] - c[2]];
+        let df = [
+            d[1] * f[2] - d[2] * f[1],
+            d[2] * f[0] - d[0] * f[2],
+            d[0] * f[1] - d[1] * f[0],
+        ];
+        let weight = [0.0, 0.0, -9.81 * mass];
+        let want: Vec<f64> = (0..3)
+            .map(|i| f[i] + weight[i])
+            .chain((0..3).map(|i| nb[i] + df[i]))
+            .collect();
+        assert_close("the whole body's Newton–Euler", &hd, &want, 1e-9);
+    }
+}

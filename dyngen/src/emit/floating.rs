@@ -166,6 +166,8 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
         items.extend(frame_items(&e, robot, &fr, &quote!(NQ), &quote!(NV), fm.nv));
     }
+    let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
+    items.extend(centroidal_items(&e, &cg, &quote!(NQ), &quote!(NV), fm.nv));
     // The trig table: the joint angles are q[7 + i].
     let mut lets = Vec::new();
     let (mut c, mut s) = (Vec::new(), Vec::new());
@@ -331,47 +333,148 @@ pub(super) fn frame_items(
         pub const FRAMES: [&str; NF] = [#(#names),*];
     }];
     for (k, (name, doc, f, takes_v, ret)) in fns.iter().enumerate() {
-        let (decl, pass) = if *takes_v {
-            (quote!(qd: &[#ty; #v]), quote!(qd))
-        } else {
-            (quote!(), quote!())
-        };
-        // Each frame's outputs as text, laid out as its result.
-        let result = |s: &super::Slots| -> TokenStream {
-            let texts: Vec<String> = f
-                .outputs
-                .iter()
-                .map(|&o| e.render(&f.graph, s, o, false).0)
-                .collect();
+        let layout = |texts: &[String]| -> String {
             let frames: Vec<String> = match k {
                 0 => texts.chunks(12).map(place_shape).collect(),
                 1 => texts.chunks((6 * nv).max(1)).map(jac_shape).collect(),
                 _ => texts.chunks(6).map(drift_shape).collect(),
             };
-            super::text_tokens(&list(frames))
+            list(frames)
         };
-        let body = e.body_with(f, &quote!(t: &Trig, #decl), &quote!(t, #pass), &result);
-        let (name, with) = (format_ident!("{}", name), format_ident!("{}_with", name));
-        let allow = allow_attribute();
-        let (ops, ops_trig) = (e.ops_doc(f, false), e.ops_doc(f, true));
-        let doc_with = format!("{doc} With the trig table `t` of `Trig::new`.");
-        items.push(quote! {
-            #[doc = #doc_with]
-            #[doc = ""]
-            #[doc = #ops]
-            #allow
-            #[must_use]
-            pub fn #with(t: &Trig, #decl) -> #ret {
-                #body
-            }
-            #[doc = #doc]
-            #[doc = ""]
-            #[doc = #ops_trig]
-            #[must_use]
-            pub fn #name(q: &[#ty; #q], #decl) -> #ret {
-                #with(&Trig::new(q), #pass)
-            }
-        });
+        items.push(graph_function(
+            e, name, doc, f, *takes_v, ret, q, v, &layout,
+        ));
     }
     items
+}
+
+/// A generated function (and its `*_with` form) of the graph `f`, its outputs laid out by
+/// `layout` (their texts in order → the result expression), taking `q: &[T; q]` and, with
+/// `takes_v`, `qd: &[T; v]`.
+#[allow(clippy::too_many_arguments)]
+fn graph_function(
+    e: &Emitter,
+    name: &str,
+    doc: &str,
+    f: &Function,
+    takes_v: bool,
+    ret: &TokenStream,
+    q: &TokenStream,
+    v: &TokenStream,
+    layout: &dyn Fn(&[String]) -> String,
+) -> TokenStream {
+    let ty = &e.ty;
+    let (decl, pass) = if takes_v {
+        (quote!(qd: &[#ty; #v]), quote!(qd))
+    } else {
+        (quote!(), quote!())
+    };
+    let result = |s: &super::Slots| -> TokenStream {
+        let texts: Vec<String> = f
+            .outputs
+            .iter()
+            .map(|&o| e.render(&f.graph, s, o, false).0)
+            .collect();
+        super::text_tokens(&layout(&texts))
+    };
+    let body = e.body_with(f, &quote!(t: &Trig, #decl), &quote!(t, #pass), &result);
+    let (name, with) = (format_ident!("{}", name), format_ident!("{}_with", name));
+    let allow = allow_attribute();
+    let (ops, ops_trig) = (e.ops_doc(f, false), e.ops_doc(f, true));
+    let doc_with = format!("{doc} With the trig table `t` of `Trig::new`.");
+    quote! {
+        #[doc = #doc_with]
+        #[doc = ""]
+        #[doc = #ops]
+        #allow
+        #[must_use]
+        pub fn #with(t: &Trig, #decl) -> #ret {
+            #body
+        }
+        #[doc = #doc]
+        #[doc = ""]
+        #[doc = #ops_trig]
+        #[must_use]
+        pub fn #name(q: &[#ty; #q], #decl) -> #ret {
+            #with(&Trig::new(q), #pass)
+        }
+    }
+}
+
+/// The centroidal functions ([`crate::lower::named_frames::centroidal`]): `center_of_mass`
+/// (world), `com_jacobian` (3 × `v`), `centroidal_momentum_matrix` (A_G, 6 × `v`, linear
+/// rows first) and `centroidal_drift` (Ȧ_G v).
+pub(super) fn centroidal_items(
+    e: &Emitter,
+    (graph, outs): &(Graph, Vec<Id>),
+    q: &TokenStream,
+    v: &TokenStream,
+    nv: usize,
+) -> Vec<TokenStream> {
+    let ty = &e.ty;
+    let pick = |range: std::ops::Range<usize>| -> Function {
+        let (g, o) = graph.substitute(&outs[range], |_| None);
+        Function {
+            func: Func::Jacobian,
+            doc: String::new(),
+            graph: g,
+            outputs: o,
+        }
+    };
+    let list = |items: Vec<String>| format!("[{}]", items.join(", "));
+    let rows = |x: &[String]| list(x.chunks(nv.max(1)).map(|r| list(r.to_vec())).collect());
+    let flat = |x: &[String]| list(x.to_vec());
+    /// One centroidal function: its name, doc, outputs, whether it takes v, its result type,
+    /// and whether the result is a matrix (rows of `nv`).
+    struct Spec<'a> {
+        name: &'a str,
+        doc: &'a str,
+        outputs: std::ops::Range<usize>,
+        takes_v: bool,
+        ret: TokenStream,
+        matrix: bool,
+    }
+    let specs = [
+        Spec {
+            name: "center_of_mass",
+            doc: " The centre of mass of the moving bodies (world frame).",
+            outputs: 0..3,
+            takes_v: false,
+            ret: quote!([#ty; 3]),
+            matrix: false,
+        },
+        Spec {
+            name: "com_jacobian",
+            doc: " The Jacobian of the centre of mass (3 × NV, world axes).",
+            outputs: 3..3 + 3 * nv,
+            takes_v: false,
+            ret: quote!([[#ty; #v]; 3]),
+            matrix: true,
+        },
+        Spec {
+            name: "centroidal_momentum_matrix",
+            doc: " The centroidal momentum matrix A_G (6 × NV: linear momentum rows, then the \
+                  angular momentum about the centre of mass; world axes).",
+            outputs: 3 + 3 * nv..3 + 9 * nv,
+            takes_v: false,
+            ret: quote!([[#ty; #v]; 6]),
+            matrix: true,
+        },
+        Spec {
+            name: "centroidal_drift",
+            doc: " Ȧ_G v, the rate of the centroidal momentum at v̇ = 0 (linear first).",
+            outputs: 3 + 9 * nv..3 + 9 * nv + 6,
+            takes_v: true,
+            ret: quote!([#ty; 6]),
+            matrix: false,
+        },
+    ];
+    specs
+        .iter()
+        .map(|s| {
+            let f = pick(s.outputs.clone());
+            let layout: &dyn Fn(&[String]) -> String = if s.matrix { &rows } else { &flat };
+            graph_function(e, s.name, s.doc, &f, s.takes_v, &s.ret, q, v, layout)
+        })
+        .collect()
 }

@@ -278,7 +278,17 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
         let values = robot.param_values(&[])?;
         let leaves = crate::lower::Leaves::new(robot, &values, &[])?;
         let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
-        super::floating::frame_items(&e, robot, &fr, &quote!(N), &quote!(N), robot.n())
+        let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
+        let mut items =
+            super::floating::frame_items(&e, robot, &fr, &quote!(N), &quote!(N), robot.n());
+        items.extend(super::floating::centroidal_items(
+            &e,
+            &cg,
+            &quote!(N),
+            &quote!(N),
+            robot.n(),
+        ));
+        items
     };
     Ok(quote! {
         #[doc = #mdoc]

@@ -10,7 +10,9 @@
 use super::floating::{remap_floating, rotation};
 use super::frames::{compose, lower_frame, world, GFrame};
 use super::horner::Leaves;
-use super::rnea::{add, cross, forward_from, lower_v, mv, scale, u_times, zero, V};
+use super::rnea::{
+    add, body_inertials, cross, euler, forward_from, lower_v, mv, scale, u_times, zero, Forward, V,
+};
 use crate::error::Result;
 use crate::ir::graph::{Graph, Id, Input};
 use crate::robot::{JointAxis, JointKind, Robot};
@@ -27,14 +29,29 @@ pub fn per_frame(nv: usize) -> usize {
     12 + 6 * nv + 6
 }
 
-/// The named frames' kinematics of `robot`: one graph, [`per_frame`] outputs per frame.
-///
-/// # Errors
-/// As [`Leaves::lower`], for a constant of the description without a value.
-pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+/// The world kinematics shared by the frames and the centroidal quantities, on one graph
+/// being built (the base's inputs after the joints', see [`finish`]).
+struct Tree {
+    g: Graph,
+    z: Id,
+    floating: bool,
+    base_index: u32,
+    /// World ← base.
+    base: GFrame,
+    /// The base's linear and angular velocity (base frame), zero for a fixed base.
+    bv: V,
+    bw: V,
+    /// World ← frame i (frame 0 the base's, i + 1 link i's).
+    link_world: Vec<GFrame>,
+    /// Joint axes (direction, a point) in the world.
+    axes: Vec<(V, V)>,
+    /// The recursion at v̇ = 0 without gravity (the free-flyer's origin accelerating by ω × v).
+    fw: Forward,
+}
+
+fn tree(leaves: &Leaves, robot: &Robot) -> Result<Tree> {
     let n = robot.n();
     let floating = robot.floating.is_some();
-    let nv = if floating { 6 + n } else { n };
     let base_index = n as u32;
     let mut g = Graph::new();
     let (z, one) = (g.constant(0.0), g.constant(1.0));
@@ -42,8 +59,6 @@ pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> 
         r: [[one, z, z], [z, one, z], [z, z, one]],
         p: [z, z, z],
     };
-    // World ← base: the free-flyer's position and unit quaternion (placeholders after the
-    // joints' inputs while building), or the identity.
     let (base, bv, bw) = if floating {
         let bq = |g: &mut Graph, k: u32| g.input(Input::Q(base_index + k));
         let [x, y, zz, w] = std::array::from_fn(|k| bq(&mut g, 3 + k as u32));
@@ -57,7 +72,6 @@ pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> 
     };
     let w = world(&mut g, leaves, robot)?;
     let link_world: Vec<GFrame> = w.frames.iter().map(|f| compose(&mut g, &base, f)).collect();
-    // Joint axes (direction, a point) in the world.
     let mut axes = Vec::with_capacity(n);
     for j in 0..n {
         let (zz, o) = match robot.links[j].axis() {
@@ -73,73 +87,218 @@ pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> 
         };
         axes.push((zz, o));
     }
-    // The drift's recursion: v̇ = 0, no gravity; the free-flyer's origin accelerates by ω × v.
     let fw = forward_from(&mut g, leaves, robot, |g| {
         let acc = cross(g, bw, bv);
         Ok((bw, zero(g), acc))
     })?;
-    let mut outs = Vec::new();
-    for f in &robot.frames {
-        let pose = lower_frame(&mut g, leaves, &f.pose)?;
-        let body = match f.body {
-            Some(i) => link_world[i + 1],
-            None => link_world[0],
-        };
-        let wf = compose(&mut g, &body, &pose);
-        outs.extend(wf.p);
-        outs.extend(wf.r.iter().flatten());
-        // Columns: the base's six, then the joints'.
-        let mut cols: Vec<[Id; 6]> = Vec::with_capacity(nv);
-        if floating {
-            let d = sub(&mut g, wf.p, base.p);
+    Ok(Tree {
+        g,
+        z,
+        floating,
+        base_index,
+        base,
+        bv,
+        bw,
+        link_world,
+        axes,
+        fw,
+    })
+}
+
+impl Tree {
+    /// The Jacobian columns (v of the point, ω; world axes) of the point `p` (world) fixed to
+    /// `body` (`None`: the base): the base's six, then the joints'.
+    fn columns(&mut self, robot: &Robot, body: Option<usize>, p: V) -> Vec<[Id; 6]> {
+        let (g, z) = (&mut self.g, self.z);
+        let mut cols = Vec::new();
+        if self.floating {
+            let d = sub(g, p, self.base.p);
             for k in 0..3 {
-                let e = [base.r[0][k], base.r[1][k], base.r[2][k]];
+                let e = [self.base.r[0][k], self.base.r[1][k], self.base.r[2][k]];
                 cols.push([e[0], e[1], e[2], z, z, z]);
             }
             for k in 0..3 {
-                let e = [base.r[0][k], base.r[1][k], base.r[2][k]];
-                let v = cross(&mut g, e, d);
+                let e = [self.base.r[0][k], self.base.r[1][k], self.base.r[2][k]];
+                let v = cross(g, e, d);
                 cols.push([v[0], v[1], v[2], e[0], e[1], e[2]]);
             }
         }
-        for (j, &(zz, o)) in axes.iter().enumerate() {
-            let moves = f.body.is_some_and(|i| robot.supports(j, i));
+        for (j, &(zz, o)) in self.axes.iter().enumerate() {
+            let moves = body.is_some_and(|i| robot.supports(j, i));
             cols.push(match robot.links[j].joint {
                 _ if !moves => [z; 6],
                 JointKind::Prismatic => [zz[0], zz[1], zz[2], z, z, z],
                 JointKind::Revolute => {
-                    let d = sub(&mut g, wf.p, o);
-                    let v = cross(&mut g, zz, d);
+                    let d = sub(g, p, o);
+                    let v = cross(g, zz, d);
                     [v[0], v[1], v[2], zz[0], zz[1], zz[2]]
                 }
             });
         }
+        cols
+    }
+
+    /// A body's world frame and its (ω, ω̇, origin acceleration) at v̇ = 0, own frame.
+    fn body(&mut self, body: Option<usize>) -> (GFrame, (V, V, V)) {
+        match body {
+            Some(i) => {
+                let l = &self.fw.links[i];
+                (self.link_world[i + 1], (l.w, l.wd, l.acc))
+            }
+            None => {
+                let acc = cross(&mut self.g, self.bw, self.bv);
+                (self.link_world[0], (self.bw, [self.z; 3], acc))
+            }
+        }
+    }
+
+    /// The graph with v̇ = 0 and, for a floating base, the inputs renumbered.
+    fn finish(self, outs: &[Id]) -> (Graph, Vec<Id>) {
+        let (g, outs) = self
+            .g
+            .substitute(outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+        if self.floating {
+            remap_floating(&g, &outs, self.base_index)
+        } else {
+            (g, outs)
+        }
+    }
+}
+
+/// The named frames' kinematics of `robot`: one graph, [`per_frame`] outputs per frame.
+///
+/// # Errors
+/// As [`Leaves::lower`], for a constant of the description without a value.
+pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+    let mut t = tree(leaves, robot)?;
+    let mut outs = Vec::new();
+    for f in &robot.frames {
+        let pose = lower_frame(&mut t.g, leaves, &f.pose)?;
+        let (body, (om, omd, acc)) = t.body(f.body);
+        let wf = compose(&mut t.g, &body, &pose);
+        outs.extend(wf.p);
+        outs.extend(wf.r.iter().flatten());
+        let cols = t.columns(robot, f.body, wf.p);
         for r in 0..6 {
             outs.extend(cols.iter().map(|c| c[r]));
         }
-        // Drift: the body's ω, ω̇ and origin acceleration (its frame), at the frame's origin.
-        let (om, omd, acc, rot) = match f.body {
-            Some(i) => {
-                let l = &fw.links[i];
-                (l.w, l.wd, l.acc, link_world[i + 1].r)
-            }
-            None => {
-                let acc = cross(&mut g, bw, bv);
-                (bw, [z; 3], acc, link_world[0].r)
-            }
-        };
-        let u = u_times(&mut g, om, omd, pose.p);
-        let a = add(&mut g, acc, u);
-        let lin = mv(&mut g, &rot, a);
-        let ang = mv(&mut g, &rot, omd);
+        // Drift: the body's motion at the frame's origin, world axes.
+        let g = &mut t.g;
+        let u = u_times(g, om, omd, pose.p);
+        let a = add(g, acc, u);
+        let lin = mv(g, &body.r, a);
+        let ang = mv(g, &body.r, omd);
         outs.extend(lin);
         outs.extend(ang);
     }
-    // v̇ = 0.
-    let (g, outs) = g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
-    if floating {
-        Ok(remap_floating(&g, &outs, base_index))
-    } else {
-        Ok((g, outs))
+    Ok(t.finish(&outs))
+}
+
+/// The outputs of [`centroidal`]: the centre of mass c (3), its Jacobian (3 × NV), the
+/// centroidal momentum matrix A_G (6 × NV, linear rows first) and its drift Ȧ_G v (6).
+pub fn centroidal_len(nv: usize) -> usize {
+    3 + 3 * nv + 6 * nv + 6
+}
+
+/// The centroidal quantities of the moving bodies (the free-flyer's root body included; for
+/// a fixed base, as Pinocchio, the links fixed to the world left out), world axes: c, J_c,
+/// A_G (the momenta P = Σ m v_c and L_G = Σ I_c ω + m (c_i − c) × v_c of v) and Ȧ_G v (their
+/// rates at v̇ = 0: Σ F_i and Σ N_i + (O_i − c) × F_i of the Newton–Euler inertial wrenches).
+///
+/// # Errors
+/// As [`Leaves::lower`]; [`crate::Error::Generation`] for a robot without mass.
+pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+    let mut t = tree(leaves, robot)?;
+    let n = robot.n();
+    let nv = if t.floating { 6 + n } else { n };
+    let bodies: Vec<Option<usize>> = robot
+        .floating
+        .as_ref()
+        .map(|_| None)
+        .into_iter()
+        .chain((0..n).map(Some))
+        .collect();
+    let z = t.z;
+    let (mut mass, mut moment) = (z, [z; 3]);
+    let (mut p_cols, mut l_cols) = (vec![[z; 3]; nv], vec![[z; 3]; nv]);
+    let (mut f_sum, mut n_sum) = ([z; 3], [z; 3]);
+    for b in bodies {
+        let inertial = match b {
+            Some(i) => robot.links[i].inertial(),
+            None => robot.floating.as_ref().expect("floating"),
+        };
+        let (m, h, io) = body_inertials(&mut t.g, leaves, inertial)?;
+        let (frame, (om, omd, acc)) = t.body(b);
+        let cols = t.columns(robot, b, frame.p);
+        let g = &mut t.g;
+        let rh = mv(g, &frame.r, h);
+        // I_O in world axes: column i of R I_O Rᵀ is R I_O (row i of R); it is symmetric.
+        let iow: [[Id; 3]; 3] = std::array::from_fn(|i| {
+            let x = mv(g, &io, frame.r[i]);
+            mv(g, &frame.r, x)
+        });
+        mass = g.add(mass, m);
+        let mp = scale(g, frame.p, m);
+        let s = add(g, mp, rh);
+        moment = add(g, moment, s);
+        for (j, c) in cols.iter().enumerate() {
+            let (vo, w) = ([c[0], c[1], c[2]], [c[3], c[4], c[5]]);
+            let mv0 = scale(g, vo, m);
+            let wr = cross(g, w, rh);
+            let pj = add(g, mv0, wr);
+            let iw = mv(g, &iow, w);
+            let rv = cross(g, rh, vo);
+            let lo = add(g, iw, rv);
+            let op = cross(g, frame.p, pj);
+            let lj = add(g, lo, op);
+            p_cols[j] = add(g, p_cols[j], pj);
+            l_cols[j] = add(g, l_cols[j], lj);
+        }
+        // The inertial wrench at v̇ = 0 (own frame), then about the world origin.
+        let ma = scale(g, acc, m);
+        let u = u_times(g, om, omd, h);
+        let f = add(g, ma, u);
+        let ha = cross(g, h, acc);
+        let e = euler(g, om, omd, &io);
+        let nm = add(g, e, ha);
+        let fw = mv(g, &frame.r, f);
+        let nw = mv(g, &frame.r, nm);
+        let arm = cross(g, frame.p, fw);
+        f_sum = add(g, f_sum, fw);
+        let s = add(g, n_sum, nw);
+        n_sum = add(g, s, arm);
     }
+    let g = &mut t.g;
+    let one = g.constant(1.0);
+    let inv = g.div(one, mass);
+    let c = scale(g, moment, inv);
+    let mut outs: Vec<Id> = c.to_vec();
+    for r in 0..3 {
+        for col in &p_cols {
+            outs.push(g.mul(col[r], inv));
+        }
+    }
+    let mut ag_ang = Vec::with_capacity(nv);
+    for j in 0..nv {
+        let cp = cross(g, c, p_cols[j]);
+        ag_ang.push(sub(g, l_cols[j], cp));
+    }
+    for r in 0..3 {
+        outs.extend(p_cols.iter().map(|p| p[r]));
+    }
+    for r in 0..3 {
+        outs.extend(ag_ang.iter().map(|l| l[r]));
+    }
+    let cf = cross(g, c, f_sum);
+    let nc = sub(g, n_sum, cf);
+    outs.extend(f_sum);
+    outs.extend(nc);
+    if robot.links.iter().all(|l| l.mass().is_zero())
+        && robot.floating.as_ref().is_none_or(|b| b.mass().is_zero())
+    {
+        return Err(crate::Error::generation(
+            "the centre of mass of a robot without mass is undefined",
+        ));
+    }
+    Ok(t.finish(&outs))
 }
