@@ -10122,4 +10122,126 @@ pub mod solo12_floating {
     pub fn centroidal_drift(q: &[f64; NQ], qd: &[f64; NV]) -> [f64; 6] {
         centroidal_drift_with(&Trig::new(q), qd)
     }
+    #[inline]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    #[inline]
+    fn sqrt(x: f64) -> f64 {
+        x.sqrt()
+    }
+    #[inline]
+    fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+    #[inline]
+    fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    }
+    /// a ⊗ b for quaternions (x, y, z, w).
+    #[inline]
+    fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [
+            a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
+            a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+            a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
+            a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2],
+        ]
+    }
+    /// The quaternion rotating v: q v q*.
+    #[inline]
+    fn qrot(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+        let u = [q[0], q[1], q[2]];
+        let t = cross3(u, v);
+        let t = [2.0 * t[0], 2.0 * t[1], 2.0 * t[2]];
+        let ut = cross3(u, t);
+        [
+            v[0] + q[3] * t[0] + ut[0],
+            v[1] + q[3] * t[1] + ut[1],
+            v[2] + q[3] * t[2] + ut[2],
+        ]
+    }
+    /// The configuration reached from `q` by moving with `v` for `dt` (Pinocchio's
+    /// `integrate(model, q, v * dt)`): the base by the SE(3) exponential of its body twist,
+    /// the joints by q̇ dt.
+    #[must_use]
+    pub fn integrate(q: &[f64; NQ], v: &[f64; NV], dt: f64) -> [f64; NQ] {
+        let (lin, w) = (
+            [v[0] * dt, v[1] * dt, v[2] * dt],
+            [v[3] * dt, v[4] * dt, v[5] * dt],
+        );
+        let t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+        let t = sqrt(t2);
+        let (s, co) = sin_cos(0.5 * t);
+        let k = if t < 1e-6 { 0.5 - t2 / 48.0 } else { s / t };
+        let qe = [k * w[0], k * w[1], k * w[2], co];
+        let (b, c) = if t < 0.01 {
+            (
+                0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+                1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0,
+            )
+        } else {
+            let (st, ct) = sin_cos(t);
+            ((1.0 - ct) / t2, (t - st) / (t2 * t))
+        };
+        let wl = cross3(w, lin);
+        let wwl = cross3(w, wl);
+        let p = [
+            lin[0] + b * wl[0] + c * wwl[0],
+            lin[1] + b * wl[1] + c * wwl[1],
+            lin[2] + b * wl[2] + c * wwl[2],
+        ];
+        let q0 = [q[3], q[4], q[5], q[6]];
+        let dp = qrot(q0, p);
+        let mut r = qmul(q0, qe);
+        let n = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+        for x in &mut r {
+            *x /= n;
+        }
+        let mut out = *q;
+        for k in 0..3 {
+            out[k] = q[k] + dp[k];
+        }
+        out[3..7].copy_from_slice(&r);
+        for i in 0..N {
+            out[7 + i] = q[7 + i] + v[6 + i] * dt;
+        }
+        out
+    }
+    /// The velocity that moves `q0` to `q1` in unit time (Pinocchio's
+    /// `difference(model, q0, q1)`): the SE(3) logarithm of M0⁻¹ M1 for the base, q1 − q0
+    /// for the joints.
+    #[must_use]
+    pub fn difference(q0: &[f64; NQ], q1: &[f64; NQ]) -> [f64; NV] {
+        let a = [-q0[3], -q0[4], -q0[5], q0[6]];
+        let mut r = qmul(a, [q1[3], q1[4], q1[5], q1[6]]);
+        if r[3] < 0.0 {
+            for x in &mut r {
+                *x = -*x;
+            }
+        }
+        let p = qrot(a, [q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]]);
+        let s = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        let t = 2.0 * atan2(s, r[3]);
+        let k = if s < 1e-6 { 2.0 / r[3] } else { t / s };
+        let w = [k * r[0], k * r[1], k * r[2]];
+        let t2 = t * t;
+        let d = if t < 0.01 {
+            1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+        } else {
+            let (st, ct) = sin_cos(t);
+            (1.0 - t * st / (2.0 * (1.0 - ct))) / t2
+        };
+        let wp = cross3(w, p);
+        let wwp = cross3(w, wp);
+        let mut out = [0.0; NV];
+        for k in 0..3 {
+            out[k] = p[k] - 0.5 * wp[k] + d * wwp[k];
+            out[3 + k] = w[k];
+        }
+        for i in 0..N {
+            out[6 + i] = q1[7 + i] - q0[7 + i];
+        }
+        out
+    }
 }

@@ -161,3 +161,67 @@ fn checked_in_floating_solo_is_the_reference() {
         );
     }
 }
+
+/// The free-flyer's configuration space in the checked-in module: `difference` undoes
+/// `integrate` (and the reverse), at large motions and near zero rotation; the quaternion
+/// stays unit; a pure base translation moves the base by R v dt.
+#[test]
+fn checked_in_floating_solo_integrates_and_differences() {
+    use solo12_floating::{difference, integrate, NQ, NV};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(61);
+    for scale in [1.0, 1e-4, 1e-8, 0.0] {
+        for _ in 0..20 {
+            let mut q: [f64; NQ] = core::array::from_fn(|_| rng.gen_range(-1.0..1.0));
+            let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            q[3..7].iter_mut().for_each(|x| *x /= norm);
+            let v: [f64; NV] = core::array::from_fn(|_| scale * rng.gen_range(-2.0..2.0));
+            let dt = 0.3;
+            let q1 = integrate(&q, &v, dt);
+            let unit = q1[3..7].iter().map(|x| x * x).sum::<f64>();
+            assert!((unit - 1.0).abs() < 1e-14, "{unit}");
+            let d = difference(&q, &q1);
+            let want: Vec<f64> = v.iter().map(|x| x * dt).collect();
+            let err = d
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(err <= 1e-12 * (1.0 + scale), "scale {scale}: {err:e}");
+            let back = integrate(&q, &d, 1.0);
+            let sign = if back[3..7]
+                .iter()
+                .zip(&q1[3..7])
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                < 0.0
+            {
+                -1.0
+            } else {
+                1.0
+            };
+            for k in 0..NQ {
+                let b = if (3..7).contains(&k) {
+                    sign * back[k]
+                } else {
+                    back[k]
+                };
+                assert!(
+                    (b - q1[k]).abs() < 1e-12,
+                    "scale {scale}: q[{k}] {b} vs {}",
+                    q1[k]
+                );
+            }
+        }
+    }
+    // A pure translation of the base turned 90° about z: x in the base is y in the world.
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let mut q = [0.0; NQ];
+    (q[5], q[6]) = (h, h);
+    let mut v = [0.0; NV];
+    v[0] = 1.0;
+    let q1 = integrate(&q, &v, 0.5);
+    assert!(
+        q1[0].abs() < 1e-15 && (q1[1] - 0.5).abs() < 1e-15 && q1[2].abs() < 1e-15,
+        "{q1:?}"
+    );
+}
