@@ -68,7 +68,7 @@ pub enum Setting {
     Root,
     /// [`Config::floating`].
     Floating,
-    /// [`Config::frames`].
+    /// [`Config::frame`].
     Frames,
     /// [`Config::lock`].
     Lock,
