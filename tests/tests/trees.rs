@@ -34,6 +34,28 @@ fn trees() -> Vec<&'static str> {
     t
 }
 
+/// R(q) of the unit quaternion q[3..7] = (qx, qy, qz, qw) of a free-flyer's configuration.
+fn base_rotation(q: &[f64]) -> [[f64; 3]; 3] {
+    let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - z * w),
+            2.0 * (x * z + y * w),
+        ],
+        [
+            2.0 * (x * y + z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - x * w),
+        ],
+        [
+            2.0 * (x * z - y * w),
+            2.0 * (y * z + x * w),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
 fn flat(m: &[Vec<f64>]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
@@ -577,23 +599,7 @@ fn named_frames_of_a_floating_base_follow_its_motion() {
     let integrate = |q: &[f64], v: &[f64], t: f64| -> Vec<f64> {
         let mut out = q.to_vec();
         let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
-        let rot = [
-            [
-                1.0 - 2.0 * (y * y + z * z),
-                2.0 * (x * y - z * w),
-                2.0 * (x * z + y * w),
-            ],
-            [
-                2.0 * (x * y + z * w),
-                1.0 - 2.0 * (x * x + z * z),
-                2.0 * (y * z - x * w),
-            ],
-            [
-                2.0 * (x * z - y * w),
-                2.0 * (y * z + x * w),
-                1.0 - 2.0 * (x * x + y * y),
-            ],
-        ];
+        let rot = base_rotation(q);
         // (For a small t the position's first order suffices: the test differentiates at 0.)
         for i in 0..3 {
             out[i] += t * (0..3).map(|k| rot[i][k] * v[k]).sum::<f64>();
@@ -701,24 +707,7 @@ fn centroidal_momentum_certificates() {
             .map(|i| (0..nv).map(|j| ag[i * nv + j] * a[j]).sum::<f64>() + dag[i])
             .collect();
         let tau = at(&fm.tau, &q, &v);
-        let (qx, qy, qz, qw) = (q[3], q[4], q[5], q[6]);
-        let rot = [
-            [
-                1.0 - 2.0 * (qy * qy + qz * qz),
-                2.0 * (qx * qy - qz * qw),
-                2.0 * (qx * qz + qy * qw),
-            ],
-            [
-                2.0 * (qx * qy + qz * qw),
-                1.0 - 2.0 * (qx * qx + qz * qz),
-                2.0 * (qy * qz - qx * qw),
-            ],
-            [
-                2.0 * (qx * qz - qy * qw),
-                2.0 * (qy * qz + qx * qw),
-                1.0 - 2.0 * (qx * qx + qy * qy),
-            ],
-        ];
+        let rot = base_rotation(&q);
         let rv = |x: &[f64]| -> [f64; 3] {
             std::array::from_fn(|i| (0..3).map(|k| rot[i][k] * x[k]).sum())
         };

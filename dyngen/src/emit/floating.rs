@@ -124,42 +124,26 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             &["qd", "tau"][..],
         ),
     ];
+    let (list, rows) = (
+        |x: &[String]| format!("[{}]", x.join(", ")),
+        |x: &[String]| {
+            let r: Vec<String> = x
+                .chunks(fm.nv)
+                .map(|r| format!("[{}]", r.join(", ")))
+                .collect();
+            format!("[{}]", r.join(", "))
+        },
+    );
     let ty = e.ty.clone();
     let items = fns.iter().map(|(name, doc, f, args)| {
-        let (decl, pass): (Vec<_>, Vec<_>) = args
-            .iter()
-            .map(|a| {
-                let id = format_ident!("{}", a);
-                (quote!(#id: &[#ty; NV]), quote!(#id))
-            })
-            .unzip();
-        let body = e.body(f, &quote!(t: &Trig, #(#decl),*), &quote!(t, #(#pass),*));
-        let ret = match f.func {
-            Func::Inertia => quote!([[#ty; NV]; NV]),
-            _ => quote!([#ty; NV]),
+        let matrix = f.func == Func::Inertia;
+        let ret = match matrix {
+            true => quote!([[#ty; NV]; NV]),
+            false => quote!([#ty; NV]),
         };
-        let (name, with) = (format_ident!("{}", name), format_ident!("{}_with", name));
-        let allow = allow_attribute();
-        let ops = e.ops_doc(f, false);
-        let ops_trig = e.ops_doc(f, true);
-        let doc_with = format!("{doc} With the trig table `t` of `Trig::new`.");
-        quote! {
-            #[doc = #doc_with]
-            #[doc = ""]
-            #[doc = #ops]
-            #allow
-            #[must_use]
-            pub fn #with(t: &Trig, #(#decl),*) -> #ret {
-                #body
-            }
-            #[doc = #doc]
-            #[doc = ""]
-            #[doc = #ops_trig]
-            #[must_use]
-            pub fn #name(q: &[#ty; NQ], #(#decl),*) -> #ret {
-                #with(&Trig::new(q), #(#pass),*)
-            }
-        }
+        let layout: &dyn Fn(&[String]) -> String = if matrix { &rows } else { &list };
+        let nq = quote!(NQ);
+        graph_function(&e, name, doc, f, args, &ret, &nq, &quote!(NV), layout)
     });
     let mut items: Vec<TokenStream> = items.collect();
     if !robot.frames.is_empty() {
@@ -342,34 +326,35 @@ pub(super) fn frame_items(
             };
             list(frames)
         };
-        items.push(graph_function(
-            e, name, doc, f, *takes_v, ret, q, v, &layout,
-        ));
+        let args: &[&str] = if *takes_v { &["qd"] } else { &[] };
+        items.push(graph_function(e, name, doc, f, args, ret, q, v, &layout));
     }
     items
 }
 
 /// A generated function (and its `*_with` form) of the graph `f`, its outputs laid out by
-/// `layout` (their texts in order → the result expression), taking `q: &[T; q]` and, with
-/// `takes_v`, `qd: &[T; v]`.
+/// `layout` (their texts in order → the result expression), taking `q: &[T; q]` and the
+/// arguments `args` (each `&[T; v]`: `qd`, `qdd`, `tau`).
 #[allow(clippy::too_many_arguments)]
 fn graph_function(
     e: &Emitter,
     name: &str,
     doc: &str,
     f: &Function,
-    takes_v: bool,
+    args: &[&str],
     ret: &TokenStream,
     q: &TokenStream,
     v: &TokenStream,
     layout: &dyn Fn(&[String]) -> String,
 ) -> TokenStream {
     let ty = &e.ty;
-    let (decl, pass) = if takes_v {
-        (quote!(qd: &[#ty; #v]), quote!(qd))
-    } else {
-        (quote!(), quote!())
-    };
+    let (decl, pass): (Vec<_>, Vec<_>) = args
+        .iter()
+        .map(|a| {
+            let id = format_ident!("{}", a);
+            (quote!(#id: &[#ty; #v]), quote!(#id))
+        })
+        .unzip();
     let result = |s: &super::Slots| -> TokenStream {
         let texts: Vec<String> = f
             .outputs
@@ -378,7 +363,12 @@ fn graph_function(
             .collect();
         super::text_tokens(&layout(&texts))
     };
-    let body = e.body_with(f, &quote!(t: &Trig, #decl), &quote!(t, #pass), &result);
+    let body = e.body_with(
+        f,
+        &quote!(t: &Trig, #(#decl),*),
+        &quote!(t, #(#pass),*),
+        &result,
+    );
     let (name, with) = (format_ident!("{}", name), format_ident!("{}_with", name));
     let allow = allow_attribute();
     let (ops, ops_trig) = (e.ops_doc(f, false), e.ops_doc(f, true));
@@ -389,15 +379,15 @@ fn graph_function(
         #[doc = #ops]
         #allow
         #[must_use]
-        pub fn #with(t: &Trig, #decl) -> #ret {
+        pub fn #with(t: &Trig, #(#decl),*) -> #ret {
             #body
         }
         #[doc = #doc]
         #[doc = ""]
         #[doc = #ops_trig]
         #[must_use]
-        pub fn #name(q: &[#ty; #q], #decl) -> #ret {
-            #with(&Trig::new(q), #pass)
+        pub fn #name(q: &[#ty; #q], #(#decl),*) -> #ret {
+            #with(&Trig::new(q), #(#pass),*)
         }
     }
 }
@@ -475,7 +465,8 @@ pub(super) fn centroidal_items(
         .map(|s| {
             let f = pick(s.outputs.clone());
             let layout: &dyn Fn(&[String]) -> String = if s.matrix { &rows } else { &flat };
-            graph_function(e, s.name, s.doc, &f, s.takes_v, &s.ret, q, v, layout)
+            let args: &[&str] = if s.takes_v { &["qd"] } else { &[] };
+            graph_function(e, s.name, s.doc, &f, args, &s.ret, q, v, layout)
         })
         .collect()
 }
