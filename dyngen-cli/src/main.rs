@@ -311,21 +311,16 @@ fn fixed_frames(
     } else {
         s.qd.clone()
     };
-    let x = g.eval(&outs, &mut |inp| match inp {
+    let input = |inp| match inp {
         Input::Cos(i) => (s.q[i as usize] + offsets[i as usize]).cos(),
         Input::Sin(i) => (s.q[i as usize] + offsets[i as usize]).sin(),
         Input::Q(k) => s.q[k as usize],
         Input::Qd(k) => qd[k as usize],
         _ => f64::NAN,
-    });
+    };
+    let x = g.eval(&outs, &mut { input });
     let (cg, couts) = dyngen::lower::named_frames::centroidal(&leaves, r)?;
-    let cx = cg.eval(&couts, &mut |inp| match inp {
-        Input::Cos(i) => (s.q[i as usize] + offsets[i as usize]).cos(),
-        Input::Sin(i) => (s.q[i as usize] + offsets[i as usize]).sin(),
-        Input::Q(k) => s.q[k as usize],
-        Input::Qd(k) => qd[k as usize],
-        _ => f64::NAN,
-    });
+    let cx = cg.eval(&couts, &mut { input });
     if x.iter().chain(&cx).any(|v| !v.is_finite()) {
         return Err(Error::Numeric(
             "a frame's placement, Jacobian or drift, or the centre of mass, is not finite at \
