@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""Compares `dyngen eval` with Pinocchio on a URDF tree, fixed or floating (issue 29, item 8).
+
+Needs Pinocchio's Python package (`python3 -m venv V && V/bin/pip install pin numpy`; CI does
+not install it: CI checks against the independent reference of the tests). Prints the largest
+relative error of each quantity at one random state.
+
+usage: V/bin/python scripts/pinocchio_check.py DYNGEN URDF [--floating] [--frames L1,L2,...]
+"""
+import argparse, json, subprocess
+import numpy as np
+import pinocchio as pin
+
+ap = argparse.ArgumentParser()
+ap.add_argument("dyngen")
+ap.add_argument("urdf")
+ap.add_argument("--floating", action="store_true")
+ap.add_argument("--frames", default="")
+ap.add_argument("--seed", type=int, default=1)
+a = ap.parse_args()
+model = (pin.buildModelFromUrdf(a.urdf, pin.JointModelFreeFlyer()) if a.floating
+         else pin.buildModelFromUrdf(a.urdf))
+data = model.createData()
+if any(model.joints[i].nq != model.joints[i].nv for i in range(1, model.njoints)
+       if not (a.floating and i == 1)):
+    raise SystemExit("a joint with nq != nv (a continuous joint as cos/sin): not compared")
+rng = np.random.default_rng(a.seed)
+q = rng.uniform(-1, 1, model.nq)
+if a.floating:
+    q[3:7] /= np.linalg.norm(q[3:7])
+v, acc, tau = (rng.uniform(-1, 1, model.nv) for _ in range(3))
+arg = lambda x: ",".join(repr(float(t)) for t in x)
+cmd = [a.dyngen, "eval", a.urdf, f"--q={arg(q)}", f"--qd={arg(v)}", f"--qdd={arg(acc)}"]
+if a.floating:
+    cmd += ["--floating", f"--tau={arg(tau)}"]
+frames = [f for f in a.frames.split(",") if f]
+if frames:
+    cmd += ["--frames", ",".join(frames)]
+out = subprocess.run(cmd, capture_output=True, text=True)
+if out.returncode:
+    raise SystemExit(out.stderr)
+d = json.loads(out.stdout)
+rel = lambda x, y: float(np.max(np.abs(np.array(x) - y)) / max(1e-12, np.max(np.abs(y))))
+names = list(model.names)[2:] if a.floating else list(model.names)[1:]
+got = d["joints"][1:] if a.floating else d["joints"]
+print("joint order", "same" if names == got else f"differs: {names} vs {got}")
+B = pin.crba(model, data, q)
+B = np.triu(B) + np.triu(B, 1).T
+print("tau", rel(d["tau"], pin.rnea(model, data, q, v, acc)))
+print("B", rel(d["B"], B))
+print("g", rel(d["g"], pin.computeGeneralizedGravity(model, data, q)))
+if a.floating:
+    print("h", rel(d["h"], pin.nonLinearEffects(model, data, q, v)))
+    print("qdd", rel(d["qdd"], pin.aba(model, data, q, v, tau)))
+else:
+    C = pin.computeCoriolisMatrix(model, data, q, v)
+    print("C v", rel(np.array(d["C"]) @ v, C @ v))
+if "com" in d:
+    print("com", rel(d["com"], pin.centerOfMass(model, data, q)))
+    print("Jcom", rel(d["Jcom"], pin.jacobianCenterOfMass(model, data, q)))
+    print("Ag", rel(d["Ag"], pin.ccrba(model, data, q, v)))
+    pin.computeCentroidalMomentumTimeVariation(model, data, q, v, np.zeros(model.nv))
+    print("dAg_v", rel(d["dAg_v"], data.dhg.vector))
+if frames:
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    for f in frames:
+        i = model.getFrameId(f)
+        J = pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED)
+        drift = pin.getFrameClassicalAcceleration(model, data, i, pin.LOCAL_WORLD_ALIGNED).vector
+        x = d["frames"][f]
+        print(f, "pose", rel(x["pose"], data.oMf[i].homogeneous), "J", rel(x["J"], J),
+              "drift", rel(x["Jdot_qd"], drift))
