@@ -300,6 +300,13 @@ fn fixed_frames(
     s: &State,
 ) -> Result<serde_json::Value, Error> {
     use dyngen::ir::graph::Input;
+    if !r.coupled().is_empty() {
+        return Err(Error::Request(
+            "`--frames` on a robot with coupled (mimic) joints is not done yet: lock the \
+             followers with `--lock JOINT=VALUE`"
+                .into(),
+        ));
+    }
     let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
     let (g, outs) = dyngen::lower::named_frames::named_frames(&leaves, r)?;
     let n = r.n();
