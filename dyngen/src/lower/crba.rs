@@ -8,7 +8,7 @@
 //! exactly as polynomials before they reach the graph.
 
 use super::horner::Leaves;
-use super::rnea::{add, cross, dot, lower_v, mv, scale, M, V};
+use super::rnea::{add, cross, dot, lower_v, mv, scale, sub, M, V};
 use crate::error::Result;
 use crate::ir::graph::{Graph, Id};
 use crate::model::kinematics::{dh_transform, dot as pdot};
@@ -22,10 +22,6 @@ struct Body {
     m: Id,
     h: V,
     i: M,
-}
-
-fn sub(g: &mut Graph, a: V, b: V) -> V {
-    [g.sub(a[0], b[0]), g.sub(a[1], b[1]), g.sub(a[2], b[2])]
 }
 
 /// `R I Rᵀ` for symmetric `I`, computing only the upper triangle.
@@ -97,7 +93,7 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
         let l = &robot.links[i];
         let (m, h, io) = super::rnea::link_inertials(g, leaves, l)?;
         let mut body = Body { m, h, i: io };
-        for ch in (i + 1..n).filter(|&ch| robot.links[ch].parent == Some(i)) {
+        for ch in robot.children(Some(i)) {
             let c = comp[ch].expect("children first");
             // C_ch moved into frame i: rotate by R, shift the origin by −p.
             let (r, p, s) = (&rot[ch], pos[ch], &shift[ch]);

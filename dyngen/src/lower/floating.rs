@@ -14,7 +14,8 @@
 use super::derivatives::Ldlt;
 use super::horner::Leaves;
 use super::rnea::{
-    add, backward, body_inertials, cross, euler, forward_from, lower_v, scale, u_times, V,
+    add, add_child, backward, body_inertials, cross, forward_from, inertial_wrench, lower_v, scale,
+    V,
 };
 use crate::error::{Error, Result};
 use crate::ir::graph::{Graph, Id, Input};
@@ -191,19 +192,12 @@ fn inverse_dynamics(
     } = backward(&mut g, leaves, robot, &fw, friction)?;
     // The base body's own wrench, then its children's.
     let (m, h, io) = body_inertials(&mut g, leaves, body)?;
-    let ma = scale(&mut g, acc, m);
-    let u = u_times(&mut g, w, wd, h);
-    let mut force = add(&mut g, ma, u);
-    let ha = cross(&mut g, h, acc);
-    let e = euler(&mut g, w, wd, &io);
-    let mut moment = add(&mut g, e, ha);
-    for c in (0..robot.n()).filter(|&c| robot.links[c].parent.is_none()) {
-        let (fr, nr) = sent[c].expect("every link sends its wrench");
-        let arm = cross(&mut g, fw.pos[c], fr);
-        force = add(&mut g, force, fr);
-        let s = add(&mut g, moment, nr);
-        moment = add(&mut g, s, arm);
+    let mut wrench = inertial_wrench(&mut g, (m, h, &io), (w, wd, acc));
+    for c in robot.children(None) {
+        let sent = sent[c].expect("every link sends its wrench");
+        wrench = add_child(&mut g, wrench, fw.pos[c], sent);
     }
+    let (force, moment) = wrench;
     let outs: Vec<Id> = force.into_iter().chain(moment).chain(tau).collect();
     Ok(remap_floating(&g, &outs, n))
 }

@@ -11,18 +11,12 @@ use super::floating::{remap_floating, rotation};
 use super::frames::{compose, lower_frame, world, GFrame};
 use super::horner::Leaves;
 use super::rnea::{
-    add, body_inertials, cross, euler, forward_from, lower_v, mv, scale, u_times, zero, Forward, V,
+    add, body_inertials, cross, forward_from, inertial_wrench, lower_v, mv, scale, sub, u_times,
+    zero, Forward, V,
 };
 use crate::error::Result;
 use crate::ir::graph::{Graph, Id, Input};
 use crate::robot::{JointAxis, JointKind, Robot};
-
-/// a − b.
-fn sub(g: &mut Graph, a: V, b: V) -> V {
-    let m1 = g.constant(-1.0);
-    let nb = scale(g, b, m1);
-    add(g, a, nb)
-}
 
 /// The outputs per frame, in order: p (3), R row-major (9), J row-major (6 × NV), J̇ v (6).
 pub fn per_frame(nv: usize) -> usize {
@@ -255,12 +249,7 @@ pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
             l_cols[j] = add(g, l_cols[j], lj);
         }
         // The inertial wrench at v̇ = 0 (own frame), then about the world origin.
-        let ma = scale(g, acc, m);
-        let u = u_times(g, om, omd, h);
-        let f = add(g, ma, u);
-        let ha = cross(g, h, acc);
-        let e = euler(g, om, omd, &io);
-        let nm = add(g, e, ha);
+        let (f, nm) = inertial_wrench(g, (m, h, &io), (om, omd, acc));
         let fw = mv(g, &frame.r, f);
         let nw = mv(g, &frame.r, nm);
         let arm = cross(g, frame.p, fw);

@@ -25,6 +25,10 @@ pub(super) fn add(g: &mut Graph, a: V, b: V) -> V {
     [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
 }
 
+pub(super) fn sub(g: &mut Graph, a: V, b: V) -> V {
+    [g.sub(a[0], b[0]), g.sub(a[1], b[1]), g.sub(a[2], b[2])]
+}
+
 pub(super) fn scale(g: &mut Graph, a: V, s: Id) -> V {
     [g.mul(a[0], s), g.mul(a[1], s), g.mul(a[2], s)]
 }
@@ -369,6 +373,31 @@ pub fn newton_euler(
     Ok(backward(g, leaves, robot, &fw, terms.friction)?.tau)
 }
 
+/// A body's inertial wrench about its frame's origin, its frame's axes, from its m, h = m·r,
+/// I_O and its ω, ω̇ and origin acceleration p̈: F = m p̈ + ω̇ × h + ω × (ω × h),
+/// N = I_O ω̇ + ω × (I_O ω) + h × p̈.
+pub(super) fn inertial_wrench(
+    g: &mut Graph,
+    (m, h, io): (Id, V, &M),
+    (w, wd, acc): (V, V, V),
+) -> (V, V) {
+    let ma = scale(g, acc, m);
+    let u = u_times(g, w, wd, h);
+    let force = add(g, ma, u);
+    let ha = cross(g, h, acc);
+    let s = euler(g, w, wd, io);
+    (force, add(g, s, ha))
+}
+
+/// The wrench (f, n about the origin) with a child's (R f_c, R n_c), sent from its origin at
+/// `p`, added: (f + R f_c, n + R n_c + p × R f_c).
+pub(super) fn add_child(g: &mut Graph, (f, n): (V, V), p: V, (fr, nr): (V, V)) -> (V, V) {
+    let arm = cross(g, p, fr);
+    let f = add(g, f, fr);
+    let s = add(g, n, nr);
+    (f, add(g, s, arm))
+}
+
 /// What the backward recursion gives: the joint torques and, per link, the force and moment
 /// it exerts on its parent (R_i f_i, R_i n_i), in the parent's frame (frame 0 for a link
 /// hanging from the base).
@@ -401,21 +430,11 @@ pub(super) fn backward(
         let l = &robot.links[i];
         let k = &links[i];
         let (m, h, io) = link_inertials(g, leaves, l)?;
-        // F = m p̈ + ω̇ × h + ω × (ω × h);  N = I ω̇ + ω × (I ω) + h × p̈.
-        let ma = scale(g, k.acc, m);
-        let u = u_times(g, k.w, k.wd, h);
-        let force = add(g, ma, u);
-        let ha = cross(g, h, k.acc);
-        let s = euler(g, k.w, k.wd, &io);
-        let moment = add(g, s, ha);
-        let (mut fi, mut ni) = (force, moment);
-        for c in (i + 1..n).filter(|&c| robot.links[c].parent == Some(i)) {
-            let (fr, nr) = sent[c].expect("children first");
-            let arm = cross(g, pos[c], fr);
-            fi = add(g, fi, fr);
-            let s = add(g, ni, nr);
-            ni = add(g, s, arm);
+        let mut wrench = inertial_wrench(g, (m, h, &io), (k.w, k.wd, k.acc));
+        for c in robot.children(Some(i)) {
+            wrench = add_child(g, wrench, pos[c], sent[c].expect("children first"));
         }
+        let (fi, ni) = wrench;
         let mut t = match l.joint {
             JointKind::Revolute => {
                 // Moment about the axis point A: n_A = n_O + r_AO × f.

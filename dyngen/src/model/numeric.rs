@@ -383,10 +383,7 @@ impl<'a> Evaluator<'a> {
             }
         };
         e.check_finite(&state)?;
-        Ok(Evaluation {
-            joints: robot.joint_names(),
-            ..e
-        })
+        Ok(e)
     }
 }
 
@@ -433,7 +430,7 @@ fn closed_evaluation(
     let pi = bind.eval_vec(&reg.pi())?;
     let pib = base.values_f64(&pi, &mut |v| rbind.value(v));
     Ok(Evaluation {
-        joints: Vec::new(),
+        joints: robot.joint_names(),
         b,
         c,
         g,
@@ -485,7 +482,7 @@ fn recursive_evaluation(
         .collect();
     let pib = base.values_f64(&pi, &mut |_| f64::NAN);
     Ok(Evaluation {
-        joints: Vec::new(),
+        joints: robot.joint_names(),
         b: fm(&m.b),
         c: fm(&m.c),
         g: f(&m.g),

@@ -553,6 +553,12 @@ impl Robot {
         path
     }
 
+    /// The links that hang from `parent` (`None`: from the base), in order.
+    pub fn children(&self, parent: Option<usize>) -> impl Iterator<Item = usize> + '_ {
+        let from = parent.map_or(0, |p| p + 1);
+        (from..self.n()).filter(move |&c| self.links[c].parent == parent)
+    }
+
     /// Whether joint `j` moves link `i`: `j` is `i` or a link it hangs from.
     pub fn supports(&self, j: usize, i: usize) -> bool {
         let mut x = Some(i);

@@ -424,16 +424,17 @@ fn chain(rd: &Reader, tree: &Tree, opts: &Config) -> R<(usize, Vec<usize>, usize
             }
         }
     }
+    // A tree without a tip is modelled whole (no tool frame); a chain as far as it goes.
+    let whole = opts.tip.is_none() && tree.branches(root);
     let path = match &opts.tip {
         Some(t) => {
             let tip = tree.link(file, t, "tip")?;
             tree.path(file, rd.face, root, tip)?
         }
-        // A tree without a tip is modelled whole; a chain as far as it goes.
-        None if tree.branches(root) => tree.depth_first(root),
+        None if whole => tree.depth_first(root),
         None => tree.unique_path(rd, root)?,
     };
-    let tip = match opts.tip.is_none() && tree.branches(root) {
+    let tip = match whole {
         true => root,
         false => path.last().map_or(root, |&j| joints[j].child),
     };
