@@ -299,7 +299,7 @@ fn fixed_frames(
     params: &std::collections::HashMap<dyngen::Var, f64>,
     s: &State,
 ) -> Result<serde_json::Value, Error> {
-    use dyngen::ir::graph::Input;
+    use dyngen::ir::{eval_graph, EvalInput};
     if !r.coupled().is_empty() {
         return Err(Error::Request(
             "`--frames` on a robot with coupled (mimic) joints is not done yet: lock the \
@@ -318,16 +318,14 @@ fn fixed_frames(
     } else {
         s.qd.clone()
     };
-    let input = |inp| match inp {
-        Input::Cos(i) => (s.q[i as usize] + offsets[i as usize]).cos(),
-        Input::Sin(i) => (s.q[i as usize] + offsets[i as usize]).sin(),
-        Input::Q(k) => s.q[k as usize],
-        Input::Qd(k) => qd[k as usize],
-        _ => f64::NAN,
+    let input = EvalInput {
+        q: &s.q,
+        qd: &qd,
+        ..EvalInput::default()
     };
-    let x = g.eval(&outs, &mut { input });
+    let x = eval_graph(&g, &outs, &offsets, 0, &input);
     let (cg, couts) = dyngen::lower::named_frames::centroidal(&leaves, r)?;
-    let cx = cg.eval(&couts, &mut { input });
+    let cx = eval_graph(&cg, &couts, &offsets, 0, &input);
     if x.iter().chain(&cx).any(|v| !v.is_finite()) {
         return Err(Error::Numeric(
             "a frame's placement, Jacobian or drift, or the centre of mass, is not finite at \
@@ -355,7 +353,8 @@ fn eval_floating(
     tau: Option<Vec<f64>>,
     friction: bool,
 ) -> Result<String, Error> {
-    use dyngen::ir::graph::{Graph, Id, Input};
+    use dyngen::ir::graph::{Graph, Id};
+    use dyngen::ir::{eval_graph, EvalInput};
     let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
     let rigid = r.rigid();
     let fm =
@@ -397,16 +396,14 @@ fn eval_floating(
         .map(|i| dyngen::lower::offset_value(r, i, params))
         .collect::<dyngen::Result<_>>()?;
     let eval = |(g, outs): &(Graph, Vec<Id>), tau: &[f64]| {
-        g.eval(outs, &mut |inp| match inp {
-            Input::Cos(i) => (q[7 + i as usize] + offsets[i as usize]).cos(),
-            Input::Sin(i) => (q[7 + i as usize] + offsets[i as usize]).sin(),
-            Input::Q(k) => q[k as usize],
-            Input::Qd(k) => v[k as usize],
-            Input::Qdd(k) => a[k as usize],
-            Input::Sgn(k) => v[k as usize].signum(),
-            Input::Tau(k) => tau.get(k as usize).copied().unwrap_or(0.0),
-            _ => f64::NAN,
-        })
+        let x = EvalInput {
+            q: &q,
+            qd: &v,
+            qdd: &a,
+            tau,
+            ..EvalInput::default()
+        };
+        eval_graph(g, outs, &offsets, 7, &x)
     };
     let rows = |x: Vec<f64>| x.chunks(nv).map(<[f64]>::to_vec).collect::<Vec<_>>();
     let mut joints = vec!["root_joint".to_string()];

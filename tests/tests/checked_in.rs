@@ -105,13 +105,16 @@ fn checked_in_floating_solo_is_the_reference() {
             1e-8,
         );
         // The feet: the emitted frame functions are the named-frame graph's values.
-        let graph = frames.0.eval(&frames.1, &mut |inp| match inp {
-            dyngen::ir::graph::Input::Cos(i) => q[7 + i as usize].cos(),
-            dyngen::ir::graph::Input::Sin(i) => q[7 + i as usize].sin(),
-            dyngen::ir::graph::Input::Q(k) => q[k as usize],
-            dyngen::ir::graph::Input::Qd(k) => qd[k as usize],
-            other => panic!("unexpected input {other:?}"),
-        });
+        let state = dyngen::ir::EvalInput {
+            q: &q,
+            qd: &qd,
+            ..Default::default()
+        };
+        let no_offsets = [0.0; solo12_floating::N];
+        let at = |(g, o): &(dyngen::ir::graph::Graph, Vec<dyngen::ir::graph::Id>)| {
+            dyngen::ir::eval_graph(g, o, &no_offsets, 7, &state)
+        };
+        let graph = at(&frames);
         let per = dyngen::lower::named_frames::per_frame(NV);
         let (pl, jac, dr) = (
             solo12_floating::frame_placements(&q),
@@ -132,13 +135,7 @@ fn checked_in_floating_solo_is_the_reference() {
             assert_close("frame drift", &dr[k], &o[12 + 6 * NV..], 1e-12);
         }
         // The centroidal functions are the centroidal graph's values.
-        let cx = centroidal.0.eval(&centroidal.1, &mut |inp| match inp {
-            dyngen::ir::graph::Input::Cos(i) => q[7 + i as usize].cos(),
-            dyngen::ir::graph::Input::Sin(i) => q[7 + i as usize].sin(),
-            dyngen::ir::graph::Input::Q(k) => q[k as usize],
-            dyngen::ir::graph::Input::Qd(k) => qd[k as usize],
-            other => panic!("unexpected input {other:?}"),
-        });
+        let cx = at(&centroidal);
         let flat = |m: &[[f64; NV]]| m.iter().flatten().copied().collect::<Vec<f64>>();
         assert_close("com", &solo12_floating::center_of_mass(&q), &cx[..3], 1e-12);
         assert_close(

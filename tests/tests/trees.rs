@@ -6,7 +6,7 @@
 //! reads the file on its own) at random states; entries of B between joints on different
 //! branches are zero by construction.
 
-use dyngen::ir::graph::{Graph, Input};
+use dyngen::ir::graph::{Graph, Id, Input};
 use dyngen::lower::rnea::{newton_euler, Terms};
 use dyngen::lower::Leaves;
 use dyngen::model::numeric::{Evaluator, State};
@@ -422,18 +422,7 @@ fn a_floating_tree_agrees_with_the_reference() {
         };
         let (v, a) = (vv(), vv());
         let want = rf.rnea_floating(&q, &v, &a);
-        let eval = |(g, outs): &(Graph, Vec<dyngen::ir::graph::Id>), tau: &[f64]| {
-            g.eval(outs, &mut |inp| match inp {
-                Input::Cos(i) => q[7 + i as usize].cos(),
-                Input::Sin(i) => q[7 + i as usize].sin(),
-                Input::Q(k) => q[k as usize],
-                Input::Qd(k) => v[k as usize],
-                Input::Qdd(k) => a[k as usize],
-                Input::Sgn(k) => v[k as usize].signum(),
-                Input::Tau(k) => tau[k as usize],
-                other => panic!("unexpected input {other:?}"),
-            })
-        };
+        let eval = |fr: &(Graph, Vec<Id>), tau: &[f64]| state_eval(fr, 7, &q, &v, &a, tau);
         let tau = eval(&fm.tau, &[]);
         assert_close("floating τ", &tau, &want, 1e-9);
         let b = eval(&fm.inertia, &[]);
@@ -493,21 +482,30 @@ fn the_macro_expands_a_floating_base() {
     assert!(text.contains("pub const NV : usize = 6 + N"), "{text}");
 }
 
-/// Evaluates the named frames' graph at (q, v) in the layout of `robot` (floating: q of NQ).
-fn frames_at(
-    robot: &Robot,
-    fr: &(Graph, Vec<dyngen::ir::graph::Id>),
+/// A graph's outputs at (q, v, a, τ), joint i's angle `q[first + i]` (7 for a free-flyer's
+/// configuration; the URDF files have no joint offsets).
+fn state_eval(
+    (g, outs): &(Graph, Vec<Id>),
+    first: usize,
     q: &[f64],
     v: &[f64],
+    a: &[f64],
+    tau: &[f64],
 ) -> Vec<f64> {
-    let j0 = if robot.floating().is_some() { 7 } else { 0 };
-    fr.0.eval(&fr.1, &mut |inp| match inp {
-        Input::Cos(i) => q[j0 + i as usize].cos(),
-        Input::Sin(i) => q[j0 + i as usize].sin(),
-        Input::Q(k) => q[k as usize],
-        Input::Qd(k) => v[k as usize],
-        other => panic!("unexpected input {other:?}"),
-    })
+    let x = dyngen::ir::EvalInput {
+        q,
+        qd: v,
+        qdd: a,
+        tau,
+        ..Default::default()
+    };
+    dyngen::ir::eval_graph(g, outs, &vec![0.0; q.len()], first, &x)
+}
+
+/// The named frames' graph at (q, v) in the layout of `robot` (floating: q of NQ).
+fn frames_at(robot: &Robot, fr: &(Graph, Vec<Id>), q: &[f64], v: &[f64]) -> Vec<f64> {
+    let first = if robot.floating().is_some() { 7 } else { 0 };
+    state_eval(fr, first, q, v, &[], &[])
 }
 
 /// Named frames on a fixed tree (item 5): each foot's placement and Jacobian (world-aligned,
@@ -680,17 +678,7 @@ fn centroidal_momentum_certificates() {
                 .collect::<Vec<f64>>()
         };
         let (v, a) = (vv(), vv());
-        let at = |(g, outs): &(Graph, Vec<dyngen::ir::graph::Id>), q: &[f64], v: &[f64]| {
-            g.eval(outs, &mut |inp| match inp {
-                Input::Cos(i) => q[7 + i as usize].cos(),
-                Input::Sin(i) => q[7 + i as usize].sin(),
-                Input::Q(k) => q[k as usize],
-                Input::Qd(k) => v[k as usize],
-                Input::Qdd(k) => a[k as usize],
-                Input::Sgn(k) => v[k as usize].signum(),
-                other => panic!("unexpected input {other:?}"),
-            })
-        };
+        let at = |fr: &(Graph, Vec<Id>), q: &[f64], v: &[f64]| state_eval(fr, 7, q, v, &a, &[]);
         let x = at(&cg, &q, &v);
         let (c, jc, ag, dag) = (
             &x[..3],

@@ -99,28 +99,42 @@ impl Function {
     /// Evaluates the graph in f64 for the given state (`q`, `qd`, `qdd`, `tau`, `pi` as
     /// needed; missing ones read as 0), parameter field values and joint offsets.
     pub fn eval(&self, lowered: &Lowered, x: &EvalInput<'_>) -> Vec<f64> {
-        let at = |v: &[f64], i: u32| v.get(i as usize).copied().unwrap_or(0.0);
-        self.graph.eval(&self.outputs, &mut |inp| match inp {
-            Input::Cos(i) => (at(x.q, i) + lowered.offsets[i as usize]).cos(),
-            Input::Sin(i) => (at(x.q, i) + lowered.offsets[i as usize]).sin(),
-            Input::Q(i) => at(x.q, i),
-            Input::Qd(i) => at(x.qd, i),
-            Input::Qdd(i) => at(x.qdd, i),
-            Input::Sgn(i) => {
-                let v = at(x.qd, i);
-                if v > 0.0 {
-                    1.0
-                } else if v < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }
-            Input::Tau(i) => at(x.tau, i),
-            Input::Pi(i) => at(x.pi, i),
-            Input::Param(i) => at(x.params, i),
-        })
+        eval_graph(&self.graph, &self.outputs, &lowered.offsets, 0, x)
     }
+}
+
+/// Evaluates `outputs` of `graph` in f64 at the state `x` (missing entries read as 0), joint
+/// i's angle being `q[first_joint + i]` plus `offsets[i]` (`first_joint` is 7 for a
+/// free-flyer's configuration, 0 otherwise).
+pub fn eval_graph(
+    graph: &Graph,
+    outputs: &[Id],
+    offsets: &[f64],
+    first_joint: usize,
+    x: &EvalInput<'_>,
+) -> Vec<f64> {
+    let at = |v: &[f64], i: u32| v.get(i as usize).copied().unwrap_or(0.0);
+    let angle = |i: u32| at(x.q, (first_joint + i as usize) as u32) + offsets[i as usize];
+    graph.eval(outputs, &mut |inp| match inp {
+        Input::Cos(i) => angle(i).cos(),
+        Input::Sin(i) => angle(i).sin(),
+        Input::Q(i) => at(x.q, i),
+        Input::Qd(i) => at(x.qd, i),
+        Input::Qdd(i) => at(x.qdd, i),
+        Input::Sgn(i) => {
+            let v = at(x.qd, i);
+            if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        }
+        Input::Tau(i) => at(x.tau, i),
+        Input::Pi(i) => at(x.pi, i),
+        Input::Param(i) => at(x.params, i),
+    })
 }
 
 /// Inputs for [`Function::eval`].
