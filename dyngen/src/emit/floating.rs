@@ -154,32 +154,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     items.extend(centroidal_items(&e, &cg, &quote!(NQ), &quote!(NV), fm.nv));
     items.push(configuration_space(&e, opts.math));
     // The trig table: the joint angles are q[7 + i].
-    let mut lets = Vec::new();
-    let (mut c, mut s) = (Vec::new(), Vec::new());
-    for (i, r) in lowered.revolute.iter().enumerate() {
-        if !*r {
-            c.push(e.lit(1.0));
-            s.push(e.lit(0.0));
-            continue;
-        }
-        let k = Literal::usize_unsuffixed(7 + i);
-        let off = offsets[i];
-        let arg = if off == 0.0 {
-            quote!(q[#k])
-        } else {
-            let o = e.lit(off);
-            quote!((q[#k] + #o))
-        };
-        let call = match (opts.math, opts.scalar) {
-            (crate::codegen::Math::Std, _) => quote!(#arg.sin_cos()),
-            (_, Scalar::F32) => quote!(::libm::sincosf(#arg)),
-            _ => quote!(::libm::sincos(#arg)),
-        };
-        let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
-        lets.push(quote!(let (#si, #ci) = #call;));
-        c.push(quote!(#ci));
-        s.push(quote!(#si));
-    }
+    let (lets, c, s) = e.trig_lets(7);
     let joints = robot.joint_names();
     let nlit = Literal::usize_unsuffixed(n);
     let source = if opts.source.is_empty() {

@@ -569,40 +569,7 @@ impl Emitter<'_> {
     fn trig(&self) -> TokenStream {
         let ty = &self.ty;
         let lw = self.lowered;
-        // One sin_cos per revolute joint (f64::sin_cos, or libm's sincos/sincosf).
-        let mut lets = Vec::new();
-        let (mut c, mut s) = (Vec::new(), Vec::new());
-        for (i, r) in lw.revolute.iter().enumerate() {
-            if !*r {
-                c.push(self.lit(1.0));
-                s.push(self.lit(0.0));
-                continue;
-            }
-            let k = Literal::usize_unsuffixed(i);
-            let off = lw.offsets[i];
-            // θ_i = q_i + offset_i, parenthesised only as a method receiver (a function
-            // argument in parentheses is clippy::double_parens in build.rs/CLI output).
-            let arg = if off == 0.0 {
-                quote!(q[#k])
-            } else if off < 0.0 {
-                let o = self.lit(-off);
-                quote!(q[#k] - #o)
-            } else {
-                let o = self.lit(off);
-                quote!(q[#k] + #o)
-            };
-            let method = self.math == Math::Std || self.generic();
-            let call = match self.scalar {
-                _ if method && off == 0.0 => quote!(#arg.sin_cos()),
-                _ if method => quote!((#arg).sin_cos()),
-                Scalar::F32 => quote!(::libm::sincosf(#arg)),
-                Scalar::F64 | Scalar::Generic => quote!(::libm::sincos(#arg)),
-            };
-            let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
-            lets.push(quote!(let (#si, #ci) = #call;));
-            c.push(quote!(#ci));
-            s.push(quote!(#si));
-        }
+        let (lets, c, s) = self.trig_lets(0);
         let doc = format!(
             " Joint positions with the cosines and sines of the joint angles θ_i = q_i + offset_i \
              ({} sin_cos; entries of prismatic joints are 1 and 0), computed once and shared \
@@ -639,6 +606,47 @@ impl Emitter<'_> {
                 }
             }
         }
+    }
+
+    /// The `let (s_i, c_i) = sin_cos(q[first + i] + offset_i)` of every revolute joint (one
+    /// `sin_cos` each: f64::sin_cos, or libm's sincos/sincosf), with the cos and sin entries
+    /// of the table (1 and 0 for prismatic joints); `first` is 7 for a free-flyer's q.
+    fn trig_lets(&self, first: usize) -> (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>) {
+        let lw = self.lowered;
+        let mut lets = Vec::new();
+        let (mut c, mut s) = (Vec::new(), Vec::new());
+        for (i, r) in lw.revolute.iter().enumerate() {
+            if !*r {
+                c.push(self.lit(1.0));
+                s.push(self.lit(0.0));
+                continue;
+            }
+            let k = Literal::usize_unsuffixed(first + i);
+            let off = lw.offsets[i];
+            // θ_i = q_i + offset_i, parenthesised only as a method receiver (a function
+            // argument in parentheses is clippy::double_parens in build.rs/CLI output).
+            let arg = if off == 0.0 {
+                quote!(q[#k])
+            } else if off < 0.0 {
+                let o = self.lit(-off);
+                quote!(q[#k] - #o)
+            } else {
+                let o = self.lit(off);
+                quote!(q[#k] + #o)
+            };
+            let method = self.math == Math::Std || self.generic();
+            let call = match self.scalar {
+                _ if method && off == 0.0 => quote!(#arg.sin_cos()),
+                _ if method => quote!((#arg).sin_cos()),
+                Scalar::F32 => quote!(::libm::sincosf(#arg)),
+                Scalar::F64 | Scalar::Generic => quote!(::libm::sincos(#arg)),
+            };
+            let (si, ci) = (format_ident!("s{}", i), format_ident!("c{}", i));
+            lets.push(quote!(let (#si, #ci) = #call;));
+            c.push(quote!(#ci));
+            s.push(quote!(#si));
+        }
+        (lets, c, s)
     }
 
     fn values(&self, f: &Function, cname: &str, doc: &str, names: &[String]) -> TokenStream {
