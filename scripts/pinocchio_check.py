@@ -3,7 +3,8 @@
 
 Needs Pinocchio's Python package (`python3 -m venv V && V/bin/pip install pin numpy`; CI does
 not install it: CI checks against the independent reference of the tests). Prints the largest
-relative error of each quantity at one random state.
+relative error of each quantity at one random state (the derivatives with `--derivatives`, the
+forward dynamics at a random `--tau`).
 
 usage: V/bin/python scripts/pinocchio_check.py DYNGEN URDF [--floating] [--frames L1,L2,...]
 """
@@ -30,9 +31,10 @@ if a.floating:
     q[3:7] /= np.linalg.norm(q[3:7])
 v, acc, tau = (rng.uniform(-1, 1, model.nv) for _ in range(3))
 arg = lambda x: ",".join(repr(float(t)) for t in x)
-cmd = [a.dyngen, "eval", a.urdf, f"--q={arg(q)}", f"--qd={arg(v)}", f"--qdd={arg(acc)}"]
+cmd = [a.dyngen, "eval", a.urdf, f"--q={arg(q)}", f"--qd={arg(v)}", f"--qdd={arg(acc)}",
+       f"--tau={arg(tau)}", "--derivatives"]
 if a.floating:
-    cmd += ["--floating", f"--tau={arg(tau)}"]
+    cmd += ["--floating"]
 frames = [f for f in a.frames.split(",") if f]
 if frames:
     cmd += ["--frames", ",".join(frames)]
@@ -51,10 +53,12 @@ print("B", rel(d["B"], B))
 print("g", rel(d["g"], pin.computeGeneralizedGravity(model, data, q)))
 if a.floating:
     print("h", rel(d["h"], pin.nonLinearEffects(model, data, q, v)))
-    print("qdd", rel(d["qdd"], pin.aba(model, data, q, v, tau)))
-else:
-    C = pin.computeCoriolisMatrix(model, data, q, v)
-    print("C v", rel(np.array(d["C"]) @ v, C @ v))
+print("C", rel(d["C"], pin.computeCoriolisMatrix(model, data, q, v)))
+print("qdd", rel(d["qdd"], pin.aba(model, data, q, v, tau)))
+dq, dv, _ = pin.computeRNEADerivatives(model, data, q, v, acc)
+print("dtau_dq", rel(d["dtau_dq"], dq), "dtau_dqd", rel(d["dtau_dqd"], dv))
+fq, fv, _ = pin.computeABADerivatives(model, data, q, v, tau)
+print("dqdd_dq", rel(d["dqdd_dq"], fq), "dqdd_dqd", rel(d["dqdd_dqd"], fv))
 if "com" in d:
     print("com", rel(d["com"], pin.centerOfMass(model, data, q)))
     print("Jcom", rel(d["Jcom"], pin.jacobianCenterOfMass(model, data, q)))

@@ -55,6 +55,7 @@ pub struct EvalArgs {
     pub tau: Option<Vec<f64>>,
     pub states: Option<PathBuf>,
     pub friction: bool,
+    pub derivatives: bool,
     pub set: Vec<String>,
 }
 
@@ -140,6 +141,7 @@ impl Cli {
                 tau: floats(sub, "tau"),
                 states: sub.get_one::<PathBuf>("states").cloned(),
                 friction: sub.get_flag("friction"),
+                derivatives: sub.get_flag("derivatives"),
                 set: texts(sub, "set"),
             }),
             "identify" => Cmd::Identify(IdentifyArgs {
@@ -446,7 +448,7 @@ fn eval() -> Command {
         .arg(numbers("qdd", "Joint accelerations (default zero)"))
         .arg(numbers(
             "tau",
-            "Floating base: joint torques (the base wrench first) for the forward dynamics qdd",
+            "Generalized forces for the forward dynamics qdd (a floating base's wrench first)",
         ))
         .arg(
             long(
@@ -460,6 +462,14 @@ fn eval() -> Command {
             "friction",
             "Include friction F_v q̇ + F_s sgn(q̇) in tau",
         ))
+        .arg(
+            flag(
+                "derivatives",
+                "Also dtau_dq, dtau_dqd (at --q, --qd, --qdd) and dqdd_dq, dqdd_dqd (at --q, \
+                 --qd, --tau), q-derivatives in the tangent space",
+            )
+            .conflicts_with("states"),
+        )
         .arg(set())
 }
 

@@ -206,6 +206,7 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
         tau,
         states,
         friction,
+        derivatives,
         set,
     } = a;
     let r = load(chain, &robot, &set)?;
@@ -218,12 +219,14 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                     .into(),
             ));
         }
-        return eval_floating(&r, &params, q, qd, qdd, tau, friction);
+        let state = FloatingState { q, qd, qdd, tau };
+        return eval_floating(&r, &params, state, friction, derivatives);
     }
-    if tau.is_some() {
+    let recursions = tau.is_some() || derivatives;
+    if recursions && !r.coupled().is_empty() {
         return Err(Error::Request(
-            "`--tau` is read for a floating base (`--floating`) only; a fixed base's forward \
-             dynamics are `simulate`'s or the generated `forward_dynamics`"
+            "`--tau` and `--derivatives` on a robot with coupled (mimic) joints are not done \
+             yet: lock the followers with `--lock JOINT=VALUE`"
                 .into(),
         ));
     }
@@ -277,15 +280,45 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                 qdd: qdd.unwrap_or_default(),
             };
             let e = ev.evaluate(&params, &s, friction)?;
-            if r.frames().is_empty() {
+            if r.frames().is_empty() && !recursions {
                 return Ok(serde_json::to_string_pretty(&e).expect("serialisable") + "\n");
             }
             let mut value = serde_json::to_value(&e).expect("serialisable");
-            let extra = fixed_frames(&r, &params, &s)?;
-            if let (serde_json::Value::Object(m), serde_json::Value::Object(x)) =
-                (&mut value, extra)
-            {
-                m.extend(x);
+            let serde_json::Value::Object(m) = &mut value else {
+                unreachable!("an evaluation is a JSON object")
+            };
+            if !r.frames().is_empty() {
+                if let serde_json::Value::Object(x) = fixed_frames(&r, &params, &s)? {
+                    m.extend(x);
+                }
+            }
+            if recursions {
+                let leaves = dyngen::lower::Leaves::new(&r, &params, &[])?;
+                let rigid = r.rigid();
+                let fm = dyngen::lower::floating::FloatingModel::new(
+                    &leaves,
+                    if friction { &r } else { &rigid },
+                )?;
+                let v = vec![0.0; r.n()];
+                let (qd, qdd) = (
+                    if s.qd.is_empty() { &v } else { &s.qd },
+                    if s.qdd.is_empty() { &v } else { &s.qdd },
+                );
+                let tau = tau.map(|t| sized("tau", t, r.n(), "robot")).transpose()?;
+                let x = GraphState {
+                    q: &s.q,
+                    v: qd,
+                    a: qdd,
+                    tau: tau.as_deref(),
+                    offsets: &offsets(&r, &params)?,
+                };
+                m.extend(recursion_entries(&fm, &x, derivatives));
+            }
+            if let Some(bad) = non_finite(&value) {
+                return Err(Error::Numeric(format!(
+                    "`{bad}` is not finite at this state: the state or the parameters are too \
+                     large"
+                )));
             }
             Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
         }
@@ -341,42 +374,125 @@ fn fixed_frames(
     Ok(serde_json::Value::Object(m))
 }
 
-/// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
-/// "joints" (the free-flyer first, as `root_joint`), "nq", "nv", "tau", "B", "g", "h" and,
-/// with `--tau`, "qdd".
-fn eval_floating(
-    r: &Robot,
-    params: &std::collections::HashMap<dyngen::Var, f64>,
+/// A floating robot's state as given on the command line (q of NQ, the others NV numbers).
+struct FloatingState {
     q: Option<Vec<f64>>,
     qd: Option<Vec<f64>>,
     qdd: Option<Vec<f64>>,
     tau: Option<Vec<f64>>,
+}
+
+/// `v` if it has `len` values, else the request error naming it.
+fn sized(name: &str, v: Vec<f64>, len: usize, what: &str) -> Result<Vec<f64>, Error> {
+    if v.len() != len {
+        return Err(Error::Request(format!(
+            "`{name}` has {} values but the {what} has {len}: give {len}",
+            v.len()
+        )));
+    }
+    Ok(v)
+}
+
+/// Each joint's angle offset.
+fn offsets(
+    r: &Robot,
+    params: &std::collections::HashMap<dyngen::Var, f64>,
+) -> Result<Vec<f64>, Error> {
+    (0..r.n())
+        .map(|i| dyngen::lower::offset_value(r, i, params))
+        .collect()
+}
+
+/// A state for the graphs of [`dyngen::lower::floating::FloatingModel`].
+struct GraphState<'a> {
+    q: &'a [f64],
+    v: &'a [f64],
+    a: &'a [f64],
+    tau: Option<&'a [f64]>,
+    offsets: &'a [f64],
+}
+
+impl GraphState<'_> {
+    /// The outputs of `graph` at this state (τ zero when not given), for a model of `fm`'s
+    /// layout.
+    fn eval(
+        &self,
+        fm: &dyngen::lower::floating::FloatingModel,
+        (g, outs): &(dyngen::ir::graph::Graph, Vec<dyngen::ir::graph::Id>),
+    ) -> Vec<f64> {
+        let zero = vec![0.0; fm.nv];
+        let x = dyngen::ir::EvalInput {
+            q: self.q,
+            qd: self.v,
+            qdd: self.a,
+            tau: self.tau.unwrap_or(&zero),
+            ..dyngen::ir::EvalInput::default()
+        };
+        let first = if fm.floating { 7 } else { 0 };
+        dyngen::ir::eval_graph(g, outs, self.offsets, first, &x)
+    }
+}
+
+/// NV × NV row-major as rows.
+fn rows(x: &[f64], nv: usize) -> Vec<Vec<f64>> {
+    x.chunks(nv.max(1)).map(<[f64]>::to_vec).collect()
+}
+
+/// "qdd" (with `--tau`) and, with `--derivatives`, "dtau_dq", "dtau_dqd" (at q, v, a),
+/// "dqdd_dq" and "dqdd_dqd" (at q, v, τ; τ zero when not given), from the recursions.
+fn recursion_entries(
+    fm: &dyngen::lower::floating::FloatingModel,
+    x: &GraphState,
+    derivatives: bool,
+) -> Vec<(String, serde_json::Value)> {
+    let nv = fm.nv;
+    let mut out = Vec::new();
+    if x.tau.is_some() {
+        out.push((
+            "qdd".into(),
+            serde_json::json!(x.eval(fm, &fm.forward_dynamics)),
+        ));
+    }
+    if derivatives {
+        let d = x.eval(fm, &fm.inverse_dynamics_derivatives());
+        let f = x.eval(fm, &fm.forward_dynamics_derivatives());
+        let n2 = nv * nv;
+        for (k, m) in [
+            ("dtau_dq", &d[..n2]),
+            ("dtau_dqd", &d[n2..2 * n2]),
+            ("dqdd_dq", &f[..n2]),
+            ("dqdd_dqd", &f[n2..2 * n2]),
+        ] {
+            out.push((k.into(), serde_json::json!(rows(m, nv))));
+        }
+    }
+    out
+}
+
+/// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
+/// "joints" (the free-flyer first, as `root_joint`), "nq", "nv", "tau", "B", "C", "g", "h",
+/// the centroidal quantities, the named frames and, with `--tau`, "qdd"; with
+/// `--derivatives`, the derivatives of [`recursion_entries`].
+fn eval_floating(
+    r: &Robot,
+    params: &std::collections::HashMap<dyngen::Var, f64>,
+    state: FloatingState,
     friction: bool,
+    derivatives: bool,
 ) -> Result<String, Error> {
-    use dyngen::ir::graph::{Graph, Id};
-    use dyngen::ir::{eval_graph, EvalInput};
     let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
     let rigid = r.rigid();
     let fm =
         dyngen::lower::floating::FloatingModel::new(&leaves, if friction { r } else { &rigid })?;
     let (nq, nv) = (fm.nq, fm.nv);
-    let q = q.ok_or_else(|| {
+    let q = state.q.ok_or_else(|| {
         Error::Request(format!(
             "give the configuration with `--q x,y,z,qx,qy,qz,qw,…` ({nq} numbers: the base \
              position, its unit quaternion, then the joints)"
         ))
     })?;
-    let sized = |name: &str, v: Option<Vec<f64>>, len: usize| -> Result<Vec<f64>, Error> {
-        let v = v.unwrap_or_else(|| vec![0.0; len]);
-        if v.len() != len {
-            return Err(Error::Request(format!(
-                "`{name}` has {} values but the floating robot has {len}: give {len}",
-                v.len()
-            )));
-        }
-        Ok(v)
-    };
-    let q = sized("q", Some(q), nq)?;
+    let what = "floating robot";
+    let q = sized("q", q, nq, what)?;
     let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
     if (norm - 1.0).abs() > 1e-6 {
         return Err(Error::Request(format!(
@@ -390,50 +506,43 @@ fn eval_floating(
             num(norm)
         )));
     }
-    let (v, a) = (sized("qd", qd, nv)?, sized("qdd", qdd, nv)?);
-    let t = tau.map(|t| sized("tau", Some(t), nv)).transpose()?;
-    let offsets: Vec<f64> = (0..r.n())
-        .map(|i| dyngen::lower::offset_value(r, i, params))
-        .collect::<dyngen::Result<_>>()?;
-    let eval = |(g, outs): &(Graph, Vec<Id>), tau: &[f64]| {
-        let x = EvalInput {
-            q: &q,
-            qd: &v,
-            qdd: &a,
-            tau,
-            ..EvalInput::default()
-        };
-        eval_graph(g, outs, &offsets, 7, &x)
+    let or_zero =
+        |name: &str, v: Option<Vec<f64>>| sized(name, v.unwrap_or(vec![0.0; nv]), nv, what);
+    let (v, a) = (or_zero("qd", state.qd)?, or_zero("qdd", state.qdd)?);
+    let t = state.tau.map(|t| sized("tau", t, nv, what)).transpose()?;
+    let offsets = offsets(r, params)?;
+    let x = GraphState {
+        q: &q,
+        v: &v,
+        a: &a,
+        tau: t.as_deref(),
+        offsets: &offsets,
     };
-    let rows = |x: Vec<f64>| x.chunks(nv).map(<[f64]>::to_vec).collect::<Vec<_>>();
     let mut joints = vec!["root_joint".to_string()];
     joints.extend(r.joint_names());
     let mut out = serde_json::Map::new();
     out.insert("joints".into(), serde_json::json!(joints));
     out.insert("nq".into(), serde_json::json!(nq));
     out.insert("nv".into(), serde_json::json!(nv));
+    let coriolis = dyngen::lower::named_frames::coriolis(&leaves, r)?;
     let entries = [
-        ("tau", serde_json::json!(eval(&fm.tau, &[]))),
-        ("B", serde_json::json!(rows(eval(&fm.inertia, &[])))),
-        ("g", serde_json::json!(eval(&fm.gravity, &[]))),
-        ("h", serde_json::json!(eval(&fm.nonlinear_effects, &[]))),
+        ("tau", serde_json::json!(x.eval(&fm, &fm.tau))),
+        ("B", serde_json::json!(rows(&x.eval(&fm, &fm.inertia), nv))),
+        ("C", serde_json::json!(rows(&x.eval(&fm, &coriolis), nv))),
+        ("g", serde_json::json!(x.eval(&fm, &fm.gravity))),
+        ("h", serde_json::json!(x.eval(&fm, &fm.nonlinear_effects))),
     ];
-    for (k, x) in entries {
-        out.insert(k.into(), x);
+    for (k, v) in entries {
+        out.insert(k.into(), v);
     }
-    if let Some(t) = &t {
-        out.insert(
-            "qdd".into(),
-            serde_json::json!(eval(&fm.forward_dynamics, t)),
-        );
-    }
+    out.extend(recursion_entries(&fm, &x, derivatives));
     if !r.frames().is_empty() {
         let fr = dyngen::lower::named_frames::named_frames(&leaves, r)?;
-        out.insert("frames".into(), frames_json(r, nv, &eval(&fr, &[])));
+        out.insert("frames".into(), frames_json(r, nv, &x.eval(&fm, &fr)));
     }
     let cg = dyngen::lower::named_frames::centroidal(&leaves, r)?;
-    for (k, x) in centroidal_json(nv, &eval(&cg, &[])) {
-        out.insert(k, x);
+    for (k, v) in centroidal_json(nv, &x.eval(&fm, &cg)) {
+        out.insert(k, v);
     }
     let value = serde_json::Value::Object(out);
     if let Some(bad) = non_finite(&value) {

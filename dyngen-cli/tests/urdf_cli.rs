@@ -217,6 +217,62 @@ fn eval_floating_follows_the_free_flyer_contract() {
     for (x, y) in qdd.iter().zip(&av) {
         assert!((x - y).abs() < 1e-7, "{x} vs {y}");
     }
+    // "C" (C v = h − g) and, with --derivatives, the four NV × NV derivatives: ∂v̇/∂x =
+    // −B⁻¹ ∂τ/∂x at v̇ = FD(τ) = a, so B ∂v̇/∂x + ∂τ/∂x = 0.
+    let out = stdout(&[
+        "eval",
+        solo,
+        "--floating",
+        &format!("--q={q}"),
+        &format!("--qd={v}"),
+        &format!("--qdd={a}"),
+        &format!("--tau={tau_s}"),
+        "--derivatives",
+    ]);
+    let j: Value = serde_json::from_str(&out).expect("JSON");
+    let mat = |k: &str| -> Vec<Vec<f64>> {
+        let m: Vec<Vec<f64>> = j[k]
+            .as_array()
+            .unwrap_or_else(|| panic!("{k}"))
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .expect("row")
+                    .iter()
+                    .map(|x| x.as_f64().expect("number"))
+                    .collect()
+            })
+            .collect();
+        assert!(
+            m.len() == nv && m.iter().all(|r| r.len() == nv),
+            "{k}: NV × NV"
+        );
+        m
+    };
+    let vv: Vec<f64> = v.split(',').map(|x| x.parse().expect("number")).collect();
+    let c = mat("C");
+    for i in 0..nv {
+        let cv: f64 = (0..nv).map(|k| c[i][k] * vv[k]).sum();
+        assert!(
+            (cv + g[i] - h[i]).abs() < 1e-9 * (1.0 + h[i].abs()),
+            "C v row {i}"
+        );
+    }
+    for (dq, dt) in [("dqdd_dq", "dtau_dq"), ("dqdd_dqd", "dtau_dqd")] {
+        let (f, d) = (mat(dq), mat(dt));
+        for i in 0..nv {
+            for k in 0..nv {
+                let bf: f64 = (0..nv).map(|m| b[i][m] * f[m][k]).sum();
+                assert!(
+                    (bf + d[i][k]).abs() < 1e-8 * (1.0 + d[i][k].abs()),
+                    "{dq} [{i}][{k}]"
+                );
+            }
+        }
+    }
+    // The base position does not enter τ: its three columns of ∂τ/∂q are zero.
+    let dtq = mat("dtau_dq");
+    assert!(dtq.iter().all(|r| r[..3].iter().all(|x| *x == 0.0)));
     // The generated module's constants and signatures.
     let squeeze = |t: &str| t.split_whitespace().collect::<String>().replace(",)", ")");
     let code = squeeze(&stdout(&["generate", solo, "--floating"]));
@@ -226,6 +282,11 @@ fn eval_floating_follows_the_free_flyer_contract() {
         "pub fn inverse_dynamics(q: &[f64; NQ], qd: &[f64; NV], qdd: &[f64; NV]) -> [f64; NV]",
         "pub fn inertia(q: &[f64; NQ]) -> [[f64; NV]; NV]",
         "pub fn nonlinear_effects(q: &[f64; NQ], qd: &[f64; NV]) -> [f64; NV]",
+        "pub fn inertia_inverse(q: &[f64; NQ]) -> [[f64; NV]; NV]",
+        "pub fn inverse_dynamics_derivatives(q: &[f64; NQ], qd: &[f64; NV], qdd: &[f64; NV]) \
+         -> ([[f64; NV]; NV], [[f64; NV]; NV])",
+        "pub fn forward_dynamics_derivatives(q: &[f64; NQ], qd: &[f64; NV], tau: &[f64; NV]) \
+         -> ([[f64; NV]; NV], [[f64; NV]; NV], [[f64; NV]; NV])",
     ] {
         assert!(code.contains(&squeeze(item)), "{item}");
     }
@@ -265,5 +326,89 @@ fn eval_floating_follows_the_free_flyer_contract() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{args:?}");
         assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+/// A fixed tree's `eval --tau --derivatives` (issue 29, item 6): FD of τ(q, q̇, q̈) is q̈, and
+/// B ∂q̈/∂x + ∂τ/∂x = 0 at that q̈; a robot with coupled joints is told to lock them.
+#[test]
+fn eval_fixed_tree_forward_dynamics_and_derivatives() {
+    let hand = "../shared/urdf/allegro_right_hand.urdf";
+    if !common::root().join(hand).exists() {
+        return;
+    }
+    let n = 16;
+    let list = |f: &dyn Fn(usize) -> f64| {
+        (0..n)
+            .map(|i| format!("{:e}", f(i)))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (q, v, a) = (
+        list(&|i| 0.05 * i as f64 - 0.3),
+        list(&|i| 0.2 - 0.03 * i as f64),
+        list(&|i| 0.1 * (i % 5) as f64),
+    );
+    let base = ["eval", hand];
+    let first = stdout(
+        &[
+            &base[..],
+            &[
+                &format!("--q={q}"),
+                &format!("--qd={v}"),
+                &format!("--qdd={a}"),
+            ],
+        ]
+        .concat(),
+    );
+    let j: Value = serde_json::from_str(&first).expect("JSON");
+    let tau: Vec<f64> = j["tau"]
+        .as_array()
+        .expect("tau")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect();
+    let b = j["B"].clone();
+    let tau_s = tau
+        .iter()
+        .map(|x| format!("{x:e}"))
+        .collect::<Vec<_>>()
+        .join(",");
+    let out = stdout(
+        &[
+            &base[..],
+            &[
+                &format!("--q={q}"),
+                &format!("--qd={v}"),
+                &format!("--qdd={a}"),
+                &format!("--tau={tau_s}"),
+                "--derivatives",
+            ],
+        ]
+        .concat(),
+    );
+    let j: Value = serde_json::from_str(&out).expect("JSON");
+    let av: Vec<f64> = a.split(',').map(|x| x.parse().expect("number")).collect();
+    for (x, y) in j["qdd"].as_array().expect("qdd").iter().zip(&av) {
+        assert!((x.as_f64().expect("number") - y).abs() < 1e-7, "{x} vs {y}");
+    }
+    let at = |m: &Value, i: usize, k: usize| m[i][k].as_f64().expect("number");
+    for (f, d) in [("dqdd_dq", "dtau_dq"), ("dqdd_dqd", "dtau_dqd")] {
+        for i in 0..n {
+            for k in 0..n {
+                let bf: f64 = (0..n).map(|m| at(&b, i, m) * at(&j[f], m, k)).sum();
+                let dd = at(&j[d], i, k);
+                assert!((bf + dd).abs() < 1e-8 * (1.0 + dd.abs()), "{f} [{i}][{k}]");
+            }
+        }
+    }
+    let pr2 = "../shared/urdf/pr2.urdf";
+    if common::root().join(pr2).exists() {
+        let out = dyngen(&["eval", pr2, "--q=0", "--derivatives"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains("lock the followers"),
+            "{err}"
+        );
     }
 }

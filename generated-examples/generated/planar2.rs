@@ -3,6 +3,10 @@
 pub mod planar2 {
     /// Number of joints.
     pub const N: usize = 2;
+    /// Size of q (a fixed base: N, as a floating base's module spells its 7 + N).
+    pub const NQ: usize = N;
+    /// Size of q̇, q̈ and τ (a fixed base: N; a floating base's is 6 + N).
+    pub const NV: usize = N;
     /// Number of standard parameters.
     pub const P: usize = 20;
     /// Number of base parameters.
@@ -836,5 +840,37 @@ pub mod planar2 {
     #[must_use]
     pub fn gravity_jacobian(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         gravity_jacobian_with(p, &Trig::new(q))
+    }
+    /// The nonlinear effects h(q, q̇) = C(q, q̇) q̇ + g(q) + friction: τ at q̈ = 0: the graph of `inverse_dynamics` with q̈ = 0. With the joint trig table `t` computed once by `Trig::new`.
+    ///
+    /// Operations: 15 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    #[allow(
+        unused_variables,
+        clippy::too_many_lines,
+        clippy::excessive_precision,
+        clippy::approx_constant,
+        clippy::unreadable_literal,
+        clippy::possible_missing_comma,
+        clippy::similar_names
+    )]
+    #[must_use]
+    pub fn nonlinear_effects_with(p: &Params, t: &Trig, qd: &[f64; N]) -> [f64; N] {
+        let mut v: [f64; 4] = [0.0; 4];
+        v[0] = t.c[0] * p.g;
+        v[1] = qd[0] + qd[1];
+        v[2] = p.l2 * p.m2;
+        v[3] = (t.c[1] * v[0] - t.s[1] * (t.s[0] * p.g - p.a1 * (qd[0] * qd[0]))) * v[2];
+        [
+            v[3] + v[0] * (p.a1 * p.m2 + p.l1 * p.m1)
+                - p.a1 * (t.s[1] * (v[2] * (v[1] * v[1]))),
+            v[3],
+        ]
+    }
+    /// The nonlinear effects h(q, q̇) = C(q, q̇) q̇ + g(q) + friction: τ at q̈ = 0: the graph of `inverse_dynamics` with q̈ = 0.
+    ///
+    /// Operations: 15 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    #[must_use]
+    pub fn nonlinear_effects(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        nonlinear_effects_with(p, &Trig::new(q), qd)
     }
 }

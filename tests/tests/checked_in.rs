@@ -24,6 +24,10 @@ fn checked_in_puma560_is_the_reference() {
         let (q, qd, qdd) = (v(3.0), v(2.0), v(2.0));
         let want = reference.rnea(&q, &qd, &qdd, true, true);
         assert_close("τ", &puma560::inverse_dynamics(&q, &qd, &qdd), &want, 1e-10);
+        // h = τ at q̈ = 0 (friction included), the floating modules' name for it.
+        let h = reference.rnea(&q, &qd, &[0.0; puma560::N], true, true);
+        assert_close("h", &puma560::nonlinear_effects(&q, &qd), &h, 1e-10);
+        assert_eq!((puma560::NQ, puma560::NV), (puma560::N, puma560::N));
         let (dq, _) = puma560::inverse_dynamics_derivatives(&q, &qd, &qdd);
         assert!(dq.iter().flatten().all(|x| x.is_finite()));
     }
@@ -103,6 +107,47 @@ fn checked_in_floating_solo_is_the_reference() {
             &solo12_floating::forward_dynamics(&q, &qd, &tau),
             &qdd,
             1e-8,
+        );
+        // B⁻¹ B = 1, and the derivatives: ∂τ/∂v against differences of the emitted τ, ∂v̇/∂x
+        // = −B⁻¹ ∂τ/∂x at v̇ = FD(τ) (the tangent-space q-derivatives are checked against the
+        // reference in trees.rs, whose graphs these functions are).
+        let bi = solo12_floating::inertia_inverse(&q);
+        for i in 0..NV {
+            for j in 0..NV {
+                let x: f64 = (0..NV).map(|k| bi[i][k] * b[k][j]).sum();
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((x - want).abs() < 1e-8, "B⁻¹ B [{i}][{j}] = {x}");
+            }
+        }
+        let (dq, dv) = solo12_floating::inverse_dynamics_derivatives(&q, &qd, &qdd);
+        for k in 0..NV {
+            let (mut p, mut m) = (qd, qd);
+            p[k] += 1e-6;
+            m[k] -= 1e-6;
+            let (tp, tm) = (
+                solo12_floating::inverse_dynamics(&q, &p, &qdd),
+                solo12_floating::inverse_dynamics(&q, &m, &qdd),
+            );
+            let col: Vec<f64> = (0..NV).map(|i| (tp[i] - tm[i]) / 2e-6).collect();
+            let got: Vec<f64> = (0..NV).map(|i| dv[i][k]).collect();
+            assert_close("∂τ/∂v", &got, &col, 1e-6);
+        }
+        let (fq, fv, fi) = solo12_floating::forward_dynamics_derivatives(&q, &qd, &tau);
+        for (what, f, d) in [("∂v̇/∂q", &fq, &dq), ("∂v̇/∂v", &fv, &dv)] {
+            let want: Vec<f64> = (0..NV * NV)
+                .map(|e| {
+                    let (i, j) = (e / NV, e % NV);
+                    -(0..NV).map(|k| bi[i][k] * d[k][j]).sum::<f64>()
+                })
+                .collect();
+            let got: Vec<f64> = f.iter().flatten().copied().collect();
+            assert_close(what, &got, &want, 1e-7);
+        }
+        assert_close(
+            "∂v̇/∂τ",
+            &fi.iter().flatten().copied().collect::<Vec<_>>(),
+            &bi.iter().flatten().copied().collect::<Vec<_>>(),
+            1e-12,
         );
         // The feet: the emitted frame functions are the named-frame graph's values.
         let state = dyngen::ir::EvalInput {

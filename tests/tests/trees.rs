@@ -714,3 +714,134 @@ fn centroidal_momentum_certificates() {
         assert_close("the whole body's Newton–Euler", &hd, &want, 1e-9);
     }
 }
+
+/// q ⊕ δ on the free-flyer's configuration space for τ (which does not read the base
+/// position): the base orientation turned by exp(δθ) in the base frame (q ⊗ (sin ½|δθ| u,
+/// cos ½|δθ|)), the joints moved by δ.
+fn retract(q: &[f64], d: &[f64]) -> Vec<f64> {
+    let mut out = q.to_vec();
+    let w = [d[3], d[4], d[5]];
+    let t = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+    let k = if t > 0.0 { (0.5 * t).sin() / t } else { 0.5 };
+    let e = [k * w[0], k * w[1], k * w[2], (0.5 * t).cos()];
+    let a = [q[3], q[4], q[5], q[6]];
+    out[3] = a[3] * e[0] + a[0] * e[3] + a[1] * e[2] - a[2] * e[1];
+    out[4] = a[3] * e[1] - a[0] * e[2] + a[1] * e[3] + a[2] * e[0];
+    out[5] = a[3] * e[2] + a[0] * e[1] - a[1] * e[0] + a[2] * e[3];
+    out[6] = a[3] * e[3] - a[0] * e[0] - a[1] * e[1] - a[2] * e[2];
+    for i in 0..d.len() - 6 {
+        out[7 + i] = q[7 + i] + d[6 + i];
+    }
+    out
+}
+
+/// Central differences (step 1e-6) of `f` in each of `nv` directions `at(x, ±h e_k)`,
+/// row-major `[i][k]`.
+fn central(nv: usize, f: &dyn Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
+    let h = 1e-6;
+    let cols: Vec<Vec<f64>> = (0..nv)
+        .map(|k| {
+            let mut d = vec![0.0; nv];
+            d[k] = h;
+            let p = f(&d);
+            d[k] = -h;
+            let m = f(&d);
+            p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+        })
+        .collect();
+    let rows = cols[0].len();
+    (0..rows)
+        .flat_map(|i| cols.iter().map(move |c| c[i]))
+        .collect()
+}
+
+/// The free-flyer's derivatives (item 5; `eval --derivatives`) against central differences
+/// of the independent reference: ∂τ/∂q along q ⊕ δ (Pinocchio's tangent space), ∂τ/∂v, and
+/// ∂v̇/∂q, ∂v̇/∂v of the reference's forward dynamics B⁻¹ (τ − h); and Pinocchio's Coriolis
+/// matrix: C v = h − g, Ḃ = C + Cᵀ (Ḃ by differences of the reference's B along v).
+#[test]
+fn floating_derivatives_and_coriolis_are_the_references() {
+    let Some(dir) = urdf_dir() else {
+        return;
+    };
+    let path = dir.join("solo12.urdf");
+    let mut conf = Config::new();
+    conf.floating(true);
+    let r = Robot::from_file(&path, &conf).expect("loads").rigid();
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
+    let vals = r.param_values(&[]).expect("values");
+    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
+    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
+    let nv = fm.nv;
+    let dtau = fm.inverse_dynamics_derivatives();
+    let dfd = fm.forward_dynamics_derivatives();
+    let cor = dyngen::lower::named_frames::coriolis(&leaves, &r).expect("C");
+    let zero = vec![0.0; nv];
+    let ref_b = |q: &[f64]| -> nalgebra::DMatrix<f64> {
+        let mut b = nalgebra::DMatrix::zeros(nv, nv);
+        for k in 0..nv {
+            let mut e = zero.clone();
+            e[k] = 1.0;
+            let h = rf.rnea_floating(q, &zero, &zero);
+            let col = rf.rnea_floating(q, &zero, &e);
+            for i in 0..nv {
+                b[(i, k)] = col[i] - h[i];
+            }
+        }
+        b
+    };
+    let ref_fd = |q: &[f64], v: &[f64], tau: &[f64]| -> Vec<f64> {
+        let h = rf.rnea_floating(q, v, &zero);
+        let rhs = nalgebra::DVector::from_iterator(nv, tau.iter().zip(&h).map(|(t, h)| t - h));
+        let x = ref_b(q).lu().solve(&rhs).expect("B is invertible");
+        x.iter().copied().collect()
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    for _ in 0..3 {
+        let mut q: Vec<f64> = (0..fm.nq).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let mut vv = || {
+            (0..nv)
+                .map(|_| rng.gen_range(-1.0..1.0))
+                .collect::<Vec<f64>>()
+        };
+        let (v, a, tau) = (vv(), vv(), vv());
+        let n2 = nv * nv;
+        let d = state_eval(&dtau, 7, &q, &v, &a, &[]);
+        let fq = central(nv, &|dq| rf.rnea_floating(&retract(&q, dq), &v, &a));
+        assert_close("∂τ/∂q", &d[..n2], &fq, 1e-6);
+        let add =
+            |x: &[f64], d: &[f64]| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + b).collect() };
+        let fv = central(nv, &|dv| rf.rnea_floating(&q, &add(&v, dv), &a));
+        assert_close("∂τ/∂v", &d[n2..], &fv, 1e-6);
+        let f = state_eval(&dfd, 7, &q, &v, &zero, &tau);
+        let gq = central(nv, &|dq| ref_fd(&retract(&q, dq), &v, &tau));
+        assert_close("∂v̇/∂q", &f[..n2], &gq, 1e-5);
+        let gv = central(nv, &|dv| ref_fd(&q, &add(&v, dv), &tau));
+        assert_close("∂v̇/∂v", &f[n2..2 * n2], &gv, 1e-5);
+        let c = state_eval(&cor, 7, &q, &v, &[], &[]);
+        let cv: Vec<f64> = (0..nv)
+            .map(|i| (0..nv).map(|j| c[i * nv + j] * v[j]).sum())
+            .collect();
+        let (h, g) = (
+            rf.rnea_floating(&q, &v, &zero),
+            rf.rnea_floating(&q, &zero, &zero),
+        );
+        let hg: Vec<f64> = h.iter().zip(&g).map(|(a, b)| a - b).collect();
+        assert_close("C v", &cv, &hg, 1e-9);
+        let bdot = central(1, &|e| {
+            let d: Vec<f64> = v.iter().map(|x| x * e[0]).collect();
+            ref_b(&retract(&q, &d)).iter().copied().collect()
+        });
+        // nalgebra is column-major: bdot[k] is Ḃ[(k % nv, k / nv)].
+        let sym: Vec<f64> = (0..n2)
+            .map(|k| {
+                let (i, j) = (k % nv, k / nv);
+                c[i * nv + j] + c[j * nv + i]
+            })
+            .collect();
+        assert_close("Ḃ = C + Cᵀ", &bdot, &sym, 1e-6);
+    }
+}

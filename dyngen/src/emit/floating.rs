@@ -1,8 +1,10 @@
 //! The module of a floating-base robot ([`crate::lower::floating`]), in Pinocchio's free-flyer
 //! conventions: constants `N` (joints), `NQ = 7 + N`, `NV = 6 + N` and `JOINTS`; a `Trig`
 //! table of the joint angles q[7 + i]; and `inverse_dynamics(q, qd, qdd)`, `inertia(q)`,
-//! `gravity(q)`, `nonlinear_effects(q, qd)` and `forward_dynamics(q, qd, tau)`, each with
-//! its `*_with(t, …)` form, `q: &[T; NQ]` and the others `&[T; NV]`.
+//! `gravity(q)`, `nonlinear_effects(q, qd)`, `forward_dynamics(q, qd, tau)`,
+//! `inertia_inverse(q)` and the derivatives `inverse_dynamics_derivatives(q, qd, qdd)`,
+//! `forward_dynamics_derivatives(q, qd, tau)`, each with its `*_with(t, …)` form,
+//! `q: &[T; NQ]` and the others `&[T; NV]`.
 //!
 //! The bodies are the fixed-base emitter's ([`Emitter::body`]); each function borrows the
 //! [`Func`] of its shape (a vector or an NV × NV matrix) for the result's layout.
@@ -88,6 +90,13 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         math: opts.math,
         fma: false,
     };
+    let (dtau, minv, dfd) = (
+        fm.inverse_dynamics_derivatives(),
+        fm.inertia_inverse(),
+        fm.forward_dynamics_derivatives(),
+    );
+    // Each function: its name, doc, graph, arguments after q and how many NV × NV matrices
+    // it returns (0: an NV vector).
     let fns = [
         (
             "inverse_dynamics",
@@ -97,24 +106,28 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
              (base linear and angular in the base frame, then joint rates).",
             function(Func::InverseDynamics, &fm.tau),
             &["qd", "qdd"][..],
+            0,
         ),
         (
             "inertia",
             " The mass matrix B(q), NV × NV (it depends on the joint coordinates only).",
             function(Func::Inertia, &fm.inertia),
             &[][..],
+            1,
         ),
         (
             "gravity",
             " The generalized gravity g(q): the base's rows hold the weight in the base frame.",
             function(Func::Gravity, &fm.gravity),
             &[][..],
+            0,
         ),
         (
             "nonlinear_effects",
             " h(q, v) = C(q, v) v + g(q) (+ the description's joint friction).",
             function(Func::Gravity, &fm.nonlinear_effects),
             &["qd"][..],
+            0,
         ),
         (
             "forward_dynamics",
@@ -122,6 +135,34 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
              leaves first, the base last).",
             function(Func::Gravity, &fm.forward_dynamics),
             &["qd", "tau"][..],
+            0,
+        ),
+        (
+            "inertia_inverse",
+            " B(q)⁻¹, NV × NV, as L⁻ᵀ D⁻¹ L⁻¹ from B factored leaves first, the base last.",
+            function(Func::InertiaInverse, &minv),
+            &[][..],
+            1,
+        ),
+        (
+            "inverse_dynamics_derivatives",
+            " (∂τ/∂q, ∂τ/∂v), `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂v̇ = B is `inertia`): the \
+             q-derivatives in the tangent space, as Pinocchio's computeRNEADerivatives (the \
+             base moved by q ⊕ δ: δ = [position, rotation] in the base frame, v held in the \
+             base frame); friction's sgn(v) taken as constant. Forward-mode derivatives of \
+             the graph of `inverse_dynamics`.",
+            function(Func::InverseDynamicsDerivatives, &dtau),
+            &["qd", "qdd"][..],
+            2,
+        ),
+        (
+            "forward_dynamics_derivatives",
+            " (∂v̇/∂q, ∂v̇/∂v, ∂v̇/∂τ = B⁻¹) of the forward dynamics at v̇ = FD(q, v, τ), \
+             `d[i][j] = ∂v̇_i/∂x_j`, q in the tangent space as Pinocchio's \
+             computeABADerivatives: −B⁻¹ ∂τ/∂x at that v̇, from one factorisation of B.",
+            function(Func::ForwardDynamicsDerivatives, &dfd),
+            &["qd", "tau"][..],
+            3,
         ),
     ];
     let (list, rows) = (
@@ -135,13 +176,26 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         },
     );
     let ty = e.ty.clone();
-    let items = fns.iter().map(|(name, doc, f, args)| {
-        let matrix = f.func == Func::Inertia;
-        let ret = match matrix {
-            true => quote!([[#ty; NV]; NV]),
-            false => quote!([#ty; NV]),
+    let items = fns.iter().map(|(name, doc, f, args, matrices)| {
+        let one = quote!([[#ty; NV]; NV]);
+        let ret = match matrices {
+            0 => quote!([#ty; NV]),
+            1 => one,
+            k => {
+                let all = std::iter::repeat_n(one, *k);
+                quote!((#(#all),*))
+            }
         };
-        let layout: &dyn Fn(&[String]) -> String = if matrix { &rows } else { &list };
+        let nn = fm.nv * fm.nv;
+        let tuple = |x: &[String]| -> String {
+            let m: Vec<String> = x.chunks(nn.max(1)).map(rows).collect();
+            format!("({})", m.join(", "))
+        };
+        let layout: &dyn Fn(&[String]) -> String = match matrices {
+            0 => &list,
+            1 => &rows,
+            _ => &tuple,
+        };
         let nq = quote!(NQ);
         graph_function(&e, name, doc, f, args, &ret, &nq, &quote!(NV), layout)
     });
@@ -348,11 +402,14 @@ fn graph_function(
     let allow = allow_attribute();
     let (ops, ops_trig) = (e.ops_doc(f, false), e.ops_doc(f, true));
     let doc_with = format!("{doc} With the trig table `t` of `Trig::new`.");
+    let tuple = ret.to_string().starts_with('(');
+    let complex = tuple.then(|| quote!(#[allow(clippy::type_complexity)]));
     quote! {
         #[doc = #doc_with]
         #[doc = ""]
         #[doc = #ops]
         #allow
+        #complex
         #[must_use]
         pub fn #with(t: &Trig, #(#decl),*) -> #ret {
             #body
@@ -360,6 +417,7 @@ fn graph_function(
         #[doc = #doc]
         #[doc = ""]
         #[doc = #ops_trig]
+        #complex
         #[must_use]
         pub fn #name(q: &[#ty; #q], #(#decl),*) -> #ret {
             #with(&Trig::new(q), #(#pass),*)

@@ -295,6 +295,10 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
                 pub mod #module {
             /// Number of joints.
             pub const N: usize = #n;
+            /// Size of q (a fixed base: N, as a floating base's module spells its 7 + N).
+            pub const NQ: usize = N;
+            /// Size of q̇, q̈ and τ (a fixed base: N; a floating base's is 6 + N).
+            pub const NV: usize = N;
             /// Number of standard parameters.
             pub const P: usize = #p;
             /// Number of base parameters.

@@ -51,11 +51,13 @@ pub enum Func {
     StandardParameters,
     /// π_b from the description (the `PIB` constant or `Params::pib`).
     BaseParameterValues,
+    /// h(q, q̇) = C q̇ + g + friction.
+    NonlinearEffects,
 }
 
 impl Func {
     /// Every generated function (the `dyngen_rt::Model<N>` methods first, in the trait's order).
-    pub const ALL: [Func; 20] = [
+    pub const ALL: [Func; 21] = [
         Func::InverseDynamics,
         Func::Inertia,
         Func::Coriolis,
@@ -76,6 +78,7 @@ impl Func {
         Func::BaseParameters,
         Func::StandardParameters,
         Func::BaseParameterValues,
+        Func::NonlinearEffects,
     ];
 
     /// The methods of `dyngen_rt::Model<N>`, in the trait's order: the first fifteen of
@@ -105,6 +108,7 @@ impl Func {
             Func::BaseParameters => "base_parameters",
             Func::StandardParameters => "standard_parameters",
             Func::BaseParameterValues => "base_parameter_values",
+            Func::NonlinearEffects => "nonlinear_effects",
         }
     }
 
@@ -122,7 +126,10 @@ impl Func {
             | Func::ForwardKinematics
             | Func::Jacobian
             | Func::PotentialEnergy => &[Q],
-            Func::Coriolis | Func::JacobianDotQdot | Func::KineticEnergy => &[Q, Qd],
+            Func::Coriolis
+            | Func::JacobianDotQdot
+            | Func::KineticEnergy
+            | Func::NonlinearEffects => &[Q, Qd],
             Func::Friction => &[Qd],
             Func::ForwardDynamics | Func::ForwardDynamicsDerivatives => &[Q, Qd, Tau],
             Func::BaseParameters => &[Pi],
@@ -133,9 +140,11 @@ impl Func {
     /// The shape of the result.
     pub const fn shape(self) -> Shape {
         match self {
-            Func::InverseDynamics | Func::Gravity | Func::Friction | Func::ForwardDynamics => {
-                Shape::Vector(Dim::N)
-            }
+            Func::InverseDynamics
+            | Func::Gravity
+            | Func::Friction
+            | Func::ForwardDynamics
+            | Func::NonlinearEffects => Shape::Vector(Dim::N),
             Func::Inertia | Func::Coriolis | Func::InertiaInverse | Func::GravityJacobian => {
                 Shape::Matrix(Dim::N, Dim::N)
             }
@@ -206,6 +215,9 @@ impl Func {
             }
             Func::StandardParameters => "The standard parameters π from the description.",
             Func::BaseParameterValues => "The base parameters π_b from the description.",
+            Func::NonlinearEffects => {
+                "The nonlinear effects h(q, q̇) = C(q, q̇) q̇ + g(q) + friction: τ at q̈ = 0"
+            }
         }
     }
 }

@@ -44,12 +44,16 @@ fn rotate_sym(g: &mut Graph, r: &M, i: &M) -> M {
     out
 }
 
-/// The joint-space inertia matrix B (row-major node ids, rotor inertias included).
+/// The joint-space inertia matrix B (row-major node ids, rotor inertias included); for a
+/// floating robot the free-flyer's NV × NV one ([`super::floating`]'s layout: the base's six
+/// first, in the base frame), built while the joints' inputs are numbered as for a fixed base.
 ///
 /// # Errors
 /// As [`Leaves::lower`], for a constant of the description without a value.
 pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Result<Vec<Id>> {
     let n = robot.n();
+    let fb = if robot.floating.is_some() { 6 } else { 0 };
+    let nv = fb + n;
     let mut rot: Vec<M> = Vec::with_capacity(n);
     let mut pos: Vec<V> = Vec::with_capacity(n);
     // p pᵀ-terms of the parallel-axis shift (pᵀp E − p pᵀ), exact.
@@ -95,44 +99,11 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
         let mut body = Body { m, h, i: io };
         for ch in robot.children(Some(i)) {
             let c = comp[ch].expect("children first");
-            // C_ch moved into frame i: rotate by R, shift the origin by −p.
-            let (r, p, s) = (&rot[ch], pos[ch], &shift[ch]);
-            let hr = mv(g, r, c.h);
-            let ir = rotate_sym(g, r, &c.i);
-            let mp = scale(g, p, c.m);
-            let h2 = add(g, hr, mp);
-            // I_O = R I Rᵀ + (2 pᵀh E − p hᵀ − h pᵀ) + m (pᵀp E − p pᵀ), h = R h_{i+1}.
-            let ph = dot(g, p, hr);
-            let two_ph = {
-                let two = g.constant(2.0);
-                g.mul(two, ph)
-            };
-            let mut i2 = [[Id::UNSET; 3]; 3];
-            for x in 0..3 {
-                for y in x..3 {
-                    let a1 = g.mul(p[x], hr[y]);
-                    let a2 = g.mul(hr[x], p[y]);
-                    let cross_terms = g.add(a1, a2);
-                    let mut e = g.sub(ir[x][y], cross_terms);
-                    if x == y {
-                        e = g.add(e, two_ph);
-                    }
-                    let ms = g.mul(c.m, s[x][y]);
-                    e = g.add(e, ms);
-                    let own = g.add(body.i[x][y], e);
-                    i2[x][y] = own;
-                    i2[y][x] = own;
-                }
-            }
-            body = Body {
-                m: g.add(body.m, c.m),
-                h: add(g, body.h, h2),
-                i: i2,
-            };
+            body = moved(g, body, c, (&rot[ch], pos[ch], &shift[ch]));
         }
         comp[i] = Some(body);
     }
-    let mut b = vec![g.constant(0.0); n * n];
+    let mut b = vec![g.constant(0.0); nv * nv];
     // Moment about the axis point A from the moment about the origin: n_A = n_O − A × f.
     let project = |g: &mut Graph, k: usize, f: V, nm: V| -> Id {
         let (u, a) = axis[k];
@@ -169,7 +140,7 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
             let ia = leaves.lower(g, &(&(kr * kr) * im))?;
             bjj = g.add(bjj, ia);
         }
-        b[j * n + j] = bjj;
+        b[(fb + j) * nv + fb + j] = bjj;
         // Up the links C_j hangs from; the entries of the other joints are zero.
         let mut x = j;
         while let Some(k) = robot.links[x].parent {
@@ -182,9 +153,89 @@ pub fn composite_rigid_body(g: &mut Graph, leaves: &Leaves, robot: &Robot) -> Re
             f = fr;
             nm = add(g, nr, arm);
             let x = project(g, k, f, nm);
-            b[k * n + j] = x;
-            b[j * n + k] = x;
+            b[(fb + k) * nv + fb + j] = x;
+            b[(fb + j) * nv + fb + k] = x;
+        }
+        if fb > 0 {
+            // Into the base frame: the base's rows are the force and the moment about its
+            // origin.
+            let fr = mv(g, &rot[x], f);
+            let nr = mv(g, &rot[x], nm);
+            let arm = cross(g, pos[x], fr);
+            let nb = add(g, nr, arm);
+            for (k, e) in fr.into_iter().chain(nb).enumerate() {
+                b[k * nv + fb + j] = e;
+                b[(fb + j) * nv + k] = e;
+            }
+        }
+    }
+    if let Some(base) = &robot.floating {
+        // The whole robot as one body in the base frame: [m 1, −[h]×; [h]×, I_O].
+        let (m, h, io) = super::rnea::body_inertials(g, leaves, base)?;
+        let mut all = Body { m, h, i: io };
+        for ch in robot.children(None) {
+            let c = comp[ch].expect("every composite is built");
+            all = moved(g, all, c, (&rot[ch], pos[ch], &shift[ch]));
+        }
+        let z = g.constant(0.0);
+        let hx = |g: &mut Graph, r: usize, c: usize| -> Id {
+            // ([h]×)_rc = −ε_rck h_k.
+            match (r, c) {
+                _ if r == c => z,
+                (0, 1) => g.neg(all.h[2]),
+                (0, 2) => all.h[1],
+                (1, 0) => all.h[2],
+                (1, 2) => g.neg(all.h[0]),
+                (2, 0) => g.neg(all.h[1]),
+                _ => all.h[0],
+            }
+        };
+        for r in 0..3 {
+            for c in 0..3 {
+                b[r * nv + c] = if r == c { all.m } else { z };
+                let x = hx(g, r, c);
+                b[(3 + r) * nv + c] = x;
+                b[c * nv + 3 + r] = x;
+                b[(3 + r) * nv + 3 + c] = all.i[r][c];
+            }
         }
     }
     Ok(b)
+}
+
+/// `body` with the composite `c` of a child added, `c` moved into `body`'s frame by the
+/// child's rotation R, origin p and p pᵀ-terms s: I_O = R I Rᵀ + (2 pᵀh E − p hᵀ − h pᵀ) +
+/// m (pᵀp E − p pᵀ), h = R h_c.
+fn moved(g: &mut Graph, body: Body, c: Body, (r, p, s): (&M, V, &M)) -> Body {
+    let hr = mv(g, r, c.h);
+    let ir = rotate_sym(g, r, &c.i);
+    let mp = scale(g, p, c.m);
+    let h2 = add(g, hr, mp);
+    let ph = dot(g, p, hr);
+    let two_ph = {
+        let two = g.constant(2.0);
+        g.mul(two, ph)
+    };
+    let mut i2 = [[Id::UNSET; 3]; 3];
+    for x in 0..3 {
+        for y in x..3 {
+            let a1 = g.mul(p[x], hr[y]);
+            let a2 = g.mul(hr[x], p[y]);
+            let cross_terms = g.add(a1, a2);
+            let mut e = g.sub(ir[x][y], cross_terms);
+            if x == y {
+                e = g.add(e, two_ph);
+            }
+            let ms = g.mul(c.m, s[x][y]);
+            e = g.add(e, ms);
+            let own = g.add(body.i[x][y], e);
+            i2[x][y] = own;
+            i2[y][x] = own;
+        }
+    }
+    Body {
+        m: g.add(body.m, c.m),
+        h: add(g, body.h, h2),
+        i: i2,
+    }
 }

@@ -23,15 +23,15 @@ pub(crate) fn d_dq(g: &mut Graph, x: Input, j: usize) -> Option<Id> {
 }
 
 /// ∂q̇_j: one for q̇_j (sgn q̇ is piecewise constant: zero).
-fn d_dqd(g: &mut Graph, x: Input, j: usize) -> Option<Id> {
+pub(super) fn d_dqd(g: &mut Graph, x: Input, j: usize) -> Option<Id> {
     (x == Input::Qd(j as u32)).then(|| g.constant(1.0))
 }
 
 /// The `n × n` Jacobians `[i][j] = ∂output_i/∂x_j` of `f`'s outputs with respect to each
 /// family of variables in `seeds` (one per matrix), as `(graph, outputs)`: matrix after matrix,
 /// each row-major.
-type Seed = fn(&mut Graph, Input, usize) -> Option<Id>;
-fn jacobians(f: &Function, n: usize, seeds: &[Seed]) -> (Graph, Vec<Id>) {
+pub(super) type Seed = fn(&mut Graph, Input, usize) -> Option<Id>;
+pub(super) fn jacobians(f: &Function, n: usize, seeds: &[Seed]) -> (Graph, Vec<Id>) {
     let (g, d) = f.graph.directional(&f.outputs, n * seeds.len(), |g, x, k| {
         seeds[k / n](g, x, k % n)
     });

@@ -11,7 +11,7 @@
 //! first, the base last) follow from it. The graphs are built with the joints' inputs as for
 //! a fixed base and the base's after them, then renumbered to the layout above.
 
-use super::derivatives::Ldlt;
+use super::derivatives::{self, d_dq, Ldlt};
 use super::horner::Leaves;
 use super::rnea::{
     add, add_child, backward, body_inertials, cross, forward_from, inertial_wrench, lower_v, scale,
@@ -19,6 +19,7 @@ use super::rnea::{
 };
 use crate::error::{Error, Result};
 use crate::ir::graph::{Graph, Id, Input};
+use crate::ir::{Func, Function};
 use crate::robot::Robot;
 
 /// The free-flyer's functions, each a graph with its outputs (row-major for matrices).
@@ -38,57 +39,46 @@ pub struct FloatingModel {
     pub nonlinear_effects: (Graph, Vec<Id>),
     /// a = B⁻¹(τ − h), NV, from the inputs `Tau(k)`.
     pub forward_dynamics: (Graph, Vec<Id>),
+    /// Whether the base floats (otherwise NQ = NV = n and the joints' inputs are as the
+    /// fixed-base functions').
+    pub floating: bool,
 }
 
 /// The inputs of the graphs: `Q(k)` for q (NQ), `Qd(k)`, `Qdd(k)`, `Tau(k)`, `Sgn(k)` for v,
 /// a, τ and sgn v (NV), `Cos(i)`, `Sin(i)` of joint i's angle q[7 + i] (offset included).
 impl FloatingModel {
-    /// The free-flyer model of `robot` (which must be floating).
+    /// The free-flyer model of `robot`; for a fixed base, the same functions by the same
+    /// recursions in the fixed-base layout (NQ = NV = n: what `eval` reads for a fixed tree's
+    /// forward dynamics and derivatives).
     ///
     /// # Errors
-    /// [`Error::Request`] for a fixed-base robot; as [`Leaves::lower`] for a constant
-    /// without a value.
+    /// [`Error::Request`] for a robot with coupled joints; as [`Leaves::lower`] for a
+    /// constant without a value.
     pub fn new(leaves: &Leaves, robot: &Robot) -> Result<FloatingModel> {
-        if robot.floating.is_none() {
-            return Err(Error::Request(format!(
-                "`{}` has a fixed base: the free-flyer model needs a floating one",
-                robot.name()
-            )));
-        }
         if !robot.coupled.is_empty() {
             return Err(Error::Request(format!(
-                "`{}`: coupled (mimic) joints on a floating base are not supported yet; lock \
-                 the followers",
+                "`{}`: coupled (mimic) joints are not supported by the recursions on the \
+                 graph yet; lock the followers with `--lock JOINT=VALUE`",
                 robot.name()
             )));
         }
         let n = robot.n();
-        let nv = 6 + n;
+        let floating = robot.floating.is_some();
+        let nv = if floating { 6 + n } else { n };
         let tau_full = inverse_dynamics(leaves, robot, true, true)?;
         let tau_rigid = inverse_dynamics(leaves, robot, true, false)?;
-        let motion = inverse_dynamics(leaves, robot, false, false)?;
         let fixed =
             |(g, outs): &(Graph, Vec<Id>), f: &dyn Fn(Input) -> Option<f64>| g.substitute(outs, f);
-        // B's column k: τ at a = e_k without velocity or gravity.
-        let mut bg = Graph::new();
-        let mut b = vec![Id::UNSET; nv * nv];
-        for k in 0..nv {
-            let (cg, col) = fixed(&motion, &|i| match i {
-                Input::Qd(_) | Input::Sgn(_) => Some(0.0),
-                Input::Qdd(j) => Some(f64::from(u8::from(j as usize == k))),
-                _ => None,
-            });
-            let ids = bg.import(&cg, &col, |g, x| g.input(x));
-            for (r, id) in ids.into_iter().enumerate() {
-                b[r * nv + k] = id;
+        // B by the composite-rigid-body algorithm (symmetric: both triangles hold one node).
+        let (bg, b) = {
+            let mut g = Graph::new();
+            let b = super::crba::composite_rigid_body(&mut g, leaves, robot)?;
+            if floating {
+                remap_floating(&g, &b, n as u32)
+            } else {
+                g.substitute(&b, |_| None)
             }
-        }
-        // Symmetric: the lower triangle's nodes, mirrored.
-        for r in 0..nv {
-            for c in r + 1..nv {
-                b[r * nv + c] = b[c * nv + r];
-            }
-        }
+        };
         let gravity = fixed(&tau_rigid, &|i| match i {
             Input::Qd(_) | Input::Qdd(_) | Input::Sgn(_) => Some(0.0),
             _ => None,
@@ -113,16 +103,98 @@ impl FloatingModel {
             .collect();
         let a = Ldlt::factor(&mut fg, &bm, true).solve(&mut fg, &rhs);
         let (fg, a) = fg.substitute(&a, |_| None);
-        let (bg, b) = bg.substitute(&b, |_| None);
         Ok(FloatingModel {
-            nq: 7 + n,
+            nq: if floating { 7 + n } else { n },
             nv,
             tau: tau_full,
             inertia: (bg, b),
             gravity,
             nonlinear_effects: nle,
             forward_dynamics: (fg, a),
+            floating,
         })
+    }
+
+    fn function(func: Func, (graph, outputs): &(Graph, Vec<Id>)) -> Function {
+        Function {
+            func,
+            doc: String::new(),
+            graph: graph.clone(),
+            outputs: outputs.clone(),
+        }
+    }
+
+    /// (∂τ/∂q, ∂τ/∂v), NV × NV each, row-major, in one graph of τ's inputs: q-derivatives in
+    /// the tangent space as Pinocchio's computeRNEADerivatives (the base moved by q ⊕ δ, its
+    /// orientation R exp(δθ), v held in the base frame).
+    pub fn inverse_dynamics_derivatives(&self) -> (Graph, Vec<Id>) {
+        let tau = Self::function(Func::InverseDynamics, &self.tau);
+        let dq: derivatives::Seed = if self.floating { d_dq_floating } else { d_dq };
+        derivatives::jacobians(&tau, self.nv, &[dq, derivatives::d_dqd])
+    }
+
+    /// B⁻¹ (NV × NV) from the leaves-first factorisation of B.
+    pub fn inertia_inverse(&self) -> (Graph, Vec<Id>) {
+        let f = derivatives::inertia_inverse(
+            &Self::function(Func::Inertia, &self.inertia),
+            self.nv,
+            true,
+        );
+        (f.graph, f.outputs)
+    }
+
+    /// (∂v̇/∂q, ∂v̇/∂v, B⁻¹) at v̇ = FD(q, v, τ), NV × NV each: −B⁻¹ ∂τ/∂x at that v̇ (as
+    /// Pinocchio's computeABADerivatives), from the inputs q, v and `Tau(k)`.
+    pub fn forward_dynamics_derivatives(&self) -> (Graph, Vec<Id>) {
+        let (dg, douts) = self.inverse_dynamics_derivatives();
+        let f = derivatives::forward_dynamics_derivatives(
+            &Self::function(Func::Inertia, &self.inertia),
+            &Self::function(Func::InverseDynamics, &self.tau),
+            &Self::function(Func::InverseDynamicsDerivatives, &(dg, douts)),
+            self.nv,
+            true,
+        );
+        (f.graph, f.outputs)
+    }
+}
+
+/// The tangent-space seed of the free-flyer's q in direction `k` (of NV): none for the base
+/// position; for the base rotation δθ_a the quaternion's rate ½ q ⊗ (e_a, 0); joint j's angle
+/// (leaves `Cos(j)`, `Sin(j)`, `Q(7 + j)`) for k = 6 + j.
+fn d_dq_floating(g: &mut Graph, x: Input, k: usize) -> Option<Id> {
+    match (x, k) {
+        (_, 0..=2) => None,
+        (Input::Q(m @ 3..=6), 3..=5) => {
+            let a = k - 3;
+            let half = g.constant(0.5);
+            let p = |g: &mut Graph, i: usize| g.input(Input::Q(3 + i as u32));
+            let d = match m - 3 {
+                3 => {
+                    let pa = p(g, a);
+                    g.neg(pa)
+                }
+                m => {
+                    let m = m as usize;
+                    // w δ_ma + (p × e_a)_m, (p × e_a)_m = p_(m+1) if a = m + 2, −p_(m+2) if
+                    // a = m + 1 (indices mod 3).
+                    if m == a {
+                        p(g, 3)
+                    } else if a == (m + 1) % 3 {
+                        let x = p(g, (m + 2) % 3);
+                        g.neg(x)
+                    } else {
+                        p(g, (m + 1) % 3)
+                    }
+                }
+            };
+            Some(g.mul(half, d))
+        }
+        (_, 3..=5) => None,
+        (x, k) => match x {
+            Input::Q(i) if i as usize == k + 1 => Some(g.constant(1.0)),
+            Input::Q(_) => None,
+            x => d_dq(g, x, k - 6),
+        },
     }
 }
 
@@ -160,8 +232,12 @@ fn inverse_dynamics(
     friction: bool,
 ) -> Result<(Graph, Vec<Id>)> {
     let n = robot.n() as u32;
-    let body = robot.floating.as_ref().expect("a floating robot");
     let mut g = Graph::new();
+    let Some(body) = robot.floating.as_ref() else {
+        let terms = super::rnea::Terms { gravity, friction };
+        let tau = super::rnea::newton_euler(&mut g, leaves, robot, terms)?;
+        return Ok(g.substitute(&tau, |_| None));
+    };
     // While building: the joints' inputs as for a fixed base, the base's after them.
     let bq = |g: &mut Graph, k: u32| g.input(Input::Q(n + k));
     let bv = |g: &mut Graph, k: u32| g.input(Input::Qd(n + k));

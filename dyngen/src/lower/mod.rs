@@ -29,7 +29,7 @@ mod regressors;
 pub mod rnea;
 
 use crate::error::{Error, Result};
-use crate::ir::graph::{Graph, Id};
+use crate::ir::graph::{Graph, Id, Input};
 use crate::ir::{Func, Function, Lowered};
 use crate::model::lagrange::SymbolicModel;
 use crate::model::regressor::{BaseParams, Regressor};
@@ -144,6 +144,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
     fs.push(base_parameters_function(&ing)?);
     fs.extend(kinematic_functions(&ing)?);
     fs.extend(ds);
+    fs.push(nonlinear_effects(&fs));
     let (pi, pib) = parameter_value_functions(&ing)?;
     Ok(Lowered {
         name: robot.name.clone(),
@@ -295,6 +296,27 @@ fn derivative_functions(fs: &[Function], n: usize, tree: bool) -> Vec<Function> 
     let dfd = derivatives::forward_dynamics_derivatives(inertia, tau, &dtau, n, tree);
     let dg = derivatives::gravity_jacobian(get(Func::Gravity), n);
     vec![dtau, minv, dfd, dg]
+}
+
+/// h(q, q̇) = τ(q, q̇, 0) from the chosen τ.
+fn nonlinear_effects(fs: &[Function]) -> Function {
+    let tau = fs
+        .iter()
+        .find(|f| f.func == Func::InverseDynamics)
+        .expect("the dynamics functions are lowered first");
+    let (g, outs) = tau
+        .graph
+        .substitute(&tau.outputs, |i| matches!(i, Input::Qdd(_)).then_some(0.0));
+    let (graph, outputs) = linear::share_linear_forms(&g, &outs);
+    Function {
+        func: Func::NonlinearEffects,
+        doc: format!(
+            "{}: the graph of `inverse_dynamics` with q̈ = 0.",
+            Func::NonlinearEffects.about()
+        ),
+        graph,
+        outputs,
+    }
 }
 
 /// F_v q̇ + F_s sgn(q̇), by Horner.

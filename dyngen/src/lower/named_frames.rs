@@ -11,8 +11,8 @@ use super::floating::{remap_floating, rotation};
 use super::frames::{compose, lower_frame, world, GFrame};
 use super::horner::Leaves;
 use super::rnea::{
-    add, body_inertials, cross, forward_from, inertial_wrench, lower_v, mv, scale, sub, u_times,
-    zero, Forward, V,
+    add, body_inertials, cross, dot, forward_from, inertial_wrench, lower_v, mv, scale, sub,
+    u_times, zero, Forward, V,
 };
 use crate::error::Result;
 use crate::ir::graph::{Graph, Id, Input};
@@ -223,7 +223,11 @@ pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
         };
         let (m, h, io) = body_inertials(&mut t.g, leaves, inertial)?;
         let (frame, (om, omd, acc)) = t.body(b);
-        let cols = t.columns(robot, b, frame.p);
+        let cols = if t.floating {
+            Vec::new()
+        } else {
+            t.columns(robot, b, frame.p)
+        };
         let g = &mut t.g;
         let rh = mv(g, &frame.r, h);
         // I_O in world axes: column i of R I_O Rᵀ is R I_O (row i of R); it is symmetric.
@@ -235,7 +239,8 @@ pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
         let mp = scale(g, frame.p, m);
         let s = add(g, mp, rh);
         moment = add(g, moment, s);
-        for (j, c) in cols.iter().enumerate() {
+        // (A floating base's momentum columns are B's base rows, below.)
+        for (j, c) in cols.iter().enumerate().filter(|_| !t.floating) {
             let (vo, w) = ([c[0], c[1], c[2]], [c[3], c[4], c[5]]);
             let mv0 = scale(g, vo, m);
             let wr = cross(g, w, rh);
@@ -256,6 +261,9 @@ pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
         f_sum = add(g, f_sum, fw);
         let s = add(g, n_sum, nw);
         n_sum = add(g, s, arm);
+    }
+    if t.floating {
+        (mass, moment, p_cols, l_cols) = base_rows(&mut t, leaves, robot)?;
     }
     let g = &mut t.g;
     let one = g.constant(1.0);
@@ -290,4 +298,190 @@ pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
         ));
     }
     Ok(t.finish(&outs))
+}
+
+/// A free-flyer's mass, first moment about the world origin and momentum columns (P and L
+/// about the world origin, world axes) from the base rows of B (the composite-rigid-body
+/// algorithm's): the whole robot's momentum is B's first six rows times v in the base frame.
+type Momenta = (Id, V, Vec<V>, Vec<V>);
+fn base_rows(t: &mut Tree, leaves: &Leaves, robot: &Robot) -> Result<Momenta> {
+    let nv = 6 + robot.n();
+    let b = super::crba::composite_rigid_body(&mut t.g, leaves, robot)?;
+    let g = &mut t.g;
+    let base = t.base;
+    let m = b[0];
+    // [h]× = B's rows 3..6, columns 0..3.
+    let h = [b[5 * nv + 1], b[3 * nv + 2], b[4 * nv]];
+    let hw = mv(g, &base.r, h);
+    let mp = scale(g, base.p, m);
+    let moment = add(g, hw, mp);
+    let (mut p_cols, mut l_cols) = (Vec::with_capacity(nv), Vec::with_capacity(nv));
+    for j in 0..nv {
+        let pb = [b[j], b[nv + j], b[2 * nv + j]];
+        let lb = [b[3 * nv + j], b[4 * nv + j], b[5 * nv + j]];
+        let pw = mv(g, &base.r, pb);
+        // L about the world origin: R L_O + p × R P.
+        let lw = mv(g, &base.r, lb);
+        let arm = cross(g, base.p, pw);
+        p_cols.push(pw);
+        l_cols.push(add(g, lw, arm));
+    }
+    Ok((m, moment, p_cols, l_cols))
+}
+
+/// A spatial motion or force (linear part, angular part), world axes at the world origin.
+type Sv = (V, V);
+
+/// m × n for motions: (ω × v₂ + v × ω₂, ω × ω₂).
+fn motion_cross(g: &mut Graph, (v, w): Sv, (v2, w2): Sv) -> Sv {
+    let a = cross(g, w, v2);
+    let b = cross(g, v, w2);
+    (add(g, a, b), cross(g, w, w2))
+}
+
+/// m ×* f for a motion and a force: (ω × f, v × f + ω × n).
+fn force_cross(g: &mut Graph, (v, w): Sv, (f, n): Sv) -> Sv {
+    let a = cross(g, v, f);
+    let b = cross(g, w, n);
+    (cross(g, w, f), add(g, a, b))
+}
+
+/// A body's spatial inertia at the world origin, world axes: its mass, its origin p, its
+/// first moment R h and its inertia R I_O Rᵀ about its origin.
+struct WorldInertia {
+    m: Id,
+    p: V,
+    h: V,
+    io: [[Id; 3]; 3],
+}
+
+impl WorldInertia {
+    /// The momentum (P, L about the world origin) of the body moving with `m`.
+    fn apply(&self, g: &mut Graph, (v, w): Sv) -> Sv {
+        let wp = cross(g, w, self.p);
+        let vo = add(g, v, wp);
+        let mv0 = scale(g, vo, self.m);
+        let wh = cross(g, w, self.h);
+        let p = add(g, mv0, wh);
+        let iw = mv(g, &self.io, w);
+        let hv = cross(g, self.h, vo);
+        let lo = add(g, iw, hv);
+        let pp = cross(g, self.p, p);
+        (p, add(g, lo, pp))
+    }
+}
+
+/// Pinocchio's Coriolis matrix (computeCoriolisMatrix), NV × NV row-major: C = Σ_k J_kᵀ
+/// (I_k J̇_k + B_k J_k) over the bodies k, with J_k's columns the motion axes S_j of the joints
+/// that move body k (world axes at the world origin; the free-flyer's six first), J̇_k's
+/// columns v_j × S_j (v_j the velocity of the body joint j moves) and B_k = ½ (v_k ×* I_k −
+/// I_k v_k × + (·) ×* (I_k v_k)). It satisfies C v = h − g and Ḃ − 2C skew-symmetric.
+///
+/// # Errors
+/// As [`Leaves::lower`].
+pub fn coriolis(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+    let mut t = tree(leaves, robot)?;
+    let n = robot.n();
+    let fb = if t.floating { 6 } else { 0 };
+    let nv = fb + n;
+    let z = t.z;
+    let origin = [z; 3];
+    // The velocity input of column c (building layout: the base's after the joints').
+    let speed = |g: &mut Graph, c: usize| {
+        let k = if c < fb { n + c } else { c - fb };
+        g.input(Input::Qd(k as u32))
+    };
+    // Each joint's (and the free-flyer's) motion axes, from the body it moves.
+    let mut axes: Vec<Sv> = vec![([z; 3], [z; 3]); nv];
+    let mut moved_by: Vec<Vec<usize>> = Vec::new();
+    let bodies: Vec<Option<usize>> = robot
+        .floating
+        .as_ref()
+        .map(|_| None)
+        .into_iter()
+        .chain((0..n).map(Some))
+        .collect();
+    for &b in &bodies {
+        let cols = t.columns(robot, b, origin);
+        let moving: Vec<usize> = (0..nv)
+            .filter(|&c| match (c < fb, b) {
+                (true, _) => true,
+                (false, Some(i)) => robot.supports(c - fb, i),
+                (false, None) => false,
+            })
+            .collect();
+        for &c in &moving {
+            axes[c] = (
+                [cols[c][0], cols[c][1], cols[c][2]],
+                [cols[c][3], cols[c][4], cols[c][5]],
+            );
+        }
+        moved_by.push(moving);
+    }
+    // Each body's velocity, and each column's rate v_j × S_j.
+    let mut vel: Vec<Sv> = Vec::with_capacity(bodies.len());
+    for moving in &moved_by {
+        let g = &mut t.g;
+        let (mut l, mut a) = ([z; 3], [z; 3]);
+        for &c in moving {
+            let s = speed(g, c);
+            let (sl, sa) = axes[c];
+            let x = scale(g, sl, s);
+            l = add(g, l, x);
+            let y = scale(g, sa, s);
+            a = add(g, a, y);
+        }
+        vel.push((l, a));
+    }
+    let mut rate: Vec<Sv> = vec![([z; 3], [z; 3]); nv];
+    for c in 0..nv {
+        // The body column c moves directly: the base for the free-flyer's, link j for joint j.
+        let body = if c < fb { 0 } else { fb.min(1) + c - fb };
+        rate[c] = motion_cross(&mut t.g, vel[body], axes[c]);
+    }
+    let mut c_mat = vec![z; nv * nv];
+    for (k, &b) in bodies.iter().enumerate() {
+        let inertial = match b {
+            Some(i) => robot.links[i].inertial(),
+            None => robot.floating.as_ref().expect("floating"),
+        };
+        let (m, h, io) = body_inertials(&mut t.g, leaves, inertial)?;
+        let frame = t.link_world[b.map_or(0, |i| i + 1)];
+        let g = &mut t.g;
+        let rh = mv(g, &frame.r, h);
+        let iow: [[Id; 3]; 3] = std::array::from_fn(|i| {
+            let x = mv(g, &io, frame.r[i]);
+            mv(g, &frame.r, x)
+        });
+        let inertia = WorldInertia {
+            m,
+            p: frame.p,
+            h: rh,
+            io: iow,
+        };
+        let vk = vel[k];
+        let ivk = inertia.apply(g, vk);
+        let half = g.constant(0.5);
+        for &j in &moved_by[k] {
+            // F = I Ṡ_j + B_k S_j, B_k S = ½ (v ×* (I S) − I (v × S) + S ×* (I v)).
+            let i_rate = inertia.apply(g, rate[j]);
+            let is = inertia.apply(g, axes[j]);
+            let a = force_cross(g, vk, is);
+            let vs = motion_cross(g, vk, axes[j]);
+            let b2 = inertia.apply(g, vs);
+            let c2 = force_cross(g, axes[j], ivk);
+            let (bl, ba) = (sub(g, a.0, b2.0), sub(g, a.1, b2.1));
+            let (bl, ba) = (add(g, bl, c2.0), add(g, ba, c2.1));
+            let (bl, ba) = (scale(g, bl, half), scale(g, ba, half));
+            let f = (add(g, i_rate.0, bl), add(g, i_rate.1, ba));
+            for &i in &moved_by[k] {
+                let (sl, sa) = axes[i];
+                let x = dot(g, sl, f.0);
+                let y = dot(g, sa, f.1);
+                let s = g.add(x, y);
+                c_mat[i * nv + j] = g.add(c_mat[i * nv + j], s);
+            }
+        }
+    }
+    Ok(t.finish(&c_mat))
 }
