@@ -179,7 +179,7 @@ fn model_functions(ing: &Ingredients<'_>, forms: &Forms) -> Result<Vec<Function>
 /// ([`graph_only`]), lowered as for [`lower`](fn@lower) (the same graphs) but without the forward
 /// dynamics, the regressors and the derivatives: B, g, C, T, friction, τ, and the kinematic
 /// functions (the pose, J, J̇ q̇ and U). Returns them with the names of the inputs
-/// [`Input::Param`](crate::ir::graph::Input::Param) (the free symbols, as [`Lowered::params`]).
+/// [`Input::Param`] (the free symbols, as [`Lowered::params`]).
 ///
 /// # Errors
 /// As [`lower`](fn@lower).
