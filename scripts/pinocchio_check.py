@@ -17,6 +17,7 @@ ap.add_argument("dyngen")
 ap.add_argument("urdf")
 ap.add_argument("--floating", action="store_true")
 ap.add_argument("--frames", default="")
+ap.add_argument("--contacts", default="")
 ap.add_argument("--seed", type=int, default=1)
 a = ap.parse_args()
 model = (pin.buildModelFromUrdf(a.urdf, pin.JointModelFreeFlyer()) if a.floating
@@ -38,6 +39,9 @@ if a.floating:
 frames = [f for f in a.frames.split(",") if f]
 if frames:
     cmd += ["--frames", ",".join(frames)]
+contacts = [f for f in a.contacts.split(",") if f]
+if contacts:
+    cmd += ["--contacts", ",".join(contacts)]
 out = subprocess.run(cmd, capture_output=True, text=True)
 if out.returncode:
     raise SystemExit(out.stderr)
@@ -76,3 +80,23 @@ if frames:
         x = d["frames"][f]
         print(f, "pose", rel(x["pose"], data.oMf[i].homogeneous), "J", rel(x["J"], J),
               "drift", rel(x["Jdot_qd"], drift))
+if contacts:
+    # The KKT system from Pinocchio's M, h, frame Jacobians and classical accelerations.
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    h = pin.nonLinearEffects(model, data, q, v)
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    Js, gs = [], []
+    for f in contacts:
+        i = model.getFrameId(f)
+        Js.append(pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED)[:3])
+        gs.append(pin.getFrameClassicalAcceleration(model, data, i, pin.LOCAL_WORLD_ALIGNED).linear)
+    J, gam = np.vstack(Js), np.concatenate(gs)
+    k = J.shape[0]
+    K = np.block([[M, J.T], [J, np.zeros((k, k))]])
+    x = np.linalg.solve(K, np.concatenate([tau - h, -gam]))
+    got = d["contacts"]
+    print("contact qdd", rel(got["qdd"], x[:model.nv]), "forces",
+          rel(np.concatenate([got["forces"][f] for f in contacts]), -x[model.nv:]))

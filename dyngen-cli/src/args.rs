@@ -25,6 +25,8 @@ pub struct Cli {
     pub floating: bool,
     /// `--frames LINK,…` (repeatable): the named frames.
     pub frames: Vec<String>,
+    /// `--contacts LINK,…` (repeatable): the point contacts.
+    pub contacts: Vec<String>,
 }
 
 /// A command and its arguments.
@@ -204,6 +206,7 @@ impl Cli {
             gravity: m.get_one::<String>("gravity").cloned(),
             floating: m.get_flag("floating"),
             frames: texts(&m, "frames"),
+            contacts: texts(&m, "contacts"),
         }
     }
 }
@@ -288,7 +291,7 @@ fn command() -> Command {
                 "floating",
                 "URDF only: the root link moves freely (a free-flyer, Pinocchio's conventions: \
                  q = [x, y, z, qx, qy, qz, qw, joints], v and tau with the base's 6 first, in \
-                 the base frame); eval only for now",
+                 the base frame); eval and generate",
             )
             .global(true),
         )
@@ -296,7 +299,18 @@ fn command() -> Command {
             long(
                 "frames",
                 "URDF only: frames (link names, comma-separated) whose placement, Jacobian and \
-                 drift eval prints; eval only for now",
+                 drift eval prints and generate emits",
+            )
+            .value_name("LINK,…")
+            .value_delimiter(',')
+            .action(ArgAction::Append)
+            .global(true),
+        )
+        .arg(
+            long(
+                "contacts",
+                "URDF only: point contacts at these links' origins (also frames): eval prints \
+                 and generate emits contact_dynamics (the acceleration and contact forces)",
             )
             .value_name("LINK,…")
             .value_delimiter(',')

@@ -49,6 +49,9 @@ fn chain_options(cli: &Cli) -> Result<Config, Error> {
     for f in &cli.frames {
         c.frame(f);
     }
+    for f in &cli.contacts {
+        c.contact(f);
+    }
     Ok(c)
 }
 
@@ -222,10 +225,10 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
         let state = FloatingState { q, qd, qdd, tau };
         return eval_floating(&r, &params, state, friction, derivatives);
     }
-    let recursions = tau.is_some() || derivatives;
+    let recursions = tau.is_some() || derivatives || !r.contacts().is_empty();
     if recursions && !r.coupled().is_empty() {
         return Err(Error::Request(
-            "`--tau` and `--derivatives` on a robot with coupled (mimic) joints are not done \
+            "`--tau`, `--derivatives` and `--contacts` on a robot with coupled (mimic) joints are not done \
              yet: lock the followers with `--lock JOINT=VALUE`"
                 .into(),
         ));
@@ -313,6 +316,11 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                     offsets: &offsets(&r, &params)?,
                 };
                 m.extend(recursion_entries(&fm, &x, derivatives));
+                if let Some(c) =
+                    contact_entry(if friction { &r } else { &rigid }, &leaves, &fm, &x)?
+                {
+                    m.insert("contacts".into(), c);
+                }
             }
             if let Some(bad) = non_finite(&value) {
                 return Err(Error::Numeric(format!(
@@ -469,6 +477,28 @@ fn recursion_entries(
     out
 }
 
+/// With `--contacts`, `{"qdd": NV, "forces": {NAME: [fx, fy, fz]}}`: the contact dynamics of
+/// `r` (the robot `fm` was built from) at this state (τ zero when not given), the forces on
+/// the robot in world axes.
+fn contact_entry(
+    r: &Robot,
+    leaves: &dyngen::lower::Leaves,
+    fm: &dyngen::lower::floating::FloatingModel,
+    x: &GraphState,
+) -> Result<Option<serde_json::Value>, Error> {
+    if r.contacts().is_empty() {
+        return Ok(None);
+    }
+    let cd = dyngen::lower::contacts::contact_dynamics(leaves, r)?;
+    let y = x.eval(fm, &cd);
+    let (qdd, f) = y.split_at(fm.nv);
+    let mut forces = serde_json::Map::new();
+    for (&c, xyz) in r.contacts().iter().zip(f.chunks(3)) {
+        forces.insert(r.frames()[c].name.clone(), serde_json::json!(xyz));
+    }
+    Ok(Some(serde_json::json!({"qdd": qdd, "forces": forces})))
+}
+
 /// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
 /// "joints" (the free-flyer first, as `root_joint`), "nq", "nv", "tau", "B", "C", "g", "h",
 /// the centroidal quantities, the named frames and, with `--tau`, "qdd"; with
@@ -536,6 +566,9 @@ fn eval_floating(
         out.insert(k.into(), v);
     }
     out.extend(recursion_entries(&fm, &x, derivatives));
+    if let Some(c) = contact_entry(if friction { r } else { &rigid }, &leaves, &fm, &x)? {
+        out.insert("contacts".into(), c);
+    }
     if !r.frames().is_empty() {
         let fr = dyngen::lower::named_frames::named_frames(&leaves, r)?;
         out.insert("frames".into(), frames_json(r, nv, &x.eval(&fm, &fr)));

@@ -80,7 +80,11 @@ fn checked_in_floating_solo_is_the_reference() {
     assert_eq!(solo12_floating::JOINTS.to_vec(), rf.coordinate_joints());
     assert_eq!(solo12_floating::FRAMES, ["FL_FOOT", "HR_FOOT"]);
     let mut conf = Config::new();
-    conf.floating(true).frame("FL_FOOT").frame("HR_FOOT");
+    conf.floating(true)
+        .frame("FL_FOOT")
+        .frame("HR_FOOT")
+        .contact("FL_FOOT")
+        .contact("HR_FOOT");
     let robot = Robot::from_file(path, &conf).expect("loads");
     let leaves = dyngen::lower::Leaves::new(&robot, &robot.param_values(&[]).expect("values"), &[])
         .expect("leaves");
@@ -149,6 +153,39 @@ fn checked_in_floating_solo_is_the_reference() {
             &bi.iter().flatten().copied().collect::<Vec<_>>(),
             1e-12,
         );
+        // Contact dynamics (the feet of CONTACTS held): with the reference's B and h,
+        // B v̇ + h = τ + J_cᵀ λ, and each contact point's acceleration J_c v̇ + J̇_c v is zero
+        // (J, J̇ v of the frame functions, which are the reference's below).
+        assert_eq!(solo12_floating::CONTACTS, ["FL_FOOT", "HR_FOOT"]);
+        let (acc, lam) = solo12_floating::contact_dynamics(&q, &qd, &tau);
+        let zero = [0.0; NV];
+        let h_ref = rf.rnea_floating(&q, &qd, &zero);
+        let bv: Vec<f64> = (0..NV)
+            .map(|i| rf.rnea_floating(&q, &zero, &acc)[i] - rf.rnea_floating(&q, &zero, &zero)[i])
+            .collect();
+        let (jac, drift) = (
+            solo12_floating::frame_jacobians(&q),
+            solo12_floating::frame_drifts(&q, &qd),
+        );
+        let lhs: Vec<f64> = (0..NV).map(|i| bv[i] + h_ref[i]).collect();
+        let rhs: Vec<f64> = (0..NV)
+            .map(|i| {
+                tau[i]
+                    + (0..solo12_floating::NC)
+                        .map(|c| (0..3).map(|r| jac[c][r][i] * lam[c][r]).sum::<f64>())
+                        .sum::<f64>()
+            })
+            .collect();
+        assert_close("B v̇ + h = τ + J_cᵀ λ", &lhs, &rhs, 1e-8);
+        for c in 0..solo12_floating::NC {
+            for r in 0..3 {
+                let a: f64 = (0..NV).map(|i| jac[c][r][i] * acc[i]).sum::<f64>() + drift[c][r];
+                assert!(
+                    a.abs() < 1e-8 * (1.0 + drift[c][r].abs()),
+                    "contact {c} row {r}: {a}"
+                );
+            }
+        }
         // The feet: the emitted frame functions are the named-frame graph's values.
         let state = dyngen::ir::EvalInput {
             q: &q,

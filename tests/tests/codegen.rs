@@ -538,6 +538,8 @@ fn checked_in_generated_files_are_fresh() {
         conf.floating(true)
             .frame("FL_FOOT")
             .frame("HR_FOOT")
+            .contact("FL_FOOT")
+            .contact("HR_FOOT")
             .module("solo12_floating")
             .source("../shared/urdf/solo12.urdf");
         let r = Robot::from_file(&urdf, &conf).expect("loads");
@@ -549,7 +551,8 @@ fn checked_in_generated_files_are_fresh() {
         assert!(
             old == src,
             "{file} is stale: regenerate it with `dyngen generate ../shared/urdf/solo12.urdf \
-             --floating --frames FL_FOOT,HR_FOOT --module solo12_floating -o {file}` or \
+             --floating --frames FL_FOOT,HR_FOOT --contacts FL_FOOT,HR_FOOT --module \
+             solo12_floating -o {file}` or \
              DYNGEN_BLESS=1 cargo test"
         );
     }

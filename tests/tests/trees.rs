@@ -445,15 +445,17 @@ fn a_floating_tree_agrees_with_the_reference() {
 }
 
 /// The macro's face of a floating base: `dynamics!("solo12.urdf", floating = true, frames =
-/// "FL_FOOT, HR_FOOT", module = solo12_floating)` expands to the module `generate --floating
-/// --frames FL_FOOT,HR_FOOT` writes (the checked-in one).
+/// "FL_FOOT, HR_FOOT", contacts = "FL_FOOT, HR_FOOT", module = solo12_floating)` expands to
+/// the module `generate --floating --frames FL_FOOT,HR_FOOT --contacts FL_FOOT,HR_FOOT`
+/// writes (the checked-in one).
 #[test]
 fn the_macro_expands_a_floating_base() {
     let Some(dir) = urdf_dir() else {
         return;
     };
     let input: proc_macro2::TokenStream =
-        "\"solo12.urdf\", floating = true, frames = \"FL_FOOT, HR_FOOT\", module = solo12_floating"
+        "\"solo12.urdf\", floating = true, frames = \"FL_FOOT, HR_FOOT\", contacts = \"FL_FOOT, \
+         HR_FOOT\", module = solo12_floating"
             .parse()
             .expect("tokens");
     let out = dyngen::codegen::expand(input, dir.to_str().expect("utf-8"));

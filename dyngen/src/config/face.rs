@@ -44,6 +44,8 @@ pub(crate) enum Spell<'a> {
     Floating,
     /// Named frames.
     Frames,
+    /// Point contacts.
+    Contacts,
 }
 
 impl Face {
@@ -63,6 +65,7 @@ impl Face {
             (Face::Cli, S::Runtime) => "--runtime".to_string(),
             (Face::Cli, S::Floating) => "--floating".to_string(),
             (Face::Cli, S::Frames) => "--frames LINK,…".to_string(),
+            (Face::Cli, S::Contacts) => "--contacts LINK,…".to_string(),
             (Face::Macro, S::Tip(l)) => format!("tip = \"{l}\""),
             (Face::Macro, S::Root(l)) => format!("root = \"{l}\""),
             (Face::Macro, S::Lock(j, v)) => format!("lock = \"{j}={v}\""),
@@ -75,6 +78,7 @@ impl Face {
             (Face::Macro, S::Runtime) => "runtime = true".to_string(),
             (Face::Macro, S::Floating) => "floating = true".to_string(),
             (Face::Macro, S::Frames) => "frames = \"LINK, …\"".to_string(),
+            (Face::Macro, S::Contacts) => "contacts = \"LINK, …\"".to_string(),
             (Face::Library, S::Tip(l)) => format!("Config::tip(\"{l}\")"),
             (Face::Library, S::Root(l)) => format!("Config::root(\"{l}\")"),
             (Face::Library, S::Lock(j, v)) => format!("Config::lock(\"{j}\", \"{v}\")"),
@@ -89,6 +93,7 @@ impl Face {
             (Face::Library, S::Runtime) => "Config::runtime(true)".to_string(),
             (Face::Library, S::Floating) => "Config::floating(true)".to_string(),
             (Face::Library, S::Frames) => "Config::frame(\"LINK\")".to_string(),
+            (Face::Library, S::Contacts) => "Config::contact(\"LINK\")".to_string(),
         };
         format!("`{text}`")
     }
@@ -129,6 +134,7 @@ impl Face {
             Spell::Runtime => "runtime",
             Spell::Floating => "floating",
             Spell::Frames => "frames",
+            Spell::Contacts => "contacts",
         };
         match self {
             Face::Cli => format!("--{key}"),

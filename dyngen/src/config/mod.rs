@@ -39,6 +39,7 @@ pub struct Config {
     pub(crate) root: Option<String>,
     pub(crate) floating: bool,
     pub(crate) frames: Vec<String>,
+    pub(crate) contacts: Vec<String>,
     pub(crate) lock: Vec<(String, String)>,
     pub(crate) gravity: Option<[String; 3]>,
     pub(crate) module: Option<String>,
@@ -70,6 +71,8 @@ pub enum Setting {
     Floating,
     /// [`Config::frame`].
     Frames,
+    /// [`Config::contact`].
+    Contacts,
     /// [`Config::lock`].
     Lock,
     /// [`Config::gravity`].
@@ -91,6 +94,7 @@ impl Setting {
             Setting::Root => "root",
             Setting::Floating => "floating",
             Setting::Frames => "frames",
+            Setting::Contacts => "contacts",
             Setting::Lock => "lock",
             Setting::Gravity => "gravity",
             Setting::Value => "set",
@@ -118,7 +122,7 @@ impl Config {
     pub const KEYS: &'static str = "`module = NAME`, `scalar = f64|f32|generic`, `math = \
         std|libm`, `runtime = true|false`, `fma = true|false`, `gravity = \"[gx, gy, gz]\"` \
         and, for URDF, `tip = \"LINK\"`, `root = \"LINK\"`, `lock = \"JOINT=VALUE, …\"`, \
-        `floating = true|false`, `frames = \"LINK, …\"`";
+        `floating = true|false`, `frames = \"LINK, …\"`, `contacts = \"LINK, …\"`";
 
     /// The defaults (see [`Config`]).
     pub fn new() -> Config {
@@ -164,6 +168,14 @@ impl Config {
     /// feet of a legged robot, the palm of a hand); repeatable.
     pub fn frame(&mut self, link: impl Into<String>) -> &mut Config {
         self.frames.push(link.into());
+        self
+    }
+
+    /// URDF only: point contacts at the origins of these links (which become named frames
+    /// too, see [`Config::frame`]): the generated `contact_dynamics` solves for the
+    /// acceleration and the contact forces that keep each point's acceleration zero.
+    pub fn contact(&mut self, link: impl Into<String>) -> &mut Config {
+        self.contacts.push(link.into());
         self
     }
 
@@ -265,6 +277,13 @@ impl Config {
             "tip" => self.tip = Some(value.to_string()),
             "root" => self.root = Some(value.to_string()),
             "frames" => self.frames.extend(
+                value
+                    .split(',')
+                    .map(str::trim)
+                    .filter(|f| !f.is_empty())
+                    .map(str::to_string),
+            ),
+            "contacts" => self.contacts.extend(
                 value
                     .split(',')
                     .map(str::trim)

@@ -206,6 +206,17 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     }
     let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
     items.extend(centroidal_items(&e, &cg, &quote!(NQ), &quote!(NV), fm.nv));
+    if !robot.contacts.is_empty() {
+        let cd = crate::lower::contacts::contact_dynamics(&leaves, robot)?;
+        items.extend(contact_items(
+            &e,
+            robot,
+            &cd,
+            &quote!(NQ),
+            &quote!(NV),
+            fm.nv,
+        ));
+    }
     items.push(configuration_space(&e, opts.math));
     // The trig table: the joint angles are q[7 + i].
     let (lets, c, s) = e.trig_lets(7);
@@ -359,6 +370,63 @@ pub(super) fn frame_items(
         items.push(graph_function(e, name, doc, f, args, ret, q, v, &layout));
     }
     items
+}
+
+/// The contact items of a module ([`crate::lower::contacts`]): `NC`, `CONTACTS` and
+/// `contact_dynamics(q, qd, tau) -> (v̇, λ)` with its `*_with` form.
+pub(super) fn contact_items(
+    e: &Emitter,
+    robot: &Robot,
+    (graph, outputs): &(Graph, Vec<Id>),
+    q: &TokenStream,
+    v: &TokenStream,
+    nv: usize,
+) -> Vec<TokenStream> {
+    let ty = &e.ty;
+    let names: Vec<&str> = robot
+        .contacts
+        .iter()
+        .map(|&c| robot.frames[c].name.as_str())
+        .collect();
+    let nc = Literal::usize_unsuffixed(names.len());
+    let f = Function {
+        func: Func::ForwardDynamics,
+        doc: String::new(),
+        graph: graph.clone(),
+        outputs: outputs.clone(),
+    };
+    let list = |items: Vec<String>| format!("[{}]", items.join(", "));
+    let layout = |x: &[String]| -> String {
+        let (a, l) = x.split_at(nv);
+        let forces = l.chunks(3).map(|c| list(c.to_vec())).collect();
+        format!("({}, {})", list(a.to_vec()), list(forces))
+    };
+    let doc = " The contact dynamics of the point contacts `CONTACTS`: (v̇, λ) with \
+               B v̇ + h = τ + J_cᵀ λ and J_c v̇ + J̇_c v = 0 (each contact point does not \
+               accelerate), J_c the contacts' linear Jacobian rows (world-aligned, at each \
+               point) and λ the force on the robot at each point (world axes). By the Schur \
+               complement of the KKT system on B's factorisation; not finite for redundant \
+               contacts.";
+    let ret = quote!(([#ty; #v], [[#ty; 3]; NC]));
+    vec![
+        quote! {
+            /// Number of point contacts.
+            pub const NC: usize = #nc;
+            /// The point contacts (URDF links, also in `FRAMES`), in the order of the forces.
+            pub const CONTACTS: [&str; NC] = [#(#names),*];
+        },
+        graph_function(
+            e,
+            "contact_dynamics",
+            doc,
+            &f,
+            &["qd", "tau"],
+            &ret,
+            q,
+            v,
+            &layout,
+        ),
+    ]
 }
 
 /// A generated function (and its `*_with` form) of the graph `f`, its outputs laid out by

@@ -288,6 +288,17 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
             &quote!(N),
             robot.n(),
         ));
+        if !robot.contacts.is_empty() {
+            let cd = crate::lower::contacts::contact_dynamics(&leaves, robot)?;
+            items.extend(super::floating::contact_items(
+                &e,
+                robot,
+                &cd,
+                &quote!(N),
+                &quote!(N),
+                robot.n(),
+            ));
+        }
         items
     };
     Ok(quote! {

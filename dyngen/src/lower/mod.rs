@@ -14,6 +14,7 @@
 //! This stage reads the description, the model (closed forms where they are derived) and the
 //! IR; it knows nothing of how a function is spelled in Rust.
 
+pub mod contacts;
 mod crba;
 mod derivatives;
 mod dynamics;

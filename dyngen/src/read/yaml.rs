@@ -96,6 +96,7 @@ pub(super) fn build(ctx: &Ctx, raw: RawRobot, opts: &Config) -> R<Robot> {
         wrench,
         floating: None,
         frames: Vec::new(),
+        contacts: Vec::new(),
     })
 }
 
@@ -107,6 +108,7 @@ fn refuse_urdf_settings(ctx: &Ctx, opts: &Config) -> R<()> {
         (Spell::Lock("JOINT", "VALUE"), !opts.lock.is_empty()),
         (Spell::Floating, opts.floating),
         (Spell::Frames, !opts.frames.is_empty()),
+        (Spell::Contacts, !opts.contacts.is_empty()),
     ] {
         if given {
             return Err(Diagnostic::file(

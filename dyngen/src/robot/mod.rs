@@ -354,6 +354,8 @@ pub struct Robot {
     pub(crate) floating: Option<Inertial>,
     /// Frames named at loading ([`crate::Config::frame`]), in the order given.
     pub(crate) frames: Vec<NamedFrame>,
+    /// The point contacts (see [`crate::Config::contact`]): indices into `frames`.
+    pub(crate) contacts: Vec<usize>,
 }
 
 /// A frame fixed to one of the model's bodies: a URDF link, placed in the frame of the
@@ -511,6 +513,11 @@ impl Robot {
     /// The frames named at loading, in order.
     pub fn frames(&self) -> &[NamedFrame] {
         &self.frames
+    }
+
+    /// The point contacts named at loading, in order: indices into [`Robot::frames`].
+    pub fn contacts(&self) -> &[usize] {
+        &self.contacts
     }
 
     /// The free-flying root body's inertial data (see [`crate::Config::floating`]), `None`

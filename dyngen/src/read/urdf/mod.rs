@@ -343,7 +343,19 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
         &mut warnings,
     )?;
     let mut frames = Vec::new();
-    for name in &opts.frames {
+    // The contacts' links are frames too (after the named ones, each once).
+    let mut names: Vec<&String> = opts.frames.iter().collect();
+    for c in &opts.contacts {
+        if !names.contains(&c) {
+            names.push(c);
+        }
+    }
+    let contacts: Vec<usize> = opts
+        .contacts
+        .iter()
+        .map(|c| names.iter().position(|n| *n == c).expect("listed above"))
+        .collect();
+    for name in names {
         let l = tree.link(file, name, "frame")?;
         let Some((b, pose)) = place[l].clone() else {
             return Err(Diagnostic::file(
@@ -389,6 +401,7 @@ pub(crate) fn build(file: &str, text: &str, opts: &Config) -> R<Robot> {
         coupled,
         floating: base_body,
         frames,
+        contacts,
     })
 }
 
