@@ -215,15 +215,8 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
     let r = load(chain, &robot, &set)?;
     let params = r.param_values(&[])?;
     if r.floating().is_some() {
-        if states.is_some() {
-            return Err(Error::Request(
-                "`--states` is not read for a floating base yet: give one state with `--q`, \
-                 `--qd`, `--qdd` and `--tau`"
-                    .into(),
-            ));
-        }
         let state = FloatingState { q, qd, qdd, tau };
-        return eval_floating(&r, &params, state, friction, derivatives);
+        return eval_floating(&r, &params, state, states, friction, derivatives);
     }
     let recursions = tau.is_some() || derivatives || !r.contacts().is_empty();
     if recursions && !r.coupled().is_empty() {
@@ -258,7 +251,7 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                 path: label.clone(),
                 source: e,
             })?;
-            let list = read_states(&label, &text, r.dof())?;
+            let list = read_states(&label, &text, (r.dof(), r.dof()))?;
             let mut out = Vec::with_capacity(list.len());
             for (k, s) in list.iter().enumerate() {
                 let e = ev.evaluate(&params, s, friction).map_err(|e| match e {
@@ -502,87 +495,135 @@ fn contact_entry(
 /// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
 /// "joints" (the free-flyer first, as `root_joint`), "nq", "nv", "tau", "B", "C", "g", "h",
 /// the centroidal quantities, the named frames and, with `--tau`, "qdd"; with
-/// `--derivatives`, the derivatives of [`recursion_entries`].
+/// `--derivatives`, the derivatives of [`recursion_entries`]; with `--states FILE`, an array
+/// of such objects, one per state of the file.
 fn eval_floating(
     r: &Robot,
     params: &std::collections::HashMap<dyngen::Var, f64>,
     state: FloatingState,
+    states: Option<std::path::PathBuf>,
     friction: bool,
     derivatives: bool,
 ) -> Result<String, Error> {
     let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
     let rigid = r.rigid();
-    let fm =
-        dyngen::lower::floating::FloatingModel::new(&leaves, if friction { r } else { &rigid })?;
+    let model_robot = if friction { r } else { &rigid };
+    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, model_robot)?;
     let (nq, nv) = (fm.nq, fm.nv);
-    let q = state.q.ok_or_else(|| {
-        Error::Request(format!(
-            "give the configuration with `--q x,y,z,qx,qy,qz,qw,…` ({nq} numbers: the base \
-             position, its unit quaternion, then the joints)"
-        ))
-    })?;
     let what = "floating robot";
-    let q = sized("q", q, nq, what)?;
-    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-    if (norm - 1.0).abs() > 1e-6 {
-        return Err(Error::Request(format!(
-            "the base orientation qx, qy, qz, qw = {} has norm {}, not 1: give a unit \
-             quaternion",
-            q[3..7]
-                .iter()
-                .map(|x| num(*x))
-                .collect::<Vec<_>>()
-                .join(", "),
-            num(norm)
-        )));
-    }
-    let or_zero =
-        |name: &str, v: Option<Vec<f64>>| sized(name, v.unwrap_or(vec![0.0; nv]), nv, what);
-    let (v, a) = (or_zero("qd", state.qd)?, or_zero("qdd", state.qdd)?);
-    let t = state.tau.map(|t| sized("tau", t, nv, what)).transpose()?;
     let offsets = offsets(r, params)?;
-    let x = GraphState {
-        q: &q,
-        v: &v,
-        a: &a,
-        tau: t.as_deref(),
-        offsets: &offsets,
+    let coriolis = dyngen::lower::named_frames::coriolis(&leaves, r)?;
+    let frames = if r.frames().is_empty() {
+        None
+    } else {
+        Some(dyngen::lower::named_frames::named_frames(&leaves, r)?)
     };
+    let cg = dyngen::lower::named_frames::centroidal(&leaves, r)?;
     let mut joints = vec!["root_joint".to_string()];
     joints.extend(r.joint_names());
-    let mut out = serde_json::Map::new();
-    out.insert("joints".into(), serde_json::json!(joints));
-    out.insert("nq".into(), serde_json::json!(nq));
-    out.insert("nv".into(), serde_json::json!(nv));
-    let coriolis = dyngen::lower::named_frames::coriolis(&leaves, r)?;
-    let entries = [
-        ("tau", serde_json::json!(x.eval(&fm, &fm.tau))),
-        ("B", serde_json::json!(rows(&x.eval(&fm, &fm.inertia), nv))),
-        ("C", serde_json::json!(rows(&x.eval(&fm, &coriolis), nv))),
-        ("g", serde_json::json!(x.eval(&fm, &fm.gravity))),
-        ("h", serde_json::json!(x.eval(&fm, &fm.nonlinear_effects))),
-    ];
-    for (k, v) in entries {
-        out.insert(k.into(), v);
-    }
-    out.extend(recursion_entries(&fm, &x, derivatives));
-    if let Some(c) = contact_entry(if friction { r } else { &rigid }, &leaves, &fm, &x)? {
-        out.insert("contacts".into(), c);
-    }
-    if !r.frames().is_empty() {
-        let fr = dyngen::lower::named_frames::named_frames(&leaves, r)?;
-        out.insert("frames".into(), frames_json(r, nv, &x.eval(&fm, &fr)));
-    }
-    let cg = dyngen::lower::named_frames::centroidal(&leaves, r)?;
-    for (k, v) in centroidal_json(nv, &x.eval(&fm, &cg)) {
-        out.insert(k, v);
-    }
-    let value = serde_json::Value::Object(out);
-    if let Some(bad) = non_finite(&value) {
-        return Err(Error::Numeric(format!(
-            "`{bad}` is not finite at this state: the state or the parameters are too large"
-        )));
-    }
+    // One state's object.
+    let one =
+        |q: &[f64], v: &[f64], a: &[f64], t: Option<&[f64]>| -> Result<serde_json::Value, Error> {
+            let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > 1e-6 {
+                return Err(Error::Request(format!(
+                    "the base orientation qx, qy, qz, qw = {} has norm {}, not 1: give a unit \
+                 quaternion",
+                    q[3..7]
+                        .iter()
+                        .map(|x| num(*x))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    num(norm)
+                )));
+            }
+            let x = GraphState {
+                q,
+                v,
+                a,
+                tau: t,
+                offsets: &offsets,
+            };
+            let mut out = serde_json::Map::new();
+            out.insert("joints".into(), serde_json::json!(joints));
+            out.insert("nq".into(), serde_json::json!(nq));
+            out.insert("nv".into(), serde_json::json!(nv));
+            let entries = [
+                ("tau", serde_json::json!(x.eval(&fm, &fm.tau))),
+                ("B", serde_json::json!(rows(&x.eval(&fm, &fm.inertia), nv))),
+                ("C", serde_json::json!(rows(&x.eval(&fm, &coriolis), nv))),
+                ("g", serde_json::json!(x.eval(&fm, &fm.gravity))),
+                ("h", serde_json::json!(x.eval(&fm, &fm.nonlinear_effects))),
+            ];
+            for (k, v) in entries {
+                out.insert(k.into(), v);
+            }
+            out.extend(recursion_entries(&fm, &x, derivatives));
+            if let Some(c) = contact_entry(model_robot, &leaves, &fm, &x)? {
+                out.insert("contacts".into(), c);
+            }
+            if let Some(fr) = &frames {
+                out.insert("frames".into(), frames_json(r, nv, &x.eval(&fm, fr)));
+            }
+            for (k, v) in centroidal_json(nv, &x.eval(&fm, &cg)) {
+                out.insert(k, v);
+            }
+            let value = serde_json::Value::Object(out);
+            if let Some(bad) = non_finite(&value) {
+                return Err(Error::Numeric(format!(
+                "`{bad}` is not finite at this state: the state or the parameters are too large"
+            )));
+            }
+            Ok(value)
+        };
+    let value = match states {
+        Some(path) => {
+            let label = clip_path(&path);
+            let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
+                path: label.clone(),
+                source: e,
+            })?;
+            let list = read_states(&label, &text, (nq, nv))?;
+            let zero = vec![0.0; nv];
+            let or_zero = |x: &Vec<f64>| {
+                if x.is_empty() {
+                    zero.clone()
+                } else {
+                    x.clone()
+                }
+            };
+            let mut out = Vec::with_capacity(list.len());
+            for (k, s) in list.iter().enumerate() {
+                let e =
+                    one(&s.q, &or_zero(&s.qd), &or_zero(&s.qdd), None).map_err(|e| match e {
+                        Error::Request(m) => {
+                            Error::Request(format!("{label}: state {}: {m}", k + 1))
+                        }
+                        Error::Numeric(m) => {
+                            Error::Numeric(format!("{label}: state {}: {m}", k + 1))
+                        }
+                        other => other,
+                    })?;
+                out.push(e);
+            }
+            serde_json::Value::Array(out)
+        }
+        None => {
+            let q = state.q.ok_or_else(|| {
+                Error::Request(format!(
+                    "give the configuration with `--q x,y,z,qx,qy,qz,qw,…` ({nq} numbers: the \
+                     base position, its unit quaternion, then the joints), or states with \
+                     `--states FILE`"
+                ))
+            })?;
+            let q = sized("q", q, nq, what)?;
+            let or_zero =
+                |name: &str, v: Option<Vec<f64>>| sized(name, v.unwrap_or(vec![0.0; nv]), nv, what);
+            let (v, a) = (or_zero("qd", state.qd)?, or_zero("qdd", state.qdd)?);
+            let t = state.tau.map(|t| sized("tau", t, nv, what)).transpose()?;
+            one(&q, &v, &a, t.as_deref())?
+        }
+    };
     Ok(serde_json::to_string_pretty(&value).expect("serialisable") + "\n")
 }
 
@@ -644,7 +685,7 @@ fn non_finite(v: &serde_json::Value) -> Option<String> {
 /// The states of an `eval --states` file: a JSON array of `{"q": [...], "qd": [...], "qdd":
 /// [...]}` (a UTF-8 byte-order mark first is skipped, as in YAML), each of `n` values (`qd`,
 /// `qdd` may be left out for zeros). Errors are at their line:column, in characters.
-fn read_states(label: &str, text: &str, n: usize) -> Result<Vec<State>, Error> {
+fn read_states(label: &str, text: &str, (nq, nv): (usize, usize)) -> Result<Vec<State>, Error> {
     const HINT: &str = "expected a JSON array of {\"q\": [...], \"qd\": [...], \"qdd\": [...]}";
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let list: Vec<State> = serde_json::from_str(text).map_err(|e| {
@@ -660,14 +701,16 @@ fn read_states(label: &str, text: &str, n: usize) -> Result<Vec<State>, Error> {
     })?;
     for (k, s) in list.iter().enumerate() {
         for (name, v) in [("q", &s.q), ("qd", &s.qd), ("qdd", &s.qdd)] {
+            let n = if name == "q" { nq } else { nv };
             if v.len() != n && (name == "q" || !v.is_empty()) {
                 let zeros = if name == "q" {
                     ""
                 } else {
                     ", or leave it out for zeros"
                 };
+                let what = if nq == nv { "joints" } else { "coordinates" };
                 return Err(Error::Request(format!(
-                    "{label}: state {}: `{name}` has {} values but the robot has {n} joints; \
+                    "{label}: state {}: `{name}` has {} values but the robot has {n} {what}; \
                      give `\"{name}\"` as a JSON array of {n} numbers{zeros}",
                     k + 1,
                     v.len()

@@ -273,6 +273,28 @@ fn eval_floating_follows_the_free_flyer_contract() {
     // The base position does not enter τ: its three columns of ∂τ/∂q are zero.
     let dtq = mat("dtau_dq");
     assert!(dtq.iter().all(|r| r[..3].iter().all(|x| *x == 0.0)));
+    // --states: one object per state, the same as the state given alone.
+    let dir = std::env::temp_dir().join(format!("dyngen-floating-states-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dir.join("states.json");
+    std::fs::write(
+        &file,
+        format!("[{{\"q\": [{q}], \"qd\": [{v}], \"qdd\": [{a}]}}, {{\"q\": [{q}]}}]"),
+    )
+    .expect("writes");
+    let many: Value = serde_json::from_str(&stdout(&[
+        "eval",
+        solo,
+        "--floating",
+        "--states",
+        file.to_str().expect("utf-8"),
+    ]))
+    .expect("JSON");
+    let many = many.as_array().expect("an array");
+    assert_eq!(many.len(), 2);
+    assert_eq!(many[0]["tau"], j["tau"]);
+    assert_eq!(many[1]["g"], j["g"]);
+    std::fs::remove_dir_all(&dir).ok();
     // The generated module's constants and signatures.
     let squeeze = |t: &str| t.split_whitespace().collect::<String>().replace(",)", ")");
     let code = squeeze(&stdout(&["generate", solo, "--floating"]));

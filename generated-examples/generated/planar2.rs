@@ -57,12 +57,63 @@ pub mod planar2 {
         )]
         #[must_use]
         pub fn new(q: &[f64; N]) -> Trig {
-            let (s0, c0) = q[0].sin_cos();
-            let (s1, c1) = q[1].sin_cos();
+            #[inline]
+            #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+            fn sin_cos_all<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+                const INV_PIO2: f64 = 6.36619772367581382433e-01;
+                const SHIFT: f64 = 6755399441055744.0;
+                const PIO2_1: f64 = 1.57079632673412561417e+00;
+                const PIO2_2: f64 = 6.07710050630396597660e-11;
+                const PIO2_2T: f64 = 2.02226624879595063154e-21;
+                const S1: f64 = -1.66666666666666324348e-01;
+                const S2: f64 = 8.33333333332248946124e-03;
+                const S3: f64 = -1.98412698298579493134e-04;
+                const S4: f64 = 2.75573137070700676789e-06;
+                const S5: f64 = -2.50507602534068634195e-08;
+                const S6: f64 = 1.58969099521155010221e-10;
+                const C1: f64 = 4.16666666666666019037e-02;
+                const C2: f64 = -1.38888888888741095749e-03;
+                const C3: f64 = 2.48015872894767294178e-05;
+                const C4: f64 = -2.75573143513906633035e-07;
+                const C5: f64 = 2.08757232129817482790e-09;
+                const C6: f64 = -1.13596475577881948265e-11;
+                let (mut s, mut c) = ([0.0; K], [0.0; K]);
+                for i in 0..K {
+                    let t = x[i] * INV_PIO2 + SHIFT;
+                    let n = t - SHIFT;
+                    let quadrant = t.to_bits() & 3;
+                    let r1 = x[i] - n * PIO2_1;
+                    let w1 = n * PIO2_2;
+                    let r2 = r1 - w1;
+                    let w2 = n * PIO2_2T - ((r1 - r2) - w1);
+                    let y0 = r2 - w2;
+                    let y1 = (r2 - y0) - w2;
+                    let z = y0 * y0;
+                    let v = z * y0;
+                    let rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+                    let ks = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
+                    let rc = z
+                        * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+                    let hz = 0.5 * z;
+                    let w = 1.0 - hz;
+                    let kc = w + (((1.0 - w) - hz) + (z * rc - y0 * y1));
+                    let (a, b) = if quadrant & 1 == 0 { (ks, kc) } else { (kc, ks) };
+                    s[i] = if quadrant & 2 == 0 { a } else { -a };
+                    c[i] = if (quadrant + 1) & 2 == 0 { b } else { -b };
+                }
+                for i in 0..K {
+                    if !(x[i] > -1e5 && x[i] < 1e5) {
+                        let x = x[i];
+                        (s[i], c[i]) = x.sin_cos();
+                    }
+                }
+                (s, c)
+            }
+            let (sv, cv) = sin_cos_all([q[0], q[1]]);
             Trig {
                 q: *q,
-                c: [c0, c1],
-                s: [s0, s1],
+                c: [cv[0], cv[1]],
+                s: [sv[0], sv[1]],
             }
         }
     }

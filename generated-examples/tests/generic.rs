@@ -1,8 +1,10 @@
 //! `scalar = generic`: one module, generic over `T: dyngen_rt::Real`, run on three number
 //! types.
 //!
-//! - On `f64` it gives the same bits as the `f64` module generated with `math = libm` (the
-//!   same operations in the same order; `Real for f64` takes sin/cos from libm).
+//! - On `f64`, from the same trig table, it gives the same bits as the `f64` module generated
+//!   with `math = libm` (the same operations in the same order). The tables differ by at
+//!   most 1 ulp: `Real for f64` takes sin/cos from libm, the f64 module computes every angle
+//!   together (`sin_cos_all`).
 //! - On a forward-mode dual number it reproduces the generated derivative functions
 //!   (`inverse_dynamics_derivatives`, `forward_dynamics_derivatives`, `gravity_jacobian`),
 //!   which are built by an independent route (forward mode on the expression graph, and
@@ -28,7 +30,7 @@ fn state(rng: &mut impl Rng, r: f64) -> [f64; N] {
 }
 
 #[test]
-fn generic_module_on_f64_is_the_libm_module_bit_for_bit() {
+fn generic_module_on_f64_is_the_libm_module_bit_for_bit_from_one_table() {
     same("PI", gen::PI, puma560::PI);
     same("PIB", gen::PIB, puma560::PIB);
     let mut rng = rand::rngs::StdRng::seed_from_u64(7);
@@ -39,74 +41,90 @@ fn generic_module_on_f64_is_the_libm_module_bit_for_bit() {
             state(&mut rng, 2.0),
             state(&mut rng, 20.0),
         );
-        let (t, tg) = (puma560::Trig::new(&q), gen::Trig::new(&q));
-        same("Trig", (tg.q, tg.c, tg.s), (t.q, t.c, t.s));
+        let (t, tn) = (puma560::Trig::new(&q), gen::Trig::new(&q));
+        for i in 0..N {
+            for (a, b) in [(tn.c[i], t.c[i]), (tn.s[i], t.s[i])] {
+                assert!(a.to_bits().abs_diff(b.to_bits()) <= 1, "Trig: {a} vs {b}");
+            }
+        }
+        let tg = gen::Trig {
+            q: t.q,
+            c: t.c,
+            s: t.s,
+        };
         same(
             "inverse_dynamics",
-            gen::inverse_dynamics(&q, &qd, &qdd),
-            puma560::inverse_dynamics(&q, &qd, &qdd),
+            gen::inverse_dynamics_with(&tg, &qd, &qdd),
+            puma560::inverse_dynamics_with(&t, &qd, &qdd),
         );
-        same("inertia", gen::inertia(&q), puma560::inertia(&q));
+        same("inertia", gen::inertia_with(&tg), puma560::inertia_with(&t));
         same(
             "coriolis",
-            gen::coriolis(&q, &qd),
-            puma560::coriolis(&q, &qd),
+            gen::coriolis_with(&tg, &qd),
+            puma560::coriolis_with(&t, &qd),
         );
-        same("gravity", gen::gravity(&q), puma560::gravity(&q));
+        same("gravity", gen::gravity_with(&tg), puma560::gravity_with(&t));
         same("friction", gen::friction(&qd), puma560::friction(&qd));
         same(
             "forward_dynamics",
-            gen::forward_dynamics(&q, &qd, &tau),
-            puma560::forward_dynamics(&q, &qd, &tau),
+            gen::forward_dynamics_with(&tg, &qd, &tau),
+            puma560::forward_dynamics_with(&t, &qd, &tau),
         );
         same(
             "regressor",
-            gen::regressor(&q, &qd, &qdd),
-            puma560::regressor(&q, &qd, &qdd),
+            gen::regressor_with(&tg, &qd, &qdd),
+            puma560::regressor_with(&t, &qd, &qdd),
         );
         same(
             "base_regressor",
-            gen::base_regressor(&q, &qd, &qdd),
-            puma560::base_regressor(&q, &qd, &qdd),
+            gen::base_regressor_with(&tg, &qd, &qdd),
+            puma560::base_regressor_with(&t, &qd, &qdd),
         );
         same(
             "forward_kinematics",
-            gen::forward_kinematics(&q),
-            puma560::forward_kinematics(&q),
+            gen::forward_kinematics_with(&tg),
+            puma560::forward_kinematics_with(&t),
         );
-        same("jacobian", gen::jacobian(&q), puma560::jacobian(&q));
+        same(
+            "jacobian",
+            gen::jacobian_with(&tg),
+            puma560::jacobian_with(&t),
+        );
         same(
             "jacobian_dot_qdot",
-            gen::jacobian_dot_qdot(&q, &qd),
-            puma560::jacobian_dot_qdot(&q, &qd),
+            gen::jacobian_dot_qdot_with(&tg, &qd),
+            puma560::jacobian_dot_qdot_with(&t, &qd),
         );
         same(
             "energies",
-            (gen::kinetic_energy(&q, &qd), gen::potential_energy(&q)),
             (
-                puma560::kinetic_energy(&q, &qd),
-                puma560::potential_energy(&q),
+                gen::kinetic_energy_with(&tg, &qd),
+                gen::potential_energy_with(&tg),
+            ),
+            (
+                puma560::kinetic_energy_with(&t, &qd),
+                puma560::potential_energy_with(&t),
             ),
         );
         same(
             "inverse_dynamics_derivatives",
-            gen::inverse_dynamics_derivatives(&q, &qd, &qdd),
-            puma560::inverse_dynamics_derivatives(&q, &qd, &qdd),
+            gen::inverse_dynamics_derivatives_with(&tg, &qd, &qdd),
+            puma560::inverse_dynamics_derivatives_with(&t, &qd, &qdd),
         );
         same(
             "inertia_inverse",
-            gen::inertia_inverse(&q),
-            puma560::inertia_inverse(&q),
+            gen::inertia_inverse_with(&tg),
+            puma560::inertia_inverse_with(&t),
         );
         same(
             "forward_dynamics_derivatives",
-            gen::forward_dynamics_derivatives(&q, &qd, &tau),
-            puma560::forward_dynamics_derivatives(&q, &qd, &tau),
+            gen::forward_dynamics_derivatives_with(&tg, &qd, &tau),
+            puma560::forward_dynamics_derivatives_with(&t, &qd, &tau),
         );
         same(
             "gravity_jacobian",
-            gen::gravity_jacobian(&q),
-            puma560::gravity_jacobian(&q),
+            gen::gravity_jacobian_with(&tg),
+            puma560::gravity_jacobian_with(&t),
         );
         let pi: [f64; puma560::P] = core::array::from_fn(|_| rng.gen_range(-1.0..1.0));
         same(
@@ -119,7 +137,7 @@ fn generic_module_on_f64_is_the_libm_module_bit_for_bit() {
 
 /// A symbolic description: `Params<T>`, and its run-time parameters as `T` too.
 #[test]
-fn generic_params_on_f64_are_the_libm_module_bit_for_bit() {
+fn generic_params_on_f64_are_the_libm_module_bit_for_bit_from_one_table() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(8);
     for _ in 0..300 {
         let mut x = |lo: f64, hi: f64| rng.gen_range(lo..hi);
@@ -150,15 +168,21 @@ fn generic_params_on_f64_are_the_libm_module_bit_for_bit() {
             [x(-2.0, 2.0), x(-2.0, 2.0)],
             [x(-2.0, 2.0), x(-2.0, 2.0)],
         );
+        let t = planar2::Trig::new(&q);
+        let tg = planar2_generic::Trig {
+            q: t.q,
+            c: t.c,
+            s: t.s,
+        };
         same(
             "inverse_dynamics",
-            planar2_generic::inverse_dynamics(&pg, &q, &qd, &qdd),
-            planar2::inverse_dynamics(&p, &q, &qd, &qdd),
+            planar2_generic::inverse_dynamics_with(&pg, &tg, &qd, &qdd),
+            planar2::inverse_dynamics_with(&p, &t, &qd, &qdd),
         );
         same(
             "inverse_dynamics_derivatives",
-            planar2_generic::inverse_dynamics_derivatives(&pg, &q, &qd, &qdd),
-            planar2::inverse_dynamics_derivatives(&p, &q, &qd, &qdd),
+            planar2_generic::inverse_dynamics_derivatives_with(&pg, &tg, &qd, &qdd),
+            planar2::inverse_dynamics_derivatives_with(&p, &t, &qd, &qdd),
         );
         same(
             "standard_parameters",

@@ -304,3 +304,54 @@ fn checked_in_floating_solo_integrates_and_differences() {
         "{q1:?}"
     );
 }
+
+/// The trig table of an f64 module (every angle together, `sin_cos_all`: fdlibm's reduction
+/// and kernels, std's `sin_cos` beyond |x| = 1e5) is within 1 ulp of std's `sin_cos` over
+/// the whole range: small, medium and large angles, angles next to multiples of π/2 (where
+/// the reduction cancels), ±0, subnormals, infinities and NaN.
+#[test]
+fn checked_in_trig_is_within_one_ulp() {
+    let ulps = |a: f64, b: f64| -> u64 {
+        if a == b || (a.is_nan() && b.is_nan()) {
+            return 0;
+        }
+        if a.is_sign_negative() != b.is_sign_negative() {
+            return u64::MAX;
+        }
+        a.to_bits().abs_diff(b.to_bits())
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let mut xs: Vec<f64> = Vec::new();
+    for &w in &[1.0, 4.0, 100.0, 1e4, 99_999.0, 1e6, 1e300] {
+        xs.extend((0..20_000).map(|_| rng.gen_range(-w..w)));
+    }
+    for k in (-60_000i64..60_000).filter(|&k| k != 0) {
+        let m = k as f64 * std::f64::consts::FRAC_PI_2;
+        xs.extend([
+            m,
+            f64::from_bits(m.to_bits() + 1),
+            f64::from_bits(m.to_bits() - 1),
+        ]);
+    }
+    xs.extend([
+        0.0,
+        -0.0,
+        5e-324,
+        -5e-324,
+        1e-310,
+        f64::MIN_POSITIVE,
+        1e-8,
+        f64::INFINITY,
+    ]);
+    xs.extend([f64::NEG_INFINITY, f64::NAN, 1e5, -1e5, 99_999.999_999]);
+    let mut worst = (0u64, 0.0f64);
+    for &x in &xs {
+        let t = planar2::Trig::new(&[x, 0.0]);
+        let (s, c) = x.sin_cos();
+        let e = ulps(t.s[0], s).max(ulps(t.c[0], c));
+        if e > worst.0 {
+            worst = (e, x);
+        }
+    }
+    assert!(worst.0 <= 1, "{} ulp at x = {:e}", worst.0, worst.1);
+}

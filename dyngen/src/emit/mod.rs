@@ -608,13 +608,18 @@ impl Emitter<'_> {
         }
     }
 
-    /// The `let (s_i, c_i) = sin_cos(q[first + i] + offset_i)` of every revolute joint (one
-    /// `sin_cos` each: f64::sin_cos, or libm's sincos/sincosf), with the cos and sin entries
-    /// of the table (1 and 0 for prismatic joints); `first` is 7 for a free-flyer's q.
+    /// The `let`s computing the sines and cosines of the revolute joints' angles θ_i =
+    /// q[first + i] + offset_i, with the cos and sin entries of the table (1 and 0 for
+    /// prismatic joints); `first` is 7 for a free-flyer's q. An `f64` module computes them all
+    /// together ([`sin_cos_all`]: one branch-free loop the compiler vectorises, libm's or std's
+    /// `sin_cos` only for |θ| ≥ 1e5); f32 and generic modules call `sin_cos` per joint
+    /// (f32::sin_cos, libm's sincosf, or `Real::sin_cos`).
     fn trig_lets(&self, first: usize) -> (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>) {
         let lw = self.lowered;
         let mut lets = Vec::new();
         let (mut c, mut s) = (Vec::new(), Vec::new());
+        let together = self.scalar == Scalar::F64;
+        let mut args = Vec::new();
         for (i, r) in lw.revolute.iter().enumerate() {
             if !*r {
                 c.push(self.lit(1.0));
@@ -634,6 +639,13 @@ impl Emitter<'_> {
                 let o = self.lit(off);
                 quote!(q[#k] + #o)
             };
+            if together {
+                let j = Literal::usize_unsuffixed(args.len());
+                args.push(arg);
+                c.push(quote!(cv[#j]));
+                s.push(quote!(sv[#j]));
+                continue;
+            }
             let method = self.math == Math::Std || self.generic();
             let call = match self.scalar {
                 _ if method && off == 0.0 => quote!(#arg.sin_cos()),
@@ -645,6 +657,14 @@ impl Emitter<'_> {
             lets.push(quote!(let (#si, #ci) = #call;));
             c.push(quote!(#ci));
             s.push(quote!(#si));
+        }
+        if !args.is_empty() {
+            let fallback = match self.math {
+                Math::Std => quote!(x.sin_cos()),
+                Math::Libm => quote!(::libm::sincos(x)),
+            };
+            lets.push(sin_cos_all(&fallback));
+            lets.push(quote!(let (sv, cv) = sin_cos_all([#(#args),*]);));
         }
         (lets, c, s)
     }
@@ -683,6 +703,70 @@ impl Emitter<'_> {
                 #[allow(clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal, clippy::possible_missing_comma)]
                 pub const #c: [#data; #d] = [#(#items),*];
             }
+        }
+    }
+}
+
+/// The generated `sin_cos_all(x: [f64; K]) -> (sin, cos)`: fdlibm's argument reduction by
+/// π/2 (n = round(2x/π) by the 1.5·2⁵² shift, x − n·π/2 with π/2 in three parts, the second
+/// iteration of `__rem_pio2` always taken: no branch) and its `__kernel_sin`/`__kernel_cos`
+/// polynomials on [−π/4, π/4] with the reduction's tail, the quadrant chosen by selects. The
+/// loop has no branch and no call, so the compiler vectorises it; an angle with |x| ≥ 1e5 (or
+/// not finite) is recomputed after it by `fallback` (`x.sin_cos()` or libm's `sincos`).
+/// Within 1 ulp of std's `sin_cos` (`checked_in_trig_is_within_one_ulp` in
+/// tests/tests/checked_in.rs measures it over the whole range).
+fn sin_cos_all(fallback: &TokenStream) -> TokenStream {
+    quote! {
+        #[inline]
+        #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+        fn sin_cos_all<const K: usize>(x: [f64; K]) -> ([f64; K], [f64; K]) {
+            const INV_PIO2: f64 = 6.36619772367581382433e-01;
+            const SHIFT: f64 = 6755399441055744.0;
+            const PIO2_1: f64 = 1.57079632673412561417e+00;
+            const PIO2_2: f64 = 6.07710050630396597660e-11;
+            const PIO2_2T: f64 = 2.02226624879595063154e-21;
+            const S1: f64 = -1.66666666666666324348e-01;
+            const S2: f64 = 8.33333333332248946124e-03;
+            const S3: f64 = -1.98412698298579493134e-04;
+            const S4: f64 = 2.75573137070700676789e-06;
+            const S5: f64 = -2.50507602534068634195e-08;
+            const S6: f64 = 1.58969099521155010221e-10;
+            const C1: f64 = 4.16666666666666019037e-02;
+            const C2: f64 = -1.38888888888741095749e-03;
+            const C3: f64 = 2.48015872894767294178e-05;
+            const C4: f64 = -2.75573143513906633035e-07;
+            const C5: f64 = 2.08757232129817482790e-09;
+            const C6: f64 = -1.13596475577881948265e-11;
+            let (mut s, mut c) = ([0.0; K], [0.0; K]);
+            for i in 0..K {
+                let t = x[i] * INV_PIO2 + SHIFT;
+                let n = t - SHIFT;
+                let quadrant = t.to_bits() & 3;
+                let r1 = x[i] - n * PIO2_1;
+                let w1 = n * PIO2_2;
+                let r2 = r1 - w1;
+                let w2 = n * PIO2_2T - ((r1 - r2) - w1);
+                let y0 = r2 - w2;
+                let y1 = (r2 - y0) - w2;
+                let z = y0 * y0;
+                let v = z * y0;
+                let rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+                let ks = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
+                let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+                let hz = 0.5 * z;
+                let w = 1.0 - hz;
+                let kc = w + (((1.0 - w) - hz) + (z * rc - y0 * y1));
+                let (a, b) = if quadrant & 1 == 0 { (ks, kc) } else { (kc, ks) };
+                s[i] = if quadrant & 2 == 0 { a } else { -a };
+                c[i] = if (quadrant + 1) & 2 == 0 { b } else { -b };
+            }
+            for i in 0..K {
+                if !(x[i] > -1e5 && x[i] < 1e5) {
+                    let x = x[i];
+                    (s[i], c[i]) = #fallback;
+                }
+            }
+            (s, c)
         }
     }
 }
