@@ -355,3 +355,90 @@ fn checked_in_trig_is_within_one_ulp() {
     }
     assert!(worst.0 <= 1, "{} ulp at x = {:e}", worst.0, worst.1);
 }
+
+/// Simulation certificates of a free-flyer (item 7): Solo-12 moving freely from a random
+/// state, its forward dynamics integrated on the configuration space (symplectic Euler, v then
+/// q ⊕ v dt by the checked-in module's `integrate`, 1e-4 s steps for 0.2 s). Without gravity
+/// its kinetic energy ½ vᵀBv, its linear momentum and its angular momentum about the centre of
+/// mass (A_G v, world axes) stay where they started, within the integrator's O(dt) drift; with
+/// gravity the centre of mass follows the parabola c0 + ċ0 t + ½ g t².
+#[test]
+fn a_free_flyer_keeps_its_momentum_and_energy() {
+    let Some(dir) = crate::trees::urdf_dir() else {
+        return;
+    };
+    let run = |gravity: f64| {
+        let mut conf = Config::new();
+        conf.floating(true)
+            .gravity(["0".to_string(), "0".to_string(), format!("{gravity}")]);
+        let r = Robot::from_file(dir.join("solo12.urdf"), &conf)
+            .expect("loads")
+            .rigid();
+        let vals = r.param_values(&[]).expect("values");
+        let leaves = dyngen::lower::Leaves::new(&r, &vals, &[]).expect("leaves");
+        let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
+        let cg = dyngen::lower::named_frames::centroidal(&leaves, &r).expect("centroidal");
+        let nv = fm.nv;
+        let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+        let mut q: Vec<f64> = (0..fm.nq).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let mut v: Vec<f64> = (0..nv).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let zero = vec![0.0; nv];
+        // (energy, momentum (6), centre of mass (3), its velocity (3)) at (q, v).
+        let measure = |q: &[f64], v: &[f64]| {
+            let b = crate::trees::state_eval(&fm.inertia, 7, q, v, &[], &[]);
+            let e: f64 = (0..nv)
+                .map(|i| {
+                    (0..nv)
+                        .map(|j| 0.5 * v[i] * b[i * nv + j] * v[j])
+                        .sum::<f64>()
+                })
+                .sum();
+            let c = crate::trees::state_eval(&cg, 7, q, v, &[], &[]);
+            let (com, jc, ag) = (&c[..3], &c[3..3 + 3 * nv], &c[3 + 3 * nv..3 + 9 * nv]);
+            let h: Vec<f64> = (0..6)
+                .map(|r| (0..nv).map(|j| ag[r * nv + j] * v[j]).sum())
+                .collect();
+            let cd: Vec<f64> = (0..3)
+                .map(|r| (0..nv).map(|j| jc[r * nv + j] * v[j]).sum())
+                .collect();
+            (e, h, com.to_vec(), cd)
+        };
+        let start = measure(&q, &v);
+        let dt = 1e-4;
+        let steps = 2000;
+        for _ in 0..steps {
+            let a = crate::trees::state_eval(&fm.forward_dynamics, 7, &q, &v, &zero, &zero);
+            for i in 0..nv {
+                v[i] += a[i] * dt;
+            }
+            let qa: [f64; solo12_floating::NQ] = q.clone().try_into().expect("NQ");
+            let va: [f64; solo12_floating::NV] = v.clone().try_into().expect("NV");
+            q = solo12_floating::integrate(&qa, &va, dt).to_vec();
+        }
+        (start, measure(&q, &v), dt * steps as f64)
+    };
+    let ((e0, h0, _, _), (e1, h1, _, _), _) = run(0.0);
+    assert!((e1 - e0).abs() < 2e-4 * e0, "energy {e0} -> {e1}");
+    let scale = h0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for k in 0..6 {
+        assert!(
+            (h1[k] - h0[k]).abs() < 2e-4 * scale,
+            "momentum [{k}]: {} -> {}",
+            h0[k],
+            h1[k]
+        );
+    }
+    // With gravity: the centre of mass falls on the parabola.
+    let ((_, _, c0, cd0), (_, _, c1, _), t) = run(-9.81);
+    for k in 0..3 {
+        let g = if k == 2 { -9.81 } else { 0.0 };
+        let want = c0[k] + cd0[k] * t + 0.5 * g * t * t;
+        assert!(
+            (c1[k] - want).abs() < 1e-3,
+            "c[{k}] = {} vs the parabola's {want}",
+            c1[k]
+        );
+    }
+}

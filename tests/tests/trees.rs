@@ -15,7 +15,7 @@ use dyngen_tests::assert_close;
 use dyngen_tests::urdf_ref::UrdfRef;
 use rand::{Rng, SeedableRng};
 
-fn urdf_dir() -> Option<std::path::PathBuf> {
+pub(crate) fn urdf_dir() -> Option<std::path::PathBuf> {
     let d = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf"));
     d.is_dir().then(|| d.to_path_buf())
 }
@@ -486,7 +486,7 @@ fn the_macro_expands_a_floating_base() {
 
 /// A graph's outputs at (q, v, a, τ), joint i's angle `q[first + i]` (7 for a free-flyer's
 /// configuration; the URDF files have no joint offsets).
-fn state_eval(
+pub(crate) fn state_eval(
     (g, outs): &(Graph, Vec<Id>),
     first: usize,
     q: &[f64],

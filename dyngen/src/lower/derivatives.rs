@@ -144,13 +144,36 @@ pub(super) fn inertia_inverse(inertia: &Function, n: usize, tree: bool) -> Funct
 }
 
 /// (∂q̈/∂q, ∂q̈/∂q̇, B⁻¹) at q̈ = FD(q, q̇, τ), all from one LDLᵀ factorisation of the chosen
-/// B: q̈ = B⁻¹(τ − τ(q, q̇, 0)), then −B⁻¹ ∂τ/∂x with ∂τ/∂x evaluated at that q̈.
+/// B: q̈ = B⁻¹(τ − τ(q, q̇, 0)), then −B⁻¹ ∂τ/∂x with ∂τ/∂x evaluated at that q̈: either as
+/// the product of B⁻¹ with each column (a chain's dense factor: n² per column) or by a solve
+/// with the factors per column (a tree's sparse factor: twice its non-zeros), whichever
+/// needs fewer operations.
 pub(super) fn forward_dynamics_derivatives(
     inertia: &Function,
     tau: &Function,
     dtau: &Function,
     n: usize,
     tree: bool,
+) -> Function {
+    let product = forward_dynamics_derivatives_by(inertia, tau, dtau, n, tree, false);
+    if !tree {
+        return product;
+    }
+    let solved = forward_dynamics_derivatives_by(inertia, tau, dtau, n, tree, true);
+    if solved.ops().arith() < product.ops().arith() {
+        solved
+    } else {
+        product
+    }
+}
+
+fn forward_dynamics_derivatives_by(
+    inertia: &Function,
+    tau: &Function,
+    dtau: &Function,
+    n: usize,
+    tree: bool,
+    solve: bool,
 ) -> Function {
     let mut g = Graph::new();
     let b = import_inertia(&mut g, inertia, n);
@@ -173,15 +196,24 @@ pub(super) fn forward_dynamics_derivatives(
         x => g.input(x),
     });
     let inv = f.inverse(&mut g);
-    let mut outs = Vec::with_capacity(3 * n * n);
+    let mut outs = vec![Id::UNSET; 2 * n * n];
     for m in 0..2 {
+        if solve {
+            for j in 0..n {
+                let col: Vec<Id> = (0..n).map(|k| d[m * n * n + k * n + j]).collect();
+                for (i, xi) in f.solve(&mut g, &col).into_iter().enumerate() {
+                    outs[m * n * n + i * n + j] = g.neg(xi);
+                }
+            }
+            continue;
+        }
         for i in 0..n {
             for j in 0..n {
                 let terms: Vec<Id> = (0..n)
                     .map(|k| g.mul(inv[i][k], d[m * n * n + k * n + j]))
                     .collect();
                 let s = g.sum(terms);
-                outs.push(g.neg(s));
+                outs[m * n * n + i * n + j] = g.neg(s);
             }
         }
     }
@@ -190,8 +222,13 @@ pub(super) fn forward_dynamics_derivatives(
         Func::ForwardDynamicsDerivatives,
         format!(
             "{}: q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, \
-             ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈.",
-            Func::ForwardDynamicsDerivatives.about()
+             ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈{}.",
+            Func::ForwardDynamicsDerivatives.about(),
+            if solve {
+                ", −B⁻¹ ∂τ/∂x by a solve with the factors per column"
+            } else {
+                ""
+            }
         ),
         &g,
         &outs,
