@@ -18,22 +18,40 @@ ap.add_argument("urdf")
 ap.add_argument("--floating", action="store_true")
 ap.add_argument("--frames", default="")
 ap.add_argument("--contacts", default="")
+ap.add_argument("--lock", default="", help="joints held at 0 in both (mimic followers)")
 ap.add_argument("--seed", type=int, default=1)
 a = ap.parse_args()
 model = (pin.buildModelFromUrdf(a.urdf, pin.JointModelFreeFlyer()) if a.floating
          else pin.buildModelFromUrdf(a.urdf))
+locked = [j for j in a.lock.split(",") if j]
+if locked:
+    model = pin.buildReducedModel(model, [model.getJointId(j) for j in locked],
+                                  pin.neutral(model))
 data = model.createData()
-if any(model.joints[i].nq != model.joints[i].nv for i in range(1, model.njoints)
-       if not (a.floating and i == 1)):
-    raise SystemExit("a joint with nq != nv (a continuous joint as cos/sin): not compared")
 rng = np.random.default_rng(a.seed)
-q = rng.uniform(-1, 1, model.nq)
-if a.floating:
-    q[3:7] /= np.linalg.norm(q[3:7])
+# dyngen's q: the base's 7, then one angle per joint; Pinocchio's: a continuous joint as
+# (cos, sin).
+theta = []
+q = np.zeros(model.nq)
+for i in range(1, model.njoints):
+    j = model.joints[i]
+    if a.floating and i == 1:
+        x = rng.uniform(-1, 1, 7)
+        x[3:7] /= np.linalg.norm(x[3:7])
+        q[:7] = x
+        theta += list(x)
+    elif j.nq == 2:
+        t = rng.uniform(-1, 1)
+        q[j.idx_q:j.idx_q + 2] = [np.cos(t), np.sin(t)]
+        theta.append(t)
+    else:
+        t = rng.uniform(-1, 1)
+        q[j.idx_q] = t
+        theta.append(t)
 v, acc, tau = (rng.uniform(-1, 1, model.nv) for _ in range(3))
 arg = lambda x: ",".join(repr(float(t)) for t in x)
-cmd = [a.dyngen, "eval", a.urdf, f"--q={arg(q)}", f"--qd={arg(v)}", f"--qdd={arg(acc)}",
-       f"--tau={arg(tau)}", "--derivatives"]
+cmd = [a.dyngen, "eval", a.urdf, f"--q={arg(theta)}", f"--qd={arg(v)}", f"--qdd={arg(acc)}",
+       f"--tau={arg(tau)}", "--derivatives"] + [f"--lock={j}=0" for j in locked]
 if a.floating:
     cmd += ["--floating"]
 frames = [f for f in a.frames.split(",") if f]
