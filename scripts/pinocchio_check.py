@@ -19,10 +19,11 @@ ap.add_argument("--floating", action="store_true")
 ap.add_argument("--frames", default="")
 ap.add_argument("--contacts", default="")
 ap.add_argument("--lock", default="", help="joints held at 0 in both (mimic followers)")
+ap.add_argument("--mimic", action="store_true", help="Pinocchio's mimic joints (followers coupled)")
 ap.add_argument("--seed", type=int, default=1)
 a = ap.parse_args()
-model = (pin.buildModelFromUrdf(a.urdf, pin.JointModelFreeFlyer()) if a.floating
-         else pin.buildModelFromUrdf(a.urdf))
+model = (pin.buildModelFromUrdf(a.urdf, pin.JointModelFreeFlyer(), mimic=a.mimic) if a.floating
+         else pin.buildModelFromUrdf(a.urdf, mimic=a.mimic))
 locked = [j for j in a.lock.split(",") if j]
 if locked:
     model = pin.buildReducedModel(model, [model.getJointId(j) for j in locked],
@@ -40,6 +41,8 @@ for i in range(1, model.njoints):
         x[3:7] /= np.linalg.norm(x[3:7])
         q[:7] = x
         theta += list(x)
+    elif j.nv == 0:
+        continue  # a mimic follower: no coordinate of its own
     elif j.nq == 2:
         t = rng.uniform(-1, 1)
         q[j.idx_q:j.idx_q + 2] = [np.cos(t), np.sin(t)]
@@ -65,7 +68,8 @@ if out.returncode:
     raise SystemExit(out.stderr)
 d = json.loads(out.stdout)
 rel = lambda x, y: float(np.max(np.abs(np.array(x) - y)) / max(1e-12, np.max(np.abs(y))))
-names = list(model.names)[2:] if a.floating else list(model.names)[1:]
+names = [model.names[i] for i in range(1, model.njoints)
+         if model.joints[i].nv > 0 and not (a.floating and i == 1)]
 got = d["joints"][1:] if a.floating else d["joints"]
 print("joint order", "same" if names == got else f"differs: {names} vs {got}")
 B = pin.crba(model, data, q)
@@ -75,12 +79,26 @@ print("B", rel(d["B"], B))
 print("g", rel(d["g"], pin.computeGeneralizedGravity(model, data, q)))
 if a.floating:
     print("h", rel(d["h"], pin.nonLinearEffects(model, data, q, v)))
-print("C", rel(d["C"], pin.computeCoriolisMatrix(model, data, q, v)))
-print("qdd", rel(d["qdd"], pin.aba(model, data, q, v, tau)))
-dq, dv, _ = pin.computeRNEADerivatives(model, data, q, v, acc)
-print("dtau_dq", rel(d["dtau_dq"], dq), "dtau_dqd", rel(d["dtau_dqd"], dv))
-fq, fv, _ = pin.computeABADerivatives(model, data, q, v, tau)
-print("dqdd_dq", rel(d["dqdd_dq"], fq), "dqdd_dqd", rel(d["dqdd_dqd"], fv))
+def check(name, f):
+    """Prints f()'s figures, or that Pinocchio cannot (its mimic joints: no aba, derivatives)."""
+    try:
+        print(name, *f())
+    except RuntimeError as e:
+        print(name, "n/a:", str(e).split(".")[0])
+
+
+if a.mimic:
+    # (Pinocchio's computeCoriolisMatrix ignores mimic couplings: C v = h - g instead.)
+    h = pin.nonLinearEffects(model, data, q, v)
+    g0 = pin.computeGeneralizedGravity(model, data, q)
+    print("C v", rel(np.array(d["C"]) @ v, h - g0))
+else:
+    print("C", rel(d["C"], pin.computeCoriolisMatrix(model, data, q, v)))
+check("qdd", lambda: [rel(d["qdd"], pin.aba(model, data, q, v, tau))])
+check("dtau_dq", lambda: (lambda r: [rel(d["dtau_dq"], r[0]), "dtau_dqd", rel(d["dtau_dqd"], r[1])])(
+    pin.computeRNEADerivatives(model, data, q, v, acc)))
+check("dqdd_dq", lambda: (lambda r: [rel(d["dqdd_dq"], r[0]), "dqdd_dqd", rel(d["dqdd_dqd"], r[1])])(
+    pin.computeABADerivatives(model, data, q, v, tau)))
 if "com" in d:
     print("com", rel(d["com"], pin.centerOfMass(model, data, q)))
     print("Jcom", rel(d["Jcom"], pin.jacobianCenterOfMass(model, data, q)))

@@ -219,13 +219,6 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
         return eval_floating(&r, &params, state, states, friction, derivatives);
     }
     let recursions = tau.is_some() || derivatives || !r.contacts().is_empty();
-    if recursions && !r.coupled().is_empty() {
-        return Err(Error::Request(
-            "`--tau`, `--derivatives` and `--contacts` on a robot with coupled (mimic) joints are not done \
-             yet: lock the followers with `--lock JOINT=VALUE`"
-                .into(),
-        ));
-    }
     // A state of the wrong length fails before the model is derived.
     if let Some(q) = q.as_ref().filter(|q| q.len() != r.dof()) {
         let n = r.dof();
@@ -295,12 +288,12 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                     &leaves,
                     if friction { &r } else { &rigid },
                 )?;
-                let v = vec![0.0; r.n()];
+                let v = vec![0.0; r.dof()];
                 let (qd, qdd) = (
                     if s.qd.is_empty() { &v } else { &s.qd },
                     if s.qdd.is_empty() { &v } else { &s.qdd },
                 );
-                let tau = tau.map(|t| sized("tau", t, r.n(), "robot")).transpose()?;
+                let tau = tau.map(|t| sized("tau", t, r.dof(), "robot")).transpose()?;
                 let x = GraphState {
                     q: &s.q,
                     v: qd,
@@ -334,19 +327,10 @@ fn fixed_frames(
     s: &State,
 ) -> Result<serde_json::Value, Error> {
     use dyngen::ir::{eval_graph, EvalInput};
-    if !r.coupled().is_empty() {
-        return Err(Error::Request(
-            "`--frames` on a robot with coupled (mimic) joints is not done yet: lock the \
-             followers with `--lock JOINT=VALUE`"
-                .into(),
-        ));
-    }
     let leaves = dyngen::lower::Leaves::new(r, params, &[])?;
     let (g, outs) = dyngen::lower::named_frames::named_frames(&leaves, r)?;
-    let n = r.n();
-    let offsets: Vec<f64> = (0..n)
-        .map(|i| dyngen::lower::offset_value(r, i, params))
-        .collect::<dyngen::Result<_>>()?;
+    let n = r.dof();
+    let offsets = offsets(r, params)?;
     let qd = if s.qd.is_empty() {
         vec![0.0; n]
     } else {
@@ -394,12 +378,13 @@ fn sized(name: &str, v: Vec<f64>, len: usize, what: &str) -> Result<Vec<f64>, Er
     Ok(v)
 }
 
-/// Each joint's angle offset.
+/// Each coordinate's angle offset (the leaders of coupled joints, not their followers).
 fn offsets(
     r: &Robot,
     params: &std::collections::HashMap<dyngen::Var, f64>,
 ) -> Result<Vec<f64>, Error> {
-    (0..r.n())
+    r.coordinates()
+        .into_iter()
         .map(|i| dyngen::lower::offset_value(r, i, params))
         .collect()
 }

@@ -424,13 +424,56 @@ fn eval_fixed_tree_forward_dynamics_and_derivatives() {
             }
         }
     }
+    // A robot with coupled (mimic) joints: the recursions restricted to its coordinates
+    // (lower::reduce) against its reduced closed forms (model::coupling), two routes: the
+    // closed forms' τ at q̈ fed to the graphs' forward dynamics gives q̈ back.
     let pr2 = "../shared/urdf/pr2.urdf";
     if common::root().join(pr2).exists() {
-        let out = dyngen(&["eval", pr2, "--q=0", "--derivatives"]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            !out.status.success() && err.contains("lock the followers"),
-            "{err}"
+        let arm = [
+            pr2,
+            "--root",
+            "torso_lift_link",
+            "--tip",
+            "r_gripper_l_finger_tip_link",
+        ];
+        let n = 8;
+        let list = |f: &dyn Fn(usize) -> f64| {
+            (0..n)
+                .map(|i| format!("{:e}", f(i)))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let (q, v, a) = (
+            list(&|i| 0.1 * i as f64 - 0.3),
+            list(&|i| 0.2 - 0.05 * i as f64),
+            list(&|i| 0.3 * (i % 3) as f64 - 0.2),
         );
+        let (qa, va, aa) = (
+            format!("--q={q}"),
+            format!("--qd={v}"),
+            format!("--qdd={a}"),
+        );
+        let mut args = vec!["eval"];
+        args.extend(arm);
+        args.extend([qa.as_str(), va.as_str(), aa.as_str()]);
+        let first = stdout(&args);
+        let j: Value = serde_json::from_str(&first).expect("JSON");
+        let tau = j["tau"].as_array().expect("tau").clone();
+        assert_eq!(tau.len(), n, "the coordinates of the arm and its gripper");
+        let tau_s = tau
+            .iter()
+            .map(|x| format!("{:e}", x.as_f64().expect("number")))
+            .collect::<Vec<_>>()
+            .join(",");
+        let ta = format!("--tau={tau_s}");
+        let mut args = vec!["eval"];
+        args.extend(arm);
+        args.extend([qa.as_str(), va.as_str(), ta.as_str(), "--derivatives"]);
+        let k: Value = serde_json::from_str(&stdout(&args)).expect("JSON");
+        let av: Vec<f64> = a.split(',').map(|x| x.parse().expect("number")).collect();
+        for (x, y) in k["qdd"].as_array().expect("qdd").iter().zip(&av) {
+            assert!((x.as_f64().expect("number") - y).abs() < 1e-7, "{x} vs {y}");
+        }
+        assert_eq!(k["dtau_dq"].as_array().map(Vec::len), Some(n));
     }
 }

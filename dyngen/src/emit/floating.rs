@@ -45,9 +45,12 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     let values = robot.param_values(&[])?;
     let leaves = Leaves::new(robot, &values, &[])?;
     let fm = FloatingModel::new(&leaves, robot)?;
-    let n = robot.n();
-    let offsets = (0..n)
-        .map(|i| crate::lower::offset_value(robot, i, &values))
+    // The coordinates (the leaders of coupled joints, not their followers).
+    let coords = robot.coordinates();
+    let n = coords.len();
+    let offsets = coords
+        .iter()
+        .map(|&i| crate::lower::offset_value(robot, i, &values))
         .collect::<Result<Vec<f64>>>()?;
     let function = |func: Func, (graph, outputs): &(Graph, Vec<Id>)| Function {
         func,
@@ -67,10 +70,9 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         n: fm.nv,
         p: 0,
         pb: 0,
-        revolute: robot
-            .links
+        revolute: coords
             .iter()
-            .map(|l| l.joint == JointKind::Revolute)
+            .map(|&l| robot.links[l].joint == JointKind::Revolute)
             .collect(),
         offsets: offsets.clone(),
         params: Vec::new(),

@@ -270,23 +270,18 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
     let frames = if robot.frames.is_empty() {
         Vec::new()
     } else {
-        if !robot.coupled.is_empty() {
-            return Err(Error::generation(
-                "named frames on a robot with coupled (mimic) joints are not done yet",
-            ));
-        }
         let values = robot.param_values(&[])?;
         let leaves = crate::lower::Leaves::new(robot, &values, &[])?;
         let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
         let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
         let mut items =
-            super::floating::frame_items(&e, robot, &fr, &quote!(N), &quote!(N), robot.n());
+            super::floating::frame_items(&e, robot, &fr, &quote!(N), &quote!(N), robot.dof());
         items.extend(super::floating::centroidal_items(
             &e,
             &cg,
             &quote!(N),
             &quote!(N),
-            robot.n(),
+            robot.dof(),
         ));
         if !robot.contacts.is_empty() {
             let cd = crate::lower::contacts::contact_dynamics(&leaves, robot)?;
@@ -296,7 +291,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
                 &cd,
                 &quote!(N),
                 &quote!(N),
-                robot.n(),
+                robot.dof(),
             ));
         }
         items

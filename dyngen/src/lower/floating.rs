@@ -13,11 +13,12 @@
 
 use super::derivatives::{self, d_dq, Ldlt};
 use super::horner::Leaves;
+use super::reduce::{restricted, Reduce};
 use super::rnea::{
     add, add_child, backward, body_inertials, cross, forward_from, inertial_wrench, lower_v, scale,
     V,
 };
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ir::graph::{Graph, Id, Input};
 use crate::ir::{Func, Function};
 use crate::robot::Robot;
@@ -49,18 +50,31 @@ pub struct FloatingModel {
 impl FloatingModel {
     /// The free-flyer model of `robot`; for a fixed base, the same functions by the same
     /// recursions in the fixed-base layout (NQ = NV = n: what `eval` reads for a fixed tree's
-    /// forward dynamics and derivatives).
+    /// forward dynamics and derivatives). Coupled (mimic) joints: built with every joint free,
+    /// then restricted to the coordinates (`lower::reduce`).
     ///
     /// # Errors
-    /// [`Error::Request`] for a robot with coupled joints; as [`Leaves::lower`] for a
-    /// constant without a value.
+    /// As [`Leaves::lower`] for a constant without a value.
     pub fn new(leaves: &Leaves, robot: &Robot) -> Result<FloatingModel> {
-        if !robot.coupled.is_empty() {
-            return Err(Error::Request(format!(
-                "`{}`: coupled (mimic) joints are not supported by the recursions on the \
-                 graph yet; lock the followers with `--lock JOINT=VALUE`",
-                robot.name()
-            )));
+        if let Some((red, free)) = Reduce::of(robot) {
+            let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+            let fm = FloatingModel::new(&fl, &free)?;
+            let tau = restricted(&red, &fm.tau, Reduce::force);
+            let inertia = restricted(&red, &fm.inertia, Reduce::matrix);
+            let gravity = restricted(&red, &fm.gravity, Reduce::force);
+            let nle = restricted(&red, &fm.nonlinear_effects, Reduce::force);
+            let nv = red.nv();
+            let forward_dynamics = forward(&inertia, &nle, nv);
+            return Ok(FloatingModel {
+                nq: nv + usize::from(fm.floating),
+                nv,
+                tau,
+                inertia,
+                gravity,
+                nonlinear_effects: nle,
+                forward_dynamics,
+                floating: fm.floating,
+            });
         }
         let n = robot.n();
         let floating = robot.floating.is_some();
@@ -84,25 +98,7 @@ impl FloatingModel {
             _ => None,
         });
         let nle = fixed(&tau_full, &|i| matches!(i, Input::Qdd(_)).then_some(0.0));
-        // a = B⁻¹ (τ − h).
-        let mut fg = Graph::new();
-        let bm: Vec<Vec<Id>> = {
-            let ids = fg.import(&bg, &b, |g, x| g.input(x));
-            (0..nv)
-                .map(|r| ids[r * nv..(r + 1) * nv].to_vec())
-                .collect()
-        };
-        let h = fg.import(&nle.0, &nle.1, |g, x| g.input(x));
-        let rhs: Vec<Id> = h
-            .into_iter()
-            .enumerate()
-            .map(|(k, x)| {
-                let t = fg.input(Input::Tau(k as u32));
-                fg.sub(t, x)
-            })
-            .collect();
-        let a = Ldlt::factor(&mut fg, &bm, true).solve(&mut fg, &rhs);
-        let (fg, a) = fg.substitute(&a, |_| None);
+        let forward_dynamics = forward(&(bg.clone(), b.clone()), &nle, nv);
         Ok(FloatingModel {
             nq: if floating { 7 + n } else { n },
             nv,
@@ -110,7 +106,7 @@ impl FloatingModel {
             inertia: (bg, b),
             gravity,
             nonlinear_effects: nle,
-            forward_dynamics: (fg, a),
+            forward_dynamics,
             floating,
         })
     }
@@ -156,6 +152,28 @@ impl FloatingModel {
         );
         (f.graph, f.outputs)
     }
+}
+
+/// a = B⁻¹ (τ − h) from the inputs `Tau(k)`, B factored leaves first.
+fn forward((bg, b): &(Graph, Vec<Id>), nle: &(Graph, Vec<Id>), nv: usize) -> (Graph, Vec<Id>) {
+    let mut fg = Graph::new();
+    let bm: Vec<Vec<Id>> = {
+        let ids = fg.import(bg, b, |g, x| g.input(x));
+        (0..nv)
+            .map(|r| ids[r * nv..(r + 1) * nv].to_vec())
+            .collect()
+    };
+    let h = fg.import(&nle.0, &nle.1, |g, x| g.input(x));
+    let rhs: Vec<Id> = h
+        .into_iter()
+        .enumerate()
+        .map(|(k, x)| {
+            let t = fg.input(Input::Tau(k as u32));
+            fg.sub(t, x)
+        })
+        .collect();
+    let a = Ldlt::factor(&mut fg, &bm, true).solve(&mut fg, &rhs);
+    fg.substitute(&a, |_| None)
 }
 
 /// The tangent-space seed of the free-flyer's q in direction `k` (of NV): none for the base

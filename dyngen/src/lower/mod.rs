@@ -25,6 +25,7 @@ mod horner;
 mod kinematics;
 pub mod linear;
 pub mod named_frames;
+mod reduce;
 pub(crate) mod regressor_ne;
 mod regressors;
 pub mod rnea;

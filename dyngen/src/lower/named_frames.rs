@@ -10,6 +10,7 @@
 use super::floating::{remap_floating, rotation};
 use super::frames::{compose, lower_frame, world, GFrame};
 use super::horner::Leaves;
+use super::reduce::{restricted, Reduce};
 use super::rnea::{
     add, body_inertials, cross, dot, forward_from, inertial_wrench, lower_v, mv, scale, sub,
     u_times, zero, Forward, V,
@@ -164,6 +165,21 @@ impl Tree {
 /// # Errors
 /// As [`Leaves::lower`], for a constant of the description without a value.
 pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+    if let Some((red, free)) = Reduce::of(robot) {
+        let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+        let full = named_frames(&fl, &free)?;
+        let per = full.1.len() / robot.frames.len().max(1);
+        let nvf = (per - 18) / 6;
+        return Ok(restricted(&red, &full, |red, g, o| {
+            let mut out = Vec::new();
+            for x in o.chunks(per) {
+                out.extend_from_slice(&x[..12]);
+                out.extend(red.columns(g, &x[12..12 + 6 * nvf], 6));
+                out.extend_from_slice(&x[12 + 6 * nvf..]);
+            }
+            out
+        }));
+    }
     let mut t = tree(leaves, robot)?;
     let mut outs = Vec::new();
     for f in &robot.frames {
@@ -202,6 +218,18 @@ pub fn centroidal_len(nv: usize) -> usize {
 /// # Errors
 /// As [`Leaves::lower`]; [`crate::Error::Generation`] for a robot without mass.
 pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+    if let Some((red, free)) = Reduce::of(robot) {
+        let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+        let full = centroidal(&fl, &free)?;
+        let nvf = (full.1.len() - 9) / 9;
+        return Ok(restricted(&red, &full, |red, g, o| {
+            let mut out = o[..3].to_vec();
+            out.extend(red.columns(g, &o[3..3 + 3 * nvf], 3));
+            out.extend(red.columns(g, &o[3 + 3 * nvf..3 + 9 * nvf], 6));
+            out.extend_from_slice(&o[3 + 9 * nvf..]);
+            out
+        }));
+    }
     let mut t = tree(leaves, robot)?;
     let n = robot.n();
     let nv = if t.floating { 6 + n } else { n };
@@ -380,6 +408,11 @@ impl WorldInertia {
 /// # Errors
 /// As [`Leaves::lower`].
 pub fn coriolis(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
+    if let Some((red, free)) = Reduce::of(robot) {
+        let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+        let full = coriolis(&fl, &free)?;
+        return Ok(restricted(&red, &full, Reduce::matrix));
+    }
     let mut t = tree(leaves, robot)?;
     let n = robot.n();
     let fb = if t.floating { 6 } else { 0 };
