@@ -17,6 +17,14 @@ fn stdout(args: &[&str]) -> String {
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
+/// `f(0), …, f(n − 1)`, comma-separated, as `--q=…` takes them.
+fn numbers(n: usize, f: &dyn Fn(usize) -> f64) -> String {
+    (0..n)
+        .map(|i| format!("{:e}", f(i)))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 /// The printed equations without the header lines (`# …`), which name the convention.
 fn body(text: &str) -> String {
     text.lines()
@@ -352,7 +360,8 @@ fn eval_floating_follows_the_free_flyer_contract() {
 }
 
 /// A fixed tree's `eval --tau --derivatives` (issue 29, item 6): FD of τ(q, q̇, q̈) is q̈, and
-/// B ∂q̈/∂x + ∂τ/∂x = 0 at that q̈; a robot with coupled joints is told to lock them.
+/// B ∂q̈/∂x + ∂τ/∂x = 0 at that q̈; on a robot with coupled joints the recursions agree
+/// with the reduced closed forms.
 #[test]
 fn eval_fixed_tree_forward_dynamics_and_derivatives() {
     let hand = "../shared/urdf/allegro_right_hand.urdf";
@@ -360,12 +369,7 @@ fn eval_fixed_tree_forward_dynamics_and_derivatives() {
         return;
     }
     let n = 16;
-    let list = |f: &dyn Fn(usize) -> f64| {
-        (0..n)
-            .map(|i| format!("{:e}", f(i)))
-            .collect::<Vec<_>>()
-            .join(",")
-    };
+    let list = |f: &dyn Fn(usize) -> f64| numbers(n, f);
     let (q, v, a) = (
         list(&|i| 0.05 * i as f64 - 0.3),
         list(&|i| 0.2 - 0.03 * i as f64),
@@ -437,12 +441,7 @@ fn eval_fixed_tree_forward_dynamics_and_derivatives() {
             "r_gripper_l_finger_tip_link",
         ];
         let n = 8;
-        let list = |f: &dyn Fn(usize) -> f64| {
-            (0..n)
-                .map(|i| format!("{:e}", f(i)))
-                .collect::<Vec<_>>()
-                .join(",")
-        };
+        let list = |f: &dyn Fn(usize) -> f64| numbers(n, f);
         let (q, v, a) = (
             list(&|i| 0.1 * i as f64 - 0.3),
             list(&|i| 0.2 - 0.05 * i as f64),

@@ -389,25 +389,30 @@ fn a_tree_is_identified_back_exactly() {
     }
 }
 
+/// The rigid free-flying Solo-12 of ../shared/urdf (when it is here), its independent
+/// reference and its free-flyer model.
+fn floating_solo() -> Option<(Robot, UrdfRef, dyngen::lower::floating::FloatingModel)> {
+    let path = urdf_dir()?.join("solo12.urdf");
+    let mut conf = Config::new();
+    conf.floating(true);
+    let r = Robot::from_file(&path, &conf).expect("loads").rigid();
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
+    let leaves = Leaves::new(&r, &r.param_values(&[]).expect("values"), &[]).expect("leaves");
+    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
+    Some((r, rf, fm))
+}
+
 /// A free-flying Solo-12 (item 4, Pinocchio's free-flyer conventions): τ(q, v, a) of the
 /// generated graphs agrees with the reference's floating Newton–Euler (which reads the
 /// quaternion as an angle and an axis); B a + h = τ, B = Bᵀ, g = h at v = 0, and the forward
 /// dynamics inverts τ.
 #[test]
 fn a_floating_tree_agrees_with_the_reference() {
-    let Some(dir) = urdf_dir() else {
+    let Some((r, rf, fm)) = floating_solo() else {
         return;
     };
-    let path = dir.join("solo12.urdf");
-    let mut conf = Config::new();
-    conf.floating(true);
-    let r = Robot::from_file(&path, &conf).expect("loads").rigid();
     assert!(r.floating().is_some());
-    let text = std::fs::read_to_string(&path).expect("readable");
-    let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
-    let vals = r.param_values(&[]).expect("values");
-    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
-    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
     let (n, nv) = (r.n(), fm.nv);
     assert_eq!((fm.nq, nv), (7 + n, 6 + n));
     let mut rng = rand::rngs::StdRng::seed_from_u64(41);
@@ -763,18 +768,10 @@ fn central(nv: usize, f: &dyn Fn(&[f64]) -> Vec<f64>) -> Vec<f64> {
 /// matrix: C v = h − g, Ḃ = C + Cᵀ (Ḃ by differences of the reference's B along v).
 #[test]
 fn floating_derivatives_and_coriolis_are_the_references() {
-    let Some(dir) = urdf_dir() else {
+    let Some((r, rf, fm)) = floating_solo() else {
         return;
     };
-    let path = dir.join("solo12.urdf");
-    let mut conf = Config::new();
-    conf.floating(true);
-    let r = Robot::from_file(&path, &conf).expect("loads").rigid();
-    let text = std::fs::read_to_string(&path).expect("readable");
-    let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
-    let vals = r.param_values(&[]).expect("values");
-    let leaves = Leaves::new(&r, &vals, &[]).expect("leaves");
-    let fm = dyngen::lower::floating::FloatingModel::new(&leaves, &r).expect("model");
+    let leaves = Leaves::new(&r, &r.param_values(&[]).expect("values"), &[]).expect("leaves");
     let nv = fm.nv;
     let dtau = fm.inverse_dynamics_derivatives();
     let dfd = fm.forward_dynamics_derivatives();
