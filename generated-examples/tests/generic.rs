@@ -2,9 +2,9 @@
 //! types.
 //!
 //! - On `f64`, from the same trig table, it gives the same bits as the `f64` module generated
-//!   with `math = libm` (the same operations in the same order). The tables differ by at
-//!   most 1 ulp: `Real for f64` takes sin/cos from libm, the f64 module computes every angle
-//!   together (`sin_cos_all`).
+//!   with `math = libm` (the same operations in the same order), and the tables are within
+//!   1 ulp (both call libm's sincos here; an f64 module on std computes its angles together,
+//!   `sin_cos_all`, within 1 ulp of std).
 //! - On a forward-mode dual number it reproduces the generated derivative functions
 //!   (`inverse_dynamics_derivatives`, `forward_dynamics_derivatives`, `gravity_jacobian`),
 //!   which are built by an independent route (forward mode on the expression graph, and

@@ -161,11 +161,12 @@ links:
         let src = dyngen::codegen::generate(&r, &opts).expect("source");
         let new = &src[src.find("pub fn new").expect("Trig::new")..];
         let new = &new[..new.find("q: *q").expect("constructor")];
-        // (An f64 module's angles go together into `sin_cos_all`, defined in `new`.)
+        // (An f64 module on std puts its angles together into `sin_cos_all`, defined in
+        // `new`.)
         let new = new.find("let (sv, cv)").map_or(new, |k| &new[k..]);
         assert!(!new.contains("(("), "double parentheses in\n{new}");
         assert!(new.contains("0.25") && new.contains("0.5"), "{new}");
-        if scalar == Scalar::F64 {
+        if scalar == Scalar::F64 && math == Math::Std {
             assert!(
                 new.contains("sin_cos_all([q[0] + 0.25, q[1] - 0.5])"),
                 "{new}"

@@ -610,15 +610,16 @@ impl Emitter<'_> {
 
     /// The `let`s computing the sines and cosines of the revolute joints' angles θ_i =
     /// q[first + i] + offset_i, with the cos and sin entries of the table (1 and 0 for
-    /// prismatic joints); `first` is 7 for a free-flyer's q. An `f64` module computes them all
-    /// together ([`sin_cos_all`]: one branch-free loop the compiler vectorises, libm's or std's
-    /// `sin_cos` only for |θ| ≥ 1e5); f32 and generic modules call `sin_cos` per joint
-    /// (f32::sin_cos, libm's sincosf, or `Real::sin_cos`).
+    /// prismatic joints); `first` is 7 for a free-flyer's q. An `f64` module on std computes
+    /// them all together ([`sin_cos_all`]: one branch-free loop the compiler vectorises, std's
+    /// `sin_cos` only for |θ| ≥ 1e5), which saves the calls into the platform's libm; the
+    /// others call `sin_cos` per joint (libm's sincos/sincosf, inlined Rust that is as fast
+    /// on a few joints, f32::sin_cos, or `Real::sin_cos`).
     fn trig_lets(&self, first: usize) -> (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>) {
         let lw = self.lowered;
         let mut lets = Vec::new();
         let (mut c, mut s) = (Vec::new(), Vec::new());
-        let together = self.scalar == Scalar::F64;
+        let together = self.scalar == Scalar::F64 && self.math == Math::Std;
         let mut args = Vec::new();
         for (i, r) in lw.revolute.iter().enumerate() {
             if !*r {
@@ -659,11 +660,7 @@ impl Emitter<'_> {
             s.push(quote!(#si));
         }
         if !args.is_empty() {
-            let fallback = match self.math {
-                Math::Std => quote!(x.sin_cos()),
-                Math::Libm => quote!(::libm::sincos(x)),
-            };
-            lets.push(sin_cos_all(&fallback));
+            lets.push(sin_cos_all(&quote!(x.sin_cos())));
             lets.push(quote!(let (sv, cv) = sin_cos_all([#(#args),*]);));
         }
         (lets, c, s)
@@ -712,7 +709,7 @@ impl Emitter<'_> {
 /// iteration of `__rem_pio2` always taken: no branch) and its `__kernel_sin`/`__kernel_cos`
 /// polynomials on [−π/4, π/4] with the reduction's tail, the quadrant chosen by selects. The
 /// loop has no branch and no call, so the compiler vectorises it; an angle with |x| ≥ 1e5 (or
-/// not finite) is recomputed after it by `fallback` (`x.sin_cos()` or libm's `sincos`).
+/// not finite) is recomputed after it by `fallback` (`x.sin_cos()`).
 /// Within 1 ulp of std's `sin_cos` (`checked_in_trig_is_within_one_ulp` in
 /// tests/tests/checked_in.rs measures it over the whole range).
 fn sin_cos_all(fallback: &TokenStream) -> TokenStream {
