@@ -302,10 +302,11 @@ fn eval(chain: &Config, a: EvalArgs) -> Result<String, Error> {
                     offsets: &offsets(&r, &params)?,
                 };
                 m.extend(recursion_entries(&fm, &x, derivatives));
-                if let Some(c) =
-                    contact_entry(if friction { &r } else { &rigid }, &leaves, &fm, &x)?
-                {
-                    m.insert("contacts".into(), c);
+                if !r.contacts().is_empty() {
+                    let fr = dyngen::lower::named_frames::named_frames(&leaves, &r)?;
+                    let model_robot = if friction { &r } else { &rigid };
+                    let cd = dyngen::lower::contacts::contact_dynamics(model_robot, &fm, &fr);
+                    m.insert("contacts".into(), contact_entry(&r, &fm, &cd, &x));
                 }
             }
             if let Some(bad) = non_finite(&value) {
@@ -455,26 +456,22 @@ fn recursion_entries(
     out
 }
 
-/// With `--contacts`, `{"qdd": NV, "forces": {NAME: [fx, fy, fz]}}`: the contact dynamics of
-/// `r` (the robot `fm` was built from) at this state (τ zero when not given), the forces on
-/// the robot in world axes.
+/// With `--contacts`, `{"qdd": NV, "forces": {NAME: [fx, fy, fz]}}`: the contact dynamics
+/// `cd` (of `lower::contacts`) at this state (τ zero when not given), the forces on the robot
+/// in world axes.
 fn contact_entry(
     r: &Robot,
-    leaves: &dyngen::lower::Leaves,
     fm: &dyngen::lower::floating::FloatingModel,
+    cd: &(dyngen::ir::graph::Graph, Vec<dyngen::ir::graph::Id>),
     x: &GraphState,
-) -> Result<Option<serde_json::Value>, Error> {
-    if r.contacts().is_empty() {
-        return Ok(None);
-    }
-    let cd = dyngen::lower::contacts::contact_dynamics(leaves, r)?;
-    let y = x.eval(fm, &cd);
+) -> serde_json::Value {
+    let y = x.eval(fm, cd);
     let (qdd, f) = y.split_at(fm.nv);
     let mut forces = serde_json::Map::new();
     for (&c, xyz) in r.contacts().iter().zip(f.chunks(3)) {
         forces.insert(r.frames()[c].name.clone(), serde_json::json!(xyz));
     }
-    Ok(Some(serde_json::json!({"qdd": qdd, "forces": forces})))
+    serde_json::json!({"qdd": qdd, "forces": forces})
 }
 
 /// `dyngen eval --floating`: the free-flyer model (lower::floating) at one state, as JSON with
@@ -504,6 +501,11 @@ fn eval_floating(
         Some(dyngen::lower::named_frames::named_frames(&leaves, r)?)
     };
     let cg = dyngen::lower::named_frames::centroidal(&leaves, r)?;
+    // (Contacts are frames too.)
+    let contacts = frames
+        .as_ref()
+        .filter(|_| !r.contacts().is_empty())
+        .map(|fr| dyngen::lower::contacts::contact_dynamics(model_robot, &fm, fr));
     let mut joints = vec!["root_joint".to_string()];
     joints.extend(r.joint_names());
     // One state's object.
@@ -544,8 +546,8 @@ fn eval_floating(
                 out.insert(k.into(), v);
             }
             out.extend(recursion_entries(&fm, &x, derivatives));
-            if let Some(c) = contact_entry(model_robot, &leaves, &fm, &x)? {
-                out.insert("contacts".into(), c);
+            if let Some(cd) = &contacts {
+                out.insert("contacts".into(), contact_entry(r, &fm, cd, &x));
             }
             if let Some(fr) = &frames {
                 out.insert("frames".into(), frames_json(r, nv, &x.eval(&fm, fr)));

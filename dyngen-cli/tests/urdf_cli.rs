@@ -17,6 +17,21 @@ fn stdout(args: &[&str]) -> String {
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
+/// The matrix `j[k]` (an array of rows of numbers).
+fn rows_of(j: &Value, k: &str) -> Vec<Vec<f64>> {
+    j[k].as_array()
+        .unwrap_or_else(|| panic!("{k}"))
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .expect("row")
+                .iter()
+                .map(|x| x.as_f64().expect("number"))
+                .collect()
+        })
+        .collect()
+}
+
 /// `f(0), …, f(n − 1)`, comma-separated, as `--q=…` takes them.
 fn numbers(n: usize, f: &dyn Fn(usize) -> f64) -> String {
     (0..n)
@@ -169,18 +184,7 @@ fn eval_floating_follows_the_free_flyer_contract() {
     assert_eq!(j["Jcom"].as_array().map(Vec::len), Some(3));
     assert_eq!(j["Ag"].as_array().map(Vec::len), Some(6));
     assert_eq!(j["Ag"][0].as_array().map(Vec::len), Some(nv));
-    let b: Vec<Vec<f64>> = j["B"]
-        .as_array()
-        .expect("B")
-        .iter()
-        .map(|r| {
-            r.as_array()
-                .expect("row")
-                .iter()
-                .map(|x| x.as_f64().expect("number"))
-                .collect()
-        })
-        .collect();
+    let b = rows_of(&j, "B");
     assert_eq!(b.len(), nv);
     let av: Vec<f64> = a.split(',').map(|x| x.parse().expect("number")).collect();
     for i in 0..nv {
@@ -239,18 +243,7 @@ fn eval_floating_follows_the_free_flyer_contract() {
     ]);
     let j: Value = serde_json::from_str(&out).expect("JSON");
     let mat = |k: &str| -> Vec<Vec<f64>> {
-        let m: Vec<Vec<f64>> = j[k]
-            .as_array()
-            .unwrap_or_else(|| panic!("{k}"))
-            .iter()
-            .map(|r| {
-                r.as_array()
-                    .expect("row")
-                    .iter()
-                    .map(|x| x.as_f64().expect("number"))
-                    .collect()
-            })
-            .collect();
+        let m = rows_of(&j, k);
         assert!(
             m.len() == nv && m.iter().all(|r| r.len() == nv),
             "{k}: NV × NV"

@@ -380,10 +380,8 @@ fn a_free_flyer_keeps_its_momentum_and_energy() {
         let cg = dyngen::lower::named_frames::centroidal(&leaves, &r).expect("centroidal");
         let nv = fm.nv;
         let mut rng = rand::rngs::StdRng::seed_from_u64(9);
-        let mut q: Vec<f64> = (0..fm.nq).map(|_| rng.gen_range(-1.0..1.0)).collect();
-        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let mut v: Vec<f64> = (0..nv).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let mut q = crate::trees::floating_q(&mut rng, fm.nq);
+        let mut v = crate::trees::uniform(&mut rng, nv);
         let zero = vec![0.0; nv];
         // (energy, momentum (6), centre of mass (3), its velocity (3)) at (q, v).
         let measure = |q: &[f64], v: &[f64]| {

@@ -417,14 +417,8 @@ fn a_floating_tree_agrees_with_the_reference() {
     assert_eq!((fm.nq, nv), (7 + n, 6 + n));
     let mut rng = rand::rngs::StdRng::seed_from_u64(41);
     for _ in 0..10 {
-        let mut q: Vec<f64> = (0..7 + n).map(|_| rng.gen_range(-1.0..1.0)).collect();
-        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let mut vv = || {
-            (0..nv)
-                .map(|_| rng.gen_range(-1.0..1.0))
-                .collect::<Vec<f64>>()
-        };
+        let q = floating_q(&mut rng, 7 + n);
+        let mut vv = || uniform(&mut rng, nv);
         let (v, a) = (vv(), vv());
         let want = rf.rnea_floating(&q, &v, &a);
         let eval = |fr: &(Graph, Vec<Id>), tau: &[f64]| state_eval(fr, 7, &q, &v, &a, tau);
@@ -487,6 +481,20 @@ fn the_macro_expands_a_floating_base() {
     };
     assert_eq!(items(&file), items(&want));
     assert!(text.contains("pub const NV : usize = 6 + N"), "{text}");
+}
+
+/// `n` numbers uniform in [−1, 1].
+pub(crate) fn uniform(rng: &mut impl Rng, n: usize) -> Vec<f64> {
+    (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect()
+}
+
+/// A free-flyer's configuration of `nq` numbers uniform in [−1, 1], its quaternion q[3..7]
+/// made unit.
+pub(crate) fn floating_q(rng: &mut impl Rng, nq: usize) -> Vec<f64> {
+    let mut q = uniform(rng, nq);
+    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+    q[3..7].iter_mut().for_each(|x| *x /= norm);
+    q
 }
 
 /// A graph's outputs at (q, v, a, τ), joint i's angle `q[first + i]` (7 for a free-flyer's
@@ -628,10 +636,8 @@ fn named_frames_of_a_floating_base_follow_its_motion() {
         out
     };
     for _ in 0..5 {
-        let mut q: Vec<f64> = (0..7 + n).map(|_| rng.gen_range(-1.0..1.0)).collect();
-        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let v: Vec<f64> = (0..nv).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let q = floating_q(&mut rng, 7 + n);
+        let v = uniform(&mut rng, nv);
         let x = frames_at(&r, &fr, &q, &v);
         let h = 1e-6;
         let (xp, xm) = (
@@ -676,14 +682,8 @@ fn centroidal_momentum_certificates() {
     let (n, nv) = (r.n(), 6 + r.n());
     let mut rng = rand::rngs::StdRng::seed_from_u64(59);
     for _ in 0..5 {
-        let mut q: Vec<f64> = (0..7 + n).map(|_| rng.gen_range(-1.0..1.0)).collect();
-        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let mut vv = || {
-            (0..nv)
-                .map(|_| rng.gen_range(-1.0..1.0))
-                .collect::<Vec<f64>>()
-        };
+        let q = floating_q(&mut rng, 7 + n);
+        let mut vv = || uniform(&mut rng, nv);
         let (v, a) = (vv(), vv());
         let at = |fr: &(Graph, Vec<Id>), q: &[f64], v: &[f64]| state_eval(fr, 7, q, v, &a, &[]);
         let x = at(&cg, &q, &v);
@@ -798,14 +798,8 @@ fn floating_derivatives_and_coriolis_are_the_references() {
     };
     let mut rng = rand::rngs::StdRng::seed_from_u64(7);
     for _ in 0..3 {
-        let mut q: Vec<f64> = (0..fm.nq).map(|_| rng.gen_range(-1.0..1.0)).collect();
-        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= norm);
-        let mut vv = || {
-            (0..nv)
-                .map(|_| rng.gen_range(-1.0..1.0))
-                .collect::<Vec<f64>>()
-        };
+        let q = floating_q(&mut rng, fm.nq);
+        let mut vv = || uniform(&mut rng, nv);
         let (v, a, tau) = (vv(), vv(), vv());
         let n2 = nv * nv;
         let d = state_eval(&dtau, 7, &q, &v, &a, &[]);

@@ -202,14 +202,18 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         graph_function(&e, name, doc, f, args, &ret, &nq, &quote!(NV), layout)
     });
     let mut items: Vec<TokenStream> = items.collect();
-    if !robot.frames.is_empty() {
+    let fr = if robot.frames.is_empty() {
+        None
+    } else {
         let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
         items.extend(frame_items(&e, robot, &fr, &quote!(NQ), &quote!(NV), fm.nv));
-    }
+        Some(fr)
+    };
     let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
     items.extend(centroidal_items(&e, &cg, &quote!(NQ), &quote!(NV), fm.nv));
-    if !robot.contacts.is_empty() {
-        let cd = crate::lower::contacts::contact_dynamics(&leaves, robot)?;
+    // (Contacts are frames too: `fr` is there.)
+    if let (false, Some(fr)) = (robot.contacts.is_empty(), &fr) {
+        let cd = crate::lower::contacts::contact_dynamics(robot, &fm, fr);
         items.extend(contact_items(
             &e,
             robot,

@@ -284,7 +284,8 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
             robot.dof(),
         ));
         if !robot.contacts.is_empty() {
-            let cd = crate::lower::contacts::contact_dynamics(&leaves, robot)?;
+            let fm = crate::lower::floating::FloatingModel::new(&leaves, robot)?;
+            let cd = crate::lower::contacts::contact_dynamics(robot, &fm, &fr);
             items.extend(super::floating::contact_items(
                 &e,
                 robot,

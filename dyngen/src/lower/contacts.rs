@@ -16,21 +16,19 @@
 
 use super::derivatives::Ldlt;
 use super::floating::FloatingModel;
-use super::horner::Leaves;
-use super::named_frames::{named_frames, per_frame};
-use crate::error::Result;
+use super::named_frames::per_frame;
 use crate::ir::graph::{Graph, Id, Input};
 use crate::robot::Robot;
 
 /// (v̇, λ) of the contact dynamics: NV outputs, then 3 per contact (in the order of
-/// [`Robot::contacts`]), from the inputs q, v and `Tau(k)`.
-///
-/// # Errors
-/// As [`FloatingModel::new`] and [`named_frames`].
-pub fn contact_dynamics(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
-    let fm = FloatingModel::new(leaves, robot)?;
+/// [`Robot::contacts`]), from the inputs q, v and `Tau(k)`; `fm` is `robot`'s model and `fr`
+/// its named frames (of [`super::named_frames::named_frames`]), which hold the contacts.
+pub fn contact_dynamics(
+    robot: &Robot,
+    fm: &FloatingModel,
+    fr: &(Graph, Vec<Id>),
+) -> (Graph, Vec<Id>) {
     let nv = fm.nv;
-    let fr = named_frames(leaves, robot)?;
     let per = per_frame(nv);
     let mut g = Graph::new();
     let bi = g.import(&fm.inertia.0, &fm.inertia.1, |g, x| g.input(x));
@@ -87,5 +85,5 @@ pub fn contact_dynamics(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id
     }
     outs.extend(forces);
     // v̇ is the unknown: the bias terms must not read it.
-    Ok(g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0)))
+    g.substitute(&outs, |i| matches!(i, Input::Qdd(_)).then_some(0.0))
 }

@@ -56,8 +56,7 @@ impl FloatingModel {
     /// # Errors
     /// As [`Leaves::lower`] for a constant without a value.
     pub fn new(leaves: &Leaves, robot: &Robot) -> Result<FloatingModel> {
-        if let Some((red, free)) = Reduce::of(robot) {
-            let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+        if let Some((red, free, fl)) = Reduce::with_leaves(robot)? {
             let fm = FloatingModel::new(&fl, &free)?;
             let tau = restricted(&red, &fm.tau, Reduce::force);
             let inertia = restricted(&red, &fm.inertia, Reduce::matrix);
@@ -98,12 +97,13 @@ impl FloatingModel {
             _ => None,
         });
         let nle = fixed(&tau_full, &|i| matches!(i, Input::Qdd(_)).then_some(0.0));
-        let forward_dynamics = forward(&(bg.clone(), b.clone()), &nle, nv);
+        let inertia = (bg, b);
+        let forward_dynamics = forward(&inertia, &nle, nv);
         Ok(FloatingModel {
             nq: if floating { 7 + n } else { n },
             nv,
             tau: tau_full,
-            inertia: (bg, b),
+            inertia,
             gravity,
             nonlinear_effects: nle,
             forward_dynamics,

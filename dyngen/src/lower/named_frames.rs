@@ -165,16 +165,14 @@ impl Tree {
 /// # Errors
 /// As [`Leaves::lower`], for a constant of the description without a value.
 pub fn named_frames(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
-    if let Some((red, free)) = Reduce::of(robot) {
-        let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+    if let Some((red, free, fl)) = Reduce::with_leaves(robot)? {
         let full = named_frames(&fl, &free)?;
-        let per = full.1.len() / robot.frames.len().max(1);
-        let nvf = (per - 18) / 6;
+        let nvf = red.nv_free();
         return Ok(restricted(&red, &full, |red, g, o| {
             let mut out = Vec::new();
-            for x in o.chunks(per) {
+            for x in o.chunks(per_frame(nvf)) {
                 out.extend_from_slice(&x[..12]);
-                out.extend(red.columns(g, &x[12..12 + 6 * nvf], 6));
+                out.extend(red.columns(g, &x[12..12 + 6 * nvf]));
                 out.extend_from_slice(&x[12 + 6 * nvf..]);
             }
             out
@@ -218,14 +216,13 @@ pub fn centroidal_len(nv: usize) -> usize {
 /// # Errors
 /// As [`Leaves::lower`]; [`crate::Error::Generation`] for a robot without mass.
 pub fn centroidal(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
-    if let Some((red, free)) = Reduce::of(robot) {
-        let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+    if let Some((red, free, fl)) = Reduce::with_leaves(robot)? {
         let full = centroidal(&fl, &free)?;
-        let nvf = (full.1.len() - 9) / 9;
+        let nvf = red.nv_free();
         return Ok(restricted(&red, &full, |red, g, o| {
             let mut out = o[..3].to_vec();
-            out.extend(red.columns(g, &o[3..3 + 3 * nvf], 3));
-            out.extend(red.columns(g, &o[3 + 3 * nvf..3 + 9 * nvf], 6));
+            out.extend(red.columns(g, &o[3..3 + 3 * nvf]));
+            out.extend(red.columns(g, &o[3 + 3 * nvf..3 + 9 * nvf]));
             out.extend_from_slice(&o[3 + 9 * nvf..]);
             out
         }));
@@ -408,8 +405,7 @@ impl WorldInertia {
 /// # Errors
 /// As [`Leaves::lower`].
 pub fn coriolis(leaves: &Leaves, robot: &Robot) -> Result<(Graph, Vec<Id>)> {
-    if let Some((red, free)) = Reduce::of(robot) {
-        let fl = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+    if let Some((red, free, fl)) = Reduce::with_leaves(robot)? {
         let full = coriolis(&fl, &free)?;
         return Ok(restricted(&red, &full, Reduce::matrix));
     }

@@ -8,6 +8,8 @@
 //! and the results projected: a generalized force or a row by Aᵀ (τ_r = Aᵀ τ), a Jacobian's
 //! columns by A, a matrix on both sides (B_r = Aᵀ B A).
 
+use super::horner::Leaves;
+use crate::error::Result;
 use crate::ir::graph::{Graph, Id, Input};
 use crate::robot::{JointVar, Robot};
 
@@ -76,9 +78,27 @@ impl Reduce {
         ))
     }
 
+    /// The reduction of `robot` as [`Reduce::of`], with the free robot's leaves (every
+    /// parameter its value, as the free-flyer's functions need).
+    ///
+    /// # Errors
+    /// As [`Leaves::new`] and [`Robot::param_values`].
+    pub(super) fn with_leaves(robot: &Robot) -> Result<Option<(Reduce, Robot, Leaves)>> {
+        let Some((red, free)) = Reduce::of(robot) else {
+            return Ok(None);
+        };
+        let leaves = Leaves::new(&free, &free.param_values(&[])?, &[])?;
+        Ok(Some((red, free, leaves)))
+    }
+
     /// Number of velocity coordinates of the restricted model.
     pub(super) fn nv(&self) -> usize {
         self.fb as usize + self.dof
+    }
+
+    /// Number of velocity coordinates of the free model (every link's joint).
+    pub(super) fn nv_free(&self) -> usize {
+        self.fb as usize + self.rows.len()
     }
 
     /// `g`'s `outs` with the free robot's inputs written in the coordinates' (in the final
@@ -174,10 +194,11 @@ impl Reduce {
         out
     }
 
-    /// M A for a row-major matrix `m` with `cols` = the free model's velocities as columns
-    /// (a Jacobian), `rows` rows.
-    pub(super) fn columns(&self, g: &mut Graph, m: &[Id], rows: usize) -> Vec<Id> {
-        let nf = m.len() / rows.max(1);
+    /// M A for a row-major matrix `m` whose columns are the free model's velocities (a
+    /// Jacobian).
+    pub(super) fn columns(&self, g: &mut Graph, m: &[Id]) -> Vec<Id> {
+        let nf = self.nv_free();
+        let rows = m.len() / nf;
         let nv = self.nv();
         let mut out = Vec::with_capacity(rows * nv);
         for r in 0..rows {
@@ -188,8 +209,8 @@ impl Reduce {
 
     /// Aᵀ M A for a square row-major matrix over the free model's velocities.
     pub(super) fn matrix(&self, g: &mut Graph, m: &[Id]) -> Vec<Id> {
-        let nf = (m.len() as f64).sqrt() as usize;
-        let right = self.columns(g, m, nf);
+        let nf = self.nv_free();
+        let right = self.columns(g, m);
         let nv = self.nv();
         // Aᵀ on the rows: column by column.
         let mut out = vec![Id::UNSET; nv * nv];
