@@ -170,11 +170,20 @@ fn print(chain: &Config, a: PrintArgs) -> Result<String, Error> {
     let keep = if symbolic { Keep::All } else { Keep::None };
     let r = Robot::from_file(&robot, &load_options(chain, keep, Vec::new()))?;
     warn(&r);
-    r.fixed_base_only("printing the equations")?;
     let parts = match only {
         Some(list) => Part::parse_list(&list.join(",")).map_err(Error::Request)?,
+        None if r.floating().is_some() => {
+            vec![Part::B, Part::C, Part::G, Part::Friction, Part::Tau]
+        }
         None => Part::MODEL.to_vec(),
     };
+    if r.floating().is_some() {
+        note(&format!(
+            "note: `{}` has a floating base: printed as the computation of each part",
+            clip(r.name())
+        ));
+        return dyngen::print::render_floating(&r, &parts, format);
+    }
     let b = match expand {
         true => dyngen::model::inertia_matrix(&r),
         false => match Printout::of(&r, &parts) {

@@ -337,8 +337,8 @@ fn eval_floating_follows_the_free_flyer_contract() {
             "is not done for a free-flyer yet",
         ),
         (
-            vec!["print", solo, "--floating"],
-            "printing the equations is not done for a free-flyer",
+            vec!["print", solo, "--floating", "--only", "B,J"],
+            "`J` is not printed for a free-flyer",
         ),
         (
             vec!["eval", "robots/planar2.yaml", "--floating", "--q=0,0"],
@@ -468,4 +468,50 @@ fn eval_fixed_tree_forward_dynamics_and_derivatives() {
         }
         assert_eq!(k["dtau_dq"].as_array().map(Vec::len), Some(n));
     }
+}
+
+/// `print --floating` (issue 29, item 4): a free-flyer is printed as computations in
+/// Pinocchio's layout, gravity through the base frame's vector g_b (the base orientation
+/// never printed), text and LaTeX; the parts a free-flyer does not have are refused. (The
+/// printed values are checked against the reference in `tests/tests/trees.rs`.)
+#[test]
+fn print_floating_writes_the_free_flyer() {
+    let text = stdout(&["print", "robots/puma560.urdf", "--floating"]);
+    for section in [
+        "\nB(q) (",
+        "\nC(q, v) (",
+        "\ng(q, gb) (",
+        "\nfriction (",
+        "\nequations of motion (",
+    ] {
+        assert!(text.contains(section), "{section}");
+    }
+    let body = body(&text);
+    assert!(
+        body.contains("gb_x") && body.contains("gb_z"),
+        "gravity in the base frame"
+    );
+    for base in ["qw", "qx"] {
+        assert!(!body
+            .split(|c: char| !c.is_alphanumeric())
+            .any(|w| w == base));
+    }
+    // 12 velocity coordinates: B's upper triangle has 78 entries, τ 12.
+    assert_eq!(body.lines().filter(|l| l.starts_with("  b")).count(), 78);
+    assert!(body.contains("\n  tau12 = "), "τ has 12 rows");
+    let tex = stdout(&[
+        "print",
+        "robots/puma560.urdf",
+        "--floating",
+        "--format",
+        "latex",
+        "--only",
+        "g",
+    ]);
+    assert!(tex.contains("g^b_x"), "LaTeX names g_b");
+    assert_eq!(
+        stdout(&["print", "robots/puma560.urdf", "--floating"]),
+        text,
+        "deterministic"
+    );
 }

@@ -606,10 +606,18 @@ fn latex_compiles_with_pdflatex() {
     }
     let dir = std::env::temp_dir().join(format!("dyngen-print-latex-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    // Panda (7 joints, numeric) is printed as computations.
+    // Panda (7 joints, numeric) is printed as computations, and so is a free-flyer.
     let panda = load("panda");
     let panda_steps =
         dyngen::print::render_steps(&panda, Part::MODEL, Format::Latex).expect("prints");
+    let floating = {
+        let mut c = dyngen::Config::new();
+        c.floating(true);
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.urdf");
+        let r = dyngen::Robot::from_file(std::path::Path::new(path), &c).expect("loads");
+        let parts = [Part::B, Part::C, Part::G, Part::Friction, Part::Tau];
+        dyngen::print::render_floating(&r, &parts, Format::Latex).expect("prints")
+    };
     for (name, tex) in ["planar2", "puma560"]
         .iter()
         .map(|&name| {
@@ -619,7 +627,7 @@ fn latex_compiles_with_pdflatex() {
                 render(&r, &SymbolicModel::new(&r), Part::MODEL, Format::Latex).unwrap(),
             )
         })
-        .chain([("panda_steps", panda_steps)])
+        .chain([("panda_steps", panda_steps), ("puma560_floating", floating)])
     {
         let file = dir.join(format!("{name}.tex"));
         std::fs::write(&file, tex).expect("write .tex");

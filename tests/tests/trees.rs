@@ -7,6 +7,7 @@
 //! branches are zero by construction.
 
 use dyngen::ir::graph::{Graph, Id, Input};
+use dyngen::ir::Func;
 use dyngen::lower::rnea::{newton_euler, Terms};
 use dyngen::lower::Leaves;
 use dyngen::model::numeric::{Evaluator, State};
@@ -14,6 +15,7 @@ use dyngen::{Config, Robot, SymbolicModel};
 use dyngen_tests::assert_close;
 use dyngen_tests::urdf_ref::UrdfRef;
 use rand::{Rng, SeedableRng};
+use std::collections::HashMap;
 
 pub(crate) fn urdf_dir() -> Option<std::path::PathBuf> {
     let d = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf"));
@@ -303,8 +305,8 @@ fn tree_forward_dynamics_inverts_the_reference() {
         let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
         let lw = dyngen::lower::lower(&r).expect("lowers");
         let n = r.n();
-        let fd = lw.get(dyngen::ir::Func::ForwardDynamics).expect("FD");
-        let minv = lw.get(dyngen::ir::Func::InertiaInverse).expect("M⁻¹");
+        let fd = lw.get(Func::ForwardDynamics).expect("FD");
+        let minv = lw.get(Func::InertiaInverse).expect("M⁻¹");
         for _ in 0..5 {
             let mut v = || {
                 (0..n)
@@ -334,9 +336,7 @@ fn tree_forward_dynamics_inverts_the_reference() {
                 .collect();
             assert_close(&format!("{file}: M⁻¹ B"), &prod, &eye, 1e-9);
             // ∂q̈/∂q̇ against a central difference of the generated FD.
-            let dfd = lw
-                .get(dyngen::ir::Func::ForwardDynamicsDerivatives)
-                .expect("∂FD");
+            let dfd = lw.get(Func::ForwardDynamicsDerivatives).expect("∂FD");
             let d = dfd.graph.eval(&dfd.outputs, &mut inputs);
             let h = 1e-6;
             let fd_at = |qd: &[f64]| {
@@ -836,5 +836,91 @@ fn floating_derivatives_and_coriolis_are_the_references() {
             })
             .collect();
         assert_close("Ḃ = C + Cᵀ", &bdot, &sym, 1e-6);
+    }
+}
+
+/// What `print --floating` writes (item 4): B, C, g and τ with gravity as g_b = Rᵀ g0, the
+/// base frame's gravity vector. Read back from the printed text by the independent evaluator
+/// at random states, they are the reference's τ, B and g at the base orientation R, and C v =
+/// h − g; no base coordinate is printed (B and C do not depend on the base's placement).
+#[test]
+fn the_printed_free_flyer_is_the_references() {
+    use dyngen::print::{Format, Part};
+    let Some((r, rf, fm)) = floating_solo() else {
+        return;
+    };
+    let parts = [Part::B, Part::C, Part::G, Part::Friction, Part::Tau];
+    let text = dyngen::print::render_floating(&r, &parts, Format::Text).expect("prints");
+    for (name, expr) in dyngen_tests::printed::assignments(&text) {
+        for base in ["qx", "qy", "qz", "qw"] {
+            assert!(
+                !expr
+                    .split(|c: char| !c.is_alphanumeric())
+                    .any(|w| w == base),
+                "{name} = {expr}"
+            );
+        }
+    }
+    let nv = fm.nv;
+    let zero = vec![0.0; nv];
+    let entry = |env: &HashMap<String, f64>, k: &str, idx: &[usize]| {
+        let (t, _) = dyngen::print::index_names(nv, idx);
+        env[&format!("{k}{t}")]
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(12);
+    for _ in 0..3 {
+        let q = floating_q(&mut rng, fm.nq);
+        let (v, a) = (uniform(&mut rng, nv), uniform(&mut rng, nv));
+        let rot = base_rotation(&q);
+        let mut x: HashMap<String, f64> = HashMap::new();
+        for (c, name) in ["gb_x", "gb_y", "gb_z"].iter().enumerate() {
+            x.insert(name.to_string(), rot[2][c] * -9.81);
+        }
+        let base = ["vx", "vy", "vz", "wx", "wy", "wz"];
+        for k in 0..6 {
+            x.insert(base[k].to_string(), v[k]);
+            x.insert(format!("{}d", base[k]), a[k]);
+        }
+        for (i, &l) in r.coordinates().iter().enumerate() {
+            let link = &r.links()[l];
+            if let dyngen::JointVar::Revolute { angle } = link.q() {
+                x.insert(
+                    r.symbols().name(dyngen::Var::cos(angle)).to_string(),
+                    q[7 + i].cos(),
+                );
+                x.insert(
+                    r.symbols().name(dyngen::Var::sin(angle)).to_string(),
+                    q[7 + i].sin(),
+                );
+            }
+            x.insert(r.symbols().name(link.qd()).to_string(), v[6 + i]);
+            x.insert(r.symbols().name(link.qdd()).to_string(), a[6 + i]);
+        }
+        let env = dyngen_tests::printed::evaluate(&text, &x);
+        let col = |k: &str| -> Vec<f64> { (1..=nv).map(|i| entry(&env, k, &[i])).collect() };
+        assert_close(
+            "printed τ",
+            &col("tau"),
+            &rf.rnea_floating(&q, &v, &a),
+            1e-9,
+        );
+        let g = rf.rnea_floating(&q, &zero, &zero);
+        assert_close("printed g", &col("g"), &g, 1e-9);
+        let b: Vec<f64> = (1..=nv)
+            .flat_map(|i| (1..=nv).map(move |j| (i.min(j), i.max(j))))
+            .map(|(i, j)| entry(&env, "b", &[i, j]))
+            .collect();
+        assert_close(
+            "printed B",
+            &b,
+            &state_eval(&fm.inertia, 7, &q, &v, &a, &[]),
+            1e-9,
+        );
+        let cv: Vec<f64> = (1..=nv)
+            .map(|i| (1..=nv).map(|j| entry(&env, "c", &[i, j]) * v[j - 1]).sum())
+            .collect();
+        let h = rf.rnea_floating(&q, &v, &zero);
+        let hg: Vec<f64> = h.iter().zip(&g).map(|(h, g)| h - g).collect();
+        assert_close("printed C v", &cv, &hg, 1e-9);
     }
 }

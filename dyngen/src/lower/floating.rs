@@ -111,6 +111,101 @@ impl FloatingModel {
         })
     }
 
+    /// The free-flyer's B, C (Pinocchio's), g, τ and friction as `print` writes them, in the
+    /// layout of [`FloatingModel`], with gravity as the vector g_b = Rᵀ g0 in the base frame
+    /// (the form RobCoGen prints): the inputs `Param(gb)`, `Param(gb + 1)`, `Param(gb + 2)`
+    /// (after the `Params` fields of `leaves`) in place of the base orientation. Since the
+    /// base's classical acceleration enters the recursion as v̇ + ω × v − g_b, τ is the
+    /// recursion without gravity at v̇ − g_b, and g the same at v = 0, a = 0.
+    ///
+    /// # Errors
+    /// As [`Leaves::lower`] for a constant without a value.
+    pub fn printed(leaves: &Leaves, robot: &Robot, gb: u32) -> Result<Vec<Function>> {
+        if let Some((red, free, fl)) = Reduce::with_leaves(robot)? {
+            return Ok(Self::printed(&fl, &free, gb)?
+                .into_iter()
+                .map(|f| {
+                    let full = (f.graph, f.outputs);
+                    let r = match f.func {
+                        Func::Inertia | Func::Coriolis => restricted(&red, &full, Reduce::matrix),
+                        _ => restricted(&red, &full, Reduce::force),
+                    };
+                    Self::function(f.func, &r)
+                })
+                .collect());
+        }
+        let n = robot.n() as u32;
+        let floating = robot.floating.is_some();
+        let bv = if floating { 6 } else { 0 };
+        let inertia = {
+            let mut g = Graph::new();
+            let b = super::crba::composite_rigid_body(&mut g, leaves, robot)?;
+            if floating {
+                remap_floating(&g, &b, n)
+            } else {
+                g.substitute(&b, |_| None)
+            }
+        };
+        // C does not depend on the base's placement (v is the base frame's twist): written at
+        // the identity, it reads in the joint coordinates and v only.
+        let coriolis = {
+            let (g, outs) = super::named_frames::coriolis(leaves, robot)?;
+            g.substitute(&outs, |x| match x {
+                Input::Q(k) if floating && k < 7 => Some(if k == 6 { 1.0 } else { 0.0 }),
+                _ => None,
+            })
+        };
+        // Gravity as the base's acceleration −g_b.
+        let gravity_in = |o: &mut Graph, k: u32| {
+            let x = o.input(Input::Param(gb + k));
+            o.neg(x)
+        };
+        let (tg, touts) = inverse_dynamics(leaves, robot, false, true)?;
+        let mut t = Graph::new();
+        let tau = t.import(&tg, &touts, |o, x| match x {
+            Input::Qdd(k) if floating && k < 3 => {
+                let a = o.input(x);
+                let gk = gravity_in(o, k);
+                o.add(a, gk)
+            }
+            x => o.input(x),
+        });
+        let (rg, routs) = inverse_dynamics(leaves, robot, false, false)?;
+        let mut gr = Graph::new();
+        let gravity = gr.import(&rg, &routs, |o, x| match x {
+            Input::Qdd(k) if floating && k < 3 => gravity_in(o, k),
+            Input::Qd(_) | Input::Qdd(_) | Input::Sgn(_) => o.constant(0.0),
+            x => o.input(x),
+        });
+        // F_v q̇ + F_s sgn(q̇) of the joints (the base has none).
+        let polys = crate::model::lagrange::friction(robot);
+        let f = super::build(
+            leaves,
+            Func::Friction,
+            "",
+            &polys.iter().collect::<Vec<_>>(),
+        )?;
+        let (mut fg, fouts) = if floating {
+            remap_floating(&f.graph, &f.outputs, n)
+        } else {
+            (f.graph, f.outputs)
+        };
+        let z = fg.constant(0.0);
+        let friction: Vec<Id> = (0..bv).map(|_| z).chain(fouts).collect();
+        let mut out = vec![
+            Self::function(Func::Inertia, &inertia),
+            Self::function(Func::Coriolis, &coriolis),
+            Self::function(Func::Gravity, &(gr, gravity)),
+            Self::function(Func::InverseDynamics, &(t, tau)),
+            Self::function(Func::Friction, &(fg, friction)),
+        ];
+        for f in &mut out {
+            let (g, o) = f.graph.with_chosen_signs(&f.outputs);
+            (f.graph, f.outputs) = (g, o);
+        }
+        Ok(out)
+    }
+
     fn function(func: Func, (graph, outputs): &(Graph, Vec<Id>)) -> Function {
         Function {
             func,

@@ -38,7 +38,7 @@ mod steps;
 
 pub use expr::{atom_name, expr, expr_with, folds, number, Expr};
 pub use fold::{expand, fold_angles, Atom, FoldedTerm, Folds, SumTrig};
-pub use steps::render_steps;
+pub use steps::{render_floating, render_steps};
 
 use crate::poly::Poly;
 use crate::robot::{Convention, JointKind, Robot};

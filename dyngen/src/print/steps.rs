@@ -145,6 +145,119 @@ pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<Str
     })
 }
 
+/// Renders `parts` (B, C, g, friction, τ) of the free-flyer `robot` as computations, in
+/// Pinocchio's conventions (rows and columns 1–6 the base: linear then angular, base frame;
+/// then the joints), with gravity as the vector g_b = Rᵀ g0 in the base frame (`gb_x`,
+/// `gb_y`, `gb_z`): B and C depend on the joint coordinates only (C also on v), g on them and
+/// g_b. Deterministic.
+///
+/// # Errors
+/// [`crate::Error::Request`] for a part not printed for a free-flyer (the Christoffel
+/// symbols, the energies, the Jacobian, the contact term, the regressor); as
+/// [`crate::lower::floating::FloatingModel::printed`].
+pub fn render_floating(robot: &Robot, parts: &[Part], format: Format) -> Result<String> {
+    let printed = [Part::B, Part::C, Part::G, Part::Friction, Part::Tau];
+    if let Some(p) = parts.iter().find(|p| !printed.contains(p)) {
+        return Err(crate::Error::Request(format!(
+            "`{p}` is not printed for a free-flyer (its velocities are the base's twist, not \
+             coordinate rates): print `--only B,C,g,friction,tau`, or `eval` it"
+        )));
+    }
+    let values = robot.param_values(&[])?;
+    let free: Vec<(String, crate::poly::Var)> = robot
+        .params
+        .iter()
+        .filter(|p| !p.substituted && !values.contains_key(&p.var))
+        .map(|p| (p.name.clone(), p.var))
+        .collect();
+    let vars: Vec<crate::poly::Var> = free.iter().map(|f| f.1).collect();
+    let leaves = crate::lower::Leaves::new(robot, &values, &vars)?;
+    let functions =
+        crate::lower::floating::FloatingModel::printed(&leaves, robot, vars.len() as u32)?;
+    let get = |func: Func| {
+        functions
+            .iter()
+            .find(|f| f.func == func)
+            .expect("the free-flyer's printed functions")
+    };
+    let nv = 6 + robot.dof();
+    let mut names = Names::new(robot, free.into_iter().map(|f| f.0).collect());
+    names.floating = true;
+    for (t, l) in [("gb_x", "g^b_x"), ("gb_y", "g^b_y"), ("gb_z", "g^b_z")] {
+        names.params.push((t.to_string(), l.to_string()));
+    }
+    let rendered: Vec<(Steps, Heading)> = parts
+        .iter()
+        .map(|&part| {
+            let s = steps(robot, part, nv, &get);
+            let (title, note, empty) = floating_heading(robot, nv, part);
+            let note = with_ops(note.as_ref(), &s);
+            (s, (title, note, empty))
+        })
+        .collect();
+    let rendered: Vec<Rendered<'_>> = rendered
+        .iter()
+        .map(|(s, (title, note, empty))| Rendered {
+            title,
+            note: note.as_ref(),
+            empty,
+            entries: section_lines(&names, s, format),
+        })
+        .collect();
+    let remark = Label::new(
+        "A floating base (Pinocchio's free-flyer): q = [x, y, z, qx, qy, qz, qw, joints], v = \
+         [vx, vy, vz, wx, wy, wz, joint rates]\n(the base's twist in the base frame); index 1-6 \
+         is the base (linear, then angular), 7... the joints. Gravity enters as\ngb = R^T g0, \
+         the gravity vector in the base frame (R the base orientation). Each part is the \
+         computation that evaluates it:\nx1, x2, ... are the values used more than once, in \
+         order; constants are the f64 values of the model's exact coefficients.",
+        "A floating base (Pinocchio's free-flyer): $q = [x, y, z, q_x, q_y, q_z, q_w, \
+         q_{\\mathrm{joints}}]$, $v = [v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z, \
+         \\dot q_{\\mathrm{joints}}]$ (the base's twist in the base frame); indices 1--6 are \
+         the base (linear, then angular), 7\\dots{} the joints. Gravity enters as $g^b = R^T \
+         g_0$, the gravity vector in the base frame ($R$ the base orientation). Each part is \
+         the computation that evaluates it: $x_1, x_2, \\dots$ are the values used more than \
+         once, in order; constants are the \\texttt{f64} values of the model's exact \
+         coefficients.",
+    );
+    Ok(match format {
+        Format::Text => text_document(robot, Some(&remark), &rendered),
+        Format::Latex => latex_document(robot, Some(&remark), &rendered),
+    })
+}
+
+/// The heading of `part` of a free-flyer (see [`render_floating`]).
+fn floating_heading(robot: &Robot, nv: usize, part: Part) -> Heading {
+    let none = Label::new("(none)", "None.");
+    match part {
+        Part::C => (
+            Label::new("C(q, v)", "Matrix $C(q, v)$"),
+            Some(Label::new(
+                "Pinocchio's computeCoriolisMatrix: C v + g = h, Bdot - 2C skew-symmetric",
+                "Pinocchio's \\texttt{computeCoriolisMatrix}: $C v + g = h$, $\\dot B - 2C$ skew-symmetric.",
+            )),
+            none,
+        ),
+        Part::G => (
+            Label::new("g(q, gb)", "Gravity vector $g(q, g^b)$"),
+            Some(Label::new(
+                "linear in gb = R^T g0",
+                "Linear in $g^b = R^T g_0$.",
+            )),
+            none,
+        ),
+        Part::Tau => (
+            Label::new("equations of motion", "Equations of motion"),
+            Some(Label::new(
+                "tau = B(q)*vd + C(q, v)*v + g(q, gb) + friction; rows 1-6: the wrench on the base (force, moment), base frame",
+                "$\\tau = B(q)\\,\\dot v + C(q, v)\\,v + g(q, g^b)$ + friction; rows 1--6 are the wrench on the base (force, moment), in the base frame.",
+            )),
+            none,
+        ),
+        _ => heading(robot, nv, part),
+    }
+}
+
 /// A section's title, note and what it says without entries.
 type Heading = (Label, Option<Label>, Label);
 
@@ -301,6 +414,9 @@ struct Names {
     joints: Vec<[(String, String); 6]>,
     /// The `Params` fields.
     params: Vec<(String, String)>,
+    /// A free-flyer's layout: q = [base 7, joints], v = [base 6, joints] (the joints' cos,
+    /// sin by joint).
+    floating: bool,
 }
 
 impl Names {
@@ -343,7 +459,11 @@ impl Names {
                 (p, latex)
             })
             .collect();
-        Names { joints, params }
+        Names {
+            joints,
+            params,
+            floating: false,
+        }
     }
 
     fn input(&self, x: Input, format: Format) -> String {
@@ -352,6 +472,38 @@ impl Names {
             Format::Latex => l.clone(),
         };
         let joint = |i: u32, k: usize| pick(&self.joints[i as usize][k]);
+        if self.floating {
+            // The base's coordinates: position, quaternion; twist and its rate (base frame).
+            const Q: [(&str, &str); 7] = [
+                ("x", "x"),
+                ("y", "y"),
+                ("z", "z"),
+                ("qx", "q_x"),
+                ("qy", "q_y"),
+                ("qz", "q_z"),
+                ("qw", "q_w"),
+            ];
+            const V: [(&str, &str); 6] = [
+                ("vx", "v_x"),
+                ("vy", "v_y"),
+                ("vz", "v_z"),
+                ("wx", "\\omega_x"),
+                ("wy", "\\omega_y"),
+                ("wz", "\\omega_z"),
+            ];
+            let base = |(t, l): (&str, &str)| pick(&(t.to_string(), l.to_string()));
+            let dot = |(t, l): (&str, &str)| pick(&(format!("{t}d"), format!("\\dot {l}")));
+            match x {
+                Input::Q(k) if k < 7 => return base(Q[k as usize]),
+                Input::Q(k) => return joint(k - 7, 2),
+                Input::Qd(k) if k < 6 => return base(V[k as usize]),
+                Input::Qdd(k) if k < 6 => return dot(V[k as usize]),
+                Input::Qd(k) => return joint(k - 6, 3),
+                Input::Qdd(k) => return joint(k - 6, 4),
+                Input::Sgn(k) => return joint(k - 6, 5),
+                _ => {}
+            }
+        }
         match x {
             Input::Cos(i) => joint(i, 0),
             Input::Sin(i) => joint(i, 1),

@@ -115,7 +115,7 @@ fn refuse_urdf_settings(ctx: &Ctx, opts: &Config) -> R<()> {
                 ctx.file,
                 format!("{} applies to URDF files only; {} is a YAML description", opts.face.spell(setting), ctx.file),
             )
-            .with_hint("a YAML description is one serial chain already: remove the option, or edit the `links:` list"));
+            .with_hint("chain selection, locks, a floating base and named frames are read from URDF files (a YAML description has no base body and no link names): remove the option, or describe the robot in URDF"));
         }
     }
     Ok(())
