@@ -28,6 +28,24 @@ use quote::{format_ident, quote};
 /// `Emitter::body`).
 const PART_SLOTS: usize = 2048;
 
+/// Functions with more shared values than this are cut into parts of [`SMALL_PART_SLOTS`]:
+/// the optimiser's time grows faster than a part's length (Romeo's floating module, 31 joints:
+/// 145 s of rustc CPU at parts of 2048, 63 s at 256), while in functions this long the values
+/// go through memory anyway (Solo-12's, all below it, keep their parts).
+const LARGE_SLOTS: usize = 8192;
+
+/// The part length of functions above [`LARGE_SLOTS`].
+const SMALL_PART_SLOTS: usize = 256;
+
+/// The part length of a function with `slots` shared values.
+fn part_slots(slots: usize) -> usize {
+    if slots > LARGE_SLOTS {
+        SMALL_PART_SLOTS
+    } else {
+        PART_SLOTS
+    }
+}
+
 /// The lints the generated functions allow.
 fn allow_attribute() -> TokenStream {
     quote! {
@@ -264,7 +282,7 @@ impl Emitter<'_> {
     /// their user up to a small depth, then the result expression.
     ///
     /// A function with more than [`PART_SLOTS`] shared values is split into parts of that many
-    /// assignments, each an `#[inline(never)]` inner function of the same arguments (`decl`,
+    /// assignments ([`SMALL_PART_SLOTS`] above [`LARGE_SLOTS`]), each an `#[inline(never)]` inner function of the same arguments (`decl`,
     /// called with `pass`) writing into `v`: the optimiser's cost grows faster than the length
     /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
     fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {
@@ -293,10 +311,11 @@ impl Emitter<'_> {
                 format!("v[{}] = {e};", s.slot[i])
             })
             .collect();
-        if slots > PART_SLOTS {
+        let len = part_slots(slots);
+        if slots > len {
             let allow = allow_attribute();
             let tp = self.tparam();
-            for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
+            for (k, part) in assigns.chunks(len).enumerate() {
                 let name = format_ident!("part{}", k);
                 let part = text_tokens(&part.concat());
                 stmts.push(quote! {
@@ -313,8 +332,8 @@ impl Emitter<'_> {
         if slots > 0 {
             stmts.push(quote!(let mut v: [#ty; #size] = [#zero; #size];));
         }
-        if slots > PART_SLOTS {
-            for k in 0..assigns.len().div_ceil(PART_SLOTS) {
+        if slots > len {
+            for k in 0..assigns.len().div_ceil(len) {
                 let name = format_ident!("part{}", k);
                 stmts.push(quote!(#name(&mut v, #pass);));
             }
