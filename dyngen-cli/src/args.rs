@@ -291,7 +291,7 @@ fn command() -> Command {
                 "floating",
                 "URDF only: the root link moves freely (a free-flyer, Pinocchio's conventions: \
                  q = [x, y, z, qx, qy, qz, qw, joints], v and tau with the base's 6 first, in \
-                 the base frame); eval and generate",
+                 the base frame); print, eval, generate and simulate (passive)",
             )
             .global(true),
         )
@@ -600,14 +600,16 @@ fn simulate() -> Command {
         .about(
             "Simulate the direct dynamics (RK4 or semi-implicit Euler) under a controller and \
              write the trajectory as CSV (t,q1..qn,qd1..qdn,tau1..taun,T,U,E; one row per \
-             step, t = 0 included) and optionally an SVG plot of q and the energies",
+             step, t = 0 included; with --floating t,x,y,z,qx,qy,qz,qw,q1..qn,vx..wz,qd1..qdn,\
+             T,U,E, passive) and optionally an SVG plot of q and the energies",
         )
         .arg(robot(
             "Robot description (YAML or URDF); every parameter needs a value (`--set`)",
         ))
         .arg(numbers(
             "q0",
-            "Initial joint positions, comma-separated (default zero)",
+            "Initial joint positions, comma-separated (default zero; with --floating nq values, \
+             the base at the origin and level by default)",
         ))
         .arg(numbers("qd0", "Initial joint velocities (default zero)"))
         .arg(number(

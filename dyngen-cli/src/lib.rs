@@ -23,4 +23,5 @@
 
 pub mod outfile;
 pub mod simulate;
+pub mod simulate_floating;
 pub mod text;

@@ -953,9 +953,16 @@ fn simulate(chain: &Config, gravity: Option<String>, a: SimulateArgs) -> Result<
     }
     check_outputs(&[&robot], &outputs)?;
     let r = load(chain, &robot, &set)?;
-    let interp = Interpreter::new(&r).map_err(gravity_overflow(gravity.as_deref()))?;
+    let floating = r.floating().is_some();
+    // A free-flyer's default: the base at the origin, level; the joints at zero.
+    let rest = match floating {
+        true => (0..7 + r.dof())
+            .map(|k| f64::from(u8::from(k == 6)))
+            .collect(),
+        false => vec![0.0; r.dof()],
+    };
     let cfg = simulate::Config {
-        q0: q0.unwrap_or_else(|| vec![0.0; r.dof()]),
+        q0: q0.unwrap_or(rest),
         qd0: qd0.unwrap_or_default(),
         duration,
         dt,
@@ -970,7 +977,13 @@ fn simulate(chain: &Config, gravity: Option<String>, a: SimulateArgs) -> Result<
         progress: true,
         max_steps,
     };
-    let s = simulate::run(&interp, &cfg)?;
+    let s = if floating {
+        dyngen_cli::simulate_floating::run(&r, &cfg)
+            .map_err(gravity_overflow(gravity.as_deref()))?
+    } else {
+        let interp = Interpreter::new(&r).map_err(gravity_overflow(gravity.as_deref()))?;
+        simulate::run(&interp, &cfg)?
+    };
     let last = match s.last_step {
         Some(h) => format!(", the last step {} s", num(h)),
         None => String::new(),

@@ -663,7 +663,7 @@ const ENERGY_COLUMNS: [(&str, &str); 3] = [
 
 /// The error for a value of row `t` that is not finite: the column, the time and, at t = 0,
 /// the options that set the initial state.
-fn non_finite_cell(column: &str, what: &str, x: f64, t: f64) -> Error {
+pub(crate) fn non_finite_cell(column: &str, what: &str, x: f64, t: f64) -> Error {
     let origin = if t == 0.0 {
         " (the initial state of `--q0` and `--qd0`)"
     } else {

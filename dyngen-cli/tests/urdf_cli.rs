@@ -333,8 +333,16 @@ fn eval_floating_follows_the_free_flyer_contract() {
             "`fma` is not done for a floating base yet",
         ),
         (
-            vec!["simulate", solo, "--floating", "--csv", "/dev/null"],
-            "is not done for a free-flyer yet",
+            vec![
+                "simulate",
+                solo,
+                "--floating",
+                "--controller",
+                "computed-torque",
+                "--csv",
+                "/dev/null",
+            ],
+            "a free-flyer is simulated passive",
         ),
         (
             vec!["print", solo, "--floating", "--only", "B,J"],
