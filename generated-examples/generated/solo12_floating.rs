@@ -26313,23 +26313,28 @@ pub mod solo12_floating {
         contact_dynamics_with(&Trig::new(q), qd, tau)
     }
     #[inline]
+    #[allow(clippy::possible_missing_comma)]
     fn sin_cos(x: f64) -> (f64, f64) {
         x.sin_cos()
     }
     #[inline]
+    #[allow(clippy::possible_missing_comma)]
     fn sqrt(x: f64) -> f64 {
         x.sqrt()
     }
     #[inline]
+    #[allow(clippy::possible_missing_comma)]
     fn atan2(y: f64, x: f64) -> f64 {
         y.atan2(x)
     }
     #[inline]
+    #[allow(clippy::possible_missing_comma)]
     fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
         [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     }
     /// a ⊗ b for quaternions (x, y, z, w).
     #[inline]
+    #[allow(clippy::possible_missing_comma)]
     fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [
             a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
@@ -26340,6 +26345,7 @@ pub mod solo12_floating {
     }
     /// The quaternion rotating v: q v q*.
     #[inline]
+    #[allow(clippy::possible_missing_comma)]
     fn qrot(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
         let u = [q[0], q[1], q[2]];
         let t = cross3(u, v);
@@ -26354,6 +26360,7 @@ pub mod solo12_floating {
     /// The configuration reached from `q` by moving with `v` for `dt` (Pinocchio's
     /// `integrate(model, q, v * dt)`): the base by the SE(3) exponential of its body twist,
     /// the joints by q̇ dt.
+    #[allow(clippy::possible_missing_comma)]
     #[must_use]
     pub fn integrate(q: &[f64; NQ], v: &[f64; NV], dt: f64) -> [f64; NQ] {
         let (lin, w) = (
@@ -26401,6 +26408,7 @@ pub mod solo12_floating {
     /// The velocity that moves `q0` to `q1` in unit time (Pinocchio's
     /// `difference(model, q0, q1)`): the SE(3) logarithm of M0⁻¹ M1 for the base, q1 − q0
     /// for the joints.
+    #[allow(clippy::possible_missing_comma)]
     #[must_use]
     pub fn difference(q0: &[f64; NQ], q1: &[f64; NQ]) -> [f64; NV] {
         let a = [-q0[3], -q0[4], -q0[5], q0[6]];

@@ -415,3 +415,155 @@ fn simd_lanes_are_scalar_calls() {
         }
     }
 }
+
+// A free-flyer (issue 29) generic over its number type, with a frame and a contact, beside
+// the same module in f64 with `math = libm`.
+dyngen_macros::dynamics!(
+    "fixtures/hopper.urdf",
+    floating = true,
+    frames = "l_foot, r_foot",
+    contacts = "l_foot",
+    scalar = generic,
+    module = hopper_generic
+);
+dyngen_macros::dynamics!(
+    "fixtures/hopper.urdf",
+    floating = true,
+    frames = "l_foot, r_foot",
+    contacts = "l_foot",
+    math = libm,
+    module = hopper
+);
+
+/// A random free-flyer state of the hopper: q with a unit quaternion, v, a, τ.
+fn hopper_state(
+    rng: &mut impl Rng,
+) -> (
+    [f64; hopper::NQ],
+    [f64; hopper::NV],
+    [f64; hopper::NV],
+    [f64; hopper::NV],
+) {
+    let mut q: [f64; hopper::NQ] = core::array::from_fn(|_| rng.gen_range(-1.0..1.0));
+    let n = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+    q[3..7].iter_mut().for_each(|x| *x /= n);
+    let mut v = || -> [f64; hopper::NV] { core::array::from_fn(|_| rng.gen_range(-1.0..1.0)) };
+    (q, v(), v(), v())
+}
+
+/// `scalar = generic` for a floating base: on f64, from one trig table, every function is the
+/// `math = libm` module's bit for bit (the frames, the centroidal quantities and the contact
+/// dynamics included; `integrate` and `difference` are f64 in both); on dual numbers seeded
+/// in v and in the joint coordinates, τ's derivatives are the generated
+/// `inverse_dynamics_derivatives` (∂τ/∂v, and the joints' columns of ∂τ/∂q).
+#[test]
+fn a_generic_free_flyer_is_the_libm_module_and_differentiates() {
+    use hopper_generic as gen;
+    const NV: usize = hopper::NV;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(29);
+    for _ in 0..100 {
+        let (q, v, a, tau) = hopper_state(&mut rng);
+        let t = hopper::Trig::new(&q);
+        let tg = gen::Trig {
+            q: t.q,
+            c: t.c,
+            s: t.s,
+        };
+        let gt = gen::Trig::new(&q);
+        for i in 0..hopper::N {
+            for (x, y) in [(gt.c[i], t.c[i]), (gt.s[i], t.s[i])] {
+                assert!(x.to_bits().abs_diff(y.to_bits()) <= 1, "Trig: {x} vs {y}");
+            }
+        }
+        same(
+            "τ",
+            gen::inverse_dynamics_with(&tg, &v, &a),
+            hopper::inverse_dynamics_with(&t, &v, &a),
+        );
+        same("B", gen::inertia_with(&tg), hopper::inertia_with(&t));
+        same("g", gen::gravity_with(&tg), hopper::gravity_with(&t));
+        same(
+            "h",
+            gen::nonlinear_effects_with(&tg, &v),
+            hopper::nonlinear_effects_with(&t, &v),
+        );
+        same(
+            "FD",
+            gen::forward_dynamics_with(&tg, &v, &tau),
+            hopper::forward_dynamics_with(&t, &v, &tau),
+        );
+        same(
+            "B⁻¹",
+            gen::inertia_inverse_with(&tg),
+            hopper::inertia_inverse_with(&t),
+        );
+        same(
+            "∂τ",
+            gen::inverse_dynamics_derivatives_with(&tg, &v, &a),
+            hopper::inverse_dynamics_derivatives_with(&t, &v, &a),
+        );
+        same(
+            "∂FD",
+            gen::forward_dynamics_derivatives_with(&tg, &v, &tau),
+            hopper::forward_dynamics_derivatives_with(&t, &v, &tau),
+        );
+        same(
+            "frames",
+            gen::frame_placements_with(&tg),
+            hopper::frame_placements_with(&t),
+        );
+        same(
+            "J",
+            gen::frame_jacobians_with(&tg),
+            hopper::frame_jacobians_with(&t),
+        );
+        same(
+            "J̇v",
+            gen::frame_drifts_with(&tg, &v),
+            hopper::frame_drifts_with(&t, &v),
+        );
+        same(
+            "com",
+            gen::center_of_mass_with(&tg),
+            hopper::center_of_mass_with(&t),
+        );
+        same(
+            "A_G",
+            gen::centroidal_momentum_matrix_with(&tg),
+            hopper::centroidal_momentum_matrix_with(&t),
+        );
+        same(
+            "contacts",
+            gen::contact_dynamics_with(&tg, &v, &tau),
+            hopper::contact_dynamics_with(&t, &v, &tau),
+        );
+        same(
+            "integrate",
+            gen::integrate(&q, &v, 0.01),
+            hopper::integrate(&q, &v, 0.01),
+        );
+        // Dual numbers: v seeded (NV directions), and the joints' coordinates.
+        let vd: [Dual<NV>; NV] = core::array::from_fn(|k| Dual::var(v[k], k));
+        let qc: [Dual<NV>; hopper::NQ] = core::array::from_fn(|k| Dual::from_f64(q[k]));
+        let ad: [Dual<NV>; NV] = a.map(Dual::from_f64);
+        let tau_v = gen::inverse_dynamics(&qc, &vd, &ad);
+        let (dq, dv) = hopper::inverse_dynamics_derivatives(&q, &v, &a);
+        close("∂τ/∂v", &jacobian(&tau_v, 0..NV), &flat(&dv), 1e-12);
+        let qj: [Dual<NV>; hopper::NQ] = core::array::from_fn(|k| {
+            if k >= 7 {
+                Dual::var(q[k], k - 7)
+            } else {
+                Dual::from_f64(q[k])
+            }
+        });
+        let vc: [Dual<NV>; NV] = v.map(Dual::from_f64);
+        let tau_q = gen::inverse_dynamics(&qj, &vc, &ad);
+        let joints: Vec<f64> = dq.iter().flat_map(|row| row[6..].to_vec()).collect();
+        close(
+            "∂τ/∂q (joints)",
+            &jacobian(&tau_q, 0..hopper::N),
+            &joints,
+            1e-12,
+        );
+    }
+}

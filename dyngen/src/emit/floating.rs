@@ -32,9 +32,6 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             "{what} is not done for a floating base yet; leave it out"
         )))
     };
-    if opts.scalar == Scalar::Generic {
-        return not_yet("`scalar = generic`");
-    }
     if opts.fma {
         return not_yet("`fma`");
     }
@@ -86,7 +83,8 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         lowered: &lowered,
         ty: match opts.scalar {
             Scalar::F32 => quote!(f32),
-            _ => quote!(f64),
+            Scalar::F64 => quote!(f64),
+            Scalar::Generic => quote!(T),
         },
         scalar: opts.scalar,
         math: opts.math,
@@ -223,9 +221,31 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             fm.nv,
         ));
     }
-    items.push(configuration_space(&e, opts.math));
+    // The configuration space's maps branch on the rotation angle: f64 in a generic module.
+    items.push(match opts.scalar {
+        Scalar::Generic => configuration_space(
+            &Emitter {
+                ty: quote!(f64),
+                scalar: Scalar::F64,
+                ..e
+            },
+            opts.math,
+        ),
+        _ => configuration_space(&e, opts.math),
+    });
     // The trig table: the joint angles are q[7 + i].
     let (lets, c, s) = e.trig_lets(7);
+    // (`T::from_f64(- x)` of a generic module's offsets reads as a missing comma to clippy.)
+    let generic_allow = e.generic().then(|| quote!(#[allow(clippy::possible_missing_comma)]));
+    let (def, imp, trig) = if e.generic() {
+        (
+            quote!(Trig<T = f64>),
+            quote!(impl<T: ::dyngen_rt::Real> Trig<T>),
+            quote!(Trig<T>),
+        )
+    } else {
+        (quote!(Trig), quote!(impl Trig), quote!(Trig))
+    };
     let joints = robot.joint_names();
     let nlit = Literal::usize_unsuffixed(n);
     let source = if opts.source.is_empty() {
@@ -257,7 +277,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             /// (1 and 0 for prismatic joints), computed once and shared by the `*_with`
             /// functions.
             #[derive(Clone, Copy, Debug, PartialEq)]
-            pub struct Trig {
+            pub struct #def {
                 /// The configuration q.
                 pub q: [#ty; NQ],
                 /// cos of each joint angle.
@@ -265,11 +285,12 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
                 /// sin of each joint angle.
                 pub s: [#ty; N],
             }
-            impl Trig {
+            #imp {
                 /// Computes the table for the configuration `q`.
                 #[allow(unused_parens, clippy::excessive_precision, clippy::approx_constant, clippy::unreadable_literal)]
+                #generic_allow
                 #[must_use]
-                pub fn new(q: &[#ty; NQ]) -> Trig {
+                pub fn new(q: &[#ty; NQ]) -> #trig {
                     #(#lets)*
                     Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
                 }
@@ -466,9 +487,10 @@ fn graph_function(
             .collect();
         super::text_tokens(&layout(&texts))
     };
+    let (tp, trig) = (e.tparam(), e.trig_ty());
     let body = e.body_with(
         f,
-        &quote!(t: &Trig, #(#decl),*),
+        &quote!(t: &#trig, #(#decl),*),
         &quote!(t, #(#pass),*),
         &result,
     );
@@ -485,7 +507,7 @@ fn graph_function(
         #allow
         #complex
         #[must_use]
-        pub fn #with(t: &Trig, #(#decl),*) -> #ret {
+        pub fn #with #tp(t: &#trig, #(#decl),*) -> #ret {
             #body
         }
         #[doc = #doc]
@@ -493,7 +515,7 @@ fn graph_function(
         #[doc = #ops_trig]
         #complex
         #[must_use]
-        pub fn #name(q: &[#ty; #q], #(#decl),*) -> #ret {
+        pub fn #name #tp(q: &[#ty; #q], #(#decl),*) -> #ret {
             #with(&Trig::new(q), #(#pass),*)
         }
     }
@@ -604,23 +626,28 @@ fn configuration_space(e: &Emitter, math: crate::codegen::Math) -> TokenStream {
     let small = if f32 { quote!(1e-3) } else { quote!(1e-6) };
     quote! {
         #[inline]
+        #[allow(clippy::possible_missing_comma)]
         fn sin_cos(x: #ty) -> (#ty, #ty) {
             #sc
         }
         #[inline]
+        #[allow(clippy::possible_missing_comma)]
         fn sqrt(x: #ty) -> #ty {
             #sq
         }
         #[inline]
+        #[allow(clippy::possible_missing_comma)]
         fn atan2(y: #ty, x: #ty) -> #ty {
             #at2
         }
         #[inline]
+        #[allow(clippy::possible_missing_comma)]
         fn cross3(a: [#ty; 3], b: [#ty; 3]) -> [#ty; 3] {
             [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
         }
         /// a ⊗ b for quaternions (x, y, z, w).
         #[inline]
+        #[allow(clippy::possible_missing_comma)]
         fn qmul(a: [#ty; 4], b: [#ty; 4]) -> [#ty; 4] {
             [
                 a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
@@ -631,6 +658,7 @@ fn configuration_space(e: &Emitter, math: crate::codegen::Math) -> TokenStream {
         }
         /// The quaternion rotating v: q v q*.
         #[inline]
+        #[allow(clippy::possible_missing_comma)]
         fn qrot(q: [#ty; 4], v: [#ty; 3]) -> [#ty; 3] {
             let u = [q[0], q[1], q[2]];
             let t = cross3(u, v);
@@ -645,6 +673,7 @@ fn configuration_space(e: &Emitter, math: crate::codegen::Math) -> TokenStream {
         /// The configuration reached from `q` by moving with `v` for `dt` (Pinocchio's
         /// `integrate(model, q, v * dt)`): the base by the SE(3) exponential of its body twist,
         /// the joints by q̇ dt.
+        #[allow(clippy::possible_missing_comma)]
         #[must_use]
         pub fn integrate(q: &[#ty; NQ], v: &[#ty; NV], dt: #ty) -> [#ty; NQ] {
             let (lin, w) = (
@@ -694,6 +723,7 @@ fn configuration_space(e: &Emitter, math: crate::codegen::Math) -> TokenStream {
         /// The velocity that moves `q0` to `q1` in unit time (Pinocchio's
         /// `difference(model, q0, q1)`): the SE(3) logarithm of M0⁻¹ M1 for the base, q1 − q0
         /// for the joints.
+        #[allow(clippy::possible_missing_comma)]
         #[must_use]
         pub fn difference(q0: &[#ty; NQ], q1: &[#ty; NQ]) -> [#ty; NV] {
             let a = [-q0[3], -q0[4], -q0[5], q0[6]];
