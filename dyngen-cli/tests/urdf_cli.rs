@@ -329,8 +329,8 @@ fn eval_floating_follows_the_free_flyer_contract() {
             "not 1: give a unit quaternion",
         ),
         (
-            vec!["generate", solo, "--floating", "--fma"],
-            "`fma` is not done for a floating base yet",
+            vec!["generate", solo, "--floating", "--runtime"],
+            "`runtime` (the `dyngen_rt::Model` trait is for a fixed base) is not done",
         ),
         (
             vec![

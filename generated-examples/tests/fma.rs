@@ -81,3 +81,74 @@ fn fused_module_agrees_with_the_plain_one() {
         );
     }
 }
+
+// A free-flyer fused (issue 29), against the plain one of tests/generic.rs.
+dyngen_macros::dynamics!(
+    "fixtures/hopper.urdf",
+    floating = true,
+    frames = "l_foot, r_foot",
+    contacts = "l_foot",
+    fma = true,
+    module = hopper_fused
+);
+
+#[test]
+fn a_fused_free_flyer_agrees_with_the_plain_one() {
+    use crate::generic::hopper as plain;
+    use hopper_fused as fused;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(48);
+    for _ in 0..100 {
+        let mut q: [f64; plain::NQ] = core::array::from_fn(|_| rng.gen_range(-1.0..1.0));
+        let n = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= n);
+        let mut v = || -> [f64; plain::NV] { core::array::from_fn(|_| rng.gen_range(-1.0..1.0)) };
+        let (qd, qdd, tau) = (v(), v(), v());
+        close(
+            "τ",
+            &fused::inverse_dynamics(&q, &qd, &qdd),
+            &plain::inverse_dynamics(&q, &qd, &qdd),
+        );
+        close("B", &flat(&fused::inertia(&q)), &flat(&plain::inertia(&q)));
+        close(
+            "h",
+            &fused::nonlinear_effects(&q, &qd),
+            &plain::nonlinear_effects(&q, &qd),
+        );
+        close(
+            "v̇",
+            &fused::forward_dynamics(&q, &qd, &tau),
+            &plain::forward_dynamics(&q, &qd, &tau),
+        );
+        let (a, b) = (
+            fused::inverse_dynamics_derivatives(&q, &qd, &qdd),
+            plain::inverse_dynamics_derivatives(&q, &qd, &qdd),
+        );
+        close("∂τ/∂q", &flat(&a.0), &flat(&b.0));
+        close("∂τ/∂v", &flat(&a.1), &flat(&b.1));
+        let (a, b) = (
+            fused::forward_dynamics_derivatives(&q, &qd, &tau),
+            plain::forward_dynamics_derivatives(&q, &qd, &tau),
+        );
+        close("∂v̇/∂q", &flat(&a.0), &flat(&b.0));
+        close("∂v̇/∂v", &flat(&a.1), &flat(&b.1));
+        let j = |m: [[[f64; plain::NV]; 6]; plain::NF]| -> Vec<f64> {
+            m.iter().flat_map(flat).collect()
+        };
+        close(
+            "J",
+            &j(fused::frame_jacobians(&q)),
+            &j(plain::frame_jacobians(&q)),
+        );
+        close(
+            "A_G",
+            &flat(&fused::centroidal_momentum_matrix(&q)),
+            &flat(&plain::centroidal_momentum_matrix(&q)),
+        );
+        let (a, b) = (
+            fused::contact_dynamics(&q, &qd, &tau),
+            plain::contact_dynamics(&q, &qd, &tau),
+        );
+        close("contact v̇", &a.0, &b.0);
+        close("contact λ", &flat(&a.1), &flat(&b.1));
+    }
+}

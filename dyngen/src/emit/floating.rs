@@ -24,17 +24,14 @@ use quote::{format_ident, quote};
 /// The module's tokens for the floating robot `robot`.
 ///
 /// # Errors
-/// [`Error::Generation`] for a setting not done for a floating base yet (a generic scalar,
-/// `fma`, `runtime`) or a parameter without a value; as [`FloatingModel::new`].
+/// [`Error::Generation`] for a setting not done for a floating base yet (`runtime`)
+/// or a parameter without a value; as [`FloatingModel::new`].
 pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     let not_yet = |what: &str| {
         Err(Error::generation(format!(
             "{what} is not done for a floating base yet; leave it out"
         )))
     };
-    if opts.fma {
-        return not_yet("`fma`");
-    }
     if opts.runtime {
         return not_yet("`runtime` (the `dyngen_rt::Model` trait is for a fixed base)");
     }
@@ -88,7 +85,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         },
         scalar: opts.scalar,
         math: opts.math,
-        fma: false,
+        fma: opts.fma,
     };
     let (dtau, minv, dfd) = (
         fm.inverse_dynamics_derivatives(),
@@ -236,7 +233,9 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     // The trig table: the joint angles are q[7 + i].
     let (lets, c, s) = e.trig_lets(7);
     // (`T::from_f64(- x)` of a generic module's offsets reads as a missing comma to clippy.)
-    let generic_allow = e.generic().then(|| quote!(#[allow(clippy::possible_missing_comma)]));
+    let generic_allow = e
+        .generic()
+        .then(|| quote!(#[allow(clippy::possible_missing_comma)]));
     let (def, imp, trig) = if e.generic() {
         (
             quote!(Trig<T = f64>),
@@ -247,6 +246,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         (quote!(Trig), quote!(impl Trig), quote!(Trig))
     };
     let joints = robot.joint_names();
+    let fma = super::module::fma_helper(&e.ty, opts.fma);
     let nlit = Literal::usize_unsuffixed(n);
     let source = if opts.source.is_empty() {
         robot.file.clone()
@@ -295,6 +295,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
                     Trig { q: *q, c: [#(#c),*], s: [#(#s),*] }
                 }
             }
+            #fma
             #(#items)*
         }
     })

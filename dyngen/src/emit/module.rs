@@ -228,25 +228,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
         );
     }
     let trig = e.trig();
-    let fma = if opts.fma {
-        quote! {
-            /// a·b + c with one rounding where the target has fused multiply-add instructions,
-            /// else a·b + c.
-            #[inline(always)]
-            fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
-                #[cfg(target_feature = "fma")]
-                {
-                    a.mul_add(b, c)
-                }
-                #[cfg(not(target_feature = "fma"))]
-                {
-                    a * b + c
-                }
-            }
-        }
-    } else {
-        quote!()
-    };
+    let fma = fma_helper(&e.ty, opts.fma);
     let pi = e.values(
         &lowered.pi,
         "PI",
@@ -323,6 +305,29 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
             #runtime
         }
     })
+}
+
+/// The module's `fma(a, b, c)` where `fma` is set (a·b + c with one rounding where the target
+/// has fused multiply-add instructions, else a·b + c), for the scalar type `ty`.
+pub(super) fn fma_helper(ty: &TokenStream, on: bool) -> TokenStream {
+    if !on {
+        return quote!();
+    }
+    quote! {
+        /// a·b + c with one rounding where the target has fused multiply-add instructions,
+        /// else a·b + c.
+        #[inline(always)]
+        fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
+            #[cfg(target_feature = "fma")]
+            {
+                a.mul_add(b, c)
+            }
+            #[cfg(not(target_feature = "fma"))]
+            {
+                a * b + c
+            }
+        }
+    }
 }
 
 /// Formats the module for an already lowered model.
