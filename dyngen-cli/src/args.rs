@@ -575,8 +575,8 @@ fn generate() -> Command {
         .arg(long("module", "Module name (default: the robot's name)"))
         .arg(flag(
             "runtime",
-            "Also implement `dyngen_rt::Model<N>` (f64 or generic; the crate then depends on \
-             dyngen-rt)",
+            "Also implement `dyngen_rt::Model<N>` (with --floating `dyngen_rt::FloatingBase<NQ, \
+             NV>`; f64 or generic; the crate then depends on dyngen-rt)",
         ))
         .arg(
             flag(

@@ -329,10 +329,6 @@ fn eval_floating_follows_the_free_flyer_contract() {
             "not 1: give a unit quaternion",
         ),
         (
-            vec!["generate", solo, "--floating", "--runtime"],
-            "`runtime` (the `dyngen_rt::Model` trait is for a fixed base) is not done",
-        ),
-        (
             vec![
                 "simulate",
                 solo,

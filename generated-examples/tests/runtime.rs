@@ -131,3 +131,88 @@ fn with_friction_derivatives_are_the_adapters() {
         }
     }
 }
+
+// A free-flyer with `runtime = true` implements `dyngen_rt::FloatingBase` (issue 29).
+dyngen_macros::dynamics!(
+    "fixtures/hopper.urdf",
+    floating = true,
+    runtime = true,
+    module = hopper_rt
+);
+
+/// Checks of any free-flyer through the trait alone: B v̇ + h = τ and FD inverts it, B B⁻¹ =
+/// I, the linear rows of A_G are the total mass (B's first entry) times the CoM Jacobian, and
+/// `difference` undoes `integrate`.
+fn check_floating<const NQ: usize, const NV: usize>(
+    m: &impl dyngen_rt::FloatingBase<NQ, NV>,
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    a: &[f64; NV],
+) {
+    let tau = m.inverse_dynamics(q, v, a);
+    let (b, h) = (m.inertia(q), m.nonlinear_effects(q, v));
+    let binv = m.inertia_inverse(q);
+    for i in 0..NV {
+        let x = h[i] + (0..NV).map(|j| b[i][j] * a[j]).sum::<f64>();
+        assert!((x - tau[i]).abs() <= 1e-9 * (1.0 + tau[i].abs()), "τ_{i}");
+        for j in 0..NV {
+            let e = (0..NV).map(|k| b[i][k] * binv[k][j]).sum::<f64>();
+            assert!(
+                (e - f64::from(u8::from(i == j))).abs() < 1e-9,
+                "B B⁻¹ [{i}][{j}] = {e}"
+            );
+        }
+    }
+    let back = m.forward_dynamics(q, v, &tau);
+    assert!((0..NV).all(|i| (back[i] - a[i]).abs() < 1e-8), "FD(τ)");
+    let (ag, jc) = (m.centroidal_momentum_matrix(q), m.com_jacobian(q));
+    for r in 0..3 {
+        for j in 0..NV {
+            assert!(
+                (ag[r][j] - b[0][0] * jc[r][j]).abs() < 1e-12,
+                "A_G[{r}][{j}]"
+            );
+        }
+    }
+    let d = m.difference(q, &m.integrate(q, v, 0.01));
+    assert!(
+        (0..NV).all(|k| (d[k] - 0.01 * v[k]).abs() < 1e-12),
+        "difference ∘ integrate"
+    );
+}
+
+#[test]
+fn a_free_flyer_implements_floating_base() {
+    use dyngen_rt::FloatingBase;
+    use hopper_rt::{NQ, NV};
+    let q: [f64; NQ] = [
+        0.1,
+        -0.2,
+        0.9,
+        0.1,
+        -0.2,
+        0.3,
+        0.9273618495495704,
+        0.4,
+        -0.7,
+        0.2,
+        0.5,
+    ];
+    let v: [f64; NV] = [0.5, -0.2, 0.3, 1.2, -0.8, 0.6, 2.0, -1.0, 1.5, -2.0];
+    let a: [f64; NV] = [-0.3, 0.1, 0.7, -1.0, 0.4, 0.2, 0.5, 1.0, -0.5, 0.3];
+    check_floating(&hopper_rt::Robot, &q, &v, &a);
+    // The trait's methods are the module's functions.
+    let r = hopper_rt::Robot;
+    assert_eq!(
+        r.inverse_dynamics(&q, &v, &a),
+        hopper_rt::inverse_dynamics(&q, &v, &a)
+    );
+    assert_eq!(
+        r.forward_dynamics_derivatives(&q, &v, &a),
+        hopper_rt::forward_dynamics_derivatives(&q, &v, &a)
+    );
+    assert_eq!(
+        r.centroidal_drift(&q, &v),
+        hopper_rt::centroidal_drift(&q, &v)
+    );
+}

@@ -12,7 +12,7 @@
 use super::{allow_attribute, Emitter};
 use crate::codegen::Scalar;
 use crate::config::Config;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ir::graph::{Graph, Id};
 use crate::ir::{Func, Function, Lowered};
 use crate::lower::floating::FloatingModel;
@@ -24,17 +24,8 @@ use quote::{format_ident, quote};
 /// The module's tokens for the floating robot `robot`.
 ///
 /// # Errors
-/// [`Error::Generation`] for a setting not done for a floating base yet (`runtime`)
-/// or a parameter without a value; as [`FloatingModel::new`].
+/// [`Error::Generation`] for a parameter without a value; as [`FloatingModel::new`].
 pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
-    let not_yet = |what: &str| {
-        Err(Error::generation(format!(
-            "{what} is not done for a floating base yet; leave it out"
-        )))
-    };
-    if opts.runtime {
-        return not_yet("`runtime` (the `dyngen_rt::Model` trait is for a fixed base)");
-    }
     let module = super::module_ident(robot, opts)?;
     let values = robot.param_values(&[])?;
     let leaves = Leaves::new(robot, &values, &[])?;
@@ -230,6 +221,9 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         ),
         _ => configuration_space(&e, opts.math),
     });
+    if opts.runtime {
+        items.push(floating_base_impl());
+    }
     // The trig table: the joint angles are q[7 + i].
     let (lets, c, s) = e.trig_lets(7);
     // (`T::from_f64(- x)` of a generic module's offsets reads as a missing comma to clippy.)
@@ -299,6 +293,90 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
             #(#items)*
         }
     })
+}
+
+/// `impl ::dyngen_rt::FloatingBase<NQ, NV>` on a unit struct `Robot` by calls to the
+/// generated functions of the same names (`runtime = true`; f64, or a generic module at f64).
+fn floating_base_impl() -> TokenStream {
+    let m = |name: &str, args: &[(&str, TokenStream)], ret: TokenStream| {
+        let id = format_ident!("{}", name);
+        let (decl, pass): (Vec<_>, Vec<_>) = args
+            .iter()
+            .map(|(a, ty)| {
+                let a = format_ident!("{}", a);
+                (quote!(#a: #ty), quote!(#a))
+            })
+            .unzip();
+        quote! {
+            #[inline]
+            fn #id(&self, #(#decl),*) -> #ret {
+                #id(#(#pass),*)
+            }
+        }
+    };
+    let (q, v) = (quote!(&[f64; NQ]), quote!(&[f64; NV]));
+    let (vec, mat) = (quote!([f64; NV]), quote!([[f64; NV]; NV]));
+    let methods = [
+        m(
+            "inverse_dynamics",
+            &[("q", q.clone()), ("qd", v.clone()), ("qdd", v.clone())],
+            vec.clone(),
+        ),
+        m("inertia", &[("q", q.clone())], mat.clone()),
+        m("gravity", &[("q", q.clone())], vec.clone()),
+        m(
+            "nonlinear_effects",
+            &[("q", q.clone()), ("qd", v.clone())],
+            vec.clone(),
+        ),
+        m(
+            "forward_dynamics",
+            &[("q", q.clone()), ("qd", v.clone()), ("tau", v.clone())],
+            vec.clone(),
+        ),
+        m("inertia_inverse", &[("q", q.clone())], mat.clone()),
+        m(
+            "inverse_dynamics_derivatives",
+            &[("q", q.clone()), ("qd", v.clone()), ("qdd", v.clone())],
+            quote!((#mat, #mat)),
+        ),
+        m(
+            "forward_dynamics_derivatives",
+            &[("q", q.clone()), ("qd", v.clone()), ("tau", v.clone())],
+            quote!((#mat, #mat, #mat)),
+        ),
+        m("center_of_mass", &[("q", q.clone())], quote!([f64; 3])),
+        m("com_jacobian", &[("q", q.clone())], quote!([[f64; NV]; 3])),
+        m(
+            "centroidal_momentum_matrix",
+            &[("q", q.clone())],
+            quote!([[f64; NV]; 6]),
+        ),
+        m(
+            "centroidal_drift",
+            &[("q", q.clone()), ("qd", v.clone())],
+            quote!([f64; 6]),
+        ),
+        m(
+            "integrate",
+            &[("q", q.clone()), ("v", v.clone()), ("dt", quote!(f64))],
+            quote!([f64; NQ]),
+        ),
+        m(
+            "difference",
+            &[("q0", q.clone()), ("q1", q)],
+            quote!([f64; NV]),
+        ),
+    ];
+    quote! {
+        /// The robot as a value implementing `dyngen_rt::FloatingBase`.
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct Robot;
+        #[allow(clippy::type_complexity)]
+        impl ::dyngen_rt::FloatingBase<NQ, NV> for Robot {
+            #(#methods)*
+        }
+    }
 }
 
 /// The named frames' items of a module ([`crate::lower::named_frames`]): `NF`, `FRAMES`,
