@@ -372,6 +372,16 @@ pub struct Summary {
     pub seconds: f64,
 }
 
+/// The relative energy drift of a run: the largest |E − E(0)| over max(|E(0)|, max T); 0 for a
+/// run that never moves (not 0/0).
+pub(crate) fn drift(worst: f64, e0: f64, tmax: f64) -> f64 {
+    if worst == 0.0 {
+        0.0
+    } else {
+        worst / e0.abs().max(tmax)
+    }
+}
+
 /// The CSV header `t,q1..qn,qd1..qdn,tau1..taun,T,U,E`.
 pub fn csv_header(n: usize) -> String {
     let mut h = String::from("t");
@@ -848,12 +858,7 @@ fn record<M: Model<N>, const N: usize>(
         last_step: steps.last,
         e0,
         e_end,
-        // (A run that never moves has no drift: 0, not 0/0.)
-        energy_drift: if worst == 0.0 {
-            0.0
-        } else {
-            worst / e0.abs().max(tmax)
-        },
+        energy_drift: drift(worst, e0, tmax),
         tracking_error: track,
         seconds,
     })

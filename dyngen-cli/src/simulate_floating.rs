@@ -218,7 +218,8 @@ fn positive_definite(b: &[f64], n: usize) -> bool {
     for j in 0..n {
         let d = b[j * n + j] - (0..j).map(|k| l[j * n + k] * l[j * n + k]).sum::<f64>();
         // Relative to the diagonal's scale: a pivot lost to round-off is singular.
-        if !(d > 1e-12 * b[j * n + j].abs().max(f64::MIN_POSITIVE)) {
+        let pivot = d > 1e-12 * b[j * n + j].abs().max(f64::MIN_POSITIVE);
+        if !pivot {
             return false;
         }
         let d = d.sqrt();
@@ -285,7 +286,8 @@ pub fn run(robot: &Robot, cfg: &Config) -> Result<Summary> {
         }
     };
     let norm = cfg.q0[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-    if !((norm - 1.0).abs() <= 1e-6) {
+    let unit = (norm - 1.0).abs() <= 1e-6;
+    if !unit {
         return Err(Error::Request(format!(
             "`--q0`'s quaternion (qx, qy, qz, qw) = q0[3..7] has norm {}, not 1: give a unit \
              quaternion",
@@ -450,11 +452,7 @@ pub fn run(robot: &Robot, cfg: &Config) -> Result<Summary> {
         last_step: steps.last,
         e0,
         e_end,
-        energy_drift: if worst == 0.0 {
-            0.0
-        } else {
-            worst / e0.abs().max(tmax)
-        },
+        energy_drift: crate::simulate::drift(worst, e0, tmax),
         tracking_error: None,
         seconds,
     })

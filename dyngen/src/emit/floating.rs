@@ -230,15 +230,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     let generic_allow = e
         .generic()
         .then(|| quote!(#[allow(clippy::possible_missing_comma)]));
-    let (def, imp, trig) = if e.generic() {
-        (
-            quote!(Trig<T = f64>),
-            quote!(impl<T: ::dyngen_rt::Real> Trig<T>),
-            quote!(Trig<T>),
-        )
-    } else {
-        (quote!(Trig), quote!(impl Trig), quote!(Trig))
-    };
+    let (def, imp, trig) = e.trig_decl();
     let joints = robot.joint_names();
     let fma = super::module::fma_helper(&e.ty, opts.fma);
     let nlit = Literal::usize_unsuffixed(n);

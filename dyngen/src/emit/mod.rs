@@ -585,6 +585,20 @@ impl Emitter<'_> {
         }
     }
 
+    /// The trig table's definition, its `impl` line and its type in `Trig::new`'s signature:
+    /// `Trig<T = f64>`, `impl<T: Real> Trig<T>`, `Trig<T>` in a generic module.
+    fn trig_decl(&self) -> (TokenStream, TokenStream, TokenStream) {
+        if self.generic() {
+            (
+                quote!(Trig<T = f64>),
+                quote!(impl<T: ::dyngen_rt::Real> Trig<T>),
+                quote!(Trig<T>),
+            )
+        } else {
+            (quote!(Trig), quote!(impl Trig), quote!(Trig))
+        }
+    }
+
     fn trig(&self) -> TokenStream {
         let ty = &self.ty;
         let lw = self.lowered;
@@ -595,15 +609,7 @@ impl Emitter<'_> {
              by the `*_with` functions.",
             lw.sincos()
         );
-        let (def, imp, trig) = if self.generic() {
-            (
-                quote!(Trig<T = f64>),
-                quote!(impl<T: ::dyngen_rt::Real> Trig<T>),
-                quote!(Trig<T>),
-            )
-        } else {
-            (quote!(Trig), quote!(impl Trig), quote!(Trig))
-        };
+        let (def, imp, trig) = self.trig_decl();
         quote! {
             #[doc = #doc]
             #[derive(Clone, Copy, Debug, PartialEq)]
