@@ -205,6 +205,69 @@ impl Program {
         self.store(vals, out);
     }
 
+    /// [`Program::run`] for `L` states at once (structure of arrays: lane `l` of every value
+    /// is state `l`): each instruction is applied to the `L` lanes before the next one, so the
+    /// cost of decoding it is shared and the lanes' arithmetic vectorises. `inputs[s][l]` is
+    /// input slot `s` of state `l` (at least [`Program::inputs`] slots), `out[o][l]` receives
+    /// output `o` (as long as [`Program::outputs`]); `vals` is scratch, reused between runs.
+    /// Every lane's values are those of [`Program::run`] on that state, bit for bit.
+    ///
+    /// # Panics
+    /// When `inputs` is shorter than [`Program::inputs`].
+    pub fn run_lanes<const L: usize>(
+        &self,
+        inputs: &[[f64; L]],
+        vals: &mut Vec<[f64; L]>,
+        out: &mut [[f64; L]],
+    ) {
+        let (nc, nl) = (self.consts.len(), self.leaves.len());
+        let first = nc + nl;
+        let total = first + self.ops.len();
+        if vals.len() != total {
+            vals.clear();
+            vals.resize(total, [0.0; L]);
+        }
+        for (v, &c) in vals[..nc].iter_mut().zip(&self.consts) {
+            *v = [c; L];
+        }
+        for (v, &s) in vals[nc..first].iter_mut().zip(&self.leaves) {
+            *v = inputs[s as usize];
+        }
+        for (k, op) in self.ops.iter().enumerate() {
+            let v = |j: u32| vals[j as usize];
+            let x: [f64; L] = match *op {
+                Op::Add(a, b) => {
+                    let (a, b) = (v(a), v(b));
+                    std::array::from_fn(|l| a[l] + b[l])
+                }
+                Op::Sub(a, b) => {
+                    let (a, b) = (v(a), v(b));
+                    std::array::from_fn(|l| a[l] - b[l])
+                }
+                Op::Mul(a, b) => {
+                    let (a, b) = (v(a), v(b));
+                    std::array::from_fn(|l| a[l] * b[l])
+                }
+                Op::Neg(a) => {
+                    let a = v(a);
+                    std::array::from_fn(|l| -a[l])
+                }
+                Op::Div(a, b) => {
+                    let (a, b) = (v(a), v(b));
+                    std::array::from_fn(|l| a[l] / b[l])
+                }
+                Op::Sqrt(a) => {
+                    let a = v(a);
+                    std::array::from_fn(|l| a[l].sqrt())
+                }
+            };
+            vals[first + k] = x;
+        }
+        for (o, &k) in out.iter_mut().zip(&self.outs) {
+            *o = vals[k as usize];
+        }
+    }
+
     fn run_ops(&self, vals: &mut [f64], first: usize) {
         for (k, op) in self.ops.iter().enumerate() {
             let v = |j: u32| vals[j as usize];
@@ -272,5 +335,40 @@ mod tests {
             );
         }
         assert!(Program::compile(&g, &outs, |_| Err(Error::Internal("no".into()))).is_err());
+    }
+
+    /// Each lane of `run_lanes` is `run` on that lane's state, bit for bit (a division and a
+    /// square root included, and a lane whose value is not finite).
+    #[test]
+    fn lanes_run_as_single_states() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input(Input::Q(0)), g.input(Input::Qd(0)));
+        let c = g.constant(0.7);
+        let p = g.mul(x, y);
+        let s = g.sub(p, c);
+        let r = g.sqrt(s);
+        let d = g.div(r, x);
+        let n = g.neg(d);
+        let a = g.add(n, y);
+        let outs = [a, p, c];
+        let prog = Program::compile(&g, &outs, |i| match i {
+            Input::Q(0) => Ok(0),
+            _ => Ok(1),
+        })
+        .unwrap();
+        let states = [(1.5, 2.0), (3.0, 4.0), (-2.0, -1.0), (0.5, 1.0)];
+        let inputs = [states.map(|s| s.0), states.map(|s| s.1)];
+        let (mut vals, mut out) = (Vec::new(), [[0.0; 4]; 3]);
+        prog.run_lanes(&inputs, &mut vals, &mut out);
+        let mut one = [0.0; 3];
+        for (l, s) in states.iter().enumerate() {
+            prog.run(&[s.0, s.1], &mut Vec::new(), &mut one);
+            for o in 0..3 {
+                if l < 3 {
+                    assert_eq!(one[o].to_bits(), out[o][l].to_bits(), "lane {l} output {o}");
+                }
+            }
+        }
+        assert!(out[0][3].is_nan());
     }
 }

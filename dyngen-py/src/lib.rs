@@ -1,0 +1,847 @@
+//! # dyngen-py
+//!
+//! The Python face of dyngen (`import dyngen`): a robot description loaded, lowered to the
+//! expression graphs the code generator emits, and each function of the model evaluated on
+//! numpy arrays of states, many states at once (a block of states per instruction, on all
+//! cores, without the GIL); the printed equations, code generation and identification through
+//! the same library calls as the command line. The Python package (`python/dyngen`) adds
+//! what is easier in Python: SymPy expressions and Jupyter's rendering.
+//!
+//! Nothing here panics across the FFI boundary: every error of the library becomes a Python
+//! exception with the library's message (file:line:col and a hint for a bad description).
+#![warn(missing_docs)]
+
+mod batch;
+mod errors;
+
+use batch::{Arg as BatchArg, Compiled};
+use dyngen::ir::{Arg, Func, Lowered, Shape};
+use dyngen::print::{Format, Part, Printout};
+use dyngen::{Config, Error, Keep, Robot, SymbolicModel};
+use errors::{py_err, DescriptionError};
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyNotImplementedError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// A robot model: the description read with its settings, and every function of the model
+/// compiled for evaluation.
+#[pyclass(subclass, frozen, module = "dyngen._dyngen")]
+struct Model {
+    path: PathBuf,
+    config: Config,
+    robot: Robot,
+    lowered: Lowered,
+    /// Each function of `lowered.functions`, compiled, by its `Func`.
+    programs: HashMap<Func, Compiled>,
+    /// π and π_b.
+    pi: Compiled,
+    pib: Compiled,
+    /// The robot's parameters: name and value (`None` for a free symbol).
+    params: Vec<(String, Option<f64>)>,
+}
+
+/// A Python number or string as the exact text the description's reader takes (a float's
+/// shortest round-trip decimal, which is read as that decimal's rational).
+fn value_text(v: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(s);
+    }
+    if let Ok(b) = v.extract::<bool>() {
+        if v.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(PyValueError::new_err(format!(
+                "{what}: expected a number or an expression, not the bool {b}"
+            )));
+        }
+    }
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(i.to_string());
+    }
+    match v.extract::<f64>() {
+        Ok(x) if x.is_finite() => Ok(v.call_method0("__repr__")?.extract::<String>()?),
+        Ok(x) => Err(PyValueError::new_err(format!(
+            "{what}: {x} is not finite: give a finite number"
+        ))),
+        Err(_) => Err(PyValueError::new_err(format!(
+            "{what}: expected a number or an expression string, got {}",
+            v.get_type().name()?
+        ))),
+    }
+}
+
+/// The load settings of `Model(...)` as a `Config`.
+fn load_config(
+    tip: Option<String>,
+    root: Option<String>,
+    lock: Option<&Bound<'_, PyDict>>,
+    gravity: Option<&Bound<'_, PyAny>>,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Config> {
+    let mut c = Config::new();
+    if let Some(t) = tip {
+        c.tip(t);
+    }
+    if let Some(r) = root {
+        c.root(r);
+    }
+    if let Some(l) = lock {
+        for (k, v) in l.iter() {
+            let k: String = k.extract()?;
+            let v = value_text(&v, &format!("lock[{k:?}]"))?;
+            c.lock(k, v);
+        }
+    }
+    if let Some(g) = gravity {
+        let items: Vec<Bound<'_, PyAny>> = g
+            .try_iter()
+            .map_err(|_| PyValueError::new_err("gravity: expected three numbers [gx, gy, gz]"))?
+            .collect::<PyResult<_>>()?;
+        if items.len() != 3 {
+            return Err(PyValueError::new_err(format!(
+                "gravity: expected three numbers [gx, gy, gz], got {}",
+                items.len()
+            )));
+        }
+        let t = items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| value_text(v, &format!("gravity[{i}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        c.gravity([t[0].clone(), t[1].clone(), t[2].clone()]);
+    }
+    if let Some(p) = params {
+        for (k, v) in p.iter() {
+            let k: String = k.extract()?;
+            let v = value_text(&v, &format!("params[{k:?}]"))?;
+            c.value(k, v);
+        }
+    }
+    Ok(c)
+}
+
+/// Issues each warning as a Python `UserWarning`.
+fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    for w in warnings {
+        let msg = std::ffi::CString::new(w.replace('\0', " ")).unwrap_or_default();
+        PyErr::warn(py, &category, &msg, 1)?;
+    }
+    Ok(())
+}
+
+/// The model's functions that Python names, by name.
+fn func_named(name: &str) -> Option<Func> {
+    Func::ALL.iter().copied().find(|f| f.name() == name)
+}
+
+/// The shape of one result of `func` (a tuple of matrices gives one matrix's shape).
+fn result_shape(l: &Lowered, func: Func) -> (usize, Vec<usize>) {
+    match func.shape() {
+        Shape::Scalar => (1, vec![]),
+        Shape::Vector(d) => (1, vec![l.len(d)]),
+        Shape::Matrix(r, c) => (1, vec![l.len(r), l.len(c)]),
+        Shape::Matrices(k, r, c) => (k, vec![l.len(r), l.len(c)]),
+    }
+}
+
+/// The width of an argument: n for a joint vector, p for π.
+fn arg_width(l: &Lowered, a: Arg) -> usize {
+    match a {
+        Arg::Pi => l.p,
+        _ => l.n,
+    }
+}
+
+fn arg_name(a: Arg) -> &'static str {
+    match a {
+        Arg::Q => "q",
+        Arg::Qd => "qd",
+        Arg::Qdd => "qdd",
+        Arg::Tau => "tau",
+        Arg::Pi => "pi",
+    }
+}
+
+impl Model {
+    /// The robot with `keep` (for printing with symbols).
+    fn robot_keeping(&self, symbolic: bool) -> PyResult<Robot> {
+        if !symbolic {
+            return Ok(self.robot.clone());
+        }
+        let mut c = self.config.clone();
+        c.keep(Keep::All);
+        Robot::from_file(&self.path, &c).map_err(py_err)
+    }
+
+    /// Free symbols left: evaluation needs a value for each.
+    fn check_bound(&self) -> PyResult<()> {
+        if self.lowered.params.is_empty() {
+            return Ok(());
+        }
+        let list = self
+            .lowered
+            .params
+            .iter()
+            .map(|p| format!("`{p}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        Err(PyValueError::new_err(format!(
+            "{}: evaluation needs a value for every symbol; without one: {list} (give each in \
+             the description's `params:` or with `dyngen.Model(..., params={{\"NAME\": VALUE}})`)",
+            self.robot.name()
+        )))
+    }
+
+    /// `func` at the states of `args` (each a 1-D array of one state or a 2-D array of
+    /// states), in the shapes of its result.
+    fn call(
+        &self,
+        py: Python<'_>,
+        func: Func,
+        args: &[Bound<'_, PyAny>],
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.check_bound()?;
+        let c = self.programs.get(&func).ok_or_else(|| {
+            PyNotImplementedError::new_err(format!(
+                "`{}` is not available for {}",
+                func.name(),
+                self.robot.name()
+            ))
+        })?;
+        let l = &self.lowered;
+        let kinds = func.args();
+        if kinds.len() != args.len() {
+            return Err(PyValueError::new_err(format!(
+                "`{}` takes {} arguments ({}), got {}",
+                func.name(),
+                kinds.len(),
+                kinds.iter().map(|a| arg_name(*a)).collect::<Vec<_>>().join(", "),
+                args.len()
+            )));
+        }
+        // Each argument as a contiguous f64 buffer, and the number of states.
+        let mut data: Vec<Vec<f64>> = Vec::with_capacity(args.len());
+        let mut arrays = Vec::with_capacity(args.len());
+        let mut states: Option<(usize, bool)> = None;
+        for (a, x) in kinds.iter().zip(args) {
+            let name = arg_name(*a);
+            let w = arg_width(l, *a);
+            let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = x.extract().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "`{name}`: expected an array of numbers of shape ({w},) or (N, {w})"
+                ))
+            })?;
+            let shape = arr.shape().to_vec();
+            let (count, batched) = match shape.as_slice() {
+                [k] if *k == w => (1, false),
+                [s, k] if *k == w => (*s, true),
+                _ => {
+                    let what = match a {
+                        Arg::Pi => "standard parameters".to_string(),
+                        _ if l.n == self.robot.n() => "joints".to_string(),
+                        _ => "coordinates".to_string(),
+                    };
+                    let got = match shape.as_slice() {
+                        [k] => format!("{k} values"),
+                        s => format!(
+                            "shape ({})",
+                            s.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")
+                        ),
+                    };
+                    return Err(PyValueError::new_err(format!(
+                        "`{name}` has {got} but the robot has {w} {what}: give {w} values, or \
+                         an array of shape (N, {w}) for N states"
+                    )));
+                }
+            };
+            match states {
+                None => states = Some((count, batched)),
+                Some((s, b)) if s == count && b == batched => {}
+                Some((s, b)) => {
+                    let first = arg_name(kinds[0]);
+                    let said = |k: usize, b: bool| {
+                        if b {
+                            format!("{k} states")
+                        } else {
+                            "one state".to_string()
+                        }
+                    };
+                    return Err(PyValueError::new_err(format!(
+                        "`{name}` has {} but `{first}` has {}: give the same number of states \
+                         to every argument",
+                        said(count, batched),
+                        said(s, b)
+                    )));
+                }
+            }
+            arrays.push(arr);
+        }
+        for arr in &arrays {
+            data.push(match arr.as_slice() {
+                Ok(s) => s.to_vec(),
+                Err(_) => arr.as_array().iter().copied().collect(),
+            });
+        }
+        let (count, batched) = states.unwrap_or((1, false));
+        let bargs: Vec<BatchArg<'_>> = kinds
+            .iter()
+            .zip(&data)
+            .map(|(a, d)| BatchArg {
+                kind: *a,
+                data: d,
+                width: arg_width(l, *a),
+            })
+            .collect();
+        let nout = c.outputs();
+        let out = py
+            .allow_threads(|| batch::eval(c, l, &bargs, count, threads))
+            .map_err(|e| {
+                let name = arg_name(kinds[e.arg]);
+                let at = if batched {
+                    format!("state {} (row {}), ", e.state + 1, e.state)
+                } else {
+                    String::new()
+                };
+                PyValueError::new_err(format!(
+                    "`{name}`: {at}entry {} is {}: give finite numbers",
+                    e.index, e.value
+                ))
+            })?;
+        debug_assert_eq!(out.len(), count * nout);
+        shaped(py, l, func, out, count, batched)
+    }
+}
+
+/// The flat results `out` (`count` states, each one result of `func`) as numpy arrays.
+fn shaped(
+    py: Python<'_>,
+    l: &Lowered,
+    func: Func,
+    out: Vec<f64>,
+    count: usize,
+    batched: bool,
+) -> PyResult<PyObject> {
+    let (k, one) = result_shape(l, func);
+    let per: usize = one.iter().product();
+    let mut shape = Vec::with_capacity(one.len() + 1);
+    if batched {
+        shape.push(count);
+    }
+    shape.extend(&one);
+    let array = |v: Vec<f64>| -> PyResult<PyObject> {
+        if shape.is_empty() {
+            return Ok(v[0].into_pyobject(py)?.into_any().unbind());
+        }
+        let a = ArrayD::from_shape_vec(IxDyn(&shape), v)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py).into_any().unbind())
+    };
+    if k == 1 {
+        return array(out);
+    }
+    // A tuple: each state's outputs are the k matrices one after the other.
+    let mut parts = vec![Vec::with_capacity(count * per); k];
+    for s in out.chunks(k * per) {
+        for (j, p) in parts.iter_mut().enumerate() {
+            p.extend_from_slice(&s[j * per..(j + 1) * per]);
+        }
+    }
+    let items = parts.into_iter().map(array).collect::<PyResult<Vec<_>>>()?;
+    Ok(PyTuple::new(py, items)?.into_any().unbind())
+}
+
+/// The parts of `only` (names as `dyngen print --only` takes them), or the model's.
+fn parts_of(only: Option<Vec<String>>) -> PyResult<Vec<Part>> {
+    match only {
+        Some(list) => Part::parse_list(&list.join(",")).map_err(PyValueError::new_err),
+        None => Ok(Part::MODEL.to_vec()),
+    }
+}
+
+#[pymethods]
+impl Model {
+    /// Model(path, tip=None, root=None, lock=None, gravity=None, params=None)
+    ///
+    /// Reads the description at `path` (YAML, or URDF by its extension) with the settings of
+    /// the command line's flags: the URDF chain from `root` to `tip`, `lock` joints at values
+    /// (`{"joint": 0.1}`), `gravity` replacing the description's (`[0, 0, -9.81]`), `params`
+    /// giving parameters values (`{"m2": 1.5}`; a string is read as an exact expression,
+    /// `"pi/2"`). Raises `dyngen.DescriptionError` for a description that cannot be read
+    /// (file:line:col and a hint).
+    #[new]
+    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None))]
+    fn new(
+        py: Python<'_>,
+        path: PathBuf,
+        tip: Option<String>,
+        root: Option<String>,
+        lock: Option<&Bound<'_, PyDict>>,
+        gravity: Option<&Bound<'_, PyAny>>,
+        params: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Model> {
+        let config = load_config(tip, root, lock, gravity, params)?;
+        let p = path.clone();
+        let c = config.clone();
+        let (robot, lowered, programs, pi, pib) = py
+            .allow_threads(move || -> Result<_, Error> {
+                let robot = Robot::from_file(&p, &c)?;
+                if robot.floating().is_some() {
+                    return Err(Error::Request(
+                        "a floating base is not supported by the Python package yet".into(),
+                    ));
+                }
+                let lowered = dyngen::lower::lower(&robot)?;
+                let mut programs = HashMap::new();
+                for f in &lowered.functions {
+                    programs.insert(f.func, Compiled::new(&lowered, &f.graph, &f.outputs)?);
+                }
+                let pi = Compiled::new(&lowered, &lowered.pi.graph, &lowered.pi.outputs)?;
+                let pib = Compiled::new(&lowered, &lowered.pib.graph, &lowered.pib.outputs)?;
+                Ok((robot, lowered, programs, pi, pib))
+            })
+            .map_err(py_err)?;
+        let mut warnings: Vec<String> = robot.warnings().to_vec();
+        warnings.extend(dyngen::print::unchecked_conditions(&robot));
+        warn_all(py, &warnings)?;
+        let values = robot.param_values(&[]).map_err(py_err)?;
+        let params = robot
+            .params()
+            .iter()
+            .map(|p| (p.name.clone(), values.get(&p.var).copied()))
+            .collect();
+        Ok(Model {
+            path,
+            config,
+            robot,
+            lowered,
+            programs,
+            pi,
+            pib,
+            params,
+        })
+    }
+
+    /// Number of coordinates (joints, less the followers of coupled joints).
+    #[getter]
+    fn n(&self) -> usize {
+        self.lowered.n
+    }
+
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.robot.name()
+    }
+
+    /// The description's path, as given.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.path.clone()
+    }
+
+    /// The coordinates' names (URDF joint names, else link names, else `joint{k}`).
+    #[getter]
+    fn joints(&self) -> Vec<String> {
+        self.robot.joint_names()
+    }
+
+    /// The description's parameters, `{name: value}` (`None` for a free symbol).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in &self.params {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The names of the standard parameters (the order of `pi` and of the regressor's
+    /// columns).
+    #[getter]
+    fn pi_names(&self) -> Vec<String> {
+        self.lowered.std_names.clone()
+    }
+
+    /// The names of the base parameters (the order of `pib` and of the base regressor's
+    /// columns).
+    #[getter]
+    fn pib_names(&self) -> Vec<String> {
+        self.lowered.base_names.clone()
+    }
+
+    /// The standard parameters π of the description.
+    #[getter]
+    fn pi(&self, py: Python<'_>) -> PyResult<PyObject> {
+        self.check_bound()?;
+        let v = batch::eval(&self.pi, &self.lowered, &[], 1, Some(1))
+            .map_err(|_| PyValueError::new_err("π is not finite"))?;
+        Ok(v.into_pyarray(py).into_any().unbind())
+    }
+
+    /// The base parameters π_b = K π of the description.
+    #[getter]
+    fn pib(&self, py: Python<'_>) -> PyResult<PyObject> {
+        self.check_bound()?;
+        let v = batch::eval(&self.pib, &self.lowered, &[], 1, Some(1))
+            .map_err(|_| PyValueError::new_err("π_b is not finite"))?;
+        Ok(v.into_pyarray(py).into_any().unbind())
+    }
+
+    /// The names of the functions `evaluate` takes.
+    #[getter]
+    fn functions(&self) -> Vec<&'static str> {
+        self.lowered.functions.iter().map(|f| f.name()).collect()
+    }
+
+    /// evaluate(name, *args, threads=None)
+    ///
+    /// The function `name` of the model (`"inverse_dynamics"`, `"inertia"`, …: see
+    /// `functions`) at the states of `args`, each a 1-D array (one state) or a 2-D array of
+    /// N states (rows); the result has the function's shape, with N in front for N states.
+    /// States are evaluated in parallel on `threads` threads (default: every core, or the
+    /// environment's `DYNGEN_NUM_THREADS`), without the GIL.
+    #[pyo3(signature = (name, *args, threads=None))]
+    fn evaluate(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        args: &Bound<'_, PyTuple>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        let func = func_named(name).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "no function `{name}`; the functions are {}",
+                self.functions().join(", ")
+            ))
+        })?;
+        if matches!(
+            func,
+            Func::StandardParameters | Func::BaseParameterValues
+        ) {
+            return match func {
+                Func::StandardParameters => self.pi(py),
+                _ => self.pib(py),
+            };
+        }
+        let args: Vec<Bound<'_, PyAny>> = args.iter().collect();
+        self.call(py, func, &args, threads)
+    }
+
+    /// text(only=None, symbolic=False, expand=False)
+    ///
+    /// The model's equations as `dyngen print` writes them: `only` a list of parts (`"B"`,
+    /// `"c"`, `"C"`, `"g"`, `"friction"`, `"tau"`, `"energy"`, `"J"`, `"contact"`, `"Y"`,
+    /// `"pi"`, `"base"`), `symbolic` keeps every parameter a symbol, `expand` expands the
+    /// closed forms of a long chain (printed otherwise as computations).
+    #[pyo3(signature = (only=None, symbolic=false, expand=false))]
+    fn text(
+        &self,
+        py: Python<'_>,
+        only: Option<Vec<String>>,
+        symbolic: bool,
+        expand: bool,
+    ) -> PyResult<String> {
+        self.render(py, only, symbolic, expand, Format::Text)
+    }
+
+    /// latex(only=None, symbolic=False, expand=False)
+    ///
+    /// The equations as a standalone LaTeX document (`dyngen print --format latex`); the
+    /// arguments as for `text`.
+    #[pyo3(signature = (only=None, symbolic=false, expand=false))]
+    fn latex(
+        &self,
+        py: Python<'_>,
+        only: Option<Vec<String>>,
+        symbolic: bool,
+        expand: bool,
+    ) -> PyResult<String> {
+        self.render(py, only, symbolic, expand, Format::Latex)
+    }
+
+    /// The closed forms of `parts` for SymPy (used by `Model.sympy`): `(symbols, entries)`
+    /// with `symbols` the names of the variables, and `entries` a dict part → nested lists
+    /// (entries of a vector or matrix) of polynomials, each a list of terms `(numerator,
+    /// denominator, [(symbol index, exponent), …])`, numerator and denominator as decimal
+    /// strings; a coefficient known only in f64 has denominator `""` and its value as the
+    /// numerator. Also the angles: `(cos index, sin index, joint or -1, offset as a term
+    /// list)` for each angle symbol pair.
+    #[pyo3(signature = (symbolic=false))]
+    fn _closed_forms<'py>(&self, py: Python<'py>, symbolic: bool) -> PyResult<Bound<'py, PyTuple>> {
+        let robot = self.robot_keeping(symbolic)?;
+        robot
+            .fixed_base_only("closed forms")
+            .map_err(py_err)?;
+        if dyngen::model::graph_only(&robot) {
+            return Err(PyValueError::new_err(format!(
+                "{}: the closed forms of this robot are not derived (a chain of {} joints with \
+                 numeric angles: they would be too long); `text()` prints its computations",
+                robot.name(),
+                robot.n()
+            )));
+        }
+        let model = py.allow_threads(|| SymbolicModel::new(&robot));
+        let sym = robot.symbols();
+        let mut names: Vec<String> = Vec::new();
+        let mut index: HashMap<dyngen::Var, usize> = HashMap::new();
+        let mut poly = |p: &dyngen::Poly| -> Vec<(String, String, Vec<(usize, u32)>)> {
+            p.terms()
+                .iter()
+                .map(|(m, q)| {
+                    let (num, den) = if q.is_residue() {
+                        (format!("{:e}", q.to_f64()), String::new())
+                    } else {
+                        q.parts()
+                    };
+                    let f = m
+                        .factors()
+                        .map(|(v, e)| {
+                            let k = *index.entry(v).or_insert_with(|| {
+                                names.push(sym.name(v).to_string());
+                                names.len() - 1
+                            });
+                            (k, e)
+                        })
+                        .collect();
+                    (num, den, f)
+                })
+                .collect()
+        };
+        let entries = PyDict::new(py);
+        let mat = |m: &[Vec<dyngen::Poly>],
+                   poly: &mut dyn FnMut(&dyngen::Poly) -> _|
+         -> Vec<Vec<Vec<(String, String, Vec<(usize, u32)>)>>> {
+            m.iter().map(|r| r.iter().map(&mut *poly).collect()).collect()
+        };
+        entries.set_item("B", mat(&model.b, &mut poly))?;
+        entries.set_item("C", mat(&model.c, &mut poly))?;
+        entries.set_item("J", mat(&model.jacobian, &mut poly))?;
+        let vec = |v: &[dyngen::Poly], poly: &mut dyn FnMut(&dyngen::Poly) -> _| {
+            v.iter().map(&mut *poly).collect::<Vec<_>>()
+        };
+        entries.set_item("g", vec(&model.g, &mut poly))?;
+        entries.set_item("friction", vec(&model.friction, &mut poly))?;
+        entries.set_item("T", poly(&model.kinetic))?;
+        entries.set_item("U", poly(&model.potential))?;
+        let c = vec(
+            &model
+                .christoffel
+                .iter()
+                .flat_map(|a| a.iter().flat_map(|b| b.iter().cloned()))
+                .collect::<Vec<_>>(),
+            &mut poly,
+        );
+        entries.set_item("c", c)?;
+        // The joint variables of each coordinate, and every angle symbol pair.
+        let coords = PyList::empty(py);
+        for &i in &model.coords {
+            let link = &robot.links()[i];
+            let (qd, qdd) = (link.qd(), link.qdd());
+            let q = match link.q() {
+                dyngen::JointVar::Revolute { angle } => {
+                    let (c, s) = (dyngen::Var::cos(angle), dyngen::Var::sin(angle));
+                    let (ci, si) = (poly(&dyngen::Poly::var(c)), poly(&dyngen::Poly::var(s)));
+                    ("revolute", ci, si, poly(link.offset()))
+                }
+                dyngen::JointVar::Prismatic { d: var } => {
+                    let d = poly(&dyngen::Poly::var(var));
+                    ("prismatic", d, Vec::new(), poly(link.offset()))
+                }
+            };
+            let qd = poly(&dyngen::Poly::var(qd));
+            let qdd = poly(&dyngen::Poly::var(qdd));
+            coords.append((q.0, q.1, q.2, q.3, qd, qdd))?;
+        }
+        PyTuple::new(
+            py,
+            [
+                names.into_pyobject(py)?.into_any(),
+                entries.into_any(),
+                coords.into_any(),
+            ],
+        )
+    }
+
+    /// generate_rust(path, *, module=None, scalar="f64", math="std", runtime=False,
+    /// fma=False)
+    ///
+    /// Generates the Rust module of this description with its load settings (as `dyngen
+    /// generate` does) and writes it to `path`; returns the path. The settings are those of
+    /// `dynamics!` (`scalar` = `"f64" | "f32" | "generic"`, `math` = `"std" | "libm"`, …).
+    #[pyo3(signature = (path, **settings))]
+    fn generate_rust(
+        &self,
+        py: Python<'_>,
+        path: PathBuf,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<PathBuf> {
+        let mut config = self.config.clone();
+        if let Some(s) = settings {
+            for (k, v) in s.iter() {
+                let key: String = k.extract()?;
+                let value = if v.is_instance_of::<pyo3::types::PyBool>() {
+                    v.extract::<bool>()?.to_string()
+                } else {
+                    v.str()?.to_string()
+                };
+                config
+                    .setting(&key, &value)
+                    .map_err(|e| PyValueError::new_err(e.message))?;
+            }
+        }
+        config.source(self.path.display().to_string());
+        let src = self.path.clone();
+        let mut warnings = Vec::new();
+        let code = py
+            .allow_threads(|| {
+                let warn = &mut |w: &str| warnings.push(w.to_string());
+                dyngen::generate(dyngen::codegen::Source::File(&src), &config, warn)
+                    .and_then(|g| g.text())
+            })
+            .map_err(py_err)?;
+        warn_all(py, &warnings)?;
+        std::fs::write(&path, code).map_err(|e| {
+            py_err(Error::Write {
+                path: path.display().to_string(),
+                source: e,
+            })
+        })?;
+        Ok(path)
+    }
+
+    /// Identification of the base parameters by least squares (see `dyngen.identify`):
+    /// `(names, pib, std_err, cond, residual, warnings)`.
+    fn _identify(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qdd: &Bound<'_, PyAny>,
+        tau: &Bound<'_, PyAny>,
+    ) -> PyResult<PyObject> {
+        let n = self.lowered.n;
+        let mut cols = Vec::new();
+        let mut count = None;
+        for (name, x) in [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)] {
+            let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = x.extract().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "`{name}`: expected an array of numbers of shape (N, {n})"
+                ))
+            })?;
+            let shape = arr.shape().to_vec();
+            if shape.len() != 2 || shape[1] != n {
+                return Err(PyValueError::new_err(format!(
+                    "`{name}` has shape {shape:?} but the robot has {n} joints: give an array \
+                     of shape (N, {n}), one sample a row"
+                )));
+            }
+            match count {
+                None => count = Some(shape[0]),
+                Some(c) if c == shape[0] => {}
+                Some(c) => {
+                    return Err(PyValueError::new_err(format!(
+                        "`{name}` has {} samples but `q` has {c}: give the same number of rows",
+                        shape[0]
+                    )))
+                }
+            }
+            cols.push(arr.as_array().iter().copied().collect::<Vec<f64>>());
+        }
+        let robot = &self.robot;
+        let id = py
+            .allow_threads(|| -> Result<_, Error> {
+                let ident = dyngen::identify::Identifier::new(robot, &[])?;
+                let mut acc = ident.accumulator();
+                for k in 0..count.unwrap_or(0) {
+                    let row = |v: &Vec<f64>| v[k * n..(k + 1) * n].to_vec();
+                    let s = dyngen::identify::Sample {
+                        q: row(&cols[0]),
+                        qd: row(&cols[1]),
+                        qdd: row(&cols[2]),
+                        tau: row(&cols[3]),
+                    };
+                    acc.push(&s)?;
+                }
+                acc.finish()
+            })
+            .map_err(py_err)?;
+        warn_all(py, &id.warnings)?;
+        Ok((
+            id.names,
+            id.pib.into_pyarray(py),
+            id.std_err.into_pyarray(py),
+            id.cond,
+            id.residual,
+            id.warnings,
+        )
+            .into_pyobject(py)?
+            .into_any()
+            .unbind())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "dyngen.Model({:?}: {}, {} joints)",
+            self.path.display().to_string(),
+            self.robot.name(),
+            self.lowered.n
+        )
+    }
+}
+
+impl Model {
+    fn render(
+        &self,
+        py: Python<'_>,
+        only: Option<Vec<String>>,
+        symbolic: bool,
+        expand: bool,
+        format: Format,
+    ) -> PyResult<String> {
+        let parts = parts_of(only)?;
+        let r = self.robot_keeping(symbolic)?;
+        r.fixed_base_only("printing the equations").map_err(py_err)?;
+        let mut notes = Vec::new();
+        let out = py
+            .allow_threads(|| -> Result<String, Error> {
+                let b = match expand {
+                    true => dyngen::model::inertia_matrix(&r),
+                    false => match Printout::of(&r, &parts) {
+                        Printout::Closed(b) => b,
+                        Printout::Steps => {
+                            notes.push(format!(
+                                "`{}` is printed as the computation of each part, not as \
+                                 expanded closed forms; `expand=True` expands them (long)",
+                                r.name()
+                            ));
+                            return dyngen::print::render_steps(&r, &parts, format);
+                        }
+                    },
+                };
+                if let Some(w) = dyngen::print::size_warning(&r, &b, &parts) {
+                    notes.push(format!(
+                        "{w}; print fewer with `only=` (e.g. `only=[\"B\", \"g\"]`), or \
+                         evaluate the model, which does not expand them"
+                    ));
+                }
+                let model = SymbolicModel::with_inertia(&r, b);
+                dyngen::print::render(&r, &model, &parts, format)
+            })
+            .map_err(py_err)?;
+        warn_all(py, &notes)?;
+        Ok(out)
+    }
+}
+
+/// The Rust extension of the `dyngen` Python package.
+#[pymodule]
+fn _dyngen(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Model>()?;
+    m.add("DescriptionError", m.py().get_type::<DescriptionError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
