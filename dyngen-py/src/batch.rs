@@ -6,7 +6,7 @@ use dyngen::ir::{Arg as Kind, Lowered, Program};
 use dyngen::Result;
 
 /// States per block: each instruction is decoded once per block.
-pub(crate) const LANES: usize = 8;
+pub(crate) const LANES: usize = 32;
 
 /// Where the inputs sit in a program's input vector: kind k (cos θ, sin θ, q, q̇, q̈, sgn q̇,
 /// τ) of joint j at `k·n + j`, a zero at `7n`, then π (p values), then the `Params` fields.
@@ -75,13 +75,17 @@ pub(crate) struct NotFinite {
 
 /// The number of threads: `threads`, else `DYNGEN_NUM_THREADS`, else every core.
 fn threads_for(threads: Option<usize>, states: usize) -> usize {
+    // (Read once: `available_parallelism` reads the cgroup files at every call.)
+    static DEFAULT: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
     let t = threads
-        .or_else(|| {
-            std::env::var("DYNGEN_NUM_THREADS")
-                .ok()
-                .and_then(|s| s.trim().parse().ok())
+        .unwrap_or_else(|| {
+            *DEFAULT.get_or_init(|| {
+                std::env::var("DYNGEN_NUM_THREADS")
+                    .ok()
+                    .and_then(|s| s.trim().parse().ok())
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            })
         })
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .max(1);
     // A thread for fewer than a few blocks costs more than it saves.
     t.min(states.div_ceil(16 * LANES)).max(1)
@@ -97,8 +101,12 @@ pub(crate) fn eval(
 ) -> std::result::Result<Vec<f64>, NotFinite> {
     let nout = c.outputs();
     let mut out = vec![0.0; states * nout];
+    if states <= 16 * LANES {
+        run(c, l, args, 0, &mut out)?;
+        return Ok(out);
+    }
     let t = threads_for(threads, states);
-    if t <= 1 || states <= LANES {
+    if t <= 1 {
         run(c, l, args, 0, &mut out)?;
         return Ok(out);
     }
@@ -121,7 +129,8 @@ pub(crate) fn eval(
     Ok(out)
 }
 
-/// The states from `first` on, as many as `out` holds.
+/// The states from `first` on, as many as `out` holds: blocks of [`LANES`] states, the rest
+/// in blocks of 4 and 1 (a single state costs one lane, not a block).
 fn run(
     c: &Compiled,
     l: &Lowered,
@@ -129,77 +138,171 @@ fn run(
     first: usize,
     out: &mut [f64],
 ) -> std::result::Result<(), NotFinite> {
-    let n = l.n;
     let nout = c.outputs();
-    let count = out.len().checked_div(nout).unwrap_or(0);
-    let count = if nout == 0 { 1 } else { count };
-    let mut inputs = vec![[0.0; LANES]; c.width];
-    // The parameter slots: none is read by a bound model but π as an argument.
-    let mut vals = Vec::new();
-    let mut res = vec![[0.0; LANES]; nout];
+    let count = if nout == 0 { 1 } else { out.len() / nout };
+    let mut big = Scratch::<LANES>::new(c);
     let mut start = 0;
+    while count - start >= LANES {
+        block(c, l, args, first, start, out, &mut big)?;
+        start += LANES;
+    }
+    let mut four = Scratch::<4>::new(c);
+    while count - start >= 4 {
+        block(c, l, args, first, start, out, &mut four)?;
+        start += 4;
+    }
+    let mut one = Scratch::<1>::new(c);
     while start < count {
-        let m = (count - start).min(LANES);
-        for (ai, a) in args.iter().enumerate() {
-            let base = match a.kind {
-                Kind::Q => 2 * n,
-                Kind::Qd => 3 * n,
-                Kind::Qdd => 4 * n,
-                Kind::Tau => 6 * n,
-                Kind::Pi => 7 * n + 1,
-            };
-            for lane in 0..LANES {
-                // A partial block repeats its last state.
-                let s = first + start + lane.min(m - 1);
-                let row = &a.data[s * a.width..(s + 1) * a.width];
-                for (j, &x) in row.iter().enumerate() {
-                    if !x.is_finite() {
-                        return Err(NotFinite {
-                            arg: ai,
-                            state: s,
-                            index: j,
-                            value: x,
-                        });
-                    }
-                    inputs[base + j][lane] = x;
-                }
-            }
-            match a.kind {
-                Kind::Q => {
-                    for &j in &c.trig {
-                        let off = l.offsets[j];
-                        for lane in 0..LANES {
-                            let th = inputs[2 * n + j][lane] + off;
-                            inputs[j][lane] = th.cos();
-                            inputs[n + j][lane] = th.sin();
-                        }
-                    }
-                }
-                Kind::Qd if c.sgn => {
-                    for j in 0..n {
-                        for lane in 0..LANES {
-                            let v = inputs[3 * n + j][lane];
-                            inputs[5 * n + j][lane] = if v > 0.0 {
-                                1.0
-                            } else if v < 0.0 {
-                                -1.0
-                            } else {
-                                0.0
-                            };
-                        }
-                    }
-                }
-                _ => {}
-            }
-        }
-        c.prog.run_lanes(&inputs, &mut vals, &mut res);
-        for lane in 0..m {
-            let o = &mut out[(start + lane) * nout..(start + lane + 1) * nout];
-            for (k, v) in o.iter_mut().enumerate() {
-                *v = res[k][lane];
-            }
-        }
-        start += m;
+        block(c, l, args, first, start, out, &mut one)?;
+        start += 1;
     }
     Ok(())
+}
+
+/// The buffers of a block of `L` states.
+struct Scratch<const L: usize> {
+    inputs: Vec<[f64; L]>,
+    vals: Vec<[f64; L]>,
+    res: Vec<[f64; L]>,
+}
+
+impl<const L: usize> Scratch<L> {
+    fn new(c: &Compiled) -> Self {
+        Scratch {
+            inputs: vec![[0.0; L]; c.width],
+            vals: Vec::new(),
+            res: vec![[0.0; L]; c.outputs()],
+        }
+    }
+}
+
+/// States `first + start ..` (`L` of them) into their rows of `out` (whose row 0 is state
+/// `first`).
+fn block<const L: usize>(
+    c: &Compiled,
+    l: &Lowered,
+    args: &[Arg<'_>],
+    first: usize,
+    start: usize,
+    out: &mut [f64],
+    sc: &mut Scratch<L>,
+) -> std::result::Result<(), NotFinite> {
+    let n = l.n;
+    let nout = c.outputs();
+    let inputs = &mut sc.inputs;
+    for (ai, a) in args.iter().enumerate() {
+        let base = match a.kind {
+            Kind::Q => 2 * n,
+            Kind::Qd => 3 * n,
+            Kind::Qdd => 4 * n,
+            Kind::Tau => 6 * n,
+            Kind::Pi => 7 * n + 1,
+        };
+        for lane in 0..L {
+            let s = first + start + lane;
+            let row = &a.data[s * a.width..(s + 1) * a.width];
+            for (j, &x) in row.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(NotFinite {
+                        arg: ai,
+                        state: s,
+                        index: j,
+                        value: x,
+                    });
+                }
+                inputs[base + j][lane] = x;
+            }
+        }
+        match a.kind {
+            Kind::Q => {
+                for &j in &c.trig {
+                    let off = l.offsets[j];
+                    let th: [f64; L] = std::array::from_fn(|lane| inputs[2 * n + j][lane] + off);
+                    let (sin, cos) = sin_cos(&th);
+                    inputs[j] = cos;
+                    inputs[n + j] = sin;
+                }
+            }
+            Kind::Qd if c.sgn => {
+                for j in 0..n {
+                    for lane in 0..L {
+                        let v = inputs[3 * n + j][lane];
+                        inputs[5 * n + j][lane] = if v > 0.0 {
+                            1.0
+                        } else if v < 0.0 {
+                            -1.0
+                        } else {
+                            0.0
+                        };
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    c.prog.run_lanes(inputs, &mut sc.vals, &mut sc.res);
+    for lane in 0..L {
+        let o = &mut out[(start + lane) * nout..(start + lane + 1) * nout];
+        for (k, v) in o.iter_mut().enumerate() {
+            *v = sc.res[k][lane];
+        }
+    }
+    Ok(())
+}
+
+/// sin and cos of each lane, branch-free so that the lanes vectorise: the argument reduced by
+/// multiples of π/2 (Cody–Waite, three parts of π/2), then musl's kernels on [−π/4, π/4];
+/// within about an ulp of the platform's `sin`/`cos`. A block with an angle beyond 10⁵ rad
+/// (where the reduction would lose digits) takes the platform's functions.
+pub(crate) fn sin_cos<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
+    if x.iter().any(|v| !(v.abs() <= 1e5)) {
+        return (x.map(f64::sin), x.map(f64::cos));
+    }
+    // 1.5·2⁵²: adding it rounds to an integer, kept in the low bits of the mantissa.
+    const MAGIC: f64 = 6755399441055744.0;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_243_48e-1,
+        8.333_333_333_322_489_461_24e-3,
+        -1.984_126_982_985_794_931_34e-4,
+        2.755_731_370_707_006_767_89e-6,
+        -2.505_076_025_340_686_341_95e-8,
+        1.589_690_995_211_550_102_21e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_660_190_37e-2,
+        -1.388_888_888_887_410_957_49e-3,
+        2.480_158_728_947_672_941_78e-5,
+        -2.755_731_435_139_066_330_35e-7,
+        2.087_572_321_298_174_827_90e-9,
+        -1.135_964_755_778_819_482_65e-11,
+    ];
+    let mut sin = [0.0; L];
+    let mut cos = [0.0; L];
+    for l in 0..L {
+        let v = x[l];
+        let r = v * std::f64::consts::FRAC_2_PI + MAGIC;
+        let quadrant = r.to_bits();
+        let k = r - MAGIC;
+        let y = ((v - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
+        let z = y * y;
+        let w = z * z;
+        let rs = S[1] + z * (S[2] + z * S[3]) + z * w * (S[4] + z * S[5]);
+        let sk = y + z * y * (S[0] + z * rs);
+        let rc = z * (C[0] + z * (C[1] + z * C[2])) + w * w * (C[3] + z * (C[4] + z * C[5]));
+        let hz = 0.5 * z;
+        let one_minus = 1.0 - hz;
+        let ck = one_minus + (((1.0 - one_minus) - hz) + z * rc);
+        // Quadrant q: sin x = (sin y, cos y, −sin y, −cos y)[q], cos x = (cos y, −sin y,
+        // −cos y, sin y)[q].
+        let odd = 0u64.wrapping_sub(quadrant & 1);
+        let (sb, cb) = (sk.to_bits(), ck.to_bits());
+        let s_bits = (sb & !odd) | (cb & odd);
+        let c_bits = (cb & !odd) | (sb & odd);
+        sin[l] = f64::from_bits(s_bits ^ ((quadrant & 2) << 62));
+        cos[l] = f64::from_bits(c_bits ^ ((quadrant.wrapping_add(1) & 2) << 62));
+    }
+    (sin, cos)
 }

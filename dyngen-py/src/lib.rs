@@ -81,6 +81,7 @@ fn load_config(
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Config> {
     let mut c = Config::new();
+    c.face(dyngen::Face::Python);
     if let Some(t) = tip {
         c.tip(t);
     }
@@ -219,12 +220,15 @@ impl Model {
                 "`{}` takes {} arguments ({}), got {}",
                 func.name(),
                 kinds.len(),
-                kinds.iter().map(|a| arg_name(*a)).collect::<Vec<_>>().join(", "),
+                kinds
+                    .iter()
+                    .map(|a| arg_name(*a))
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 args.len()
             )));
         }
         // Each argument as a contiguous f64 buffer, and the number of states.
-        let mut data: Vec<Vec<f64>> = Vec::with_capacity(args.len());
         let mut arrays = Vec::with_capacity(args.len());
         let mut states: Option<(usize, bool)> = None;
         for (a, x) in kinds.iter().zip(args) {
@@ -249,7 +253,10 @@ impl Model {
                         [k] => format!("{k} values"),
                         s => format!(
                             "shape ({})",
-                            s.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")
+                            s.iter()
+                                .map(|d| d.to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
                         ),
                     };
                     return Err(PyValueError::new_err(format!(
@@ -280,16 +287,27 @@ impl Model {
             }
             arrays.push(arr);
         }
+        // A C-contiguous array is read in place; another is copied in row-major order.
+        let mut data: Vec<Vec<f64>> = Vec::with_capacity(args.len());
         for arr in &arrays {
-            data.push(match arr.as_slice() {
-                Ok(s) => s.to_vec(),
-                Err(_) => arr.as_array().iter().copied().collect(),
-            });
+            if arr.is_c_contiguous() {
+                data.push(Vec::new());
+            } else {
+                data.push(arr.as_array().iter().copied().collect());
+            }
         }
+        let slices: Vec<&[f64]> = arrays
+            .iter()
+            .zip(&data)
+            .map(|(arr, d)| match arr.as_slice() {
+                Ok(s) if arr.is_c_contiguous() => s,
+                _ => d.as_slice(),
+            })
+            .collect();
         let (count, batched) = states.unwrap_or((1, false));
         let bargs: Vec<BatchArg<'_>> = kinds
             .iter()
-            .zip(&data)
+            .zip(&slices)
             .map(|(a, d)| BatchArg {
                 kind: *a,
                 data: d,
@@ -518,10 +536,7 @@ impl Model {
                 self.functions().join(", ")
             ))
         })?;
-        if matches!(
-            func,
-            Func::StandardParameters | Func::BaseParameterValues
-        ) {
+        if matches!(func, Func::StandardParameters | Func::BaseParameterValues) {
             return match func {
                 Func::StandardParameters => self.pi(py),
                 _ => self.pib(py),
@@ -573,9 +588,7 @@ impl Model {
     #[pyo3(signature = (symbolic=false))]
     fn _closed_forms<'py>(&self, py: Python<'py>, symbolic: bool) -> PyResult<Bound<'py, PyTuple>> {
         let robot = self.robot_keeping(symbolic)?;
-        robot
-            .fixed_base_only("closed forms")
-            .map_err(py_err)?;
+        robot.fixed_base_only("closed forms").map_err(py_err)?;
         if dyngen::model::graph_only(&robot) {
             return Err(PyValueError::new_err(format!(
                 "{}: the closed forms of this robot are not derived (a chain of {} joints with \
@@ -615,7 +628,9 @@ impl Model {
         let mat = |m: &[Vec<dyngen::Poly>],
                    poly: &mut dyn FnMut(&dyngen::Poly) -> _|
          -> Vec<Vec<Vec<(String, String, Vec<(usize, u32)>)>>> {
-            m.iter().map(|r| r.iter().map(&mut *poly).collect()).collect()
+            m.iter()
+                .map(|r| r.iter().map(&mut *poly).collect())
+                .collect()
         };
         entries.set_item("B", mat(&model.b, &mut poly))?;
         entries.set_item("C", mat(&model.c, &mut poly))?;
@@ -804,7 +819,8 @@ impl Model {
     ) -> PyResult<String> {
         let parts = parts_of(only)?;
         let r = self.robot_keeping(symbolic)?;
-        r.fixed_base_only("printing the equations").map_err(py_err)?;
+        r.fixed_base_only("printing the equations")
+            .map_err(py_err)?;
         let mut notes = Vec::new();
         let out = py
             .allow_threads(|| -> Result<String, Error> {

@@ -14,6 +14,8 @@ pub enum Face {
     Cli,
     /// The `dynamics!` macro.
     Macro,
+    /// The Python package (`dyngen.Model(path, tip=…, lock={…}, params={…})`).
+    Python,
 }
 
 /// A setting with its value, as a message spells it (placeholders such as `LINK` or
@@ -94,6 +96,19 @@ impl Face {
             (Face::Library, S::Floating) => "Config::floating(true)".to_string(),
             (Face::Library, S::Frames) => "Config::frame(\"LINK\")".to_string(),
             (Face::Library, S::Contacts) => "Config::contact(\"LINK\")".to_string(),
+            (Face::Python, S::Tip(l)) => format!("tip=\"{l}\""),
+            (Face::Python, S::Root(l)) => format!("root=\"{l}\""),
+            (Face::Python, S::Lock(j, v)) => format!("lock={{\"{j}\": {v}}}"),
+            (Face::Python, S::Set(n, v)) => format!("params={{\"{n}\": {v}}}"),
+            (Face::Python, S::Gravity(g)) => format!("gravity=[{g}]"),
+            (Face::Python, S::Module(m)) => format!("module=\"{m}\""),
+            (Face::Python, S::Scalar(t)) => format!("scalar=\"{t}\""),
+            (Face::Python, S::Fma) => "fma=True".to_string(),
+            (Face::Python, S::Libm) => "math=\"libm\"".to_string(),
+            (Face::Python, S::Runtime) => "runtime=True".to_string(),
+            (Face::Python, S::Floating) => "floating=True".to_string(),
+            (Face::Python, S::Frames) => "frames=[\"LINK\", …]".to_string(),
+            (Face::Python, S::Contacts) => "contacts=[\"LINK\", …]".to_string(),
         };
         format!("`{text}`")
     }
@@ -140,6 +155,10 @@ impl Face {
             Face::Cli => format!("--{key}"),
             Face::Macro => format!("setting `{key}`"),
             Face::Library => format!("option `{key}`"),
+            Face::Python => match s {
+                Spell::Set(..) => "argument `params`".to_string(),
+                _ => format!("argument `{key}`"),
+            },
         }
     }
 }
@@ -175,5 +194,10 @@ mod tests {
         );
         assert_eq!(Face::Cli.origin(lock), "--lock");
         assert_eq!(Face::Macro.origin(lock), "setting `lock`");
+        assert_eq!(Face::Python.spell(lock), "`lock={\"finger\": 0.04}`");
+        assert_eq!(
+            Face::Python.origin(Spell::Set("g", "1")),
+            "argument `params`"
+        );
     }
 }

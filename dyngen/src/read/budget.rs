@@ -220,6 +220,7 @@ mod tests {
             (Face::Cli, "`--set P=VALUE`"),
             (Face::Macro, "`P: VALUE` in the description's `params:`"),
             (Face::Library, "`Config::value(\"P\", \"VALUE\")`"),
+            (Face::Python, "`params={\"P\": VALUE}`"),
         ] {
             let mut c = Config::new();
             c.face(face);

@@ -1,0 +1,106 @@
+"""dyngen against Pinocchio's Python bindings on the PUMA 560 URDF and a published URDF (the
+UR5 of ../shared/urdf, to its `tool0`). Skipped without Pinocchio (CI does not install it:
+`pip install pin`); the figures of the last run are in docs/python.md.
+
+Pinocchio's dynamics hold no joint friction: dyngen's friction (the URDF's `<dynamics>`) is
+taken out of τ, and added to the torque given to the forward dynamics. The rotor inertias
+(Drake's `<drake:rotor_inertia>` and `<drake:gear_ratio>`, which dyngen reads) are given to
+Pinocchio as its `armature`, G² I_m."""
+
+import os
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import dyngen
+from conftest import SHARED_URDF, robot
+
+pin = pytest.importorskip("pinocchio")
+
+CASES = [
+    (robot("puma560.urdf"), {}, "flange"),
+    (os.path.join(SHARED_URDF, "ur5_gripper.urdf"), {"tip": "tool0"}, "tool0"),
+]
+
+
+def armature(path, pm):
+    """G² I_m of each joint from the URDF's Drake transmission tags (0 without)."""
+    drake = "{http://drake.mit.edu}"
+    arm = np.zeros(pm.nv)
+    for t in ET.parse(path).getroot().iter("transmission"):
+        joint = t.find("joint").get("name")
+        act = t.find("actuator")
+        im, g = act.find(drake + "rotor_inertia"), act.find(drake + "gear_ratio")
+        if im is not None and pm.existJointName(joint):
+            j = pm.joints[pm.getJointId(joint)]
+            arm[j.idx_v] = float(im.get("value")) * float(g.get("value") if g is not None else 1) ** 2
+    return arm
+
+
+def rel(a, b):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return float(np.max(np.abs(a - b)) / max(1e-12, np.max(np.abs(b))))
+
+
+@pytest.mark.parametrize("path,settings,tip", CASES, ids=["puma560", "ur5"])
+def test_against_pinocchio(path, settings, tip, capsys):
+    if not os.path.exists(path):
+        pytest.skip(f"{path} absent")
+    m = dyngen.Model(path, **settings)
+    pm = pin.buildModelFromUrdf(path)
+    pm.armature = armature(path, pm)
+    if "tip" in settings:
+        # The UR5's joints are all on the chain to tool0.
+        assert pm.nv == m.n
+    d = pm.createData()
+    assert [pm.names[i] for i in range(1, pm.njoints)] == m.joints
+    rng = np.random.default_rng(5)
+    n, N = m.n, 50
+    q, v, a, t = (rng.uniform(-1.5, 1.5, (N, n)) for _ in range(4))
+    fric = m.friction(v)
+    # F_v of each joint, from the friction's slope.
+    e = np.eye(n)
+    fv = np.array([(m.friction(2 * e[j]) - m.friction(e[j]))[j] for j in range(n)])
+    tau = m.inverse_dynamics(q, v, a) - fric
+    B = m.inertia(q)
+    C = m.coriolis(q, v)
+    g = m.gravity(q)
+    fd = m.forward_dynamics(q, v, t + fric)
+    dq, dv = m.inverse_dynamics_derivatives(q, v, a)
+    fq, fvd, minv = m.forward_dynamics_derivatives(q, v, t + fric)
+    J = m.jacobian(q)
+    T = m.forward_kinematics(q)
+    kin = m.kinetic_energy(q, v)
+    Y = m.regressor(q, v, a)
+    errs = {k: 0.0 for k in "tau B C g qdd dtau_dq dtau_dqd dqdd_dq dqdd_dqd Minv J pose T Ypi".split()}
+    fid = pm.getFrameId(tip)
+    for k in range(N):
+        worst = lambda key, x, y: errs.__setitem__(key, max(errs[key], rel(x, y)))
+        worst("tau", tau[k], pin.rnea(pm, d, q[k], v[k], a[k]))
+        Bp = pin.crba(pm, d, q[k])
+        worst("B", B[k], np.triu(Bp) + np.triu(Bp, 1).T)
+        worst("C", C[k], pin.computeCoriolisMatrix(pm, d, q[k], v[k]))
+        worst("g", g[k], pin.computeGeneralizedGravity(pm, d, q[k]))
+        worst("qdd", fd[k], pin.aba(pm, d, q[k], v[k], t[k]))
+        pin.computeRNEADerivatives(pm, d, q[k], v[k], a[k])
+        worst("dtau_dq", dq[k], d.dtau_dq)
+        worst("dtau_dqd", dv[k] - np.diag(fv), d.dtau_dv)
+        pin.computeABADerivatives(pm, d, q[k], v[k], t[k])
+        worst("dqdd_dq", fq[k], d.ddq_dq)
+        # ∂q̈/∂q̇ with friction: −B⁻¹(∂h/∂q̇ + F_v).
+        worst("dqdd_dqd", fvd[k] + minv[k] @ np.diag(fv), d.ddq_dv)
+        Mi = np.triu(d.Minv) + np.triu(d.Minv, 1).T
+        worst("Minv", minv[k], Mi)
+        pin.forwardKinematics(pm, d, q[k], v[k])
+        pin.updateFramePlacements(pm, d)
+        Jp = pin.computeFrameJacobian(pm, d, q[k], fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        worst("J", J[k], Jp)
+        worst("pose", T[k], d.oMf[fid].homogeneous)
+        worst("T", kin[k], pin.computeKineticEnergy(pm, d, q[k], v[k]))
+        worst("Ypi", Y[k] @ m.pi - fric[k], pin.rnea(pm, d, q[k], v[k], a[k]))
+    with capsys.disabled():
+        print(f"\n{os.path.basename(path)}: largest relative error over {N} states: "
+              + ", ".join(f"{k} {v:.1e}" for k, v in errs.items()))
+    for k, x in errs.items():
+        assert x < 1e-9, (k, x)
