@@ -16,7 +16,7 @@ import numpy as np
 import dyngen
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.join(HERE, "..")
+ROOT = os.path.normpath(os.path.join(HERE, ".."))
 m = dyngen.Model(os.path.join(ROOT, "robots", "puma560.urdf"))
 print(m, m.joints)
 
@@ -99,7 +99,7 @@ if plt is not None:
         ax.fill_between(t, lo, hi, alpha=0.15)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("q [rad]")
-    ax.set_title("PUMA 560 (URDF) falling torque-free; bands: 1000 perturbed starts (5-95 %)")
+    ax.set_title("PUMA 560 (URDF), torque-free from rest; bands: 1000 perturbed starts")
     ax.legend(fontsize=8)
     fig.tight_layout()
     out = os.path.join(HERE, "img", "python_puma_fall.png")

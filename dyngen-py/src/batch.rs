@@ -139,22 +139,29 @@ fn run(
     out: &mut [f64],
 ) -> std::result::Result<(), NotFinite> {
     let nout = c.outputs();
-    let count = if nout == 0 { 1 } else { out.len() / nout };
-    let mut big = Scratch::<LANES>::new(c);
+    let count = out.len().checked_div(nout).unwrap_or(1);
     let mut start = 0;
-    while count - start >= LANES {
-        block(c, l, args, first, start, out, &mut big)?;
-        start += LANES;
+    // (Each block size's buffers are made only when used: one state allocates one lane's.)
+    if count >= LANES {
+        let mut big = Scratch::<LANES>::new(c);
+        while count - start >= LANES {
+            block(c, l, args, first, start, out, &mut big)?;
+            start += LANES;
+        }
     }
-    let mut four = Scratch::<4>::new(c);
-    while count - start >= 4 {
-        block(c, l, args, first, start, out, &mut four)?;
-        start += 4;
+    if count - start >= 4 {
+        let mut four = Scratch::<4>::new(c);
+        while count - start >= 4 {
+            block(c, l, args, first, start, out, &mut four)?;
+            start += 4;
+        }
     }
-    let mut one = Scratch::<1>::new(c);
-    while start < count {
-        block(c, l, args, first, start, out, &mut one)?;
-        start += 1;
+    if start < count {
+        let mut one = Scratch::<1>::new(c);
+        while start < count {
+            block(c, l, args, first, start, out, &mut one)?;
+            start += 1;
+        }
     }
     Ok(())
 }
@@ -253,9 +260,11 @@ fn block<const L: usize>(
 /// sin and cos of each lane, branch-free so that the lanes vectorise: the argument reduced by
 /// multiples of π/2 (Cody–Waite, three parts of π/2), then musl's kernels on [−π/4, π/4];
 /// within about an ulp of the platform's `sin`/`cos`. A block with an angle beyond 10⁵ rad
-/// (where the reduction would lose digits) takes the platform's functions.
+/// (where the reduction would lose digits) takes the platform's functions. (The constants are
+/// musl's, digits as published.)
+#[allow(clippy::excessive_precision)]
 pub(crate) fn sin_cos<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
-    if x.iter().any(|v| !(v.abs() <= 1e5)) {
+    if x.iter().any(|v| v.abs() > 1e5 || v.is_nan()) {
         return (x.map(f64::sin), x.map(f64::cos));
     }
     // 1.5·2⁵²: adding it rounds to an integer, kept in the low bits of the mantissa.

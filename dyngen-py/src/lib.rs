@@ -79,9 +79,11 @@ fn load_config(
     lock: Option<&Bound<'_, PyDict>>,
     gravity: Option<&Bound<'_, PyAny>>,
     params: Option<&Bound<'_, PyDict>>,
+    floating: bool,
 ) -> PyResult<Config> {
     let mut c = Config::new();
     c.face(dyngen::Face::Python);
+    c.floating(floating);
     if let Some(t) = tip {
         c.tip(t);
     }
@@ -372,6 +374,9 @@ fn shaped(
     Ok(PyTuple::new(py, items)?.into_any().unbind())
 }
 
+/// A polynomial for SymPy: its terms `(numerator, denominator, [(symbol, exponent), …])`.
+type Terms = Vec<(String, String, Vec<(usize, u32)>)>;
+
 /// The parts of `only` (names as `dyngen print --only` takes them), or the model's.
 fn parts_of(only: Option<Vec<String>>) -> PyResult<Vec<Part>> {
     match only {
@@ -389,9 +394,10 @@ impl Model {
     /// (`{"joint": 0.1}`), `gravity` replacing the description's (`[0, 0, -9.81]`), `params`
     /// giving parameters values (`{"m2": 1.5}`; a string is read as an exact expression,
     /// `"pi/2"`). Raises `dyngen.DescriptionError` for a description that cannot be read
-    /// (file:line:col and a hint).
+    /// (file:line:col and a hint). `floating=True` (a free-flying root, URDF) is refused: not
+    /// supported yet.
     #[new]
-    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None))]
+    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None, floating=false))]
     fn new(
         py: Python<'_>,
         path: PathBuf,
@@ -400,17 +406,20 @@ impl Model {
         lock: Option<&Bound<'_, PyDict>>,
         gravity: Option<&Bound<'_, PyAny>>,
         params: Option<&Bound<'_, PyDict>>,
+        floating: bool,
     ) -> PyResult<Model> {
-        let config = load_config(tip, root, lock, gravity, params)?;
+        let config = load_config(tip, root, lock, gravity, params, floating)?;
         let p = path.clone();
         let c = config.clone();
         let (robot, lowered, programs, pi, pib) = py
             .allow_threads(move || -> Result<_, Error> {
                 let robot = Robot::from_file(&p, &c)?;
                 if robot.floating().is_some() {
-                    return Err(Error::Request(
-                        "a floating base is not supported by the Python package yet".into(),
-                    ));
+                    return Err(Error::Request(format!(
+                        "{}: a floating base is not supported by the Python package yet (the \
+                         command line evaluates it: `dyngen eval --floating`)",
+                        robot.name()
+                    )));
                 }
                 let lowered = dyngen::lower::lower(&robot)?;
                 let mut programs = HashMap::new();
@@ -601,7 +610,7 @@ impl Model {
         let sym = robot.symbols();
         let mut names: Vec<String> = Vec::new();
         let mut index: HashMap<dyngen::Var, usize> = HashMap::new();
-        let mut poly = |p: &dyngen::Poly| -> Vec<(String, String, Vec<(usize, u32)>)> {
+        let mut poly = |p: &dyngen::Poly| -> Terms {
             p.terms()
                 .iter()
                 .map(|(m, q)| {
@@ -627,7 +636,7 @@ impl Model {
         let entries = PyDict::new(py);
         let mat = |m: &[Vec<dyngen::Poly>],
                    poly: &mut dyn FnMut(&dyngen::Poly) -> _|
-         -> Vec<Vec<Vec<(String, String, Vec<(usize, u32)>)>>> {
+         -> Vec<Vec<Terms>> {
             m.iter()
                 .map(|r| r.iter().map(&mut *poly).collect())
                 .collect()

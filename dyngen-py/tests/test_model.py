@@ -387,3 +387,41 @@ def test_shape_and_finite_errors():
         dyngen.Model(robot("planar2.yaml")).gravity([0, 0])
     with pytest.raises(TypeError):
         dyngen.identify("not a model", q, q, q, q)
+
+
+def test_a_fixed_base_tree_against_cli_eval(cli_json):
+    """A URDF tree without `tip` (the Allegro hand's four fingers): the model of the whole
+    tree, as `dyngen eval` has it."""
+    path = os.path.join(SHARED_URDF, "allegro_right_hand.urdf")
+    if not os.path.exists(path):
+        pytest.skip("no ../shared/urdf")
+    m = dyngen.Model(path)
+    assert m.n == 16
+    q, qd, qdd, tau = states(m.n, 2, seed=2)
+    for k in range(2):
+        d = cli_json("eval", path, f"--q={csv(q[k])}", f"--qd={csv(qd[k])}",
+                     f"--qdd={csv(qdd[k])}", f"--tau={csv(tau[k])}", "--derivatives",
+                     "--friction")
+        assert d["joints"] == m.joints
+        close(m.inertia(q[k]), d["B"])
+        close(m.coriolis(q[k], qd[k]), d["C"])
+        close(m.gravity(q[k]), d["g"])
+        close(m.inverse_dynamics(q[k], qd[k], qdd[k]), d["tau"])
+        close(m.forward_dynamics(q[k], qd[k], tau[k]), d["qdd"], rtol=1e-8)
+        close(m.jacobian(q[k]), d["J"])
+        close(m.forward_kinematics(q[k]), d["pose"])
+        close(m.base_regressor(q[k], qd[k], qdd[k]), d["Yb"])
+        dq, dqd = m.inverse_dynamics_derivatives(q[k], qd[k], qdd[k])
+        close(dq, d["dtau_dq"])
+        close(dqd, d["dtau_dqd"])
+    # The batch of a tree, as its states one by one.
+    many = m.inverse_dynamics(q, qd, qdd)
+    np.testing.assert_array_equal(many[1], m.inverse_dynamics(q[1], qd[1], qdd[1]))
+
+
+def test_floating_base_is_refused():
+    path = os.path.join(SHARED_URDF, "solo12.urdf")
+    if not os.path.exists(path):
+        pytest.skip("no ../shared/urdf")
+    with pytest.raises(ValueError, match="floating"):
+        dyngen.Model(path, floating=True)

@@ -21,6 +21,8 @@ pin = pytest.importorskip("pinocchio")
 CASES = [
     (robot("puma560.urdf"), {}, "flange"),
     (os.path.join(SHARED_URDF, "ur5_gripper.urdf"), {"tip": "tool0"}, "tool0"),
+    # A fixed-base tree (no end effector to compare).
+    (os.path.join(SHARED_URDF, "allegro_right_hand.urdf"), {}, None),
 ]
 
 
@@ -43,7 +45,7 @@ def rel(a, b):
     return float(np.max(np.abs(a - b)) / max(1e-12, np.max(np.abs(b))))
 
 
-@pytest.mark.parametrize("path,settings,tip", CASES, ids=["puma560", "ur5"])
+@pytest.mark.parametrize("path,settings,tip", CASES, ids=["puma560", "ur5", "allegro"])
 def test_against_pinocchio(path, settings, tip, capsys):
     if not os.path.exists(path):
         pytest.skip(f"{path} absent")
@@ -74,7 +76,7 @@ def test_against_pinocchio(path, settings, tip, capsys):
     kin = m.kinetic_energy(q, v)
     Y = m.regressor(q, v, a)
     errs = {k: 0.0 for k in "tau B C g qdd dtau_dq dtau_dqd dqdd_dq dqdd_dqd Minv J pose T Ypi".split()}
-    fid = pm.getFrameId(tip)
+    fid = pm.getFrameId(tip) if tip else None
     for k in range(N):
         worst = lambda key, x, y: errs.__setitem__(key, max(errs[key], rel(x, y)))
         worst("tau", tau[k], pin.rnea(pm, d, q[k], v[k], a[k]))
@@ -92,11 +94,13 @@ def test_against_pinocchio(path, settings, tip, capsys):
         worst("dqdd_dqd", fvd[k] + minv[k] @ np.diag(fv), d.ddq_dv)
         Mi = np.triu(d.Minv) + np.triu(d.Minv, 1).T
         worst("Minv", minv[k], Mi)
-        pin.forwardKinematics(pm, d, q[k], v[k])
-        pin.updateFramePlacements(pm, d)
-        Jp = pin.computeFrameJacobian(pm, d, q[k], fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        worst("J", J[k], Jp)
-        worst("pose", T[k], d.oMf[fid].homogeneous)
+        if fid is not None:
+            pin.forwardKinematics(pm, d, q[k], v[k])
+            pin.updateFramePlacements(pm, d)
+            Jp = pin.computeFrameJacobian(pm, d, q[k], fid,
+                                          pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            worst("J", J[k], Jp)
+            worst("pose", T[k], d.oMf[fid].homogeneous)
         worst("T", kin[k], pin.computeKineticEnergy(pm, d, q[k], v[k]))
         worst("Ypi", Y[k] @ m.pi - fric[k], pin.rnea(pm, d, q[k], v[k], a[k]))
     with capsys.disabled():
