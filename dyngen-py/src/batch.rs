@@ -2,22 +2,87 @@
 //! [`LANES`] states per instruction ([`Program::run_lanes`]), the blocks shared among threads.
 
 use dyngen::ir::graph::{Graph, Id, Input};
-use dyngen::ir::{Arg as Kind, Lowered, Program};
+use dyngen::ir::{Arg as Kind, Program};
 use dyngen::Result;
 
 /// States per block: each instruction is decoded once per block.
 pub(crate) const LANES: usize = 32;
 
-/// Where the inputs sit in a program's input vector: kind k (cos θ, sin θ, q, q̇, q̈, sgn q̇,
-/// τ) of joint j at `k·n + j`, a zero at `7n`, then π (p values), then the `Params` fields.
-fn slot(i: Input, n: usize, p: usize) -> usize {
-    match i {
-        Input::Pi(k) if (k as usize) < p => 7 * n + 1 + k as usize,
-        Input::Param(k) => 7 * n + 1 + p + k as usize,
-        other => match other.joint_slot() {
-            Some((kind, j)) if (j as usize) < n => kind * n + j as usize,
-            _ => 7 * n,
-        },
+/// The sizes of a model's inputs: `nj` joint angles (cos θ, sin θ), q of `nq` values (joint i's
+/// angle at `q[first + i]`, plus its offset), q̇, q̈, sgn q̇ and τ of `nv`, π of `p`, `params`
+/// fields. A fixed base: nq = nv = nj = n, first 0; a free-flyer: nq = 7 + n, nv = 6 + n,
+/// first 7 (Pinocchio's q = [position, quaternion x y z w, joints]).
+#[derive(Clone, Debug)]
+pub(crate) struct Layout {
+    pub(crate) nj: usize,
+    pub(crate) nq: usize,
+    pub(crate) nv: usize,
+    pub(crate) first: usize,
+    pub(crate) p: usize,
+    pub(crate) params: usize,
+    /// Each joint's angle offset.
+    pub(crate) offsets: Vec<f64>,
+    /// Is q[3..7] a unit quaternion to check?
+    pub(crate) floating: bool,
+}
+
+impl Layout {
+    fn q(&self) -> usize {
+        2 * self.nj
+    }
+    fn qd(&self) -> usize {
+        self.q() + self.nq
+    }
+    fn qdd(&self) -> usize {
+        self.qd() + self.nv
+    }
+    fn sgn(&self) -> usize {
+        self.qdd() + self.nv
+    }
+    fn tau(&self) -> usize {
+        self.sgn() + self.nv
+    }
+    /// A slot that reads 0 (an input past its size, which lowering never makes).
+    fn zero(&self) -> usize {
+        self.tau() + self.nv
+    }
+    fn pi(&self) -> usize {
+        self.zero() + 1
+    }
+    fn width(&self) -> usize {
+        self.pi() + self.p + self.params
+    }
+
+    /// Where an input sits in a program's input vector: cos θ, sin θ (nj each), q, q̇, q̈,
+    /// sgn q̇, τ, a zero, π, the `Params` fields.
+    fn slot(&self, i: Input) -> usize {
+        let at = |base: usize, k: u32, len: usize| {
+            if (k as usize) < len {
+                base + k as usize
+            } else {
+                self.zero()
+            }
+        };
+        match i {
+            Input::Cos(j) => at(0, j, self.nj),
+            Input::Sin(j) => at(self.nj, j, self.nj),
+            Input::Q(k) => at(self.q(), k, self.nq),
+            Input::Qd(k) => at(self.qd(), k, self.nv),
+            Input::Qdd(k) => at(self.qdd(), k, self.nv),
+            Input::Sgn(k) => at(self.sgn(), k, self.nv),
+            Input::Tau(k) => at(self.tau(), k, self.nv),
+            Input::Pi(k) => at(self.pi(), k, self.p),
+            Input::Param(k) => at(self.pi() + self.p, k, self.params),
+        }
+    }
+
+    /// The width of an argument.
+    pub(crate) fn width_of(&self, a: Kind) -> usize {
+        match a {
+            Kind::Q => self.nq,
+            Kind::Pi => self.p,
+            _ => self.nv,
+        }
     }
 }
 
@@ -29,26 +94,21 @@ pub(crate) struct Compiled {
     trig: Vec<usize>,
     /// Is sgn q̇ read?
     sgn: bool,
-    /// The length of the input vector.
-    width: usize,
 }
 
 impl Compiled {
-    /// Compiles `outputs` of `graph` (a function of `l`).
-    pub(crate) fn new(l: &Lowered, graph: &Graph, outputs: &[Id]) -> Result<Compiled> {
-        let (n, p) = (l.n, l.p);
-        let prog = Program::compile(graph, outputs, |i| Ok(slot(i, n, p)))?;
-        let mut trig: Vec<usize> = prog.slots().filter(|&s| s < 2 * n).map(|s| s % n).collect();
+    /// Compiles `outputs` of `graph` (a function of a model laid out as `l`).
+    pub(crate) fn new(l: &Layout, graph: &Graph, outputs: &[Id]) -> Result<Compiled> {
+        let prog = Program::compile(graph, outputs, |i| Ok(l.slot(i)))?;
+        let mut trig: Vec<usize> = prog
+            .slots()
+            .filter(|&s| s < 2 * l.nj)
+            .map(|s| s % l.nj)
+            .collect();
         trig.sort_unstable();
         trig.dedup();
-        let sgn = prog.slots().any(|s| (5 * n..6 * n).contains(&s));
-        let width = (7 * n + 1 + p + l.params.len()).max(prog.inputs());
-        Ok(Compiled {
-            prog,
-            trig,
-            sgn,
-            width,
-        })
+        let sgn = prog.slots().any(|s| (l.sgn()..l.tau()).contains(&s));
+        Ok(Compiled { prog, trig, sgn })
     }
 
     /// Number of outputs per state.
@@ -64,13 +124,18 @@ pub(crate) struct Arg<'a> {
     pub(crate) width: usize,
 }
 
-/// A value that is not finite: argument `arg`, state `state`, entry `index`.
+/// An input that cannot be evaluated.
 #[derive(Debug)]
-pub(crate) struct NotFinite {
-    pub(crate) arg: usize,
-    pub(crate) state: usize,
-    pub(crate) index: usize,
-    pub(crate) value: f64,
+pub(crate) enum Bad {
+    /// A value that is not finite: argument `arg`, state `state`, entry `index`.
+    NotFinite {
+        arg: usize,
+        state: usize,
+        index: usize,
+        value: f64,
+    },
+    /// A free-flyer's base orientation (q[3..7]) that is not a unit quaternion.
+    Quaternion { state: usize, norm: f64 },
 }
 
 /// The number of threads: `threads`, else `DYNGEN_NUM_THREADS`, else every core.
@@ -94,11 +159,11 @@ fn threads_for(threads: Option<usize>, states: usize) -> usize {
 /// `c` at `states` states of `args`: the outputs of each state one after the other.
 pub(crate) fn eval(
     c: &Compiled,
-    l: &Lowered,
+    l: &Layout,
     args: &[Arg<'_>],
     states: usize,
     threads: Option<usize>,
-) -> std::result::Result<Vec<f64>, NotFinite> {
+) -> std::result::Result<Vec<f64>, Bad> {
     let nout = c.outputs();
     let mut out = vec![0.0; states * nout];
     if states <= 16 * LANES {
@@ -133,31 +198,31 @@ pub(crate) fn eval(
 /// in blocks of 4 and 1 (a single state costs one lane, not a block).
 fn run(
     c: &Compiled,
-    l: &Lowered,
+    l: &Layout,
     args: &[Arg<'_>],
     first: usize,
     out: &mut [f64],
-) -> std::result::Result<(), NotFinite> {
+) -> std::result::Result<(), Bad> {
     let nout = c.outputs();
     let count = out.len().checked_div(nout).unwrap_or(1);
     let mut start = 0;
     // (Each block size's buffers are made only when used: one state allocates one lane's.)
     if count >= LANES {
-        let mut big = Scratch::<LANES>::new(c);
+        let mut big = Scratch::<LANES>::new(c, l);
         while count - start >= LANES {
             block(c, l, args, first, start, out, &mut big)?;
             start += LANES;
         }
     }
     if count - start >= 4 {
-        let mut four = Scratch::<4>::new(c);
+        let mut four = Scratch::<4>::new(c, l);
         while count - start >= 4 {
             block(c, l, args, first, start, out, &mut four)?;
             start += 4;
         }
     }
     if start < count {
-        let mut one = Scratch::<1>::new(c);
+        let mut one = Scratch::<1>::new(c, l);
         while start < count {
             block(c, l, args, first, start, out, &mut one)?;
             start += 1;
@@ -174,9 +239,9 @@ struct Scratch<const L: usize> {
 }
 
 impl<const L: usize> Scratch<L> {
-    fn new(c: &Compiled) -> Self {
+    fn new(c: &Compiled, l: &Layout) -> Self {
         Scratch {
-            inputs: vec![[0.0; L]; c.width],
+            inputs: vec![[0.0; L]; l.width().max(c.prog.inputs())],
             vals: Vec::new(),
             res: vec![[0.0; L]; c.outputs()],
         }
@@ -187,30 +252,29 @@ impl<const L: usize> Scratch<L> {
 /// `first`).
 fn block<const L: usize>(
     c: &Compiled,
-    l: &Lowered,
+    l: &Layout,
     args: &[Arg<'_>],
     first: usize,
     start: usize,
     out: &mut [f64],
     sc: &mut Scratch<L>,
-) -> std::result::Result<(), NotFinite> {
-    let n = l.n;
+) -> std::result::Result<(), Bad> {
     let nout = c.outputs();
     let inputs = &mut sc.inputs;
     for (ai, a) in args.iter().enumerate() {
         let base = match a.kind {
-            Kind::Q => 2 * n,
-            Kind::Qd => 3 * n,
-            Kind::Qdd => 4 * n,
-            Kind::Tau => 6 * n,
-            Kind::Pi => 7 * n + 1,
+            Kind::Q => l.q(),
+            Kind::Qd => l.qd(),
+            Kind::Qdd => l.qdd(),
+            Kind::Tau => l.tau(),
+            Kind::Pi => l.pi(),
         };
         for lane in 0..L {
             let s = first + start + lane;
             let row = &a.data[s * a.width..(s + 1) * a.width];
             for (j, &x) in row.iter().enumerate() {
                 if !x.is_finite() {
-                    return Err(NotFinite {
+                    return Err(Bad::NotFinite {
                         arg: ai,
                         state: s,
                         index: j,
@@ -222,19 +286,34 @@ fn block<const L: usize>(
         }
         match a.kind {
             Kind::Q => {
+                if l.floating {
+                    for lane in 0..L {
+                        let norm = (3..7)
+                            .map(|k| inputs[base + k][lane].powi(2))
+                            .sum::<f64>()
+                            .sqrt();
+                        if (norm - 1.0).abs() > 1e-6 {
+                            return Err(Bad::Quaternion {
+                                state: first + start + lane,
+                                norm,
+                            });
+                        }
+                    }
+                }
                 for &j in &c.trig {
                     let off = l.offsets[j];
-                    let th: [f64; L] = std::array::from_fn(|lane| inputs[2 * n + j][lane] + off);
+                    let at = base + l.first + j;
+                    let th: [f64; L] = std::array::from_fn(|lane| inputs[at][lane] + off);
                     let (sin, cos) = sin_cos(&th);
                     inputs[j] = cos;
-                    inputs[n + j] = sin;
+                    inputs[l.nj + j] = sin;
                 }
             }
             Kind::Qd if c.sgn => {
-                for j in 0..n {
+                for k in 0..l.nv {
                     for lane in 0..L {
-                        let v = inputs[3 * n + j][lane];
-                        inputs[5 * n + j][lane] = if v > 0.0 {
+                        let v = inputs[l.qd() + k][lane];
+                        inputs[l.sgn() + k][lane] = if v > 0.0 {
                             1.0
                         } else if v < 0.0 {
                             -1.0

@@ -14,8 +14,8 @@
 mod batch;
 mod errors;
 
-use batch::{Arg as BatchArg, Compiled};
-use dyngen::ir::{Arg, Func, Lowered, Shape};
+use batch::{Arg as BatchArg, Bad, Compiled, Layout};
+use dyngen::ir::{Arg, Dim, Func, Lowered, Shape};
 use dyngen::print::{Format, Part, Printout};
 use dyngen::{Config, Error, Keep, Robot, SymbolicModel};
 use errors::{py_err, DescriptionError};
@@ -34,12 +34,19 @@ struct Model {
     path: PathBuf,
     config: Config,
     robot: Robot,
-    lowered: Lowered,
-    /// Each function of `lowered.functions`, compiled, by its `Func`.
+    /// The fixed-base model's lowered functions (`None` for a free-flyer).
+    lowered: Option<Lowered>,
+    /// The sizes of the inputs.
+    layout: Layout,
+    /// Each function of the model, compiled, by its `Func`.
     programs: HashMap<Func, Compiled>,
-    /// π and π_b.
-    pi: Compiled,
-    pib: Compiled,
+    /// π and π_b (a fixed base).
+    pi: Option<Compiled>,
+    pib: Option<Compiled>,
+    /// The number of base parameters.
+    pb: usize,
+    /// Free symbols: `Params` fields that evaluation would need values of.
+    free: Vec<String>,
     /// The robot's parameters: name and value (`None` for a free symbol).
     params: Vec<(String, Option<f64>)>,
 }
@@ -141,20 +148,18 @@ fn func_named(name: &str) -> Option<Func> {
 }
 
 /// The shape of one result of `func` (a tuple of matrices gives one matrix's shape).
-fn result_shape(l: &Lowered, func: Func) -> (usize, Vec<usize>) {
+fn result_shape(l: &Layout, pb: usize, func: Func) -> (usize, Vec<usize>) {
+    let len = |d: Dim| match d {
+        Dim::N => l.nv,
+        Dim::P => l.p,
+        Dim::Pb => pb,
+        Dim::Lit(k) => k,
+    };
     match func.shape() {
         Shape::Scalar => (1, vec![]),
-        Shape::Vector(d) => (1, vec![l.len(d)]),
-        Shape::Matrix(r, c) => (1, vec![l.len(r), l.len(c)]),
-        Shape::Matrices(k, r, c) => (k, vec![l.len(r), l.len(c)]),
-    }
-}
-
-/// The width of an argument: n for a joint vector, p for π.
-fn arg_width(l: &Lowered, a: Arg) -> usize {
-    match a {
-        Arg::Pi => l.p,
-        _ => l.n,
+        Shape::Vector(d) => (1, vec![len(d)]),
+        Shape::Matrix(r, c) => (1, vec![len(r), len(c)]),
+        Shape::Matrices(k, r, c) => (k, vec![len(r), len(c)]),
     }
 }
 
@@ -168,7 +173,108 @@ fn arg_name(a: Arg) -> &'static str {
     }
 }
 
+/// What a model is evaluated with.
+struct Built {
+    lowered: Option<Lowered>,
+    layout: Layout,
+    programs: HashMap<Func, Compiled>,
+    pi: Option<Compiled>,
+    pib: Option<Compiled>,
+}
+
+/// A fixed-base robot: every function the code generator emits, compiled.
+fn build_fixed(robot: &Robot) -> Result<Built, Error> {
+    let lowered = dyngen::lower::lower(robot)?;
+    let n = lowered.n;
+    let layout = Layout {
+        nj: n,
+        nq: n,
+        nv: n,
+        first: 0,
+        p: lowered.p,
+        params: lowered.params.len(),
+        offsets: lowered.offsets.clone(),
+        floating: false,
+    };
+    let mut programs = HashMap::new();
+    for f in &lowered.functions {
+        programs.insert(f.func, Compiled::new(&layout, &f.graph, &f.outputs)?);
+    }
+    let pi = Compiled::new(&layout, &lowered.pi.graph, &lowered.pi.outputs)?;
+    let pib = Compiled::new(&layout, &lowered.pib.graph, &lowered.pib.outputs)?;
+    Ok(Built {
+        lowered: Some(lowered),
+        layout,
+        programs,
+        pi: Some(pi),
+        pib: Some(pib),
+    })
+}
+
+/// A free-flyer (Pinocchio's conventions, as `dyngen eval --floating`): τ, B, C, g, h, the
+/// forward dynamics, B⁻¹ and the derivatives, from the recursions of
+/// `dyngen::lower::floating` (friction included where the description has it).
+fn build_floating(robot: &Robot) -> Result<Built, Error> {
+    use dyngen::lower::floating::FloatingModel;
+    let values = robot.param_values(&[])?;
+    let leaves = dyngen::lower::Leaves::new(robot, &values, &[])?;
+    let fm = FloatingModel::new(&leaves, robot)?;
+    let offsets = robot
+        .coordinates()
+        .into_iter()
+        .map(|i| dyngen::lower::offset_value(robot, i, &values))
+        .collect::<Result<Vec<f64>, Error>>()?;
+    let layout = Layout {
+        nj: fm.nv - 6,
+        nq: fm.nq,
+        nv: fm.nv,
+        first: 7,
+        p: 0,
+        params: 0,
+        offsets,
+        floating: true,
+    };
+    let coriolis = dyngen::lower::named_frames::coriolis(&leaves, robot)?;
+    let graphs = [
+        (Func::InverseDynamics, fm.tau.clone()),
+        (Func::Inertia, fm.inertia.clone()),
+        (Func::Coriolis, coriolis),
+        (Func::Gravity, fm.gravity.clone()),
+        (Func::NonlinearEffects, fm.nonlinear_effects.clone()),
+        (Func::ForwardDynamics, fm.forward_dynamics.clone()),
+        (Func::InertiaInverse, fm.inertia_inverse()),
+        (
+            Func::InverseDynamicsDerivatives,
+            fm.inverse_dynamics_derivatives(),
+        ),
+        (
+            Func::ForwardDynamicsDerivatives,
+            fm.forward_dynamics_derivatives(),
+        ),
+    ];
+    let mut programs = HashMap::new();
+    for (f, (g, outs)) in graphs {
+        programs.insert(f, Compiled::new(&layout, &g, &outs)?);
+    }
+    Ok(Built {
+        lowered: None,
+        layout,
+        programs,
+        pi: None,
+        pib: None,
+    })
+}
+
 impl Model {
+    /// The error for what a free-flyer does not have here.
+    fn fixed_only(&self, what: &str) -> PyErr {
+        PyNotImplementedError::new_err(format!(
+            "`{what}` is not available for a floating base in the Python package (it has \
+             inverse_dynamics, inertia, coriolis, gravity, nonlinear_effects, \
+             forward_dynamics, inertia_inverse and the derivatives)"
+        ))
+    }
+
     /// The robot with `keep` (for printing with symbols).
     fn robot_keeping(&self, symbolic: bool) -> PyResult<Robot> {
         if !symbolic {
@@ -181,12 +287,11 @@ impl Model {
 
     /// Free symbols left: evaluation needs a value for each.
     fn check_bound(&self) -> PyResult<()> {
-        if self.lowered.params.is_empty() {
+        if self.free.is_empty() {
             return Ok(());
         }
         let list = self
-            .lowered
-            .params
+            .free
             .iter()
             .map(|p| format!("`{p}`"))
             .collect::<Vec<_>>()
@@ -209,13 +314,17 @@ impl Model {
     ) -> PyResult<PyObject> {
         self.check_bound()?;
         let c = self.programs.get(&func).ok_or_else(|| {
-            PyNotImplementedError::new_err(format!(
-                "`{}` is not available for {}",
-                func.name(),
-                self.robot.name()
-            ))
+            if self.layout.floating {
+                self.fixed_only(func.name())
+            } else {
+                PyNotImplementedError::new_err(format!(
+                    "`{}` is not available for {}",
+                    func.name(),
+                    self.robot.name()
+                ))
+            }
         })?;
-        let l = &self.lowered;
+        let l = &self.layout;
         let kinds = func.args();
         if kinds.len() != args.len() {
             return Err(PyValueError::new_err(format!(
@@ -235,7 +344,7 @@ impl Model {
         let mut states: Option<(usize, bool)> = None;
         for (a, x) in kinds.iter().zip(args) {
             let name = arg_name(*a);
-            let w = arg_width(l, *a);
+            let w = l.width_of(*a);
             let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = x.extract().map_err(|_| {
                 PyValueError::new_err(format!(
                     "`{name}`: expected an array of numbers of shape ({w},) or (N, {w})"
@@ -248,7 +357,15 @@ impl Model {
                 _ => {
                     let what = match a {
                         Arg::Pi => "standard parameters".to_string(),
-                        _ if l.n == self.robot.n() => "joints".to_string(),
+                        Arg::Q if l.floating => {
+                            "configuration values (the base's position and quaternion x, y, z, \
+                             w, then the joints)"
+                                .to_string()
+                        }
+                        _ if l.floating => {
+                            "velocity coordinates (the base's 6, then the joints)".to_string()
+                        }
+                        _ if l.nv == self.robot.n() => "joints".to_string(),
                         _ => "coordinates".to_string(),
                     };
                     let got = match shape.as_slice() {
@@ -313,39 +430,54 @@ impl Model {
             .map(|(a, d)| BatchArg {
                 kind: *a,
                 data: d,
-                width: arg_width(l, *a),
+                width: l.width_of(*a),
             })
             .collect();
         let nout = c.outputs();
         let out = py
             .allow_threads(|| batch::eval(c, l, &bargs, count, threads))
             .map_err(|e| {
-                let name = arg_name(kinds[e.arg]);
-                let at = if batched {
-                    format!("state {} (row {}), ", e.state + 1, e.state)
-                } else {
-                    String::new()
+                let at = |state: usize| {
+                    if batched {
+                        format!("state {} (row {}), ", state + 1, state)
+                    } else {
+                        String::new()
+                    }
                 };
-                PyValueError::new_err(format!(
-                    "`{name}`: {at}entry {} is {}: give finite numbers",
-                    e.index, e.value
-                ))
+                PyValueError::new_err(match e {
+                    Bad::NotFinite {
+                        arg,
+                        state,
+                        index,
+                        value,
+                    } => format!(
+                        "`{}`: {}entry {index} is {value}: give finite numbers",
+                        arg_name(kinds[arg]),
+                        at(state)
+                    ),
+                    Bad::Quaternion { state, norm } => format!(
+                        "`q`: {}the base orientation q[3:7] (x, y, z, w) has norm {norm}, not \
+                         1: give a unit quaternion",
+                        at(state)
+                    ),
+                })
             })?;
         debug_assert_eq!(out.len(), count * nout);
-        shaped(py, l, func, out, count, batched)
+        shaped(py, l, self.pb, func, out, count, batched)
     }
 }
 
 /// The flat results `out` (`count` states, each one result of `func`) as numpy arrays.
 fn shaped(
     py: Python<'_>,
-    l: &Lowered,
+    l: &Layout,
+    pb: usize,
     func: Func,
     out: Vec<f64>,
     count: usize,
     batched: bool,
 ) -> PyResult<PyObject> {
-    let (k, one) = result_shape(l, func);
+    let (k, one) = result_shape(l, pb, func);
     let per: usize = one.iter().product();
     let mut shape = Vec::with_capacity(one.len() + 1);
     if batched {
@@ -411,26 +543,23 @@ impl Model {
         let config = load_config(tip, root, lock, gravity, params, floating)?;
         let p = path.clone();
         let c = config.clone();
-        let (robot, lowered, programs, pi, pib) = py
+        let (robot, built) = py
             .allow_threads(move || -> Result<_, Error> {
                 let robot = Robot::from_file(&p, &c)?;
-                if robot.floating().is_some() {
-                    return Err(Error::Request(format!(
-                        "{}: a floating base is not supported by the Python package yet (the \
-                         command line evaluates it: `dyngen eval --floating`)",
-                        robot.name()
-                    )));
-                }
-                let lowered = dyngen::lower::lower(&robot)?;
-                let mut programs = HashMap::new();
-                for f in &lowered.functions {
-                    programs.insert(f.func, Compiled::new(&lowered, &f.graph, &f.outputs)?);
-                }
-                let pi = Compiled::new(&lowered, &lowered.pi.graph, &lowered.pi.outputs)?;
-                let pib = Compiled::new(&lowered, &lowered.pib.graph, &lowered.pib.outputs)?;
-                Ok((robot, lowered, programs, pi, pib))
+                let built = match robot.floating() {
+                    Some(_) => build_floating(&robot)?,
+                    None => build_fixed(&robot)?,
+                };
+                Ok((robot, built))
             })
             .map_err(py_err)?;
+        let Built {
+            lowered,
+            layout,
+            programs,
+            pi,
+            pib,
+        } = built;
         let mut warnings: Vec<String> = robot.warnings().to_vec();
         warnings.extend(dyngen::print::unchecked_conditions(&robot));
         warn_all(py, &warnings)?;
@@ -440,22 +569,48 @@ impl Model {
             .iter()
             .map(|p| (p.name.clone(), values.get(&p.var).copied()))
             .collect();
+        let (pb, free) = match &lowered {
+            Some(l) => (l.pb, l.params.clone()),
+            None => (0, Vec::new()),
+        };
         Ok(Model {
             path,
             config,
             robot,
             lowered,
+            layout,
             programs,
             pi,
             pib,
+            pb,
+            free,
             params,
         })
     }
 
-    /// Number of coordinates (joints, less the followers of coupled joints).
+    /// Number of coordinates (joints, less the followers of coupled joints; a free-flyer's
+    /// velocity coordinates, 6 + joints).
     #[getter]
     fn n(&self) -> usize {
-        self.lowered.n
+        self.layout.nv
+    }
+
+    /// Size of a configuration q (n, or 7 + joints for a free-flyer).
+    #[getter]
+    fn nq(&self) -> usize {
+        self.layout.nq
+    }
+
+    /// Size of a velocity q̇ (n).
+    #[getter]
+    fn nv(&self) -> usize {
+        self.layout.nv
+    }
+
+    /// Does the base float (a free-flyer)?
+    #[getter]
+    fn floating(&self) -> bool {
+        self.layout.floating
     }
 
     /// The robot's name.
@@ -473,7 +628,12 @@ impl Model {
     /// The coordinates' names (URDF joint names, else link names, else `joint{k}`).
     #[getter]
     fn joints(&self) -> Vec<String> {
-        self.robot.joint_names()
+        let mut names = Vec::new();
+        if self.layout.floating {
+            names.push("root_joint".to_string());
+        }
+        names.extend(self.robot.joint_names());
+        names
     }
 
     /// The description's parameters, `{name: value}` (`None` for a free symbol).
@@ -490,21 +650,26 @@ impl Model {
     /// columns).
     #[getter]
     fn pi_names(&self) -> Vec<String> {
-        self.lowered.std_names.clone()
+        self.lowered
+            .as_ref()
+            .map_or_else(Vec::new, |l| l.std_names.clone())
     }
 
     /// The names of the base parameters (the order of `pib` and of the base regressor's
     /// columns).
     #[getter]
     fn pib_names(&self) -> Vec<String> {
-        self.lowered.base_names.clone()
+        self.lowered
+            .as_ref()
+            .map_or_else(Vec::new, |l| l.base_names.clone())
     }
 
     /// The standard parameters π of the description.
     #[getter]
     fn pi(&self, py: Python<'_>) -> PyResult<PyObject> {
         self.check_bound()?;
-        let v = batch::eval(&self.pi, &self.lowered, &[], 1, Some(1))
+        let c = self.pi.as_ref().ok_or_else(|| self.fixed_only("pi"))?;
+        let v = batch::eval(c, &self.layout, &[], 1, Some(1))
             .map_err(|_| PyValueError::new_err("π is not finite"))?;
         Ok(v.into_pyarray(py).into_any().unbind())
     }
@@ -513,7 +678,8 @@ impl Model {
     #[getter]
     fn pib(&self, py: Python<'_>) -> PyResult<PyObject> {
         self.check_bound()?;
-        let v = batch::eval(&self.pib, &self.lowered, &[], 1, Some(1))
+        let c = self.pib.as_ref().ok_or_else(|| self.fixed_only("pib"))?;
+        let v = batch::eval(c, &self.layout, &[], 1, Some(1))
             .map_err(|_| PyValueError::new_err("π_b is not finite"))?;
         Ok(v.into_pyarray(py).into_any().unbind())
     }
@@ -521,7 +687,11 @@ impl Model {
     /// The names of the functions `evaluate` takes.
     #[getter]
     fn functions(&self) -> Vec<&'static str> {
-        self.lowered.functions.iter().map(|f| f.name()).collect()
+        Func::ALL
+            .iter()
+            .filter(|f| self.programs.contains_key(f))
+            .map(|f| f.name())
+            .collect()
     }
 
     /// evaluate(name, *args, threads=None)
@@ -747,7 +917,10 @@ impl Model {
         qdd: &Bound<'_, PyAny>,
         tau: &Bound<'_, PyAny>,
     ) -> PyResult<PyObject> {
-        let n = self.lowered.n;
+        if self.layout.floating {
+            return Err(self.fixed_only("identify"));
+        }
+        let n = self.layout.nv;
         let mut cols = Vec::new();
         let mut count = None;
         for (name, x) in [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)] {
@@ -812,7 +985,7 @@ impl Model {
             "dyngen.Model({:?}: {}, {} joints)",
             self.path.display().to_string(),
             self.robot.name(),
-            self.lowered.n
+            self.layout.nv
         )
     }
 }

@@ -419,9 +419,46 @@ def test_a_fixed_base_tree_against_cli_eval(cli_json):
     np.testing.assert_array_equal(many[1], m.inverse_dynamics(q[1], qd[1], qdd[1]))
 
 
-def test_floating_base_is_refused():
+def test_a_free_flyer_against_cli_eval(cli_json):
+    """Solo-12 on a free-flyer (Pinocchio's q = [p, quaternion x y z w, joints], v with the
+    base's 6 first), as `dyngen eval --floating` has it."""
     path = os.path.join(SHARED_URDF, "solo12.urdf")
     if not os.path.exists(path):
         pytest.skip("no ../shared/urdf")
-    with pytest.raises(ValueError, match="floating"):
-        dyngen.Model(path, floating=True)
+    m = dyngen.Model(path, floating=True)
+    assert (m.nq, m.nv, m.n, m.floating) == (19, 18, 18, True)
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-1, 1, (5, 19))
+    q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
+    v, a, t = (rng.uniform(-1, 1, (5, 18)) for _ in range(3))
+    for k in range(2):
+        d = cli_json("eval", path, "--floating", f"--q={csv(q[k])}", f"--qd={csv(v[k])}",
+                     f"--qdd={csv(a[k])}", f"--tau={csv(t[k])}", "--derivatives",
+                     "--friction")
+        assert d["joints"] == m.joints
+        close(m.inverse_dynamics(q[k], v[k], a[k]), d["tau"])
+        close(m.inertia(q[k]), d["B"])
+        close(m.coriolis(q[k], v[k]), d["C"])
+        close(m.gravity(q[k]), d["g"])
+        close(m.nonlinear_effects(q[k], v[k]), d["h"])
+        close(m.forward_dynamics(q[k], v[k], t[k]), d["qdd"], rtol=1e-8)
+        dq, dv = m.inverse_dynamics_derivatives(q[k], v[k], a[k])
+        close(dq, d["dtau_dq"])
+        close(dv, d["dtau_dqd"])
+        fq, fv, minv = m.forward_dynamics_derivatives(q[k], v[k], t[k])
+        close(fq, d["dqdd_dq"], rtol=1e-8)
+        close(fv, d["dqdd_dqd"], rtol=1e-8)
+        close(minv, np.linalg.inv(d["B"]), rtol=1e-8)
+        close(m.inertia_inverse(q[k]), np.linalg.inv(d["B"]), rtol=1e-8)
+    many = m.inverse_dynamics(q, v, a)
+    np.testing.assert_array_equal(many[3], m.inverse_dynamics(q[3], v[3], a[3]))
+    bad = q.copy()
+    bad[2, 3:7] *= 2
+    with pytest.raises(ValueError, match=r"state 3 \(row 2\), the base orientation"):
+        m.gravity(bad)
+    with pytest.raises(ValueError, match="19 configuration values"):
+        m.gravity(q[0, :18])
+    with pytest.raises(NotImplementedError, match="floating base"):
+        m.jacobian(q[0])
+    with pytest.raises(NotImplementedError, match="floating base"):
+        m.pi

@@ -75,10 +75,10 @@ def test_against_pinocchio(path, settings, tip, capsys):
     T = m.forward_kinematics(q)
     kin = m.kinetic_energy(q, v)
     Y = m.regressor(q, v, a)
-    errs = {k: 0.0 for k in "tau B C g qdd dtau_dq dtau_dqd dqdd_dq dqdd_dqd Minv J pose T Ypi".split()}
+    errs = {}
     fid = pm.getFrameId(tip) if tip else None
     for k in range(N):
-        worst = lambda key, x, y: errs.__setitem__(key, max(errs[key], rel(x, y)))
+        worst = lambda key, x, y: errs.__setitem__(key, max(errs.get(key, 0.0), rel(x, y)))
         worst("tau", tau[k], pin.rnea(pm, d, q[k], v[k], a[k]))
         Bp = pin.crba(pm, d, q[k])
         worst("B", B[k], np.triu(Bp) + np.triu(Bp, 1).T)
@@ -105,6 +105,50 @@ def test_against_pinocchio(path, settings, tip, capsys):
         worst("Ypi", Y[k] @ m.pi - fric[k], pin.rnea(pm, d, q[k], v[k], a[k]))
     with capsys.disabled():
         print(f"\n{os.path.basename(path)}: largest relative error over {N} states: "
+              + ", ".join(f"{k} {v:.1e}" for k, v in errs.items()))
+    for k, x in errs.items():
+        assert x < 1e-9, (k, x)
+
+
+def test_free_flyer_against_pinocchio(capsys):
+    path = os.path.join(SHARED_URDF, "solo12.urdf")
+    if not os.path.exists(path):
+        pytest.skip(f"{path} absent")
+    m = dyngen.Model(path, floating=True)
+    pm = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    d = pm.createData()
+    assert (pm.nq, pm.nv) == (m.nq, m.nv)
+    assert [pm.names[i] for i in range(1, pm.njoints)] == m.joints
+    rng = np.random.default_rng(6)
+    N = 50
+    q = rng.uniform(-1, 1, (N, m.nq))
+    q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
+    v, a, t = (rng.uniform(-1, 1, (N, m.nv)) for _ in range(3))
+    fric = m.nonlinear_effects(q, v) - m.nonlinear_effects(q, 0 * v) - np.einsum(
+        "kij,kj->ki", m.coriolis(q, v), v)
+    assert np.abs(fric).max() < 1e-12  # Solo-12's URDF declares no friction
+    tau, B, C, g = (m.inverse_dynamics(q, v, a), m.inertia(q), m.coriolis(q, v), m.gravity(q))
+    fd = m.forward_dynamics(q, v, t)
+    dq, dv = m.inverse_dynamics_derivatives(q, v, a)
+    fq, fvd, minv = m.forward_dynamics_derivatives(q, v, t)
+    errs = {}
+    for k in range(N):
+        worst = lambda key, x, y: errs.__setitem__(key, max(errs.get(key, 0.0), rel(x, y)))
+        worst("tau", tau[k], pin.rnea(pm, d, q[k], v[k], a[k]))
+        Bp = pin.crba(pm, d, q[k])
+        worst("B", B[k], np.triu(Bp) + np.triu(Bp, 1).T)
+        worst("C", C[k], pin.computeCoriolisMatrix(pm, d, q[k], v[k]))
+        worst("g", g[k], pin.computeGeneralizedGravity(pm, d, q[k]))
+        worst("qdd", fd[k], pin.aba(pm, d, q[k], v[k], t[k]))
+        pin.computeRNEADerivatives(pm, d, q[k], v[k], a[k])
+        worst("dtau_dq", dq[k], d.dtau_dq)
+        worst("dtau_dqd", dv[k], d.dtau_dv)
+        pin.computeABADerivatives(pm, d, q[k], v[k], t[k])
+        worst("dqdd_dq", fq[k], d.ddq_dq)
+        worst("dqdd_dqd", fvd[k], d.ddq_dv)
+        worst("Minv", minv[k], np.triu(d.Minv) + np.triu(d.Minv, 1).T)
+    with capsys.disabled():
+        print(f"\nsolo12.urdf (free-flyer): largest relative error over {N} states: "
               + ", ".join(f"{k} {v:.1e}" for k, v in errs.items()))
     for k, x in errs.items():
         assert x < 1e-9, (k, x)
