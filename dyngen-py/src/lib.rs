@@ -526,9 +526,11 @@ impl Model {
     /// (`{"joint": 0.1}`), `gravity` replacing the description's (`[0, 0, -9.81]`), `params`
     /// giving parameters values (`{"m2": 1.5}`; a string is read as an exact expression,
     /// `"pi/2"`). Raises `dyngen.DescriptionError` for a description that cannot be read
-    /// (file:line:col and a hint). `floating=True` (a free-flying root, URDF) is refused: not
-    /// supported yet.
+    /// (file:line:col and a hint). `floating=True`: the root link moves freely (URDF; a
+    /// free-flyer in Pinocchio's conventions, q = [position, quaternion x, y, z, w, joints]).
     #[new]
+    // (One argument per keyword of the Python signature.)
+    #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None, floating=false))]
     fn new(
         py: Python<'_>,
