@@ -345,12 +345,12 @@ impl Model {
         for (a, x) in kinds.iter().zip(args) {
             let name = arg_name(*a);
             let w = l.width_of(*a);
-            let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = x.extract().map_err(|_| {
+            let arr = Held::of(x).map_err(|_| {
                 PyValueError::new_err(format!(
                     "`{name}`: expected an array of numbers of shape ({w},) or (N, {w})"
                 ))
             })?;
-            let shape = arr.shape().to_vec();
+            let shape = arr.shape();
             let (count, batched) = match shape.as_slice() {
                 [k] if *k == w => (1, false),
                 [s, k] if *k == w => (*s, true),
@@ -406,23 +406,7 @@ impl Model {
             }
             arrays.push(arr);
         }
-        // A C-contiguous array is read in place; another is copied in row-major order.
-        let mut data: Vec<Vec<f64>> = Vec::with_capacity(args.len());
-        for arr in &arrays {
-            if arr.is_c_contiguous() {
-                data.push(Vec::new());
-            } else {
-                data.push(arr.as_array().iter().copied().collect());
-            }
-        }
-        let slices: Vec<&[f64]> = arrays
-            .iter()
-            .zip(&data)
-            .map(|(arr, d)| match arr.as_slice() {
-                Ok(s) if arr.is_c_contiguous() => s,
-                _ => d.as_slice(),
-            })
-            .collect();
+        let slices: Vec<&[f64]> = arrays.iter().map(Held::values).collect();
         let (count, batched) = states.unwrap_or((1, false));
         let bargs: Vec<BatchArg<'_>> = kinds
             .iter()
@@ -464,6 +448,51 @@ impl Model {
             })?;
         debug_assert_eq!(out.len(), count * nout);
         shaped(py, l, self.pb, func, out, count, batched)
+    }
+}
+
+/// An argument's values: a small float64 array copied (without numpy's borrow tracking, which
+/// costs more than the copy), any other array-like read through numpy (in place when
+/// C-contiguous float64, else converted to a row-major copy).
+enum Held<'py> {
+    Copied(Vec<f64>, Vec<usize>),
+    Numpy(PyArrayLikeDyn<'py, f64, AllowTypeChange>, Option<Vec<f64>>),
+}
+
+impl<'py> Held<'py> {
+    /// Up to this many values are copied.
+    const COPY: usize = 4096;
+
+    fn of(x: &Bound<'py, PyAny>) -> PyResult<Held<'py>> {
+        if let Ok(a) = x.downcast::<numpy::PyArrayDyn<f64>>() {
+            if a.len() <= Self::COPY && a.is_c_contiguous() {
+                if let Ok(v) = numpy::PyArrayMethods::to_vec(a) {
+                    return Ok(Held::Copied(v, a.shape().to_vec()));
+                }
+            }
+        }
+        let arr: PyArrayLikeDyn<'py, f64, AllowTypeChange> = x.extract()?;
+        let copy = if arr.is_c_contiguous() {
+            None
+        } else {
+            Some(arr.as_array().iter().copied().collect())
+        };
+        Ok(Held::Numpy(arr, copy))
+    }
+
+    fn shape(&self) -> Vec<usize> {
+        match self {
+            Held::Copied(_, s) => s.clone(),
+            Held::Numpy(a, _) => a.shape().to_vec(),
+        }
+    }
+
+    fn values(&self) -> &[f64] {
+        match self {
+            Held::Copied(v, _) => v,
+            Held::Numpy(_, Some(v)) => v,
+            Held::Numpy(a, None) => a.as_slice().unwrap_or(&[]),
+        }
     }
 }
 

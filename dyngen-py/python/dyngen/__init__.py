@@ -8,6 +8,8 @@
 
 Every function of the model takes one state (1-D arrays of n values) or N states (arrays of
 shape (N, n), a state a row) and returns the result's shape, with N in front for N states.
+A free-flyer (``Model(urdf, floating=True)``) takes Pinocchio's q (``m.nq`` = 7 + joints) and
+v, a, τ (``m.nv`` = 6 + joints).
 The states are evaluated by the compiled expression graphs the code generator emits, in
 parallel and without the GIL.
 """
@@ -27,9 +29,9 @@ __all__ = ["Model", "DescriptionError", "Identification", "identify", "__version
 class Model(_dyngen.Model):
     """A robot model read from a description.
 
-    ``Model(path, *, tip=None, root=None, lock=None, gravity=None, params=None)``: the
-    settings of the command line's flags (``--tip``, ``--root``, ``--lock``, ``--gravity``,
-    ``--set``). A description that cannot be read raises :class:`DescriptionError` with the
+    ``Model(path, *, tip=None, root=None, lock=None, gravity=None, params=None,
+    floating=False)``: the settings of the command line's flags (``--tip``, ``--root``,
+    ``--lock``, ``--gravity``, ``--set``, ``--floating``). A description that cannot be read raises :class:`DescriptionError` with the
     command line's message (file:line:col and a hint).
     """
 
