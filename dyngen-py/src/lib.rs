@@ -418,34 +418,38 @@ impl Model {
             })
             .collect();
         let nout = c.outputs();
-        let out = py
-            .allow_threads(|| batch::eval(c, l, &bargs, count, threads))
-            .map_err(|e| {
-                let at = |state: usize| {
-                    if batched {
-                        format!("state {} (row {}), ", state + 1, state)
-                    } else {
-                        String::new()
-                    }
-                };
-                PyValueError::new_err(match e {
-                    Bad::NotFinite {
-                        arg,
-                        state,
-                        index,
-                        value,
-                    } => format!(
-                        "`{}`: {}entry {index} is {value}: give finite numbers",
-                        arg_name(kinds[arg]),
-                        at(state)
-                    ),
-                    Bad::Quaternion { state, norm } => format!(
-                        "`q`: {}the base orientation q[3:7] (x, y, z, w) has norm {norm}, not \
+        // (Releasing the GIL costs more than a few states take.)
+        let out = if count < 64 {
+            batch::eval(c, l, &bargs, count, threads)
+        } else {
+            py.allow_threads(|| batch::eval(c, l, &bargs, count, threads))
+        };
+        let out = out.map_err(|e| {
+            let at = |state: usize| {
+                if batched {
+                    format!("state {} (row {}), ", state + 1, state)
+                } else {
+                    String::new()
+                }
+            };
+            PyValueError::new_err(match e {
+                Bad::NotFinite {
+                    arg,
+                    state,
+                    index,
+                    value,
+                } => format!(
+                    "`{}`: {}entry {index} is {value}: give finite numbers",
+                    arg_name(kinds[arg]),
+                    at(state)
+                ),
+                Bad::Quaternion { state, norm } => format!(
+                    "`q`: {}the base orientation q[3:7] (x, y, z, w) has norm {norm}, not \
                          1: give a unit quaternion",
-                        at(state)
-                    ),
-                })
-            })?;
+                    at(state)
+                ),
+            })
+        })?;
         debug_assert_eq!(out.len(), count * nout);
         shaped(py, l, self.pb, func, out, count, batched)
     }
@@ -754,6 +758,266 @@ impl Model {
         }
         let args: Vec<Bound<'_, PyAny>> = args.iter().collect();
         self.call(py, func, &args, threads)
+    }
+
+    /// The joint-space inertia matrix B(q): (n, n), or (N, n, n).
+    #[pyo3(signature = (q, *, threads=None))]
+    fn inertia(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::Inertia, &[q.clone()], threads)
+    }
+
+    /// C(q, q̇) in Christoffel form: (n, n), or (N, n, n).
+    #[pyo3(signature = (q, qd, *, threads=None))]
+    fn coriolis(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::Coriolis, &[q.clone(), qd.clone()], threads)
+    }
+
+    /// The gravity torques g(q): (n,), or (N, n).
+    #[pyo3(signature = (q, *, threads=None))]
+    fn gravity(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::Gravity, &[q.clone()], threads)
+    }
+
+    /// The friction torques F_v q̇ + F_s sgn(q̇).
+    #[pyo3(signature = (qd, *, threads=None))]
+    fn friction(
+        &self,
+        py: Python<'_>,
+        qd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::Friction, &[qd.clone()], threads)
+    }
+
+    /// h(q, q̇) = C q̇ + g + friction.
+    #[pyo3(signature = (q, qd, *, threads=None))]
+    fn nonlinear_effects(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::NonlinearEffects,
+            &[q.clone(), qd.clone()],
+            threads,
+        )
+    }
+
+    /// τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction: (n,), or (N, n).
+    #[pyo3(signature = (q, qd, qdd, *, threads=None))]
+    fn inverse_dynamics(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qdd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::InverseDynamics,
+            &[q.clone(), qd.clone(), qdd.clone()],
+            threads,
+        )
+    }
+
+    /// q̈ = B(q)⁻¹ (τ − C q̇ − g − friction): (n,), or (N, n).
+    #[pyo3(signature = (q, qd, tau, *, threads=None))]
+    fn forward_dynamics(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        tau: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::ForwardDynamics,
+            &[q.clone(), qd.clone(), tau.clone()],
+            threads,
+        )
+    }
+
+    /// B(q)⁻¹.
+    #[pyo3(signature = (q, *, threads=None))]
+    fn inertia_inverse(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::InertiaInverse, &[q.clone()], threads)
+    }
+
+    /// The end-effector pose, a 4×4 homogeneous transform: (4, 4), or (N, 4, 4).
+    #[pyo3(signature = (q, *, threads=None))]
+    fn forward_kinematics(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::ForwardKinematics, &[q.clone()], threads)
+    }
+
+    /// The geometric Jacobian of the end effector (rows v then ω, world frame): (6, n).
+    #[pyo3(signature = (q, *, threads=None))]
+    fn jacobian(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::Jacobian, &[q.clone()], threads)
+    }
+
+    /// J̇(q, q̇) q̇: (6,), or (N, 6).
+    #[pyo3(signature = (q, qd, *, threads=None))]
+    fn jacobian_dot_qdot(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::JacobianDotQdot, &[q.clone(), qd.clone()], threads)
+    }
+
+    /// T = ½ q̇ᵀ B q̇: a float, or (N,).
+    #[pyo3(signature = (q, qd, *, threads=None))]
+    fn kinetic_energy(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::KineticEnergy, &[q.clone(), qd.clone()], threads)
+    }
+
+    /// U(q): a float, or (N,).
+    #[pyo3(signature = (q, *, threads=None))]
+    fn potential_energy(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::PotentialEnergy, &[q.clone()], threads)
+    }
+
+    /// (∂τ/∂q, ∂τ/∂q̇), each (n, n) or (N, n, n); ∂τ/∂q̈ is B.
+    #[pyo3(signature = (q, qd, qdd, *, threads=None))]
+    fn inverse_dynamics_derivatives(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qdd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::InverseDynamicsDerivatives,
+            &[q.clone(), qd.clone(), qdd.clone()],
+            threads,
+        )
+    }
+
+    /// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹), each (n, n) or (N, n, n).
+    #[pyo3(signature = (q, qd, tau, *, threads=None))]
+    fn forward_dynamics_derivatives(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        tau: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::ForwardDynamicsDerivatives,
+            &[q.clone(), qd.clone(), tau.clone()],
+            threads,
+        )
+    }
+
+    /// ∂g/∂q: (n, n), or (N, n, n).
+    #[pyo3(signature = (q, *, threads=None))]
+    fn gravity_jacobian(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::GravityJacobian, &[q.clone()], threads)
+    }
+
+    /// Y(q, q̇, q̈) with τ = Y π (columns in the order of ``pi_names``).
+    #[pyo3(signature = (q, qd, qdd, *, threads=None))]
+    fn regressor(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qdd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::Regressor,
+            &[q.clone(), qd.clone(), qdd.clone()],
+            threads,
+        )
+    }
+
+    /// Y_b(q, q̇, q̈) with τ = Y_b π_b (columns in the order of ``pib_names``).
+    #[pyo3(signature = (q, qd, qdd, *, threads=None))]
+    fn base_regressor(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qdd: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(
+            py,
+            Func::BaseRegressor,
+            &[q.clone(), qd.clone(), qdd.clone()],
+            threads,
+        )
+    }
+
+    /// π_b = K π for standard parameters π (one vector, or N as rows).
+    #[pyo3(signature = (pi, *, threads=None))]
+    fn base_parameters(
+        &self,
+        py: Python<'_>,
+        pi: &Bound<'_, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<PyObject> {
+        self.call(py, Func::BaseParameters, &[pi.clone()], threads)
     }
 
     /// text(only=None, symbolic=False, expand=False)

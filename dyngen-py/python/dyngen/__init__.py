@@ -35,83 +35,11 @@ class Model(_dyngen.Model):
     command line's message (file:line:col and a hint).
     """
 
-    # --- the model (each takes one state or N states) ---
-
-    def inertia(self, q, *, threads=None):
-        """The joint-space inertia matrix B(q): (n, n), or (N, n, n)."""
-        return self.evaluate("inertia", q, threads=threads)
-
-    def coriolis(self, q, qd, *, threads=None):
-        """C(q, q̇) in Christoffel form: (n, n), or (N, n, n)."""
-        return self.evaluate("coriolis", q, qd, threads=threads)
-
-    def gravity(self, q, *, threads=None):
-        """The gravity torques g(q): (n,), or (N, n)."""
-        return self.evaluate("gravity", q, threads=threads)
-
-    def friction(self, qd, *, threads=None):
-        """The friction torques F_v q̇ + F_s sgn(q̇)."""
-        return self.evaluate("friction", qd, threads=threads)
-
-    def nonlinear_effects(self, q, qd, *, threads=None):
-        """h(q, q̇) = C q̇ + g + friction."""
-        return self.evaluate("nonlinear_effects", q, qd, threads=threads)
-
-    def inverse_dynamics(self, q, qd, qdd, *, threads=None):
-        """τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction: (n,), or (N, n)."""
-        return self.evaluate("inverse_dynamics", q, qd, qdd, threads=threads)
-
-    def forward_dynamics(self, q, qd, tau, *, threads=None):
-        """q̈ = B(q)⁻¹ (τ − C q̇ − g − friction): (n,), or (N, n)."""
-        return self.evaluate("forward_dynamics", q, qd, tau, threads=threads)
-
-    def inertia_inverse(self, q, *, threads=None):
-        """B(q)⁻¹."""
-        return self.evaluate("inertia_inverse", q, threads=threads)
-
-    def forward_kinematics(self, q, *, threads=None):
-        """The end-effector pose, a 4×4 homogeneous transform: (4, 4), or (N, 4, 4)."""
-        return self.evaluate("forward_kinematics", q, threads=threads)
-
-    def jacobian(self, q, *, threads=None):
-        """The geometric Jacobian of the end effector (rows v then ω, world frame): (6, n)."""
-        return self.evaluate("jacobian", q, threads=threads)
-
-    def jacobian_dot_qdot(self, q, qd, *, threads=None):
-        """J̇(q, q̇) q̇: (6,), or (N, 6)."""
-        return self.evaluate("jacobian_dot_qdot", q, qd, threads=threads)
-
-    def kinetic_energy(self, q, qd, *, threads=None):
-        """T = ½ q̇ᵀ B q̇: a float, or (N,)."""
-        return self.evaluate("kinetic_energy", q, qd, threads=threads)
-
-    def potential_energy(self, q, *, threads=None):
-        """U(q): a float, or (N,)."""
-        return self.evaluate("potential_energy", q, threads=threads)
-
-    def inverse_dynamics_derivatives(self, q, qd, qdd, *, threads=None):
-        """(∂τ/∂q, ∂τ/∂q̇), each (n, n) or (N, n, n); ∂τ/∂q̈ is B."""
-        return self.evaluate("inverse_dynamics_derivatives", q, qd, qdd, threads=threads)
-
-    def forward_dynamics_derivatives(self, q, qd, tau, *, threads=None):
-        """(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹), each (n, n) or (N, n, n)."""
-        return self.evaluate("forward_dynamics_derivatives", q, qd, tau, threads=threads)
-
-    def gravity_jacobian(self, q, *, threads=None):
-        """∂g/∂q: (n, n), or (N, n, n)."""
-        return self.evaluate("gravity_jacobian", q, threads=threads)
-
-    def regressor(self, q, qd, qdd, *, threads=None):
-        """Y(q, q̇, q̈) with τ = Y π (columns in the order of ``pi_names``)."""
-        return self.evaluate("regressor", q, qd, qdd, threads=threads)
-
-    def base_regressor(self, q, qd, qdd, *, threads=None):
-        """Y_b(q, q̇, q̈) with τ = Y_b π_b (columns in the order of ``pib_names``)."""
-        return self.evaluate("base_regressor", q, qd, qdd, threads=threads)
-
-    def base_parameters(self, pi, *, threads=None):
-        """π_b = K π for standard parameters π (one vector, or N as rows)."""
-        return self.evaluate("base_parameters", pi, threads=threads)
+    # The model's functions (inertia, coriolis, gravity, friction, nonlinear_effects,
+    # inverse_dynamics, forward_dynamics, inertia_inverse, forward_kinematics, jacobian,
+    # jacobian_dot_qdot, kinetic_energy, potential_energy, inverse_dynamics_derivatives,
+    # forward_dynamics_derivatives, gravity_jacobian, regressor, base_regressor,
+    # base_parameters) are methods of the extension's class: one state or N states each.
 
     # --- equations ---
 
