@@ -19,12 +19,20 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 
 
 def best(f, repeat):
-    ts = []
+    """The best wall time of `repeat` runs."""
+    return best_cpu(f, repeat)[0]
+
+
+def best_cpu(f, repeat):
+    """The best wall time of `repeat` runs, and the process CPU time (all threads) of that
+    run: on a machine shared with other work, wall/CPU says whether the threads ran at
+    once."""
+    runs = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        c, t = time.process_time(), time.perf_counter()
         f()
-        ts.append(time.perf_counter() - t)
-    return min(ts)
+        runs.append((time.perf_counter() - t, time.process_time() - c))
+    return min(runs)
 
 
 def main():
@@ -37,7 +45,8 @@ def main():
     rng = np.random.default_rng(1)
     n, N = m.n, a.states
     q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, n)) for _ in range(3))
-    print(f"PUMA 560, {N} states, best of {a.repeat} ({os.cpu_count()} cores seen)")
+    print(f"PUMA 560, {N} states, best of {a.repeat} ({os.cpu_count()} cores seen, "
+          f"load average {os.getloadavg()[0]:.1f})")
     for name, args in [
         ("inverse_dynamics", (q, qd, qdd)),
         ("gravity", (q,)),
@@ -46,8 +55,9 @@ def main():
     ]:
         f = getattr(m, name)
         for th in (1, 2):
-            t = best(lambda: f(*args, threads=th), a.repeat)
-            print(f"  {name:18s} threads={th}: {t:.3f} s  ({t / N * 1e9:.0f} ns/state)")
+            t, cpu = best_cpu(lambda: f(*args, threads=th), a.repeat)
+            print(f"  {name:18s} threads={th}: {t:.3f} s wall, {cpu:.3f} s CPU "
+                  f"({t / N * 1e9:.0f} ns/state wall, {cpu / N * 1e9:.0f} CPU)")
     q1, qd1, qdd1 = q[0].copy(), qd[0].copy(), qdd[0].copy()
     calls = a.calls
     t = best(lambda: [m.inverse_dynamics(q1, qd1, qdd1) for _ in range(calls)], 3)

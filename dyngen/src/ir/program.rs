@@ -234,34 +234,48 @@ impl Program {
             *v = inputs[s as usize];
         }
         for (k, op) in self.ops.iter().enumerate() {
-            let v = |j: u32| vals[j as usize];
-            let x: [f64; L] = match *op {
+            // The operands precede the result: read them from `done`, write it in place.
+            let (done, rest) = vals.split_at_mut(first + k);
+            let x = &mut rest[0];
+            let v = |j: u32| &done[j as usize];
+            match *op {
                 Op::Add(a, b) => {
                     let (a, b) = (v(a), v(b));
-                    std::array::from_fn(|l| a[l] + b[l])
+                    for l in 0..L {
+                        x[l] = a[l] + b[l];
+                    }
                 }
                 Op::Sub(a, b) => {
                     let (a, b) = (v(a), v(b));
-                    std::array::from_fn(|l| a[l] - b[l])
+                    for l in 0..L {
+                        x[l] = a[l] - b[l];
+                    }
                 }
                 Op::Mul(a, b) => {
                     let (a, b) = (v(a), v(b));
-                    std::array::from_fn(|l| a[l] * b[l])
+                    for l in 0..L {
+                        x[l] = a[l] * b[l];
+                    }
                 }
                 Op::Neg(a) => {
                     let a = v(a);
-                    std::array::from_fn(|l| -a[l])
+                    for l in 0..L {
+                        x[l] = -a[l];
+                    }
                 }
                 Op::Div(a, b) => {
                     let (a, b) = (v(a), v(b));
-                    std::array::from_fn(|l| a[l] / b[l])
+                    for l in 0..L {
+                        x[l] = a[l] / b[l];
+                    }
                 }
                 Op::Sqrt(a) => {
                     let a = v(a);
-                    std::array::from_fn(|l| a[l].sqrt())
+                    for l in 0..L {
+                        x[l] = a[l].sqrt();
+                    }
                 }
-            };
-            vals[first + k] = x;
+            }
         }
         for (o, &k) in out.iter_mut().zip(&self.outs) {
             *o = vals[k as usize];
