@@ -1294,13 +1294,23 @@ impl Model {
         expand: bool,
         format: Format,
     ) -> PyResult<String> {
-        let parts = parts_of(only)?;
         let r = self.robot_keeping(symbolic)?;
-        r.fixed_base_only("printing the equations")
-            .map_err(py_err)?;
+        let parts = match only {
+            None if r.floating().is_some() => {
+                vec![Part::B, Part::C, Part::G, Part::Friction, Part::Tau]
+            }
+            only => parts_of(only)?,
+        };
         let mut notes = Vec::new();
         let out = py
             .allow_threads(|| -> Result<String, Error> {
+                if r.floating().is_some() {
+                    notes.push(format!(
+                        "`{}` has a floating base: printed as the computation of each part",
+                        r.name()
+                    ));
+                    return dyngen::print::render_floating(&r, &parts, format);
+                }
                 let b = match expand {
                     true => dyngen::model::inertia_matrix(&r),
                     false => match Printout::of(&r, &parts) {

@@ -462,3 +462,14 @@ def test_a_free_flyer_against_cli_eval(cli_json):
         m.jacobian(q[0])
     with pytest.raises(NotImplementedError, match="floating base"):
         m.pi
+
+
+def test_a_free_flyer_prints_as_the_cli(cli):
+    path = os.path.join(SHARED_URDF, "solo12.urdf")
+    if not os.path.exists(path):
+        pytest.skip("no ../shared/urdf")
+    m = dyngen.Model(path, floating=True)
+    code, out, err = cli("--floating", "print", path, "--only", "g,tau")
+    assert code == 0, err
+    with pytest.warns(UserWarning, match="floating base"):
+        assert m.text(only=["g", "tau"]) == out
