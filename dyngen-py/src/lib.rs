@@ -52,23 +52,21 @@ struct Model {
 }
 
 /// A Python number or string as the exact text the description's reader takes (a float's
-/// shortest round-trip decimal, which is read as that decimal's rational).
+/// shortest round-trip decimal, which is read as that decimal's rational; a string as it is).
 fn value_text(v: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
     if let Ok(s) = v.extract::<String>() {
         return Ok(s);
     }
-    if let Ok(b) = v.extract::<bool>() {
-        if v.is_instance_of::<pyo3::types::PyBool>() {
-            return Err(PyValueError::new_err(format!(
-                "{what}: expected a number or an expression, not the bool {b}"
-            )));
-        }
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected a number or an expression, not a bool"
+        )));
     }
     if let Ok(i) = v.extract::<i64>() {
         return Ok(i.to_string());
     }
     match v.extract::<f64>() {
-        Ok(x) if x.is_finite() => Ok(v.call_method0("__repr__")?.extract::<String>()?),
+        Ok(x) if x.is_finite() => Ok(format!("{x:?}")),
         Ok(x) => Err(PyValueError::new_err(format!(
             "{what}: {x} is not finite: give a finite number"
         ))),

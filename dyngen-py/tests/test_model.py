@@ -194,6 +194,10 @@ def test_attributes():
     assert "puma560" in repr(m)
     p = dyngen.Model(robot("planar2.yaml"), params={"m2": 1.5})
     assert p.params["m2"] == 1.5 and p.params["m1"] is None
+    # numpy scalars, exponents and exact expressions as values.
+    for value, want in [(np.float64(2.5), 2.5), (np.int64(3), 3.0), (1e-7, 1e-7),
+                        ("1/3", 1 / 3)]:
+        assert dyngen.Model(robot("puma560.yaml"), params={"g": value}).params["g"] == want
 
 
 def test_course_closed_forms_planar2():
