@@ -766,7 +766,7 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::Inertia, &[q.clone()], threads)
+        self.call(py, Func::Inertia, std::slice::from_ref(q), threads)
     }
 
     /// C(q, q̇) in Christoffel form: (n, n), or (N, n, n).
@@ -789,7 +789,7 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::Gravity, &[q.clone()], threads)
+        self.call(py, Func::Gravity, std::slice::from_ref(q), threads)
     }
 
     /// The friction torques F_v q̇ + F_s sgn(q̇).
@@ -800,7 +800,7 @@ impl Model {
         qd: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::Friction, &[qd.clone()], threads)
+        self.call(py, Func::Friction, std::slice::from_ref(qd), threads)
     }
 
     /// h(q, q̇) = C q̇ + g + friction.
@@ -864,7 +864,7 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::InertiaInverse, &[q.clone()], threads)
+        self.call(py, Func::InertiaInverse, std::slice::from_ref(q), threads)
     }
 
     /// The end-effector pose, a 4×4 homogeneous transform: (4, 4), or (N, 4, 4).
@@ -875,7 +875,12 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::ForwardKinematics, &[q.clone()], threads)
+        self.call(
+            py,
+            Func::ForwardKinematics,
+            std::slice::from_ref(q),
+            threads,
+        )
     }
 
     /// The geometric Jacobian of the end effector (rows v then ω, world frame): (6, n).
@@ -886,7 +891,7 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::Jacobian, &[q.clone()], threads)
+        self.call(py, Func::Jacobian, std::slice::from_ref(q), threads)
     }
 
     /// J̇(q, q̇) q̇: (6,), or (N, 6).
@@ -921,7 +926,7 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::PotentialEnergy, &[q.clone()], threads)
+        self.call(py, Func::PotentialEnergy, std::slice::from_ref(q), threads)
     }
 
     /// (∂τ/∂q, ∂τ/∂q̇), each (n, n) or (N, n, n); ∂τ/∂q̈ is B.
@@ -968,7 +973,7 @@ impl Model {
         q: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::GravityJacobian, &[q.clone()], threads)
+        self.call(py, Func::GravityJacobian, std::slice::from_ref(q), threads)
     }
 
     /// Y(q, q̇, q̈) with τ = Y π (columns in the order of ``pi_names``).
@@ -1015,7 +1020,7 @@ impl Model {
         pi: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
-        self.call(py, Func::BaseParameters, &[pi.clone()], threads)
+        self.call(py, Func::BaseParameters, std::slice::from_ref(pi), threads)
     }
 
     /// text(only=None, symbolic=False, expand=False)
