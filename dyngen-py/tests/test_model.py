@@ -477,3 +477,50 @@ def test_a_free_flyer_prints_as_the_cli(cli):
     assert code == 0, err
     with pytest.warns(UserWarning, match="floating base"):
         assert m.text(only=["g", "tau"]) == out
+
+
+TREE_URDF = """<?xml version="1.0"?>
+<robot name="fork">
+  <link name="base"><inertial><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="a1"><inertial><origin xyz="0.1 0 0"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial></link>
+  <link name="a2"><inertial><origin xyz="0.05 0.02 0"/><mass value="0.5"/><inertia ixx="0.004" ixy="0.001" ixz="0" iyy="0.005" iyz="0" izz="0.006"/></inertial></link>
+  <link name="b1"><inertial><origin xyz="0 0.1 0.03"/><mass value="0.8"/><inertia ixx="0.01" ixy="0" ixz="0.002" iyy="0.01" iyz="0" izz="0.02"/></inertial></link>
+  <joint name="ja1" type="revolute"><parent link="base"/><child link="a1"/><origin xyz="0.2 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="5"/></joint>
+  <joint name="ja2" type="revolute"><parent link="a1"/><child link="a2"/><origin xyz="0.3 0 0" rpy="1.5707963267948966 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="5"/></joint>
+  <joint name="jb1" type="prismatic"><parent link="base"/><child link="b1"/><origin xyz="-0.2 0 0.1" rpy="0 0.3 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="5"/></joint>
+</robot>
+"""
+
+
+@pytest.mark.parametrize("floating", [False, True], ids=["fixed", "floating"])
+def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
+    """A tree (two branches, a prismatic joint) written here, so that CI covers trees and
+    free-flyers without ../shared/urdf: fixed and on a free-flyer, against `dyngen eval`."""
+    path = tmp_path / "fork.urdf"
+    path.write_text(TREE_URDF)
+    m = dyngen.Model(path, floating=floating)
+    nq, nv = (10, 9) if floating else (3, 3)
+    assert (m.nq, m.nv) == (nq, nv)
+    rng = np.random.default_rng(8)
+    q = rng.uniform(-1, 1, (3, nq))
+    if floating:
+        q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
+    v, a, t = (rng.uniform(-1, 1, (3, nv)) for _ in range(3))
+    flag = ["--floating"] if floating else []
+    for k in range(3):
+        d = cli_json("eval", path, *flag, f"--q={csv(q[k])}", f"--qd={csv(v[k])}",
+                     f"--qdd={csv(a[k])}", f"--tau={csv(t[k])}", "--derivatives", "--friction")
+        assert d["joints"] == m.joints
+        close(m.inverse_dynamics(q[k], v[k], a[k]), d["tau"])
+        close(m.inertia(q[k]), d["B"])
+        close(m.coriolis(q[k], v[k]), d["C"])
+        close(m.gravity(q[k]), d["g"])
+        close(m.forward_dynamics(q[k], v[k], t[k]), d["qdd"], rtol=1e-8)
+        dq, dv = m.inverse_dynamics_derivatives(q[k], v[k], a[k])
+        close(dq, d["dtau_dq"])
+        close(dv, d["dtau_dqd"])
+        fq, fv, _ = m.forward_dynamics_derivatives(q[k], v[k], t[k])
+        close(fq, d["dqdd_dq"], rtol=1e-8)
+        close(fv, d["dqdd_dqd"], rtol=1e-8)
+    many = m.forward_dynamics(q, v, t)
+    np.testing.assert_array_equal(many[2], m.forward_dynamics(q[2], v[2], t[2]))
