@@ -43,6 +43,11 @@ struct Model {
     /// π and π_b (a fixed base).
     pi: Option<Compiled>,
     pib: Option<Compiled>,
+    /// The named frames (`frames=`): their placements, Jacobians and drifts, and their names.
+    frames: Option<(Compiled, Vec<String>)>,
+    /// The centre of mass, its Jacobian, the centroidal momentum matrix and its drift (when
+    /// every symbol has a value).
+    centroidal: Option<Compiled>,
     /// The number of base parameters.
     pb: usize,
     /// Free symbols: `Params` fields that evaluation would need values of.
@@ -85,10 +90,14 @@ fn load_config(
     gravity: Option<&Bound<'_, PyAny>>,
     params: Option<&Bound<'_, PyDict>>,
     floating: bool,
+    frames: Option<Vec<String>>,
 ) -> PyResult<Config> {
     let mut c = Config::new();
     c.face(dyngen::Face::Python);
     c.floating(floating);
+    for f in frames.unwrap_or_default() {
+        c.frame(f);
+    }
     if let Some(t) = tip {
         c.tip(t);
     }
@@ -178,6 +187,24 @@ struct Built {
     programs: HashMap<Func, Compiled>,
     pi: Option<Compiled>,
     pib: Option<Compiled>,
+    frames: Option<(Compiled, Vec<String>)>,
+    centroidal: Option<Compiled>,
+}
+
+/// The named frames' and the centroidal graphs of `robot`, compiled (`None` for the frames
+/// when none is named).
+type Extras = (Option<(Compiled, Vec<String>)>, Option<Compiled>);
+
+fn extras(robot: &Robot, leaves: &dyngen::lower::Leaves, layout: &Layout) -> Result<Extras, Error> {
+    let frames = if robot.frames().is_empty() {
+        None
+    } else {
+        let (g, outs) = dyngen::lower::named_frames::named_frames(leaves, robot)?;
+        let names = robot.frames().iter().map(|f| f.name.clone()).collect();
+        Some((Compiled::new(layout, &g, &outs)?, names))
+    };
+    let (g, outs) = dyngen::lower::named_frames::centroidal(leaves, robot)?;
+    Ok((frames, Some(Compiled::new(layout, &g, &outs)?)))
 }
 
 /// A fixed-base robot: every function the code generator emits, compiled.
@@ -200,12 +227,23 @@ fn build_fixed(robot: &Robot) -> Result<Built, Error> {
     }
     let pi = Compiled::new(&layout, &lowered.pi.graph, &lowered.pi.outputs)?;
     let pib = Compiled::new(&layout, &lowered.pib.graph, &lowered.pib.outputs)?;
+    // Frames and centroidal quantities need every symbol's value.
+    let (frames, centroidal) = match robot.param_values(&[]).and_then(|values| {
+        let leaves = dyngen::lower::Leaves::new(robot, &values, &[])?;
+        extras(robot, &leaves, &layout)
+    }) {
+        Ok(x) => x,
+        Err(_) if !lowered.params.is_empty() => (None, None),
+        Err(e) => return Err(e),
+    };
     Ok(Built {
         lowered: Some(lowered),
         layout,
         programs,
         pi: Some(pi),
         pib: Some(pib),
+        frames,
+        centroidal,
     })
 }
 
@@ -254,12 +292,15 @@ fn build_floating(robot: &Robot) -> Result<Built, Error> {
     for (f, (g, outs)) in graphs {
         programs.insert(f, Compiled::new(&layout, &g, &outs)?);
     }
+    let (frames, centroidal) = extras(robot, &leaves, &layout)?;
     Ok(Built {
         lowered: None,
         layout,
         programs,
         pi: None,
         pib: None,
+        frames,
+        centroidal,
     })
 }
 
@@ -269,7 +310,7 @@ impl Model {
         PyNotImplementedError::new_err(format!(
             "`{what}` is not available for a floating base in the Python package (it has \
              inverse_dynamics, inertia, coriolis, gravity, nonlinear_effects, \
-             forward_dynamics, inertia_inverse and the derivatives)"
+             forward_dynamics, inertia_inverse, the derivatives, frames and centroidal)"
         ))
     }
 
@@ -322,12 +363,27 @@ impl Model {
                 ))
             }
         })?;
+        let (out, count, batched) = self.run(py, c, func.name(), func.args(), args, threads)?;
+        shaped(py, &self.layout, self.pb, func, out, count, batched)
+    }
+
+    /// The compiled `c` (called `name`, taking `kinds`) at the states of `args`: the outputs
+    /// of each state one after the other, the number of states, and whether they were given
+    /// as a batch (2-D arrays).
+    fn run(
+        &self,
+        py: Python<'_>,
+        c: &Compiled,
+        name: &str,
+        kinds: &[Arg],
+        args: &[Bound<'_, PyAny>],
+        threads: Option<usize>,
+    ) -> PyResult<(Vec<f64>, usize, bool)> {
         let l = &self.layout;
-        let kinds = func.args();
         if kinds.len() != args.len() {
             return Err(PyValueError::new_err(format!(
                 "`{}` takes {} arguments ({}), got {}",
-                func.name(),
+                name,
                 kinds.len(),
                 kinds
                     .iter()
@@ -449,8 +505,58 @@ impl Model {
             })
         })?;
         debug_assert_eq!(out.len(), count * nout);
-        shaped(py, l, self.pb, func, out, count, batched)
+        Ok((out, count, batched))
     }
+
+    /// `qd`, or zeros shaped as `q` (one state or a batch) for a function of q and q̇.
+    fn velocity_or_zeros<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if let Some(v) = qd {
+            return Ok(v.clone());
+        }
+        let shape = Held::of(q)?.shape();
+        let nv = self.layout.nv;
+        let zeros = match shape.as_slice() {
+            [s, _] => ArrayD::<f64>::zeros(IxDyn(&[*s, nv])),
+            _ => ArrayD::<f64>::zeros(IxDyn(&[nv])),
+        };
+        Ok(zeros.into_pyarray(py).into_any())
+    }
+}
+
+/// Splits each state's outputs `out` (`per` values a state) into the named numpy arrays of
+/// `parts` (`(name, shape of one state)`, in output order).
+fn split_parts<'py>(
+    py: Python<'py>,
+    out: &[f64],
+    count: usize,
+    batched: bool,
+    parts: &[(String, Vec<usize>)],
+) -> PyResult<Bound<'py, PyDict>> {
+    let per: usize = parts.iter().map(|(_, s)| s.iter().product::<usize>()).sum();
+    let d = PyDict::new(py);
+    let mut at = 0;
+    for (name, one) in parts {
+        let len: usize = one.iter().product();
+        let mut v = Vec::with_capacity(count * len);
+        for k in 0..count {
+            v.extend_from_slice(&out[k * per + at..k * per + at + len]);
+        }
+        let mut shape = Vec::new();
+        if batched {
+            shape.push(count);
+        }
+        shape.extend(one);
+        let a = ArrayD::from_shape_vec(IxDyn(&shape), v)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        d.set_item(name, a.into_pyarray(py))?;
+        at += len;
+    }
+    Ok(d)
 }
 
 /// An argument's values: a small float64 array copied (without numpy's borrow tracking, which
@@ -562,7 +668,7 @@ impl Model {
     #[new]
     // (One argument per keyword of the Python signature.)
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None, floating=false))]
+    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None, floating=false, frames=None))]
     fn new(
         py: Python<'_>,
         path: PathBuf,
@@ -572,8 +678,9 @@ impl Model {
         gravity: Option<&Bound<'_, PyAny>>,
         params: Option<&Bound<'_, PyDict>>,
         floating: bool,
+        frames: Option<Vec<String>>,
     ) -> PyResult<Model> {
-        let config = load_config(tip, root, lock, gravity, params, floating)?;
+        let config = load_config(tip, root, lock, gravity, params, floating, frames)?;
         let p = path.clone();
         let c = config.clone();
         let (robot, built) = py
@@ -592,6 +699,8 @@ impl Model {
             programs,
             pi,
             pib,
+            frames,
+            centroidal,
         } = built;
         let mut warnings: Vec<String> = robot.warnings().to_vec();
         warnings.extend(dyngen::print::unchecked_conditions(&robot));
@@ -615,6 +724,8 @@ impl Model {
             programs,
             pi,
             pib,
+            frames,
+            centroidal,
             pb,
             free,
             params,
@@ -1021,6 +1132,107 @@ impl Model {
         threads: Option<usize>,
     ) -> PyResult<PyObject> {
         self.call(py, Func::BaseParameters, std::slice::from_ref(pi), threads)
+    }
+
+    /// frames(q, qd=None, *, threads=None)
+    ///
+    /// The frames named with `Model(..., frames=["LINK", …])` (URDF links), as `dyngen eval
+    /// --frames`: `{name: {"pose": (4, 4), "J": (6, nv), "Jdot_qd": (6,)}}` (N in front for N
+    /// states): the placement in the world, the geometric Jacobian (rows v then ω, world axes,
+    /// at the frame's origin) and J̇ q̇; `qd` zero when not given.
+    #[pyo3(signature = (q, qd=None, *, threads=None))]
+    fn frames<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (c, names) = self.frames.as_ref().ok_or_else(|| {
+            PyValueError::new_err(
+                "no frames are named: give them at loading, `dyngen.Model(path, \
+                 frames=[\"LINK\", …])`",
+            )
+        })?;
+        let qd = self.velocity_or_zeros(py, q, qd)?;
+        let (out, count, batched) = self.run(
+            py,
+            c,
+            "frames",
+            &[Arg::Q, Arg::Qd],
+            &[q.clone(), qd],
+            threads,
+        )?;
+        let nv = self.layout.nv;
+        let per = dyngen::lower::named_frames::per_frame(nv);
+        let total = per * names.len();
+        let d = PyDict::new(py);
+        for (f, name) in names.iter().enumerate() {
+            let (mut pose, mut jac, mut drift) = (Vec::new(), Vec::new(), Vec::new());
+            for k in 0..count {
+                let o = &out[k * total + f * per..k * total + (f + 1) * per];
+                let (p, rot) = (&o[..3], &o[3..12]);
+                for i in 0..3 {
+                    pose.extend_from_slice(&rot[3 * i..3 * i + 3]);
+                    pose.push(p[i]);
+                }
+                pose.extend_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+                jac.extend_from_slice(&o[12..12 + 6 * nv]);
+                drift.extend_from_slice(&o[12 + 6 * nv..]);
+            }
+            let parts = [
+                ("pose", vec![4, 4], pose),
+                ("J", vec![6, nv], jac),
+                ("Jdot_qd", vec![6], drift),
+            ];
+            let e = PyDict::new(py);
+            for (key, one, v) in parts {
+                let mut shape = if batched { vec![count] } else { Vec::new() };
+                shape.extend(one);
+                let a = ArrayD::from_shape_vec(IxDyn(&shape), v)
+                    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+                e.set_item(key, a.into_pyarray(py))?;
+            }
+            d.set_item(name, e)?;
+        }
+        Ok(d)
+    }
+
+    /// centroidal(q, qd=None, *, threads=None)
+    ///
+    /// The centre of mass and the centroidal quantities, as `dyngen eval` prints them: `{"com":
+    /// (3,), "Jcom": (3, nv), "Ag": (6, nv), "dAg_v": (6,)}` (N in front for N states): the
+    /// centre of mass in the world, its Jacobian, the centroidal momentum matrix A_G and
+    /// Ȧ_G q̇; `qd` zero when not given.
+    #[pyo3(signature = (q, qd=None, *, threads=None))]
+    fn centroidal<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.check_bound()?;
+        let c = self.centroidal.as_ref().ok_or_else(|| {
+            PyValueError::new_err("the centroidal quantities need a value for every symbol")
+        })?;
+        let qd = self.velocity_or_zeros(py, q, qd)?;
+        let (out, count, batched) = self.run(
+            py,
+            c,
+            "centroidal",
+            &[Arg::Q, Arg::Qd],
+            &[q.clone(), qd],
+            threads,
+        )?;
+        let nv = self.layout.nv;
+        let parts = [
+            ("com".to_string(), vec![3]),
+            ("Jcom".to_string(), vec![3, nv]),
+            ("Ag".to_string(), vec![6, nv]),
+            ("dAg_v".to_string(), vec![6]),
+        ];
+        split_parts(py, &out, count, batched, &parts)
     }
 
     /// text(only=None, symbolic=False, expand=False)

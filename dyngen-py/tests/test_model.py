@@ -498,7 +498,7 @@ def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
     free-flyers without ../shared/urdf: fixed and on a free-flyer, against `dyngen eval`."""
     path = tmp_path / "fork.urdf"
     path.write_text(TREE_URDF)
-    m = dyngen.Model(path, floating=floating)
+    m = dyngen.Model(path, floating=floating, frames=["a2", "b1"])
     nq, nv = (10, 9) if floating else (3, 3)
     assert (m.nq, m.nv) == (nq, nv)
     rng = np.random.default_rng(8)
@@ -506,7 +506,7 @@ def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
     if floating:
         q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
     v, a, t = (rng.uniform(-1, 1, (3, nv)) for _ in range(3))
-    flag = ["--floating"] if floating else []
+    flag = (["--floating"] if floating else []) + ["--frames", "a2,b1"]
     for k in range(3):
         d = cli_json("eval", path, *flag, f"--q={csv(q[k])}", f"--qd={csv(v[k])}",
                      f"--qdd={csv(a[k])}", f"--tau={csv(t[k])}", "--derivatives", "--friction")
@@ -522,5 +522,17 @@ def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
         fq, fv, _ = m.forward_dynamics_derivatives(q[k], v[k], t[k])
         close(fq, d["dqdd_dq"], rtol=1e-8)
         close(fv, d["dqdd_dqd"], rtol=1e-8)
+        fr = m.frames(q[k], v[k])
+        for name in ("a2", "b1"):
+            for key in ("pose", "J", "Jdot_qd"):
+                close(fr[name][key], d["frames"][name][key])
+        ce = m.centroidal(q[k], v[k])
+        for key in ("com", "Jcom", "Ag", "dAg_v"):
+            close(ce[key], d[key])
+    # Batched frames and centroidal quantities, as one state; qd left out is zero.
+    fb, cb = m.frames(q, v), m.centroidal(q)
+    assert fb["b1"]["J"].shape == (3, 6, nv) and cb["Ag"].shape == (3, 6, nv)
+    np.testing.assert_array_equal(fb["b1"]["pose"][1], m.frames(q[1], v[1])["b1"]["pose"])
+    np.testing.assert_array_equal(cb["dAg_v"], 0 * cb["dAg_v"])
     many = m.forward_dynamics(q, v, t)
     np.testing.assert_array_equal(many[2], m.forward_dynamics(q[2], v[2], t[2]))

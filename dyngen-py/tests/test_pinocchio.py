@@ -114,7 +114,8 @@ def test_free_flyer_against_pinocchio(capsys):
     path = os.path.join(SHARED_URDF, "solo12.urdf")
     if not os.path.exists(path):
         pytest.skip(f"{path} absent")
-    m = dyngen.Model(path, floating=True)
+    feet = ["FL_FOOT", "HR_FOOT"]
+    m = dyngen.Model(path, floating=True, frames=feet)
     pm = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
     d = pm.createData()
     assert (pm.nq, pm.nv) == (m.nq, m.nv)
@@ -131,6 +132,7 @@ def test_free_flyer_against_pinocchio(capsys):
     fd = m.forward_dynamics(q, v, t)
     dq, dv = m.inverse_dynamics_derivatives(q, v, a)
     fq, fvd, minv = m.forward_dynamics_derivatives(q, v, t)
+    fr, ce = m.frames(q, v), m.centroidal(q, v)
     errs = {}
     for k in range(N):
         worst = lambda key, x, y: errs.__setitem__(key, max(errs.get(key, 0.0), rel(x, y)))
@@ -147,6 +149,22 @@ def test_free_flyer_against_pinocchio(capsys):
         worst("dqdd_dq", fq[k], d.ddq_dq)
         worst("dqdd_dqd", fvd[k], d.ddq_dv)
         worst("Minv", minv[k], np.triu(d.Minv) + np.triu(d.Minv, 1).T)
+        pin.forwardKinematics(pm, d, q[k], v[k], 0 * v[k])
+        pin.updateFramePlacements(pm, d)
+        for f in feet:
+            fid = pm.getFrameId(f)
+            worst("frame pose", fr[f]["pose"][k], d.oMf[fid].homogeneous)
+            J = pin.computeFrameJacobian(pm, d, q[k], fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            worst("frame J", fr[f]["J"][k], J)
+            pin.forwardKinematics(pm, d, q[k], v[k], 0 * v[k])
+            acc = pin.getFrameClassicalAcceleration(pm, d, fid,
+                                                    pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            worst("frame Jdot v", fr[f]["Jdot_qd"][k], acc.vector)
+        worst("com", ce["com"][k], pin.centerOfMass(pm, d, q[k]))
+        worst("Jcom", ce["Jcom"][k], pin.jacobianCenterOfMass(pm, d, q[k]))
+        worst("Ag", ce["Ag"][k], pin.computeCentroidalMap(pm, d, q[k]))
+        dAg = pin.computeCentroidalMapTimeVariation(pm, d, q[k], v[k])
+        worst("dAg v", ce["dAg_v"][k], dAg @ v[k])
     with capsys.disabled():
         print(f"\nsolo12.urdf (free-flyer): largest relative error over {N} states: "
               + ", ".join(f"{k} {v:.1e}" for k, v in errs.items()))
