@@ -48,6 +48,8 @@ struct Model {
     /// The centre of mass, its Jacobian, the centroidal momentum matrix and its drift (when
     /// every symbol has a value).
     centroidal: Option<Compiled>,
+    /// The contact dynamics (`contacts=`) and the contacts' names.
+    contacts: Option<(Compiled, Vec<String>)>,
     /// The number of base parameters.
     pb: usize,
     /// Free symbols: `Params` fields that evaluation would need values of.
@@ -83,6 +85,7 @@ fn value_text(v: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
 }
 
 /// The load settings of `Model(...)` as a `Config`.
+#[allow(clippy::too_many_arguments)] // (one per keyword of the Python signature)
 fn load_config(
     tip: Option<String>,
     root: Option<String>,
@@ -91,12 +94,16 @@ fn load_config(
     params: Option<&Bound<'_, PyDict>>,
     floating: bool,
     frames: Option<Vec<String>>,
+    contacts: Option<Vec<String>>,
 ) -> PyResult<Config> {
     let mut c = Config::new();
     c.face(dyngen::Face::Python);
     c.floating(floating);
     for f in frames.unwrap_or_default() {
         c.frame(f);
+    }
+    for f in contacts.unwrap_or_default() {
+        c.contact(f);
     }
     if let Some(t) = tip {
         c.tip(t);
@@ -187,24 +194,54 @@ struct Built {
     programs: HashMap<Func, Compiled>,
     pi: Option<Compiled>,
     pib: Option<Compiled>,
-    frames: Option<(Compiled, Vec<String>)>,
-    centroidal: Option<Compiled>,
+    extras: Extras,
 }
 
-/// The named frames' and the centroidal graphs of `robot`, compiled (`None` for the frames
-/// when none is named).
-type Extras = (Option<(Compiled, Vec<String>)>, Option<Compiled>);
+/// The named frames', the centroidal and the contact dynamics' graphs of `robot`, compiled
+/// (`None` for the frames and the contacts when none is named).
+struct Extras {
+    frames: Option<(Compiled, Vec<String>)>,
+    centroidal: Option<Compiled>,
+    contacts: Option<(Compiled, Vec<String>)>,
+}
 
-fn extras(robot: &Robot, leaves: &dyngen::lower::Leaves, layout: &Layout) -> Result<Extras, Error> {
-    let frames = if robot.frames().is_empty() {
-        None
-    } else {
-        let (g, outs) = dyngen::lower::named_frames::named_frames(leaves, robot)?;
+/// The extras of `robot` (whose model is `fm`, built when `None` and needed).
+fn extras(
+    robot: &Robot,
+    leaves: &dyngen::lower::Leaves,
+    layout: &Layout,
+    fm: Option<&dyngen::lower::floating::FloatingModel>,
+) -> Result<Extras, Error> {
+    let mut frames = None;
+    let mut contacts = None;
+    if !robot.frames().is_empty() {
+        let fr = dyngen::lower::named_frames::named_frames(leaves, robot)?;
         let names = robot.frames().iter().map(|f| f.name.clone()).collect();
-        Some((Compiled::new(layout, &g, &outs)?, names))
-    };
+        if !robot.contacts().is_empty() {
+            let built;
+            let fm = match fm {
+                Some(fm) => fm,
+                None => {
+                    built = dyngen::lower::floating::FloatingModel::new(leaves, robot)?;
+                    &built
+                }
+            };
+            let (g, outs) = dyngen::lower::contacts::contact_dynamics(robot, fm, &fr);
+            let names = robot
+                .contacts()
+                .iter()
+                .map(|&c| robot.frames()[c].name.clone())
+                .collect();
+            contacts = Some((Compiled::new(layout, &g, &outs)?, names));
+        }
+        frames = Some((Compiled::new(layout, &fr.0, &fr.1)?, names));
+    }
     let (g, outs) = dyngen::lower::named_frames::centroidal(leaves, robot)?;
-    Ok((frames, Some(Compiled::new(layout, &g, &outs)?)))
+    Ok(Extras {
+        frames,
+        centroidal: Some(Compiled::new(layout, &g, &outs)?),
+        contacts,
+    })
 }
 
 /// A fixed-base robot: every function the code generator emits, compiled.
@@ -228,12 +265,16 @@ fn build_fixed(robot: &Robot) -> Result<Built, Error> {
     let pi = Compiled::new(&layout, &lowered.pi.graph, &lowered.pi.outputs)?;
     let pib = Compiled::new(&layout, &lowered.pib.graph, &lowered.pib.outputs)?;
     // Frames and centroidal quantities need every symbol's value.
-    let (frames, centroidal) = match robot.param_values(&[]).and_then(|values| {
+    let extras = match robot.param_values(&[]).and_then(|values| {
         let leaves = dyngen::lower::Leaves::new(robot, &values, &[])?;
-        extras(robot, &leaves, &layout)
+        extras(robot, &leaves, &layout, None)
     }) {
         Ok(x) => x,
-        Err(_) if !lowered.params.is_empty() => (None, None),
+        Err(_) if !lowered.params.is_empty() => Extras {
+            frames: None,
+            centroidal: None,
+            contacts: None,
+        },
         Err(e) => return Err(e),
     };
     Ok(Built {
@@ -242,8 +283,7 @@ fn build_fixed(robot: &Robot) -> Result<Built, Error> {
         programs,
         pi: Some(pi),
         pib: Some(pib),
-        frames,
-        centroidal,
+        extras,
     })
 }
 
@@ -292,15 +332,14 @@ fn build_floating(robot: &Robot) -> Result<Built, Error> {
     for (f, (g, outs)) in graphs {
         programs.insert(f, Compiled::new(&layout, &g, &outs)?);
     }
-    let (frames, centroidal) = extras(robot, &leaves, &layout)?;
+    let extras = extras(robot, &leaves, &layout, Some(&fm))?;
     Ok(Built {
         lowered: None,
         layout,
         programs,
         pi: None,
         pib: None,
-        frames,
-        centroidal,
+        extras,
     })
 }
 
@@ -668,7 +707,7 @@ impl Model {
     #[new]
     // (One argument per keyword of the Python signature.)
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None, floating=false, frames=None))]
+    #[pyo3(signature = (path, *, tip=None, root=None, lock=None, gravity=None, params=None, floating=false, frames=None, contacts=None))]
     fn new(
         py: Python<'_>,
         path: PathBuf,
@@ -679,8 +718,9 @@ impl Model {
         params: Option<&Bound<'_, PyDict>>,
         floating: bool,
         frames: Option<Vec<String>>,
+        contacts: Option<Vec<String>>,
     ) -> PyResult<Model> {
-        let config = load_config(tip, root, lock, gravity, params, floating, frames)?;
+        let config = load_config(tip, root, lock, gravity, params, floating, frames, contacts)?;
         let p = path.clone();
         let c = config.clone();
         let (robot, built) = py
@@ -699,8 +739,7 @@ impl Model {
             programs,
             pi,
             pib,
-            frames,
-            centroidal,
+            extras,
         } = built;
         let mut warnings: Vec<String> = robot.warnings().to_vec();
         warnings.extend(dyngen::print::unchecked_conditions(&robot));
@@ -724,8 +763,9 @@ impl Model {
             programs,
             pi,
             pib,
-            frames,
-            centroidal,
+            frames: extras.frames,
+            centroidal: extras.centroidal,
+            contacts: extras.contacts,
             pb,
             free,
             params,
@@ -1195,6 +1235,52 @@ impl Model {
             }
             d.set_item(name, e)?;
         }
+        Ok(d)
+    }
+
+    /// contact_dynamics(q, qd, tau, *, threads=None)
+    ///
+    /// The dynamics with the point contacts of `Model(..., contacts=["LINK", …])` held (each
+    /// contact's acceleration zero), as `dyngen eval --contacts`: `{"qdd": (nv,), "forces":
+    /// {name: (3,)}}` (N in front for N states), the forces on the robot in world axes.
+    #[pyo3(signature = (q, qd, tau, *, threads=None))]
+    fn contact_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.check_bound()?;
+        let (c, names) = self.contacts.as_ref().ok_or_else(|| {
+            PyValueError::new_err(
+                "no contacts are named: give them at loading, `dyngen.Model(path, \
+                 contacts=[\"LINK\", …])`",
+            )
+        })?;
+        let args = [q.clone(), qd.clone(), tau.clone()];
+        let (out, count, batched) = self.run(
+            py,
+            c,
+            "contact_dynamics",
+            &[Arg::Q, Arg::Qd, Arg::Tau],
+            &args,
+            threads,
+        )?;
+        let mut parts = vec![("qdd".to_string(), vec![self.layout.nv])];
+        // (Keys no link name can take.)
+        parts.extend(names.iter().map(|n| (format!("force {n}"), vec![3])));
+        let all = split_parts(py, &out, count, batched, &parts)?;
+        let d = PyDict::new(py);
+        let forces = PyDict::new(py);
+        for n in names {
+            if let Some(f) = all.get_item(format!("force {n}"))? {
+                forces.set_item(n, f)?;
+            }
+        }
+        d.set_item("qdd", all.get_item("qdd")?)?;
+        d.set_item("forces", forces)?;
         Ok(d)
     }
 

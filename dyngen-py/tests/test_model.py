@@ -498,7 +498,9 @@ def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
     free-flyers without ../shared/urdf: fixed and on a free-flyer, against `dyngen eval`."""
     path = tmp_path / "fork.urdf"
     path.write_text(TREE_URDF)
-    m = dyngen.Model(path, floating=floating, frames=["a2", "b1"])
+    # (A point contact on the fixed tree's two-joint branch would be over-constrained.)
+    contacts = ["a2"] if floating else []
+    m = dyngen.Model(path, floating=floating, frames=["a2", "b1"], contacts=contacts)
     nq, nv = (10, 9) if floating else (3, 3)
     assert (m.nq, m.nv) == (nq, nv)
     rng = np.random.default_rng(8)
@@ -506,7 +508,8 @@ def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
     if floating:
         q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
     v, a, t = (rng.uniform(-1, 1, (3, nv)) for _ in range(3))
-    flag = (["--floating"] if floating else []) + ["--frames", "a2,b1"]
+    flag = ["--floating", "--contacts", "a2"] if floating else []
+    flag += ["--frames", "a2,b1"]
     for k in range(3):
         d = cli_json("eval", path, *flag, f"--q={csv(q[k])}", f"--qd={csv(v[k])}",
                      f"--qdd={csv(a[k])}", f"--tau={csv(t[k])}", "--derivatives", "--friction")
@@ -529,10 +532,22 @@ def test_a_small_tree_against_cli_eval(cli_json, tmp_path, floating):
         ce = m.centroidal(q[k], v[k])
         for key in ("com", "Jcom", "Ag", "dAg_v"):
             close(ce[key], d[key])
+        if floating:
+            cd = m.contact_dynamics(q[k], v[k], t[k])
+            close(cd["qdd"], d["contacts"]["qdd"], rtol=1e-8)
+            close(cd["forces"]["a2"], d["contacts"]["forces"]["a2"], rtol=1e-8)
     # Batched frames and centroidal quantities, as one state; qd left out is zero.
     fb, cb = m.frames(q, v), m.centroidal(q)
     assert fb["b1"]["J"].shape == (3, 6, nv) and cb["Ag"].shape == (3, 6, nv)
     np.testing.assert_array_equal(fb["b1"]["pose"][1], m.frames(q[1], v[1])["b1"]["pose"])
     np.testing.assert_array_equal(cb["dAg_v"], 0 * cb["dAg_v"])
+    if floating:
+        cds = m.contact_dynamics(q, v, t)
+        assert cds["qdd"].shape == (3, nv) and cds["forces"]["a2"].shape == (3, 3)
+        np.testing.assert_array_equal(cds["forces"]["a2"][2],
+                                      m.contact_dynamics(q[2], v[2], t[2])["forces"]["a2"])
+    else:
+        with pytest.raises(ValueError, match="no contacts are named"):
+            m.contact_dynamics(q, v, t)
     many = m.forward_dynamics(q, v, t)
     np.testing.assert_array_equal(many[2], m.forward_dynamics(q[2], v[2], t[2]))
