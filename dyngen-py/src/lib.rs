@@ -619,10 +619,9 @@ impl<'py> Held<'py> {
             }
         }
         let arr: PyArrayLikeDyn<'py, f64, AllowTypeChange> = x.extract()?;
-        let copy = if arr.is_c_contiguous() {
-            None
-        } else {
-            Some(arr.as_array().iter().copied().collect())
+        let copy = match arr.as_slice() {
+            Ok(_) if arr.is_c_contiguous() => None,
+            _ => Some(arr.as_array().iter().copied().collect()),
         };
         Ok(Held::Numpy(arr, copy))
     }
@@ -638,7 +637,8 @@ impl<'py> Held<'py> {
         match self {
             Held::Copied(v, _) => v,
             Held::Numpy(_, Some(v)) => v,
-            Held::Numpy(a, None) => a.as_slice().unwrap_or(&[]),
+            // (`of` checked that the slice exists.)
+            Held::Numpy(a, None) => a.as_slice().unwrap_or_default(),
         }
     }
 }
