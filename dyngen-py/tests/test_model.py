@@ -72,6 +72,11 @@ def test_every_function_against_cli_eval(cli_json, name, settings, flags):
         close(fq, d["dqdd_dq"], rtol=1e-8)
         close(fqd, d["dqdd_dqd"], rtol=1e-8)
         close(fb, np.linalg.inv(d["B"]), rtol=1e-8)
+        if k == 0:
+            # Friction: the CLI's τ with `--friction` less its τ without.
+            d0 = cli_json(*flags[0], "eval", robot(name), f"--q={csv(q[k])}",
+                          f"--qd={csv(qd[k])}", f"--qdd={csv(qdd[k])}", *flags[1])
+            close(m.friction(qd[k]), np.subtract(d["tau"], d0["tau"]), rtol=1e-9)
 
 
 @pytest.mark.parametrize("name,settings,flags", ROBOTS, ids=[r[0] for r in ROBOTS])
