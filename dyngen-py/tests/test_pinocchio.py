@@ -115,7 +115,7 @@ def test_free_flyer_against_pinocchio(capsys):
     if not os.path.exists(path):
         pytest.skip(f"{path} absent")
     feet = ["FL_FOOT", "HR_FOOT"]
-    m = dyngen.Model(path, floating=True, frames=feet)
+    m = dyngen.Model(path, floating=True, frames=feet, contacts=feet)
     pm = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
     d = pm.createData()
     assert (pm.nq, pm.nv) == (m.nq, m.nv)
@@ -132,7 +132,7 @@ def test_free_flyer_against_pinocchio(capsys):
     fd = m.forward_dynamics(q, v, t)
     dq, dv = m.inverse_dynamics_derivatives(q, v, a)
     fq, fvd, minv = m.forward_dynamics_derivatives(q, v, t)
-    fr, ce = m.frames(q, v), m.centroidal(q, v)
+    fr, ce, cd = m.frames(q, v), m.centroidal(q, v), m.contact_dynamics(q, v, t)
     errs = {}
     for k in range(N):
         worst = lambda key, x, y: errs.__setitem__(key, max(errs.get(key, 0.0), rel(x, y)))
@@ -165,6 +165,25 @@ def test_free_flyer_against_pinocchio(capsys):
         worst("Ag", ce["Ag"][k], pin.computeCentroidalMap(pm, d, q[k]))
         dAg = pin.computeCentroidalMapTimeVariation(pm, d, q[k], v[k])
         worst("dAg v", ce["dAg_v"][k], dAg @ v[k])
+        # The contact dynamics from Pinocchio's B, h and the feet's J, J̇v (linear parts):
+        # B q̈ + h = τ + Jᵀ λ, J q̈ + J̇v = 0.
+        Bk = pin.crba(pm, d, q[k])
+        Bk = np.triu(Bk) + np.triu(Bk, 1).T
+        h = pin.nonLinearEffects(pm, d, q[k], v[k])
+        pin.forwardKinematics(pm, d, q[k], v[k], 0 * v[k])
+        pin.updateFramePlacements(pm, d)
+        Jc = np.vstack([pin.computeFrameJacobian(pm, d, q[k], pm.getFrameId(f),
+                                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
+                        for f in feet])
+        pin.forwardKinematics(pm, d, q[k], v[k], 0 * v[k])
+        gamma = np.concatenate([pin.getFrameClassicalAcceleration(
+            pm, d, pm.getFrameId(f), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear
+            for f in feet])
+        nc = Jc.shape[0]
+        K = np.block([[Bk, -Jc.T], [Jc, np.zeros((nc, nc))]])
+        sol = np.linalg.solve(K, np.concatenate([t[k] - h, -gamma]))
+        worst("contact qdd", cd["qdd"][k], sol[:m.nv])
+        worst("contact forces", np.concatenate([cd["forces"][f][k] for f in feet]), sol[m.nv:])
     with capsys.disabled():
         print(f"\nsolo12.urdf (free-flyer): largest relative error over {N} states: "
               + ", ".join(f"{k} {v:.1e}" for k, v in errs.items()))
