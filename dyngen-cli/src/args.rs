@@ -91,6 +91,7 @@ pub struct GenerateArgs {
     pub module: Option<String>,
     pub runtime: bool,
     pub fma: bool,
+    pub lang: dyngen::codegen::Lang,
 }
 
 /// The arguments of `dyngen simulate`.
@@ -172,6 +173,7 @@ impl Cli {
                 module: sub.get_one::<String>("module").cloned(),
                 runtime: sub.get_flag("runtime"),
                 fma: sub.get_flag("fma"),
+                lang: text(sub, "lang").parse().expect("a possible value"),
             }),
             _ => Cmd::Simulate(SimulateArgs {
                 robot: path(sub, "robot"),
@@ -553,9 +555,31 @@ fn excite() -> Command {
 
 fn generate() -> Command {
     Command::new("generate")
-        .about("Generate a self-contained, allocation-free Rust module with the robot's dynamics")
+        .about(
+            "Generate a self-contained, allocation-free Rust module with the robot's dynamics \
+             (or C99 files with `--lang c`)",
+        )
         .arg(robot(ROBOT))
-        .arg(output("FILE.rs"))
+        .arg(
+            long(
+                "output",
+                "Output file (stdout if absent); with `--lang c` or `cpp`, the directory that \
+                 receives NAME.h and NAME.c (and NAME.hpp)",
+            )
+            .short('o')
+            .value_name("FILE.rs|DIR")
+            .value_parser(value_parser!(PathBuf)),
+        )
+        .arg(
+            long("lang", "Language of the generated code")
+                .value_parser([
+                    PossibleValue::new("rust"),
+                    PossibleValue::new("c").help("C99: NAME.h and NAME.c (needs -o DIR)"),
+                    PossibleValue::new("cpp")
+                        .help("The C files and a C++ convenience header NAME.hpp (needs -o DIR)"),
+                ])
+                .default_value("rust"),
+        )
         .arg(
             long("scalar", "Scalar type of the generated code")
                 .value_parser([

@@ -896,9 +896,20 @@ fn generate(chain: &Config, gravity: Option<String>, a: GenerateArgs) -> Result<
         module,
         runtime,
         fma,
+        lang,
     } = a;
+    let c = lang != dyngen::codegen::Lang::Rust;
+    if c && output.is_none() {
+        return Err(Error::Request(
+            "`--lang c` and `--lang cpp` write two or three files (NAME.h, NAME.c, NAME.hpp): \
+             give the directory with `-o DIR`"
+                .to_string(),
+        ));
+    }
     if let Some(path) = &output {
-        check_outputs(&[&robot], &[("-o", path)])?;
+        if !c {
+            check_outputs(&[&robot], &[("-o", path)])?;
+        }
     }
     let mut config = load_options(chain, Keep::None, Vec::new());
     if let Some(m) = module {
@@ -911,8 +922,30 @@ fn generate(chain: &Config, gravity: Option<String>, a: GenerateArgs) -> Result<
         .scalar(scalar)
         .source(robot.display().to_string())
         .runtime(runtime)
-        .fma(fma);
+        .fma(fma)
+        .lang(lang);
     let warn = &mut |w: &str| note(&format!("warning: {w}"));
+    if let (true, Some(dir)) = (c, &output) {
+        let (_, files) =
+            dyngen::codegen::generate_files(dyngen::codegen::Source::File(&robot), &config, warn)
+                .map_err(gravity_overflow(gravity.as_deref()))?;
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Error::Request(format!(
+                "cannot create the directory {}: {e}",
+                clip_path(dir)
+            ))
+        })?;
+        let paths: Vec<std::path::PathBuf> = files.iter().map(|f| dir.join(&f.name)).collect();
+        let outs: Vec<(&str, &std::path::Path)> =
+            paths.iter().map(|p| ("-o", p.as_path())).collect();
+        check_outputs(&[&robot], &outs)?;
+        let mut out = String::new();
+        for (f, p) in files.iter().zip(&paths) {
+            write_atomic(p, f.text.as_bytes())?;
+            out += &format!("wrote {}\n", clip_path(p));
+        }
+        return Ok(out);
+    }
     let code = dyngen::generate(dyngen::codegen::Source::File(&robot), &config, warn)
         .and_then(|g| g.text())
         .map_err(gravity_overflow(gravity.as_deref()))?;

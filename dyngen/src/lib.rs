@@ -26,6 +26,7 @@ extern crate proc_macro;
 pub mod codegen;
 mod config;
 mod emit;
+mod emit_c;
 mod error;
 #[cfg(feature = "identify")]
 pub mod identify;

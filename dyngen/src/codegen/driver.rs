@@ -2,6 +2,7 @@
 //! command line): [`generate`] validates the settings, reads the description, reports its
 //! warnings, lowers the model and emits the module.
 
+use super::{File, Lang};
 use crate::config::Config;
 use crate::emit::{comment_text, layout, module_ident, tokens_of};
 use crate::error::Result;
@@ -65,19 +66,7 @@ pub fn generate(
     config: &Config,
     warn: &mut dyn FnMut(&str),
 ) -> Result<Generated> {
-    config.validate()?;
-    let robot = match source {
-        Source::File(path) => Robot::from_file(path, config)?,
-        Source::Text { label, text } => Robot::from_text(label, text, config)?,
-    };
-    for w in robot
-        .warnings()
-        .iter()
-        .chain(&crate::print::unchecked_conditions(&robot))
-    {
-        warn(w);
-    }
-    module_ident(&robot, config)?;
+    let robot = load(source, config, warn)?;
     let module = if robot.floating().is_some() {
         crate::emit::floating::tokens(&robot, config)?
     } else {
@@ -93,4 +82,55 @@ pub fn generate(
         module,
         header,
     })
+}
+
+/// Validates the settings, reads the description and reports its warnings, checks the module
+/// name: what every generation does first.
+fn load(source: Source<'_>, config: &Config, warn: &mut dyn FnMut(&str)) -> Result<Robot> {
+    config.validate()?;
+    let robot = match source {
+        Source::File(path) => Robot::from_file(path, config)?,
+        Source::Text { label, text } => Robot::from_text(label, text, config)?,
+    };
+    for w in robot
+        .warnings()
+        .iter()
+        .chain(&crate::print::unchecked_conditions(&robot))
+    {
+        warn(w);
+    }
+    module_ident(&robot, config)?;
+    Ok(robot)
+}
+
+/// The files of the description at `source` in the language of `config`
+/// ([`Config::lang`]): `NAME.rs` for Rust (the text of [`generate`]), `NAME.h` and `NAME.c`
+/// for C, and `NAME.hpp` besides for C++; with the description as read.
+///
+/// # Errors
+/// As [`generate`], and [`super::generate_c`]'s for C.
+pub fn generate_files(
+    source: Source<'_>,
+    config: &Config,
+    warn: &mut dyn FnMut(&str),
+) -> Result<(Robot, Vec<File>)> {
+    if config.lang == Lang::Rust {
+        let g = generate(source, config, warn)?;
+        let name = module_ident(&g.robot, config)?.to_string();
+        let text = g.text()?;
+        return Ok((
+            g.robot,
+            vec![File {
+                name: format!("{name}.rs"),
+                text,
+            }],
+        ));
+    }
+    let robot = load(source, config, warn)?;
+    let mut config = config.clone();
+    if config.source.is_empty() {
+        config.source = robot.file.clone();
+    }
+    let files = super::generate_c(&robot, &config)?;
+    Ok((robot, files))
 }

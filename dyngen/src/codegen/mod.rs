@@ -29,7 +29,7 @@ pub use crate::emit::{check_constants, source_of, tokens_of};
 use crate::error::Result;
 use crate::lower::lower;
 use crate::robot::Robot;
-pub use driver::{Generated, Source};
+pub use driver::{generate_files, Generated, Source};
 use proc_macro2::TokenStream;
 
 /// Scalar type of the generated code (`FromStr`: `f64`, `f32`, `generic`).
@@ -85,6 +85,67 @@ impl std::str::FromStr for Math {
             ),
         }
     }
+}
+
+/// The language of the generated code (`FromStr`: `rust`, `c`, `cpp`).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Lang {
+    /// A Rust module `NAME.rs` (the default; the only language of the `dynamics!` macro).
+    #[default]
+    Rust,
+    /// C99: a header `NAME.h` and a source `NAME.c` with the Rust module's functions
+    /// (`NAME_inverse_dynamics(q, qd, qdd, y)`), `f64` or `f32` (see docs/codegen.md).
+    C,
+    /// The C files and a header-only C++ convenience header `NAME.hpp` over them
+    /// (`std::array`, and `Eigen::Ref` where Eigen is included).
+    Cpp,
+}
+
+impl std::str::FromStr for Lang {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Lang, String> {
+        match s {
+            "rust" => Ok(Lang::Rust),
+            "c" => Ok(Lang::C),
+            "cpp" => Ok(Lang::Cpp),
+            _ => Err(
+                "expected `rust`, `c` (NAME.h and NAME.c) or `cpp` (the C files and a \
+                      C++ header NAME.hpp)"
+                    .to_string(),
+            ),
+        }
+    }
+}
+
+/// A generated file: its name (`puma560.rs`, `puma560.h`, …) and contents.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct File {
+    /// The file name, without a directory.
+    pub name: String,
+    /// The contents.
+    pub text: String,
+}
+
+/// The C (and, for [`Lang::Cpp`], C++) files of a loaded description: `NAME.h`, `NAME.c`
+/// (and `NAME.hpp`), whatever `opts`'s language says.
+///
+/// # Errors
+/// [`Config::validate`]'s (settings C does not take: a generic scalar, FMA, libm, the
+/// runtime trait), [`lower`](fn@crate::lower::lower)'s, and [`crate::Error::Generation`] for
+/// a name C cannot spell, a floating base, named frames or contacts (not in C output yet), or
+/// a constant the scalar type cannot hold.
+pub fn generate_c(robot: &Robot, opts: &Config) -> Result<Vec<File>> {
+    opts.validate()?;
+    module_ident(robot, opts)?;
+    if robot.floating().is_some() {
+        return Err(crate::Error::generation(
+            "C output covers fixed bases (chains and trees) only yet; help: generate the \
+             floating base as Rust, or leave out the free-flyer for C"
+                .to_string(),
+        ));
+    }
+    let lowered = lower(robot)?;
+    crate::emit_c::files(&lowered, robot, opts)
 }
 
 /// The generated module of a loaded description as tokens (`pub mod NAME { … }`).

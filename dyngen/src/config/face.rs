@@ -48,6 +48,8 @@ pub(crate) enum Spell<'a> {
     Frames,
     /// Point contacts.
     Contacts,
+    /// The language of the generated code.
+    Lang(&'a str),
 }
 
 impl Face {
@@ -68,6 +70,9 @@ impl Face {
             (Face::Cli, S::Floating) => "--floating".to_string(),
             (Face::Cli, S::Frames) => "--frames LINK,…".to_string(),
             (Face::Cli, S::Contacts) => "--contacts LINK,…".to_string(),
+            (Face::Cli, S::Lang(l)) => format!("--lang {l}"),
+            (Face::Macro, S::Lang(l)) => format!("lang = {l}"),
+            (Face::Library, S::Lang(l)) => format!("Config::lang(Lang::{})", lang_variant(l)),
             (Face::Macro, S::Tip(l)) => format!("tip = \"{l}\""),
             (Face::Macro, S::Root(l)) => format!("root = \"{l}\""),
             (Face::Macro, S::Lock(j, v)) => format!("lock = \"{j}={v}\""),
@@ -150,6 +155,7 @@ impl Face {
             Spell::Floating => "floating",
             Spell::Frames => "frames",
             Spell::Contacts => "contacts",
+            Spell::Lang(_) => "lang",
         };
         match self {
             Face::Cli => format!("--{key}"),
@@ -160,6 +166,15 @@ impl Face {
                 _ => format!("argument `{key}`"),
             },
         }
+    }
+}
+
+/// `c` → `C`, `cpp` → `Cpp`: the `codegen::Lang` variant of a language's name.
+fn lang_variant(l: &str) -> &'static str {
+    match l {
+        "c" => "C",
+        "cpp" => "Cpp",
+        _ => "Rust",
     }
 }
 

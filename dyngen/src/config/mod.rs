@@ -20,7 +20,7 @@
 
 mod face;
 
-use crate::codegen::{Math, Scalar};
+use crate::codegen::{Lang, Math, Scalar};
 use crate::error::{Error, Result};
 use crate::robot::Keep;
 pub use face::Face;
@@ -47,6 +47,7 @@ pub struct Config {
     pub(crate) math: Math,
     pub(crate) runtime: bool,
     pub(crate) fma: bool,
+    pub(crate) lang: Lang,
     pub(crate) source: String,
 }
 
@@ -79,6 +80,8 @@ pub enum Setting {
     Gravity,
     /// [`Config::value`].
     Value,
+    /// [`Config::lang`].
+    Lang,
 }
 
 impl Setting {
@@ -98,6 +101,7 @@ impl Setting {
             Setting::Lock => "lock",
             Setting::Gravity => "gravity",
             Setting::Value => "set",
+            Setting::Lang => "lang",
         }
     }
 }
@@ -236,6 +240,15 @@ impl Config {
         self
     }
 
+    /// The language of the generated code (default: Rust): [`Lang::C`] writes `NAME.h` and
+    /// `NAME.c` ([`crate::codegen::generate_c`], [`Config::write_files_to`]), [`Lang::Cpp`]
+    /// also the C++ header `NAME.hpp`. C takes `f64` or `f32`, without FMA, libm or the
+    /// runtime trait; the `dynamics!` macro writes Rust only.
+    pub fn lang(&mut self, lang: Lang) -> &mut Config {
+        self.lang = lang;
+        self
+    }
+
     /// The path shown in the generated file's `@generated` header and module doc (default:
     /// the description's file as it was named).
     pub fn source(&mut self, label: impl Into<String>) -> &mut Config {
@@ -369,6 +382,54 @@ impl Config {
                             spell(Spell::Scalar("f64")),
                             spell(Spell::Scalar("generic")),
                         ),
+                    );
+                }
+            }
+        }
+        if self.lang != Lang::Rust {
+            let lang = if self.lang == Lang::C { "c" } else { "cpp" };
+            let lang_s = spell(Spell::Lang(lang));
+            if self.face == Face::Macro {
+                push(
+                    Setting::Lang,
+                    format!(
+                        "{lang_s}: the `dynamics!` macro expands to Rust only; help: write the C \
+                         files with `dyngen generate ROBOT --lang {lang} -o DIR` or a build \
+                         script's `Config::lang`"
+                    ),
+                );
+            }
+            for (on, setting, spelled, what) in [
+                (
+                    self.scalar == Scalar::Generic,
+                    Setting::Scalar,
+                    Spell::Scalar("generic"),
+                    "C has no generics: choose `f64` or `f32`",
+                ),
+                (
+                    self.fma,
+                    Setting::Fma,
+                    Spell::Fma,
+                    "C compilers contract products and sums themselves: compile the C with \
+                     `-ffp-contract=fast` (and an FMA target such as `-march=native`) instead",
+                ),
+                (
+                    self.math == Math::Libm,
+                    Setting::Math,
+                    Spell::Libm,
+                    "C takes sin, cos and sqrt from <math.h>",
+                ),
+                (
+                    self.runtime,
+                    Setting::Runtime,
+                    Spell::Runtime,
+                    "the runtime trait is Rust's",
+                ),
+            ] {
+                if on {
+                    push(
+                        setting,
+                        format!("{} does not apply to {lang_s}: {what}", spell(spelled)),
                     );
                 }
             }

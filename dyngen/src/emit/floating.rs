@@ -550,7 +550,7 @@ fn graph_function(
             (quote!(#id: &[#ty; #v]), quote!(#id))
         })
         .unzip();
-    let result = |s: &super::Slots| -> TokenStream {
+    let result = |s: &crate::ir::text::Slots| -> TokenStream {
         let texts: Vec<String> = f
             .outputs
             .iter()

@@ -16,8 +16,39 @@ pub(super) fn limit_consts(
     ty: &TokenStream,
     lit: &dyn Fn(f64) -> TokenStream,
 ) -> Result<TokenStream> {
-    if !robot.links.iter().any(|l| l.limits.any()) {
+    let Some(rows) = limit_values(robot)? else {
         return Ok(quote!());
+    };
+    let constant = |x: &f64| match *x {
+        x if x == f64::INFINITY => quote!(#ty::INFINITY),
+        x if x == f64::NEG_INFINITY => quote!(#ty::NEG_INFINITY),
+        x => lit(x),
+    };
+    let [lo, hi, vel, eff] = rows.map(|r| r.iter().map(constant).collect::<Vec<_>>());
+    Ok(quote! {
+        /// Lower joint position limits (rad or m; −∞ where none is declared).
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
+        pub const Q_MIN: [#ty; N] = [#(#lo),*];
+        /// Upper joint position limits (rad or m; +∞ where none is declared).
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
+        pub const Q_MAX: [#ty; N] = [#(#hi),*];
+        /// Joint velocity limits, |q̇_i| ≤ QD_MAX[i] (+∞ where none is declared).
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
+        pub const QD_MAX: [#ty; N] = [#(#vel),*];
+        /// Joint effort limits, |τ_i| ≤ TAU_MAX[i] (+∞ where none is declared).
+        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
+        pub const TAU_MAX: [#ty; N] = [#(#eff),*];
+    })
+}
+
+/// The limits of each coordinate, `[Q_MIN, Q_MAX, QD_MAX, TAU_MAX]` (±∞ where a joint declares
+/// none), or `None` when no joint declares a limit; every emitter writes these values.
+///
+/// # Errors
+/// [`Error::Generation`] when a limit depends on a symbol without a value.
+pub(crate) fn limit_values(robot: &Robot) -> Result<Option<[Vec<f64>; 4]>> {
+    if !robot.links.iter().any(|l| l.limits.any()) {
+        return Ok(None);
     }
     let values = robot.param_values(&[])?;
     let value = |p: &Option<crate::Poly>, i: usize| -> Result<Option<f64>> {
@@ -68,24 +99,5 @@ pub(super) fn limit_consts(
         rows[2].push(vel);
         rows[3].push(value(&m.effort, i)?.unwrap_or(f64::INFINITY));
     }
-    let constant = |x: &f64| match *x {
-        x if x == f64::INFINITY => quote!(#ty::INFINITY),
-        x if x == f64::NEG_INFINITY => quote!(#ty::NEG_INFINITY),
-        x => lit(x),
-    };
-    let [lo, hi, vel, eff] = rows.map(|r| r.iter().map(constant).collect::<Vec<_>>());
-    Ok(quote! {
-        /// Lower joint position limits (rad or m; −∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
-        pub const Q_MIN: [#ty; N] = [#(#lo),*];
-        /// Upper joint position limits (rad or m; +∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
-        pub const Q_MAX: [#ty; N] = [#(#hi),*];
-        /// Joint velocity limits, |q̇_i| ≤ QD_MAX[i] (+∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
-        pub const QD_MAX: [#ty; N] = [#(#vel),*];
-        /// Joint effort limits, |τ_i| ≤ TAU_MAX[i] (+∞ where none is declared).
-        #[allow(clippy::possible_missing_comma, clippy::excessive_precision, clippy::unreadable_literal, clippy::approx_constant)]
-        pub const TAU_MAX: [#ty; N] = [#(#eff),*];
-    })
+    Ok(Some(rows))
 }

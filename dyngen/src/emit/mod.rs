@@ -8,7 +8,7 @@
 //! emitter is a folder beside this one reading the same IR.
 
 pub(crate) mod floating;
-mod limits;
+pub(crate) mod limits;
 mod module;
 mod runtime;
 
@@ -17,6 +17,7 @@ pub(crate) use module::{comment_text, layout, module_ident, module_name_problem}
 
 use crate::codegen::{Math, Scalar};
 use crate::ir::graph::{Graph, Id, Input, Node};
+use crate::ir::text::{render, Slots, Spelling};
 use crate::ir::{Arg, Dim, Function, Lowered, Shape};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -53,70 +54,6 @@ fn allow_attribute() -> TokenStream {
     }
 }
 
-/// Where each node of a function's graph goes in the emitted body: inlined into its only user
-/// (up to a small depth), or stored in slot `k` of the scratch array `v`.
-struct Slots {
-    /// The nodes the outputs need.
-    live: Vec<bool>,
-    inline: Vec<bool>,
-    /// The slot of each stored node (`usize::MAX` for the others).
-    slot: Vec<usize>,
-    /// The number of slots.
-    count: usize,
-}
-
-impl Slots {
-    fn of(f: &Function) -> Slots {
-        const MAX_DEPTH: usize = 6;
-        let g = &f.graph;
-        let live = g.live(&f.outputs);
-        let nodes = g.nodes();
-        let mut uses = vec![0usize; nodes.len()];
-        for &o in &f.outputs {
-            uses[o.index()] += 1;
-        }
-        for (i, n) in nodes.iter().enumerate() {
-            if !live[i] {
-                continue;
-            }
-            for c in n.children() {
-                uses[c.index()] += 1;
-            }
-        }
-        // Which compound nodes are inlined, and the depth of the inlined expression.
-        let mut inline = vec![false; nodes.len()];
-        let mut depth = vec![0usize; nodes.len()];
-        let mut slot = vec![usize::MAX; nodes.len()];
-        let mut slots = 0usize;
-        for (i, n) in nodes.iter().enumerate() {
-            if !live[i] || matches!(n, Node::Const(_) | Node::Input(_)) {
-                continue;
-            }
-            let d = |k: Id| {
-                if inline[k.index()] {
-                    depth[k.index()]
-                } else {
-                    0
-                }
-            };
-            let dd = 1 + n.children().map(d).max().unwrap_or(0);
-            depth[i] = dd;
-            if uses[i] == 1 && dd <= MAX_DEPTH {
-                inline[i] = true;
-            } else {
-                slot[i] = slots;
-                slots += 1;
-            }
-        }
-        Slots {
-            live,
-            inline,
-            slot,
-            count: slots,
-        }
-    }
-}
-
 struct Emitter<'a> {
     lowered: &'a Lowered,
     ty: TokenStream,
@@ -145,6 +82,28 @@ fn text_tokens(text: &str) -> TokenStream {
         return text.parse::<proc_macro::TokenStream>().expect(LEXES).into();
     }
     text.parse().expect(LEXES)
+}
+
+impl Spelling for Emitter<'_> {
+    fn lit(&self, x: f64) -> String {
+        self.lit_text(x)
+    }
+
+    fn input(&self, i: Input) -> String {
+        Emitter::input(self, i)
+    }
+
+    fn fma(&self) -> bool {
+        self.fma
+    }
+
+    fn sqrt(&self, arg: &dyn Fn(u8) -> String) -> String {
+        match (self.math, self.scalar) {
+            (Math::Std, _) | (_, Scalar::Generic) => format!("{}.sqrt()", arg(4)),
+            (Math::Libm, Scalar::F64) => format!("::libm::sqrt({})", arg(0)),
+            (Math::Libm, Scalar::F32) => format!("::libm::sqrtf({})", arg(0)),
+        }
+    }
 }
 
 impl Emitter<'_> {
@@ -345,93 +304,14 @@ impl Emitter<'_> {
     }
 
     /// The expression of node `id` (of a stored node: its slot `v[k]`, unless `top`), with
-    /// its precedence: 1 = + −, 2 = × ÷, 3 = unary −, 4 = atom.
+    /// its precedence ([`crate::ir::text::render`]).
     ///
     /// As text, lexed once per statement ([`text_tokens`]): inside the proc macro every token
     /// built one by one is a call into the compiler, and the bodies are most of the module's
     /// tokens. Each operator stands apart from its neighbours, so the tokens are those
     /// `quote!` would make.
     fn render(&self, g: &Graph, s: &Slots, id: Id, top: bool) -> (String, u8) {
-        let n = g.node(id);
-        match n {
-            Node::Const(b) => {
-                let x = f64::from_bits(b);
-                return (self.lit_text(x), if x < 0.0 { 3 } else { 4 });
-            }
-            Node::Input(x) => return (self.input(x), 4),
-            _ => {}
-        }
-        if !top && !s.inline[id.index()] {
-            return (format!("v[{}]", s.slot[id.index()]), 4);
-        }
-        let child = |c: Id, min: u8| -> String {
-            let (t, p) = self.render(g, s, c, false);
-            if p < min {
-                format!("({t})")
-            } else {
-                t
-            }
-        };
-        // A product used only here, as fma's factors.
-        let product = |k: Id| match g.node(k) {
-            Node::Mul(x, y) if self.fma && s.inline[k.index()] => Some((x, y)),
-            _ => None,
-        };
-        match n {
-            Node::Add(a, b) if product(b).or(product(a)).is_some() => {
-                let ((x, y), c) = match product(b) {
-                    Some(xy) => (xy, a),
-                    None => (product(a).expect("checked"), b),
-                };
-                let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
-                (format!("fma({x}, {y}, {c})"), 4)
-            }
-            Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
-                // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
-                if let Some((x, y)) = product(b) {
-                    let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
-                    (format!("fma(- {x}, {y}, {c})"), 4)
-                } else {
-                    let (x, y) = product(a).expect("checked");
-                    let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
-                    (format!("fma({x}, {y}, - {c})"), 4)
-                }
-            }
-            Node::Add(a, b) => {
-                let (a, b) = (child(a, 1), child(b, 2));
-                (format!("{a} + {b}"), 1)
-            }
-            Node::Sub(a, b) => {
-                let (a, b) = (child(a, 1), child(b, 2));
-                (format!("{a} - {b}"), 1)
-            }
-            Node::Mul(a, b) => {
-                let (a, b) = if g.as_const(b).is_some() {
-                    (b, a)
-                } else {
-                    (a, b)
-                };
-                let (a, b) = (child(a, 2), child(b, 3));
-                (format!("{a} * {b}"), 2)
-            }
-            Node::Div(a, b) => {
-                let (a, b) = (child(a, 2), child(b, 3));
-                (format!("{a} / {b}"), 2)
-            }
-            Node::Neg(a) => {
-                let a = child(a, 3);
-                (format!("- {a}"), 3)
-            }
-            Node::Sqrt(a) => {
-                let t = match (self.math, self.scalar) {
-                    (Math::Std, _) | (_, Scalar::Generic) => format!("{}.sqrt()", child(a, 4)),
-                    (Math::Libm, Scalar::F64) => format!("::libm::sqrt({})", child(a, 0)),
-                    (Math::Libm, Scalar::F32) => format!("::libm::sqrtf({})", child(a, 0)),
-                };
-                (t, 4)
-            }
-            Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
-        }
+        render(self, g, s, id, top)
     }
 
     /// `let sgnK = sgn(q̇_K);` for each sign the function reads.

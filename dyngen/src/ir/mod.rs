@@ -9,6 +9,7 @@
 mod functions;
 pub mod graph;
 mod program;
+pub(crate) mod text;
 
 pub use functions::Func;
 use graph::{Graph, Id, Input, OpCount};

@@ -1,0 +1,909 @@
+//! The C emitter: a [`Lowered`] model as a C99 header `NAME.h` and source `NAME.c` (and, for
+//! `Lang::Cpp`, a header-only C++ convenience header `NAME.hpp` over them, `cpp.rs`).
+//!
+//! The same functions as the Rust module, from the same graphs, with the same names prefixed
+//! by the module name (`puma560_inverse_dynamics`), the same argument order and the same
+//! operations in the same order ([`crate::ir::text`]): inputs `const double q[N]` first
+//! (`const NAME_params *p` in front when the model has run-time parameters), the
+//! caller-provided outputs last, one array per result (`double y[N]`, `double Y[N][M]`,
+//! row-major as the Rust module's arrays). No allocation, no mutable globals, no recursion,
+//! `<math.h>` only. The joint trig table is `NAME_trig`, computed by `NAME_trig_new` with the
+//! same kernel as the Rust module's `sin_cos_all` (f64), so that a C function and its Rust
+//! twin agree to the last bit when the C compiler does not contract `a * b + c` into fused
+//! multiply-adds (`-ffp-contract=off`, the default of gcc in `-std=c99`).
+
+mod cpp;
+
+use crate::codegen::{File, Lang, Scalar};
+use crate::config::Config;
+use crate::emit::{check_constants, comment_text, limits::limit_values};
+use crate::error::{Error, Result};
+use crate::ir::graph::Input;
+use crate::ir::text::{render, Slots, Spelling};
+use crate::ir::{Arg, Dim, Func, Function, Lowered, Shape};
+use crate::robot::Robot;
+use std::fmt::Write as _;
+
+/// The largest number of shared values a generated function computes in one piece: longer
+/// functions are split into parts, each its own function that the compiler may not inline
+/// (gcc's time grows faster than the length of a function).
+const PART_SLOTS: usize = 2048;
+
+/// The keywords of C99, C11 and C++17, which a parameter name must not spell.
+const KEYWORDS: &[&str] = &[
+    "alignas",
+    "alignof",
+    "and",
+    "and_eq",
+    "asm",
+    "auto",
+    "bitand",
+    "bitor",
+    "bool",
+    "break",
+    "case",
+    "catch",
+    "char",
+    "char16_t",
+    "char32_t",
+    "class",
+    "compl",
+    "const",
+    "const_cast",
+    "constexpr",
+    "continue",
+    "decltype",
+    "default",
+    "delete",
+    "do",
+    "double",
+    "dynamic_cast",
+    "else",
+    "enum",
+    "explicit",
+    "export",
+    "extern",
+    "false",
+    "float",
+    "for",
+    "friend",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "mutable",
+    "namespace",
+    "new",
+    "noexcept",
+    "not",
+    "not_eq",
+    "nullptr",
+    "operator",
+    "or",
+    "or_eq",
+    "private",
+    "protected",
+    "public",
+    "register",
+    "reinterpret_cast",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "static_assert",
+    "static_cast",
+    "struct",
+    "switch",
+    "template",
+    "this",
+    "thread_local",
+    "throw",
+    "true",
+    "try",
+    "typedef",
+    "typeid",
+    "typename",
+    "union",
+    "unsigned",
+    "using",
+    "virtual",
+    "void",
+    "volatile",
+    "wchar_t",
+    "while",
+    "xor",
+    "xor_eq",
+];
+
+/// The C field name of a parameter: the name itself, with `_` appended to a C or C++ keyword
+/// (`int` → `int_`).
+///
+/// # Errors
+/// [`Error::Generation`] for a name that is not ASCII letters, digits and `_`.
+fn field_name(name: &str) -> Result<String> {
+    let ok = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !name.starts_with(|c: char| c.is_ascii_digit())
+        && !name.is_empty();
+    if !ok {
+        return Err(Error::generation(format!(
+            "the parameter `{}` is not a C identifier (ASCII letters, digits and `_`); \
+             help: rename it in the description for C output",
+            comment_text(&crate::error::truncate_text(name))
+        )));
+    }
+    Ok(if KEYWORDS.contains(&name) {
+        format!("{name}_")
+    } else {
+        name.to_string()
+    })
+}
+
+/// `text` as it may stand inside a `/* … */` comment (no `*/`, no line break).
+fn c_comment(text: &str) -> String {
+    comment_text(text).replace("*/", "* /")
+}
+
+struct CEmitter<'a> {
+    lowered: &'a Lowered,
+    scalar: Scalar,
+    /// The module name, the prefix of every global name.
+    prefix: String,
+    /// The C field name of each parameter.
+    fields: Vec<String>,
+}
+
+impl Spelling for CEmitter<'_> {
+    fn lit(&self, x: f64) -> String {
+        self.lit(x)
+    }
+
+    fn input(&self, i: Input) -> String {
+        match i {
+            Input::Cos(k) => format!("t->c[{k}]"),
+            Input::Sin(k) => format!("t->s[{k}]"),
+            Input::Q(k) => format!("t->q[{k}]"),
+            Input::Qd(k) => format!("qd[{k}]"),
+            Input::Qdd(k) => format!("qdd[{k}]"),
+            Input::Tau(k) => format!("tau[{k}]"),
+            Input::Pi(k) => format!("pi[{k}]"),
+            Input::Sgn(k) => format!("{}_sgn(qd[{k}])", self.prefix),
+            Input::Param(k) => format!("p->{}", self.fields[k as usize]),
+        }
+    }
+
+    fn sqrt(&self, arg: &dyn Fn(u8) -> String) -> String {
+        format!("{}({})", self.math("sqrt"), arg(0))
+    }
+}
+
+impl CEmitter<'_> {
+    /// The scalar type.
+    fn ty(&self) -> &'static str {
+        match self.scalar {
+            Scalar::F32 => "float",
+            Scalar::F64 | Scalar::Generic => "double",
+        }
+    }
+
+    /// A `<math.h>` function of the scalar type (`sinf` for `float`).
+    fn math(&self, f: &str) -> String {
+        match self.scalar {
+            Scalar::F32 => format!("{f}f"),
+            Scalar::F64 | Scalar::Generic => f.to_string(),
+        }
+    }
+
+    /// A literal of the scalar type: the shortest digits that round-trip (`0.4318`, `1e-7`,
+    /// `1.0`), `f`-suffixed for `float`, a negative one with a separate `-` in front.
+    fn lit(&self, x: f64) -> String {
+        let l = match self.scalar {
+            Scalar::F64 | Scalar::Generic => format!("{:?}", x.abs()),
+            Scalar::F32 => format!("{:?}f", x.abs() as f32),
+        };
+        if x < 0.0 {
+            format!("- {l}")
+        } else {
+            l
+        }
+    }
+
+    /// A constant of a table: a literal, or ±`HUGE_VAL` for an infinite limit.
+    fn table_lit(&self, x: f64) -> String {
+        let inf = match self.scalar {
+            Scalar::F32 => "HUGE_VALF",
+            Scalar::F64 | Scalar::Generic => "HUGE_VAL",
+        };
+        if x == f64::INFINITY {
+            inf.to_string()
+        } else if x == f64::NEG_INFINITY {
+            format!("-{inf}")
+        } else {
+            self.lit(x).replace("- ", "-")
+        }
+    }
+
+    fn len(&self, d: Dim) -> usize {
+        self.lowered.len(d)
+    }
+
+    fn name(&self, f: Func) -> String {
+        format!("{}_{}", self.prefix, f.name())
+    }
+
+    /// The declarations of a function's outputs: one array per result, `[rows][cols]` for a
+    /// matrix, `restrict`ed through the header's macro.
+    fn outputs(&self, f: Func) -> Vec<String> {
+        let (ty, r) = (self.ty(), self.restrict());
+        match f.shape() {
+            Shape::Scalar => vec![format!("{ty} y[{r}1]")],
+            Shape::Vector(d) => vec![format!("{ty} y[{r}{}]", self.len(d))],
+            Shape::Matrix(a, b) => vec![format!("{ty} Y[{r}{}][{}]", self.len(a), self.len(b))],
+            Shape::Matrices(k, a, b) => result_names(f, k)
+                .iter()
+                .map(|n| format!("{ty} {n}[{r}{}][{}]", self.len(a), self.len(b)))
+                .collect(),
+        }
+    }
+
+    /// The output arrays' names with the row-major writing of output `k` (`Y[1][2]`).
+    fn output_entry(&self, f: Func, k: usize) -> String {
+        match f.shape() {
+            Shape::Scalar => "y[0]".to_string(),
+            Shape::Vector(_) => format!("y[{k}]"),
+            Shape::Matrix(_, c) => {
+                let c = self.len(c).max(1);
+                format!("Y[{}][{}]", k / c, k % c)
+            }
+            Shape::Matrices(n, r, c) => {
+                let (size, c) = ((self.len(r) * self.len(c)).max(1), self.len(c).max(1));
+                let (m, e) = (k / size, k % size);
+                format!("{}[{}][{}]", result_names(f, n)[m], e / c, e % c)
+            }
+        }
+    }
+
+    /// `PREFIX_RESTRICT ` (restrict in C, nothing in C++).
+    fn restrict(&self) -> String {
+        format!("{}_RESTRICT ", self.prefix.to_uppercase())
+    }
+
+    /// An input argument's declaration.
+    fn arg(&self, a: Arg) -> String {
+        let (n, d) = match a {
+            Arg::Q => ("q", Dim::N),
+            Arg::Qd => ("qd", Dim::N),
+            Arg::Qdd => ("qdd", Dim::N),
+            Arg::Tau => ("tau", Dim::N),
+            Arg::Pi => ("pi", Dim::P),
+        };
+        format!("const {} {n}[{}]", self.ty(), self.len(d))
+    }
+
+    /// The operation counts, as the Rust module's doc comment gives them.
+    fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
+        let o = f.ops();
+        let mut s = format!(
+            "Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt",
+            o.mul, o.add, o.neg, o.div, o.sqrt
+        );
+        if with_trig {
+            let _ = write!(
+                s,
+                "; plus {} sin_cos in `{}_trig_new`",
+                self.lowered.sincos(),
+                self.prefix
+            );
+        } else {
+            s.push_str("; no sin/cos");
+        }
+        s.push('.');
+        s
+    }
+
+    /// A function's signatures: `(with, plain)`, the first taking the trig table where the
+    /// function reads `q` (`NAME_f_with(t, …)`), else `None` and the one signature.
+    fn signatures(&self, f: &Function) -> (Option<String>, String) {
+        let mut lead = Vec::new();
+        if f.uses_params() {
+            lead.push(format!("const {}_params *p", self.prefix));
+        }
+        let outs = self.outputs(f.func);
+        let join = |mut v: Vec<String>| {
+            v.extend(outs.iter().cloned());
+            if v.is_empty() {
+                "void".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
+        let all: Vec<String> = f.args().iter().map(|a| self.arg(*a)).collect();
+        let plain = format!(
+            "void {}({})",
+            self.name(f.func),
+            join(lead.iter().cloned().chain(all).collect())
+        );
+        if f.args().contains(&Arg::Q) {
+            let rest = f
+                .args()
+                .iter()
+                .filter(|a| **a != Arg::Q)
+                .map(|a| self.arg(*a));
+            let with = format!(
+                "void {}_with({})",
+                self.name(f.func),
+                join(
+                    lead.iter()
+                        .cloned()
+                        .chain([format!("const {}_trig *t", self.prefix)])
+                        .chain(rest)
+                        .collect()
+                )
+            );
+            (Some(with), plain)
+        } else {
+            (None, plain)
+        }
+    }
+
+    /// The names of a body's parameters (`p`, `t`, the inputs, the outputs), for `(void)x;`.
+    fn param_names(f: &Function, with: bool) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        if f.uses_params() {
+            v.push("p");
+        }
+        if with {
+            v.push("t");
+        }
+        for a in f.args() {
+            v.push(match a {
+                Arg::Q if with => continue,
+                Arg::Q => "q",
+                Arg::Qd => "qd",
+                Arg::Qdd => "qdd",
+                Arg::Tau => "tau",
+                Arg::Pi => "pi",
+            });
+        }
+        v
+    }
+
+    /// Whether the live graph of `f` reads the argument `name`.
+    fn reads(f: &Function, name: &str) -> bool {
+        f.graph.uses(&f.outputs, |i| match name {
+            "p" => matches!(i, Input::Param(_)),
+            "t" => matches!(i, Input::Cos(_) | Input::Sin(_) | Input::Q(_)),
+            "qd" => matches!(i, Input::Qd(_) | Input::Sgn(_)),
+            "qdd" => matches!(i, Input::Qdd(_)),
+            "tau" => matches!(i, Input::Tau(_)),
+            "pi" => matches!(i, Input::Pi(_)),
+            _ => false,
+        })
+    }
+
+    /// The body of a function (its graph, `with` the trig table `t`): the shared values in
+    /// the scratch array `v` (split into parts beyond [`PART_SLOTS`]), then each output.
+    /// Returns the parts (functions to define first) and the body.
+    fn body(&self, f: &Function, with: bool, decl: &str, pass: &str) -> (String, String) {
+        let s = Slots::of(f);
+        let ty = self.ty();
+        let mut parts = String::new();
+        let mut body = String::new();
+        for n in Self::param_names(f, with) {
+            if !Self::reads(f, n) {
+                let _ = writeln!(body, "    (void){n};");
+            }
+        }
+        let assigns: Vec<String> = (0..s.slot.len())
+            .filter(|&i| s.slot[i] != usize::MAX)
+            .map(|i| {
+                let (e, _) = render(
+                    self,
+                    &f.graph,
+                    &s,
+                    crate::ir::graph::Id::from_index(i),
+                    true,
+                );
+                format!("    v[{}] = {e};\n", s.slot[i])
+            })
+            .collect();
+        if s.count > 0 {
+            let _ = writeln!(body, "    {ty} v[{}];", s.count);
+        }
+        if s.count > PART_SLOTS {
+            let upper = self.prefix.to_uppercase();
+            for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
+                let name = format!("{}_part{k}", self.name(f.func));
+                let voids: String = decl_names(decl)
+                    .iter()
+                    .map(|n| format!("    (void){n};\n"))
+                    .collect();
+                let _ = write!(
+                    parts,
+                    "{upper}_NOINLINE static void {name}({ty} v[{}], {decl})\n{{\n{voids}{}}}\n\n",
+                    s.count,
+                    part.concat()
+                );
+                let _ = writeln!(body, "    {name}(v, {pass});");
+            }
+        } else {
+            body.push_str(&assigns.concat());
+        }
+        for (k, &o) in f.outputs.iter().enumerate() {
+            let (e, _) = render(self, &f.graph, &s, o, false);
+            let _ = writeln!(body, "    {} = {e};", self.output_entry(f.func, k));
+        }
+        (parts, body)
+    }
+
+    /// The doc comment of a function (`with`: its trig-table variant).
+    fn doc(&self, f: &Function, with: bool) -> String {
+        let mut d = format!("/* {}", c_comment(&f.doc));
+        if with {
+            let _ = write!(
+                d,
+                " With the joint trig table `t` computed once by `{}_trig_new`.",
+                self.prefix
+            );
+        }
+        let outs = match f.shape() {
+            Shape::Matrices(k, ..) => format!(
+                " Results: {}, each row-major.",
+                result_names(f.func, k).join(", ")
+            ),
+            Shape::Matrix(..) => " Result: Y, row-major.".to_string(),
+            Shape::Vector(_) | Shape::Scalar => " Result: y.".to_string(),
+        };
+        d.push_str(&outs);
+        let _ = write!(
+            d,
+            "\n   {} */\n",
+            self.ops_doc(f, !with && f.args().contains(&Arg::Q))
+        );
+        d
+    }
+
+    /// A function's declarations (header) and definitions (source).
+    fn function(&self, f: &Function) -> (String, String) {
+        let (with, plain) = self.signatures(f);
+        let mut h = String::new();
+        let mut c = String::new();
+        let p_pass = if f.uses_params() { "p, " } else { "" };
+        match with {
+            Some(with) => {
+                let inner: Vec<String> = f
+                    .args()
+                    .iter()
+                    .filter(|a| **a != Arg::Q)
+                    .map(|a| self.arg(*a))
+                    .collect();
+                let mut decl = Vec::new();
+                if f.uses_params() {
+                    decl.push(format!("const {}_params *p", self.prefix));
+                }
+                decl.push(format!("const {}_trig *t", self.prefix));
+                decl.extend(inner);
+                let decl = decl.join(", ");
+                let pass = decl_names(&decl).join(", ");
+                let (parts, body) = self.body(f, true, &decl, &pass);
+                let _ = write!(h, "{}{with};\n", self.doc(f, true));
+                let _ = write!(h, "{}{plain};\n\n", self.doc(f, false));
+                let rest: Vec<&str> = Self::param_names(f, false)
+                    .into_iter()
+                    .filter(|n| *n != "p" && *n != "q")
+                    .collect();
+                let outs: Vec<&str> = match f.shape() {
+                    Shape::Matrices(k, ..) => result_names(f.func, k).to_vec(),
+                    Shape::Matrix(..) => vec!["Y"],
+                    _ => vec!["y"],
+                };
+                let args: Vec<&str> = rest.into_iter().chain(outs).collect();
+                let _ = write!(c, "{parts}{with}\n{{\n{body}}}\n\n");
+                let _ = write!(
+                    c,
+                    "{plain}\n{{\n    {}_trig t;\n    {}_trig_new(q, &t);\n    {}_with({p_pass}&t, {});\n}}\n\n",
+                    self.prefix,
+                    self.prefix,
+                    self.name(f.func),
+                    args.join(", ")
+                );
+            }
+            None => {
+                let mut decl = Vec::new();
+                if f.uses_params() {
+                    decl.push(format!("const {}_params *p", self.prefix));
+                }
+                decl.extend(f.args().iter().map(|a| self.arg(*a)));
+                let decl = decl.join(", ");
+                let pass = decl_names(&decl).join(", ");
+                let (parts, body) = self.body(f, false, &decl, &pass);
+                let _ = write!(h, "{}{plain};\n\n", self.doc(f, false));
+                let _ = write!(c, "{parts}{plain}\n{{\n{body}}}\n\n");
+            }
+        }
+        (h, c)
+    }
+
+    /// `NAME_trig_new`: q copied, the cosines and sines of θ_i = q_i + offset_i (1 and 0 for a
+    /// prismatic joint). `double`: all together by `NAME_sin_cos_all`, the Rust module's
+    /// kernel; `float`: `sinf`/`cosf` per joint, as the Rust module's `f32::sin_cos`.
+    fn trig_new(&self) -> String {
+        let lw = self.lowered;
+        let (ty, n, p) = (self.ty(), lw.n, &self.prefix);
+        let mut body = String::new();
+        let _ = writeln!(body, "    int i;");
+        let k = lw.sincos();
+        let together = self.scalar != Scalar::F32 && k > 0;
+        if together {
+            let _ = writeln!(body, "    double x[{k}], s[{k}], c[{k}];");
+        }
+        let _ = writeln!(
+            body,
+            "    for (i = 0; i < {n}; ++i) {{\n        t->q[i] = q[i];\n    }}"
+        );
+        let mut j = 0;
+        let mut assigns = String::new();
+        for (i, r) in lw.revolute.iter().enumerate() {
+            if !*r {
+                let _ = writeln!(
+                    assigns,
+                    "    t->c[{i}] = {};\n    t->s[{i}] = {};",
+                    self.lit(1.0),
+                    self.lit(0.0)
+                );
+                continue;
+            }
+            let off = lw.offsets[i];
+            let arg = if off == 0.0 {
+                format!("q[{i}]")
+            } else if off < 0.0 {
+                format!("q[{i}] - {}", self.lit(-off))
+            } else {
+                format!("q[{i}] + {}", self.lit(off))
+            };
+            if together {
+                let _ = writeln!(body, "    x[{j}] = {arg};");
+                let _ = writeln!(assigns, "    t->c[{i}] = c[{j}];\n    t->s[{i}] = s[{j}];");
+                j += 1;
+            } else {
+                let _ = writeln!(
+                    assigns,
+                    "    t->c[{i}] = {}({arg});\n    t->s[{i}] = {}({arg});",
+                    self.math("cos"),
+                    self.math("sin")
+                );
+            }
+        }
+        if together {
+            let _ = writeln!(body, "    {p}_sin_cos_all(x, s, c, {k});");
+        }
+        body.push_str(&assigns);
+        format!("void {p}_trig_new(const {ty} q[{n}], {p}_trig *t)\n{{\n{body}}}\n\n")
+    }
+}
+
+/// The names of the parameters of a declaration list `const double *p, const double qd[6]`.
+fn decl_names(decl: &str) -> Vec<String> {
+    decl.split(", ")
+        .map(|d| {
+            let last = d.rsplit([' ', '*']).next().unwrap_or(d);
+            last.split('[').next().unwrap_or(last).to_string()
+        })
+        .collect()
+}
+
+/// The output arrays of a function with several results, in the Rust tuple's order.
+fn result_names(f: Func, k: usize) -> &'static [&'static str] {
+    let names: &'static [&'static str] = match f {
+        Func::InverseDynamicsDerivatives => &["dtau_dq", "dtau_dqd"],
+        Func::ForwardDynamicsDerivatives => &["dqdd_dq", "dqdd_dqd", "dqdd_dtau"],
+        _ => &["Y0", "Y1", "Y2", "Y3"],
+    };
+    &names[..k.min(names.len())]
+}
+
+/// The C twin of the Rust module's `sin_cos_all` (see `emit::sin_cos_all`): the same
+/// operations in the same order, the quadrant from the rounded multiple of π/2 (its low two
+/// bits are those of the shifted sum's mantissa), an angle with |x| ≥ 1e5 or not finite
+/// recomputed by `sin`/`cos`.
+fn sin_cos_all(prefix: &str) -> String {
+    format!(
+        "/* The sines and cosines of x[0..k]: fdlibm's reduction by pi/2 and its kernels on
+   [-pi/4, pi/4], branch-free (the Rust module's `sin_cos_all`, operation for operation);
+   |x| >= 1e5 (or not finite) by sin and cos. */
+static void {prefix}_sin_cos_all(const double *x, double *s, double *c, int k)
+{{
+    const double INV_PIO2 = 6.36619772367581382433e-01;
+    const double SHIFT = 6755399441055744.0;
+    const double PIO2_1 = 1.57079632673412561417e+00;
+    const double PIO2_2 = 6.07710050630396597660e-11;
+    const double PIO2_2T = 2.02226624879595063154e-21;
+    const double S1 = -1.66666666666666324348e-01;
+    const double S2 = 8.33333333332248946124e-03;
+    const double S3 = -1.98412698298579493134e-04;
+    const double S4 = 2.75573137070700676789e-06;
+    const double S5 = -2.50507602534068634195e-08;
+    const double S6 = 1.58969099521155010221e-10;
+    const double C1 = 4.16666666666666019037e-02;
+    const double C2 = -1.38888888888741095749e-03;
+    const double C3 = 2.48015872894767294178e-05;
+    const double C4 = -2.75573143513906633035e-07;
+    const double C5 = 2.08757232129817482790e-09;
+    const double C6 = -1.13596475577881948265e-11;
+    int i;
+    for (i = 0; i < k; ++i) {{
+        const double sh = x[i] * INV_PIO2 + SHIFT;
+        const double n = sh - SHIFT;
+        const int inside = x[i] > -1e5 && x[i] < 1e5;
+        const int quadrant = (int)((long long)(inside ? n : 0.0) & 3);
+        const double r1 = x[i] - n * PIO2_1;
+        const double w1 = n * PIO2_2;
+        const double r2 = r1 - w1;
+        const double w2 = n * PIO2_2T - ((r1 - r2) - w1);
+        const double e0 = r2 - w2;
+        const double e1 = (r2 - e0) - w2;
+        const double z = e0 * e0;
+        const double v = z * e0;
+        const double rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+        const double ks = e0 - ((z * (0.5 * e1 - v * rs) - e1) - v * S1);
+        const double rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+        const double hz = 0.5 * z;
+        const double w = 1.0 - hz;
+        const double kc = w + (((1.0 - w) - hz) + (z * rc - e0 * e1));
+        const double a = (quadrant & 1) == 0 ? ks : kc;
+        const double b = (quadrant & 1) == 0 ? kc : ks;
+        s[i] = (quadrant & 2) == 0 ? a : -a;
+        c[i] = ((quadrant + 1) & 2) == 0 ? b : -b;
+    }}
+    for (i = 0; i < k; ++i) {{
+        if (!(x[i] > -1e5 && x[i] < 1e5)) {{
+            s[i] = sin(x[i]);
+            c[i] = cos(x[i]);
+        }}
+    }}
+}}
+
+"
+    )
+}
+
+/// The C files of an already lowered fixed-base model: `NAME.h` and `NAME.c`, and `NAME.hpp`
+/// for [`Lang::Cpp`].
+///
+/// # Errors
+/// [`Config::validate`]'s (a generic scalar, `fma`, libm or the runtime trait with C), and
+/// [`Error::Generation`] for a module name or a parameter name that C cannot spell, named
+/// frames or contacts (not in C output yet), and a constant that the scalar type cannot hold.
+pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Vec<File>> {
+    opts.validate()?;
+    let module = crate::emit::module_ident(robot, opts)?.to_string();
+    if !module.is_ascii() || module.starts_with("r#") {
+        return Err(Error::generation(format!(
+            "the module name `{}` is not a C identifier (ASCII letters, digits and `_`); \
+             help: name the module with `--module NAME`",
+            comment_text(&module)
+        )));
+    }
+    if !robot.frames.is_empty() || !robot.contacts.is_empty() {
+        return Err(Error::generation(
+            "C output does not cover named frames and contacts yet; help: generate them as \
+             Rust, or drop the frames and contacts for C"
+                .to_string(),
+        ));
+    }
+    check_constants(lowered, opts.scalar, opts.face)?;
+    let fields = lowered
+        .params
+        .iter()
+        .map(|p| field_name(p))
+        .collect::<Result<Vec<_>>>()?;
+    let e = CEmitter {
+        lowered,
+        scalar: opts.scalar,
+        prefix: module.clone(),
+        fields,
+    };
+    let source = if opts.source.is_empty() {
+        robot.file.clone()
+    } else {
+        opts.source.clone()
+    };
+    let upper = module.to_uppercase();
+    let (ty, n) = (e.ty(), lowered.n);
+    let banner = format!(
+        "/* @generated by dyngen from {} — do not edit */\n",
+        c_comment(&source)
+    );
+    let mut h = banner.clone();
+    let _ = write!(
+        h,
+        "/* Dynamics of `{}` generated by dyngen from `{}`: {} joints, {} standard and {} base
+   parameters, as C99 ({ty}). Every function writes its results into the caller's arrays
+   (row-major, the Rust module's shapes), allocates nothing and keeps no state; SI units
+   (rad, m, N·m, N, kg). */
+#ifndef {upper}_H
+#define {upper}_H
+
+#include <math.h>
+
+#ifdef __cplusplus
+#define {upper}_RESTRICT
+extern \"C\" {{
+#else
+#define {upper}_RESTRICT restrict
+#endif
+
+/* Number of joints, of standard and of base parameters. */
+#define {upper}_N {n}
+#define {upper}_P {}
+#define {upper}_PB {}
+
+",
+        c_comment(&robot.name),
+        c_comment(&source),
+        lowered.n,
+        lowered.p,
+        lowered.pb,
+        lowered.p,
+        lowered.pb,
+    );
+    let joints: Vec<String> = robot
+        .joint_names()
+        .iter()
+        .map(|j| format!("{:?}", j.to_string()))
+        .collect();
+    let _ = write!(
+        h,
+        "/* The joints' names, in the order of q. */\nstatic const char *const {module}_JOINTS[{n}] = {{{}}};\n\n",
+        joints.join(", ")
+    );
+    let table = |name: &str, doc: &str, values: &[f64]| -> String {
+        let items: Vec<String> = values.iter().map(|&x| e.table_lit(x)).collect();
+        format!(
+            "/* {doc} */\nstatic const {ty} {module}_{name}[{}] = {{{}}};\n\n",
+            values.len(),
+            items.join(", ")
+        )
+    };
+    if let Some([lo, hi, vel, eff]) = limit_values(robot)? {
+        h.push_str(&table(
+            "Q_MIN",
+            "Lower joint position limits (rad or m; -HUGE_VAL where none is declared).",
+            &lo,
+        ));
+        h.push_str(&table(
+            "Q_MAX",
+            "Upper joint position limits (rad or m; HUGE_VAL where none is declared).",
+            &hi,
+        ));
+        h.push_str(&table(
+            "QD_MAX",
+            "Joint velocity limits, |qd[i]| <= QD_MAX[i] (HUGE_VAL where none is declared).",
+            &vel,
+        ));
+        h.push_str(&table(
+            "TAU_MAX",
+            "Joint effort limits, |tau[i]| <= TAU_MAX[i] (HUGE_VAL where none is declared).",
+            &eff,
+        ));
+    }
+    if !lowered.params.is_empty() {
+        let _ = writeln!(
+            h,
+            "/* Symbols of the description without a value, supplied at run time. */\ntypedef struct {module}_params {{"
+        );
+        for (name, field) in lowered.params.iter().zip(&e.fields) {
+            let _ = writeln!(
+                h,
+                "    {ty} {field}; /* The symbol `{}` of the description. */",
+                c_comment(name)
+            );
+        }
+        let _ = write!(h, "}} {module}_params;\n\n");
+    }
+    let _ = write!(
+        h,
+        "/* Joint positions with the cosines and sines of the joint angles theta_i = q_i + offset_i
+   ({} sin_cos; entries of prismatic joints are 1 and 0), computed once by `{module}_trig_new`
+   and shared by the `*_with` functions. */
+typedef struct {module}_trig {{
+    {ty} q[{n}]; /* Joint positions q. */
+    {ty} c[{n}]; /* cos theta_i. */
+    {ty} s[{n}]; /* sin theta_i. */
+}} {module}_trig;
+
+/* Computes the trig table `t` for joint positions `q`. */
+void {module}_trig_new(const {ty} q[{n}], {module}_trig *t);
+
+",
+        lowered.sincos()
+    );
+    let mut c = banner;
+    let _ = write!(
+        c,
+        "#include \"{module}.h\"
+
+#if defined(__GNUC__)
+#define {upper}_NOINLINE __attribute__((noinline))
+#else
+#define {upper}_NOINLINE
+#endif
+
+"
+    );
+    let uses_sgn = lowered
+        .functions
+        .iter()
+        .any(|f| f.graph.uses(&f.outputs, |i| matches!(i, Input::Sgn(_))));
+    if uses_sgn {
+        let (one, zero) = (e.lit(1.0), e.lit(0.0));
+        let _ = write!(
+            c,
+            "/* sgn(x): 1, -1, or 0 at 0 (and for NaN). */\nstatic {ty} {module}_sgn({ty} x)\n{{\n    return x > {zero} ? {one} : (x < {zero} ? -{one} : {zero});\n}}\n\n"
+        );
+    }
+    if e.scalar != Scalar::F32 && lowered.sincos() > 0 {
+        c.push_str(&sin_cos_all(&module));
+    }
+    c.push_str(&e.trig_new());
+    // π and π_b: tables of constants, or functions of the run-time parameters.
+    for (f, name, doc, names) in [
+        (
+            &lowered.pi,
+            "PI",
+            "The standard parameters pi from the description.",
+            &lowered.std_names,
+        ),
+        (
+            &lowered.pib,
+            "PIB",
+            "The base parameters pi_b from the description.",
+            &lowered.base_names,
+        ),
+    ] {
+        let doc = format!("{doc} Order: {}.", names.join(", "));
+        if f.uses_params() {
+            let (hh, cc) = e.function(f);
+            let _ = write!(h, "/* {} */\n{hh}", c_comment(&doc));
+            c.push_str(&cc);
+        } else {
+            let values: Vec<f64> = f
+                .outputs
+                .iter()
+                .map(|&o| f.graph.as_const(o).unwrap_or(f64::NAN))
+                .collect();
+            if !values.is_empty() {
+                h.push_str(&table(name, &c_comment(&doc), &values));
+            }
+        }
+    }
+    for f in &lowered.functions {
+        let (hh, cc) = e.function(f);
+        h.push_str(&hh);
+        c.push_str(&cc);
+    }
+    let _ = write!(
+        h,
+        "#ifdef __cplusplus\n}} /* extern \"C\" */\n#endif\n\n#endif /* {upper}_H */\n"
+    );
+    let c = c.trim_end().to_string() + "\n";
+    let mut out = vec![
+        File {
+            name: format!("{module}.h"),
+            text: h,
+        },
+        File {
+            name: format!("{module}.c"),
+            text: c,
+        },
+    ];
+    if opts.lang == Lang::Cpp {
+        out.push(File {
+            name: format!("{module}.hpp"),
+            text: cpp::header(&e, lowered, &source),
+        });
+    }
+    Ok(out)
+}

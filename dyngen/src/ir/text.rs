@@ -1,0 +1,167 @@
+//! What every emitter shares when it writes a function's graph as straight-line text: where
+//! each node goes ([`Slots`]: inlined into its only user, or stored in a slot of the scratch
+//! array `v`) and the expression of a node with the fewest parentheses ([`render`]), the
+//! language's spelling of literals, inputs and square roots given by a [`Spelling`]. The Rust
+//! emitter (`emit/`) and the C emitter (`emit_c/`) write the same operations in the same order
+//! from it, so their outputs agree to the last bit where the compilers do not contract.
+
+use super::graph::{Graph, Id, Input, Node};
+use super::Function;
+
+/// Where each node of a function's graph goes in the emitted body: inlined into its only user
+/// (up to a small depth), or stored in slot `k` of the scratch array `v`.
+pub(crate) struct Slots {
+    /// The nodes the outputs need.
+    pub(crate) live: Vec<bool>,
+    pub(crate) inline: Vec<bool>,
+    /// The slot of each stored node (`usize::MAX` for the others).
+    pub(crate) slot: Vec<usize>,
+    /// The number of slots.
+    pub(crate) count: usize,
+}
+
+impl Slots {
+    pub(crate) fn of(f: &Function) -> Slots {
+        const MAX_DEPTH: usize = 6;
+        let g = &f.graph;
+        let live = g.live(&f.outputs);
+        let nodes = g.nodes();
+        let mut uses = vec![0usize; nodes.len()];
+        for &o in &f.outputs {
+            uses[o.index()] += 1;
+        }
+        for (i, n) in nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            for c in n.children() {
+                uses[c.index()] += 1;
+            }
+        }
+        // Which compound nodes are inlined, and the depth of the inlined expression.
+        let mut inline = vec![false; nodes.len()];
+        let mut depth = vec![0usize; nodes.len()];
+        let mut slot = vec![usize::MAX; nodes.len()];
+        let mut slots = 0usize;
+        for (i, n) in nodes.iter().enumerate() {
+            if !live[i] || matches!(n, Node::Const(_) | Node::Input(_)) {
+                continue;
+            }
+            let d = |k: Id| {
+                if inline[k.index()] {
+                    depth[k.index()]
+                } else {
+                    0
+                }
+            };
+            let dd = 1 + n.children().map(d).max().unwrap_or(0);
+            depth[i] = dd;
+            if uses[i] == 1 && dd <= MAX_DEPTH {
+                inline[i] = true;
+            } else {
+                slot[i] = slots;
+                slots += 1;
+            }
+        }
+        Slots {
+            live,
+            inline,
+            slot,
+            count: slots,
+        }
+    }
+}
+
+/// How a language writes the leaves and calls of an expression (see [`render`]).
+pub(crate) trait Spelling {
+    /// A constant: its literal (a negative one with a separate `-` in front).
+    fn lit(&self, x: f64) -> String;
+    /// An input (a trig table entry, a joint rate, a parameter field, …).
+    fn input(&self, i: Input) -> String;
+    /// Whether a product used only by a sum is written `fma(x, y, c)`.
+    fn fma(&self) -> bool {
+        false
+    }
+    /// The square root of an argument, which `arg(min)` writes parenthesised where its
+    /// precedence is below `min`.
+    fn sqrt(&self, arg: &dyn Fn(u8) -> String) -> String;
+}
+
+/// The expression of node `id` (of a stored node: its slot `v[k]`, unless `top`), with its
+/// precedence: 1 = + −, 2 = × ÷, 3 = unary −, 4 = atom. Each operator stands apart from its
+/// neighbours (`a - - b`, never `a--b`), which both languages read alike.
+pub(crate) fn render(sp: &dyn Spelling, g: &Graph, s: &Slots, id: Id, top: bool) -> (String, u8) {
+    let n = g.node(id);
+    match n {
+        Node::Const(b) => {
+            let x = f64::from_bits(b);
+            return (sp.lit(x), if x < 0.0 { 3 } else { 4 });
+        }
+        Node::Input(x) => return (sp.input(x), 4),
+        _ => {}
+    }
+    if !top && !s.inline[id.index()] {
+        return (format!("v[{}]", s.slot[id.index()]), 4);
+    }
+    let child = |c: Id, min: u8| -> String {
+        let (t, p) = render(sp, g, s, c, false);
+        if p < min {
+            format!("({t})")
+        } else {
+            t
+        }
+    };
+    // A product used only here, as fma's factors.
+    let product = |k: Id| match g.node(k) {
+        Node::Mul(x, y) if sp.fma() && s.inline[k.index()] => Some((x, y)),
+        _ => None,
+    };
+    match n {
+        Node::Add(a, b) if product(b).or(product(a)).is_some() => {
+            let ((x, y), c) = match product(b) {
+                Some(xy) => (xy, a),
+                None => (product(a).expect("checked"), b),
+            };
+            let (x, y, c) = (child(x, 0), child(y, 0), child(c, 0));
+            (format!("fma({x}, {y}, {c})"), 4)
+        }
+        Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
+            // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
+            if let Some((x, y)) = product(b) {
+                let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
+                (format!("fma(- {x}, {y}, {c})"), 4)
+            } else {
+                let (x, y) = product(a).expect("checked");
+                let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
+                (format!("fma({x}, {y}, - {c})"), 4)
+            }
+        }
+        Node::Add(a, b) => {
+            let (a, b) = (child(a, 1), child(b, 2));
+            (format!("{a} + {b}"), 1)
+        }
+        Node::Sub(a, b) => {
+            let (a, b) = (child(a, 1), child(b, 2));
+            (format!("{a} - {b}"), 1)
+        }
+        Node::Mul(a, b) => {
+            let (a, b) = if g.as_const(b).is_some() {
+                (b, a)
+            } else {
+                (a, b)
+            };
+            let (a, b) = (child(a, 2), child(b, 3));
+            (format!("{a} * {b}"), 2)
+        }
+        Node::Div(a, b) => {
+            let (a, b) = (child(a, 2), child(b, 3));
+            (format!("{a} / {b}"), 2)
+        }
+        Node::Neg(a) => {
+            let a = child(a, 3);
+            (format!("- {a}"), 3)
+        }
+        Node::Sqrt(a) => (sp.sqrt(&|min| child(a, min)), 4),
+        Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
+    }
+}
