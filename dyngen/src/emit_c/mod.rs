@@ -141,9 +141,26 @@ fn field_name(name: &str) -> Result<String> {
     })
 }
 
-/// `text` as it may stand inside a `/* … */` comment (no `*/`, no line break).
+/// `text` as it may stand inside a `/* … */` comment (no `*/` or `/*`, no line break).
 fn c_comment(text: &str) -> String {
-    comment_text(text).replace("*/", "* /")
+    comment_text(text).replace("*/", "* /").replace("/*", "/ *")
+}
+
+/// `text` as a C string literal: printable ASCII as it is (`"`, `\` and `?` escaped, the last
+/// against trigraphs), every other byte of its UTF-8 as a three-digit octal escape.
+fn c_string(text: &str) -> String {
+    let mut out = String::from("\"");
+    for b in text.bytes() {
+        match b {
+            b'"' => out.push_str("\\\""),
+            b'\\' => out.push_str("\\\\"),
+            b'?' => out.push_str("\\?"),
+            0x20..=0x7e => out.push(char::from(b)),
+            _ => out.push_str(&format!("\\{b:03o}")),
+        }
+    }
+    out.push('"');
+    out
 }
 
 struct CEmitter<'a> {
@@ -752,7 +769,7 @@ extern \"C\" {{
     let joints: Vec<String> = robot
         .joint_names()
         .iter()
-        .map(|j| format!("{:?}", j.to_string()))
+        .map(|j| c_string(&j.to_string()))
         .collect();
     let _ = write!(
         h,
