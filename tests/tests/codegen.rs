@@ -337,28 +337,40 @@ fn random_params(r: &Robot, lw: &Lowered, rng: &mut impl Rng) -> (Vec<f64>, RefR
 /// Evaluates every function of `r`'s lowered module (its free symbols set at random) on
 /// `states` random states against the reference.
 fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
+    let lw = dyngen::lower::lower(r).expect("lowers");
+    check_against_reference_with(r, &lw, rng, states, &|name, x| f(&lw, name).eval(&lw, x));
+}
+
+/// [`check_against_reference`] of the functions that `ev(name, input)` evaluates (the graphs
+/// of `lw`, or their emitted code compiled), `lw`'s graphs giving π and π_b.
+pub fn check_against_reference_with(
+    r: &Robot,
+    lw: &Lowered,
+    rng: &mut impl Rng,
+    states: usize,
+    ev: &dyn Fn(&str, &EvalInput) -> Vec<f64>,
+) {
     {
-        let lw = dyngen::lower::lower(r).expect("lowers");
-        let (params, reference) = random_params(r, &lw, rng);
+        let (params, reference) = random_params(r, lw, rng);
         let n = r.n();
         let name = r.name().to_string();
         let pi = lw.pi.eval(
-            &lw,
+            lw,
             &EvalInput {
                 params: &params,
                 ..Default::default()
             },
         );
         let pib = lw.pib.eval(
-            &lw,
+            lw,
             &EvalInput {
                 params: &params,
                 ..Default::default()
             },
         );
         assert_eq!((pi.len(), pib.len()), (lw.p, lw.pb));
-        let pib2 = f(&lw, "base_parameters").eval(
-            &lw,
+        let pib2 = ev(
+            "base_parameters",
             &EvalInput {
                 pi: &pi,
                 params: &params,
@@ -378,39 +390,39 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
                 pi: &pi,
                 params: &params,
             };
-            let ev = |fname: &str| f(&lw, fname).eval(&lw, &x);
+            let get = |fname: &str| ev(fname, &x);
 
-            let b = ev("inertia");
+            let b = get("inertia");
             let b_ref: Vec<f64> = reference.inertia(&q).into_iter().flatten().collect();
             assert_close(&name, "inertia", &b, &b_ref, 1e-9);
 
-            let g = ev("gravity");
+            let g = get("gravity");
             let g_ref = reference.rnea(&q, &zero, &zero, true, false);
             assert_close(&name, "gravity", &g, &g_ref, 1e-9);
 
-            let c = ev("coriolis");
+            let c = get("coriolis");
             let cqd: Vec<f64> = (0..n)
                 .map(|i| (0..n).map(|j| c[i * n + j] * qd[j]).sum())
                 .collect();
             let cqd_ref = reference.rnea(&q, &qd, &zero, false, false);
             assert_close(&name, "coriolis·q̇", &cqd, &cqd_ref, 1e-9);
 
-            let fr = ev("friction");
+            let fr = get("friction");
             let with_f = reference.rnea(&q, &qd, &zero, false, true);
             let fr_ref: Vec<f64> = with_f.iter().zip(&cqd_ref).map(|(a, b)| a - b).collect();
             assert_close(&name, "friction", &fr, &fr_ref, 1e-9);
 
-            let tau = ev("inverse_dynamics");
+            let tau = get("inverse_dynamics");
             let tau_ref = reference.rnea(&q, &qd, &qdd, true, true);
             assert_close(&name, "inverse_dynamics", &tau, &tau_ref, 1e-9);
 
-            let y = ev("regressor");
+            let y = get("regressor");
             let ypi: Vec<f64> = (0..n)
                 .map(|i| (0..lw.p).map(|k| y[i * lw.p + k] * pi[k]).sum())
                 .collect();
             assert_close(&name, "regressor·PI", &ypi, &tau_ref, 1e-9);
 
-            let yb = ev("base_regressor");
+            let yb = get("base_regressor");
             let ybpib: Vec<f64> = (0..n)
                 .map(|i| (0..lw.pb).map(|k| yb[i * lw.pb + k] * pib[k]).sum())
                 .collect();
@@ -422,7 +434,7 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
                 qdd: &vec![f64::NAN; n],
                 ..x
             };
-            let acc = f(&lw, "forward_dynamics").eval(&lw, &xf);
+            let acc = ev("forward_dynamics", &xf);
             assert_close(
                 &name,
                 "forward_dynamics(inverse_dynamics)",
@@ -431,15 +443,15 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
                 1e-9,
             );
 
-            let jac = ev("jacobian");
+            let jac = get("jacobian");
             let jac_ref: Vec<f64> = reference.jacobian(&q).into_iter().flatten().collect();
             assert_close(&name, "jacobian", &jac, &jac_ref, 1e-9);
 
-            let pose = ev("forward_kinematics");
+            let pose = get("forward_kinematics");
             let pose_ref: Vec<f64> = reference.pose(&q).into_iter().flatten().collect();
             assert_close(&name, "forward_kinematics", &pose, &pose_ref, 1e-9);
 
-            let kin = ev("kinetic_energy");
+            let kin = get("kinetic_energy");
             let kin_ref: f64 = 0.5
                 * (0..n)
                     .map(|i| {
@@ -459,8 +471,8 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
                 let mut e = vec![0.0; n];
                 e[i] = 1.0;
                 let (qp, qm) = (at(&e, h), at(&e, -h));
-                let up = f(&lw, "potential_energy").eval(&lw, &EvalInput { q: &qp, ..x })[0];
-                let um = f(&lw, "potential_energy").eval(&lw, &EvalInput { q: &qm, ..x })[0];
+                let up = ev("potential_energy", &EvalInput { q: &qp, ..x })[0];
+                let um = ev("potential_energy", &EvalInput { q: &qm, ..x })[0];
                 let dudq = (up - um) / (2.0 * h);
                 assert!(
                     rel_err(dudq, g_ref[i], scale_of(&g_ref)) < 1e-6,
@@ -469,7 +481,7 @@ fn check_against_reference(r: &Robot, rng: &mut impl Rng, states: usize) {
                     g_ref[i]
                 );
             }
-            let jdqd = ev("jacobian_dot_qdot");
+            let jdqd = get("jacobian_dot_qdot");
             let (qp, qm) = (at(&qd, h), at(&qd, -h));
             let jv = |qq: &[f64]| -> Vec<f64> {
                 let j = reference.jacobian(qq);
@@ -648,7 +660,19 @@ fn solve(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
 /// `states` random states, to 1e-7 relative; and B⁻¹ B = I to 1e-12.
 fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
     let lw = dyngen::lower::lower(r).expect("lowers");
-    let (params, reference) = random_params(r, &lw, rng);
+    check_derivatives_with(r, &lw, rng, states, &|name, x| f(&lw, name).eval(&lw, x));
+}
+
+/// [`check_derivatives`] of the functions that `ev(name, input)` evaluates (see
+/// [`check_against_reference_with`]).
+pub fn check_derivatives_with(
+    r: &Robot,
+    lw: &Lowered,
+    rng: &mut impl Rng,
+    states: usize,
+    ev: &dyn Fn(&str, &EvalInput) -> Vec<f64>,
+) {
+    let (params, reference) = random_params(r, lw, rng);
     let (n, name) = (r.n(), r.name().to_string());
     let fd_ref = |q: &[f64], qd: &[f64], tau: &[f64]| -> Vec<f64> {
         let bias = reference.rnea(q, qd, &vec![0.0; n], true, true);
@@ -673,21 +697,21 @@ fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
             params: &params,
         };
         let h = 1e-3;
-        let d = f(&lw, "inverse_dynamics_derivatives").eval(&lw, &x);
+        let d = ev("inverse_dynamics_derivatives", &x);
         let dq_ref = jacobian_by_differences(&|q| reference.rnea(q, &qd, &qdd, true, true), &q, h);
         let dqd_ref =
             jacobian_by_differences(&|qd| reference.rnea(&q, qd, &qdd, true, true), &qd, h);
         assert_close(&name, "∂τ/∂q", &d[..n * n], &dq_ref, 1e-7);
         assert_close(&name, "∂τ/∂q̇", &d[n * n..], &dqd_ref, 1e-7);
 
-        let dg = f(&lw, "gravity_jacobian").eval(&lw, &x);
+        let dg = ev("gravity_jacobian", &x);
         let zero = vec![0.0; n];
         let dg_ref =
             jacobian_by_differences(&|q| reference.rnea(q, &zero, &zero, true, false), &q, h);
         assert_close(&name, "∂g/∂q", &dg, &dg_ref, 1e-7);
 
-        let b = f(&lw, "inertia").eval(&lw, &x);
-        let inv = f(&lw, "inertia_inverse").eval(&lw, &x);
+        let b = ev("inertia", &x);
+        let inv = ev("inertia_inverse", &x);
         let prod: Vec<f64> = (0..n * n)
             .map(|k| (0..n).map(|m| inv[k / n * n + m] * b[m * n + k % n]).sum())
             .collect();
@@ -702,7 +726,7 @@ fn check_derivatives(r: &Robot, rng: &mut impl Rng, states: usize) {
             qdd: &vec![f64::NAN; n],
             ..x
         };
-        let dfd = f(&lw, "forward_dynamics_derivatives").eval(&lw, &xf);
+        let dfd = ev("forward_dynamics_derivatives", &xf);
         let dfq = jacobian_by_differences(&|q| fd_ref(q, &qd, &tau), &q, h);
         let dfqd = jacobian_by_differences(&|qd| fd_ref(&q, qd, &tau), &qd, h);
         let dftau = jacobian_by_differences(&|t| fd_ref(&q, &qd, t), &tau, h);
