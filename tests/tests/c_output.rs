@@ -92,15 +92,18 @@ fn compile_strictly(what: &str, dir: &Path, name: &str) {
     let c = dir.join(format!("{name}.c"));
     let obj = dir.join(format!("{name}.o"));
     for cc in c_compilers() {
-        run(
-            &format!("{what}: {cc} -std=c99"),
-            Command::new(cc)
-                .args(["-std=c99", "-O0", "-c"])
-                .args(STRICT)
-                .arg(&c)
-                .arg("-o")
-                .arg(&obj),
-        );
+        for trig in [None, Some("-DDYNGEN_RUST_TRIG")] {
+            run(
+                &format!("{what}: {cc} -std=c99 {trig:?}"),
+                Command::new(cc)
+                    .args(["-std=c99", "-O0", "-c"])
+                    .args(STRICT)
+                    .args(trig)
+                    .arg(&c)
+                    .arg("-o")
+                    .arg(&obj),
+            );
+        }
     }
     run(
         &format!("{what}: g++ -x c++ -std=c++17"),
@@ -260,7 +263,9 @@ struct Harness {
 impl Harness {
     /// Generates the C of `r` (f64), compiles the harness with `cc -O1 -ffp-contract=off` and
     /// starts it.
-    fn start(what: &str, r: &Robot, lw: &Lowered, cc: &str) -> Harness {
+    /// With `rust_trig`, `NAME_trig_new` is the Rust module's kernel (`-DDYNGEN_RUST_TRIG`),
+    /// else libm's `sin`/`cos`.
+    fn start(what: &str, r: &Robot, lw: &Lowered, cc: &str, rust_trig: bool) -> Harness {
         let files = codegen::generate_c(r, &c_config(Scalar::F64)).expect("C generates");
         let m = files[0].name.trim_end_matches(".h").to_string();
         let dir = scratch(&format!("{what}-{cc}"));
@@ -270,7 +275,9 @@ impl Harness {
         run(
             &format!("{what}: harness ({cc})"),
             Command::new(cc)
-                .args(["-std=c99", "-O1", "-ffp-contract=off", "-o"])
+                .args(["-std=c99", "-O1", "-ffp-contract=off"])
+                .args(rust_trig.then_some("-DDYNGEN_RUST_TRIG"))
+                .arg("-o")
                 .arg(&exe)
                 .arg(dir.join("harness.c"))
                 .arg(dir.join(format!("{m}.c")))
@@ -585,7 +592,7 @@ fn c_functions_agree_with_the_reference() {
         for path in dyngen_tests::robot_paths() {
             let r = load(&path);
             let lw = dyngen::lower::lower(&r).expect("lowers");
-            let h = RefCell::new(Harness::start(r.name(), &r, &lw, cc));
+            let h = RefCell::new(Harness::start(r.name(), &r, &lw, cc, false));
             let ev = |name: &str, x: &EvalInput<'_>| h.borrow_mut().call(&lw, name, x);
             check_against_reference_with(&r, &lw, &mut rng, 3, &ev);
             check_derivatives_with(&r, &lw, &mut rng, 2, &ev);
@@ -612,7 +619,7 @@ fn c_agrees_with_the_graphs_to_the_last_bit() {
     let mut compared = 0usize;
     for (what, r) in &robots {
         let lw = dyngen::lower::lower(r).expect("lowers");
-        let mut h = Harness::start(&format!("bits-{}", compared), r, &lw, "gcc");
+        let mut h = Harness::start(&format!("bits-{}", compared), r, &lw, "gcc", true);
         let n = lw.n;
         for _ in 0..3 {
             let mut v = |s: f64| (0..n).map(|_| rng.gen_range(-s..s)).collect::<Vec<f64>>();
@@ -671,15 +678,15 @@ fn c_agrees_with_the_graphs_to_the_last_bit() {
 }
 
 /// The C of PUMA 560 against the checked-in Rust module (tests/tests/checked_in.rs includes
-/// it), to the last bit, on 200 random states, `NAME_trig_new` (the C port of
-/// `sin_cos_all`) included, and over angles far beyond ±1e5 where both fall back to libm.
+/// it), to the last bit, on 200 random states, `NAME_trig_new` (the C port of `sin_cos_all`,
+/// with `DYNGEN_RUST_TRIG`) included, and over angles far beyond ±1e5 where both fall back to libm.
 #[test]
 fn c_and_the_checked_in_rust_module_agree_to_the_last_bit() {
     use super::checked_in::puma560 as rs;
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
     let r = load(Path::new(path));
     let lw = dyngen::lower::lower(&r).expect("lowers");
-    let mut h = Harness::start("checked-in", &r, &lw, "gcc");
+    let mut h = Harness::start("checked-in", &r, &lw, "gcc", true);
     let mut rng = rand::rngs::StdRng::seed_from_u64(33);
     let flat = |m: &[[f64; 6]]| m.iter().flatten().copied().collect::<Vec<f64>>();
     let same = |what: &str, a: &[f64], b: &[f64]| {

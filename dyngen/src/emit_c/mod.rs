@@ -7,10 +7,11 @@
 //! (`const NAME_params *p` in front when the model has run-time parameters), the
 //! caller-provided outputs last, one array per result (`double y[N]`, `double Y[N][M]`,
 //! row-major as the Rust module's arrays). No allocation, no mutable globals, no recursion,
-//! `<math.h>` only. The joint trig table is `NAME_trig`, computed by `NAME_trig_new` with the
-//! same kernel as the Rust module's `sin_cos_all` (f64), so that a C function and its Rust
-//! twin agree to the last bit when the C compiler does not contract `a * b + c` into fused
-//! multiply-adds (`-ffp-contract=off`, the default of gcc in `-std=c99`).
+//! `<math.h>` only. The joint trig table is `NAME_trig`, computed by `NAME_trig_new` with
+//! libm's `sin`/`cos`, or, with `DYNGEN_RUST_TRIG` defined, with the C twin of the Rust
+//! module's `sin_cos_all` (f64), so that a C function and its Rust twin agree to the last bit
+//! when the C compiler does not contract `a * b + c` into fused multiply-adds
+//! (`-ffp-contract=off`, the default of gcc in `-std=c99`).
 
 mod cpp;
 
@@ -544,8 +545,10 @@ impl CEmitter<'_> {
     }
 
     /// `NAME_trig_new`: q copied, the cosines and sines of θ_i = q_i + offset_i (1 and 0 for a
-    /// prismatic joint). `double`: all together by `NAME_sin_cos_all`, the Rust module's
-    /// kernel; `float`: `sinf`/`cosf` per joint, as the Rust module's `f32::sin_cos`.
+    /// prismatic joint). `double`: libm's `sin` and `cos` (which gcc pairs into `sincos`), or,
+    /// where `DYNGEN_RUST_TRIG` is defined, all together by `NAME_sin_cos_all`, the Rust
+    /// module's kernel, for the Rust module's bits; `float`: `sinf`/`cosf` per joint, as the
+    /// Rust module's `f32::sin_cos`.
     fn trig_new(&self) -> String {
         let lw = self.lowered;
         let (ty, n, p) = (self.ty(), lw.n, &self.prefix);
@@ -594,7 +597,10 @@ impl CEmitter<'_> {
             }
         }
         if together {
-            let _ = writeln!(body, "    {p}_sin_cos_all(x, s, c, {k});");
+            let _ = writeln!(
+                body,
+                "#if defined(DYNGEN_RUST_TRIG)\n    {p}_sin_cos_all(x, s, c, {k});\n#else\n    for (i = 0; i < {k}; ++i) {{\n        s[i] = sin(x[i]);\n        c[i] = cos(x[i]);\n    }}\n#endif"
+            );
         }
         body.push_str(&assigns);
         format!("void {p}_trig_new(const {ty} q[{n}], {p}_trig *t)\n{{\n{body}}}\n\n")
@@ -621,13 +627,16 @@ fn result_names(f: Func, k: usize) -> &'static [&'static str] {
     &names[..k.min(names.len())]
 }
 
-/// The C twin of the Rust module's `sin_cos_all` (see `emit::sin_cos_all`): the same
-/// operations in the same order, the quadrant from the rounded multiple of π/2 (its low two
-/// bits are those of the shifted sum's mantissa), an angle with |x| ≥ 1e5 or not finite
-/// recomputed by `sin`/`cos`.
+/// The C twin of the Rust module's `sin_cos_all` (see `emit::sin_cos_all`), compiled where
+/// `DYNGEN_RUST_TRIG` is defined: the same operations in the same order; the quadrant, the
+/// rounded multiple n of π/2 modulo 4 (the low bits Rust reads from the shifted sum's
+/// mantissa), as n − 4 floor(n/4) in doubles (floor(n/4) = round((n − 1.5)/4) for an integer
+/// n, by the same shift), so that the loop has no conversion and vectorises; an angle with
+/// |x| ≥ 1e5 or not finite recomputed by `sin`/`cos`.
 fn sin_cos_all(prefix: &str) -> String {
     format!(
-        "/* The sines and cosines of x[0..k]: fdlibm's reduction by pi/2 and its kernels on
+        "#if defined(DYNGEN_RUST_TRIG)
+/* The sines and cosines of x[0..k]: fdlibm's reduction by pi/2 and its kernels on
    [-pi/4, pi/4], branch-free (the Rust module's `sin_cos_all`, operation for operation);
    |x| >= 1e5 (or not finite) by sin and cos. */
 static void {prefix}_sin_cos_all(const double *x, double *s, double *c, int k)
@@ -653,8 +662,8 @@ static void {prefix}_sin_cos_all(const double *x, double *s, double *c, int k)
     for (i = 0; i < k; ++i) {{
         const double sh = x[i] * INV_PIO2 + SHIFT;
         const double n = sh - SHIFT;
-        const int inside = x[i] > -1e5 && x[i] < 1e5;
-        const int quadrant = (int)((long long)(inside ? n : 0.0) & 3);
+        const double fl = ((n - 1.5) * 0.25 + SHIFT) - SHIFT;
+        const double quadrant = n - 4.0 * fl;
         const double r1 = x[i] - n * PIO2_1;
         const double w1 = n * PIO2_2;
         const double r2 = r1 - w1;
@@ -669,10 +678,11 @@ static void {prefix}_sin_cos_all(const double *x, double *s, double *c, int k)
         const double hz = 0.5 * z;
         const double w = 1.0 - hz;
         const double kc = w + (((1.0 - w) - hz) + (z * rc - e0 * e1));
-        const double a = (quadrant & 1) == 0 ? ks : kc;
-        const double b = (quadrant & 1) == 0 ? kc : ks;
-        s[i] = (quadrant & 2) == 0 ? a : -a;
-        c[i] = ((quadrant + 1) & 2) == 0 ? b : -b;
+        const int even = quadrant == 0.0 || quadrant == 2.0;
+        const double a = even ? ks : kc;
+        const double b = even ? kc : ks;
+        s[i] = quadrant < 2.0 ? a : -a;
+        c[i] = quadrant == 0.0 || quadrant == 3.0 ? b : -b;
     }}
     for (i = 0; i < k; ++i) {{
         if (!(x[i] > -1e5 && x[i] < 1e5)) {{
@@ -681,6 +691,7 @@ static void {prefix}_sin_cos_all(const double *x, double *s, double *c, int k)
         }}
     }}
 }}
+#endif
 
 "
     )
