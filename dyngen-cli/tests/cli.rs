@@ -996,8 +996,8 @@ fn generate_c() {
     let mut conf = dyngen::Config::new();
     conf.lang(dyngen::codegen::Lang::Cpp)
         .source("robots/puma560.yaml");
-    let r = dyngen::Robot::from_file(common::root().join("robots/puma560.yaml"), &conf)
-        .expect("loads");
+    let r =
+        dyngen::Robot::from_file(common::root().join("robots/puma560.yaml"), &conf).expect("loads");
     let files = dyngen::codegen::generate_c(&r, &conf).expect("C");
     for f in &files {
         assert_eq!(text(&f.name), f.text, "{}", f.name);

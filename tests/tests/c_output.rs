@@ -86,8 +86,8 @@ fn c_config(scalar: Scalar) -> Config {
 }
 
 /// Compiles `dir/NAME.c` with every compiler and strict warnings (C99, and C++17 with g++),
-/// and, where there is one, a C++ file including `NAME.hpp` (with Eigen where
-/// `/usr/include/eigen3` exists).
+/// and, where there is one, a C++ file including `NAME.hpp` (with Eigen too where its headers
+/// are in `$EIGEN3_INCLUDE_DIR` or `/usr/include/eigen3`).
 fn compile_strictly(what: &str, dir: &Path, name: &str) {
     let c = dir.join(format!("{name}.c"));
     let obj = dir.join(format!("{name}.o"));
@@ -122,8 +122,17 @@ fn compile_strictly(what: &str, dir: &Path, name: &str) {
         )
         .expect("writes");
         let mut eigen = vec![None];
-        if Path::new("/usr/include/eigen3/Eigen/Core").exists() {
-            eigen.push(Some("/usr/include/eigen3"));
+        let dirs = [
+            std::env::var("EIGEN3_INCLUDE_DIR").unwrap_or_default(),
+            "/usr/include/eigen3".to_string(),
+        ];
+        if let Some(d) = dirs
+            .iter()
+            .find(|d| !d.is_empty() && Path::new(d).join("Eigen/Core").exists())
+        {
+            eigen.push(Some(d.as_str()));
+        } else {
+            eprintln!("Eigen's headers are not here (EIGEN3_INCLUDE_DIR, /usr/include/eigen3): NAME.hpp checked without Eigen");
         }
         for e in eigen {
             let mut cmd = Command::new("g++");

@@ -19,8 +19,9 @@ use crate::codegen::{File, Lang, Scalar};
 use crate::config::Config;
 use crate::emit::{check_constants, comment_text, limits::limit_values};
 use crate::error::{Error, Result};
+use crate::ir::graph::Id;
 use crate::ir::graph::Input;
-use crate::ir::text::{render, Slots, Spelling};
+use crate::ir::text::{render, slots_read, Slots, Spelling};
 use crate::ir::{Arg, Dim, Func, Function, Lowered, Shape};
 use crate::robot::Robot;
 use std::fmt::Write as _;
@@ -194,6 +195,35 @@ impl Spelling for CEmitter<'_> {
 
     fn sqrt(&self, arg: &dyn Fn(u8) -> String) -> String {
         format!("{}({})", self.math("sqrt"), arg(0))
+    }
+}
+
+/// The spelling of one function's body: the module's, a slot computed and read within one
+/// part written as the local `vK`, the others as the shared array's `v[K]`.
+struct BodySpelling<'a> {
+    e: &'a CEmitter<'a>,
+    local: Vec<bool>,
+}
+
+impl Spelling for BodySpelling<'_> {
+    fn lit(&self, x: f64) -> String {
+        self.e.lit(x)
+    }
+
+    fn input(&self, i: Input) -> String {
+        Spelling::input(self.e, i)
+    }
+
+    fn sqrt(&self, arg: &dyn Fn(u8) -> String) -> String {
+        Spelling::sqrt(self.e, arg)
+    }
+
+    fn slot(&self, k: usize) -> String {
+        if self.local[k] {
+            format!("v{k}")
+        } else {
+            format!("v[{k}]")
+        }
     }
 }
 
@@ -414,23 +444,45 @@ impl CEmitter<'_> {
                 let _ = writeln!(body, "    (void){n};");
             }
         }
+        // A slot read only in the part that computes it is a local `const` (the compilers'
+        // alias analysis walks every store to an array: 27 of gcc's 99 s on a 20-joint
+        // module); the others are entries of the array `v` that the parts share.
+        let split = s.count > PART_SLOTS;
+        let mut local = vec![true; s.count];
+        if split {
+            let mut reads = Vec::new();
+            for i in (0..s.slot.len()).filter(|&i| s.slot[i] != usize::MAX) {
+                reads.clear();
+                slots_read(&f.graph, &s, Id::from_index(i), true, &mut reads);
+                for &k in &reads {
+                    if k / PART_SLOTS != s.slot[i] / PART_SLOTS {
+                        local[k] = false;
+                    }
+                }
+            }
+            for &o in &f.outputs {
+                reads.clear();
+                slots_read(&f.graph, &s, o, false, &mut reads);
+                for &k in &reads {
+                    local[k] = false;
+                }
+            }
+        }
+        let sp = BodySpelling { e: self, local };
         let assigns: Vec<String> = (0..s.slot.len())
             .filter(|&i| s.slot[i] != usize::MAX)
             .map(|i| {
-                let (e, _) = render(
-                    self,
-                    &f.graph,
-                    &s,
-                    crate::ir::graph::Id::from_index(i),
-                    true,
-                );
-                format!("    v[{}] = {e};\n", s.slot[i])
+                let (e, _) = render(&sp, &f.graph, &s, Id::from_index(i), true);
+                let k = s.slot[i];
+                if sp.local[k] {
+                    format!("    const {ty} v{k} = {e};\n")
+                } else {
+                    format!("    v[{k}] = {e};\n")
+                }
             })
             .collect();
-        if s.count > 0 {
+        if split {
             let _ = writeln!(body, "    {ty} v[{}];", s.count);
-        }
-        if s.count > PART_SLOTS {
             let upper = self.prefix.to_uppercase();
             for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
                 let name = format!("{}_part{k}", self.name(f.func));
@@ -440,7 +492,7 @@ impl CEmitter<'_> {
                     .collect();
                 let _ = write!(
                     parts,
-                    "{upper}_NOINLINE static void {name}({ty} v[{}], {decl})\n{{\n{voids}{}}}\n\n",
+                    "{upper}_NOINLINE static void {name}({ty} v[{}], {decl})\n{{\n    (void)v;\n{voids}{}}}\n\n",
                     s.count,
                     part.concat()
                 );
@@ -450,7 +502,7 @@ impl CEmitter<'_> {
             body.push_str(&assigns.concat());
         }
         for (k, &o) in f.outputs.iter().enumerate() {
-            let (e, _) = render(self, &f.graph, &s, o, false);
+            let (e, _) = render(&sp, &f.graph, &s, o, false);
             let _ = writeln!(body, "    {} = {e};", self.output_entry(f.func, k));
         }
         (parts, body)
@@ -506,7 +558,7 @@ impl CEmitter<'_> {
                 let decl = decl.join(", ");
                 let pass = decl_names(&decl).join(", ");
                 let (parts, body) = self.body(f, true, &decl, &pass);
-                let _ = write!(h, "{}{with};\n", self.doc(f, true));
+                let _ = writeln!(h, "{}{with};", self.doc(f, true));
                 let _ = write!(h, "{}{plain};\n\n", self.doc(f, false));
                 let rest: Vec<&str> = Self::param_names(f, false)
                     .into_iter()

@@ -85,6 +85,10 @@ pub(crate) trait Spelling {
     /// The square root of an argument, which `arg(min)` writes parenthesised where its
     /// precedence is below `min`.
     fn sqrt(&self, arg: &dyn Fn(u8) -> String) -> String;
+    /// The stored value of slot `k` (`v[k]`, the scratch array's entry).
+    fn slot(&self, k: usize) -> String {
+        format!("v[{k}]")
+    }
 }
 
 /// The expression of node `id` (of a stored node: its slot `v[k]`, unless `top`), with its
@@ -101,7 +105,7 @@ pub(crate) fn render(sp: &dyn Spelling, g: &Graph, s: &Slots, id: Id, top: bool)
         _ => {}
     }
     if !top && !s.inline[id.index()] {
-        return (format!("v[{}]", s.slot[id.index()]), 4);
+        return (sp.slot(s.slot[id.index()]), 4);
     }
     let child = |c: Id, min: u8| -> String {
         let (t, p) = render(sp, g, s, c, false);
@@ -163,5 +167,20 @@ pub(crate) fn render(sp: &dyn Spelling, g: &Graph, s: &Slots, id: Id, top: bool)
         }
         Node::Sqrt(a) => (sp.sqrt(&|min| child(a, min)), 4),
         Node::Const(_) | Node::Input(_) => unreachable!("handled above"),
+    }
+}
+
+/// The slots that the expression of node `id` reads (as [`render`] writes it), pushed to `out`.
+pub(crate) fn slots_read(g: &Graph, s: &Slots, id: Id, top: bool, out: &mut Vec<usize>) {
+    let n = g.node(id);
+    if matches!(n, Node::Const(_) | Node::Input(_)) {
+        return;
+    }
+    if !top && !s.inline[id.index()] {
+        out.push(s.slot[id.index()]);
+        return;
+    }
+    for c in n.children() {
+        slots_read(g, s, c, false, out);
     }
 }
