@@ -388,9 +388,20 @@ fn urdf_chains() -> Vec<(String, Robot)> {
         .collect()
 }
 
+/// A 10-joint numeric chain, whose derivatives are split into parts (more than 2048 shared
+/// values each).
+fn chain10() -> Robot {
+    Robot::from_text(
+        "chain10.yaml",
+        &dyngen_tests::chain_yaml(10),
+        &Config::new(),
+    )
+    .expect("loads")
+}
+
 /// Strict C99 and C++17 under gcc, clang and g++: every robot in robots/ (f64; PUMA 560 and
-/// the planar arm in f32 too) and the chains of ../shared/urdf; the C++ header with and
-/// without Eigen; the bytes the same at every generation.
+/// the planar arm in f32 too), the chains of ../shared/urdf and a 10-joint chain (functions in
+/// parts); the C++ header with and without Eigen; the bytes the same at every generation.
 #[test]
 fn c_output_compiles_strictly_everywhere() {
     let mut cases: Vec<(String, Robot, Scalar)> = Vec::new();
@@ -405,6 +416,8 @@ fn c_output_compiles_strictly_everywhere() {
     for (what, r) in urdf_chains() {
         cases.push((what, r, Scalar::F64));
     }
+    // Functions of more than 2048 shared values, split into parts.
+    cases.push(("chain10".to_string(), chain10(), Scalar::F64));
     for (k, (what, r, scalar)) in cases.iter().enumerate() {
         let mut conf = c_config(*scalar);
         if k == 0 {
@@ -611,7 +624,8 @@ fn c_functions_agree_with_the_reference() {
 
 /// Bits equal: `NAME_f_with` on the trig table libm gives (as `Function::eval` computes it)
 /// and the functions without q return exactly what the graphs evaluate, for every function
-/// of every robot in robots/ and of the ../shared/urdf chains; so the C and the Rust module
+/// of every robot in robots/, of the ../shared/urdf chains and of a 10-joint chain (functions
+/// in parts); so the C and the Rust module
 /// (which computes the graphs operation for operation) agree to the last bit with
 /// `-ffp-contract=off`. Returns nothing; counts what it compared.
 #[test]
@@ -625,6 +639,7 @@ fn c_agrees_with_the_graphs_to_the_last_bit() {
         })
         .collect();
     robots.extend(urdf_chains());
+    robots.push(("chain10".to_string(), chain10()));
     let mut compared = 0usize;
     for (what, r) in &robots {
         let lw = dyngen::lower::lower(r).expect("lowers");
