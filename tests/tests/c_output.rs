@@ -521,7 +521,8 @@ fn c_header_has_the_rust_modules_functions() {
 fn c_output_refuses_what_it_cannot_write() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
     let r = load(Path::new(path));
-    let cases: [(fn(&mut Config), Setting, &str); 4] = [
+    type Case = (fn(&mut Config), Setting, &'static str);
+    let cases: [Case; 4] = [
         (
             |c| {
                 c.scalar(Scalar::Generic);
