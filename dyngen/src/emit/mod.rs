@@ -17,35 +17,13 @@ pub(crate) use module::{comment_text, layout, module_ident, module_name_problem}
 
 use crate::codegen::{Math, Scalar};
 use crate::ir::graph::{Graph, Id, Input, Node};
-use crate::ir::text::{render, Slots, Spelling};
+use crate::ir::text::{part_slots, render, Slots, Spelling};
 use crate::ir::{Arg, Dim, Function, Lowered, Shape};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 // ---------------------------------------------------------------------------------------------
 // Emission.
-
-/// The largest number of shared values a generated function computes in one piece (see
-/// `Emitter::body`).
-const PART_SLOTS: usize = 2048;
-
-/// Functions with more shared values than this are cut into parts of [`SMALL_PART_SLOTS`]:
-/// the optimiser's time grows faster than a part's length (Romeo's floating module, 31 joints:
-/// 145 s of rustc CPU at parts of 2048, 63 s at 256), while in functions this long the values
-/// go through memory anyway (Solo-12's, all below it, keep their parts).
-const LARGE_SLOTS: usize = 8192;
-
-/// The part length of functions above [`LARGE_SLOTS`].
-const SMALL_PART_SLOTS: usize = 256;
-
-/// The part length of a function with `slots` shared values.
-fn part_slots(slots: usize) -> usize {
-    if slots > LARGE_SLOTS {
-        SMALL_PART_SLOTS
-    } else {
-        PART_SLOTS
-    }
-}
 
 /// The lints the generated functions allow.
 fn allow_attribute() -> TokenStream {
@@ -240,8 +218,8 @@ impl Emitter<'_> {
     /// value would nest thousands of debug-info scopes), nodes used once are inlined into
     /// their user up to a small depth, then the result expression.
     ///
-    /// A function with more than [`PART_SLOTS`] shared values is split into parts of that many
-    /// assignments ([`SMALL_PART_SLOTS`] above [`LARGE_SLOTS`]), each an `#[inline(never)]` inner function of the same arguments (`decl`,
+    /// A function with more than [`crate::ir::text::PART_SLOTS`] shared values is split into parts of that many
+    /// assignments ([`crate::ir::text::SMALL_PART_SLOTS`] above [`crate::ir::text::LARGE_SLOTS`]), each an `#[inline(never)]` inner function of the same arguments (`decl`,
     /// called with `pass`) writing into `v`: the optimiser's cost grows faster than the length
     /// of a function (a 20-joint module took 12 minutes in release as one piece per function).
     fn body(&self, f: &Function, decl: &TokenStream, pass: &TokenStream) -> TokenStream {

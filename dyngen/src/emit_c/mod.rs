@@ -21,15 +21,10 @@ use crate::emit::{check_constants, comment_text, limits::limit_values};
 use crate::error::{Error, Result};
 use crate::ir::graph::Id;
 use crate::ir::graph::Input;
-use crate::ir::text::{render, slots_read, Slots, Spelling};
+use crate::ir::text::{part_slots, render, slots_read, Slots, Spelling};
 use crate::ir::{Arg, Dim, Func, Function, Lowered, Shape};
 use crate::robot::Robot;
 use std::fmt::Write as _;
-
-/// The largest number of shared values a generated function computes in one piece: longer
-/// functions are split into parts, each its own function that the compiler may not inline
-/// (gcc's time grows faster than the length of a function).
-const PART_SLOTS: usize = 2048;
 
 /// The keywords of C99, C11 and C++17, which a parameter name must not spell.
 const KEYWORDS: &[&str] = &[
@@ -432,7 +427,7 @@ impl CEmitter<'_> {
     }
 
     /// The body of a function (its graph, `with` the trig table `t`): the shared values in
-    /// the scratch array `v` (split into parts beyond [`PART_SLOTS`]), then each output.
+    /// the scratch array `v` (split into parts as [`part_slots`] says, as the Rust emitter splits them), then each output.
     /// Returns the parts (functions to define first) and the body.
     fn body(&self, f: &Function, with: bool, decl: &str, pass: &str) -> (String, String) {
         let s = Slots::of(f);
@@ -447,7 +442,8 @@ impl CEmitter<'_> {
         // A slot read only in the part that computes it is a local `const` (the compilers'
         // alias analysis walks every store to an array: 27 of gcc's 99 s on a 20-joint
         // module); the others are entries of the array `v` that the parts share.
-        let split = s.count > PART_SLOTS;
+        let len = part_slots(s.count);
+        let split = s.count > len;
         let mut local = vec![true; s.count];
         if split {
             let mut reads = Vec::new();
@@ -455,7 +451,7 @@ impl CEmitter<'_> {
                 reads.clear();
                 slots_read(&f.graph, &s, Id::from_index(i), true, &mut reads);
                 for &k in &reads {
-                    if k / PART_SLOTS != s.slot[i] / PART_SLOTS {
+                    if k / len != s.slot[i] / len {
                         local[k] = false;
                     }
                 }
@@ -484,7 +480,7 @@ impl CEmitter<'_> {
         if split {
             let _ = writeln!(body, "    {ty} v[{}];", s.count);
             let upper = self.prefix.to_uppercase();
-            for (k, part) in assigns.chunks(PART_SLOTS).enumerate() {
+            for (k, part) in assigns.chunks(len).enumerate() {
                 let name = format!("{}_part{k}", self.name(f.func));
                 let voids: String = decl_names(decl)
                     .iter()

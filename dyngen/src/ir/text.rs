@@ -8,6 +8,28 @@
 use super::graph::{Graph, Id, Input, Node};
 use super::Function;
 
+/// The largest number of shared values a generated function computes in one piece (see the
+/// emitters' bodies: the Rust `Emitter::body`, the C `CEmitter::body`).
+pub(crate) const PART_SLOTS: usize = 2048;
+
+/// Functions with more shared values than this are cut into parts of [`SMALL_PART_SLOTS`]:
+/// the optimiser's time grows faster than a part's length (Romeo's floating module, 31 joints:
+/// 145 s of rustc CPU at parts of 2048, 63 s at 256), while in functions this long the values
+/// go through memory anyway (Solo-12's, all below it, keep their parts).
+pub(crate) const LARGE_SLOTS: usize = 8192;
+
+/// The part length of functions above [`LARGE_SLOTS`].
+pub(crate) const SMALL_PART_SLOTS: usize = 256;
+
+/// The part length of a function with `slots` shared values.
+pub(crate) fn part_slots(slots: usize) -> usize {
+    if slots > LARGE_SLOTS {
+        SMALL_PART_SLOTS
+    } else {
+        PART_SLOTS
+    }
+}
+
 /// Where each node of a function's graph goes in the emitted body: inlined into its only user
 /// (up to a small depth), or stored in slot `k` of the scratch array `v`.
 pub(crate) struct Slots {
