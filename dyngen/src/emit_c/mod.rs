@@ -567,10 +567,23 @@ impl CEmitter<'_> {
                 };
                 let args: Vec<&str> = rest.into_iter().chain(outs).collect();
                 let _ = write!(c, "{parts}{with}\n{{\n{body}}}\n\n");
+                // Only the entries of the table that the function reads (the sines and
+                // cosines of the joints it depends on), as the `_with` body reads them.
+                let g = &f.graph;
+                let trig = |i: usize| {
+                    let i = i as u32;
+                    g.uses(&f.outputs, |x| x == Input::Cos(i) || x == Input::Sin(i))
+                };
+                let qs = |i: usize| g.uses(&f.outputs, |x| x == Input::Q(i as u32));
+                let fill = if (0..self.lowered.n).any(|i| trig(i) || qs(i)) {
+                    self.trig_fill("t.", &trig, &qs)
+                } else {
+                    // Nothing read: the whole table, so that no compiler sees it unset.
+                    format!("    {}_trig_new(q, &t);\n", self.prefix)
+                };
                 let _ = write!(
                     c,
-                    "{plain}\n{{\n    {}_trig t;\n    {}_trig_new(q, &t);\n    {}_with({p_pass}&t, {});\n}}\n\n",
-                    self.prefix,
+                    "{plain}\n{{\n    {}_trig t;\n{fill}    {}_with({p_pass}&t, {});\n}}\n\n",
                     self.prefix,
                     self.name(f.func),
                     args.join(", ")
@@ -600,29 +613,54 @@ impl CEmitter<'_> {
     fn trig_new(&self) -> String {
         let lw = self.lowered;
         let (ty, n, p) = (self.ty(), lw.n, &self.prefix);
+        let body = self.trig_fill("t->", &|_| true, &|_| true);
+        format!("void {p}_trig_new(const {ty} q[{n}], {p}_trig *t)\n{{\n{body}}}\n\n")
+    }
+
+    /// The statements that fill the trig table `t` (`t->` or `t.` as `at`) from `q`: the
+    /// positions `q_needed` picks, and the cosines and sines of the joints `needed` picks (all
+    /// of them in `NAME_trig_new`; those a function reads in its plain variant, which leaves
+    /// the others unset: its `_with` body does not read them).
+    fn trig_fill(
+        &self,
+        at: &str,
+        needed: &dyn Fn(usize) -> bool,
+        q_needed: &dyn Fn(usize) -> bool,
+    ) -> String {
+        let lw = self.lowered;
+        let p = &self.prefix;
         let mut body = String::new();
-        let _ = writeln!(body, "    int i;");
-        let k = lw.sincos();
+        let joints: Vec<usize> = (0..lw.n).filter(|&i| lw.revolute[i] && needed(i)).collect();
+        let k = joints.len();
         let together = self.scalar != Scalar::F32 && k > 0;
+        let all_q = (0..lw.n).all(q_needed);
+        if together || all_q {
+            let _ = writeln!(body, "    int i;");
+        }
         if together {
             let _ = writeln!(body, "    double x[{k}], s[{k}], c[{k}];");
         }
-        let _ = writeln!(
-            body,
-            "    for (i = 0; i < {n}; ++i) {{\n        t->q[i] = q[i];\n    }}"
-        );
-        let mut j = 0;
-        let mut assigns = String::new();
-        for (i, r) in lw.revolute.iter().enumerate() {
-            if !*r {
-                let _ = writeln!(
-                    assigns,
-                    "    t->c[{i}] = {};\n    t->s[{i}] = {};",
-                    self.lit(1.0),
-                    self.lit(0.0)
-                );
-                continue;
+        if all_q {
+            let _ = writeln!(
+                body,
+                "    for (i = 0; i < {}; ++i) {{\n        {at}q[i] = q[i];\n    }}",
+                lw.n
+            );
+        } else {
+            for i in (0..lw.n).filter(|&i| q_needed(i)) {
+                let _ = writeln!(body, "    {at}q[{i}] = q[{i}];");
             }
+        }
+        let mut assigns = String::new();
+        for i in (0..lw.n).filter(|&i| !lw.revolute[i] && needed(i)) {
+            let _ = writeln!(
+                assigns,
+                "    {at}c[{i}] = {};\n    {at}s[{i}] = {};",
+                self.lit(1.0),
+                self.lit(0.0)
+            );
+        }
+        for (j, &i) in joints.iter().enumerate() {
             let off = lw.offsets[i];
             let arg = if off == 0.0 {
                 format!("q[{i}]")
@@ -633,12 +671,14 @@ impl CEmitter<'_> {
             };
             if together {
                 let _ = writeln!(body, "    x[{j}] = {arg};");
-                let _ = writeln!(assigns, "    t->c[{i}] = c[{j}];\n    t->s[{i}] = s[{j}];");
-                j += 1;
+                let _ = writeln!(
+                    assigns,
+                    "    {at}c[{i}] = c[{j}];\n    {at}s[{i}] = s[{j}];"
+                );
             } else {
                 let _ = writeln!(
                     assigns,
-                    "    t->c[{i}] = {}({arg});\n    t->s[{i}] = {}({arg});",
+                    "    {at}c[{i}] = {}({arg});\n    {at}s[{i}] = {}({arg});",
                     self.math("cos"),
                     self.math("sin")
                 );
@@ -651,7 +691,7 @@ impl CEmitter<'_> {
             );
         }
         body.push_str(&assigns);
-        format!("void {p}_trig_new(const {ty} q[{n}], {p}_trig *t)\n{{\n{body}}}\n\n")
+        body
     }
 }
 
