@@ -634,7 +634,7 @@ impl CEmitter<'_> {
         let k = joints.len();
         let together = self.scalar != Scalar::F32 && k > 0;
         let all_q = (0..lw.n).all(q_needed);
-        if together || all_q {
+        if all_q {
             let _ = writeln!(body, "    int i;");
         }
         if together {
@@ -687,7 +687,7 @@ impl CEmitter<'_> {
         if together {
             let _ = writeln!(
                 body,
-                "#if defined(DYNGEN_RUST_TRIG)\n    {p}_sin_cos_all(x, s, c, {k});\n#else\n    for (i = 0; i < {k}; ++i) {{\n        s[i] = sin(x[i]);\n        c[i] = cos(x[i]);\n    }}\n#endif"
+                "#if defined(DYNGEN_RUST_TRIG)\n    {p}_sin_cos_all(x, s, c, {k});\n#else\n    {{\n        int j;\n        for (j = 0; j < {k}; ++j) {{\n            s[j] = sin(x[j]);\n            c[j] = cos(x[j]);\n        }}\n    }}\n#endif"
             );
         }
         body.push_str(&assigns);
