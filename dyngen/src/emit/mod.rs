@@ -377,13 +377,7 @@ impl Emitter<'_> {
             quote!()
         };
         let arg = |a: Arg| -> (TokenStream, TokenStream) {
-            let (n, d) = match a {
-                Arg::Q => ("q", Dim::N),
-                Arg::Qd => ("qd", Dim::N),
-                Arg::Qdd => ("qdd", Dim::N),
-                Arg::Tau => ("tau", Dim::N),
-                Arg::Pi => ("pi", Dim::P),
-            };
+            let (n, d) = (a.name(), a.dim());
             let id = format_ident!("{}", n);
             let d = self.dim(d);
             (quote!(#id: &[#ty; #d]), quote!(#id))

@@ -4,19 +4,12 @@
 //! taking `Eigen::Ref` vectors and returning fixed-size Eigen matrices.
 
 use super::{c_comment, result_names, CEmitter};
-use crate::ir::{Arg, Dim, Function, Lowered, Shape};
+use crate::ir::{Arg, Function, Lowered, Shape};
 use std::fmt::Write as _;
 
 /// An input's name and size.
 fn input(e: &CEmitter<'_>, a: Arg) -> (&'static str, usize) {
-    let (n, d) = match a {
-        Arg::Q => ("q", Dim::N),
-        Arg::Qd => ("qd", Dim::N),
-        Arg::Qdd => ("qdd", Dim::N),
-        Arg::Tau => ("tau", Dim::N),
-        Arg::Pi => ("pi", Dim::P),
-    };
-    (n, e.len(d))
+    (a.name(), e.len(a.dim()))
 }
 
 /// The wrappers of one function: the `std::array` one, and the Eigen one (separately).

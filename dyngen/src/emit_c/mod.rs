@@ -315,14 +315,7 @@ impl CEmitter<'_> {
 
     /// An input argument's declaration.
     fn arg(&self, a: Arg) -> String {
-        let (n, d) = match a {
-            Arg::Q => ("q", Dim::N),
-            Arg::Qd => ("qd", Dim::N),
-            Arg::Qdd => ("qdd", Dim::N),
-            Arg::Tau => ("tau", Dim::N),
-            Arg::Pi => ("pi", Dim::P),
-        };
-        format!("const {} {n}[{}]", self.ty(), self.len(d))
+        format!("const {} {}[{}]", self.ty(), a.name(), self.len(a.dim()))
     }
 
     /// The operation counts, as the Rust module's doc comment gives them.
@@ -401,14 +394,9 @@ impl CEmitter<'_> {
             v.push("t");
         }
         for a in f.args() {
-            v.push(match a {
-                Arg::Q if with => continue,
-                Arg::Q => "q",
-                Arg::Qd => "qd",
-                Arg::Qdd => "qdd",
-                Arg::Tau => "tau",
-                Arg::Pi => "pi",
-            });
+            if !(with && *a == Arg::Q) {
+                v.push(a.name());
+            }
         }
         v
     }
@@ -883,27 +871,28 @@ extern \"C\" {{
             items.join(", ")
         )
     };
-    if let Some([lo, hi, vel, eff]) = limit_values(robot)? {
-        h.push_str(&table(
-            "Q_MIN",
-            "Lower joint position limits (rad or m; -HUGE_VAL where none is declared).",
-            &lo,
-        ));
-        h.push_str(&table(
-            "Q_MAX",
-            "Upper joint position limits (rad or m; HUGE_VAL where none is declared).",
-            &hi,
-        ));
-        h.push_str(&table(
-            "QD_MAX",
-            "Joint velocity limits, |qd[i]| <= QD_MAX[i] (HUGE_VAL where none is declared).",
-            &vel,
-        ));
-        h.push_str(&table(
-            "TAU_MAX",
-            "Joint effort limits, |tau[i]| <= TAU_MAX[i] (HUGE_VAL where none is declared).",
-            &eff,
-        ));
+    if let Some(rows) = limit_values(robot)? {
+        let docs = [
+            (
+                "Q_MIN",
+                "Lower joint position limits (rad or m; -HUGE_VAL where none is declared).",
+            ),
+            (
+                "Q_MAX",
+                "Upper joint position limits (rad or m; HUGE_VAL where none is declared).",
+            ),
+            (
+                "QD_MAX",
+                "Joint velocity limits, |qd[i]| <= QD_MAX[i] (HUGE_VAL where none is declared).",
+            ),
+            (
+                "TAU_MAX",
+                "Joint effort limits, |tau[i]| <= TAU_MAX[i] (HUGE_VAL where none is declared).",
+            ),
+        ];
+        for ((name, doc), values) in docs.iter().zip(&rows) {
+            h.push_str(&table(name, doc, values));
+        }
     }
     if !lowered.params.is_empty() {
         let _ = writeln!(

@@ -30,6 +30,27 @@ pub enum Arg {
     Pi,
 }
 
+impl Arg {
+    /// The argument's name in generated code (`q`, `qd`, `qdd`, `tau`, `pi`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Arg::Q => "q",
+            Arg::Qd => "qd",
+            Arg::Qdd => "qdd",
+            Arg::Tau => "tau",
+            Arg::Pi => "pi",
+        }
+    }
+
+    /// Its length: `N`, or `P` for π.
+    pub const fn dim(self) -> Dim {
+        match self {
+            Arg::Pi => Dim::P,
+            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => Dim::N,
+        }
+    }
+}
+
 /// A dimension of an output.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Dim {
