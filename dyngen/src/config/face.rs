@@ -107,6 +107,7 @@ impl Face {
             (Face::Python, S::Set(n, v)) => format!("params={{\"{n}\": {v}}}"),
             (Face::Python, S::Gravity(g)) => format!("gravity=[{g}]"),
             (Face::Python, S::Module(m)) => format!("module=\"{m}\""),
+            (Face::Python, S::Lang(l)) => format!("lang=\"{l}\""),
             (Face::Python, S::Scalar(t)) => format!("scalar=\"{t}\""),
             (Face::Python, S::Fma) => "fma=True".to_string(),
             (Face::Python, S::Libm) => "math=\"libm\"".to_string(),
