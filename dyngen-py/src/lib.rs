@@ -1503,6 +1503,42 @@ impl Model {
         Ok(path)
     }
 
+    /// Generates the C99 header and source of this description (`NAME.h`, `NAME.c`; with
+    /// `cpp=True` also the C++ header `NAME.hpp`), as `dyngen generate --lang c|cpp -o DIR`
+    /// does, into the directory `dir`; returns the paths written. The settings are those of
+    /// `generate_rust` that C takes (`module`, `scalar` = `"f64" | "f32"`, …).
+    #[pyo3(signature = (dir, cpp = false, **settings))]
+    fn generate_c(
+        &self,
+        py: Python<'_>,
+        dir: PathBuf,
+        cpp: bool,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Vec<PathBuf>> {
+        let mut config = self.config.clone();
+        if let Some(s) = settings {
+            for (k, v) in s.iter() {
+                let key: String = k.extract()?;
+                let value = if v.is_instance_of::<pyo3::types::PyBool>() {
+                    v.extract::<bool>()?.to_string()
+                } else {
+                    v.str()?.to_string()
+                };
+                config
+                    .setting(&key, &value)
+                    .map_err(|e| PyValueError::new_err(e.message))?;
+            }
+        }
+        config.lang(if cpp {
+            dyngen::codegen::Lang::Cpp
+        } else {
+            dyngen::codegen::Lang::C
+        });
+        let src = self.path.clone();
+        py.allow_threads(|| config.write_files_to(&src, &dir))
+            .map_err(py_err)
+    }
+
     /// Identification of the base parameters by least squares (see `dyngen.identify`):
     /// `(names, pib, std_err, cond, residual, warnings)`.
     fn _identify(

@@ -261,8 +261,24 @@ def test_generate_rust_as_the_cli(cli, tmp_path):
         assert open(out).read() == want
     with pytest.raises(ValueError, match="scalar"):
         dyngen.Model(robot("planar2.yaml")).generate_rust(tmp_path / "y.rs", scalar="f16")
-    with pytest.raises(NotImplementedError, match="C emitter"):
-        dyngen.Model(robot("planar2.yaml")).generate_c(tmp_path)
+
+
+def test_generate_c_as_the_cli(cli, tmp_path):
+    """generate_c writes the files `dyngen generate --lang c|cpp -o DIR` writes, byte for byte."""
+    path = robot("puma560.yaml")
+    for lang, cpp in [("c", False), ("cpp", True)]:
+        ours, theirs = tmp_path / f"py-{lang}", tmp_path / f"cli-{lang}"
+        ours.mkdir()
+        written = dyngen.Model(path).generate_c(ours, cpp=cpp, module="arm")
+        code, _, err = cli("generate", path, "--lang", lang, "--module", "arm", "-o", str(theirs))
+        assert code == 0, err
+        names = sorted(p.name for p in theirs.iterdir())
+        assert sorted(os.path.basename(str(p)) for p in written) == names
+        assert "arm.h" in names and "arm.c" in names and (("arm.hpp" in names) == cpp)
+        for n in names:
+            assert (ours / n).read_bytes() == (theirs / n).read_bytes(), n
+    with pytest.raises(ValueError, match="C has no generics"):
+        dyngen.Model(robot("planar2.yaml")).generate_c(tmp_path, scalar="generic")
 
 
 def test_identify_as_the_cli(cli, cli_json, tmp_path):

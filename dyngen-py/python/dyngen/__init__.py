@@ -127,12 +127,6 @@ class Model(_dyngen.Model):
             out["angles"] = subs
         return out
 
-    def generate_c(self, *args, **kwargs):
-        """Not available yet: dyngen's C emitter (issue 31) is being built."""
-        raise NotImplementedError(
-            "generate_c: dyngen has no C emitter yet (issue 31, in progress); generate Rust "
-            "with `generate_rust(path)`"
-        )
 
 
 class Identification(NamedTuple):
