@@ -1,6 +1,8 @@
 """dyngen against Pinocchio's Python bindings on the PUMA 560 URDF and a published URDF (the
-UR5 of ../shared/urdf, to its `tool0`). Skipped without Pinocchio (CI does not install it:
-`pip install pin`); the figures of the last run are in docs/python.md.
+UR5 of ../shared/urdf, to its `tool0`). CI installs Pinocchio (`pip install pin==4.1.0`, 94 MB
+of wheels) and sets DYNGEN_REQUIRE_PINOCCHIO=1; elsewhere the tests skip without it. The
+cases of ../shared/urdf skip where it is absent. The figures of the last run are in
+docs/python.md.
 
 Pinocchio's dynamics hold no joint friction: dyngen's friction (the URDF's `<dynamics>`) is
 taken out of τ, and added to the torque given to the forward dynamics. The rotor inertias
@@ -16,7 +18,10 @@ import pytest
 import dyngen
 from conftest import SHARED_URDF, robot
 
-pin = pytest.importorskip("pinocchio")
+if os.environ.get("DYNGEN_REQUIRE_PINOCCHIO") == "1":
+    import pinocchio as pin  # CI installs pin==4.1.0: a missing module fails there
+else:
+    pin = pytest.importorskip("pinocchio")
 
 CASES = [
     (robot("puma560.urdf"), {}, "flange"),
