@@ -565,6 +565,20 @@ fn eval_floating(
                 out.insert(k, v);
             }
             let value = serde_json::Value::Object(out);
+            // What is solved with B (q̈, its derivatives, the contacts) needs B nonsingular:
+            // a body that moves with no energy gives huge or infinite numbers otherwise.
+            let solved = t.is_some() || derivatives || contacts.is_some();
+            if solved
+                && !dyngen_cli::simulate_floating::positive_definite(&x.eval(&fm, &fm.inertia), nv)
+            {
+                return Err(Error::Numeric(
+                    "the mass matrix B(q) is singular (not positive definite): a body can move \
+                     with no kinetic energy (a floating root link without mass or inertia, \
+                     say), so the accelerations are not defined; give the root link an \
+                     `<inertial>`, or leave out `--floating`"
+                        .into(),
+                ));
+            }
             if let Some(bad) = non_finite(&value) {
                 return Err(Error::Numeric(format!(
                 "`{bad}` is not finite at this state: the state or the parameters are too large"

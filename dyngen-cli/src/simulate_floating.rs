@@ -213,7 +213,7 @@ fn rate(q: &[f64], v: &[f64]) -> Vec<f64> {
 
 /// Whether the symmetric `n` × `n` matrix `b` (row-major) has a Cholesky factor with
 /// positive pivots.
-fn positive_definite(b: &[f64], n: usize) -> bool {
+pub fn positive_definite(b: &[f64], n: usize) -> bool {
     let mut l = vec![0.0; n * n];
     for j in 0..n {
         let d = b[j * n + j] - (0..j).map(|k| l[j * n + k] * l[j * n + k]).sum::<f64>();

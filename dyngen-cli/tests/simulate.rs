@@ -360,4 +360,15 @@ fn floating_free_flight_keeps_energy_and_momentum() {
         ]),
         &["B(q) is singular", "at t = 0 s", "`<inertial>`"],
     );
+    // `eval` says the same of the forward dynamics there.
+    fails(
+        &dyngen(&[
+            "eval",
+            &light,
+            "--floating",
+            "--q=0,0,0,0,0,0,1,0.1,0.2",
+            "--tau=0,0,0,0,0,0,0,0",
+        ]),
+        &["B(q) is singular", "`<inertial>`"],
+    );
 }
