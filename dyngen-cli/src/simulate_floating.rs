@@ -339,15 +339,16 @@ pub fn run(robot: &Robot, cfg: &Config) -> Result<Summary> {
     let io = |e: std::io::Error| crate::outfile::write_error(&cfg.csv, &e);
     let mut csv_file = AtomicFile::create(&cfg.csv)?;
     let mut out = std::io::BufWriter::new(csv_file.file());
-    writeln!(out, "{}", csv_header(sim.n)).map_err(io)?;
+    let header = csv_header(sim.n);
+    writeln!(out, "{header}").map_err(io)?;
+    // The columns after `t`, to name a value that is not finite.
+    let columns: Vec<&str> = header.split(',').skip(1).collect();
     let start = std::time::Instant::now();
     let (mut q, mut v) = (cfg.q0.clone(), v0);
     let (mut e0, mut e_end, mut worst, mut tmax, mut rows) = (f64::NAN, 0.0, 0.0f64, 0.0f64, 0u64);
     let (mut ts, mut base, mut es) = (Vec::new(), vec![Vec::new(); 3], vec![Vec::new(); 3]);
     let mut line = String::new();
     let mut row = |q: &[f64], v: &[f64], t: f64| -> Result<()> {
-        let header = csv_header(sim.n);
-        let columns: Vec<&str> = header.split(',').skip(1).collect();
         if let Some(k) = q.iter().chain(v).position(|x| !x.is_finite()) {
             let x = q.iter().chain(v).nth(k).copied().unwrap_or(f64::NAN);
             let what = if k < nq { "a coordinate" } else { "a velocity" };

@@ -98,11 +98,7 @@ fn a_fused_free_flyer_agrees_with_the_plain_one() {
     use hopper_fused as fused;
     let mut rng = rand::rngs::StdRng::seed_from_u64(48);
     for _ in 0..100 {
-        let mut q: [f64; plain::NQ] = core::array::from_fn(|_| rng.gen_range(-1.0..1.0));
-        let n = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
-        q[3..7].iter_mut().for_each(|x| *x /= n);
-        let mut v = || -> [f64; plain::NV] { core::array::from_fn(|_| rng.gen_range(-1.0..1.0)) };
-        let (qd, qdd, tau) = (v(), v(), v());
+        let (q, qd, qdd, tau) = crate::generic::hopper_state(&mut rng);
         close(
             "τ",
             &fused::inverse_dynamics(&q, &qd, &qdd),

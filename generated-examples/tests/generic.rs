@@ -436,7 +436,7 @@ dyngen_macros::dynamics!(
 );
 
 /// A random free-flyer state of the hopper: q with a unit quaternion, v, a, τ.
-fn hopper_state(
+pub fn hopper_state(
     rng: &mut impl Rng,
 ) -> (
     [f64; hopper::NQ],
