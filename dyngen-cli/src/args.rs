@@ -90,7 +90,8 @@ pub struct GenerateArgs {
     pub libm: bool,
     pub module: Option<String>,
     pub runtime: bool,
-    pub fma: bool,
+    /// `--fma` / `--no-fma`; neither: fused where the target has FMA.
+    pub fma: Option<bool>,
     pub lang: dyngen::codegen::Lang,
 }
 
@@ -172,7 +173,13 @@ impl Cli {
                 libm: sub.get_flag("libm"),
                 module: sub.get_one::<String>("module").cloned(),
                 runtime: sub.get_flag("runtime"),
-                fma: sub.get_flag("fma"),
+                fma: if sub.get_flag("fma") {
+                    Some(true)
+                } else if sub.get_flag("no-fma") {
+                    Some(false)
+                } else {
+                    None
+                },
                 lang: text(sub, "lang").parse().expect("a possible value"),
             }),
             _ => Cmd::Simulate(SimulateArgs {
@@ -605,10 +612,19 @@ fn generate() -> Command {
         .arg(
             flag(
                 "fma",
-                "Fuse each product that feeds one sum into a multiply-add (`mul_add`) where the \
-                 target has FMA (e.g. built with `-C target-cpu=native`); needs std math",
+                "Fuse each product that feeds one sum into a multiply-add (`mul_add`) on every \
+                 target, also where the hardware has no FMA (slow there). By default the \
+                 generated Rust fuses them where the compiled target has FMA (e.g. `-C \
+                 target-cpu=native`) and not elsewhere; needs std math",
             )
             .conflicts_with("libm"),
+        )
+        .arg(
+            flag(
+                "no-fma",
+                "Never fuse products and sums (the same bits on every target)",
+            )
+            .conflicts_with("fma"),
         )
 }
 

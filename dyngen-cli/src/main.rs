@@ -936,8 +936,10 @@ fn generate(chain: &Config, gravity: Option<String>, a: GenerateArgs) -> Result<
         .scalar(scalar)
         .source(robot.display().to_string())
         .runtime(runtime)
-        .fma(fma)
         .lang(lang);
+    if let Some(on) = fma {
+        config.fma(on);
+    }
     let warn = &mut |w: &str| note(&format!("warning: {w}"));
     if let (true, Some(dir)) = (c, &output) {
         let (_, files) =

@@ -882,23 +882,37 @@ fn identify_streams_and_locates_errors() {
 /// stable multiply-add).
 #[test]
 fn generate_fma() {
-    let out = dyngen(&["generate", "robots/planar2.yaml", "--fma"]);
+    let gen = |extra: &[&str]| {
+        let mut args = vec!["generate", "robots/planar2.yaml"];
+        args.extend_from_slice(extra);
+        let out = dyngen(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    // By default: fused where the compiled target has FMA, chosen inside the code.
+    let auto = gen(&[]);
+    assert!(auto.contains("fn fma(") && auto.contains("if cfg!(target_feature = \"fma\")"));
     assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        auto.matches("fma(").count() > 10,
+        "few fused products:\n{auto}"
     );
-    let src = String::from_utf8_lossy(&out.stdout);
-    assert!(src.contains("fn fma(") && src.contains("#[cfg(target_feature = \"fma\")]"));
-    assert!(
-        src.matches("fma(").count() > 10,
-        "few fused products:\n{src}"
-    );
-    let plain = dyngen(&["generate", "robots/planar2.yaml"]);
-    assert!(!String::from_utf8_lossy(&plain.stdout).contains("fma("));
+    // --fma: mul_add on every target, the same products.
+    let always = gen(&["--fma"]);
+    assert!(always.contains("fn fma(") && !always.contains("cfg!(target_feature"));
+    assert_eq!(always.matches("fma(").count(), auto.matches("fma(").count());
+    // --no-fma: plain products and sums; the f32 module and libm have none by default either.
+    assert!(!gen(&["--no-fma"]).contains("fma("));
+    assert!(!gen(&["--libm"]).contains("fma("));
+    assert!(gen(&["--scalar", "f32"]).contains("fn fma(a: f32"));
     let out = dyngen(&["generate", "robots/planar2.yaml", "--fma", "--libm"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--libm"));
+    let out = dyngen(&["generate", "robots/planar2.yaml", "--fma", "--no-fma"]);
+    assert!(!out.status.success());
 }
 
 /// `--scalar generic`: every function generic over `T: dyngen_rt::Real`, constants in f64,

@@ -10,12 +10,16 @@ fn main() {
     let n = lw.n;
     for f in &lw.functions {
         let o = f.ops();
+        let (bg, bo) = f.graph.balanced(&f.outputs);
         println!(
-            "{:32} {:5} (× {:4}, ± {:4})",
+            "{:32} {:5} (× {:4}, ± {:4}) depth {:4} balanced {:4} ({} ops)",
             f.name(),
             o.arith(),
             o.mul,
-            o.add
+            o.add,
+            f.critical_path(),
+            bg.critical_path(&bo),
+            bg.count(&bo).arith()
         );
         if matches!(
             f.func,

@@ -117,9 +117,15 @@ pub mod planar2 {
             }
         }
     }
+    /// a·b + c with one rounding where the target has fused multiply-add instructions
+    /// (chosen at compile time), else a·b + c.
+    #[inline(always)]
+    fn fma(a: f64, b: f64, c: f64) -> f64 {
+        if cfg!(target_feature = "fma") { a.mul_add(b, c) } else { a * b + c }
+    }
     /// The standard parameters π from the description. Order: XX1, XY1, XZ1, YY1, YZ1, ZZ1, MX1, MY1, MZ1, M1, XX2, XY2, XZ2, YY2, YZ2, ZZ2, MX2, MY2, MZ2, M2.
     ///
-    /// Operations: 10 mul, 8 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 10 mul, 8 add/sub, 0 neg, 0 div, 0 sqrt; critical path 6 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -131,8 +137,8 @@ pub mod planar2 {
     #[must_use]
     pub fn standard_parameters(p: &Params) -> [f64; P] {
         let mut v: [f64; 2] = [0.0; 2];
-        v[0] = (p.a1 * (p.a1 - 2.0 * p.l1) + p.l1 * p.l1) * p.m1 + p.I1;
-        v[1] = (p.a2 * (p.a2 - 2.0 * p.l2) + p.l2 * p.l2) * p.m2 + p.I2;
+        v[0] = fma(fma(p.l1, p.l1, p.a1 * fma(-p.l1, 2.0, p.a1)), p.m1, p.I1);
+        v[1] = fma(fma(p.l2, p.l2, p.a2 * fma(-2.0, p.l2, p.a2)), p.m2, p.I2);
         [
             0.0,
             0.0,
@@ -158,7 +164,7 @@ pub mod planar2 {
     }
     /// The base parameters π_b from the description. Order: ZZR1, MXR1, MY1, ZZR2, MXR2, MY2.
     ///
-    /// Operations: 18 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 18 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -171,21 +177,28 @@ pub mod planar2 {
     pub fn base_parameter_values(p: &Params) -> [f64; PB] {
         let mut v: [f64; 3] = [0.0; 3];
         v[0] = p.a1 * p.a1;
-        v[1] = (p.a1 * (p.a1 - 2.0 * p.l1) + p.l1 * p.l1) * p.m1 + p.I1 - p.m1 * v[0];
-        v[2] = (p.a2 * (p.a2 - 2.0 * p.l2) + p.l2 * p.l2) * p.m2 + p.I2
-            - p.m2 * (p.a2 * p.a2);
+        v[1] = fma(
+            -p.m1,
+            v[0],
+            fma(fma(p.l1, p.l1, p.a1 * fma(-p.l1, 2.0, p.a1)), p.m1, p.I1),
+        );
+        v[2] = fma(
+            -p.m2,
+            p.a2 * p.a2,
+            fma(fma(p.l2, p.l2, p.a2 * fma(-2.0, p.l2, p.a2)), p.m2, p.I2),
+        );
         [
-            v[1] - p.m2 * v[0],
-            p.m1 * (p.l1 - p.a1) + p.a1 * p.m1 + p.a1 * p.m2,
+            fma(-p.m2, v[0], v[1]),
+            fma(p.a1, p.m2, fma(p.a1, p.m1, p.m1 * (p.l1 - p.a1))),
             0.0,
             v[2],
-            p.m2 * (p.l2 - p.a2) + p.a2 * p.m2,
+            fma(p.a2, p.m2, p.m2 * (p.l2 - p.a2)),
             0.0,
         ]
     }
     /// The joint-space inertia matrix B(q), by the composite-rigid-body algorithm on the expression graph in modified-DH frames (16 + − × ÷; Horner on the closed form would need 19). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 6 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -198,12 +211,13 @@ pub mod planar2 {
     #[must_use]
     pub fn inertia_with(p: &Params, t: &Trig) -> [[f64; N]; N] {
         let mut v: [f64; 3] = [0.0; 3];
-        v[0] = p.m2 * (p.l2 * p.l2) + p.I2;
+        v[0] = fma(p.m2, p.l2 * p.l2, p.I2);
         v[1] = p.a1 * (t.c[1] * (p.m2 * p.l2));
         v[2] = v[0] + v[1];
         [
             [
-                p.m1 * (p.l1 * p.l1) + p.I1 + (p.a1 * p.a1 * p.m2 + (v[0] + 2.0 * v[1])),
+                fma(p.m1, p.l1 * p.l1, v[0])
+                    + fma(v[1], 2.0, fma(p.a1 * p.a1, p.m2, p.I1)),
                 v[2],
             ],
             [v[2], v[0]],
@@ -211,14 +225,14 @@ pub mod planar2 {
     }
     /// The joint-space inertia matrix B(q), by the composite-rigid-body algorithm on the expression graph in modified-DH frames (16 + − × ÷; Horner on the closed form would need 19).
     ///
-    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 10 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 6 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inertia(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         inertia_with(p, &Trig::new(q))
     }
     /// The gravity torques g(q), read off the customised Newton–Euler graph in base-parameter form (12 + − × ÷; Horner on the closed form would need 13). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; critical path 5 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -232,19 +246,19 @@ pub mod planar2 {
     pub fn gravity_with(p: &Params, t: &Trig) -> [f64; N] {
         let mut v: [f64; 2] = [0.0; 2];
         v[0] = t.c[0] * p.g;
-        v[1] = (t.c[1] * v[0] - t.s[1] * (t.s[0] * p.g)) * (p.l2 * p.m2);
-        [v[1] + v[0] * (p.a1 * p.m2 + p.l1 * p.m1), v[1]]
+        v[1] = fma(-t.s[1], t.s[0] * p.g, t.c[1] * v[0]) * (p.l2 * p.m2);
+        [fma(v[0], fma(p.l1, p.m1, p.a1 * p.m2), v[1]), v[1]]
     }
     /// The gravity torques g(q), read off the customised Newton–Euler graph in base-parameter form (12 + − × ÷; Horner on the closed form would need 13).
     ///
-    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 9 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; critical path 5 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn gravity(p: &Params, q: &[f64; N]) -> [f64; N] {
         gravity_with(p, &Trig::new(q))
     }
     /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the customised Newton–Euler graph in modified-DH frames and base-parameter form it would need 14). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; critical path 5 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -265,14 +279,14 @@ pub mod planar2 {
     }
     /// The Coriolis/centrifugal matrix C(q, q̇) in Christoffel form (c_ij = Σ_k c_ijk q̇_k), by Horner on the closed form (10 + − × ÷; read off the customised Newton–Euler graph in modified-DH frames and base-parameter form it would need 14).
     ///
-    /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 9 mul, 1 add/sub, 2 neg, 0 div, 0 sqrt; critical path 5 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn coriolis(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
         coriolis_with(p, &Trig::new(q), qd)
     }
     /// The kinetic energy T = ½ q̇ᵀ B(q) q̇, from the link velocities of the Newton–Euler forward recursion in modified-DH frames and base-parameter form (23 + − × ÷; Horner on the closed form would need 29). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 17 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 17 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -286,21 +300,27 @@ pub mod planar2 {
     pub fn kinetic_energy_with(p: &Params, t: &Trig, qd: &[f64; N]) -> f64 {
         let mut v: [f64; 2] = [0.0; 2];
         v[0] = qd[0] + qd[1];
-        v[1] = qd[0] * (qd[0] * (p.m2 * (p.a1 * p.a1) + p.m1 * (p.l1 * p.l1) + p.I1))
-            + (2.0 * (t.c[1] * (p.a1 * qd[0]) * (v[0] * (p.m2 * p.l2)))
-                + v[0] * (v[0] * (p.m2 * (p.l2 * p.l2) + p.I2)));
+        v[1] = fma(
+            qd[0],
+            qd[0] * (fma(p.m1, p.l1 * p.l1, p.m2 * (p.a1 * p.a1)) + p.I1),
+            fma(
+                v[0],
+                v[0] * fma(p.m2, p.l2 * p.l2, p.I2),
+                2.0 * (t.c[1] * (p.a1 * qd[0]) * (v[0] * (p.m2 * p.l2))),
+            ),
+        );
         0.5 * v[1]
     }
     /// The kinetic energy T = ½ q̇ᵀ B(q) q̇, from the link velocities of the Newton–Euler forward recursion in modified-DH frames and base-parameter form (23 + − × ÷; Horner on the closed form would need 29).
     ///
-    /// Operations: 17 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 17 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn kinetic_energy(p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 {
         kinetic_energy_with(p, &Trig::new(q), qd)
     }
     /// The friction torques F_v q̇ + F_s sgn(q̇) (zero where the description declares none).
     ///
-    /// Operations: 0 mul, 0 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 0 mul, 0 add/sub, 0 neg, 0 div, 0 sqrt; critical path 0 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -316,7 +336,7 @@ pub mod planar2 {
     }
     /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (40 + − × ÷; the expanded closed forms would need 46). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -338,17 +358,29 @@ pub mod planar2 {
         v[1] = qd[0] + qd[1];
         v[2] = qdd[0] + qdd[1];
         v[3] = p.l2 * p.m2;
-        v[4] = (t.c[1] * (v[0] + p.a1 * qdd[0])
-            - t.s[1] * (t.s[0] * p.g - p.a1 * (qd[0] * qd[0]))) * v[3]
-            + v[2] * (p.m2 * (p.l2 * p.l2) + p.I2);
-        v[5] = v[4]
-            + (v[0] * (p.a1 * p.m2 + p.l1 * p.m1)
-                + qdd[0] * (p.m2 * (p.a1 * p.a1) + p.m1 * (p.l1 * p.l1) + p.I1));
-        [p.a1 * (t.c[1] * (v[2] * v[3]) - t.s[1] * (v[3] * (v[1] * v[1]))) + v[5], v[4]]
+        v[4] = fma(
+            v[2],
+            fma(p.m2, p.l2 * p.l2, p.I2),
+            fma(
+                -t.s[1],
+                fma(-p.a1, qd[0] * qd[0], t.s[0] * p.g),
+                t.c[1] * fma(p.a1, qdd[0], v[0]),
+            ) * v[3],
+        );
+        v[5] = fma(
+            p.a1,
+            fma(-t.s[1], v[3] * (v[1] * v[1]), t.c[1] * (v[2] * v[3])),
+            fma(
+                qdd[0],
+                fma(p.m1, p.l1 * p.l1, fma(p.m2, p.a1 * p.a1, p.I1)),
+                v[0] * fma(p.l1, p.m1, p.a1 * p.m2),
+            ),
+        );
+        [v[4] + v[5], v[4]]
     }
     /// Inverse dynamics τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + friction by the customised recursive Newton–Euler algorithm on the expression graph in modified-DH frames and base-parameter form (40 + − × ÷; the expanded closed forms would need 46).
     ///
-    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 26 mul, 14 add/sub, 0 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inverse_dynamics(
         p: &Params,
@@ -360,7 +392,7 @@ pub mod planar2 {
     }
     /// Forward dynamics q̈ = B(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − friction), by an unrolled LDLᵀ factorisation of B (no allocation, no pivoting: B is positive definite); n from the closed forms or from Newton–Euler with q̈ = 0, whichever needs fewer operations. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 37 mul, 19 add/sub, 0 neg, 2 div, 0 sqrt; no sin/cos.
+    /// Operations: 37 mul, 19 add/sub, 0 neg, 2 div, 0 sqrt; critical path 15 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -379,23 +411,34 @@ pub mod planar2 {
     ) -> [f64; N] {
         let mut v: [f64; 9] = [0.0; 9];
         v[0] = p.a1 * t.c[1];
-        v[1] = p.I2 + p.m2 * (p.l2 * (v[0] + p.l2));
-        v[2] = qd[1] * (p.m2 * (p.l2 * (p.a1 * (2.0 * qd[0] + qd[1]) * t.s[1])));
-        v[3] = t.c[1] * t.c[0] - t.s[1] * t.s[0];
+        v[1] = fma(p.m2, p.l2 * (v[0] + p.l2), p.I2);
+        v[2] = qd[1] * (p.m2 * (p.l2 * (p.a1 * fma(2.0, qd[0], qd[1]) * t.s[1])));
+        v[3] = fma(-t.s[1], t.s[0], t.c[1] * t.c[0]);
         v[4] = tau[0]
-            - ((p.m2 * (p.l2 * v[3] + p.a1 * t.c[0]) + t.c[0] * (p.l1 * p.m1)) * p.g
-                - v[2]);
-        v[5] = tau[1] - p.m2 * (p.l2 * (v[3] * p.g + qd[0] * (qd[0] * (p.a1 * t.s[1]))));
+            - fma(
+                fma(t.c[0], p.l1 * p.m1, p.m2 * fma(p.a1, t.c[0], p.l2 * v[3])),
+                p.g,
+                -v[2],
+            );
+        v[5] = fma(
+            -p.m2,
+            p.l2 * fma(qd[0], qd[0] * (p.a1 * t.s[1]), v[3] * p.g),
+            tau[1],
+        );
         v[6] = 1.0
-            / ((p.l2 * (2.0 * v[0] + p.l2) + p.a1 * p.a1) * p.m2
-                + (p.l1 * p.l1 * p.m1 + p.I1 + p.I2));
+            / fma(
+                fma(p.a1, p.a1, p.l2 * fma(v[0], 2.0, p.l2)),
+                p.m2,
+                fma(p.l1 * p.l1, p.m1, p.I1) + p.I2,
+            );
         v[7] = v[1] * v[6];
-        v[8] = 1.0 / (p.I2 + p.m2 * (p.l2 * p.l2) - v[1] * v[7]) * (v[5] - v[4] * v[7]);
-        [v[4] * v[6] - v[7] * v[8], v[8]]
+        v[8] = 1.0 / fma(-v[1], v[7], fma(p.m2, p.l2 * p.l2, p.I2))
+            * fma(-v[4], v[7], v[5]);
+        [fma(-v[7], v[8], v[4] * v[6]), v[8]]
     }
     /// Forward dynamics q̈ = B(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − friction), by an unrolled LDLᵀ factorisation of B (no allocation, no pivoting: B is positive definite); n from the closed forms or from Newton–Euler with q̈ = 0, whichever needs fewer operations.
     ///
-    /// Operations: 37 mul, 19 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 37 mul, 19 add/sub, 0 neg, 2 div, 0 sqrt; critical path 15 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn forward_dynamics(
         p: &Params,
@@ -407,7 +450,7 @@ pub mod planar2 {
     }
     /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (40 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 22 mul, 18 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 22 mul, 18 add/sub, 0 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -427,17 +470,17 @@ pub mod planar2 {
         let mut v: [f64; 13] = [0.0; 13];
         v[0] = p.a1 * (qd[0] * qd[0]);
         v[1] = p.a1 * qdd[0];
-        v[2] = v[0] - t.s[0] * p.g;
-        v[3] = t.c[0] * p.g + v[1];
+        v[2] = fma(-t.s[0], p.g, v[0]);
+        v[3] = fma(t.c[0], p.g, v[1]);
         v[4] = qd[0] + qd[1];
         v[5] = qdd[0] + qdd[1];
         v[6] = v[4] * v[4];
         v[7] = p.a2 * v[6];
         v[8] = p.a2 * v[5];
-        v[9] = v[7] - (t.s[1] * v[3] - t.c[1] * v[2]);
-        v[10] = t.s[1] * v[2] + t.c[1] * v[3] + v[8];
+        v[9] = fma(t.c[1], v[2], fma(-t.s[1], v[3], v[7]));
+        v[10] = fma(t.s[1], v[2], fma(t.c[1], v[3], v[8]));
         v[11] = p.a1 * t.s[1];
-        v[12] = p.a2 + p.a1 * t.c[1];
+        v[12] = fma(p.a1, t.c[1], p.a2);
         [
             [
                 0.0,
@@ -456,10 +499,10 @@ pub mod planar2 {
                 0.0,
                 0.0,
                 v[5],
-                v[10] - (v[6] * v[11] - v[5] * v[12]),
-                v[9] - (v[5] * v[11] + v[6] * v[12]),
+                v[10] + fma(-v[6], v[11], v[5] * v[12]),
+                v[9] - fma(v[6], v[12], v[5] * v[11]),
                 0.0,
-                v[10] * v[12] - v[9] * v[11],
+                fma(-v[9], v[11], v[10] * v[12]),
             ],
             [
                 0.0,
@@ -487,7 +530,7 @@ pub mod planar2 {
     }
     /// The regressor Y(q, q̇, q̈) with τ = Y π (standard parameters, order of `PI`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists (40 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 60); Horner on the expanded columns would need 53.
     ///
-    /// Operations: 22 mul, 18 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 22 mul, 18 add/sub, 0 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn regressor(
         p: &Params,
@@ -499,7 +542,7 @@ pub mod planar2 {
     }
     /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (32 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 20 mul, 12 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 20 mul, 12 add/sub, 1 neg, 0 div, 0 sqrt; critical path 6 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -519,30 +562,30 @@ pub mod planar2 {
         let mut v: [f64; 11] = [0.0; 11];
         v[0] = p.a1 * t.c[1];
         v[1] = p.a1 * t.s[1];
-        v[2] = -(t.s[0] * p.g);
+        v[2] = t.s[0] * p.g;
         v[3] = t.c[0] * p.g;
         v[4] = qd[0] + qd[1];
         v[5] = qdd[0] + qdd[1];
-        v[6] = v[2] + p.a1 * (qd[0] * qd[0]);
-        v[7] = v[3] + p.a1 * qdd[0];
-        v[8] = t.c[1] * v[6] - t.s[1] * v[7];
+        v[6] = fma(p.a1, qd[0] * qd[0], -v[2]);
+        v[7] = fma(p.a1, qdd[0], v[3]);
+        v[8] = fma(-t.s[1], v[7], t.c[1] * v[6]);
         v[9] = v[4] * v[4];
-        v[10] = t.s[1] * v[6] + t.c[1] * v[7] - v[5] * (-2.0 * p.a2);
+        v[10] = fma(t.s[1], v[6], fma(v[5], 2.0 * p.a2, t.c[1] * v[7]));
         [
             [
                 qdd[0],
-                v[3] - qdd[0] * (-2.0 * p.a1),
-                v[2],
+                fma(qdd[0], 2.0 * p.a1, v[3]),
+                -v[2],
                 v[5],
-                v[10] - (v[1] * v[9] - v[0] * v[5]),
-                v[8] - (v[0] * v[9] + v[1] * v[5]),
+                v[10] + fma(-v[1], v[9], v[0] * v[5]),
+                v[8] - fma(v[1], v[5], v[0] * v[9]),
             ],
             [0.0, 0.0, 0.0, v[5], v[10], v[8]],
         ]
     }
     /// The base regressor Y_b(q, q̇, q̈) with τ = Y_b π_b (base parameters, order of `PIB`), by projecting each link's unit wrenches (one per parameter, from the Newton–Euler forward recursion) onto the joint twists in the equivalent modified-DH frames (32 + − × ÷; the Newton–Euler derivatives ∂τ/∂π would need 46); Horner on the expanded columns would need 44.
     ///
-    /// Operations: 20 mul, 12 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 20 mul, 12 add/sub, 1 neg, 0 div, 0 sqrt; critical path 6 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn base_regressor(
         p: &Params,
@@ -554,7 +597,7 @@ pub mod planar2 {
     }
     /// The base parameters π_b = K π of standard parameters π (order of `PI`).
     ///
-    /// Operations: 8 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 8 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 4 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -569,17 +612,17 @@ pub mod planar2 {
         let mut v: [f64; 1] = [0.0; 1];
         v[0] = p.a1 * p.a1;
         [
-            pi[5] - v[0] * pi[9] - v[0] * pi[19],
-            pi[6] + p.a1 * pi[9] + p.a1 * pi[19],
+            fma(-v[0], pi[19], fma(-v[0], pi[9], pi[5])),
+            fma(p.a1, pi[19], fma(p.a1, pi[9], pi[6])),
             pi[7],
-            pi[15] - pi[19] * (p.a2 * p.a2),
-            pi[16] + pi[19] * p.a2,
+            fma(-pi[19], p.a2 * p.a2, pi[15]),
+            fma(pi[19], p.a2, pi[16]),
             pi[17],
         ]
     }
     /// The end-effector pose (4×4 homogeneous transform, base and tool included). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 8 mul, 4 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 8 mul, 4 add/sub, 1 neg, 0 div, 0 sqrt; critical path 4 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -592,25 +635,25 @@ pub mod planar2 {
     #[must_use]
     pub fn forward_kinematics_with(p: &Params, t: &Trig) -> [[f64; 4]; 4] {
         let mut v: [f64; 2] = [0.0; 2];
-        v[0] = t.c[0] * t.c[1] - t.s[0] * t.s[1];
-        v[1] = t.c[0] * t.s[1] + t.c[1] * t.s[0];
+        v[0] = fma(-t.s[0], t.s[1], t.c[0] * t.c[1]);
+        v[1] = fma(t.c[1], t.s[0], t.c[0] * t.s[1]);
         [
-            [v[0], -v[1], 0.0, v[0] * p.a2 + t.c[0] * p.a1],
-            [v[1], v[0], 0.0, v[1] * p.a2 + t.s[0] * p.a1],
+            [v[0], -v[1], 0.0, fma(t.c[0], p.a1, v[0] * p.a2)],
+            [v[1], v[0], 0.0, fma(t.s[0], p.a1, v[1] * p.a2)],
             [0.0, 0.0, 1.0, 0.0],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// The end-effector pose (4×4 homogeneous transform, base and tool included).
     ///
-    /// Operations: 8 mul, 4 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 8 mul, 4 add/sub, 1 neg, 0 div, 0 sqrt; critical path 4 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn forward_kinematics(p: &Params, q: &[f64; N]) -> [[f64; 4]; 4] {
         forward_kinematics_with(p, &Trig::new(q))
     }
     /// The geometric Jacobian of the end effector (6×N, rows v then ω, world frame). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 8 mul, 4 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 8 mul, 4 add/sub, 2 neg, 0 div, 0 sqrt; critical path 4 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -623,11 +666,11 @@ pub mod planar2 {
     #[must_use]
     pub fn jacobian_with(p: &Params, t: &Trig) -> [[f64; N]; 6] {
         let mut v: [f64; 2] = [0.0; 2];
-        v[0] = (t.c[0] * t.s[1] + t.s[0] * t.c[1]) * p.a2;
-        v[1] = p.a2 * (t.c[0] * t.c[1] - t.s[1] * t.s[0]);
+        v[0] = fma(t.s[0], t.c[1], t.c[0] * t.s[1]) * p.a2;
+        v[1] = p.a2 * fma(-t.s[1], t.s[0], t.c[0] * t.c[1]);
         [
-            [-(v[0] + t.s[0] * p.a1), -v[0]],
-            [v[1] + t.c[0] * p.a1, v[1]],
+            [-fma(t.s[0], p.a1, v[0]), -v[0]],
+            [fma(t.c[0], p.a1, v[1]), v[1]],
             [0.0, 0.0],
             [0.0, 0.0],
             [0.0, 0.0],
@@ -636,14 +679,14 @@ pub mod planar2 {
     }
     /// The geometric Jacobian of the end effector (6×N, rows v then ω, world frame).
     ///
-    /// Operations: 8 mul, 4 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 8 mul, 4 add/sub, 2 neg, 0 div, 0 sqrt; critical path 4 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn jacobian(p: &Params, q: &[f64; N]) -> [[f64; N]; 6] {
         jacobian_with(p, &Trig::new(q))
     }
     /// J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 18 mul, 8 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 18 mul, 8 add/sub, 1 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -656,13 +699,17 @@ pub mod planar2 {
     #[must_use]
     pub fn jacobian_dot_qdot_with(p: &Params, t: &Trig, qd: &[f64; N]) -> [f64; 6] {
         let mut v: [f64; 5] = [0.0; 5];
-        v[0] = (t.s[0] * t.s[1] - t.c[0] * t.c[1]) * p.a2;
+        v[0] = fma(-t.c[0], t.c[1], t.s[0] * t.s[1]) * p.a2;
         v[1] = v[0] * qd[1];
-        v[2] = p.a2 * (t.c[0] * t.s[1] + t.c[1] * t.s[0]);
+        v[2] = p.a2 * fma(t.c[1], t.s[0], t.c[0] * t.s[1]);
         v[3] = qd[1] * v[2];
-        v[4] = -(qd[0] * (qd[0] * (v[2] + t.s[0] * p.a1) + 2.0 * v[3]) + qd[1] * v[3]);
+        v[4] = -fma(
+            qd[1],
+            v[3],
+            qd[0] * fma(2.0, v[3], qd[0] * fma(t.s[0], p.a1, v[2])),
+        );
         [
-            qd[0] * ((v[0] - t.c[0] * p.a1) * qd[0] + 2.0 * v[1]) + qd[1] * v[1],
+            fma(qd[1], v[1], qd[0] * fma(v[1], 2.0, fma(-t.c[0], p.a1, v[0]) * qd[0])),
             v[4],
             0.0,
             0.0,
@@ -672,14 +719,14 @@ pub mod planar2 {
     }
     /// J̇(q, q̇) q̇, the velocity-product term of the end-effector acceleration.
     ///
-    /// Operations: 18 mul, 8 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 18 mul, 8 add/sub, 1 neg, 0 div, 0 sqrt; critical path 8 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn jacobian_dot_qdot(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
         jacobian_dot_qdot_with(p, &Trig::new(q), qd)
     }
     /// The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 8 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 8 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -692,20 +739,23 @@ pub mod planar2 {
     #[must_use]
     pub fn potential_energy_with(p: &Params, t: &Trig) -> f64 {
         let mut v: [f64; 1] = [0.0; 1];
-        v[0] = (((t.c[0] * t.s[1] + t.s[0] * t.c[1]) * p.l2 + t.s[0] * p.a1) * p.m2
-            + t.s[0] * (p.l1 * p.m1)) * p.g;
+        v[0] = fma(
+            t.s[0],
+            p.l1 * p.m1,
+            fma(t.s[0], p.a1, fma(t.s[0], t.c[1], t.c[0] * t.s[1]) * p.l2) * p.m2,
+        ) * p.g;
         v[0]
     }
     /// The potential energy U(q) = −Σ m_i g0ᵀ p_{l_i}.
     ///
-    /// Operations: 8 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 8 mul, 3 add/sub, 0 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn potential_energy(p: &Params, q: &[f64; N]) -> f64 {
         potential_energy_with(p, &Trig::new(q))
     }
     /// The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as constant (its derivative is zero away from q̇_j = 0): forward-mode derivatives of the graph of `inverse_dynamics`. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -728,20 +778,28 @@ pub mod planar2 {
         v[1] = t.c[0] * p.g;
         v[2] = -(qd[0] + qd[1]);
         v[3] = p.l2 * p.m2;
-        v[4] = v[3] * (-(t.s[1] * v[1]) - t.c[1] * v[0]);
+        v[4] = v[3] * fma(-t.c[1], v[0], -(t.s[1] * v[1]));
         v[5] = v[3]
-            * (t.c[1] * (p.a1 * (qd[0] * qd[0]) - v[0])
-                - t.s[1] * (v[1] + p.a1 * qdd[0]));
+            * fma(
+                -t.s[1],
+                fma(p.a1, qdd[0], v[1]),
+                t.c[1] * fma(p.a1, qd[0] * qd[0], -v[0]),
+            );
         v[6] = v[3] * (t.s[1] * (p.a1 * (qd[0] + qd[0])));
         v[7] = p.a1 * (t.s[1] * (v[3] * (v[2] + v[2])));
         (
             [
                 [
-                    v[4] - v[0] * (p.a1 * p.m2 + p.l1 * p.m1),
-                    v[5]
-                        - p.a1
-                            * (t.c[1] * (v[3] * (v[2] * v[2]))
-                                + t.s[1] * ((qdd[0] + qdd[1]) * v[3])),
+                    fma(-v[0], fma(p.l1, p.m1, p.a1 * p.m2), v[4]),
+                    fma(
+                        -p.a1,
+                        fma(
+                            t.s[1],
+                            (qdd[0] + qdd[1]) * v[3],
+                            t.c[1] * (v[3] * (v[2] * v[2])),
+                        ),
+                        v[5],
+                    ),
                 ],
                 [v[4], v[5]],
             ],
@@ -750,7 +808,7 @@ pub mod planar2 {
     }
     /// The derivatives (∂τ/∂q, ∂τ/∂q̇) of the inverse dynamics, `d[i][j] = ∂τ_i/∂x_j` (∂τ/∂q̈ = B is `inertia`); friction included: F_v in ∂τ/∂q̇, and sgn(q̇) taken as constant (its derivative is zero away from q̇_j = 0): forward-mode derivatives of the graph of `inverse_dynamics`.
     ///
-    /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 27 mul, 13 add/sub, 2 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn inverse_dynamics_derivatives(
@@ -763,7 +821,7 @@ pub mod planar2 {
     }
     /// The inverse B(q)⁻¹ of the inertia matrix, as L⁻ᵀ D⁻¹ L⁻¹ from an unrolled LDLᵀ factorisation of B from `inertia` (no pivoting: B is positive definite). With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 14 mul, 8 add/sub, 0 neg, 2 div, 0 sqrt; no sin/cos.
+    /// Operations: 14 mul, 8 add/sub, 0 neg, 2 div, 0 sqrt; critical path 14 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -776,26 +834,27 @@ pub mod planar2 {
     #[must_use]
     pub fn inertia_inverse_with(p: &Params, t: &Trig) -> [[f64; N]; N] {
         let mut v: [f64; 7] = [0.0; 7];
-        v[0] = p.m2 * (p.l2 * p.l2) + p.I2;
+        v[0] = fma(p.m2, p.l2 * p.l2, p.I2);
         v[1] = p.a1 * (t.c[1] * (p.m2 * p.l2));
         v[2] = v[0] + v[1];
         v[3] = -1.0
-            / (p.m1 * (p.l1 * p.l1) + p.I1 - (-2.0 * v[1] - v[0] - p.a1 * p.a1 * p.m2));
+            / (fma(p.m1, p.l1 * p.l1, v[0])
+                + fma(v[1], 2.0, fma(p.a1 * p.a1, p.m2, p.I1)));
         v[4] = v[2] * v[3];
-        v[5] = 1.0 / (v[0] + v[2] * v[4]);
+        v[5] = 1.0 / fma(v[2], v[4], v[0]);
         v[6] = v[4] * v[5];
-        [[v[4] * v[6] - v[3], v[6]], [v[6], v[5]]]
+        [[fma(v[4], v[6], -v[3]), v[6]], [v[6], v[5]]]
     }
     /// The inverse B(q)⁻¹ of the inertia matrix, as L⁻ᵀ D⁻¹ L⁻¹ from an unrolled LDLᵀ factorisation of B from `inertia` (no pivoting: B is positive definite).
     ///
-    /// Operations: 14 mul, 8 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 14 mul, 8 add/sub, 0 neg, 2 div, 0 sqrt; critical path 14 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn inertia_inverse(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         inertia_inverse_with(p, &Trig::new(q))
     }
     /// The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken as constant): q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; no sin/cos.
+    /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; critical path 22 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -815,47 +874,48 @@ pub mod planar2 {
     ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]) {
         let mut v: [f64; 26] = [0.0; 26];
         v[0] = p.m2 * p.l2;
-        v[1] = p.m2 * (p.l2 * p.l2) + p.I2;
+        v[1] = fma(p.m2, p.l2 * p.l2, p.I2);
         v[2] = p.a1 * (t.c[1] * v[0]);
         v[3] = v[1] + v[2];
         v[4] = t.s[0] * p.g;
         v[5] = t.c[0] * p.g;
         v[6] = qd[0] + qd[1];
-        v[7] = v[4] - p.a1 * (qd[0] * qd[0]);
+        v[7] = fma(-p.a1, qd[0] * qd[0], v[4]);
         v[8] = v[0] * (v[6] * v[6]);
-        v[9] = v[0] * (t.s[1] * v[7] - t.c[1] * v[5]);
-        v[10] = p.a1 * p.m2 + p.m1 * p.l1;
-        v[11] = tau[0] - (v[5] * v[10] - v[9] - p.a1 * (t.s[1] * v[8]));
+        v[9] = v[0] * fma(-t.c[1], v[5], t.s[1] * v[7]);
+        v[10] = fma(p.m1, p.l1, p.a1 * p.m2);
+        v[11] = v[9] + fma(p.a1, t.s[1] * v[8], fma(-v[5], v[10], tau[0]));
         v[12] = -1.0
-            / (p.m1 * (p.l1 * p.l1) + p.I1 - (-2.0 * v[2] - v[1] - p.a1 * p.a1 * p.m2));
+            / (fma(p.m1, p.l1 * p.l1, v[1])
+                + fma(v[2], 2.0, fma(p.a1 * p.a1, p.m2, p.I1)));
         v[13] = v[3] * v[12];
-        v[14] = 1.0 / (v[1] + v[3] * v[13]);
-        v[15] = v[14] * (v[9] + tau[1] + v[11] * v[13]);
-        v[16] = v[13] * v[15] - v[11] * v[12];
-        v[17] = v[0] * (t.s[1] * v[5] + t.c[1] * v[4]);
-        v[18] = v[17] + v[4] * v[10];
-        v[19] = v[0] * (t.c[1] * v[7] + t.s[1] * (v[5] + p.a1 * v[16]));
-        v[20] = v[19] + p.a1 * (t.c[1] * v[8] + t.s[1] * (v[0] * (v[15] + v[16])));
+        v[14] = 1.0 / fma(v[3], v[13], v[1]);
+        v[15] = v[14] * fma(v[11], v[13], v[9] + tau[1]);
+        v[16] = fma(-v[11], v[12], v[13] * v[15]);
+        v[17] = v[0] * fma(t.c[1], v[4], t.s[1] * v[5]);
+        v[18] = fma(v[4], v[10], v[17]);
+        v[19] = v[0] * fma(t.s[1], fma(p.a1, v[16], v[5]), t.c[1] * v[7]);
+        v[20] = fma(p.a1, fma(t.s[1], v[0] * (v[15] + v[16]), t.c[1] * v[8]), v[19]);
         v[21] = v[0] * (t.s[1] * (p.a1 * (qd[0] + qd[0])));
         v[22] = p.a1 * (t.s[1] * (v[0] * (v[6] + v[6])));
         v[23] = v[22] - v[21];
         v[24] = v[13] * v[14];
-        v[25] = v[13] * v[24] - v[12];
+        v[25] = fma(v[13], v[24], -v[12]);
         (
             [
-                [v[18] * v[25] + v[17] * v[24], v[20] * v[25] + v[19] * v[24]],
-                [v[18] * v[24] + v[14] * v[17], v[20] * v[24] + v[14] * v[19]],
+                [fma(v[17], v[24], v[18] * v[25]), fma(v[19], v[24], v[20] * v[25])],
+                [fma(v[14], v[17], v[18] * v[24]), fma(v[14], v[19], v[20] * v[24])],
             ],
             [
-                [v[23] * v[25] - v[21] * v[24], v[22] * v[25]],
-                [v[23] * v[24] - v[14] * v[21], v[22] * v[24]],
+                [fma(-v[21], v[24], v[23] * v[25]), v[22] * v[25]],
+                [fma(-v[14], v[21], v[23] * v[24]), v[22] * v[24]],
             ],
             [[v[25], v[24]], [v[24], v[14]]],
         )
     }
     /// The derivatives (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = B⁻¹) of the forward dynamics, `d[i][j] = ∂q̈_i/∂x_j`, with ∂q̈/∂x = −B⁻¹ ∂τ/∂x at q̈ = FD(q, q̇, τ) (sgn(q̇) taken as constant): q̈ and B⁻¹ from one unrolled LDLᵀ factorisation of B from `inertia`, ∂τ/∂x from `inverse_dynamics_derivatives` at that q̈.
     ///
-    /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 64 mul, 34 add/sub, 0 neg, 2 div, 0 sqrt; critical path 22 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[allow(clippy::type_complexity)]
     #[must_use]
     pub fn forward_dynamics_derivatives(
@@ -868,7 +928,7 @@ pub mod planar2 {
     }
     /// The gravity Jacobian ∂g/∂q, `d[i][j] = ∂g_i/∂q_j`: forward-mode derivatives of the graph of `gravity`. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 9 mul, 3 add/sub, 1 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 9 mul, 3 add/sub, 1 neg, 0 div, 0 sqrt; critical path 5 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -882,19 +942,19 @@ pub mod planar2 {
     pub fn gravity_jacobian_with(p: &Params, t: &Trig) -> [[f64; N]; N] {
         let mut v: [f64; 2] = [0.0; 2];
         v[0] = t.s[0] * p.g;
-        v[1] = -(p.l2 * p.m2 * (t.s[1] * (t.c[0] * p.g) + t.c[1] * v[0]));
-        [[v[1] - v[0] * (p.a1 * p.m2 + p.l1 * p.m1), v[1]], [v[1], v[1]]]
+        v[1] = -(p.l2 * p.m2 * fma(t.c[1], v[0], t.s[1] * (t.c[0] * p.g)));
+        [[fma(-v[0], fma(p.l1, p.m1, p.a1 * p.m2), v[1]), v[1]], [v[1], v[1]]]
     }
     /// The gravity Jacobian ∂g/∂q, `d[i][j] = ∂g_i/∂q_j`: forward-mode derivatives of the graph of `gravity`.
     ///
-    /// Operations: 9 mul, 3 add/sub, 1 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 9 mul, 3 add/sub, 1 neg, 0 div, 0 sqrt; critical path 5 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn gravity_jacobian(p: &Params, q: &[f64; N]) -> [[f64; N]; N] {
         gravity_jacobian_with(p, &Trig::new(q))
     }
     /// The nonlinear effects h(q, q̇) = C(q, q̇) q̇ + g(q) + friction: τ at q̈ = 0: the graph of `inverse_dynamics` with q̈ = 0. With the joint trig table `t` computed once by `Trig::new`.
     ///
-    /// Operations: 15 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; no sin/cos.
+    /// Operations: 15 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); no sin/cos.
     #[allow(
         unused_variables,
         clippy::too_many_lines,
@@ -910,16 +970,21 @@ pub mod planar2 {
         v[0] = t.c[0] * p.g;
         v[1] = qd[0] + qd[1];
         v[2] = p.l2 * p.m2;
-        v[3] = (t.c[1] * v[0] - t.s[1] * (t.s[0] * p.g - p.a1 * (qd[0] * qd[0]))) * v[2];
+        v[3] = fma(-t.s[1], fma(-p.a1, qd[0] * qd[0], t.s[0] * p.g), t.c[1] * v[0])
+            * v[2];
         [
-            v[3] + v[0] * (p.a1 * p.m2 + p.l1 * p.m1)
-                - p.a1 * (t.s[1] * (v[2] * (v[1] * v[1]))),
+            v[3]
+                + fma(
+                    -p.a1,
+                    t.s[1] * (v[2] * (v[1] * v[1])),
+                    v[0] * fma(p.l1, p.m1, p.a1 * p.m2),
+                ),
             v[3],
         ]
     }
     /// The nonlinear effects h(q, q̇) = C(q, q̇) q̇ + g(q) + friction: τ at q̈ = 0: the graph of `inverse_dynamics` with q̈ = 0.
     ///
-    /// Operations: 15 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; plus 2 sin_cos in `Trig::new`.
+    /// Operations: 15 mul, 6 add/sub, 0 neg, 0 div, 0 sqrt; critical path 7 (the longest chain of dependent operations); plus 2 sin_cos in `Trig::new`.
     #[must_use]
     pub fn nonlinear_effects(p: &Params, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
         nonlinear_effects_with(p, &Trig::new(q), qd)

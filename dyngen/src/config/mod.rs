@@ -24,6 +24,17 @@ use crate::codegen::{Lang, Math, Scalar};
 use crate::error::{Error, Result};
 use crate::robot::Keep;
 pub use face::Face;
+
+/// How the generated Rust writes a product that feeds one sum ([`Config::fma`]).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Fused {
+    /// `a * b + c`.
+    Never,
+    /// `fma(a, b, c)`: `mul_add` where the compiled target has FMA, `a * b + c` elsewhere.
+    WhereFma,
+    /// `fma(a, b, c)` = `mul_add` on every target.
+    Always,
+}
 pub(crate) use face::Spell;
 
 /// Every setting of a run, typed: the load and generation settings of the macro, a build
@@ -46,7 +57,8 @@ pub struct Config {
     pub(crate) scalar: Scalar,
     pub(crate) math: Math,
     pub(crate) runtime: bool,
-    pub(crate) fma: bool,
+    /// `None`: fused where the target has FMA (see [`Fused`]); `Some(on)`: forced.
+    pub(crate) fma: Option<bool>,
     pub(crate) lang: Lang,
     pub(crate) source: String,
 }
@@ -231,13 +243,34 @@ impl Config {
         self
     }
 
-    /// Write each product that feeds one sum as a fused multiply-add (`mul_add`, one
-    /// rounding), on targets compiled with the `fma` feature (e.g. `-C target-cpu=native` on
-    /// x86-64 since Haswell, aarch64); elsewhere the same code computes `a * b + c`. Needs
-    /// the std sin/cos (core has no fused multiply-add on stable Rust).
+    /// Force the fused multiply-adds on or off. By default (this not called), each product
+    /// that feeds one sum is written `fma(a, b, c)`, which is `a.mul_add(b, c)` (one rounding)
+    /// on targets compiled with the `fma` feature (x86-64 with `-C target-cpu=native` since
+    /// Haswell, aarch64) and `a * b + c` elsewhere, chosen by `cfg!` inside the generated code:
+    /// one module for every target, no run-time test, no slow software fma. `fma(true)` writes
+    /// `mul_add` on every target (the same bits everywhere, slow where the hardware has no
+    /// FMA: a correctly rounded library call); `fma(false)` writes `a * b + c` everywhere. The
+    /// default applies to `f64` and `f32` with the std sin/cos in Rust; a generic scalar,
+    /// `libm` (core has no fused multiply-add on stable Rust) and C (whose compilers contract
+    /// by themselves) get plain products and sums, and refuse `fma(true)`.
     pub fn fma(&mut self, on: bool) -> &mut Config {
-        self.fma = on;
+        self.fma = Some(on);
         self
+    }
+
+    /// How the generated code writes a product that feeds one sum (see [`Config::fma`]).
+    pub(crate) fn fused(&self) -> Fused {
+        match self.fma {
+            Some(true) => Fused::Always,
+            Some(false) => Fused::Never,
+            None if self.lang == Lang::Rust
+                && self.math == Math::Std
+                && self.scalar != Scalar::Generic =>
+            {
+                Fused::WhereFma
+            }
+            None => Fused::Never,
+        }
     }
 
     /// The language of the generated code (default: Rust): [`Lang::C`] writes `NAME.h` and
@@ -286,7 +319,7 @@ impl Config {
             "scalar" => self.scalar = value.parse().map_err(|e| bad(Setting::Scalar, e))?,
             "math" => self.math = value.parse().map_err(|e| bad(Setting::Math, e))?,
             "runtime" => self.runtime = flag(Setting::Runtime, "also implement dyngen_rt::Model")?,
-            "fma" => self.fma = flag(Setting::Fma, "fused multiply-adds where the target has FMA")?,
+            "fma" => self.fma = Some(flag(Setting::Fma, "fused multiply-adds on every target")?),
             "tip" => self.tip = Some(value.to_string()),
             "root" => self.root = Some(value.to_string()),
             "frames" => self.frames.extend(
@@ -360,7 +393,7 @@ impl Config {
         if self.scalar == Scalar::Generic {
             for (on, setting, spelled, what) in [
                 (
-                    self.fma,
+                    self.fma == Some(true),
                     Setting::Fma,
                     Spell::Fma,
                     "a product and a sum are `T`'s operators",
@@ -407,7 +440,7 @@ impl Config {
                     "C has no generics: choose `f64` or `f32`",
                 ),
                 (
-                    self.fma,
+                    self.fma == Some(true),
                     Setting::Fma,
                     Spell::Fma,
                     "C compilers contract products and sums themselves: compile the C with \
@@ -434,7 +467,7 @@ impl Config {
                 }
             }
         }
-        if self.fma && self.math == Math::Libm {
+        if self.fma == Some(true) && self.math == Math::Libm {
             push(
                 Setting::Fma,
                 format!(

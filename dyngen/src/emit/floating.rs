@@ -76,7 +76,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         },
         scalar: opts.scalar,
         math: opts.math,
-        fma: opts.fma,
+        fma: opts.fused() != crate::config::Fused::Never,
     };
     let (dtau, minv, dfd) = (
         fm.inverse_dynamics_derivatives(),
@@ -232,7 +232,7 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
         .then(|| quote!(#[allow(clippy::possible_missing_comma)]));
     let (def, imp, trig) = e.trig_decl();
     let joints = robot.joint_names();
-    let fma = super::module::fma_helper(&e.ty, opts.fma);
+    let fma = super::module::fma_helper(&e.ty, opts.fused());
     let nlit = Literal::usize_unsuffixed(n);
     let source = if opts.source.is_empty() {
         robot.file.clone()

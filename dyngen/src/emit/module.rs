@@ -5,7 +5,7 @@ use super::limits;
 use super::runtime::runtime_impl;
 use super::{ident, Emitter};
 use crate::codegen::Scalar;
-use crate::config::{Config, Face, Spell};
+use crate::config::{Config, Face, Fused, Spell};
 use crate::error::{Error, Result};
 use crate::ir::graph::Node;
 use crate::ir::{Dim, Lowered, Shape};
@@ -179,7 +179,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
         },
         scalar: opts.scalar,
         math: opts.math,
-        fma: opts.fma,
+        fma: opts.fused() != Fused::Never,
     };
     let ty = &e.ty;
     let (n, p, pb) = (
@@ -228,7 +228,7 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
         );
     }
     let trig = e.trig();
-    let fma = fma_helper(&e.ty, opts.fma);
+    let fma = fma_helper(&e.ty, opts.fused());
     let pi = e.values(
         &lowered.pi,
         "PI",
@@ -307,26 +307,31 @@ pub fn tokens_of(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Toke
     })
 }
 
-/// The module's `fma(a, b, c)` where `fma` is set (a·b + c with one rounding where the target
-/// has fused multiply-add instructions, else a·b + c), for the scalar type `ty`.
-pub(super) fn fma_helper(ty: &TokenStream, on: bool) -> TokenStream {
-    if !on {
-        return quote!();
-    }
-    quote! {
-        /// a·b + c with one rounding where the target has fused multiply-add instructions,
-        /// else a·b + c.
-        #[inline(always)]
-        fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
-            #[cfg(target_feature = "fma")]
-            {
+/// The module's `fma(a, b, c)` (see [`crate::Config::fma`]), for the scalar type `ty`: a·b + c
+/// with one rounding where the target has fused multiply-add instructions and a·b + c
+/// elsewhere ([`Fused::WhereFma`]), or `mul_add` on every target ([`Fused::Always`]).
+pub(super) fn fma_helper(ty: &TokenStream, fused: Fused) -> TokenStream {
+    match fused {
+        Fused::Never => quote!(),
+        Fused::WhereFma => quote! {
+            /// a·b + c with one rounding where the target has fused multiply-add instructions
+            /// (chosen at compile time), else a·b + c.
+            #[inline(always)]
+            fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
+                if cfg!(target_feature = "fma") {
+                    a.mul_add(b, c)
+                } else {
+                    a * b + c
+                }
+            }
+        },
+        Fused::Always => quote! {
+            /// a·b + c with one rounding, on every target.
+            #[inline(always)]
+            fn fma(a: #ty, b: #ty, c: #ty) -> #ty {
                 a.mul_add(b, c)
             }
-            #[cfg(not(target_feature = "fma"))]
-            {
-                a * b + c
-            }
-        }
+        },
     }
 }
 

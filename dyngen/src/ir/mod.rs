@@ -112,6 +112,12 @@ impl Function {
         self.graph.count(&self.outputs)
     }
 
+    /// The critical path of what is emitted: the longest chain of dependent `+ − × ÷ √`
+    /// (see [`Graph::critical_path`]).
+    pub fn critical_path(&self) -> usize {
+        self.graph.critical_path(&self.outputs)
+    }
+
     /// Does it read `Params`?
     pub fn uses_params(&self) -> bool {
         self.graph

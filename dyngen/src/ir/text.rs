@@ -152,14 +152,21 @@ pub(crate) fn render(sp: &dyn Spelling, g: &Graph, s: &Slots, id: Id, top: bool)
             (format!("fma({x}, {y}, {c})"), 4)
         }
         Node::Sub(a, b) if product(b).or(product(a)).is_some() => {
+            // −k as an argument: a constant's literal of the other sign, a negation's operand
+            // (never `- -x`, which rustfmt writes `--x`), else `- k`.
+            let negated = |k: Id| match g.node(k) {
+                Node::Const(bits) => sp.lit(-f64::from_bits(bits)),
+                Node::Neg(x) if s.inline[k.index()] => child(x, 0),
+                _ => format!("- {}", child(k, 3)),
+            };
             // a − x·y = fma(−x, y, a); x·y − b = fma(x, y, −b).
             if let Some((x, y)) = product(b) {
-                let (x, y, c) = (child(x, 3), child(y, 0), child(a, 0));
-                (format!("fma(- {x}, {y}, {c})"), 4)
+                let (x, y, c) = (negated(x), child(y, 0), child(a, 0));
+                (format!("fma({x}, {y}, {c})"), 4)
             } else {
                 let (x, y) = product(a).expect("checked");
-                let (x, y, c) = (child(x, 0), child(y, 0), child(b, 3));
-                (format!("fma({x}, {y}, - {c})"), 4)
+                let (x, y, c) = (child(x, 0), child(y, 0), negated(b));
+                (format!("fma({x}, {y}, {c})"), 4)
             }
         }
         Node::Add(a, b) => {

@@ -125,6 +125,7 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
         let regressors = s.spawn(|| {
             let mut fs = regressor_functions(&ing)?;
             choose_signs(&mut fs);
+            balance(&mut fs);
             Ok::<_, Error>(fs)
         });
         let dynamics = (|| {
@@ -137,6 +138,8 @@ pub fn lower(robot: &Robot) -> Result<Lowered> {
             choose_signs(&mut fs);
             let mut ds = derivative_functions(&fs, robot.dof(), !robot.is_chain());
             choose_signs(&mut ds);
+            balance(&mut fs);
+            balance(&mut ds);
             Ok::<_, Error>((fs, ds))
         })();
         (dynamics, crate::par::join(regressors))
@@ -356,6 +359,29 @@ fn choose_signs(fs: &mut [Function]) {
             f.outputs = outs;
         }
     }
+}
+
+/// The last pass on every function: sums re-associated for the shortest critical path
+/// ([`Graph::balanced`]), kept where it adds no operation and no negation. After the
+/// derivatives are taken (forward mode over a balanced τ gives more operations than over the
+/// recursion's own order: PUMA 560's ∂q̈ 2,886 → 2,969).
+fn balance(fs: &mut [Function]) {
+    let balanced = crate::par::map(fs, |f| balanced(&f.graph, &f.outputs));
+    for (f, b) in fs.iter_mut().zip(balanced) {
+        if let Some((g, outs)) = b {
+            f.graph = g;
+            f.outputs = outs;
+        }
+    }
+}
+
+/// [`Graph::balanced`] where it shortens the critical path without adding an operation or a
+/// negation.
+pub(crate) fn balanced(graph: &Graph, outputs: &[Id]) -> Option<(Graph, Vec<Id>)> {
+    let (g, outs) = graph.balanced(outputs);
+    let (old, new) = (graph.count(outputs), g.count(&outs));
+    let shorter = g.critical_path(&outs) < graph.critical_path(outputs);
+    (shorter && new.arith() <= old.arith() && new.neg <= old.neg).then_some((g, outs))
 }
 
 #[cfg(test)]

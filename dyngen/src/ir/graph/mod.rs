@@ -12,6 +12,7 @@
 
 use rustc_hash::FxHashMap as HashMap;
 
+mod depth;
 mod signs;
 
 /// A node of a [`Graph`]: its position in insertion order (a node's children have smaller
