@@ -11,7 +11,7 @@
 #   scripts/floor.sh [ROUNDS] [NCALLS]      (default 3 rounds, 200000 calls per C run)
 # Needs gcc, g++, and a python with casadi and numpy ($CASADI_PYTHON, default
 # /work/pinvenv/bin/python, else the venv that ../shared/casadi-bench/run.sh installs);
-# about 15 minutes with the builds.
+# about 30 minutes with the builds (Pinocchio's first compile alone takes about 10).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 shared=${DYNGEN_SHARED:-$root/../shared}
