@@ -3,6 +3,7 @@
 //! with `cargo test -p <crate> --test all <module>::`.
 
 pub mod bad_input;
+pub mod c_floating;
 pub mod c_output;
 pub mod certificates;
 pub mod checked_in;

@@ -5,8 +5,9 @@
 //! independent reference at the Rust module's tolerances (`codegen.rs`), with the graphs
 //! (`Function::eval`, which the Rust module computes operation for operation) to the last bit,
 //! and with the checked-in Rust module of PUMA 560 to the last bit (trig table included).
-//! The compilers are invoked directly (`std::process::Command`) with the exact flags of the
-//! contract.
+//! The compilers' commands are configured by the `cc` crate for this build's target
+//! ([`cc_command`]: `CFLAGS`/`CXXFLAGS` hold), with the exact flags of the contract after its
+//! own.
 
 use super::codegen::{check_against_reference_with, check_derivatives_with};
 use dyngen::codegen::{self, File, Lang, Scalar};
@@ -29,6 +30,27 @@ const STRICT: [&str; 7] = [
     "-fdiagnostics-color=never",
 ];
 
+/// A compiler's command as the `cc` crate configures it for this build's target (the target
+/// triple from tests/build.rs; `CFLAGS`, `CXXFLAGS` and their target forms hold) at
+/// `-O{opt}`, without its default warnings: the callers add the contract's.
+pub(crate) fn cc_command(compiler: &str, cpp: bool, opt: u32) -> Command {
+    let target = env!("DYNGEN_TESTS_TARGET");
+    cc::Build::new()
+        .compiler(compiler)
+        .cpp(cpp)
+        .cargo_metadata(false)
+        .cargo_warnings(false)
+        .opt_level(opt)
+        .debug(false)
+        .target(target)
+        .host(target)
+        .warnings(false)
+        .extra_warnings(false)
+        .try_get_compiler()
+        .unwrap_or_else(|e| panic!("cc cannot configure {compiler}: {e}"))
+        .to_command()
+}
+
 fn has(compiler: &str) -> bool {
     Command::new(compiler)
         .arg("--version")
@@ -40,7 +62,7 @@ fn has(compiler: &str) -> bool {
 
 /// The C compilers to check with: gcc, and clang where installed (required where
 /// `DYNGEN_REQUIRE_CLANG` is set, as CI sets it).
-fn c_compilers() -> Vec<&'static str> {
+pub(crate) fn c_compilers() -> Vec<&'static str> {
     let mut v = vec!["gcc"];
     if has("clang") {
         v.push("clang");
@@ -53,21 +75,21 @@ fn c_compilers() -> Vec<&'static str> {
 }
 
 /// A fresh directory for one test's files.
-fn scratch(what: &str) -> PathBuf {
+pub(crate) fn scratch(what: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("dyngen-c-{}-{what}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("temp dir");
     d
 }
 
-fn write(dir: &Path, files: &[File]) {
+pub(crate) fn write(dir: &Path, files: &[File]) {
     for f in files {
         std::fs::write(dir.join(&f.name), &f.text).expect("writes");
     }
 }
 
 /// Runs a compiler; panics with its output when it fails.
-fn run(what: &str, cmd: &mut Command) {
+pub(crate) fn run(what: &str, cmd: &mut Command) {
     let out = cmd
         .output()
         .unwrap_or_else(|e| panic!("{what}: cannot run: {e}"));
@@ -79,7 +101,7 @@ fn run(what: &str, cmd: &mut Command) {
     );
 }
 
-fn c_config(scalar: Scalar) -> Config {
+pub(crate) fn c_config(scalar: Scalar) -> Config {
     let mut c = Config::new();
     c.lang(Lang::Cpp).scalar(scalar);
     c
@@ -88,15 +110,15 @@ fn c_config(scalar: Scalar) -> Config {
 /// Compiles `dir/NAME.c` with every compiler and strict warnings (C99, and C++17 with g++),
 /// and, where there is one, a C++ file including `NAME.hpp` (with Eigen too where its headers
 /// are in `$EIGEN3_INCLUDE_DIR` or `/usr/include/eigen3`).
-fn compile_strictly(what: &str, dir: &Path, name: &str) {
+pub(crate) fn compile_strictly(what: &str, dir: &Path, name: &str) {
     let c = dir.join(format!("{name}.c"));
     let obj = dir.join(format!("{name}.o"));
     for cc in c_compilers() {
         for trig in [None, Some("-DDYNGEN_RUST_TRIG")] {
             run(
                 &format!("{what}: {cc} -std=c99 {trig:?}"),
-                Command::new(cc)
-                    .args(["-std=c99", "-O0", "-c"])
+                cc_command(cc, false, 0)
+                    .args(["-std=c99", "-c"])
                     .args(STRICT)
                     .args(trig)
                     .arg(&c)
@@ -107,8 +129,8 @@ fn compile_strictly(what: &str, dir: &Path, name: &str) {
     }
     run(
         &format!("{what}: g++ -x c++ -std=c++17"),
-        Command::new("g++")
-            .args(["-x", "c++", "-std=c++17", "-O0", "-c"])
+        cc_command("g++", true, 0)
+            .args(["-x", "c++", "-std=c++17", "-c"])
             .args(STRICT)
             .arg(&c)
             .arg("-o")
@@ -135,8 +157,8 @@ fn compile_strictly(what: &str, dir: &Path, name: &str) {
             eprintln!("Eigen's headers are not here (EIGEN3_INCLUDE_DIR, /usr/include/eigen3): NAME.hpp checked without Eigen");
         }
         for e in eigen {
-            let mut cmd = Command::new("g++");
-            cmd.args(["-std=c++17", "-O0", "-c"])
+            let mut cmd = cc_command("g++", true, 0);
+            cmd.args(["-std=c++17", "-c"])
                 .args(STRICT)
                 .arg("-I")
                 .arg(dir);
@@ -283,8 +305,8 @@ impl Harness {
         let exe = dir.join("harness");
         run(
             &format!("{what}: harness ({cc})"),
-            Command::new(cc)
-                .args(["-std=c99", "-O1", "-ffp-contract=off"])
+            cc_command(cc, false, 1)
+                .args(["-std=c99", "-ffp-contract=off"])
                 .args(rust_trig.then_some("-DDYNGEN_RUST_TRIG"))
                 .arg("-o")
                 .arg(&exe)
@@ -350,7 +372,7 @@ fn load(path: &Path) -> Robot {
     Robot::from_file(path, &Config::new()).expect("loads")
 }
 
-fn urdf_dir() -> Option<PathBuf> {
+pub(crate) fn urdf_dir() -> Option<PathBuf> {
     let d = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/urdf"));
     d.is_dir().then(|| d.to_path_buf())
 }
@@ -515,8 +537,8 @@ fn c_header_has_the_rust_modules_functions() {
     assert!(h2.contains("void planar2_inertia(const planar2_params *p, const double q[2], double Y[PLANAR2_RESTRICT 2][2]);"), "{h2}");
 }
 
-/// Settings C cannot take are errors naming the setting, never a panic; so are a floating base
-/// and the macro's face.
+/// Settings C cannot take are errors naming the setting, never a panic; so is the macro's
+/// face.
 #[test]
 fn c_output_refuses_what_it_cannot_write() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/puma560.yaml");
@@ -571,16 +593,6 @@ fn c_output_refuses_what_it_cannot_write() {
     rust_only.lang(Lang::C);
     let e = rust_only.source_text(path).expect_err("one Rust module");
     assert!(e.to_string().contains("write_files_to"), "{e}");
-    if let Some(dir) = urdf_dir() {
-        let mut conf = Config::new();
-        conf.floating(true);
-        let solo = Robot::from_file(dir.join("solo12.urdf"), &conf).expect("loads");
-        let e = codegen::generate_c(&solo, &c_config(Scalar::F64)).expect_err("floating");
-        assert!(
-            matches!(e, Error::Generation { .. }) && e.to_string().contains("fixed bases"),
-            "{e}"
-        );
-    }
 }
 
 /// `Config::write_files_to` writes the files `generate_c` returns (and the Rust module for

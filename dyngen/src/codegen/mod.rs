@@ -127,22 +127,18 @@ pub struct File {
 }
 
 /// The C (and, for [`Lang::Cpp`], C++) files of a loaded description: `NAME.h`, `NAME.c`
-/// (and `NAME.hpp`), whatever `opts`'s language says.
+/// (and `NAME.hpp`), whatever `opts`'s language says; a fixed base (chain or tree, named
+/// frames and contacts included) or a floating base.
 ///
 /// # Errors
 /// [`Config::validate`]'s (settings C does not take: a generic scalar, FMA, libm, the
 /// runtime trait), [`lower`](fn@crate::lower::lower)'s, and [`crate::Error::Generation`] for
-/// a name C cannot spell, a floating base, named frames or contacts (not in C output yet), or
-/// a constant the scalar type cannot hold.
+/// a name C cannot spell or a constant the scalar type cannot hold.
 pub fn generate_c(robot: &Robot, opts: &Config) -> Result<Vec<File>> {
     opts.validate()?;
     module_ident(robot, opts)?;
     if robot.floating().is_some() {
-        return Err(crate::Error::generation(
-            "C output covers fixed bases (chains and trees) only yet; help: generate the \
-             floating base as Rust, or leave out the free-flyer for C"
-                .to_string(),
-        ));
+        return crate::emit_c::floating_files(robot, opts);
     }
     let lowered = lower(robot)?;
     crate::emit_c::files(&lowered, robot, opts)

@@ -14,6 +14,8 @@
 //! (`-ffp-contract=off`, the default of gcc in `-std=c99`).
 
 mod cpp;
+mod floating;
+mod items;
 mod names;
 mod trig;
 
@@ -30,6 +32,8 @@ use names::{c_comment, c_string, field_name};
 use std::fmt::Write as _;
 use trig::sin_cos_all;
 
+pub(crate) use floating::files as floating_files;
+
 struct CEmitter<'a> {
     lowered: &'a Lowered,
     scalar: Scalar,
@@ -37,6 +41,10 @@ struct CEmitter<'a> {
     prefix: String,
     /// The C field name of each parameter.
     fields: Vec<String>,
+    /// The length of q in the trig table (`N`, or a free-flyer's `7 + N`).
+    nq: usize,
+    /// Where joint i's coordinate sits in q (`q[qoff + i]`: 0, or 7 for a free-flyer).
+    qoff: usize,
 }
 
 impl Spelling for CEmitter<'_> {
@@ -287,12 +295,20 @@ impl CEmitter<'_> {
     /// The body of a function (its graph, `with` the trig table `t`): the shared values in
     /// the scratch array `v` (split into parts as [`part_slots`] says, as the Rust emitter splits them), then each output.
     /// Returns the parts (functions to define first) and the body.
-    fn body(&self, f: &Function, with: bool, decl: &str, pass: &str) -> (String, String) {
+    fn body(
+        &self,
+        f: &Function,
+        fname: &str,
+        names: &[&str],
+        decl: &str,
+        pass: &str,
+        entry: &dyn Fn(usize) -> String,
+    ) -> (String, String) {
         let s = Slots::of(f);
         let ty = self.ty();
         let mut parts = String::new();
         let mut body = String::new();
-        for n in Self::param_names(f, with) {
+        for &n in names {
             if !Self::reads(f, n) {
                 let _ = writeln!(body, "    (void){n};");
             }
@@ -339,7 +355,7 @@ impl CEmitter<'_> {
             let _ = writeln!(body, "    {ty} v[{}];", s.count);
             let upper = self.prefix.to_uppercase();
             for (k, part) in assigns.chunks(len).enumerate() {
-                let name = format!("{}_part{k}", self.name(f.func));
+                let name = format!("{fname}_part{k}");
                 let voids: String = decl_names(decl)
                     .iter()
                     .map(|n| format!("    (void){n};\n"))
@@ -357,7 +373,7 @@ impl CEmitter<'_> {
         }
         for (k, &o) in f.outputs.iter().enumerate() {
             let (e, _) = render(&sp, &f.graph, &s, o, false);
-            let _ = writeln!(body, "    {} = {e};", self.output_entry(f.func, k));
+            let _ = writeln!(body, "    {} = {e};", entry(k));
         }
         (parts, body)
     }
@@ -411,7 +427,9 @@ impl CEmitter<'_> {
                 decl.extend(inner);
                 let decl = decl.join(", ");
                 let pass = decl_names(&decl).join(", ");
-                let (parts, body) = self.body(f, true, &decl, &pass);
+                let names = Self::param_names(f, true);
+                let entry = |k: usize| self.output_entry(f.func, k);
+                let (parts, body) = self.body(f, &self.name(f.func), &names, &decl, &pass, &entry);
                 let _ = writeln!(h, "{}{with};", self.doc(f, true));
                 let _ = write!(h, "{}{plain};\n\n", self.doc(f, false));
                 let rest: Vec<&str> = Self::param_names(f, false)
@@ -425,20 +443,7 @@ impl CEmitter<'_> {
                 };
                 let args: Vec<&str> = rest.into_iter().chain(outs).collect();
                 let _ = write!(c, "{parts}{with}\n{{\n{body}}}\n\n");
-                // Only the entries of the table that the function reads (the sines and
-                // cosines of the joints it depends on), as the `_with` body reads them.
-                let g = &f.graph;
-                let trig = |i: usize| {
-                    let i = i as u32;
-                    g.uses(&f.outputs, |x| x == Input::Cos(i) || x == Input::Sin(i))
-                };
-                let qs = |i: usize| g.uses(&f.outputs, |x| x == Input::Q(i as u32));
-                let fill = if (0..self.lowered.n).any(|i| trig(i) || qs(i)) {
-                    self.trig_fill("t.", &trig, &qs)
-                } else {
-                    // Nothing read: the whole table, so that no compiler sees it unset.
-                    format!("    {}_trig_new(q, &t);\n", self.prefix)
-                };
+                let fill = self.plain_fill(f);
                 let _ = write!(
                     c,
                     "{plain}\n{{\n    {}_trig t;\n{fill}    {}_with({p_pass}&t, {});\n}}\n\n",
@@ -455,12 +460,32 @@ impl CEmitter<'_> {
                 decl.extend(f.args().iter().map(|a| self.arg(*a)));
                 let decl = decl.join(", ");
                 let pass = decl_names(&decl).join(", ");
-                let (parts, body) = self.body(f, false, &decl, &pass);
+                let names = Self::param_names(f, false);
+                let entry = |k: usize| self.output_entry(f.func, k);
+                let (parts, body) = self.body(f, &self.name(f.func), &names, &decl, &pass, &entry);
                 let _ = write!(h, "{}{plain};\n\n", self.doc(f, false));
                 let _ = write!(c, "{parts}{plain}\n{{\n{body}}}\n\n");
             }
         }
         (h, c)
+    }
+
+    /// The statements of a plain variant that fill its local trig table `t` from `q`: only
+    /// the entries that the function reads (the sines and cosines of the joints it depends
+    /// on), as its `_with` body reads them; the whole table where it reads none, so that no
+    /// compiler sees it unset.
+    fn plain_fill(&self, f: &Function) -> String {
+        let g = &f.graph;
+        let trig = |i: usize| {
+            let i = i as u32;
+            g.uses(&f.outputs, |x| x == Input::Cos(i) || x == Input::Sin(i))
+        };
+        let qs = |i: usize| g.uses(&f.outputs, |x| x == Input::Q(i as u32));
+        if (0..self.lowered.n).any(trig) || (0..self.nq).any(qs) {
+            self.trig_fill("t.", &trig, &qs)
+        } else {
+            format!("    {}_trig_new(q, &t);\n", self.prefix)
+        }
     }
 
     /// `NAME_trig_new`: q copied, the cosines and sines of θ_i = q_i + offset_i (1 and 0 for a
@@ -470,9 +495,10 @@ impl CEmitter<'_> {
     /// Rust module's `f32::sin_cos`.
     fn trig_new(&self) -> String {
         let lw = self.lowered;
-        let (ty, n, p) = (self.ty(), lw.n, &self.prefix);
+        let (ty, nq, p) = (self.ty(), self.nq, &self.prefix);
+        let _ = lw;
         let body = self.trig_fill("t->", &|_| true, &|_| true);
-        format!("void {p}_trig_new(const {ty} q[{n}], {p}_trig *t)\n{{\n{body}}}\n\n")
+        format!("void {p}_trig_new(const {ty} q[{nq}], {p}_trig *t)\n{{\n{body}}}\n\n")
     }
 
     /// The statements that fill the trig table `t` (`t->` or `t.` as `at`) from `q`: the
@@ -491,7 +517,7 @@ impl CEmitter<'_> {
         let joints: Vec<usize> = (0..lw.n).filter(|&i| lw.revolute[i] && needed(i)).collect();
         let k = joints.len();
         let together = self.scalar != Scalar::F32 && k > 0;
-        let all_q = (0..lw.n).all(q_needed);
+        let all_q = (0..self.nq).all(q_needed);
         if all_q {
             let _ = writeln!(body, "    int i;");
         }
@@ -502,10 +528,10 @@ impl CEmitter<'_> {
             let _ = writeln!(
                 body,
                 "    for (i = 0; i < {}; ++i) {{\n        {at}q[i] = q[i];\n    }}",
-                lw.n
+                self.nq
             );
         } else {
-            for i in (0..lw.n).filter(|&i| q_needed(i)) {
+            for i in (0..self.nq).filter(|&i| q_needed(i)) {
                 let _ = writeln!(body, "    {at}q[{i}] = q[{i}];");
             }
         }
@@ -520,12 +546,13 @@ impl CEmitter<'_> {
         }
         for (j, &i) in joints.iter().enumerate() {
             let off = lw.offsets[i];
+            let qi = self.qoff + i;
             let arg = if off == 0.0 {
-                format!("q[{i}]")
+                format!("q[{qi}]")
             } else if off < 0.0 {
-                format!("q[{i}] - {}", self.lit(-off))
+                format!("q[{qi}] - {}", self.lit(-off))
             } else {
-                format!("q[{i}] + {}", self.lit(off))
+                format!("q[{qi}] + {}", self.lit(off))
             };
             if together {
                 let _ = writeln!(body, "    x[{j}] = {arg};");
@@ -573,15 +600,8 @@ fn result_names(f: Func, k: usize) -> &'static [&'static str] {
     &names[..k.min(names.len())]
 }
 
-/// The C files of an already lowered fixed-base model: `NAME.h` and `NAME.c`, and `NAME.hpp`
-/// for [`Lang::Cpp`].
-///
-/// # Errors
-/// [`Config::validate`]'s (a generic scalar, `fma`, libm or the runtime trait with C), and
-/// [`Error::Generation`] for a module name or a parameter name that C cannot spell, named
-/// frames or contacts (not in C output yet), and a constant that the scalar type cannot hold.
-pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Vec<File>> {
-    opts.validate()?;
+/// The module's name, checked to be a C identifier.
+fn c_module(robot: &Robot, opts: &Config) -> Result<String> {
     let module = crate::emit::module_ident(robot, opts)?.to_string();
     if !module.is_ascii() || module.starts_with("r#") {
         return Err(Error::generation(format!(
@@ -590,14 +610,166 @@ pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<V
             comment_text(&module)
         )));
     }
-    if !robot.frames.is_empty() || !robot.contacts.is_empty() {
-        return Err(Error::generation(
-            "C output does not cover named frames and contacts yet; help: generate them as \
-             Rust, or drop the frames and contacts for C"
-                .to_string(),
-        ));
+    Ok(module)
+}
+
+/// The source path the comments name.
+fn source_name(robot: &Robot, opts: &Config) -> String {
+    if opts.source.is_empty() {
+        robot.file.clone()
+    } else {
+        opts.source.clone()
     }
+}
+
+/// `check_constants` over the items' graphs too.
+fn check_items(lowered: &Lowered, items: &[items::Item], opts: &Config) -> Result<()> {
+    let mut all = lowered.clone();
+    all.functions = items.iter().map(|i| i.f.clone()).collect();
+    check_constants(&all, opts.scalar, opts.face)
+}
+
+impl CEmitter<'_> {
+    /// The header's guard, include and `extern "C"` opening, after its doc comment.
+    fn header_open(&self) -> String {
+        let upper = self.prefix.to_uppercase();
+        format!(
+            "#ifndef {upper}_H
+#define {upper}_H
+
+#include <math.h>
+
+#ifdef __cplusplus
+#define {upper}_RESTRICT
+extern \"C\" {{
+#else
+#define {upper}_RESTRICT restrict
+#endif
+
+"
+        )
+    }
+
+    /// The header's end.
+    fn header_close(&self) -> String {
+        let upper = self.prefix.to_uppercase();
+        format!("#ifdef __cplusplus\n}} /* extern \"C\" */\n#endif\n\n#endif /* {upper}_H */\n")
+    }
+
+    /// The joints' names as a table, `doc` its comment.
+    fn joints_table(&self, robot: &Robot, doc: &str) -> String {
+        let joints: Vec<String> = robot
+            .joint_names()
+            .iter()
+            .map(|j| c_string(&j.to_string()))
+            .collect();
+        format!(
+            "/* {doc} */\nstatic const char *const {}_JOINTS[{}] = {{{}}};\n\n",
+            self.prefix,
+            self.lowered.n,
+            joints.join(", ")
+        )
+    }
+
+    /// The trig table's type and `NAME_trig_new`'s declaration.
+    fn trig_decl(&self) -> String {
+        let (module, ty, n, nq) = (&self.prefix, self.ty(), self.lowered.n, self.nq);
+        let (angles, qdoc) = if self.qoff == 0 {
+            ("theta_i = q_i + offset_i", "Joint positions q.")
+        } else {
+            (
+                "theta_i = q[7 + i] + offset_i",
+                "The configuration q (base position, quaternion, joints).",
+            )
+        };
+        format!(
+            "/* Joint positions with the cosines and sines of the joint angles {angles}
+   ({} sin_cos; entries of prismatic joints are 1 and 0), computed once by `{module}_trig_new`
+   and shared by the `*_with` functions. */
+typedef struct {module}_trig {{
+    {ty} q[{nq}]; /* {qdoc} */
+    {ty} c[{}]; /* cos theta_i. */
+    {ty} s[{}]; /* sin theta_i. */
+}} {module}_trig;
+
+/* Computes the trig table `t` for joint positions `q`. */
+void {module}_trig_new(const {ty} q[{nq}], {module}_trig *t);
+
+",
+            self.lowered.sincos(),
+            n.max(1),
+            n.max(1)
+        )
+    }
+
+    /// The source's opening: the include, the no-inline macro, `NAME_sgn` where `funcs` read
+    /// sgn(qd), the trig kernel and `NAME_trig_new`.
+    fn source_open(&self, banner: &str, funcs: &[&Function]) -> String {
+        let (module, upper, ty) = (&self.prefix, self.prefix.to_uppercase(), self.ty());
+        let mut c = banner.to_string();
+        let _ = write!(
+            c,
+            "#include \"{module}.h\"
+
+#if defined(__GNUC__)
+#define {upper}_NOINLINE __attribute__((noinline))
+#else
+#define {upper}_NOINLINE
+#endif
+
+"
+        );
+        let uses_sgn = funcs
+            .iter()
+            .any(|f| f.graph.uses(&f.outputs, |i| matches!(i, Input::Sgn(_))));
+        if uses_sgn {
+            let (one, zero) = (self.lit(1.0), self.lit(0.0));
+            let _ = write!(
+                c,
+                "/* sgn(x): 1, -1, or 0 at 0 (and for NaN). */\nstatic {ty} {module}_sgn({ty} x)\n{{\n    return x > {zero} ? {one} : (x < {zero} ? -{one} : {zero});\n}}\n\n"
+            );
+        }
+        if self.scalar != Scalar::F32 && self.lowered.sincos() > 0 {
+            c.push_str(&sin_cos_all(module));
+        }
+        c.push_str(&self.trig_new());
+        c
+    }
+}
+
+/// The named frames', centroidal and contact items of a fixed tree (in the fixed-base layout:
+/// q, qd of N), none without named frames.
+fn fixed_items(robot: &Robot, n: usize) -> Result<Vec<items::Item>> {
+    if robot.frames.is_empty() {
+        return Ok(Vec::new());
+    }
+    let values = robot.param_values(&[])?;
+    let leaves = crate::lower::Leaves::new(robot, &values, &[])?;
+    let fr = crate::lower::named_frames::named_frames(&leaves, robot)?;
+    let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
+    let mut out = items::frame_items(robot, &fr, n);
+    out.extend(items::centroidal_items(&cg, n));
+    if !robot.contacts.is_empty() {
+        let fm = crate::lower::floating::FloatingModel::new(&leaves, robot)?;
+        let cd = crate::lower::contacts::contact_dynamics(robot, &fm, &fr);
+        out.push(items::contact_item(robot, cd, n));
+    }
+    Ok(out)
+}
+
+/// The C files of an already lowered fixed-base model: `NAME.h` and `NAME.c`, and `NAME.hpp`
+/// for [`Lang::Cpp`]; a tree's named frames, centroidal quantities and contacts included.
+///
+/// # Errors
+/// [`Config::validate`]'s (a generic scalar, `fma`, libm or the runtime trait with C), and
+/// [`Error::Generation`] for a module name or a parameter name that C cannot spell, and a
+/// constant that the scalar type cannot hold.
+pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<Vec<File>> {
+    opts.validate()?;
+    let module = c_module(robot, opts)?;
     check_constants(lowered, opts.scalar, opts.face)?;
+    let extra = fixed_items(robot, lowered.n)?;
+    check_items(lowered, &extra, opts)?;
     let fields = lowered
         .params
         .iter()
@@ -608,12 +780,10 @@ pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<V
         scalar: opts.scalar,
         prefix: module.clone(),
         fields,
+        nq: lowered.n,
+        qoff: 0,
     };
-    let source = if opts.source.is_empty() {
-        robot.file.clone()
-    } else {
-        opts.source.clone()
-    };
+    let source = source_name(robot, opts);
     let upper = module.to_uppercase();
     let (ty, n) = (e.ty(), lowered.n);
     let banner = format!(
@@ -627,22 +797,14 @@ pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<V
    parameters, as C99 ({ty}). Every function writes its results into the caller's arrays
    (row-major, the Rust module's shapes), allocates nothing and keeps no state; SI units
    (rad, m, N·m, N, kg). */
-#ifndef {upper}_H
-#define {upper}_H
-
-#include <math.h>
-
-#ifdef __cplusplus
-#define {upper}_RESTRICT
-extern \"C\" {{
-#else
-#define {upper}_RESTRICT restrict
-#endif
-
-/* Number of joints, of standard and of base parameters. */
+{}/* Number of joints, of standard and of base parameters. */
 #define {upper}_N {n}
 #define {upper}_P {}
 #define {upper}_PB {}
+
+/* Sizes of q and of v (a fixed base: N, as a floating base's header spells 7 + N and 6 + N). */
+#define {upper}_NQ {n}
+#define {upper}_NV {n}
 
 ",
         c_comment(&robot.name),
@@ -650,19 +812,15 @@ extern \"C\" {{
         lowered.n,
         lowered.p,
         lowered.pb,
+        e.header_open(),
         lowered.p,
         lowered.pb,
     );
-    let joints: Vec<String> = robot
-        .joint_names()
-        .iter()
-        .map(|j| c_string(&j.to_string()))
-        .collect();
-    let _ = write!(
-        h,
-        "/* The joints' names, in the order of q. */\nstatic const char *const {module}_JOINTS[{n}] = {{{}}};\n\n",
-        joints.join(", ")
-    );
+    h.push_str(&e.joints_table(
+        robot,
+        "The joints' names, in the order of q.",
+    ));
+    h.push_str(&items::frame_tables(&module, robot));
     let table = |name: &str, doc: &str, values: &[f64]| -> String {
         let items: Vec<String> = values.iter().map(|&x| e.table_lit(x)).collect();
         format!(
@@ -708,51 +866,13 @@ extern \"C\" {{
         }
         let _ = write!(h, "}} {module}_params;\n\n");
     }
-    let _ = write!(
-        h,
-        "/* Joint positions with the cosines and sines of the joint angles theta_i = q_i + offset_i
-   ({} sin_cos; entries of prismatic joints are 1 and 0), computed once by `{module}_trig_new`
-   and shared by the `*_with` functions. */
-typedef struct {module}_trig {{
-    {ty} q[{n}]; /* Joint positions q. */
-    {ty} c[{n}]; /* cos theta_i. */
-    {ty} s[{n}]; /* sin theta_i. */
-}} {module}_trig;
-
-/* Computes the trig table `t` for joint positions `q`. */
-void {module}_trig_new(const {ty} q[{n}], {module}_trig *t);
-
-",
-        lowered.sincos()
-    );
-    let mut c = banner;
-    let _ = write!(
-        c,
-        "#include \"{module}.h\"
-
-#if defined(__GNUC__)
-#define {upper}_NOINLINE __attribute__((noinline))
-#else
-#define {upper}_NOINLINE
-#endif
-
-"
-    );
-    let uses_sgn = lowered
+    h.push_str(&e.trig_decl());
+    let funcs: Vec<&Function> = lowered
         .functions
         .iter()
-        .any(|f| f.graph.uses(&f.outputs, |i| matches!(i, Input::Sgn(_))));
-    if uses_sgn {
-        let (one, zero) = (e.lit(1.0), e.lit(0.0));
-        let _ = write!(
-            c,
-            "/* sgn(x): 1, -1, or 0 at 0 (and for NaN). */\nstatic {ty} {module}_sgn({ty} x)\n{{\n    return x > {zero} ? {one} : (x < {zero} ? -{one} : {zero});\n}}\n\n"
-        );
-    }
-    if e.scalar != Scalar::F32 && lowered.sincos() > 0 {
-        c.push_str(&sin_cos_all(&module));
-    }
-    c.push_str(&e.trig_new());
+        .chain(extra.iter().map(|i| &i.f))
+        .collect();
+    let mut c = e.source_open(&banner, &funcs);
     // π and π_b: tables of constants, or functions of the run-time parameters.
     for (f, name, doc, names) in [
         (
@@ -789,10 +909,12 @@ void {module}_trig_new(const {ty} q[{n}], {module}_trig *t);
         h.push_str(&hh);
         c.push_str(&cc);
     }
-    let _ = write!(
-        h,
-        "#ifdef __cplusplus\n}} /* extern \"C\" */\n#endif\n\n#endif /* {upper}_H */\n"
-    );
+    for it in &extra {
+        let (hh, cc) = e.item(it, n);
+        h.push_str(&hh);
+        c.push_str(&cc);
+    }
+    h.push_str(&e.header_close());
     let c = c.trim_end().to_string() + "\n";
     let mut out = vec![
         File {
@@ -807,7 +929,7 @@ void {module}_trig_new(const {ty} q[{n}], {module}_trig *t);
     if opts.lang == Lang::Cpp {
         out.push(File {
             name: format!("{module}.hpp"),
-            text: cpp::header(&e, lowered, &source),
+            text: cpp::header(&e, lowered, &source, &extra, None),
         });
     }
     Ok(out)
