@@ -701,6 +701,13 @@ fn floating_c_equals_the_rust_module_to_the_last_bit() {
                 "integrate[{i}]"
             );
         }
+        // Every other state: difference back from the end of that (small) move, so that
+        // its branches on the angle are the ones taken too; else from a random q1.
+        let x = if (k / 6) % 2 == 0 {
+            State { q1: y.clone(), ..x }
+        } else {
+            x
+        };
         let mut q1s = [0.0; rs::NQ];
         q1s[..7].copy_from_slice(&x.q1[..7]);
         let ds = rs::difference(&qs, &q1s);

@@ -26,7 +26,11 @@ impl Sig {
                 .into_iter()
                 .chain(it.args.iter().map(|a| (a.to_string(), Some(nv))))
                 .collect(),
-            outs: it.outs.iter().map(|(n, d)| (n.to_string(), d.clone())).collect(),
+            outs: it
+                .outs
+                .iter()
+                .map(|(n, d)| (n.to_string(), d.clone()))
+                .collect(),
         }
     }
 }
@@ -54,10 +58,7 @@ fn copy_loops(dims: &[usize], from: &str, to: &str) -> String {
     let mut s = String::new();
     for (i, d) in dims.iter().enumerate() {
         let pad = "    ".repeat(i + 1);
-        let _ = writeln!(
-            s,
-            "{pad}for (std::size_t i{i} = 0; i{i} < {d}; ++i{i}) {{"
-        );
+        let _ = writeln!(s, "{pad}for (std::size_t i{i} = 0; i{i} < {d}; ++i{i}) {{");
     }
     let _ = writeln!(
         s,
@@ -98,7 +99,11 @@ fn sig_wrappers(e: &CEmitter<'_>, sig: &Sig) -> (String, String) {
     let outs: Vec<String> = sig.outs.iter().map(|o| o.0.clone()).collect();
     let call = format!(
         "{cname}({});",
-        pass.iter().chain(&outs).cloned().collect::<Vec<_>>().join(", ")
+        pass.iter()
+            .chain(&outs)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let decls: String = sig
         .outs

@@ -184,7 +184,10 @@ pub(super) fn contact_item(robot: &Robot, cd: (Graph, Vec<Id>), nv: usize) -> It
          the KKT system on B's factorisation; not finite for redundant contacts.",
         cd,
         &["qd", "tau"],
-        vec![("vdot", vec![nv]), ("lambda", vec![robot.contacts.len(), 3])],
+        vec![
+            ("vdot", vec![nv]),
+            ("lambda", vec![robot.contacts.len(), 3]),
+        ],
     )
 }
 

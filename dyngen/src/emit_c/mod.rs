@@ -816,10 +816,7 @@ pub(crate) fn files(lowered: &Lowered, robot: &Robot, opts: &Config) -> Result<V
         lowered.p,
         lowered.pb,
     );
-    h.push_str(&e.joints_table(
-        robot,
-        "The joints' names, in the order of q.",
-    ));
+    h.push_str(&e.joints_table(robot, "The joints' names, in the order of q."));
     h.push_str(&items::frame_tables(&module, robot));
     let table = |name: &str, doc: &str, values: &[f64]| -> String {
         let items: Vec<String> = values.iter().map(|&x| e.table_lit(x)).collect();
