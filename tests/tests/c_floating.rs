@@ -530,6 +530,26 @@ fn floating_and_tree_c_compiles_strictly() {
             );
         }
         if *what == "hopper" {
+            // The same operation counts as the Rust module's, function for function.
+            let rust = codegen::generate(r, &Config::new()).expect("Rust");
+            let counts = |text: &str| -> Vec<String> {
+                let mut v: Vec<String> = text
+                    .lines()
+                    .filter_map(|l| {
+                        let i = l.find("Operations: ")?;
+                        let j = l.find(" sqrt")?;
+                        Some(l[i..j].to_string())
+                    })
+                    .collect();
+                v.sort();
+                v
+            };
+            let (in_c, in_rust) = (counts(h), counts(&rust));
+            assert_eq!(in_c.len(), 32, "16 functions, each in two forms");
+            assert_eq!(
+                in_c, in_rust,
+                "the op counts of the C and of the Rust module"
+            );
             let (nq, nv) = (11, 10);
             for decl in [
                 format!("void hopper_frame_jacobians(const double q[{nq}], double Y[HOPPER_RESTRICT 2][6][{nv}]);"),
