@@ -93,6 +93,8 @@ fn harness_source(m: &str, nq: usize, nv: usize, specs: &[Spec]) -> String {
 
 /// A running harness.
 struct Harness {
+    nq: usize,
+    nv: usize,
     child: Child,
     input: ChildStdin,
     output: BufReader<ChildStdout>,
@@ -133,6 +135,8 @@ impl Harness {
         let input = child.stdin.take().expect("stdin");
         let output = BufReader::new(child.stdout.take().expect("stdout"));
         Harness {
+            nq,
+            nv,
             child,
             input,
             output,
@@ -140,6 +144,13 @@ impl Harness {
     }
 
     fn call(&mut self, name: &str, x: &State) -> Vec<f64> {
+        // (A short line would leave the harness waiting for the rest.)
+        let sizes = [x.q.len(), x.qd.len(), x.qdd.len(), x.tau.len(), x.q1.len()];
+        assert_eq!(
+            sizes,
+            [self.nq, self.nv, self.nv, self.nv, self.nq],
+            "{name}: input sizes"
+        );
         let mut line = name.to_string();
         for v in [&x.q, &x.qd, &x.qdd, &x.tau, &x.q1] {
             for a in v.iter() {
@@ -874,4 +885,75 @@ fn floating_c_equals_the_rust_module_to_the_last_bit() {
         }
     }
     eprintln!("C = the Rust modules, bit for bit: {compared} outputs");
+}
+
+/// The hopper's C against the independent reference (`urdf_ref`'s floating Newton–Euler) at
+/// the Rust module's tolerance, and its contact dynamics against the equations it solves,
+/// with the C's own B, h and frame Jacobians and drifts: B v̇ + h = τ + J_cᵀ λ and
+/// J_c v̇ + J̇_c v = 0 (the contacts are both feet, the hopper's two frames).
+#[test]
+fn floating_c_meets_the_reference_and_the_contact_equations() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../generated-examples/fixtures/hopper.urdf"
+    );
+    let text = std::fs::read_to_string(path).expect("reads");
+    let rf = dyngen_tests::urdf_ref::UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81])
+        .expect("reference");
+    let m = model(hopper());
+    let files = codegen::generate_c(&m.robot, &c_config(Scalar::F64)).expect("C");
+    let mut h = Harness::start("hopper-ref", &files, m.nq, m.nv, &m.specs, false);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2933);
+    let nv = m.nv;
+    for _ in 0..20 {
+        let x = random_state(&mut rng, m.nq, nv, true);
+        let tau = h.call("inverse_dynamics", &x);
+        dyngen_tests::assert_close(
+            "hopper C τ",
+            &tau,
+            &rf.rnea_floating(&x.q, &x.qd, &x.qdd),
+            1e-10,
+        );
+        let back = h.call(
+            "forward_dynamics",
+            &State {
+                q: x.q.clone(),
+                qd: x.qd.clone(),
+                qdd: x.qdd.clone(),
+                tau: tau.clone(),
+                q1: x.q1.clone(),
+                dt: x.dt,
+            },
+        );
+        dyngen_tests::assert_close("hopper C FD(τ(a)) = a", &back, &x.qdd, 1e-8);
+        let (b, nle) = (h.call("inertia", &x), h.call("nonlinear_effects", &x));
+        let cd = h.call("contact_dynamics", &x);
+        let (a, lambda) = cd.split_at(nv);
+        let (jac, drift) = (h.call("frame_jacobians", &x), h.call("frame_drifts", &x));
+        // B v̇ + h − J_cᵀ λ = τ.
+        let lhs: Vec<f64> = (0..nv)
+            .map(|i| {
+                let ba: f64 = (0..nv).map(|j| b[i * nv + j] * a[j]).sum();
+                let jl: f64 = (0..2)
+                    .flat_map(|c| (0..3).map(move |r| (c, r)))
+                    .map(|(c, r)| jac[c * 6 * nv + r * nv + i] * lambda[3 * c + r])
+                    .sum();
+                ba + nle[i] - jl
+            })
+            .collect();
+        dyngen_tests::assert_close("hopper C B v̇ + h − J_cᵀ λ = τ", &lhs, &x.tau, 1e-9);
+        // Each foot's linear acceleration J_c v̇ + J̇_c v is zero.
+        for c in 0..2 {
+            for r in 0..3 {
+                let acc: f64 = (0..nv)
+                    .map(|j| jac[c * 6 * nv + r * nv + j] * a[j])
+                    .sum::<f64>()
+                    + drift[6 * c + r];
+                assert!(
+                    acc.abs() < 1e-9 * (1.0 + a.iter().fold(0.0f64, |s, v| s.max(v.abs()))),
+                    "foot {c} accelerates: {acc}"
+                );
+            }
+        }
+    }
 }
