@@ -32,10 +32,11 @@ const STRICT: [&str; 7] = [
 
 /// A compiler's command as the `cc` crate configures it for this build's target (the target
 /// triple from tests/build.rs; `CFLAGS`, `CXXFLAGS` and their target forms hold) at
-/// `-O{opt}`, without its default warnings: the callers add the contract's.
+/// `-O{opt}`, with its `-Wall -Wextra` (the callers add the rest of the contract's flags; cc's
+/// `warnings(false)` would add `-w`, which silences every warning, `-Werror`'s too).
 pub(crate) fn cc_command(compiler: &str, cpp: bool, opt: u32) -> Command {
     let target = env!("DYNGEN_TESTS_TARGET");
-    cc::Build::new()
+    let tool = cc::Build::new()
         .compiler(compiler)
         .cpp(cpp)
         .cargo_metadata(false)
@@ -44,11 +45,16 @@ pub(crate) fn cc_command(compiler: &str, cpp: bool, opt: u32) -> Command {
         .debug(false)
         .target(target)
         .host(target)
-        .warnings(false)
-        .extra_warnings(false)
+        .warnings(true)
+        .extra_warnings(true)
         .try_get_compiler()
-        .unwrap_or_else(|e| panic!("cc cannot configure {compiler}: {e}"))
-        .to_command()
+        .unwrap_or_else(|e| panic!("cc cannot configure {compiler}: {e}"));
+    let cmd = tool.to_command();
+    assert!(
+        !cmd.get_args().any(|a| a == "-w"),
+        "cc's command for {compiler} silences warnings: {cmd:?}"
+    );
+    cmd
 }
 
 fn has(compiler: &str) -> bool {
