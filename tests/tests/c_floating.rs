@@ -541,14 +541,15 @@ fn floating_and_tree_c_compiles_strictly() {
             );
         }
         if *what == "hopper" {
-            // The same operation counts as the Rust module's, function for function.
+            // The same operation counts and critical paths as the Rust module's, function for
+            // function.
             let rust = codegen::generate(r, &Config::new()).expect("Rust");
             let counts = |text: &str| -> Vec<String> {
                 let mut v: Vec<String> = text
                     .lines()
                     .filter_map(|l| {
                         let i = l.find("Operations: ")?;
-                        let j = l.find(" sqrt")?;
+                        let j = l.find(" operations)")?;
                         Some(l[i..j].to_string())
                     })
                     .collect();

@@ -200,8 +200,14 @@ impl CEmitter<'_> {
     fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
         let o = f.ops();
         let mut s = format!(
-            "Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt",
-            o.mul, o.add, o.neg, o.div, o.sqrt
+            "Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt; critical path {} (the \
+             longest chain of dependent operations)",
+            o.mul,
+            o.add,
+            o.neg,
+            o.div,
+            o.sqrt,
+            f.critical_path()
         );
         if with_trig {
             let _ = write!(
