@@ -13,6 +13,7 @@ pub mod codegen_symbolic;
 pub mod common;
 pub mod course;
 pub mod downstream;
+pub mod floating_regressor;
 pub mod identify;
 pub mod print;
 pub mod recursive_eval;

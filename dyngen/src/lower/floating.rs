@@ -338,7 +338,7 @@ pub(super) fn rotation(g: &mut Graph, x: Id, y: Id, z: Id, w: Id) -> [[Id; 3]; 3
 
 /// τ(q, v, a) of the free-flyer (NV outputs) with `gravity` and `friction` as asked, in the
 /// layout of [`FloatingModel`].
-fn inverse_dynamics(
+pub(super) fn inverse_dynamics(
     leaves: &Leaves,
     robot: &Robot,
     gravity: bool,

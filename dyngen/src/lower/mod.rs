@@ -19,6 +19,7 @@ mod crba;
 mod derivatives;
 mod dynamics;
 pub mod floating;
+pub mod floating_regressor;
 mod forward;
 mod frames;
 mod horner;

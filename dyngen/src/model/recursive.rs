@@ -272,17 +272,31 @@ impl<'a> Recursion<'a> {
 
     /// Y(q, q̇, q̈), n × p, in the order of the standard parameters.
     pub fn regressor(&self, s: &JointState) -> Vec<Vec<Q>> {
+        let val = self.value_of(s);
+        let g0: V = std::array::from_fn(|a| eval(&self.robot.gravity[a], &val));
+        // The base: at rest, accelerating by −g0.
+        self.regressor_moving(s, &(zero(), zero(), scale(&g0, &-Q::ONE)), None)
+    }
+
+    /// The regressor with the base frame moving as `base` (ω, ω̇ and the acceleration of its
+    /// origin, world frame, gravity included). With `root` (the standard parameters of a
+    /// free-flying root body, in its frame 0), the free-flyer's: six rows in front (the
+    /// wrench the base receives: force, then moment about the base origin, world axes) and
+    /// the root's columns in front of the links'.
+    fn regressor_moving(
+        &self,
+        s: &JointState,
+        base: &(V, V, V),
+        root: Option<&[StdParam]>,
+    ) -> Vec<Vec<Q>> {
         let r = self.robot;
         let n = r.n();
         let k = self.frames(s);
-        let val = self.value_of(s);
-        let g0: V = std::array::from_fn(|a| eval(&r.gravity[a], &val));
         // Forward: ω, ω̇ and the acceleration of each link frame's origin O_i (world frame),
-        // each link from the one it hangs from (the base: at rest, accelerating by −g0).
-        let base = (zero(), zero(), scale(&g0, &-Q::ONE));
+        // each link from the one it hangs from (or the base).
         let mut motion: Vec<(V, V, V)> = Vec::with_capacity(n);
         for i in 0..n {
-            let (w, wd, acc) = r.links[i].parent.map_or(&base, |p| &motion[p]).clone();
+            let (w, wd, acc) = r.links[i].parent.map_or(base, |p| &motion[p]).clone();
             let o_prev = &k.frames[r.parent_frame(i)].p;
             let (z, o) = &k.axes[i];
             let oi = &k.frames[i + 1].p;
@@ -313,68 +327,56 @@ impl<'a> Recursion<'a> {
             );
             motion.push((w_i, wd_i, a_i));
         }
-        let mut y = vec![vec![Q::ZERO; self.params.len()]; n];
+        let (rows0, cols0) = match root {
+            Some(root) => (6, root.len()),
+            None => (0, 0),
+        };
+        let mut y = vec![vec![Q::ZERO; cols0 + self.params.len()]; rows0 + n];
+        let o0 = &k.frames[0].p;
+        // The base's rows of a wrench (f, n about `at`), world frame.
+        let base_rows = |y: &mut Vec<Vec<Q>>, col: usize, (f, nm): &(V, V), at: &V| {
+            let m0 = add(nm, &cross(&sub(at, o0), f));
+            for a in 0..3 {
+                y[a][col] = f[a].clone();
+                y[3 + a][col] = m0[a].clone();
+            }
+        };
+        for (col, p) in root.unwrap_or(&[]).iter().enumerate() {
+            if let Some(w) = unit_wrench(p.kind, base, &k.frames[0].r) {
+                base_rows(&mut y, col, &w, o0);
+            }
+        }
         for (col, p) in self.params.iter().enumerate() {
+            let col = cols0 + col;
             let i = p.link;
-            let (w, wd, a) = &motion[i];
-            let rot = &k.frames[i + 1].r;
-            let unit = |a: usize, b: usize| -> M {
-                std::array::from_fn(|x| {
-                    std::array::from_fn(|yy| {
-                        let hit = (x == a && yy == b) || (x == b && yy == a);
-                        if hit {
-                            Q::ONE
-                        } else {
-                            Q::ZERO
-                        }
-                    })
-                })
-            };
-            // The wrench (force, moment about O_i) of a unit parameter, world frame.
-            let inertia = |e: M| {
-                let rt: M = std::array::from_fn(|x| std::array::from_fn(|yy| rot[yy][x].clone()));
-                let iw = mat_mul(&mat_mul(rot, &e), &rt);
-                (zero(), add(&mat_vec(&iw, wd), &cross(w, &mat_vec(&iw, w))))
-            };
-            let moment = |e: usize| {
-                let mr = column(rot, e);
-                (
-                    add(&cross(wd, &mr), &cross(w, &cross(w, &mr))),
-                    cross(&mr, a),
-                )
-            };
+            let row = rows0 + i;
             let wrench = match p.kind {
-                ParamKind::XX => inertia(unit(0, 0)),
-                ParamKind::XY => inertia(unit(0, 1)),
-                ParamKind::XZ => inertia(unit(0, 2)),
-                ParamKind::YY => inertia(unit(1, 1)),
-                ParamKind::YZ => inertia(unit(1, 2)),
-                ParamKind::ZZ => inertia(unit(2, 2)),
-                ParamKind::MX => moment(0),
-                ParamKind::MY => moment(1),
-                ParamKind::MZ => moment(2),
-                ParamKind::M => (a.clone(), zero()),
                 ParamKind::IA => {
-                    y[i][col] = s.qdd[i].clone();
+                    y[row][col] = s.qdd[i].clone();
                     continue;
                 }
                 ParamKind::FV => {
-                    y[i][col] = s.qd[i].clone();
+                    y[row][col] = s.qd[i].clone();
                     continue;
                 }
                 ParamKind::FS => {
-                    y[i][col] = sgn(&s.qd[i]);
+                    y[row][col] = sgn(&s.qd[i]);
                     continue;
                 }
+                kind => unit_wrench(kind, &motion[i], &k.frames[i + 1].r)
+                    .expect("an inertial parameter"),
             };
-            let (f, nm) = wrench;
+            let (f, nm) = &wrench;
             let oi = &k.frames[i + 1].p;
             for j in r.path_to_base(i) {
                 let (z, o) = &k.axes[j];
-                y[j][col] = match r.links[j].joint {
-                    JointKind::Revolute => dot(z, &add(&nm, &cross(&sub(oi, o), &f))),
-                    JointKind::Prismatic => dot(z, &f),
+                y[rows0 + j][col] = match r.links[j].joint {
+                    JointKind::Revolute => dot(z, &add(nm, &cross(&sub(oi, o), f))),
+                    JointKind::Prismatic => dot(z, f),
                 };
+            }
+            if root.is_some() {
+                base_rows(&mut y, col, &wrench, oi);
             }
         }
         y
@@ -474,8 +476,34 @@ impl<'a> Recursion<'a> {
     /// earlier independent ones, or `Some(list)` with column_p = Σ k · column_j (empty for a
     /// zero column), from Y at random rational states (see the module's documentation).
     pub fn dependencies(&self) -> Vec<Option<Vec<(usize, Q)>>> {
-        let n = self.robot.n().max(1);
-        let p = self.params.len();
+        self.dependencies_with(None)
+    }
+
+    /// [`Recursion::dependencies`] of a free-flyer whose root body has the standard
+    /// parameters `root` (the base moving at random too: its velocity and acceleration,
+    /// gravity included, are free; the rows and columns as [`Recursion::floating_regressor`]'s).
+    pub fn floating_dependencies(&self, root: &[StdParam]) -> Vec<Option<Vec<(usize, Q)>>> {
+        self.dependencies_with(Some(root))
+    }
+
+    /// The free-flyer's regressor, (6 + n) × (10 + p): the rows the wrench the base receives
+    /// (force, moment about the base origin, world axes) then the joints', the columns the
+    /// root body's `root` parameters then the links', with the base frame moving as `base`
+    /// (ω, ω̇ and its origin's acceleration, gravity included: a₀ − g0, world frame).
+    pub fn floating_regressor(
+        &self,
+        root: &[StdParam],
+        s: &JointState,
+        base: &[[Q; 3]; 3],
+    ) -> Vec<Vec<Q>> {
+        let [w, wd, a] = base.clone();
+        self.regressor_moving(s, &(w, wd, a), Some(root))
+    }
+
+    fn dependencies_with(&self, root: Option<&[StdParam]>) -> Vec<Option<Vec<(usize, Q)>>> {
+        let rows0 = if root.is_some() { 6 } else { 0 };
+        let n = (rows0 + self.robot.n()).max(1);
+        let p = self.params.len() + root.map_or(0, <[StdParam]>::len);
         let states = p.div_ceil(n) + 3;
         // A fixed generator: the same description gives the same bytes.
         let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -507,12 +535,20 @@ impl<'a> Recursion<'a> {
                     JointVar::Prismatic { .. } => (next().residue(), Q::ZERO),
                 })
                 .collect();
+            let nj = self.robot.n();
             let s = JointState {
                 position,
-                qd: (0..n).map(|_| next().residue()).collect(),
-                qdd: (0..n).map(|_| next().residue()).collect(),
+                qd: (0..nj).map(|_| next().residue()).collect(),
+                qdd: (0..nj).map(|_| next().residue()).collect(),
             };
-            rows.extend(self.regressor(&s));
+            match root {
+                None => rows.extend(self.regressor(&s)),
+                Some(root) => {
+                    let base: [[Q; 3]; 3] =
+                        std::array::from_fn(|_| std::array::from_fn(|_| next().residue()));
+                    rows.extend(self.floating_regressor(root, &s, &base));
+                }
+            }
         }
         column_dependencies(&rows, p)
     }
@@ -535,6 +571,48 @@ impl Recursion<'_> {
             .collect();
         crate::model::regressor::BaseParams::from_dependencies(self.params, &dep, Vec::new())
     }
+}
+
+/// The wrench (force, moment about the body's origin, world frame) of a unit inertial
+/// parameter `kind` of a body moving as (ω, ω̇, origin acceleration) with orientation `rot`
+/// (world ← body); `None` for the joint parameters (IA, FV, FS).
+fn unit_wrench(kind: ParamKind, (w, wd, a): &(V, V, V), rot: &M) -> Option<(V, V)> {
+    let unit = |a: usize, b: usize| -> M {
+        std::array::from_fn(|x| {
+            std::array::from_fn(|yy| {
+                if (x == a && yy == b) || (x == b && yy == a) {
+                    Q::ONE
+                } else {
+                    Q::ZERO
+                }
+            })
+        })
+    };
+    let inertia = |e: M| {
+        let rt: M = std::array::from_fn(|x| std::array::from_fn(|yy| rot[yy][x].clone()));
+        let iw = mat_mul(&mat_mul(rot, &e), &rt);
+        (zero(), add(&mat_vec(&iw, wd), &cross(w, &mat_vec(&iw, w))))
+    };
+    let moment = |e: usize| {
+        let mr = column(rot, e);
+        (
+            add(&cross(wd, &mr), &cross(w, &cross(w, &mr))),
+            cross(&mr, a),
+        )
+    };
+    Some(match kind {
+        ParamKind::XX => inertia(unit(0, 0)),
+        ParamKind::XY => inertia(unit(0, 1)),
+        ParamKind::XZ => inertia(unit(0, 2)),
+        ParamKind::YY => inertia(unit(1, 1)),
+        ParamKind::YZ => inertia(unit(1, 2)),
+        ParamKind::ZZ => inertia(unit(2, 2)),
+        ParamKind::MX => moment(0),
+        ParamKind::MY => moment(1),
+        ParamKind::MZ => moment(2),
+        ParamKind::M => (a.clone(), zero()),
+        ParamKind::IA | ParamKind::FV | ParamKind::FS => return None,
+    })
 }
 
 /// sgn as a number.

@@ -1,0 +1,151 @@
+//! A free-flyer's regressor (issue 29, item 2 for a floating base): τ = Y(q, v, v̇) π in
+//! Pinocchio's conventions, π the ten standard parameters of every body (the floating root's
+//! first), and its exact base parameters π_b with τ = Y_b π_b. On the hopper fixture (always
+//! here) and Solo-12 (../shared/urdf, when it is here): Y π and Y_b π_b are the free-flyer's τ
+//! (the graphs of `lower::floating`) and the independent reference's floating Newton–Euler at
+//! random states, and the rank of Y stacked over many random states (SVD) is the number of
+//! base parameters.
+
+use super::trees::{floating_q, state_eval, uniform, urdf_dir};
+use dyngen::lower::floating::FloatingModel;
+use dyngen::lower::floating_regressor::FloatingRegressor;
+use dyngen::lower::Leaves;
+use dyngen::{Config, Robot};
+use dyngen_tests::assert_close;
+use dyngen_tests::urdf_ref::UrdfRef;
+use rand::SeedableRng;
+use std::path::PathBuf;
+
+/// The hopper fixture of generated-examples.
+pub(crate) fn hopper() -> PathBuf {
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../generated-examples/fixtures/hopper.urdf"
+    ))
+}
+
+/// The free-flyers the tests read: the hopper, and Solo-12 where ../shared/urdf is.
+pub(crate) fn free_flyers() -> Vec<PathBuf> {
+    let mut v = vec![hopper()];
+    if let Some(d) = urdf_dir() {
+        v.push(d.join("solo12.urdf"));
+    }
+    v
+}
+
+/// `robot` loaded as a free-flyer.
+pub(crate) fn load_floating(path: &PathBuf) -> Robot {
+    let mut conf = Config::new();
+    conf.floating(true);
+    Robot::from_file(path, &conf).expect("loads")
+}
+
+/// (Y π, Y_b π_b) at one state.
+fn products(fr: &FloatingRegressor, q: &[f64], v: &[f64], a: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let y = state_eval(&fr.regressor, 7, q, v, a, &[]);
+    let yb = state_eval(&fr.base_regressor, 7, q, v, a, &[]);
+    let times = |m: &[f64], x: &[f64]| -> Vec<f64> {
+        m.chunks(x.len())
+            .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+            .collect()
+    };
+    (times(&y, &fr.pi), times(&yb, &fr.pib))
+}
+
+/// Y π = Y_b π_b = τ of the free-flyer's graphs and of the independent reference (rigid:
+/// the reference has no friction), 1e-9 relative, at random states.
+#[test]
+fn regressor_times_pi_is_the_floating_tau() {
+    for path in free_flyers() {
+        let name = path
+            .file_name()
+            .expect("a file")
+            .to_string_lossy()
+            .to_string();
+        let r = load_floating(&path).rigid();
+        let values = r.param_values(&[]).expect("values");
+        let fr = FloatingRegressor::new(&r, &values).expect("regressor");
+        let n = r.n();
+        let nv = 6 + n;
+        assert_eq!(fr.nv, nv);
+        assert_eq!(
+            fr.p(),
+            10 * (n + 1),
+            "{name}: ten per body, the root included"
+        );
+        assert_eq!(fr.regressor.1.len(), nv * fr.p());
+        assert_eq!(fr.base_regressor.1.len(), nv * fr.pb());
+        assert_eq!(
+            &fr.names()[..10],
+            ["XX0", "XY0", "XZ0", "YY0", "YZ0", "ZZ0", "MX0", "MY0", "MZ0", "M0"]
+        );
+        let leaves = Leaves::new(&r, &values, &[]).expect("leaves");
+        let fm = FloatingModel::new(&leaves, &r).expect("model");
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let rf = UrdfRef::whole_tree(&text, None, &[], [0.0, 0.0, -9.81]).expect("reference");
+        let mut rng = rand::rngs::StdRng::seed_from_u64(29);
+        let mut worst = 0.0f64;
+        for _ in 0..10 {
+            let q = floating_q(&mut rng, 7 + n);
+            let (v, a) = (uniform(&mut rng, nv), uniform(&mut rng, nv));
+            let tau = state_eval(&fm.tau, 7, &q, &v, &a, &[]);
+            let (ypi, ybpib) = products(&fr, &q, &v, &a);
+            assert_close(&format!("{name}: Y π vs τ"), &ypi, &tau, 1e-9);
+            assert_close(&format!("{name}: Y_b π_b vs τ"), &ybpib, &tau, 1e-9);
+            let want = rf.rnea_floating(&q, &v, &a);
+            assert_close(&format!("{name}: Y π vs the reference"), &ypi, &want, 1e-9);
+            let scale = tau.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for (x, y) in ypi.iter().zip(&tau) {
+                worst = worst.max((x - y).abs() / scale);
+            }
+        }
+        eprintln!(
+            "{name}: P = {}, P_b = {}, max |Y π − τ| / max |τ| = {worst:.1e}",
+            fr.p(),
+            fr.pb()
+        );
+    }
+}
+
+/// The rank of Y stacked over many random states is the number of base parameters, and the
+/// base columns alone have that rank (SVD, relative tolerance 1e-10).
+#[test]
+fn stacked_rank_is_the_number_of_base_parameters() {
+    for path in free_flyers() {
+        let name = path
+            .file_name()
+            .expect("a file")
+            .to_string_lossy()
+            .to_string();
+        let r = load_floating(&path);
+        let values = r.param_values(&[]).expect("values");
+        let fr = FloatingRegressor::new(&r, &values).expect("regressor");
+        let (n, nv, p, pb) = (r.n(), fr.nv, fr.p(), fr.pb());
+        let states = 3 * p / nv + 10;
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let mut y = nalgebra::DMatrix::<f64>::zeros(states * nv, p);
+        let mut yb = nalgebra::DMatrix::<f64>::zeros(states * nv, pb);
+        for s in 0..states {
+            let q = floating_q(&mut rng, 7 + n);
+            let (v, a) = (uniform(&mut rng, nv), uniform(&mut rng, nv));
+            let full = state_eval(&fr.regressor, 7, &q, &v, &a, &[]);
+            let base = state_eval(&fr.base_regressor, 7, &q, &v, &a, &[]);
+            for i in 0..nv {
+                for k in 0..p {
+                    y[(s * nv + i, k)] = full[i * p + k];
+                }
+                for k in 0..pb {
+                    yb[(s * nv + i, k)] = base[i * pb + k];
+                }
+            }
+        }
+        let rank = |m: nalgebra::DMatrix<f64>| {
+            let sv = m.singular_values();
+            let max = sv.max();
+            sv.iter().filter(|&&x| x > 1e-10 * max).count()
+        };
+        assert_eq!(rank(y), pb, "{name}: rank of stacked Y");
+        assert_eq!(rank(yb), pb, "{name}: rank of stacked Y_b");
+        eprintln!("{name}: {pb} base parameters of {p}: {:?}", fr.base_names());
+    }
+}
