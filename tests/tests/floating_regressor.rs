@@ -149,3 +149,79 @@ fn stacked_rank_is_the_number_of_base_parameters() {
         eprintln!("{name}: {pb} base parameters of {p}: {:?}", fr.base_names());
     }
 }
+
+/// The Python that runs the Pinocchio comparison: `DYNGEN_PYTHON`, else `python3`.
+fn python() -> String {
+    std::env::var("DYNGEN_PYTHON").unwrap_or_else(|_| "python3".to_string())
+}
+
+/// Y against Pinocchio's computeJointTorqueRegressor (free-flyer), through
+/// scripts/pin_regressor_check.py: each entry (Pinocchio's parameter order mapped to ours)
+/// and Y π against Pinocchio's RNEA, relative 1e-9. Skipped where the Python (`DYNGEN_PYTHON`,
+/// else `python3`) has no Pinocchio, unless `DYNGEN_REQUIRE_PINOCCHIO=1`.
+#[test]
+fn regressor_is_pinocchios() {
+    let py = python();
+    let has_pin = std::process::Command::new(&py)
+        .args(["-c", "import pinocchio"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_pin {
+        assert!(
+            std::env::var("DYNGEN_REQUIRE_PINOCCHIO").as_deref() != Ok("1"),
+            "DYNGEN_REQUIRE_PINOCCHIO=1 but `{py}` has no pinocchio"
+        );
+        eprintln!("no Pinocchio in `{py}` (DYNGEN_PYTHON): skipped");
+        return;
+    }
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scripts/pin_regressor_check.py"
+    );
+    for path in free_flyers() {
+        let name = path
+            .file_name()
+            .expect("a file")
+            .to_string_lossy()
+            .to_string();
+        let r = load_floating(&path).rigid();
+        let values = r.param_values(&[]).expect("values");
+        let fr = FloatingRegressor::new(&r, &values).expect("regressor");
+        let (n, nv) = (r.n(), fr.nv);
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let states: Vec<serde_json::Value> = (0..5)
+            .map(|_| {
+                let q = floating_q(&mut rng, 7 + n);
+                let (v, a) = (uniform(&mut rng, nv), uniform(&mut rng, nv));
+                let y = state_eval(&fr.regressor, 7, &q, &v, &a, &[]);
+                serde_json::json!({"q": q, "v": v, "a": a, "Y": y})
+            })
+            .collect();
+        let doc = serde_json::json!({"urdf": path, "p": fr.p(), "states": states});
+        let file = std::env::temp_dir().join(format!(
+            "dyngen-pin-regressor-{}-{name}.json",
+            std::process::id()
+        ));
+        std::fs::write(&file, doc.to_string()).expect("writes");
+        let out = std::process::Command::new(&py)
+            .arg(script)
+            .arg(&file)
+            .output()
+            .expect("runs");
+        let _ = std::fs::remove_file(&file);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let res: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        eprintln!("{name} vs Pinocchio: {res}");
+        for key in ["Y", "Y_pi_vs_rnea"] {
+            let e = res[key].as_f64().expect("a number");
+            assert!(
+                e < 1e-9,
+                "{name}: {key} differs from Pinocchio's by {e:.2e}"
+            );
+        }
+    }
+}
