@@ -64,6 +64,37 @@ fn checked_in_planar2_is_the_course_model() {
     );
 }
 
+/// The checked-in free-flying Solo-12's regressor items: `regressor` · `PI` and
+/// `base_regressor` · `PIB` are its `inverse_dynamics` (NV rows), and `base_parameters(&PI)`
+/// is `PIB`.
+#[test]
+fn checked_in_floating_solo_regressor_is_its_tau() {
+    use solo12_floating::{NQ, NV, P, PB, PI, PIB};
+    assert_eq!((P, PB), (154, 118));
+    let mut rng = rand::rngs::StdRng::seed_from_u64(44);
+    for _ in 0..20 {
+        let mut q: [f64; NQ] = core::array::from_fn(|_| rng.gen_range(-1.5..1.5));
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let mut v = || -> [f64; NV] { core::array::from_fn(|_| rng.gen_range(-2.0..2.0)) };
+        let (qd, qdd) = (v(), v());
+        let tau = solo12_floating::inverse_dynamics(&q, &qd, &qdd);
+        let y = solo12_floating::regressor(&q, &qd, &qdd);
+        let yb = solo12_floating::base_regressor(&q, &qd, &qdd);
+        let ypi: Vec<f64> = y
+            .iter()
+            .map(|r| r.iter().zip(&PI).map(|(a, b)| a * b).sum())
+            .collect();
+        let ybpib: Vec<f64> = yb
+            .iter()
+            .map(|r| r.iter().zip(&PIB).map(|(a, b)| a * b).sum())
+            .collect();
+        assert_close("Y π", &ypi, &tau, 1e-10);
+        assert_close("Y_b π_b", &ybpib, &tau, 1e-10);
+    }
+    assert_close("K π", &solo12_floating::base_parameters(&PI), &PIB, 1e-12);
+}
+
 /// The checked-in free-flying Solo-12 (`dyngen generate ../shared/urdf/solo12.urdf --floating
 /// --module solo12_floating`), compiled as a user's crate would: its τ is the independent
 /// reference's floating Newton–Euler, B v̇ + h = τ, and its forward dynamics inverts τ.

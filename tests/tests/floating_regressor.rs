@@ -225,3 +225,90 @@ fn regressor_is_pinocchios() {
         }
     }
 }
+
+/// What `print --floating --only tau,Y` writes: the base regressor with gravity as g_b = Rᵀ g0
+/// (no base coordinate printed), read back by the independent evaluator at random states:
+/// Σ_j yb_ij π_b,j is the printed τ and the reference's (zero entries omitted).
+#[test]
+fn the_printed_floating_base_regressor_is_tau() {
+    use dyngen::print::{Format, Part};
+    use std::collections::HashMap;
+    let r = load_floating(&hopper());
+    let values = r.param_values(&[]).expect("values");
+    let fr = FloatingRegressor::new(&r, &values).expect("regressor");
+    let text =
+        dyngen::print::render_floating(&r, &[Part::Tau, Part::Y], Format::Text).expect("prints");
+    let (nv, pb) = (fr.nv, fr.pb());
+    assert!(
+        text.contains(&format!("base regressor Y_b ({nv} x {pb})")),
+        "{text}"
+    );
+    for (name, expr) in dyngen_tests::printed::assignments(&text) {
+        for base in ["qx", "qy", "qz", "qw"] {
+            assert!(
+                !expr
+                    .split(|c: char| !c.is_alphanumeric())
+                    .any(|w| w == base),
+                "{name} = {expr}"
+            );
+        }
+    }
+    let text_ref = std::fs::read_to_string(hopper()).expect("readable");
+    let rf = UrdfRef::whole_tree(&text_ref, None, &[], [0.0, 0.0, -9.81]).expect("reference");
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    for _ in 0..3 {
+        let q = floating_q(&mut rng, 7 + r.n());
+        let (v, a) = (uniform(&mut rng, nv), uniform(&mut rng, nv));
+        let rot = [
+            2.0 * (q[3] * q[5] - q[4] * q[6]),
+            2.0 * (q[4] * q[5] + q[3] * q[6]),
+            1.0 - 2.0 * (q[3] * q[3] + q[4] * q[4]),
+        ];
+        let mut x: HashMap<String, f64> = HashMap::new();
+        for (c, name) in ["gb_x", "gb_y", "gb_z"].iter().enumerate() {
+            x.insert(name.to_string(), rot[c] * -9.81);
+        }
+        let base = ["vx", "vy", "vz", "wx", "wy", "wz"];
+        for k in 0..6 {
+            x.insert(base[k].to_string(), v[k]);
+            x.insert(format!("{}d", base[k]), a[k]);
+        }
+        for (i, &l) in r.coordinates().iter().enumerate() {
+            let link = &r.links()[l];
+            if let dyngen::JointVar::Revolute { angle } = link.q() {
+                x.insert(
+                    r.symbols().name(dyngen::Var::cos(angle)).to_string(),
+                    q[7 + i].cos(),
+                );
+                x.insert(
+                    r.symbols().name(dyngen::Var::sin(angle)).to_string(),
+                    q[7 + i].sin(),
+                );
+            }
+            x.insert(r.symbols().name(link.qd()).to_string(), v[6 + i]);
+            x.insert(r.symbols().name(link.qdd()).to_string(), a[6 + i]);
+        }
+        let env = dyngen_tests::printed::evaluate(&text, &x);
+        let width = nv.max(pb);
+        let ybpib: Vec<f64> = (1..=nv)
+            .map(|i| {
+                (1..=pb)
+                    .map(|j| {
+                        let (t, _) = dyngen::print::index_names(width, &[i, j]);
+                        env.get(&format!("yb{t}")).copied().unwrap_or(0.0) * fr.pib[j - 1]
+                    })
+                    .sum()
+            })
+            .collect();
+        let tau: Vec<f64> = (1..=nv)
+            .map(|i| env[&format!("tau{}", dyngen::print::index_names(nv, &[i]).0)])
+            .collect();
+        assert_close("printed Y_b π_b vs printed τ", &ybpib, &tau, 1e-9);
+        assert_close(
+            "printed Y_b π_b vs the reference",
+            &ybpib,
+            &rf.rnea_floating(&q, &v, &a),
+            1e-9,
+        );
+    }
+}

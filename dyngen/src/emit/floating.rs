@@ -4,7 +4,8 @@
 //! `gravity(q)`, `nonlinear_effects(q, qd)`, `forward_dynamics(q, qd, tau)`,
 //! `inertia_inverse(q)` and the derivatives `inverse_dynamics_derivatives(q, qd, qdd)`,
 //! `forward_dynamics_derivatives(q, qd, tau)`, each with its `*_with(t, …)` form,
-//! `q: &[T; NQ]` and the others `&[T; NV]`.
+//! `q: &[T; NQ]` and the others `&[T; NV]`; the regressor items `P`, `PB`, `PI`, `PIB`,
+//! `regressor`, `base_regressor`, `base_parameters` (`regressor.rs`).
 //!
 //! The bodies are the fixed-base emitter's ([`Emitter::body`]); each function borrows the
 //! [`Func`] of its shape (a vector or an NV × NV matrix) for the result's layout.
@@ -20,6 +21,8 @@ use crate::lower::Leaves;
 use crate::robot::{JointKind, Robot};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
+
+mod regressor;
 
 /// The module's tokens for the floating robot `robot`.
 ///
@@ -197,6 +200,11 @@ pub fn tokens(robot: &Robot, opts: &Config) -> Result<TokenStream> {
     };
     let cg = crate::lower::named_frames::centroidal(&leaves, robot)?;
     items.extend(centroidal_items(&e, &cg, &quote!(NQ), &quote!(NV), fm.nv));
+    // P, PB, PI, PIB, the regressors and the base-parameter map.
+    if crate::lower::floating_regressor::FloatingRegressor::supported(robot) {
+        let fr = crate::lower::floating_regressor::FloatingRegressor::new(robot, &values)?;
+        items.extend(regressor::regressor_items(&e, &fr)?);
+    }
     // (Contacts are frames too: `fr` is there.)
     if let (false, Some(fr)) = (robot.contacts.is_empty(), &fr) {
         let cd = crate::lower::contacts::contact_dynamics(robot, &fm, fr);

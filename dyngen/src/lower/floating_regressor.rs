@@ -91,45 +91,11 @@ impl FloatingRegressor {
                 robot.name()
             )));
         }
-        let (mut r, links) = standard_params(robot);
-        let mut params: Vec<StdParam> = Vec::with_capacity(10 + links.len());
-        let mut sym = |r: &mut Robot, kind: ParamKind| {
-            let p = r.fresh_param(&format!("{}0", kind.prefix()));
-            let var = p.vars()[0];
-            params.push(StdParam {
-                name: r.symbols.name(var).to_string(),
-                link: 0,
-                kind,
-                var,
-                value: root_value(root, kind),
-            });
-            p
-        };
-        let [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = ROOT_KINDS.map(|k| sym(&mut r, k));
-        r.floating = Some(Inertial::new(
-            m,
-            [mx, my, mz],
-            [
-                [xx, xy.clone(), xz.clone()],
-                [xy, yy, yz.clone()],
-                [xz, yz, zz],
-            ],
-        ));
-        params.extend(links.iter().cloned());
+        let (r, params, links) = symbolic(robot, root);
         let nv = 6 + robot.n();
         let p = params.len();
-        // Y = ∂τ/∂π of the free-flyer's Newton–Euler graph, π as `Param` inputs.
-        let vars: Vec<Var> = params.iter().map(|p| p.var).collect();
-        let leaves = Leaves::new(&r, values, &vars)?;
-        let (tg, touts) = inverse_dynamics(&leaves, &r, true, true)?;
-        let wrt: Vec<Input> = (0..p as u32).map(Input::Param).collect();
-        let (dg, cols) = tg.derivatives(&touts, &wrt);
-        let entries = |columns: &[usize]| -> Vec<Id> {
-            (0..nv)
-                .flat_map(|i| columns.iter().map(move |&k| (k, i)))
-                .map(|(k, i)| cols[k][i])
-                .collect()
-        };
+        let (dg, cols) = derivative_columns(&r, &params, values, None)?;
+        let entries = |columns: &[usize]| -> Vec<Id> { entries(nv, &cols, columns) };
         let all: Vec<usize> = (0..p).collect();
         let regressor = dg.substitute(&entries(&all), |_| None);
         // The exact base parameters.
@@ -180,6 +146,40 @@ impl FloatingRegressor {
         })
     }
 
+    /// The base regressor Y_b as `print` writes it: gravity as the vector g_b = Rᵀ g0 in the
+    /// base frame, the inputs `Param(gb)`, `Param(gb + 1)`, `Param(gb + 2)` in place of the
+    /// base orientation (as [`super::floating::FloatingModel::printed`]), NV × P_b row-major,
+    /// signs chosen; with the regressor it is built from.
+    ///
+    /// # Errors
+    /// As [`FloatingRegressor::new`].
+    pub fn printed(
+        robot: &Robot,
+        values: &HashMap<Var, f64>,
+        gb: u32,
+    ) -> Result<(FloatingRegressor, crate::ir::Function)> {
+        let fr = Self::new(robot, values)?;
+        let root = robot.floating().expect("a free-flyer: new checked it");
+        let (r, params, _) = symbolic(robot, root);
+        let (dg, cols) = derivative_columns(&r, &params, values, Some(gb))?;
+        let kept: Vec<usize> = fr.base.params.iter().map(|b| b.std).collect();
+        let (g, outs) = dg.substitute(&entries(fr.nv, &cols, &kept), |_| None);
+        let (graph, outputs) = g.with_chosen_signs(&outs);
+        let f = crate::ir::Function {
+            func: crate::ir::Func::BaseRegressor,
+            doc: String::new(),
+            graph,
+            outputs,
+        };
+        Ok((fr, f))
+    }
+
+    /// Whether [`FloatingRegressor::new`] builds the regressor of `robot`: a free-flyer
+    /// without coupled joints, its kinematics numbers.
+    pub fn supported(robot: &Robot) -> bool {
+        robot.floating().is_some() && robot.coupled.is_empty() && geometry_is_numeric(robot)
+    }
+
     /// Number of standard parameters P.
     pub fn p(&self) -> usize {
         self.params.len()
@@ -199,6 +199,84 @@ impl FloatingRegressor {
     pub fn base_names(&self) -> Vec<String> {
         self.base.params.iter().map(|b| b.name.clone()).collect()
     }
+}
+
+/// `robot` with every standard parameter a symbol, the root body's too; its standard
+/// parameters (the root's ten first) and the links' alone.
+fn symbolic(robot: &Robot, root: &Inertial) -> (Robot, Vec<StdParam>, Vec<StdParam>) {
+    let (mut r, links) = standard_params(robot);
+    let mut params: Vec<StdParam> = Vec::with_capacity(10 + links.len());
+    let mut sym = |r: &mut Robot, kind: ParamKind| {
+        let p = r.fresh_param(&format!("{}0", kind.prefix()));
+        let var = p.vars()[0];
+        params.push(StdParam {
+            name: r.symbols.name(var).to_string(),
+            link: 0,
+            kind,
+            var,
+            value: root_value(root, kind),
+        });
+        p
+    };
+    let [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = ROOT_KINDS.map(|k| sym(&mut r, k));
+    r.floating = Some(Inertial::new(
+        m,
+        [mx, my, mz],
+        [
+            [xx, xy.clone(), xz.clone()],
+            [xy, yy, yz.clone()],
+            [xz, yz, zz],
+        ],
+    ));
+    params.extend(links.iter().cloned());
+    (r, params, links)
+}
+
+/// The columns ∂τ/∂π_k of the free-flyer's Newton–Euler graph run with π (`params`, symbols
+/// of `r`) as the inputs `Param(k)`: `cols[k][i]`. Gravity through the base orientation, or
+/// with `printed` as the inputs `Param(printed + k)`, g_b = Rᵀ g0 in the base frame (the
+/// base's classical acceleration v̇ − g_b, as `FloatingModel::printed`'s τ).
+fn derivative_columns(
+    r: &Robot,
+    params: &[StdParam],
+    values: &HashMap<Var, f64>,
+    printed: Option<u32>,
+) -> Result<(Graph, Vec<Vec<Id>>)> {
+    let vars: Vec<Var> = params.iter().map(|p| p.var).collect();
+    let leaves = Leaves::new(r, values, &vars)?;
+    let wrt: Vec<Input> = (0..params.len() as u32).map(Input::Param).collect();
+    let Some(gb) = printed else {
+        let (tg, touts) = inverse_dynamics(&leaves, r, true, true)?;
+        return Ok(tg.derivatives(&touts, &wrt));
+    };
+    let (tg, touts) = inverse_dynamics(&leaves, r, false, true)?;
+    let mut t = Graph::new();
+    let p = params.len() as u32;
+    let tau = t.import(&tg, &touts, |o, x| match x {
+        Input::Qdd(k) if k < 3 => {
+            let a = o.input(x);
+            let g = o.input(Input::Param(p + k));
+            o.sub(a, g)
+        }
+        x => o.input(x),
+    });
+    let (dg, cols) = t.derivatives(&tau, &wrt);
+    // g_b's inputs after the free symbols of the printout.
+    let outs: Vec<Id> = cols.iter().flatten().copied().collect();
+    let mut g2 = Graph::new();
+    let ids = g2.import(&dg, &outs, |o, x| match x {
+        Input::Param(k) if k >= p => o.input(Input::Param(gb + k - p)),
+        x => o.input(x),
+    });
+    let nv = touts.len();
+    Ok((g2, ids.chunks(nv).map(<[Id]>::to_vec).collect()))
+}
+
+/// Row-major NV × |columns| entries `cols[k][i]` of the columns `columns`.
+fn entries(nv: usize, cols: &[Vec<Id>], columns: &[usize]) -> Vec<Id> {
+    (0..nv)
+        .flat_map(|i| columns.iter().map(move |&k| cols[k][i]))
+        .collect()
 }
 
 /// The root body's standard parameter `kind` (about the base frame's origin, its axes).

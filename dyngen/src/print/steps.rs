@@ -145,7 +145,8 @@ pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<Str
     })
 }
 
-/// Renders `parts` (B, C, g, friction, τ) of the free-flyer `robot` as computations, in
+/// Renders `parts` (B, C, g, friction, τ, the base regressor Y_b) of the free-flyer `robot`
+/// as computations, in
 /// Pinocchio's conventions (rows and columns 1–6 the base: linear then angular, base frame;
 /// then the joints), with gravity as the vector g_b = Rᵀ g0 in the base frame (`gb_x`,
 /// `gb_y`, `gb_z`): B and C depend on the joint coordinates only (C also on v), g on them and
@@ -153,14 +154,22 @@ pub fn render_steps(robot: &Robot, parts: &[Part], format: Format) -> Result<Str
 ///
 /// # Errors
 /// [`crate::Error::Request`] for a part not printed for a free-flyer (the Christoffel
-/// symbols, the energies, the Jacobian, the contact term, the regressor); as
-/// [`crate::lower::floating::FloatingModel::printed`].
+/// symbols, the energies, the Jacobian, the contact term, π and the base parameters); as
+/// [`crate::lower::floating::FloatingModel::printed`] and, for Y,
+/// [`crate::lower::floating_regressor::FloatingRegressor::printed`].
 pub fn render_floating(robot: &Robot, parts: &[Part], format: Format) -> Result<String> {
-    let printed = [Part::B, Part::C, Part::G, Part::Friction, Part::Tau];
+    let printed = [
+        Part::B,
+        Part::C,
+        Part::G,
+        Part::Friction,
+        Part::Tau,
+        Part::Y,
+    ];
     if let Some(p) = parts.iter().find(|p| !printed.contains(p)) {
         return Err(crate::Error::Request(format!(
             "`{p}` is not printed for a free-flyer (its velocities are the base's twist, not \
-             coordinate rates): print `--only B,C,g,friction,tau`, or `eval` it"
+             coordinate rates): print `--only B,C,g,friction,tau,Y`, or `eval` it"
         )));
     }
     let values = robot.param_values(&[])?;
@@ -172,8 +181,20 @@ pub fn render_floating(robot: &Robot, parts: &[Part], format: Format) -> Result<
         .collect();
     let vars: Vec<crate::poly::Var> = free.iter().map(|f| f.1).collect();
     let leaves = crate::lower::Leaves::new(robot, &values, &vars)?;
-    let functions =
+    let mut functions =
         crate::lower::floating::FloatingModel::printed(&leaves, robot, vars.len() as u32)?;
+    // The base regressor, gravity as g_b too; the names of its columns.
+    let base_names = if parts.contains(&Part::Y) {
+        let (fr, yb) = crate::lower::floating_regressor::FloatingRegressor::printed(
+            robot,
+            &values,
+            vars.len() as u32,
+        )?;
+        functions.push(yb);
+        fr.base_names()
+    } else {
+        Vec::new()
+    };
     let get = |func: Func| {
         functions
             .iter()
@@ -190,7 +211,13 @@ pub fn render_floating(robot: &Robot, parts: &[Part], format: Format) -> Result<
         .iter()
         .map(|&part| {
             let s = steps(robot, part, nv, &get);
-            let (title, note, empty) = floating_heading(robot, nv, part);
+            let (title, note, empty) = match part {
+                Part::Y => {
+                    let names: Vec<&str> = base_names.iter().map(String::as_str).collect();
+                    y_heading(nv, &names)
+                }
+                _ => floating_heading(robot, nv, part),
+            };
             let note = with_ops(note.as_ref(), &s);
             (s, (title, note, empty))
         })
