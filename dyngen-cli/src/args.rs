@@ -507,7 +507,9 @@ fn identify() -> Command {
         .arg(
             long(
                 "data",
-                "Samples: CSV with the header q1..qn,qd1..qdn,qdd1..qddn,tau1..taun",
+                "Samples: CSV with the header q1..qn,qd1..qdn,qdd1..qddn,tau1..taun; with \
+                 --floating x,y,z,qx,qy,qz,qw,q1..qn,vx..wz,qd1..qdn,vxd..wzd,qdd1..qddn,\
+                 fx,fy,fz,mx,my,mz,tau1..taun (base velocities and wrench in the base frame)",
             )
             .value_name("SAMPLES.csv")
             .value_parser(value_parser!(PathBuf))

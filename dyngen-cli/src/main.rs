@@ -791,11 +791,12 @@ fn identify(chain: &Config, a: IdentifyArgs) -> Result<String, Error> {
     })?;
     // The rows stream from the file into the least-squares problem: memory does not
     // grow with the number of samples.
-    let reader = identify::SampleReader::new(
-        &label,
-        std::io::BufReader::with_capacity(1 << 16, file),
-        r.dof(),
-    )?;
+    let input = std::io::BufReader::with_capacity(1 << 16, file);
+    // A free-flyer's rows: q of 7 + n values, v, v̇ and τ of 6 + n (Pinocchio's conventions).
+    let reader = match r.floating() {
+        Some(_) => identify::SampleReader::floating(&label, input, r.dof())?,
+        None => identify::SampleReader::new(&label, input, r.dof())?,
+    };
     let in_file = |e: Error| match e {
         Error::Request(m) => Error::Request(format!("{label}: {m}")),
         Error::Numeric(m) => Error::Numeric(format!("{label}: {m}")),

@@ -312,3 +312,80 @@ fn the_printed_floating_base_regressor_is_tau() {
         );
     }
 }
+
+/// Identification of a free-flyer (`identify --floating`): noiseless samples at random states
+/// (τ of the free-flyer's graphs, friction included), written as the floating CSV and read
+/// back, give back the description's base parameters to 1e-8 (relative to the largest).
+#[test]
+fn a_free_flyer_is_identified_back_exactly() {
+    use dyngen::identify::{
+        csv_header_floating, write_samples_csv_floating, Identifier, Sample, SampleReader,
+    };
+    for path in free_flyers() {
+        let name = path
+            .file_name()
+            .expect("a file")
+            .to_string_lossy()
+            .to_string();
+        let r = load_floating(&path);
+        let values = r.param_values(&[]).expect("values");
+        let fr = FloatingRegressor::new(&r, &values).expect("regressor");
+        let leaves = Leaves::new(&r, &values, &[]).expect("leaves");
+        let fm = FloatingModel::new(&leaves, &r).expect("model");
+        let (n, nv) = (r.n(), fr.nv);
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let samples: Vec<Sample> = (0..3 * fr.pb() / nv + 20)
+            .map(|_| {
+                let q = floating_q(&mut rng, 7 + n);
+                let (v, a) = (uniform(&mut rng, nv), uniform(&mut rng, nv));
+                let tau = state_eval(&fm.tau, 7, &q, &v, &a, &[]);
+                Sample {
+                    q,
+                    qd: v,
+                    qdd: a,
+                    tau,
+                }
+            })
+            .collect();
+        let csv = write_samples_csv_floating(&samples, n);
+        assert!(csv.starts_with(&csv_header_floating(n).join(",")));
+        assert!(csv.starts_with("x,y,z,qx,qy,qz,qw,q1,"), "{}", &csv[..80]);
+        let read: Vec<Sample> = SampleReader::floating("samples.csv", csv.as_bytes(), n)
+            .expect("header")
+            .collect::<Result<_, _>>()
+            .expect("rows");
+        assert_eq!(read, samples);
+        let ident = Identifier::new(&r, &[]).expect("identifier");
+        assert_eq!(ident.sizes(), (7 + n, nv));
+        assert_eq!(ident.names(), fr.base_names());
+        let id = ident.identify(&read).expect("identifies");
+        let dense = ident.identify_dense(&read).expect("identifies");
+        let scale = fr.pib.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let mut worst = 0.0f64;
+        for (k, (e, t)) in id.pib.iter().zip(&fr.pib).enumerate() {
+            assert!(
+                (e - t).abs() <= 1e-8 * scale,
+                "{name}: {}: {e} vs {t}",
+                id.names[k]
+            );
+            assert!(
+                (dense.pib[k] - t).abs() <= 1e-8 * scale,
+                "{name}: dense {}",
+                id.names[k]
+            );
+            worst = worst.max((e - t).abs() / scale);
+        }
+        eprintln!(
+            "{name}: {} base parameters identified from {} samples: max error {worst:.1e} \
+             (relative), cond {:.1e}, warnings {:?}",
+            fr.pb(),
+            read.len(),
+            id.cond,
+            id.warnings
+        );
+        // A fixed-base header is refused with the floating one in the message.
+        let bad =
+            SampleReader::floating("s.csv", "q1,q2\n".as_bytes(), n).expect_err("a fixed header");
+        assert!(bad.to_string().contains("x,y,z,qx,qy,qz,qw"), "{bad}");
+    }
+}

@@ -34,6 +34,7 @@
 //! ```
 
 mod excite;
+mod floating;
 mod samples;
 mod solve;
 
@@ -41,7 +42,10 @@ pub use excite::{
     check_excitation, excitation_samples, excitation_samples_named, excitation_samples_with,
     Excitation, ExciteSetting, MAX_SAMPLES,
 };
-pub use samples::{csv_header, read_samples_csv, write_samples_csv, SampleReader};
+pub use samples::{
+    csv_header, csv_header_floating, read_samples_csv, write_samples_csv,
+    write_samples_csv_floating, SampleReader,
+};
 pub use solve::{Accumulator, COND_WARN, RANK_TOL};
 
 use crate::error::{Error, Result};
@@ -113,6 +117,9 @@ pub struct Identifier {
     robot_name: String,
     /// Y_b as a compiled expression graph (checked against the polynomials), if it lowers.
     fast: Option<CompiledYb>,
+    /// A free-flyer's compiled Y_b (NV rows; then `reg` holds its standard parameters, the
+    /// root's first, and no closed forms).
+    floating: Option<floating::FloatingYb>,
 }
 
 /// The base regressor Y_b as straight-line code: the expression graph the code generator
@@ -217,8 +224,22 @@ impl Identifier {
     /// [`Error::Identification`] for a robot without identifiable parameters;
     /// [`Error::Unbound`] naming a kinematic symbol (one that occurs in Y_b) without a value.
     pub fn new(robot: &Robot, overrides: &[(String, f64)]) -> Result<Identifier> {
-        robot.fixed_base_only("identification")?;
         let params = robot.param_values(overrides)?;
+        if robot.floating().is_some() {
+            let fy = floating::FloatingYb::new(robot, &params)?;
+            return Ok(Identifier {
+                reg: Regressor {
+                    robot: robot.clone(),
+                    params: fy.fr.params.clone(),
+                    y: Vec::new(),
+                },
+                base: fy.fr.base.clone(),
+                params,
+                robot_name: robot.name.clone(),
+                fast: None,
+                floating: Some(fy),
+            });
+        }
         let reg = Regressor::new(robot);
         let base = reg.base_params();
         let n = robot.dof();
@@ -242,6 +263,7 @@ impl Identifier {
             params,
             robot_name: robot.name.clone(),
             fast: None,
+            floating: None,
         };
         // The compiled graph is used only where it agrees with the exact polynomials.
         if let Ok(prog) = CompiledYb::build(&id.reg, &id.base, &id.params) {
@@ -278,6 +300,9 @@ impl Identifier {
     /// Y_b at a sample into `out` (n·p_b, row-major), through the compiled graph when there
     /// is one.
     fn yb_into(&self, s: &Sample, scratch: &mut Scratch, out: &mut [f64]) -> Result<()> {
+        if let Some(fy) = &self.floating {
+            return fy.eval(&s.q, &s.qd, &s.qdd, scratch, out);
+        }
         match &self.fast {
             Some(prog) => {
                 prog.eval(&s.q, &s.qd, &s.qdd, scratch, out);
@@ -326,9 +351,25 @@ impl Identifier {
         self.base.params.iter().map(|b| b.name.clone()).collect()
     }
 
-    /// The fewest samples an identification accepts: n·N must exceed p_b.
+    /// The fewest samples an identification accepts: n·N must exceed p_b (NV·N for a
+    /// free-flyer).
     pub fn min_samples(&self) -> usize {
-        self.base.len() / self.reg.robot.dof().max(1) + 1
+        self.base.len() / self.rows().max(1) + 1
+    }
+
+    /// The torque rows of one sample: n, or NV = 6 + n for a free-flyer.
+    pub fn rows(&self) -> usize {
+        self.sizes().1
+    }
+
+    /// The sizes (of q, of q̇, q̈ and τ) of a sample: (n, n), or (NQ, NV) = (7 + n, 6 + n)
+    /// for a free-flyer.
+    pub fn sizes(&self) -> (usize, usize) {
+        let n = self.reg.robot.dof();
+        match self.floating {
+            Some(_) => (7 + n, 6 + n),
+            None => (n, n),
+        }
     }
 
     /// Y_b evaluated at one state, n × p_b (row-major).
@@ -337,6 +378,23 @@ impl Identifier {
     /// [`Error::Request`] for a malformed state (from [`State::validated`]);
     /// [`Error::Numeric`] for a regressor that overflows f64.
     pub fn yb_at(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Vec<Vec<f64>>> {
+        if let Some(fy) = &self.floating {
+            let (nq, nv) = self.sizes();
+            let s = Sample {
+                q: q.to_vec(),
+                qd: qd.to_vec(),
+                qdd: qdd.to_vec(),
+                tau: vec![0.0; nv],
+            };
+            check_sample(0, &s, (nq, nv)).map_err(|e| match e {
+                Error::Request(m) => Error::Request(m.replacen("sample 1: ", "", 1)),
+                e => e,
+            })?;
+            let pb = self.base.len();
+            let mut out = vec![0.0; nv * pb];
+            fy.eval(q, qd, qdd, &mut Scratch::default(), &mut out)?;
+            return Ok(out.chunks(pb.max(1)).map(<[f64]>::to_vec).collect());
+        }
         let state = State {
             q: q.to_vec(),
             qd: qd.to_vec(),
@@ -374,7 +432,7 @@ impl Identifier {
     /// # Errors
     /// As [`Identifier::identify`].
     pub fn identify_dense(&self, samples: &[Sample]) -> Result<Identification> {
-        let n = self.reg.robot.dof();
+        let n = self.rows();
         let pb = self.base.len();
         let rows = n * samples.len();
         if rows <= pb {
@@ -389,7 +447,7 @@ impl Identifier {
         let mut ybar = DMatrix::<f64>::zeros(rows, pb);
         let mut tau = DVector::<f64>::zeros(rows);
         for (k, s) in samples.iter().enumerate() {
-            check_sample(k, s, n)?;
+            check_sample(k, s, self.sizes())?;
             let yb = self
                 .yb_at(&s.q, &s.qd, &s.qdd)
                 .map_err(|e| in_sample(k, e))?;

@@ -13,6 +13,28 @@ pub fn csv_header(n: usize) -> Vec<String> {
         .collect()
 }
 
+/// The CSV header of a free-flyer with `n` joints (Pinocchio's conventions, the names of
+/// `simulate --floating`): the base's `x, y, z, qx, qy, qz, qw` and `q1..qn`; the base's
+/// `vx, vy, vz, wx, wy, wz` (base frame) and `qd1..qdn`; their derivatives `vxd, …, wzd` and
+/// `qdd1..qddn`; the base wrench `fx, fy, fz, mx, my, mz` (base frame, moment about its
+/// origin) and `tau1..taun`.
+pub fn csv_header_floating(n: usize) -> Vec<String> {
+    let joints = |p: &'static str| (1..=n).map(move |i| format!("{p}{i}"));
+    let base = |names: [&str; 6], suffix: &str| names.map(|b| format!("{b}{suffix}"));
+    let v = ["vx", "vy", "vz", "wx", "wy", "wz"];
+    ["x", "y", "z", "qx", "qy", "qz", "qw"]
+        .map(String::from)
+        .into_iter()
+        .chain(joints("q"))
+        .chain(base(v, ""))
+        .chain(joints("qd"))
+        .chain(base(v, "d"))
+        .chain(joints("qdd"))
+        .chain(base(["fx", "fy", "fz", "mx", "my", "mz"], ""))
+        .chain(joints("tau"))
+        .collect()
+}
+
 fn to_u32(x: usize) -> u32 {
     u32::try_from(x).unwrap_or(u32::MAX)
 }
@@ -49,6 +71,9 @@ pub struct SampleReader<R> {
     label: String,
     input: R,
     n: usize,
+    /// The sizes of q, q̇, q̈ and τ.
+    widths: [usize; 4],
+    floating: bool,
     expected: Vec<String>,
     expected_line: String,
     buf: String,
@@ -68,12 +93,35 @@ impl<R: BufRead> SampleReader<R> {
                 "a robot without joints has no samples".to_string(),
             ));
         }
-        let expected = csv_header(n);
+        Self::with_header(file_label, input, n, csv_header(n), [n; 4], false)
+    }
+
+    /// The samples of a free-flyer with `n` joints: the header [`csv_header_floating`], each
+    /// row q (7 + n values), v, v̇ and τ (6 + n each).
+    ///
+    /// # Errors
+    /// As [`SampleReader::new`].
+    pub fn floating(file_label: &str, input: R, n: usize) -> Result<SampleReader<R>> {
+        let (nq, nv) = (7 + n, 6 + n);
+        let widths = [nq, nv, nv, nv];
+        Self::with_header(file_label, input, n, csv_header_floating(n), widths, true)
+    }
+
+    fn with_header(
+        file_label: &str,
+        input: R,
+        n: usize,
+        expected: Vec<String>,
+        widths: [usize; 4],
+        floating: bool,
+    ) -> Result<SampleReader<R>> {
         let expected_line = expected.join(",");
         let mut rd = SampleReader {
             label: file_label.to_string(),
             input,
             n,
+            widths,
+            floating,
             expected,
             expected_line,
             buf: String::new(),
@@ -146,7 +194,8 @@ impl<R: BufRead> SampleReader<R> {
             &self.label,
             Pos::new(1, col),
             format!(
-                "wrong CSV header for a {n}-joint robot: {what}; expected header `{}`",
+                "wrong CSV header for a {}{n}-joint robot: {what}; expected header `{}`",
+                if self.floating { "free-flying " } else { "" },
                 self.expected_line
             ),
         )
@@ -156,13 +205,14 @@ impl<R: BufRead> SampleReader<R> {
 
     /// The sample on the current line (not blank).
     fn parse_row(&self) -> Result<Sample> {
-        let (line, n) = (self.buf.as_str(), self.n);
+        let line = self.buf.as_str();
+        let all: usize = self.widths.iter().sum();
         let lno = to_u32(self.lno);
-        let mut vals = Vec::with_capacity(4 * n);
+        let mut vals = Vec::with_capacity(all);
         let mut count = 0;
         let mut bad = None;
         for cell in line.split(',') {
-            if count < 4 * n && bad.is_none() {
+            if count < all && bad.is_none() {
                 match cell.trim().parse::<f64>() {
                     Ok(x) if x.is_finite() => vals.push(x),
                     _ => bad = Some(count),
@@ -170,17 +220,17 @@ impl<R: BufRead> SampleReader<R> {
             }
             count += 1;
         }
-        if count != 4 * n {
+        if count != all {
             // Positions are worked out only for an error (they cost a pass over the line).
             let row = cells(line);
-            let col = match row.get(4 * n) {
+            let col = match row.get(all) {
                 Some((c, _)) => *c,
                 None => to_u32(line.trim_end().chars().count() + 1),
             };
             return Err(Diagnostic::at(
                 &self.label,
                 Pos::new(lno, col),
-                format!("this row has {count} cells but the header has {}", 4 * n),
+                format!("this row has {count} cells but the header has {all}"),
             )
             .with_hint(format!(
                 "each row holds the values of `{}`",
@@ -203,11 +253,12 @@ impl<R: BufRead> SampleReader<R> {
             .with_hint("every value must be a finite decimal number such as -0.25 or 1.5e-3")
             .into());
         }
+        let [a, b, c, _] = self.widths;
         Ok(Sample {
-            q: vals[..n].to_vec(),
-            qd: vals[n..2 * n].to_vec(),
-            qdd: vals[2 * n..3 * n].to_vec(),
-            tau: vals[3 * n..].to_vec(),
+            q: vals[..a].to_vec(),
+            qd: vals[a..a + b].to_vec(),
+            qdd: vals[a + b..a + b + c].to_vec(),
+            tau: vals[a + b + c..].to_vec(),
         })
     }
 }
@@ -244,11 +295,25 @@ impl<R: BufRead> Iterator for SampleReader<R> {
 /// f64 `Display`, which reads back to the same value. A vector shorter than `n` is padded
 /// with `NaN` (which [`read_samples_csv`] rejects); extra entries are dropped.
 pub fn write_samples_csv(samples: &[Sample], n: usize) -> String {
-    let mut s = csv_header(n).join(",");
+    write_csv(samples, &csv_header(n), [n; 4])
+}
+
+/// [`write_samples_csv`] for a free-flyer with `n` joints: the header
+/// [`csv_header_floating`], q of 7 + n values, v, v̇ and τ of 6 + n.
+pub fn write_samples_csv_floating(samples: &[Sample], n: usize) -> String {
+    let (nq, nv) = (7 + n, 6 + n);
+    write_csv(samples, &csv_header_floating(n), [nq, nv, nv, nv])
+}
+
+fn write_csv(samples: &[Sample], header: &[String], widths: [usize; 4]) -> String {
+    let mut s = header.join(",");
     s.push('\n');
     for smp in samples {
         let mut first = true;
-        for v in [&smp.q, &smp.qd, &smp.qdd, &smp.tau] {
+        for (v, n) in [&smp.q, &smp.qd, &smp.qdd, &smp.tau]
+            .into_iter()
+            .zip(widths)
+        {
             for i in 0..n {
                 if !first {
                     s.push(',');

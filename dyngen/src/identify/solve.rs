@@ -66,7 +66,7 @@ impl<'a> Accumulator<'a> {
             lead: Vec::with_capacity(BLOCK_ROWS),
             cols: Vec::new(),
             order: Vec::new(),
-            yb: vec![0.0; ident.reg.robot.dof() * pb],
+            yb: vec![0.0; ident.rows() * pb],
             scratch: Scratch::default(),
         }
     }
@@ -83,10 +83,10 @@ impl<'a> Accumulator<'a> {
     /// values; [`Error::Numeric`] (`sample k: …`) for a regressor that overflows.
     pub fn push(&mut self, s: &Sample) -> Result<()> {
         let ident = self.ident;
-        let n = ident.reg.robot.dof();
+        let n = ident.rows();
         let pb = ident.base.len();
         let k = self.samples;
-        check_sample(k, s, n)?;
+        check_sample(k, s, ident.sizes())?;
         ident
             .yb_into(s, &mut self.scratch, &mut self.yb)
             .map_err(|e| in_sample(k, e))?;
@@ -213,7 +213,7 @@ impl<'a> Accumulator<'a> {
     /// [`Error::Numeric`] when the sums overflow f64.
     pub fn finish(mut self) -> Result<Identification> {
         let ident = self.ident;
-        let n = ident.reg.robot.dof();
+        let n = ident.rows();
         let pb = ident.base.len();
         if self.rows <= pb {
             return Err(Error::Identification(format!(
@@ -286,11 +286,19 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])) + tail
 }
 
-pub(super) fn check_sample(k: usize, s: &Sample, n: usize) -> Result<()> {
+/// Checks sample `k`'s sizes ((of q, of the others): (n, n) for a fixed base, (NQ, NV) for a
+/// free-flyer) and values.
+pub(super) fn check_sample(k: usize, s: &Sample, (nq, nv): (usize, usize)) -> Result<()> {
     for (name, v) in [("q", &s.q), ("qd", &s.qd), ("qdd", &s.qdd), ("tau", &s.tau)] {
-        if v.len() != n {
+        let want = if name == "q" { nq } else { nv };
+        if v.len() != want {
+            let has = if nq == nv {
+                format!("the robot has {nv} joints")
+            } else {
+                format!("the free-flyer has NQ = {nq}, NV = {nv}")
+            };
             return Err(Error::Request(format!(
-                "sample {}: `{name}` has {} values but the robot has {n} joints",
+                "sample {}: `{name}` has {} values but {has}",
                 k + 1,
                 v.len()
             )));
