@@ -842,7 +842,10 @@ fn excite(chain: &Config, a: ExciteArgs) -> Result<String, Error> {
     };
     let samples =
         identify::excitation_samples_named(&r, &[], &ex, duration, rate, noise, &excite_option)?;
-    let csv = identify::write_samples_csv(&samples, r.dof());
+    let csv = match r.floating() {
+        Some(_) => identify::write_samples_csv_floating(&samples, r.dof()),
+        None => identify::write_samples_csv(&samples, r.dof()),
+    };
     match output {
         None => Ok(csv),
         Some(path) => {

@@ -389,3 +389,70 @@ fn a_free_flyer_is_identified_back_exactly() {
         assert!(bad.to_string().contains("x,y,z,qx,qy,qz,qw"), "{bad}");
     }
 }
+
+/// `excite --floating`: the base's samples are a trajectory (finite differences of the
+/// position are R v_lin, of the quaternion ½ q ⊗ (ω, 0), of v are v̇), the torques the
+/// free-flyer's; the noiseless samples identify the base parameters back to 1e-8.
+#[test]
+fn a_free_flyer_excitation_is_consistent_and_identifies() {
+    use dyngen::identify::{excitation_samples, identify, Excitation};
+    let r = load_floating(&hopper());
+    let values = r.param_values(&[]).expect("values");
+    let fr = FloatingRegressor::new(&r, &values).expect("regressor");
+    let ex = Excitation::default();
+    let rate = 1000.0;
+    let s = excitation_samples(&r, &ex, 10.0, rate, 0.0).expect("samples");
+    let (n, nv) = (r.n(), fr.nv);
+    assert_eq!((s[0].q.len(), s[0].qd.len()), (7 + n, nv));
+    let h = 1.0 / rate;
+    for k in [1, 2500, 7000] {
+        let (a, b, c) = (&s[k - 1], &s[k], &s[k + 1]);
+        let (x, y, z, w) = (b.q[3], b.q[4], b.q[5], b.q[6]);
+        let rot = [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - z * w),
+                2.0 * (x * z + y * w),
+            ],
+            [
+                2.0 * (x * y + z * w),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - x * w),
+            ],
+            [
+                2.0 * (x * z - y * w),
+                2.0 * (y * z + x * w),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ];
+        let fd = |i: usize| (c.q[i] - a.q[i]) / (2.0 * h);
+        let pd: Vec<f64> = (0..3).map(fd).collect();
+        let rv: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| rot[i][j] * b.qd[j]).sum())
+            .collect();
+        assert_close("ṗ = R v", &pd, &rv, 1e-5);
+        // q̇ = ½ q ⊗ (ω, 0), (x, y, z, w) order.
+        let om = [b.qd[3], b.qd[4], b.qd[5]];
+        let qd = [
+            0.5 * (w * om[0] + y * om[2] - z * om[1]),
+            0.5 * (w * om[1] + z * om[0] - x * om[2]),
+            0.5 * (w * om[2] + x * om[1] - y * om[0]),
+            -0.5 * (x * om[0] + y * om[1] + z * om[2]),
+        ];
+        let qfd: Vec<f64> = (3..7).map(fd).collect();
+        assert_close("quaternion rate", &qfd, &qd, 1e-5);
+        let vd: Vec<f64> = (0..nv).map(|i| (c.qd[i] - a.qd[i]) / (2.0 * h)).collect();
+        assert_close("v̇", &vd, &b.qdd, 1e-5);
+        let jd: Vec<f64> = (7..7 + n).map(fd).collect();
+        assert_close("joint rates", &jd, &b.qd[6..], 1e-5);
+    }
+    let id = identify(&r, &s).expect("identifies");
+    let scale = fr.pib.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (k, (e, t)) in id.pib.iter().zip(&fr.pib).enumerate() {
+        assert!((e - t).abs() <= 1e-8 * scale, "{}: {e} vs {t}", id.names[k]);
+    }
+    eprintln!(
+        "hopper excitation: cond {:.1e}, warnings {:?}",
+        id.cond, id.warnings
+    );
+}

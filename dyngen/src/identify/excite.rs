@@ -40,7 +40,7 @@ impl Default for Excitation {
 }
 
 /// A standard normal number (Box–Muller).
-fn normal(rng: &mut impl Rng) -> f64 {
+pub(super) fn normal(rng: &mut impl Rng) -> f64 {
     let u1: f64 = 1.0 - rng.gen::<f64>(); // (0, 1]
     let u2: f64 = rng.gen::<f64>();
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
@@ -96,7 +96,9 @@ fn short(x: f64) -> String {
 /// τ from the exact model ([`SymbolicModel::new`], friction included) plus Gaussian noise of
 /// standard deviation `noise` × (RMS of that joint's noiseless τ), e.g. 0.01 for 1 %.
 /// The trajectory depends only on `ex`; the noise is drawn after the coefficients from the
-/// same seed. Every value returned is finite: each is checked after its last operation.
+/// same seed. A free-flyer's base moves too (six more series: its position and ZYX Euler
+/// angles), its samples in Pinocchio's conventions (q of 7 + n, v, v̇ and τ of 6 + n, τ from
+/// the free-flyer's Newton–Euler graph). Every value returned is finite: each is checked after its last operation.
 ///
 /// # Errors
 /// [`Error::Request`] for non-positive or non-finite settings, no samples or more than
@@ -246,8 +248,17 @@ pub fn excitation_samples_named(
     name: &dyn Fn(ExciteSetting) -> String,
 ) -> Result<Vec<Sample>, Error> {
     use ExciteSetting as S;
-    robot.fixed_base_only("an exciting trajectory")?;
     let count = check_excitation(ex, duration, rate_hz, noise, name)?;
+    if robot.floating().is_some() {
+        // A free-flyer: the base moves too (Pinocchio's q, v, v̇; see excite_floating.rs).
+        return super::excite_floating::samples(
+            robot,
+            overrides,
+            ex,
+            (count, rate_hz, noise),
+            name,
+        );
+    }
     let n = robot.dof();
     let params = robot.param_values(overrides)?;
     let model = SymbolicModel::new(robot);

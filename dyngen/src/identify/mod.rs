@@ -34,6 +34,7 @@
 //! ```
 
 mod excite;
+mod excite_floating;
 mod floating;
 mod samples;
 mod solve;

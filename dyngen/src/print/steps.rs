@@ -167,9 +167,16 @@ pub fn render_floating(robot: &Robot, parts: &[Part], format: Format) -> Result<
         Part::Y,
     ];
     if let Some(p) = parts.iter().find(|p| !printed.contains(p)) {
+        let why = match p {
+            Part::Pi | Part::Base => {
+                "the columns of `Y` name the base parameters, a generated module holds PI and \
+                 PIB"
+            }
+            _ => "its velocities are the base's twist, not coordinate rates",
+        };
         return Err(crate::Error::Request(format!(
-            "`{p}` is not printed for a free-flyer (its velocities are the base's twist, not \
-             coordinate rates): print `--only B,C,g,friction,tau,Y`, or `eval` it"
+            "`{p}` is not printed for a free-flyer ({why}): print `--only \
+             B,C,g,friction,tau,Y`, or `eval` it"
         )));
     }
     let values = robot.param_values(&[])?;
