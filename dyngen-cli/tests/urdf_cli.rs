@@ -519,3 +519,58 @@ fn print_floating_writes_the_free_flyer() {
         "deterministic"
     );
 }
+
+/// A free-flyer's regressor and identification on the command line: `print --floating --only
+/// Y` writes the base regressor (NV rows), `excite --floating` writes the floating samples
+/// CSV and `identify --floating` recovers the base parameters from them (noiseless: the total
+/// mass `MR0` of the hopper fixture, 3 + 4 × 0.7 kg, to 1e-9).
+#[test]
+fn floating_regressor_and_identification() {
+    let hopper = "generated-examples/fixtures/hopper.urdf";
+    let printed = stdout(&["print", hopper, "--floating", "--only", "Y"]);
+    assert!(
+        printed.contains("base regressor Y_b (10 x 38)"),
+        "{}",
+        &printed[..printed.len().min(2000)]
+    );
+    let dir = std::env::temp_dir().join(format!("dyngen-floating-id-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let csv = dir.join("samples.csv");
+    let csv = csv.to_str().expect("utf-8");
+    let args = [
+        "excite",
+        hopper,
+        "--floating",
+        "--duration",
+        "5",
+        "--rate",
+        "50",
+        "-o",
+        csv,
+    ];
+    stdout(&args);
+    let text = std::fs::read_to_string(csv).expect("written");
+    assert!(
+        text.starts_with("x,y,z,qx,qy,qz,qw,q1,q2,q3,q4,vx,vy,vz,wx,wy,wz,qd1,"),
+        "{}",
+        &text[..200]
+    );
+    let id: Value =
+        serde_json::from_str(&stdout(&["identify", hopper, "--floating", "--data", csv]))
+            .expect("JSON");
+    let _ = std::fs::remove_dir_all(&dir);
+    let names: Vec<&str> = id["names"]
+        .as_array()
+        .expect("names")
+        .iter()
+        .map(|x| x.as_str().expect("a name"))
+        .collect();
+    assert_eq!(names.len(), 38);
+    let k = names.iter().position(|&n| n == "MR0").expect("MR0");
+    let mass = id["pib"][k].as_f64().expect("a number");
+    assert!((mass - 5.8).abs() < 1e-9, "MR0 = {mass}");
+    assert!(
+        id["warnings"].as_array().expect("warnings").is_empty(),
+        "{id}"
+    );
+}
