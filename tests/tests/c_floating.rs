@@ -556,11 +556,23 @@ fn floating_and_tree_c_compiles_strictly() {
                 v.sort();
                 v
             };
-            let (in_c, in_rust) = (counts(h), counts(&rust));
+            let (in_c, mut in_rust) = (counts(h), counts(&rust));
             assert_eq!(in_c.len(), 32, "16 functions, each in two forms");
+            // The Rust module also has the regressor items (`regressor` and `base_regressor`
+            // in two forms, `base_parameters`), which the C module has not yet: the rest is
+            // the C module's, count for count.
+            for c in &in_c {
+                let k = in_rust.iter().position(|r| r == c);
+                assert!(
+                    k.is_some(),
+                    "the op counts of the C and of the Rust module: {c}"
+                );
+                in_rust.remove(k.expect("found"));
+            }
             assert_eq!(
-                in_c, in_rust,
-                "the op counts of the C and of the Rust module"
+                in_rust.len(),
+                5,
+                "the Rust module's regressor items: {in_rust:?}"
             );
             let (nq, nv) = (11, 10);
             for decl in [
