@@ -344,27 +344,8 @@ impl Emitter<'_> {
     }
 
     fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
-        let o = f.ops();
-        let mut s = format!(
-            " Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt; critical path {} (the \
-             longest chain of dependent operations)",
-            o.mul,
-            o.add,
-            o.neg,
-            o.div,
-            o.sqrt,
-            f.critical_path()
-        );
-        if with_trig {
-            s.push_str(&format!(
-                "; plus {} sin_cos in `Trig::new`",
-                self.lowered.sincos()
-            ));
-        } else {
-            s.push_str("; no sin/cos");
-        }
-        s.push('.');
-        s
+        let trig = with_trig.then(|| (self.lowered.sincos(), "Trig::new"));
+        format!(" {}", f.ops_text(trig))
     }
 
     fn function(&self, f: &Function) -> TokenStream {

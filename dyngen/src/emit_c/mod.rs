@@ -198,29 +198,8 @@ impl CEmitter<'_> {
 
     /// The operation counts, as the Rust module's doc comment gives them.
     fn ops_doc(&self, f: &Function, with_trig: bool) -> String {
-        let o = f.ops();
-        let mut s = format!(
-            "Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt; critical path {} (the \
-             longest chain of dependent operations)",
-            o.mul,
-            o.add,
-            o.neg,
-            o.div,
-            o.sqrt,
-            f.critical_path()
-        );
-        if with_trig {
-            let _ = write!(
-                s,
-                "; plus {} sin_cos in `{}_trig_new`",
-                self.lowered.sincos(),
-                self.prefix
-            );
-        } else {
-            s.push_str("; no sin/cos");
-        }
-        s.push('.');
-        s
+        let call = format!("{}_trig_new", self.prefix);
+        f.ops_text(with_trig.then_some((self.lowered.sincos(), call.as_str())))
     }
 
     /// A function's signatures: `(with, plain)`, the first taking the trig table where the

@@ -118,6 +118,27 @@ impl Function {
         self.graph.critical_path(&self.outputs)
     }
 
+    /// The generated doc's account of the cost, "Operations: … mul, … add/sub, … neg, … div, …
+    /// sqrt; critical path …": the words both emitters write, with `trig` (the call that
+    /// computes the joint trig table, when the function's plain form includes it) after it.
+    pub fn ops_text(&self, trig: Option<(usize, &str)>) -> String {
+        let o = self.ops();
+        let trig = match trig {
+            Some((k, call)) => format!("plus {k} sin_cos in `{call}`"),
+            None => "no sin/cos".to_string(),
+        };
+        format!(
+            "Operations: {} mul, {} add/sub, {} neg, {} div, {} sqrt; critical path {} (the \
+             longest chain of dependent operations); {trig}.",
+            o.mul,
+            o.add,
+            o.neg,
+            o.div,
+            o.sqrt,
+            self.critical_path()
+        )
+    }
+
     /// Does it read `Params`?
     pub fn uses_params(&self) -> bool {
         self.graph
