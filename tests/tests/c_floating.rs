@@ -628,6 +628,9 @@ fn floating_and_tree_c_equal_the_graphs_to_the_last_bit() {
     let mut models = vec![("hopper", hopper())];
     models.extend(solo(&SOLO_FEET).map(|r| ("solo12", r)));
     models.extend(allegro().map(|r| ("allegro", r)));
+    // Four states of every function in both forms: the hopper alone gives 8,152 outputs,
+    // Solo-12 and the Allegro hand (from ../shared, when here) far more.
+    let least = if models.len() == 3 { 20_000 } else { 8_000 };
     let mut compared = 0usize;
     for (what, r) in models {
         let m = model(r);
@@ -692,7 +695,7 @@ fn floating_and_tree_c_equal_the_graphs_to_the_last_bit() {
         }
     }
     eprintln!("C = graphs, bit for bit: {compared} outputs");
-    assert!(compared > 20_000, "{compared} outputs compared");
+    assert!(compared >= least, "{compared} outputs compared");
 }
 
 /// The floating state `x` with the base twist scaled to rotate by about `angle` rad in `dt`.
