@@ -10,16 +10,13 @@ fn main() {
     let n = lw.n;
     for f in &lw.functions {
         let o = f.ops();
-        let (bg, bo) = f.graph.balanced(&f.outputs);
         println!(
-            "{:32} {:5} (× {:4}, ± {:4}) depth {:4} balanced {:4} ({} ops)",
+            "{:32} {:5} (× {:4}, ± {:4}) critical path {:4}",
             f.name(),
             o.arith(),
             o.mul,
             o.add,
-            f.critical_path(),
-            bg.critical_path(&bo),
-            bg.count(&bo).arith()
+            f.critical_path()
         );
         if matches!(
             f.func,

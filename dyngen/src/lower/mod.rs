@@ -378,7 +378,7 @@ fn balance(fs: &mut [Function]) {
 
 /// [`Graph::balanced`] where it shortens the critical path without adding an operation or a
 /// negation.
-pub(crate) fn balanced(graph: &Graph, outputs: &[Id]) -> Option<(Graph, Vec<Id>)> {
+fn balanced(graph: &Graph, outputs: &[Id]) -> Option<(Graph, Vec<Id>)> {
     let (g, outs) = graph.balanced(outputs);
     let (old, new) = (graph.count(outputs), g.count(&outs));
     let shorter = g.critical_path(&outs) < graph.critical_path(outputs);

@@ -48,15 +48,7 @@ impl Graph {
     /// operation count does not grow.
     pub fn balanced(&self, outputs: &[Id]) -> (Graph, Vec<Id>) {
         let live = self.live(outputs);
-        let mut uses = vec![0u32; self.nodes.len()];
-        for &o in outputs {
-            uses[o.index()] += 2;
-        }
-        for (n, _) in self.nodes.iter().zip(&live).filter(|(_, l)| **l) {
-            for c in n.children() {
-                uses[c.index()] += 1;
-            }
-        }
+        let uses = self.uses_of(outputs, &live);
         let is_sum = |n: Node| matches!(n, Node::Add(..) | Node::Sub(..) | Node::Neg(_));
         // A sum node read once, by a sum: part of its reader's n-ary sum.
         let mut absorbed = vec![false; self.nodes.len()];

@@ -389,15 +389,7 @@ impl Graph {
         // A difference read only by a negation is rebuilt reversed, `−(a − b)` as `b − a`
         // (sharing both signs of a difference may have made that negation for a node that is
         // now read nowhere else).
-        let mut uses = vec![0u32; self.nodes.len()];
-        for &o in outputs {
-            uses[o.index()] += 2;
-        }
-        for (n, _) in self.nodes.iter().zip(&live).filter(|(_, l)| **l) {
-            for c in n.children() {
-                uses[c.index()] += 1;
-            }
-        }
+        let uses = self.uses_of(outputs, &live);
         let mut reversed = vec![false; self.nodes.len()];
         for (n, _) in self.nodes.iter().zip(&live).filter(|(_, l)| **l) {
             if let Node::Neg(a) = *n {
@@ -555,6 +547,21 @@ impl Graph {
             return g.substitute(&outs, |_| None);
         }
         (g, outs)
+    }
+
+    /// How many live nodes read each node, an output counting as two readers (so a node read
+    /// once is read by one node and is no output).
+    pub(crate) fn uses_of(&self, outputs: &[Id], live: &[bool]) -> Vec<u32> {
+        let mut uses = vec![0u32; self.nodes.len()];
+        for &o in outputs {
+            uses[o.index()] += 2;
+        }
+        for (n, _) in self.nodes.iter().zip(live).filter(|(_, l)| **l) {
+            for c in n.children() {
+                uses[c.index()] += 1;
+            }
+        }
+        uses
     }
 
     /// Which nodes must be evaluated to produce `outputs`.
